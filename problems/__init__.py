@@ -1,0 +1,1 @@
+"""Problem families for rodbench (one module per family)."""

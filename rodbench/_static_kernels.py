@@ -1,0 +1,305 @@
+"""Numba kernels of the inextensible static solver (physics notes section 3).
+
+Unknowns are the edge orientations ``theta_1..theta_{N-2}`` (``theta_0`` is clamped). In units
+of ``dl`` and ``EI / dl`` the energy is
+
+    E = sum_{i=1}^{N-2} 1/2 (kappa_i - kappabar_i)^2 + gamma sum_{j=0}^{N-2} W_j sin(theta_j),
+
+``kappa_i = 2 tan((theta_i - theta_{i-1}) / 2)`` (paper eq. 2 and 12), ``W_j`` the weight hanging
+beyond edge ``j``. Its gradient and tridiagonal Hessian are
+
+    dE/dtheta_j = tau_j - tau_{j+1} + gamma W_j cos(theta_j),
+    tau_i = (kappa_i - kappabar_i) (1 + kappa_i^2 / 4),  tau_{N-1} = 0.
+
+The kernels are small and allocation-light; :mod:`rodbench.statics` wraps and checks them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+@njit(cache=True)
+def weights_beyond(n_edges):
+    """``W_j``: lumped weight of the nodes beyond edge ``j`` (interior 1, free end 1/2)."""
+    w = np.empty(n_edges)
+    for j in range(n_edges):
+        w[j] = (n_edges - 1 - j) + 0.5
+    return w
+
+
+N_WORK = 10
+"""Rows of the work array: gradient, diagonal, off-diagonal, pivots, step, trial angles,
+sin and cos of the current angles, sin and cos of the trial angles."""
+
+
+@njit(cache=True)
+def work_views(work, m):
+    """Gradient, diagonal, off-diagonal, pivot and step views of the work array."""
+    return work[0, :m], work[1, :m], work[2, : max(m - 1, 0)], work[3, :m], work[4, :m]
+
+
+@njit(cache=True)
+def energy(theta, kappabar, gamma, w, sin_t, cos_t):
+    """Total energy at ``theta``; fills ``sin_t``, ``cos_t`` with its sines and cosines.
+
+    ``kappa_i = 2 tan(dth_i / 2) = 2 sin(dth_i) / (1 + cos(dth_i))`` is formed from the edge
+    sines and cosines, so one evaluation costs one sine and one cosine per edge. Returns
+    ``inf`` once a turning angle reaches +-pi (infinite curvature).
+    """
+    for j in range(theta.size):
+        sin_t[j] = math.sin(theta[j])
+        cos_t[j] = math.cos(theta[j])
+    e = 0.0
+    for j in range(theta.size):
+        e += gamma * w[j] * sin_t[j]
+    for i in range(1, theta.size):
+        if abs(theta[i] - theta[i - 1]) >= math.pi:
+            return math.inf
+        k = curvature(sin_t[i], cos_t[i], sin_t[i - 1], cos_t[i - 1])
+        d = k - kappabar[i - 1]
+        e += 0.5 * d * d
+    return e
+
+
+@njit(cache=True, inline="always")
+def curvature(s1, c1, s0, c0):
+    """``2 tan((theta1 - theta0) / 2)`` from the sines and cosines of the two angles."""
+    return 2.0 * (s1 * c0 - c1 * s0) / (1.0 + c1 * c0 + s1 * s0)
+
+
+@njit(cache=True)
+def gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off):
+    """Gradient and tridiagonal Hessian over the unknowns ``theta[1:]``.
+
+    Takes the sines and cosines of the edge angles. ``grad`` and ``diag`` have ``N - 2``
+    entries, ``off`` (the super-diagonal) one fewer. Returns the largest ``|tau_i|``, the
+    scale of the bending moments.
+    """
+    m = sin_t.size - 1
+    tau_next = 0.0
+    c_next = 0.0
+    tau_max = 0.0
+    for j in range(m, 0, -1):
+        k = curvature(sin_t[j], cos_t[j], sin_t[j - 1], cos_t[j - 1])
+        s = 1.0 + 0.25 * k * k
+        d = k - kappabar[j - 1]
+        tau = d * s
+        c = s * (s + 0.5 * d * k)
+        grad[j - 1] = tau - tau_next + gamma * w[j] * cos_t[j]
+        diag[j - 1] = c + c_next - gamma * w[j] * sin_t[j]
+        if j < m:
+            off[j - 1] = -c_next
+        tau_max = max(tau_max, abs(tau))
+        tau_next = tau
+        c_next = c
+    return tau_max
+
+
+@njit(cache=True)
+def ldlt_factor(diag, off, shift, piv):
+    """LDL^T of the tridiagonal matrix ``diag + shift I``; pivots into ``piv``.
+
+    Returns the smallest pivot. The matrix is positive definite exactly when it is > 0.
+    """
+    smallest = math.inf
+    prev = 1.0
+    for i in range(diag.size):
+        p = diag[i] + shift
+        if i > 0:
+            p -= off[i - 1] * off[i - 1] / prev
+        piv[i] = p
+        smallest = min(smallest, p)
+        if p == 0.0:
+            return 0.0
+        prev = p
+    return smallest
+
+
+@njit(cache=True)
+def ldlt_solve(off, piv, rhs, out):
+    """Solve with the factorisation of :func:`ldlt_factor`: ``out = (L D L^T)^-1 rhs``."""
+    n = piv.size
+    out[0] = rhs[0]
+    for i in range(1, n):
+        out[i] = rhs[i] - off[i - 1] / piv[i - 1] * out[i - 1]
+    out[n - 1] /= piv[n - 1]
+    for i in range(n - 2, -1, -1):
+        out[i] = out[i] / piv[i] - off[i] / piv[i] * out[i + 1]
+
+
+@njit(cache=True)
+def newton(theta, kappabar, gamma, w, tol, max_iter, work):
+    """Minimise the energy from ``theta`` (updated in place) by damped Newton.
+
+    Each step solves ``(H + shift I) p = -g`` with the smallest shift (doubled from
+    1e-6 of the largest diagonal) that makes the matrix positive definite: zero near a
+    stable minimum, so the step is pure Newton there. It then backtracks on the energy
+    (Armijo, with a round-off allowance). Converged when ``max|g| <= tol * (1 + max|tau| +
+    gamma W_0)``, a residual relative to the largest moment in the rod.
+
+    Returns ``(converged, iterations, residual, pivot)``: the relative residual and, on
+    convergence, the smallest LDL^T pivot of the unshifted Hessian over its largest diagonal
+    entry (positive exactly when the equilibrium is a strict local minimum), else ``-inf``.
+    """
+    m = theta.size - 1
+    grad, diag, off, piv, step = work_views(work, m)
+    trial, sin_t, cos_t, sin_n, cos_n = work[5], work[6], work[7], work[8], work[9]
+    e0 = energy(theta, kappabar, gamma, w, sin_t, cos_t)
+    slack = 1e-13 * (1.0 + abs(e0) + gamma * w[0] * theta.size)
+    residual = math.inf
+    for it in range(max_iter + 1):
+        tau_max = gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off)
+        gmax = 0.0
+        dmax = 0.0
+        for i in range(m):
+            gmax = max(gmax, abs(grad[i]))
+            dmax = max(dmax, abs(diag[i]))
+        residual = gmax / (1.0 + tau_max + gamma * w[0])
+        if residual <= tol:
+            return True, it, residual, ldlt_factor(diag, off, 0.0, piv) / max(dmax, 1e-300)
+        if it == max_iter:
+            break
+        shift = 0.0
+        while ldlt_factor(diag, off, shift, piv) <= 1e-12 * dmax:
+            shift = max(2.0 * shift, 1e-6 * dmax + 1e-12)
+        for i in range(m):
+            trial[i] = -grad[i]
+        ldlt_solve(off, piv, trial[:m], step)
+        slope = 0.0
+        for i in range(m):
+            slope += grad[i] * step[i]
+        alpha = 1.0
+        accepted = False
+        trial[0] = theta[0]
+        for _ in range(60):
+            for i in range(m):
+                trial[i + 1] = theta[i + 1] + alpha * step[i]
+            e1 = energy(trial, kappabar, gamma, w, sin_n, cos_n)
+            if e1 <= e0 + 1e-4 * alpha * slope + slack:
+                accepted = True
+                break
+            alpha *= 0.5
+        if not accepted:
+            break
+        theta[:] = trial
+        sin_t[:] = sin_n
+        cos_t[:] = cos_n
+        e0 = e1
+    return False, max_iter, residual, -math.inf
+
+
+@njit(cache=True)
+def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
+    """Follow the stable equilibrium from zero load to ``gamma`` (``theta`` in place).
+
+    Load steps start at 1/8 of the full load, grow by 1.5 after a success and halve after a
+    failure, each with a tangent predictor ``H dtheta/dlam = -gamma W cos(theta)``. Where the
+    branch ends in a fold (the step falls below 1e-6 of the load), the rod snaps through: an
+    energy descent at a slightly larger load finds the branch it lands on, as slow loading
+    would. Returns ``(reached_full_load, iterations, steps)``.
+    """
+    m = theta.size - 1
+    grad, _, off, piv, step = work_views(work, m)
+    saved = np.empty(theta.size)
+    lam, dlam = 0.0, 0.125
+    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, work)
+    steps = 0
+    while ok and lam < 1.0 and steps < 10000:
+        steps += 1
+        target = min(1.0, lam + dlam)
+        saved[:] = theta
+        if pivot > stable_tol:
+            for i in range(m):
+                grad[i] = -(target - lam) * gamma * w[i + 1] * math.cos(theta[i + 1])
+            ldlt_solve(off, piv, grad, step)
+            for i in range(m):
+                theta[i + 1] += step[i]
+            for i in range(m):
+                if abs(theta[i + 1] - theta[i]) >= math.pi:
+                    theta[:] = saved
+                    break
+        ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, work)
+        iterations += its
+        if ok and pivot > stable_tol:
+            lam = target
+            dlam = min(1.5 * dlam, 0.5)
+            continue
+        theta[:] = saved
+        dlam *= 0.5
+        if dlam < 1e-6:
+            lam = min(1.0, lam + 1e-3)
+            dlam = 0.125
+            ok, its, _, pivot = newton(theta, kappabar, gamma * lam, w, tol, 20 * max_iter, work)
+            iterations += its
+        else:
+            ok = True
+            pivot = -math.inf
+    return ok and lam >= 1.0, iterations, steps
+
+
+@njit(cache=True)
+def shape_from_angles(theta, turning, xy):
+    """Deformed turning angles and node coordinates (units of ``dl``) from edge angles."""
+    xy[0, 0] = 0.0
+    xy[0, 1] = 0.0
+    for j in range(theta.size):
+        if j > 0:
+            turning[j - 1] = theta[j] - theta[j - 1]
+        xy[j + 1, 0] = xy[j, 0] + math.cos(theta[j])
+        xy[j + 1, 1] = xy[j, 1] + math.sin(theta[j])
+
+
+@njit(cache=True)
+def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
+    """Static equilibrium of one rod, written into ``turning`` (N-2) and ``xy`` (N, 2).
+
+    Full-load Newton from the natural shape first; if that does not reach a stable
+    equilibrium, load continuation from zero gravity, then a final Newton check at full load.
+    ``stats`` receives ``(converged, stable, iterations, residual, continuation_steps,
+    smallest_pivot)``.
+    """
+    n_edges = natural.size + 1
+    w = weights_beyond(n_edges)
+    kappabar = np.empty(natural.size)
+    theta = np.empty(n_edges)
+    theta[0] = theta0
+    for i in range(natural.size):
+        kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
+        theta[i + 1] = theta[i] + natural[i]
+    work = np.zeros((N_WORK, n_edges))
+    start = theta.copy()
+    ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, work)
+    steps = 0
+    if not (ok and pivot > stable_tol):
+        theta[:] = start
+        _, its2, steps = continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work)
+        ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, work)
+        its += its2 + its3
+    shape_from_angles(theta, turning, xy)
+    stats[0] = 1.0 if ok else 0.0
+    stats[1] = 1.0 if (ok and pivot > stable_tol) else 0.0
+    stats[2] = its
+    stats[3] = residual
+    stats[4] = steps
+    stats[5] = pivot
+
+
+@njit(cache=True, parallel=True)
+def solve_batch(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
+    """:func:`solve_one` over the rows of ``natural``, spread over threads with prange."""
+    for p in prange(natural.shape[0]):
+        solve_one(
+            natural[p], theta0[p], gamma[p], tol, max_iter, stable_tol, turning[p], xy[p], stats[p]
+        )
+
+
+@njit(cache=True)
+def first_bad_turning(natural):
+    """Index of the first turning angle that is not finite or not in (-pi, pi), else -1."""
+    for i in range(natural.size):
+        if not abs(natural.flat[i]) < math.pi:
+            return i
+    return -1

@@ -1,0 +1,96 @@
+"""Physical parameters and the one nondimensional number that decides the statics.
+
+With lengths in units of the edge length ``dl`` and energies in units of ``EI / dl``, the
+static shape of an inextensible rod depends only on its natural shape and on
+``dl_over_lgb = dl / L_gb`` (paper section 2.2, physics notes section 2).
+"""
+
+from __future__ import annotations
+
+import math
+
+STANDARD_GRAVITY = 9.8
+"""Gravitational acceleration used by the paper, in m/s^2."""
+
+
+def _require_positive(name: str, value: float) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value <= 0.0:
+        raise ValueError(f"{name} must be positive and finite, got {value!r}")
+    return value
+
+
+def gravito_bending_length(
+    youngs_modulus: float, radius: float, density: float, gravity: float = STANDARD_GRAVITY
+) -> float:
+    """Gravito-bending length of a rod with a circular cross-section.
+
+    Paper eq. (5): ``L_gb = (r^2 E / (8 rho g))^(1/3)``.
+
+    Parameters
+    ----------
+    youngs_modulus : float
+        Young's modulus ``E`` in Pa.
+    radius : float
+        Cross-section radius ``r`` in m.
+    density : float
+        Mass density ``rho`` in kg/m^3.
+    gravity : float, default 9.8
+        Gravitational acceleration ``g`` in m/s^2.
+
+    Returns
+    -------
+    float
+        ``L_gb`` in m.
+
+    Examples
+    --------
+    >>> round(gravito_bending_length(1e9, 1e-3, 1000.0), 4)
+    0.2337
+    """
+    e = _require_positive("youngs_modulus", youngs_modulus)
+    r = _require_positive("radius", radius)
+    rho = _require_positive("density", density)
+    g = _require_positive("gravity", gravity)
+    return (r * r * e / (8.0 * rho * g)) ** (1.0 / 3.0)
+
+
+def dl_over_lgb_from_physical(
+    youngs_modulus: float,
+    radius: float,
+    density: float,
+    dl: float,
+    gravity: float = STANDARD_GRAVITY,
+) -> float:
+    """The governing number ``dl / L_gb`` from physical inputs.
+
+    Parameters
+    ----------
+    youngs_modulus, radius, density, gravity : float
+        As in :func:`gravito_bending_length` (SI units).
+    dl : float
+        Edge length in m.
+
+    Returns
+    -------
+    float
+        ``dl / L_gb`` (dimensionless).
+
+    Examples
+    --------
+    >>> round(dl_over_lgb_from_physical(1.78e7, 1e-3, 1000.0, 0.01), 4)
+    0.1639
+    """
+    return _require_positive("dl", dl) / gravito_bending_length(
+        youngs_modulus, radius, density, gravity
+    )
+
+
+def gravity_weight(dl_over_lgb: float) -> float:
+    """Weight per interior node in units of ``EI / dl^2``.
+
+    ``gamma = (dl / L_gb)^3 / 2`` (physics notes section 2): the energy is
+    ``sum 1/2 (kappa - kappabar)^2 + gamma * sum w_k y_k`` with ``y`` in units of ``dl``.
+    It equals ``K1 * 4`` with the corrected ``K1 = (dl/L_gb)^3 / 8`` of paper eq. (16).
+    """
+    return 0.5 * _require_positive("dl_over_lgb", dl_over_lgb) ** 3
