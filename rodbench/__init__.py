@@ -1,0 +1,45 @@
+"""rodbench: inverse design of planar clamped-free elastic rods under gravity.
+
+The forward models (the exact static solver, the paper's dynamic DER model), geometry, error
+measures, and the benchmark framework around them.
+"""
+
+from rodbench.elastica import cantilever_elastica
+from rodbench.equilibrium import Equilibrium
+from rodbench.errors import InputError, SolveError
+from rodbench.geometry import (
+    check_shape,
+    edge_angles,
+    read_shape_csv,
+    resample_polyline,
+    turning_to_xy,
+    write_shape_csv,
+    xy_to_turning,
+)
+from rodbench.metrics import error_eq7, max_deviation, turning_rms_error
+from rodbench.parameters import dl_over_lgb_from_physical, gravito_bending_length
+from rodbench.statics import solve_static, solve_static_batch
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Equilibrium",
+    "InputError",
+    "SolveError",
+    "__version__",
+    "cantilever_elastica",
+    "check_shape",
+    "dl_over_lgb_from_physical",
+    "edge_angles",
+    "error_eq7",
+    "gravito_bending_length",
+    "max_deviation",
+    "read_shape_csv",
+    "resample_polyline",
+    "solve_static",
+    "solve_static_batch",
+    "turning_rms_error",
+    "turning_to_xy",
+    "write_shape_csv",
+    "xy_to_turning",
+]
