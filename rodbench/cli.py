@@ -1,0 +1,56 @@
+"""Command line: ``python -m rodbench COMMAND ...``.
+
+Each command lives in its own module under :mod:`rodbench.commands` and exposes
+``register(subparsers)``, which adds its parser and sets ``func(args) -> int``. Bad input is
+reported as one sentence on stderr with exit status 2; a failed solve with exit status 3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from rodbench.errors import InputError, SolveError
+
+COMMANDS = ("forward",)
+"""Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``rodbench forward: error: ...``) and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="rodbench",
+        description="Inverse design of planar clamped-free elastic rods under gravity.",
+    )
+    from rodbench import __version__
+
+    parser.add_argument("--version", action="version", version=f"rodbench {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name in COMMANDS:
+        importlib.import_module(f"rodbench.commands.{name}").register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"rodbench {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except SolveError as exc:
+        print(f"rodbench {args.command}: error: {exc}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print(f"rodbench {args.command}: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,1 @@
+"""Command modules of the ``rodbench`` command line, one per command."""
