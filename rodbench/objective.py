@@ -1,0 +1,153 @@
+"""The counted objective: the only way a solver runs the forward model.
+
+It counts forward solves (a batch of P shapes counts P, a sub-rod solve counts one), enforces
+the evaluation and wall-time budget, and records an anytime trace of the best error so far.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from rodbench.equilibrium import Equilibrium
+from rodbench.metrics import error_eq7
+from rodbench.problem import Problem
+from rodbench.statics import solve_static, solve_static_batch
+
+PENALTY = 1.0
+"""Added to the error of a candidate whose forward solve is not a converged, stable
+equilibrium, so that a solver never prefers a shape no rod can hold. Eq. (7) errors of
+sensible candidates are well below 1."""
+
+
+class BudgetExhausted(Exception):
+    """Raised by the objective once the evaluation or time budget is spent."""
+
+
+@dataclass(frozen=True)
+class TracePoint:
+    """Best error after ``n_evals`` forward solves and ``seconds`` of wall time."""
+
+    n_evals: int
+    seconds: float
+    best_error: float
+
+
+class Objective:
+    """Counted forward model for one problem.
+
+    Parameters
+    ----------
+    problem : Problem
+        The instance; its target is what candidates are compared with.
+    budget_evals : int, optional
+        Largest number of forward solves; the call that would exceed it raises
+        :class:`BudgetExhausted` without running.
+    time_limit : float, optional
+        Wall-time budget in seconds, checked before each call.
+
+    Notes
+    -----
+    The value of a candidate is its eq. (7) error against the target, plus :data:`PENALTY`
+    when its forward solve is not converged and stable. The best candidate so far (lowest
+    value over full-rod evaluations) is kept in ``best_natural``; the trace records
+    ``(n_evals, seconds, best_error)`` on every improvement and at log-spaced counts.
+    """
+
+    def __init__(
+        self, problem: Problem, budget_evals: int | None = None, time_limit: float | None = None
+    ) -> None:
+        self.problem = problem
+        self.budget_evals = budget_evals
+        self.time_limit = time_limit
+        self.n_evals = 0
+        self.n_node_evals = 0
+        self.best_error = math.inf
+        self.best_natural: np.ndarray | None = None
+        self.trace: list[TracePoint] = []
+        self._next_log = 1
+        self._start = time.perf_counter()
+
+    # -- budget -------------------------------------------------------------------------
+    @property
+    def elapsed(self) -> float:
+        return time.perf_counter() - self._start
+
+    @property
+    def remaining_evals(self) -> int | None:
+        return None if self.budget_evals is None else self.budget_evals - self.n_evals
+
+    def _charge(self, count: int, nodes: int) -> None:
+        if self.budget_evals is not None and self.n_evals + count > self.budget_evals:
+            raise BudgetExhausted(f"evaluation budget of {self.budget_evals} spent")
+        if self.time_limit is not None and self.elapsed > self.time_limit:
+            raise BudgetExhausted(f"time limit of {self.time_limit:g} s spent")
+        self.n_evals += count
+        self.n_node_evals += count * nodes
+
+    def _record(self, values: np.ndarray, naturals: np.ndarray) -> None:
+        i = int(np.argmin(values))
+        improved = values[i] < self.best_error
+        if improved:
+            self.best_error = float(values[i])
+            self.best_natural = np.array(naturals[i], dtype=float)
+        if improved or self.n_evals >= self._next_log:
+            self.trace.append(TracePoint(self.n_evals, self.elapsed, self.best_error))
+            while self._next_log <= self.n_evals:
+                self._next_log = max(self._next_log + 1, int(self._next_log * 1.25))
+
+    def _value(self, eq: Equilibrium) -> float:
+        problem = self.problem
+        error = error_eq7(eq.xy + problem.target[0], problem.target)
+        return error if eq.ok else error + PENALTY
+
+    # -- evaluations --------------------------------------------------------------------
+    def equilibrium(self, natural_turning: np.ndarray) -> Equilibrium:
+        """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""
+        natural = np.asarray(natural_turning, dtype=float)
+        self._charge(1, self.problem.n_nodes)
+        eq = solve_static(natural, self.problem.dl_over_lgb, self.problem.theta0)
+        self._record(np.array([self._value(eq)]), natural[None, :])
+        return eq
+
+    def __call__(self, natural_turning: np.ndarray) -> float:
+        """Value (eq. 7 error, plus the penalty if not converged and stable) of one candidate."""
+        return self._value(self.equilibrium(natural_turning))
+
+    def batch(self, natural_turning: np.ndarray) -> np.ndarray:
+        """Values of P candidates, shape (P,), solved in one parallel batch (counts P)."""
+        naturals = np.atleast_2d(np.asarray(natural_turning, dtype=float))
+        self._charge(naturals.shape[0], self.problem.n_nodes)
+        eqs = solve_static_batch(naturals, self.problem.dl_over_lgb, self.problem.theta0)
+        values = np.array([self._value(eq) for eq in eqs])
+        self._record(values, naturals)
+        return values
+
+    def residuals(self, natural_turning: np.ndarray) -> np.ndarray:
+        """Node residuals ``(X_i - Xhat_i) / L`` flattened, shape (2N,) (counts one)."""
+        eq = self.equilibrium(natural_turning)
+        target = self.problem.target
+        return ((eq.xy + target[0] - target) / (target.shape[0] - 1)).ravel()
+
+    def subrod(self, natural_tail: np.ndarray, first_edge: int) -> float:
+        """Eq. (7) error of a sub-rod from edge ``first_edge`` to the free end (counts one).
+
+        The sub-rod is clamped at node ``first_edge`` along the target's edge ``first_edge``
+        (paper Fig. 4C) and only it is simulated: ``natural_tail`` holds its N - 2 -
+        ``first_edge`` natural turning angles. Its deformed shape is compared with the
+        target's nodes from ``first_edge`` on. A sub-rod that is not converged and stable
+        gets the penalty. Sub-rod calls do not update ``best_natural``.
+        """
+        target = self.problem.target
+        tail = target[first_edge:]
+        natural = np.asarray(natural_tail, dtype=float)
+        if natural.shape != (tail.shape[0] - 2,):
+            raise ValueError(f"sub-rod from edge {first_edge} needs {tail.shape[0] - 2} angles")
+        self._charge(1, tail.shape[0])
+        d = tail[1] - tail[0]
+        eq = solve_static(natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
+        error = error_eq7(eq.xy + tail[0], tail)
+        return error if eq.ok else error + PENALTY

@@ -1,0 +1,128 @@
+"""The inverse-design problem: a target deformed shape and how candidates are scored.
+
+A :class:`Problem` holds the target in units of the edge length ``dl`` with node 0 at the
+origin and the first edge clamped at ``theta0``. The problem, not the solver, computes the
+reported error of a candidate natural shape (paper eq. 7 and physics notes section 6).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from rodbench.geometry import check_shape, xy_to_turning
+from rodbench.metrics import error_eq7, max_deviation, turning_rms_error
+from rodbench.statics import solve_static
+
+
+@dataclass(frozen=True)
+class Score:
+    """Measures of one candidate natural shape.
+
+    Attributes
+    ----------
+    error : float
+        Paper eq. (7) between the candidate's deformed shape and the target.
+    max_deviation : float
+        Largest node distance over the rod length.
+    natural_error : float or None
+        RMS error of the natural turning angles against the true natural shape, if known.
+    clean_error : float or None
+        Eq. (7) against the clean target (noisy instances only).
+    converged, stable : bool
+        Flags of the candidate's forward solve. A design whose forward solve is not a
+        converged, stable equilibrium is not a design a rod can hold.
+    """
+
+    error: float
+    max_deviation: float
+    natural_error: float | None
+    clean_error: float | None
+    converged: bool
+    stable: bool
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """One inverse-design instance.
+
+    Attributes
+    ----------
+    family, instance : str
+        Problem family and instance id; ``name`` is ``family/instance``.
+    seed : int
+        Seed the instance was generated from (same triple, same arrays).
+    target : ndarray, shape (N, 2)
+        Target deformed shape in units of ``dl``, node 0 at the origin, equal spacing.
+    dl_over_lgb : float
+        Edge length over the gravito-bending length.
+    natural : ndarray, shape (N-2,), optional
+        True natural turning angles, where known.
+    clean_target : ndarray, shape (N, 2), optional
+        Target before measurement noise (noisy instances).
+    feasible : bool, optional
+        Whether some natural shape holds the target as a stable equilibrium, where known.
+    physical : dict
+        Physical parameters the instance came from (E, r, rho, g, dl, ...), where known.
+    description : str
+        One line on what the instance is.
+    tags : dict
+        Family-specific facts (noise level, paper figure, ...).
+    """
+
+    family: str
+    instance: str
+    seed: int
+    target: np.ndarray
+    dl_over_lgb: float
+    natural: np.ndarray | None = None
+    clean_target: np.ndarray | None = None
+    feasible: bool | None = None
+    physical: dict[str, float] = field(default_factory=dict)
+    description: str = ""
+    tags: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        target = check_shape(self.target)
+        object.__setattr__(self, "target", target)
+        if self.natural is not None and np.shape(self.natural) != (target.shape[0] - 2,):
+            raise ValueError(f"{self.name}: natural has shape {np.shape(self.natural)}")
+        if self.clean_target is not None and np.shape(self.clean_target) != target.shape:
+            raise ValueError(f"{self.name}: clean_target has shape {np.shape(self.clean_target)}")
+        if not self.dl_over_lgb > 0:
+            raise ValueError(f"{self.name}: dl_over_lgb must be positive")
+
+    @property
+    def name(self) -> str:
+        return f"{self.family}/{self.instance}"
+
+    @property
+    def n_nodes(self) -> int:
+        return self.target.shape[0]
+
+    @property
+    def theta0(self) -> float:
+        """Orientation of the clamped first edge."""
+        return float(np.arctan2(*(self.target[1] - self.target[0])[::-1]))
+
+    @property
+    def target_turning(self) -> np.ndarray:
+        """Turning angles of the target, shape (N-2,)."""
+        return xy_to_turning(self.target)[1]
+
+    def score(self, natural_turning: np.ndarray) -> Score:
+        """Forward-solve a candidate natural shape and measure it against the target."""
+        eq = solve_static(natural_turning, self.dl_over_lgb, self.theta0)
+        xy = eq.xy + self.target[0]
+        return Score(
+            error=error_eq7(xy, self.target),
+            max_deviation=max_deviation(xy, self.target),
+            natural_error=None
+            if self.natural is None
+            else turning_rms_error(natural_turning, self.natural),
+            clean_error=None if self.clean_target is None else error_eq7(xy, self.clean_target),
+            converged=eq.converged,
+            stable=eq.stable,
+        )

@@ -1,0 +1,177 @@
+"""The solver plug-in contract, its registry, and running one solver on one problem.
+
+A solver is a small class with a ``name``, a ``family`` of method, the optional packages it
+``requires``, and ``parameters`` (hyperparameters with defaults). Its :meth:`Solver.solve`
+receives the problem, the counted :class:`~rodbench.objective.Objective` and a seeded
+``numpy.random.Generator``, and returns natural turning angles. Solvers register with the
+:func:`register` decorator (a duplicate name is an error) or, from other installed packages,
+through the entry-point group ``rodbench.solvers``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.metadata
+import importlib.util
+import time
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+
+from rodbench.objective import BudgetExhausted, Objective, TracePoint
+from rodbench.problem import Problem, Score
+
+ENTRY_POINT_GROUP = "rodbench.solvers"
+BUILTIN_MODULES = ()
+"""Modules of the :mod:`solvers` package imported to register the built-in solvers."""
+
+
+class Solver:
+    """Base class of solver plug-ins.
+
+    Class attributes
+    ----------------
+    name : str
+        Registry name, e.g. ``"bottom-up"``.
+    family : str
+        Family of method: ``"exact"``, ``"bottom-up"``, ``"gradient"``, ``"heuristic"``,
+        ``"model-based"``...
+    requires : tuple of str
+        Importable modules the solver needs; missing ones make it unavailable.
+    parameters : dict
+        Hyperparameters and their defaults; a run overrides them by name.
+    """
+
+    name: ClassVar[str] = ""
+    family: ClassVar[str] = ""
+    requires: ClassVar[tuple[str, ...]] = ()
+    parameters: ClassVar[dict[str, Any]] = {}
+
+    def __init__(self, **params: Any) -> None:
+        unknown = sorted(set(params) - set(self.parameters))
+        if unknown:
+            raise ValueError(f"solver {self.name!r} has no parameter {', '.join(unknown)}")
+        self.params = {**self.parameters, **params}
+
+    def solve(
+        self, problem: Problem, objective: Objective, rng: np.random.Generator
+    ) -> np.ndarray:
+        """Return natural turning angles, shape (N-2,). Run the model only via ``objective``."""
+        raise NotImplementedError
+
+    @classmethod
+    def available(cls) -> bool:
+        """True when every module in ``requires`` can be imported."""
+        return all(importlib.util.find_spec(m) is not None for m in cls.requires)
+
+
+class Registry(Mapping[str, type[Solver]]):
+    """Name -> solver class; use :meth:`register` as a class decorator."""
+
+    def __init__(self) -> None:
+        self._solvers: dict[str, type[Solver]] = {}
+        self._loaded = False
+
+    def register(self, cls: type[Solver]) -> type[Solver]:
+        if not cls.name:
+            raise ValueError(f"{cls.__qualname__} has no name")
+        if cls.name in self._solvers and self._solvers[cls.name] is not cls:
+            raise ValueError(f"a solver named {cls.name!r} is already registered")
+        self._solvers[cls.name] = cls
+        return cls
+
+    def _load(self) -> None:
+        if self._loaded:
+            return
+        self._loaded = True
+        for module in BUILTIN_MODULES:
+            importlib.import_module(f"solvers.{module}")
+        for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+            ep.load()
+
+    def __getitem__(self, name: str) -> type[Solver]:
+        self._load()
+        try:
+            return self._solvers[name]
+        except KeyError:
+            known = ", ".join(sorted(self._solvers))
+            raise KeyError(f"no solver named {name!r}; known solvers: {known}") from None
+
+    def __iter__(self) -> Iterator[str]:
+        self._load()
+        return iter(sorted(self._solvers))
+
+    def __len__(self) -> int:
+        self._load()
+        return len(self._solvers)
+
+
+registry = Registry()
+register = registry.register
+
+
+@dataclass(frozen=True)
+class SolveResult:
+    """What one solver run produced, scored by the problem."""
+
+    solver: str
+    params: dict[str, Any]
+    natural: np.ndarray
+    score: Score
+    status: str
+    n_evals: int
+    n_node_evals: int
+    wall_time_s: float
+    trace: list[TracePoint] = field(default_factory=list)
+    message: str = ""
+
+
+def run_solver(
+    name: str,
+    problem: Problem,
+    *,
+    params: Mapping[str, Any] | None = None,
+    seed: int = 0,
+    budget_evals: int | None = None,
+    time_limit: float | None = None,
+) -> SolveResult:
+    """Run one registered solver on one problem and score its answer.
+
+    ``status`` is ``"done"`` when the solver returned, ``"budget"`` when it ran out of budget
+    (the best full-rod candidate it evaluated is then the answer). Exceptions other than
+    :class:`~rodbench.objective.BudgetExhausted` propagate to the caller.
+    """
+    cls = registry[name]
+    solver = cls(**dict(params or {}))
+    objective = Objective(problem, budget_evals=budget_evals, time_limit=time_limit)
+    rng = np.random.default_rng(seed)
+    start = time.perf_counter()
+    status, message = "done", ""
+    try:
+        natural = np.asarray(solver.solve(problem, objective, rng), dtype=float)
+    except BudgetExhausted as exc:
+        status, message = "budget", str(exc)
+        if objective.best_natural is None:
+            natural = np.zeros(problem.n_nodes - 2)
+            message += "; no full-rod candidate evaluated, answered the straight rod"
+        else:
+            natural = objective.best_natural
+    wall = time.perf_counter() - start
+    if natural.shape != (problem.n_nodes - 2,):
+        raise ValueError(
+            f"solver {name!r} returned shape {natural.shape}, expected ({problem.n_nodes - 2},)"
+        )
+    return SolveResult(
+        solver=name,
+        params=solver.params,
+        natural=natural,
+        score=problem.score(natural),
+        status=status,
+        n_evals=objective.n_evals,
+        n_node_evals=objective.n_node_evals,
+        wall_time_s=wall,
+        trace=list(objective.trace),
+        message=message,
+    )
