@@ -303,3 +303,24 @@ def first_bad_turning(natural):
         if not abs(natural.flat[i]) < math.pi:
             return i
     return -1
+
+
+@njit(cache=True)
+def equilibrium_check(theta, kappabar, gamma):
+    """``(relative residual, smallest relative pivot)`` of the energy at edge angles ``theta``.
+
+    The residual is as in :func:`newton`; the pivot is that of the unshifted Hessian over
+    its largest diagonal entry, positive exactly when ``theta`` is a strict local minimum.
+    """
+    m = theta.size - 1
+    w = weights_beyond(theta.size)
+    work = np.zeros((N_WORK, theta.size))
+    grad, diag, off, piv, _ = work_views(work, m)
+    energy(theta, kappabar, gamma, w, work[6], work[7])
+    tau_max = gradient_hessian(work[6], work[7], kappabar, gamma, w, grad, diag, off)
+    gmax = 0.0
+    dmax = 1e-300
+    for i in range(m):
+        gmax = max(gmax, abs(grad[i]))
+        dmax = max(dmax, abs(diag[i]))
+    return gmax / (1.0 + tau_max + gamma * w[0]), ldlt_factor(diag, off, 0.0, piv) / dmax

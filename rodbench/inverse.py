@@ -1,0 +1,79 @@
+"""The closed-form inverse: the natural shape that holds a target as an equilibrium.
+
+Summing the equilibrium equations from the free end (physics notes section 4):
+
+    tau_j = -gamma sum_{l >= j} W_l cos(theta_l),
+    kappabar_j = kappa_j - tau_j / (1 + kappa_j^2 / 4),  dthbar_j = 2 atan(kappabar_j / 2),
+
+an O(N) bottom-up solve. The target is held by a rod exactly when it is also a *stable*
+equilibrium of that natural shape, which the LDL^T certificate decides.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from rodbench import _static_kernels as kernels
+from rodbench.geometry import check_shape, edge_angles, xy_to_turning
+from rodbench.parameters import gravity_weight
+from rodbench.statics import STABLE_TOL
+
+
+@dataclass(frozen=True)
+class InverseResult:
+    """Closed-form natural shape of a target and its stability certificate.
+
+    Attributes
+    ----------
+    natural : ndarray, shape (N-2,)
+        Natural turning angles for which the target is an equilibrium.
+    stable : bool
+        The target is a stable equilibrium of ``natural`` (all LDL^T pivots positive): some
+        rod holds the target. When false, no natural shape does.
+    smallest_pivot : float
+        Smallest LDL^T pivot over the largest Hessian diagonal entry at the target.
+    residual : float
+        Relative equilibrium residual of the target under ``natural`` (round-off level).
+    """
+
+    natural: np.ndarray
+    stable: bool
+    smallest_pivot: float
+    residual: float
+
+
+def natural_from_turning(
+    turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.0
+) -> InverseResult:
+    """Closed-form natural turning angles for deformed turning angles (physics notes 4).
+
+    Parameters
+    ----------
+    turning : array_like, shape (N-2,)
+        Deformed (target) turning angles, each in (-pi, pi).
+    dl_over_lgb : float
+        Edge length over the gravito-bending length.
+    theta0 : float
+        Clamp angle.
+    """
+    turning = np.asarray(turning, dtype=float)
+    gamma = gravity_weight(dl_over_lgb)
+    theta = edge_angles(turning, theta0)
+    n_edges = theta.size
+    weight_beyond = (n_edges - 1 - np.arange(n_edges)) + 0.5
+    moment = -gamma * np.cumsum((weight_beyond * np.cos(theta))[::-1])[::-1]
+    kappa = 2.0 * np.tan(0.5 * turning)
+    kappabar = kappa - moment[1:] / (1.0 + 0.25 * kappa**2)
+    natural = 2.0 * np.arctan(0.5 * kappabar)
+    residual, pivot = kernels.equilibrium_check(
+        np.ascontiguousarray(theta), np.ascontiguousarray(kappabar), gamma
+    )
+    return InverseResult(natural, bool(pivot > STABLE_TOL), float(pivot), float(residual))
+
+
+def natural_from_target(target: np.ndarray, dl_over_lgb: float) -> InverseResult:
+    """:func:`natural_from_turning` for a target given as equally spaced node coordinates."""
+    theta0, turning, _ = xy_to_turning(check_shape(target))
+    return natural_from_turning(turning, dl_over_lgb, theta0)
