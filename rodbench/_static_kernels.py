@@ -21,6 +21,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+
 @njit(cache=True)
 def weights_beyond(n_edges):
     """``W_j``: lumped weight of the nodes beyond edge ``j`` (interior 1, free end 1/2)."""

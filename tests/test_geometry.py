@@ -1,0 +1,71 @@
+"""Geometry: angles <-> coordinates, CSV round trips, resampling, shape checks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rodbench
+from rodbench.geometry import check_shape, edge_lengths
+
+
+def test_turning_xy_round_trip():
+    rng = np.random.default_rng(0)
+    turning = rng.uniform(-2.5, 2.5, 40)
+    xy = rodbench.turning_to_xy(turning, theta0=-2.0, dl=0.01, origin=(1.0, 2.0))
+    theta0, back, dl = rodbench.xy_to_turning(xy)
+    assert theta0 == pytest.approx(-2.0)
+    assert dl == pytest.approx(0.01)
+    np.testing.assert_allclose(back, turning, atol=1e-12)
+    np.testing.assert_allclose(xy[0], [1.0, 2.0])
+
+
+def test_csv_round_trip_is_exact(tmp_path):
+    xy = rodbench.turning_to_xy(np.random.default_rng(1).uniform(-1, 1, 10), 0.3, 0.02)
+    path = tmp_path / "shape.csv"
+    rodbench.write_shape_csv(path, xy)
+    assert path.read_text().splitlines()[0] == "x,y"
+    np.testing.assert_array_equal(rodbench.read_shape_csv(path), xy)
+
+
+def test_resample_gives_equal_edges_on_the_polyline():
+    s = np.linspace(0, 1, 23) ** 1.7
+    polyline = np.column_stack([np.cos(3 * s), np.sin(3 * s)])
+    xy = rodbench.resample_polyline(polyline, 57)
+    lengths = edge_lengths(xy)
+    assert xy.shape == (57, 2)
+    assert np.ptp(lengths) / lengths.mean() < 1e-10
+    np.testing.assert_allclose(xy[0], polyline[0])
+    np.testing.assert_allclose(xy[-1], polyline[-1], atol=1e-12)
+    # every new node lies on the unit circle the polyline's vertices sit on (within sagitta)
+    assert np.abs(np.hypot(*xy.T) - 1).max() < 1e-2
+    check_shape(xy)
+
+
+def test_resample_of_an_equally_spaced_shape_is_the_identity():
+    xy = rodbench.turning_to_xy(np.full(20, 0.2))
+    np.testing.assert_allclose(rodbench.resample_polyline(xy, 22), xy, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("xy", "message"),
+    [
+        (np.zeros((2, 2)), "at least 3 nodes"),
+        (np.array([[0, 0], [1, 0], [1, 0], [2, 0]]), "repeated"),
+        (np.array([[0, 0], [1, 0], [np.nan, 0]]), "NaN"),
+        (np.array([[0, 0], [1, 0], [3, 0]]), "--resample"),
+        (np.zeros((3, 3)), r"\(N, 2\)"),
+    ],
+)
+def test_check_shape_names_the_problem(xy, message):
+    with pytest.raises(rodbench.InputError, match=message):
+        check_shape(xy)
+
+
+def test_gravito_bending_length_matches_the_paper():
+    # Paper Fig. 2 (0.11, 0.23, 0.50 m); physics notes section 2 prints 0.5035 for the last,
+    # but (r^2 E / (8 rho g))^(1/3) = 0.50338 m.
+    for youngs, lgb in ((1e8, 0.1085), (1e9, 0.2337), (1e10, 0.5034)):
+        assert rodbench.gravito_bending_length(youngs, 1e-3, 1000) == pytest.approx(lgb, abs=1e-4)
+    ratio = rodbench.dl_over_lgb_from_physical(1.78e7, 1e-3, 1000, 0.01)
+    assert ratio == pytest.approx(0.1639, abs=1e-4)
