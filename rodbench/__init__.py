@@ -4,6 +4,7 @@ The forward models (the exact static solver, the paper's dynamic DER model), geo
 measures, and the benchmark framework around them.
 """
 
+from rodbench.der import simulate_der
 from rodbench.elastica import cantilever_elastica
 from rodbench.equilibrium import Equilibrium
 from rodbench.errors import InputError, SolveError
@@ -36,6 +37,7 @@ __all__ = [
     "max_deviation",
     "read_shape_csv",
     "resample_polyline",
+    "simulate_der",
     "solve_static",
     "solve_static_batch",
     "turning_rms_error",

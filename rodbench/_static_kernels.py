@@ -132,13 +132,16 @@ def ldlt_solve(off, piv, rhs, out):
 
 
 @njit(cache=True)
-def newton(theta, kappabar, gamma, w, tol, max_iter, work):
+def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     """Minimise the energy from ``theta`` (updated in place) by damped Newton.
 
     Each step solves ``(H + shift I) p = -g`` with the smallest shift (doubled from
     1e-6 of the largest diagonal) that makes the matrix positive definite: zero near a
     stable minimum, so the step is pure Newton there. It then backtracks on the energy
-    (Armijo, with a round-off allowance). Converged when ``max|g| <= tol * (1 + max|tau| +
+    (Armijo, with a round-off allowance). With ``strict``, an iterate whose Hessian is not
+    positive definite ends the solve as not converged instead: the path then stays in the
+    basin of the stable branch it started on, which is how the continuation keeps to the
+    branch that grows out of the natural shape. Converged when ``max|g| <= tol * (1 + max|tau| +
     gamma W_0)``, a residual relative to the largest moment in the rod.
 
     Returns ``(converged, iterations, residual, pivot)``: the relative residual and, on
@@ -165,6 +168,8 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, work):
             break
         shift = 0.0
         while ldlt_factor(diag, off, shift, piv) <= 1e-12 * dmax:
+            if strict:
+                return False, it, residual, -math.inf
             shift = max(2.0 * shift, 1e-6 * dmax + 1e-12)
         for i in range(m):
             trial[i] = -grad[i]
@@ -206,7 +211,7 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     grad, _, off, piv, step = work_views(work, m)
     saved = np.empty(theta.size)
     lam, dlam = 0.0, 0.125
-    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, work)
+    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
         steps += 1
@@ -222,7 +227,7 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
                 if abs(theta[i + 1] - theta[i]) >= math.pi:
                     theta[:] = saved
                     break
-        ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, work)
+        ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
         iterations += its
         if ok and pivot > stable_tol:
             lam = target
@@ -233,7 +238,9 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
         if dlam < 1e-6:
             lam = min(1.0, lam + 1e-3)
             dlam = 0.125
-            ok, its, _, pivot = newton(theta, kappabar, gamma * lam, w, tol, 20 * max_iter, work)
+            ok, its, _, pivot = newton(
+                theta, kappabar, gamma * lam, w, tol, 20 * max_iter, False, work
+            )
             iterations += its
         else:
             ok = True
@@ -257,8 +264,11 @@ def shape_from_angles(theta, turning, xy):
 def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
     """Static equilibrium of one rod, written into ``turning`` (N-2) and ``xy`` (N, 2).
 
-    Full-load Newton from the natural shape first; if that does not reach a stable
-    equilibrium, load continuation from zero gravity, then a final Newton check at full load.
+    The equilibrium wanted is the stable one that grows out of the natural shape as the load
+    rises from zero (slow loading). A full-load Newton from the natural shape is tried first
+    and accepted only when every iterate had a positive-definite Hessian, so that its path
+    never left the basin it started in; otherwise load continuation from zero gravity,
+    then a final Newton check at full load.
     ``stats`` receives ``(converged, stable, iterations, residual, continuation_steps,
     smallest_pivot)``.
     """
@@ -272,12 +282,12 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
         theta[i + 1] = theta[i] + natural[i]
     work = np.zeros((N_WORK, n_edges))
     start = theta.copy()
-    ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, work)
+    ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, True, work)
     steps = 0
     if not (ok and pivot > stable_tol):
         theta[:] = start
         _, its2, steps = continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work)
-        ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, work)
+        ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
         its += its2 + its3
     shape_from_angles(theta, turning, xy)
     stats[0] = 1.0 if ok else 0.0
@@ -296,14 +306,6 @@ def solve_batch(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, 
             natural[p], theta0[p], gamma[p], tol, max_iter, stable_tol, turning[p], xy[p], stats[p]
         )
 
-
-@njit(cache=True)
-def first_bad_turning(natural):
-    """Index of the first turning angle that is not finite or not in (-pi, pi), else -1."""
-    for i in range(natural.size):
-        if not abs(natural.flat[i]) < math.pi:
-            return i
-    return -1
 
 
 @njit(cache=True)

@@ -4,11 +4,16 @@ Newton on the edge angles with the tridiagonal Hessian, a backtracking line sear
 continuation from zero gravity when the full-load Newton does not reach a stable equilibrium,
 and the LDL^T stability certificate (physics notes section 3). One solve costs a handful of
 O(N) Newton steps.
+
+Which equilibrium: soft rods can have several. The one returned is meant to be the stable
+equilibrium that grows out of the natural shape as gravity rises from zero (slow loading;
+heavily damped dynamics such as :func:`rodbench.simulate_der` land there too). A full-load
+Newton from the natural shape is accepted only if every iterate had a positive-definite
+Hessian; otherwise the load is followed from zero by continuation, with snap-through where
+the branch ends in a fold.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -16,6 +21,7 @@ from rodbench import _static_kernels as kernels
 from rodbench.equilibrium import Equilibrium
 from rodbench.errors import InputError
 from rodbench.parameters import gravity_weight
+from rodbench.validation import check_scalar, check_turning
 
 TOL = 1e-11
 """Default convergence tolerance: largest gradient over the largest moment in the rod."""
@@ -23,30 +29,6 @@ MAX_ITER = 100
 """Default Newton iteration limit per load level."""
 STABLE_TOL = 1e-11
 """Smallest LDL^T pivot, relative to the largest Hessian diagonal, counted as positive."""
-
-
-def _check_turning(natural_turning: np.ndarray, ndim: int) -> np.ndarray:
-    natural = np.ascontiguousarray(natural_turning, dtype=float)
-    if natural.ndim != ndim:
-        shape = "(N-2,)" if ndim == 1 else "(P, N-2)"
-        raise InputError(f"natural turning angles must have shape {shape}, got {natural.shape}")
-    if natural.shape[-1] < 1:
-        raise InputError("a rod needs at least 3 nodes (one turning angle)")
-    bad = kernels.first_bad_turning(natural)
-    if bad >= 0:
-        raise InputError(
-            f"natural turning angle {bad} is {natural.flat[bad]!r}; "
-            "turning angles must be finite and strictly between -pi and pi"
-        )
-    return natural
-
-
-def _check_scalar(name: str, value: float, positive: bool) -> float:
-    value = float(value)
-    if not math.isfinite(value) or (positive and value <= 0.0):
-        kind = "positive and finite" if positive else "finite"
-        raise InputError(f"{name} must be {kind}, got {value!r}")
-    return value
 
 
 def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.ndarray):
@@ -96,9 +78,9 @@ def solve_static(
         ``converged`` and ``stable`` are only true when the gradient criterion is met and every
         LDL^T pivot of the Hessian is positive.
     """
-    natural = _check_turning(natural_turning, 1)
-    gamma = gravity_weight(_check_scalar("dl_over_lgb", dl_over_lgb, True))
-    theta0 = _check_scalar("theta0", theta0, False)
+    natural = check_turning(natural_turning, 1)
+    gamma = gravity_weight(check_scalar("dl_over_lgb", dl_over_lgb, True))
+    theta0 = check_scalar("theta0", theta0, False)
     turning = np.empty(natural.size)
     xy = np.empty((natural.size + 2, 2))
     stats = np.empty(6)
@@ -129,7 +111,7 @@ def solve_static_batch(
         Identical to ``[solve_static(row, ...) for row in natural_turning]``: the same kernel
         runs for each row, with the rows spread over threads by ``numba.prange``.
     """
-    natural = _check_turning(natural_turning, 2)
+    natural = check_turning(natural_turning, 2)
     n_rows = natural.shape[0]
     ratio = np.broadcast_to(np.asarray(dl_over_lgb, dtype=float), (n_rows,))
     clamp = np.ascontiguousarray(np.broadcast_to(np.asarray(theta0, dtype=float), (n_rows,)))
