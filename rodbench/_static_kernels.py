@@ -31,6 +31,11 @@ def weights_beyond(n_edges):
     return w
 
 
+ROUNDOFF_STEP = 1e-13
+"""Newton step, relative to the largest edge angle, that counts as round-off."""
+ROUNDOFF_TOL = 1e-8
+"""Largest relative residual accepted when the Newton step is at round-off level."""
+
 N_WORK = 10
 """Rows of the work array: gradient, diagonal, off-diagonal, pivots, step, trial angles,
 sin and cos of the current angles, sin and cos of the trial angles."""
@@ -141,8 +146,12 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     (Armijo, with a round-off allowance). With ``strict``, an iterate whose Hessian is not
     positive definite ends the solve as not converged instead: the path then stays in the
     basin of the stable branch it started on, which is how the continuation keeps to the
-    branch that grows out of the natural shape. Converged when ``max|g| <= tol * (1 + max|tau| +
-    gamma W_0)``, a residual relative to the largest moment in the rod.
+    branch that grows out of the natural shape.
+
+    Converged when ``max|g| <= tol * (1 + max|tau| + gamma W_0)``, a residual relative to the
+    largest moment in the rod, or, where round-off keeps the residual above ``tol`` (turning
+    angles near +-pi make the Hessian entries ~ kappa^4 large), when the pure Newton step is
+    below ``ROUNDOFF_STEP`` of the angles and the residual below ``ROUNDOFF_TOL``.
 
     Returns ``(converged, iterations, residual, pivot)``: the relative residual and, on
     convergence, the smallest LDL^T pivot of the unshifted Hessian over its largest diagonal
@@ -175,8 +184,14 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
             trial[i] = -grad[i]
         ldlt_solve(off, piv, trial[:m], step)
         slope = 0.0
+        smax = 0.0
+        tmax = 1.0
         for i in range(m):
             slope += grad[i] * step[i]
+            smax = max(smax, abs(step[i]))
+            tmax = max(tmax, abs(theta[i + 1]))
+        if shift == 0.0 and smax <= ROUNDOFF_STEP * tmax and residual <= ROUNDOFF_TOL:
+            return True, it, residual, ldlt_factor(diag, off, 0.0, piv) / max(dmax, 1e-300)
         alpha = 1.0
         accepted = False
         trial[0] = theta[0]

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 from rodbench.errors import InputError, SolveError
 
-COMMANDS = ("forward",)
+COMMANDS = ("forward", "bench")
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
 
 

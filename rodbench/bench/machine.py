@@ -1,0 +1,76 @@
+"""Description of the machine a benchmark ran on: CPU, cores, memory, OS, library versions."""
+
+from __future__ import annotations
+
+import os
+import platform
+import sys
+from pathlib import Path
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() in ("model name", "Model", "Hardware", "cpu model"):
+                return value.strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine() or "unknown"
+
+
+def _memory_bytes() -> int | None:
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemTotal:"):
+                return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def _usable_cores() -> int | None:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count()
+
+
+def _load_average() -> float | None:
+    try:
+        return round(os.getloadavg()[0], 2)
+    except (OSError, AttributeError):
+        return None
+
+
+def describe_machine() -> dict:
+    """CPU model (from ``/proc/cpuinfo`` where there is one), logical and usable cores, memory,
+    OS, the versions of Python, NumPy, SciPy and Numba with Numba's thread count, and the
+    1-minute load average when the description was taken (other work skews timings).
+    """
+    import numba
+    import numpy
+    import scipy
+
+    memory = _memory_bytes()
+    return {
+        "cpu_model": _cpu_model(),
+        "logical_cores": os.cpu_count(),
+        "usable_cores": _usable_cores(),
+        "memory_gib": None if memory is None else round(memory / 2**30, 1),
+        "os": platform.platform(),
+        "python": sys.version.split()[0],
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+        "numba_threads": numba.config.NUMBA_NUM_THREADS,
+        "load_average_1min": _load_average(),
+    }
+
+
+def machine_markdown(machine: dict) -> str:
+    """The machine description as a Markdown bullet list."""
+    return "\n".join(f"- {key.replace('_', ' ')}: {value}" for key, value in machine.items())

@@ -1,0 +1,79 @@
+"""``rodbench bench``: speed (``forward``) and robustness (``stability``) benchmarks."""
+
+from __future__ import annotations
+
+import argparse
+
+from rodbench.errors import InputError
+
+DEFAULT_OUT = "reports/bench"
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "bench",
+        help="benchmark the forward models",
+        description="Benchmarks of the forward models. Each writes NAME.md and NAME.json "
+        "under --out and prints the tables.",
+    )
+    benches = p.add_subparsers(dest="benchmark", metavar="BENCHMARK", parser_class=type(p))
+    benches.required = True
+
+    f = benches.add_parser(
+        "forward",
+        help="time solve_static, solve_static_batch, simulate_der (and PyElastica)",
+        description="Time the forward models on the paper's cantilever (E = 1e9 Pa, L = 0.6 m, "
+        "r = 1 mm, rho = 1000 kg/m^3) and on random smooth natural shapes of the same rod.",
+    )
+    f.add_argument("--repeats", type=int, default=7, metavar="R",
+                   help="repeats per timing; the median is reported (default 7)")
+    f.add_argument("--peers", action="store_true",
+                   help="also relax the cantilever in PyElastica (pip install -e \".[peers]\")")
+    _common(f)
+    f.set_defaults(func=_run_forward)
+
+    s = benches.add_parser(
+        "stability",
+        help="stress sweep of solve_static against an independent check",
+        description="Solve random natural shapes over dl/L_gb in [1e-3, 1] and N in [3, 1001] "
+        "and count converged-stable, flagged, and silent failures (reported ok but refuted "
+        "by a plain-NumPy gradient and Hessian check).",
+    )
+    s.add_argument("--samples", type=int, default=10000, metavar="S",
+                   help="random cases (default 10000)")
+    s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    _common(s)
+    s.set_defaults(func=_run_stability)
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quick", action="store_true",
+                   help="a tiny configuration that runs in seconds (a smoke test, not numbers)")
+    p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
+                   help=f"report folder (default {DEFAULT_OUT})")
+
+
+def _positive_int(name: str, value: int) -> int:
+    if value < 1:
+        raise InputError(f"{name} must be at least 1, got {value}")
+    return value
+
+
+def _run_forward(args: argparse.Namespace) -> int:
+    from rodbench.bench.forward import run_forward
+
+    data = run_forward(_positive_int("--repeats", args.repeats), quick=args.quick,
+                       peers=args.peers, out=args.out)
+    print(data["markdown"])
+    print(f"\nwrote {', '.join(data['files'])}")
+    return 0
+
+
+def _run_stability(args: argparse.Namespace) -> int:
+    from rodbench.bench.stability import run_stability
+
+    data = run_stability(_positive_int("--samples", args.samples), seed=args.seed,
+                         quick=args.quick, out=args.out)
+    print(data["markdown"])
+    print(f"\nwrote {', '.join(data['files'])}")
+    return 0
