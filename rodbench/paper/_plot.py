@@ -1,0 +1,27 @@
+"""What a paper figure returns, and saving it as PNG and SVG (no pyplot, no display)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from matplotlib.figure import Figure
+
+
+@dataclass(frozen=True)
+class FigureResult:
+    """Files written for one figure, its README paragraph and its key numbers."""
+
+    name: str
+    files: list[Path]
+    summary: str
+    numbers: dict[str, Any] = field(default_factory=dict)
+
+
+def save(fig: Figure, out_dir: Path, stem: str) -> list[Path]:
+    """Write ``stem.png`` (150 dpi) and ``stem.svg`` into ``out_dir``."""
+    paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.svg"]
+    fig.savefig(paths[0], dpi=150)
+    fig.savefig(paths[1])
+    return paths

@@ -1,0 +1,127 @@
+"""Registry of problem families and the named, versioned benchmark suites.
+
+A family is a module of :mod:`problems` with ``FAMILY``, ``instances()`` and
+``make(instance, seed)``. A suite is a fixed list of ``(family, instance, seed)``; a suite's
+version changes whenever its list or the generator of one of its members changes, so results
+of one version stay comparable.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from types import ModuleType
+
+from problems import (
+    hard,
+    infeasible,
+    mismatch,
+    noisy,
+    paper_special,
+    random_smooth,
+    tendril_sweep,
+)
+from rodbench.errors import InputError
+from rodbench.problem import Problem
+
+FAMILIES: dict[str, ModuleType] = {
+    module.FAMILY: module
+    for module in (random_smooth, paper_special, tendril_sweep, hard, noisy, infeasible,
+                   mismatch)
+}
+"""Family name -> generator module, in the order of the issue's list."""
+
+Member = tuple[str, str, int]
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A named, versioned list of instances."""
+
+    name: str
+    version: int
+    description: str
+    members: tuple[Member, ...]
+
+    @property
+    def label(self) -> str:
+        return f"{self.name}@v{self.version}"
+
+
+def _all(family: str, seed: int = 0) -> tuple[Member, ...]:
+    return tuple((family, instance, seed) for instance in FAMILIES[family].instances())
+
+
+_SMOKE = (
+    ("random-smooth", "fig3-n33", 0),
+    ("random-smooth", "00", 0),
+    ("paper-special", "parabola", 0),
+    ("tendril-sweep", "E7", 0),
+    ("hard", "soft-1", 0),
+    ("noisy", "smooth-1e-3", 0),
+    ("infeasible", "fig6-3node", 0),
+    ("mismatch", "der-paper", 0),
+)
+_PAPER = (
+    *(("random-smooth", f"{i:02d}", 0) for i in range(4)),
+    *(("random-smooth", name, 0) for name in random_smooth.FIG3),
+    *_all("paper-special"),
+    *_all("tendril-sweep"),
+)
+
+SUITES: dict[str, Suite] = {
+    suite.name: suite
+    for suite in (
+        Suite("smoke", 1, "a small instance of every family, seconds in all (tests, CI)", _SMOKE),
+        Suite("paper", 1, "the paper's cases: random smooth rods (Fig. 3, 7), the four special "
+              "curves (Fig. 8) and the tendril sweep (Fig. 9)", _PAPER),
+        Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
+              _all("hard")),
+        Suite("noisy", 1, "noisy and resampled measured targets", _all("noisy")),
+        Suite("full", 1, "every instance of every family, seed 0",
+              tuple(m for family in FAMILIES for m in _all(family))),
+    )
+}
+
+
+def families() -> dict[str, ModuleType]:
+    """Family name -> generator module."""
+    return dict(FAMILIES)
+
+
+def suite_members(name: str) -> list[Member]:
+    """The ``(family, instance, seed)`` triples of suite ``name``."""
+    if name not in SUITES:
+        raise InputError(f"no suite named {name!r}; suites: {', '.join(SUITES)}")
+    return list(SUITES[name].members)
+
+
+def make_problem(family: str, instance: str, seed: int = 0) -> Problem:
+    """Generate one instance; unknown names raise :class:`InputError` listing the known ones."""
+    if family not in FAMILIES:
+        raise InputError(f"no problem family {family!r}; families: {', '.join(FAMILIES)}")
+    module = FAMILIES[family]
+    if instance not in module.instances():
+        raise InputError(
+            f"family {family!r} has no instance {instance!r}; "
+            f"instances: {', '.join(module.instances())}"
+        )
+    return module.make(instance, seed)
+
+
+def suite(name: str) -> list[Problem]:
+    """The problems of suite ``name``, generated in order."""
+    return [make_problem(*member) for member in suite_members(name)]
+
+
+_NAME = re.compile(r"^(?P<family>[^/@\s]+)/(?P<instance>[^/@\s]+)(@(?P<seed>\d+))?$")
+
+
+def get_problem(name: str) -> Problem:
+    """Problem from ``"family/instance"`` or ``"family/instance@seed"`` (seed 0 by default)."""
+    match = _NAME.match(name.strip())
+    if match is None:
+        raise InputError(f"problem names look like family/instance or family/instance@seed, "
+                         f"got {name!r}")
+    seed = int(match["seed"]) if match["seed"] is not None else 0
+    return make_problem(match["family"], match["instance"], seed)
