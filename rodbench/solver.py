@@ -24,7 +24,16 @@ from rodbench.objective import BudgetExhausted, Objective, TracePoint
 from rodbench.problem import Problem, Score
 
 ENTRY_POINT_GROUP = "rodbench.solvers"
-BUILTIN_MODULES = ()
+BUILTIN_MODULES = (
+    "annealing",
+    "bottom_up",
+    "gauss_newton",
+    "genetic",
+    "least_squares",
+    "optuna_samplers",
+    "statics",
+    "swarm",
+)
 """Modules of the :mod:`solvers` package imported to register the built-in solvers."""
 
 
@@ -42,6 +51,12 @@ class Solver:
         Importable modules the solver needs; missing ones make it unavailable.
     parameters : dict
         Hyperparameters and their defaults; a run overrides them by name.
+
+    Attributes
+    ----------
+    message : str
+        A note a solve leaves for its result (e.g. that no rod can hold the target);
+        :func:`run_solver` copies it into :attr:`SolveResult.message`.
     """
 
     name: ClassVar[str] = ""
@@ -54,6 +69,7 @@ class Solver:
         if unknown:
             raise ValueError(f"solver {self.name!r} has no parameter {', '.join(unknown)}")
         self.params = {**self.parameters, **params}
+        self.message = ""
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
@@ -159,6 +175,7 @@ def run_solver(
         else:
             natural = objective.best_natural
     wall = time.perf_counter() - start
+    message = "; ".join(m for m in (solver.message, message) if m)
     if natural.shape != (problem.n_nodes - 2,):
         raise ValueError(
             f"solver {name!r} returned shape {natural.shape}, expected ({problem.n_nodes - 2},)"

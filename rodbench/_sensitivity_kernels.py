@@ -1,0 +1,98 @@
+"""Numba kernels of the equilibrium sensitivity (implicit function theorem).
+
+At a stable equilibrium the gradient ``g(theta, kappabar)`` of the energy vanishes (physics
+notes section 3). Differentiating ``g = 0`` gives ``H dtheta = -(dg/dkappabar) dkappabar`` with
+the tridiagonal Hessian ``H`` and
+
+    dg_j/dkappabar_j = -(1 + kappa_j^2 / 4),   dg_j/dkappabar_{j+1} = +(1 + kappa_{j+1}^2 / 4).
+
+With ``dkappabar_i / ddthbar_i = 1 + kappabar_i^2 / 4`` a unit change of the natural turning
+angle at node ``i`` acts as a pair of opposite couples of size
+``q_i = (1 + kappa_i^2 / 4)(1 + kappabar_i^2 / 4)`` on edges ``i`` and ``i - 1``:
+
+    dtheta / ddthbar_i = q_i H^{-1} (e_i - e_{i-1}).
+
+The nodes follow from ``X_k = sum_{j<k} (cos theta_j, sin theta_j)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from rodbench._static_kernels import gradient_hessian, ldlt_factor, ldlt_solve, weights_beyond
+
+
+@njit(cache=True)
+def factor_hessian(theta, kappabar, gamma, off, piv, couple):
+    """Factor the Hessian at edge angles ``theta`` and fill the couple sizes ``q_i``.
+
+    ``off`` (N-3) receives the super-diagonal, ``piv`` (N-2) the LDL^T pivots. Returns the
+    smallest pivot (positive exactly when the equilibrium is stable).
+    """
+    m = theta.size - 1
+    sin_t = np.sin(theta)
+    cos_t = np.cos(theta)
+    grad = np.empty(m)
+    diag = np.empty(m)
+    gradient_hessian(sin_t, cos_t, kappabar, gamma, weights_beyond(theta.size), grad, diag, off)
+    for i in range(m):
+        kappa = 2.0 * math.tan(0.5 * (theta[i + 1] - theta[i]))
+        couple[i] = (1.0 + 0.25 * kappa * kappa) * (1.0 + 0.25 * kappabar[i] * kappabar[i])
+    return ldlt_factor(diag, off, 0.0, piv)
+
+
+@njit(cache=True)
+def node_jacobian(theta, kappabar, gamma, out):
+    """``out[k, :, i] = dX_k / ddthbar_i``, shape (N, 2, N-2): one tridiagonal solve per column."""
+    m = theta.size - 1
+    off = np.empty(max(m - 1, 0))
+    piv = np.empty(m)
+    couple = np.empty(m)
+    factor_hessian(theta, kappabar, gamma, off, piv, couple)
+    dtheta = np.empty((m, m))
+    rhs = np.zeros(m)
+    col = np.empty(m)
+    for i in range(m):
+        rhs[i] = couple[i]
+        if i > 0:
+            rhs[i - 1] = -couple[i]
+        ldlt_solve(off, piv, rhs, col)
+        dtheta[:, i] = col
+        rhs[i] = 0.0
+        if i > 0:
+            rhs[i - 1] = 0.0
+    out[:2] = 0.0
+    for k in range(2, theta.size + 1):
+        s = math.sin(theta[k - 1])
+        c = math.cos(theta[k - 1])
+        for i in range(m):
+            out[k, 0, i] = out[k - 1, 0, i] - s * dtheta[k - 2, i]
+            out[k, 1, i] = out[k - 1, 1, i] + c * dtheta[k - 2, i]
+
+
+@njit(cache=True)
+def node_jacobian_t(theta, kappabar, gamma, weights, out):
+    """``out = J^T weights`` for node weights of shape (N, 2), by one adjoint solve.
+
+    ``(J^T w)_i = q_i (v_i - v_{i-1})`` with ``H v = p`` and
+    ``p_j = (-sin theta_j, cos theta_j) . sum_{k > j} w_k``.
+    """
+    m = theta.size - 1
+    off = np.empty(max(m - 1, 0))
+    piv = np.empty(m)
+    couple = np.empty(m)
+    factor_hessian(theta, kappabar, gamma, off, piv, couple)
+    p = np.empty(m)
+    sx = 0.0
+    sy = 0.0
+    for j in range(m, 0, -1):
+        sx += weights[j + 1, 0]
+        sy += weights[j + 1, 1]
+        p[j - 1] = -math.sin(theta[j]) * sx + math.cos(theta[j]) * sy
+    v = np.empty(m)
+    ldlt_solve(off, piv, p, v)
+    for i in range(m):
+        out[i] = couple[i] * (v[i] - (v[i - 1] if i > 0 else 0.0))

@@ -1,0 +1,180 @@
+"""``rodbench run``: run solvers on a problem suite into a results folder.
+
+With no arguments it runs the main job (:data:`DEFAULT_SUITE` with :data:`DEFAULT_SOLVERS`,
+minutes on two cores) and then writes its report.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from rodbench.errors import InputError
+from rodbench.problem import Problem
+from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, run_tasks
+from rodbench.solver import registry
+
+DEFAULT_SUITE = "smoke"
+DEFAULT_SOLVERS = ("statics", "gauss-newton", "least-squares", "bottom-up", "pso")
+"""The fast solvers of the main job."""
+DEFAULT_SEEDS = 3
+DEFAULT_BUDGET_EVALS = 100_000
+DEFAULT_TIME_LIMIT_S = 60.0
+DEFAULT_OUT = Path("results")
+"""Run folders go to ``results/SUITE`` unless ``--out`` says otherwise."""
+_TRUE = {"true", "1", "yes", "on"}
+_FALSE = {"false", "0", "no", "off"}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "run",
+        help="run solvers on a problem suite",
+        description="Run every (problem, solver, seed) task of a suite, each in a worker process "
+        "with its own time limit, and append one row per finished task to DIR/results.jsonl "
+        "(also written as results.parquet and results.csv). Rerunning skips the tasks already "
+        "there. Plug-in solvers come from installed packages (entry-point group "
+        "rodbench.solvers) or from the modules named in RODBENCH_PLUGINS. With no arguments, "
+        f"runs the main job (suite {DEFAULT_SUITE}, solvers {','.join(DEFAULT_SOLVERS)}) and "
+        "writes its report.",
+    )
+    p.add_argument("--suite", metavar="NAME", help=f"problem suite (default {DEFAULT_SUITE})")
+    p.add_argument("--solvers", metavar="A,B,...",
+                   help=f"solvers to run (default {','.join(DEFAULT_SOLVERS)})")
+    p.add_argument("--seeds", type=int, metavar="K",
+                   help=f"seeded repeats per problem and solver (default {DEFAULT_SEEDS})")
+    p.add_argument("--budget-evals", type=int, metavar="N",
+                   help=f"forward solves per task (default {DEFAULT_BUDGET_EVALS})")
+    p.add_argument("--time-limit", type=float, metavar="S",
+                   help=f"seconds per task (default {DEFAULT_TIME_LIMIT_S:g}); a task still "
+                   "running a few seconds past it is killed and recorded as timeout")
+    p.add_argument("--set", action="append", dest="settings", metavar="SOLVER.PARAM=VALUE",
+                   help="override a solver hyperparameter (repeatable)")
+    p.add_argument("--workers", type=int, metavar="W",
+                   help="tasks in parallel (default: the available CPUs)")
+    p.add_argument("--executor", choices=EXECUTORS,
+                   help="local worker processes (default) or a Dask distributed cluster")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="Dask scheduler address (default: start a LocalCluster)")
+    p.add_argument("--out", metavar="DIR", help=f"run folder (default {DEFAULT_OUT}/SUITE)")
+    p.add_argument("--force", action="store_true",
+                   help="rerun tasks already in DIR (their old rows are dropped first)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    p.set_defaults(func=run)
+
+
+def load_suite(name: str) -> list[Problem]:
+    """The problems of a named suite; an unknown name is an :class:`InputError`."""
+    from rodbench.suites import suite
+
+    try:
+        return list(suite(name))
+    except InputError:
+        raise
+    except (KeyError, ValueError) as exc:
+        detail = exc.args[0] if exc.args else name
+        raise InputError(f"there is no suite {name!r} ({detail})") from None
+
+
+def _coerce(text: str, default: Any, item: str) -> Any:
+    """``text`` as a value of the type of the parameter's default (JSON when untyped)."""
+    if isinstance(default, bool):
+        if text.lower() in _TRUE | _FALSE:
+            return text.lower() in _TRUE
+    elif isinstance(default, int | float):
+        try:
+            return type(default)(text)
+        except ValueError:
+            pass
+    elif isinstance(default, str):
+        return text
+    else:
+        try:
+            return json.loads(text)
+        except ValueError:
+            return text
+    raise InputError(f"--set {item}: the value must be of type {type(default).__name__}")
+
+
+def parse_settings(items: Sequence[str], solvers: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """``SOLVER.PARAM=VALUE`` items as solver -> {param: value}, typed like the defaults."""
+    settings: dict[str, dict[str, Any]] = {}
+    for item in items:
+        key, eq, text = item.partition("=")
+        solver, dot, param = key.rpartition(".")
+        if not (eq and dot and solver and param):
+            raise InputError(f"--set {item!r} is not of the form SOLVER.PARAM=VALUE")
+        if solver not in solvers:
+            raise InputError(f"--set {item}: solver {solver!r} is not among the solvers run")
+        parameters = registry[solver].parameters
+        if param not in parameters:
+            known = ", ".join(sorted(parameters)) or "none"
+            raise InputError(f"--set {item}: {solver} has no parameter {param!r} (it has {known})")
+        settings.setdefault(solver, {})[param] = _coerce(text, parameters[param], item)
+    return settings
+
+
+def _solver_names(text: str | None) -> list[str]:
+    if text is None:
+        return list(DEFAULT_SOLVERS)
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise InputError("--solvers names no solver")
+    unknown = [n for n in names if n not in registry]
+    if unknown:
+        raise InputError(
+            f"no solver named {', '.join(unknown)}; known solvers: {', '.join(registry)}"
+        )
+    return names
+
+
+def _summary(summary: RunSummary) -> str:
+    counts = ", ".join(f"{n} {status}" for status, n in sorted(summary.counts.items()))
+    where = summary.directory / "results.parquet"
+    return (
+        f"ran {summary.n_run} of {summary.n_tasks} tasks in {summary.wall_time_s:.0f} s"
+        f" ({counts or 'nothing to do'}; {summary.n_skipped} already in {summary.directory})."
+        f"\nresults: {where} (also results.csv, results.jsonl)"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build the tasks, run the missing ones, say where the results went (and the report)."""
+    options = {k: v for k, v in vars(args).items() if k not in ("func", "command")}
+    main_job = not any(options.values())
+    import_plugins()
+    solvers = _solver_names(args.solvers)
+    settings = parse_settings(args.settings or [], solvers)
+    suite = args.suite or DEFAULT_SUITE
+    out = Path(args.out) if args.out else DEFAULT_OUT / suite
+    tasks = make_tasks(
+        load_suite(suite),
+        solvers,
+        params=settings,
+        seeds=DEFAULT_SEEDS if args.seeds is None else args.seeds,
+        budget_evals=DEFAULT_BUDGET_EVALS if args.budget_evals is None else args.budget_evals,
+        time_limit=DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit,
+        suite=suite,
+    )
+    summary = run_tasks(
+        tasks,
+        out,
+        workers=args.workers,
+        executor=args.executor or "local",
+        scheduler=args.scheduler,
+        force=args.force,
+        quiet=args.quiet,
+    )
+    if not args.quiet:
+        print(_summary(summary))
+    if main_job:
+        from rodbench.report import build_report
+
+        print(f"report: {build_report(out)}")
+    elif not args.quiet:
+        print(f"report: python -m rodbench report {os.fspath(out)}")
+    return 0

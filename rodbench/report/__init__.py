@@ -1,0 +1,159 @@
+"""The speed-against-error report of a run folder.
+
+:func:`build_report` reads ``DIR/results.jsonl`` and ``DIR/problems.jsonl`` and writes
+``OUT/index.html`` and ``OUT/report.md`` (default ``OUT = DIR/report``), with figures as PNG and
+SVG under ``OUT/figures/`` and every table as CSV under ``OUT/tables/``:
+
+- per suite, and per family within it, the median and interquartile range of error and wall
+  time per solver, success rates at the error targets, the best value in bold, and a rank-sum
+  test against the best solver (:mod:`~rodbench.report.tables`);
+- speed against error, COCO-style ECDFs and anytime traces, overall and per family
+  (:mod:`~rodbench.report.figures`);
+- the stability table and galleries in the manner of paper Figs. 7 and 8
+  (:mod:`~rodbench.report.gallery`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from rodbench.errors import InputError
+from rodbench.report.data import TARGETS, load_results
+from rodbench.report.document import (
+    FIGURES_DIR,
+    TABLES_DIR,
+    FigureRef,
+    Section,
+    slug,
+    write_html,
+    write_markdown,
+    write_tables,
+)
+from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
+from rodbench.report.gallery import gallery, gallery_problems
+from rodbench.report.tables import stability_table, summary_table
+from rodbench.store import load_problems
+
+__all__ = ["build_report"]
+
+_SCORING = (
+    "Error is paper eq. (7) between the forward solve of a solver's design and the target. A "
+    "task that failed (error or timeout), or whose design is not a converged, stable "
+    "equilibrium, counts as an infinite error. Success at a target means such a valid design "
+    f"with an error at most the target ({', '.join(f'{t:g}' for t in TARGETS)})."
+)
+
+
+def _scopes(frame: pd.DataFrame) -> list[tuple[str, str, pd.DataFrame]]:
+    """(file stem, title, rows): all families, then each family."""
+    scopes = [("all", "all families", frame)]
+    for family, rows in frame.groupby("family", sort=True):
+        scopes.append((slug(str(family)), f"family {family}", rows))
+    return scopes
+
+
+def _overview(frame: pd.DataFrame, directory: Path) -> Section:
+    counts = frame["status"].value_counts()
+    versions = sorted({(r, v) for r, v in zip(frame["rodbench_version"], frame["versions"],
+                                               strict=True) if isinstance(v, str)})
+    version_text = "; ".join(
+        f"rodbench {r}, " + ", ".join(f"{k} {val}" for k, val in json.loads(v).items())
+        for r, v in versions
+    )
+    blocks = [
+        f"Run folder {os.fspath(directory)}: {len(frame)} tasks ("
+        + ", ".join(f"{n} {status}" for status, n in counts.items())
+        + f") on {frame['problem'].nunique()} problems.",
+        "Suites: " + ", ".join(sorted(frame["suite"].unique())) + ". Families: "
+        + ", ".join(sorted(frame["family"].unique())) + ". Solvers: "
+        + ", ".join(sorted(frame["label"].unique())) + ".",
+        "Runs: " + ", ".join(sorted(frame["run_id"].unique())) + ". Machines: "
+        + "; ".join(sorted(m for m in frame["machine"].unique() if isinstance(m, str))) + ".",
+        f"Versions: {version_text or 'unknown'}.",
+        FigureRef("speed-error-all", "Speed against error, all families."),
+    ]
+    return Section("Overview", blocks)
+
+
+def _tables(frame: pd.DataFrame) -> Section:
+    section = Section("Error and time per suite and family", [_SCORING])
+    for suite, rows in frame.groupby("suite", sort=True):
+        for stem, title, scope in _scopes(rows):
+            section.blocks.append(
+                summary_table(scope, f"summary-{slug(str(suite))}-{stem}",
+                              f"Suite {suite}, {title}")
+            )
+    return section
+
+
+def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path) -> list[Section]:
+    kinds = (
+        ("speed-error", "Speed against error", speed_vs_error,
+         "Wall time against error per solved task (dots), each solver's median over all its "
+         "tasks (diamonds) and the Pareto front of the medians (dashed rings)."),
+        ("ecdf", "ECDFs of run lengths", ecdf,
+         "Fraction of (task, target) pairs whose anytime trace reached the target, against "
+         "evaluations and against seconds."),
+        ("anytime", "Anytime traces", anytime,
+         "Best error so far against evaluations and against seconds: median (line) and "
+         "interquartile range (band) over tasks."),
+    )
+    sections = []
+    for prefix, title, draw, caption in kinds:
+        section = Section(title)
+        for stem, scope_title, scope in _scopes(frame):
+            name = f"{prefix}-{stem}"
+            save(draw(scope, palette, f"{title}, {scope_title}"), figures, name)
+            section.blocks.append(FigureRef(name, f"{caption} {scope_title.capitalize()}."))
+        sections.append(section)
+    return sections
+
+
+def _galleries(frame: pd.DataFrame, palette: dict, directory: Path, figures: Path) -> Section:
+    problems = load_problems(directory)
+    section = Section("Galleries", [
+        "In the manner of paper Figs. 7 and 8: the target with each solver's deformed design "
+        "(its error in the legend), the natural shapes, and the turning angles. Each solver "
+        "shows its repeat of median error."
+    ])
+    for pid in gallery_problems(frame, problems):
+        name = f"gallery-{slug(pid)}"
+        save(gallery(problems[pid], frame[frame["problem"] == pid], palette), figures, name)
+        section.blocks.append(FigureRef(name, f"{pid}: {problems[pid].description}".strip()))
+    return section
+
+
+def build_report(directory: str | os.PathLike, out: str | os.PathLike | None = None) -> Path:
+    """Write the report of a run folder; returns the path of ``index.html``.
+
+    Raises
+    ------
+    InputError
+        When the folder holds no results or the output folder cannot be written.
+    """
+    directory = Path(directory)
+    out = directory / "report" if out is None else Path(out)
+    frame = load_results(directory)
+    try:
+        for sub in (FIGURES_DIR, TABLES_DIR):
+            (out / sub).mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot write the report to {out}: {exc.strerror}") from None
+    palette = colors(list(frame["label"].unique()))
+    figures = out / FIGURES_DIR
+    sections = [
+        _overview(frame, directory),
+        _tables(frame),
+        *_figure_sections(frame, palette, figures),
+        Section("Stability", [stability_table(frame)]),
+        _galleries(frame, palette, directory, figures),
+    ]
+    title = f"rodbench report: {directory.name or os.fspath(directory)}"
+    write_tables(out, sections)
+    write_html(out / "index.html", title, sections)
+    write_markdown(out / "report.md", title, sections)
+    return out / "index.html"

@@ -1,0 +1,95 @@
+"""The results of a run folder as the report reads them.
+
+A task counts as *solved* when it returned a design (status done or budget) whose forward
+solve is a converged, stable equilibrium. Its *score* is its eq. (7) error when solved and
+infinity otherwise, so that failed tasks and designs no rod can hold rank last.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pandas as pd
+
+from rodbench.errors import InputError
+from rodbench.store import RESULTS_JSONL, load_frame
+
+TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
+"""Error targets of the success-rate columns."""
+ECDF_TARGETS = tuple(10.0 ** -np.arange(1.0, 9.01, 0.5))
+"""Targets of the ECDFs: 1e-1 to 1e-9, two per decade."""
+ERROR_FLOOR = 1e-17
+"""Errors below this are drawn at it on log axes."""
+
+
+def solver_labels(frame: pd.DataFrame) -> pd.Series:
+    """Display name per row: the solver, plus the parameters that differ when it ran with
+    several parameter sets."""
+    labels = frame["solver"].astype(object).copy()
+    for solver, rows in frame.groupby("solver"):
+        variants = rows["solver_params"].unique()
+        if len(variants) < 2:
+            continue
+        params = {v: json.loads(v) for v in variants}
+        varying = sorted(k for k in set().union(*params.values())
+                         if len({json.dumps(p.get(k)) for p in params.values()}) > 1)
+        for variant, p in params.items():
+            text = ",".join(f"{k}={p.get(k)}" for k in varying)
+            labels[rows.index[rows["solver_params"] == variant]] = f"{solver}[{text}]"
+    return labels.astype(str)
+
+
+def load_results(directory: str | os.PathLike) -> pd.DataFrame:
+    """The results of a run folder with the report's columns added.
+
+    Added columns: ``label`` (see :func:`solver_labels`), ``solved`` and ``score`` (see the
+    module docstring), ``failed`` (status error or timeout).
+
+    Raises
+    ------
+    InputError
+        When the folder holds no results.
+    """
+    frame = load_frame(directory)
+    if frame.empty:
+        raise InputError(f"{os.fspath(directory)} holds no results ({RESULTS_JSONL} is missing "
+                         "or empty)")
+    returned = frame["status"].isin(["done", "budget"]).to_numpy()
+    converged = frame["design_converged"].fillna(False).to_numpy(dtype=bool)
+    stable = frame["design_stable"].fillna(False).to_numpy(dtype=bool)
+    solved = returned & converged & stable
+    error = frame["error"].to_numpy(dtype=float, na_value=np.nan)
+    return frame.assign(
+        label=solver_labels(frame),
+        solved=solved,
+        score=np.where(solved, error, np.inf),
+        failed=frame["status"].isin(["error", "timeout"]).to_numpy(),
+    )
+
+
+def traces(frame: pd.DataFrame) -> list[np.ndarray]:
+    """Anytime trace of each row as an array of shape (k, 3): n_evals, seconds, best error."""
+    out = []
+    for text in frame["trace"]:
+        points = json.loads(text) if isinstance(text, str) else None
+        out.append(np.asarray(points or np.empty((0, 3)), dtype=float).reshape(-1, 3))
+    return out
+
+
+def run_lengths(trace: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Evaluations and seconds at which a trace first reached each target (inf: never)."""
+    evals = np.full(len(targets), np.inf)
+    seconds = np.full(len(targets), np.inf)
+    for i, target in enumerate(targets):
+        hit = np.flatnonzero(trace[:, 2] <= target)
+        if hit.size:
+            evals[i], seconds[i] = trace[hit[0], 0], trace[hit[0], 1]
+    return evals, seconds
+
+
+def order(frame: pd.DataFrame) -> list[str]:
+    """Labels in a stable order: by median score, then name."""
+    medians = frame.groupby("label")["score"].median()
+    return sorted(medians.index, key=lambda label: (medians[label], label))

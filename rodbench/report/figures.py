@@ -1,0 +1,166 @@
+"""Report figures: speed against error, COCO-style ECDFs, anytime traces.
+
+Each function draws one figure for a subset of the results (one family, or all of them) and
+returns it; :func:`save` writes it as PNG and SVG. Figures are built without pyplot, so no
+display or backend is involved.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from rodbench.report.data import (
+    ECDF_TARGETS,
+    ERROR_FLOOR,
+    TARGETS,
+    order,
+    run_lengths,
+    traces,
+)
+
+FORMATS = ("png", "svg")
+TIME_FLOOR = 1e-6
+"""Times below this (seconds) are drawn at it on log axes."""
+
+
+def colors(labels: Sequence[str]) -> dict[str, tuple]:
+    """One colour per label, the same in every figure of a report."""
+    cmap = matplotlib.colormaps["tab10" if len(labels) <= 10 else "tab20"]
+    return {label: cmap(i % cmap.N) for i, label in enumerate(sorted(labels))}
+
+
+def save(fig: Figure, directory: Path, name: str) -> list[Path]:
+    """Write ``directory/name.png`` and ``.svg``; returns the paths."""
+    paths = [directory / f"{name}.{fmt}" for fmt in FORMATS]
+    for path in paths:
+        fig.savefig(path, dpi=120)
+    return paths
+
+
+def pareto_front(times: np.ndarray, errors: np.ndarray) -> np.ndarray:
+    """Indices of the points no other point beats in both time and error, by time."""
+    front, best = [], np.inf
+    for i in np.lexsort((errors, times)):
+        if errors[i] < best:
+            front.append(i)
+            best = errors[i]
+    return np.array(front, dtype=int)
+
+
+def speed_vs_error(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
+    """Wall time against eq. (7) error per solved task, each solver's median, Pareto front."""
+    fig = Figure(figsize=(7, 4.8), layout="constrained")
+    ax = fig.subplots()
+    labels = order(frame)
+    medians = []
+    for label in labels:
+        g = frame[frame["label"] == label]
+        solved = g[g["solved"]]
+        ax.scatter(np.maximum(solved["wall_time_s"], TIME_FLOOR),
+                   np.maximum(solved["score"], ERROR_FLOOR),
+                   s=12, alpha=0.45, color=palette[label], linewidths=0)
+        medians.append((np.nanmedian(g["wall_time_s"]), np.median(g["score"])))
+        if np.isfinite(medians[-1][1]):
+            ax.scatter(max(medians[-1][0], TIME_FLOOR), max(medians[-1][1], ERROR_FLOOR),
+                       s=90, marker="D", color=palette[label], edgecolors="black", zorder=3,
+                       label=label)
+    times, errors = (np.array(v, dtype=float) for v in zip(*medians, strict=True))
+    finite = np.flatnonzero(np.isfinite(errors))
+    front = finite[pareto_front(times[finite], errors[finite])]
+    if front.size:
+        x, y = np.maximum(times[front], TIME_FLOOR), np.maximum(errors[front], ERROR_FLOOR)
+        ax.step(x, y, where="post", color="black", linestyle="--", linewidth=1)
+        ax.scatter(x, y, s=260, facecolors="none", edgecolors="black", linestyle="--",
+                   zorder=4, label="Pareto front")
+    for target in TARGETS:
+        ax.axhline(target, color="0.85", linewidth=0.8, zorder=0)
+    ax.set(xscale="log", yscale="log", xlabel="wall time (s)", ylabel="error (eq. 7)",
+           title=title)
+    ax.legend(fontsize=8, loc="best")
+    return fig
+
+
+def _ecdf_steps(lengths: np.ndarray, total: int, x_max: float) -> tuple[np.ndarray, np.ndarray]:
+    """Step coordinates of the fraction of ``total`` pairs reached by each run length."""
+    finite = np.sort(lengths[np.isfinite(lengths)])
+    x = np.concatenate((finite, [x_max]))
+    y = np.concatenate((np.arange(1, finite.size + 1), [finite.size])) / total
+    return x, y
+
+
+def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
+    """Fraction of (task, target) pairs reached against evaluations and against seconds.
+
+    Targets are :data:`~rodbench.report.data.ECDF_TARGETS`; a run length is where a task's
+    anytime trace first reaches a target. "best of all" takes, per (problem, target), the
+    shortest run length of any solver.
+    """
+    targets = np.array(ECDF_TARGETS)
+    runs = [run_lengths(t, targets) for t in traces(frame)]
+    evals = np.array([r[0] for r in runs]).reshape(-1, targets.size)
+    secs = np.array([r[1] for r in runs]).reshape(-1, targets.size)
+    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2, sharey=True)
+    for ax, lengths, floor, xlabel in ((axes[0], evals, 1.0, "evaluations"),
+                                       (axes[1], secs, TIME_FLOOR, "seconds")):
+        lengths = np.maximum(lengths, floor)
+        finite = lengths[np.isfinite(lengths)]
+        x_max = 2 * finite.max() if finite.size else 10 * floor
+        for label in order(frame):
+            mine = lengths[(frame["label"] == label).to_numpy()]
+            ax.step(*_ecdf_steps(mine.ravel(), mine.size, x_max), where="post",
+                    color=palette[label], label=label)
+        problems = frame["problem"].to_numpy()
+        best = np.array([lengths[problems == p].min(axis=0) for p in np.unique(problems)])
+        ax.step(*_ecdf_steps(best.ravel(), best.size, x_max), where="post", color="0.4",
+                linewidth=3, alpha=0.4, label="best of all")
+        ax.set(xscale="log", xlabel=xlabel, ylim=(0, 1.02))
+        ax.grid(True, which="major", alpha=0.3)
+    axes[0].set_ylabel("fraction of (task, target) pairs")
+    axes[1].legend(fontsize=8, loc="lower right")
+    fig.suptitle(f"{title}: targets 1e-1 to 1e-9")
+    return fig
+
+
+def _on_grid(trace: np.ndarray, column: int, grid: np.ndarray) -> np.ndarray:
+    """Best error so far at each grid point (NaN before the first trace point)."""
+    if trace.shape[0] == 0:
+        return np.full(grid.size, np.nan)
+    index = np.searchsorted(trace[:, column], grid, side="right") - 1
+    values = trace[np.maximum(index, 0), 2]
+    return np.where(index >= 0, values, np.nan)
+
+
+def anytime(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
+    """Median (line) and interquartile spread (band) of the best error so far, per solver,
+    against evaluations and against seconds, where at least half the tasks have started."""
+    all_traces = traces(frame)
+    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2, sharey=True)
+    for ax, column, floor, xlabel in ((axes[0], 0, 1.0, "evaluations"),
+                                      (axes[1], 1, TIME_FLOOR, "seconds")):
+        xs = np.concatenate([t[:, column] for t in all_traces if t.size] or [np.ones(1)])
+        grid = np.geomspace(max(xs.min(), floor), max(xs.max(), floor) * 1.01, 80)
+        for label in order(frame):
+            mine = [t for t, lb in zip(all_traces, frame["label"], strict=True) if lb == label]
+            values = np.array([_on_grid(t, column, grid) for t in mine])
+            enough = np.sum(np.isfinite(values), axis=0) >= max(1, len(mine) / 2)
+            if not enough.any():
+                continue
+            q25, q50, q75 = np.nanpercentile(values[:, enough], [25, 50, 75], axis=0)
+            x = grid[enough]
+            ax.plot(x, np.maximum(q50, ERROR_FLOOR), color=palette[label], label=label)
+            ax.fill_between(x, np.maximum(q25, ERROR_FLOOR), np.maximum(q75, ERROR_FLOOR),
+                            color=palette[label], alpha=0.2, linewidth=0)
+        ax.set(xscale="log", yscale="log", xlabel=xlabel)
+        ax.grid(True, which="major", alpha=0.3)
+    axes[0].set_ylabel("best error so far")
+    axes[1].legend(fontsize=8, loc="best")
+    fig.suptitle(f"{title}: median and interquartile range")
+    return fig

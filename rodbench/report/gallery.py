@@ -1,0 +1,85 @@
+"""Galleries in the manner of paper Figs. 7 and 8: for one instance, the target, each solver's
+deformed design and natural shape, and the turning angles.
+
+The designs are the natural turning angles stored with each row; their deformed shapes are
+recomputed with the static forward model, and the targets come from ``problems.jsonl``.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from rodbench.geometry import turning_to_xy
+from rodbench.problem import Problem
+from rodbench.report.data import order
+from rodbench.statics import solve_static
+
+GALLERY_SIZE = 4
+"""Instances drawn."""
+GALLERY_FAMILIES = ("paper-special", "random-smooth")
+"""Families drawn first (those of paper Figs. 8 and 7), then the others by name."""
+
+
+def gallery_problems(frame: pd.DataFrame, problems: dict[str, Problem]) -> list[str]:
+    """Up to :data:`GALLERY_SIZE` problem ids, one family at a time in turn."""
+    with_design = frame[frame["natural"].notna()]
+    ids = [p for p in sorted(with_design["problem"].unique()) if p in problems]
+    rank = {family: i for i, family in enumerate(GALLERY_FAMILIES)}
+    families = sorted({problems[p].family for p in ids},
+                      key=lambda f: (rank.get(f, len(rank)), f))
+    queues = [[p for p in ids if problems[p].family == f] for f in families]
+    chosen: list[str] = []
+    while len(chosen) < GALLERY_SIZE and any(queues):
+        for queue in queues:
+            if queue and len(chosen) < GALLERY_SIZE:
+                chosen.append(queue.pop(0))
+    return chosen
+
+
+def representative(rows: pd.DataFrame) -> dict[str, pd.Series]:
+    """Per solver, the row of median score among its solved repeats (else any design)."""
+    chosen = {}
+    for label in order(rows):
+        mine = rows[(rows["label"] == label) & rows["natural"].notna()]
+        if mine.empty:
+            continue
+        solved = mine[mine["solved"]].sort_values("score", kind="stable")
+        pick = solved.iloc[(len(solved) - 1) // 2] if len(solved) else mine.iloc[0]
+        chosen[label] = pick
+    return chosen
+
+
+def gallery(problem: Problem, rows: pd.DataFrame, palette: dict[str, tuple]) -> Figure:
+    """Target and designs (deformed), natural shapes, and turning angles of one instance."""
+    fig = Figure(figsize=(13, 4.3), layout="constrained")
+    ax_def, ax_nat, ax_turn = fig.subplots(1, 3)
+    origin = tuple(problem.target[0])
+    theta0 = problem.theta0
+    nodes = np.arange(1, problem.n_nodes - 1)
+    grey = {"color": "0.55", "linewidth": 4, "alpha": 0.6}
+    ax_def.plot(*problem.target.T, **grey, label="target")
+    ax_turn.plot(nodes, problem.target_turning, **grey, label="target (deformed)")
+    if problem.natural is not None:
+        ax_nat.plot(*turning_to_xy(problem.natural, theta0, 1.0, origin).T, "k--",
+                    linewidth=1.5, label="true natural")
+        ax_turn.plot(nodes, problem.natural, "k--", linewidth=1.5, label="true natural")
+    for label, row in representative(rows).items():
+        natural = np.asarray(json.loads(row["natural"]), dtype=float)
+        deformed = solve_static(natural, problem.dl_over_lgb, theta0).xy + problem.target[0]
+        style = {"color": palette[label], "linewidth": 1.2}
+        ax_def.plot(*deformed.T, **style, label=f"{label} ({row['error']:.1e})")
+        ax_nat.plot(*turning_to_xy(natural, theta0, 1.0, origin).T, **style, label=label)
+        ax_turn.plot(nodes, natural, **style, marker=".", markersize=3, label=label)
+    for ax, title in ((ax_def, "deformed: target and designs"), (ax_nat, "natural shapes")):
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set(title=title, xlabel="x / dl", ylabel="y / dl")
+    ax_turn.set(title="turning angles", xlabel="node", ylabel="angle (rad)")
+    ax_def.legend(fontsize=7, loc="best")
+    ax_turn.legend(fontsize=7, loc="best")
+    fig.suptitle(f"{problem.name} (seed {problem.seed}): N = {problem.n_nodes}, "
+                 f"dl/L_gb = {problem.dl_over_lgb:.4g}")
+    return fig

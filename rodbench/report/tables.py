@@ -1,0 +1,184 @@
+"""Report tables: per-solver error and time summaries, and stability counts.
+
+A :class:`Table` holds formatted cells with a bold flag and renders to Markdown, HTML and CSV.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.stats import ranksums
+
+from rodbench.report.data import TARGETS, order
+
+
+@dataclass(frozen=True)
+class Cell:
+    """A formatted table cell, in bold when it holds the best value of its column."""
+
+    text: str
+    bold: bool = False
+
+
+@dataclass(frozen=True)
+class Table:
+    """A titled table of cells; ``name`` is its file stem under ``tables/``."""
+
+    name: str
+    title: str
+    header: tuple[str, ...]
+    rows: tuple[tuple[Cell, ...], ...]
+    note: str = ""
+
+    def markdown(self) -> str:
+        """The table as a Markdown pipe table, bold cells in ``**``."""
+
+        def cell(c: Cell) -> str:
+            text = c.text.replace("|", "\\|")
+            return f"**{text}**" if c.bold and text else text
+
+        lines = ["| " + " | ".join(self.header) + " |",
+                 "|" + "|".join("---" for _ in self.header) + "|"]
+        lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in self.rows]
+        return "\n".join(lines)
+
+    def html(self) -> str:
+        """The table as an HTML ``<table>``, bold cells in ``<b>``."""
+
+        def cell(c: Cell) -> str:
+            text = html.escape(c.text)
+            return f"<td><b>{text}</b></td>" if c.bold else f"<td>{text}</td>"
+
+        head = "".join(f"<th>{html.escape(h)}</th>" for h in self.header)
+        body = "\n".join("<tr>" + "".join(cell(c) for c in row) + "</tr>" for row in self.rows)
+        return f"<table>\n<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody>\n</table>"
+
+    def write_csv(self, path: Path) -> None:
+        """The table's text, without emphasis, as CSV."""
+        with path.open("w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(self.header)
+            writer.writerows([c.text for c in row] for row in self.rows)
+
+
+# -- formatting ------------------------------------------------------------------------
+def _sci(x: float) -> str:
+    return f"{x:.2e}" if math.isfinite(x) else "—"
+
+
+def _seconds(x: float) -> str:
+    return f"{x:.3g}" if math.isfinite(x) else "—"
+
+
+def _percent(x: float) -> str:
+    return f"{100 * x:.0f}%"
+
+
+def _p_value(p: float) -> str:
+    if not math.isfinite(p):
+        return "—"
+    return "<0.001" if p < 1e-3 else f"{p:.3f}"
+
+
+def _iqr(values: np.ndarray) -> float:
+    with np.errstate(invalid="ignore"):
+        q25, q75 = np.percentile(values, [25, 75])
+    return float(q75 - q25) if math.isfinite(q25) and math.isfinite(q75) else math.nan
+
+
+def _bold_best(values: list[float], best: float) -> list[bool]:
+    """Which values equal ``best`` (none when ``best`` is not finite)."""
+    return [math.isfinite(best) and v == best for v in values]
+
+
+# -- tables ----------------------------------------------------------------------------
+SUMMARY_HEADER = (
+    "Solver", "Tasks", "Median error", "IQR error", "Median time (s)", "IQR time (s)",
+    *(f"Error ≤ {t:.0e}" for t in TARGETS), "Rank-sum p vs best",
+)
+
+
+def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
+    """Median and IQR of error and wall time per solver, success rates, rank-sum test.
+
+    The best solver has the lowest median score (failed and unsolved tasks count as an
+    infinite error); the last column is the two-sided Wilcoxon rank-sum p-value of each
+    solver's scores against the best solver's. The best value of each column is in bold: the
+    best median time only among solvers with a finite median error, success rates only when
+    above zero.
+    """
+    labels = order(frame)
+    groups = {label: frame[frame["label"] == label] for label in labels}
+    scores = {label: g["score"].to_numpy(dtype=float) for label, g in groups.items()}
+    times = {label: g["wall_time_s"].to_numpy(dtype=float, na_value=np.nan)
+             for label, g in groups.items()}
+    best = labels[0]
+    stats = {
+        "median_error": [float(np.median(scores[lb])) for lb in labels],
+        "median_time": [float(np.nanmedian(times[lb])) for lb in labels],
+        **{t: [float(np.mean(scores[lb] <= t)) for lb in labels] for t in TARGETS},
+    }
+    pairs = list(zip(stats["median_time"], stats["median_error"], strict=True))
+    fastest = min((t for t, e in pairs if math.isfinite(e)), default=math.nan)
+    bold = {
+        "median_error": _bold_best(stats["median_error"], min(stats["median_error"])),
+        "median_time": [math.isfinite(e) and t == fastest for t, e in pairs],
+        **{t: _bold_best(stats[t], max(stats[t]) or math.nan) for t in TARGETS},
+    }
+    rows = []
+    for i, label in enumerate(labels):
+        if label == best:
+            p_text = "best"
+        elif np.array_equal(scores[label], scores[best]):
+            p_text = "1.000"
+        else:
+            p_text = _p_value(float(ranksums(scores[label], scores[best]).pvalue))
+        rows.append((
+            Cell(label),
+            Cell(str(len(scores[label]))),
+            Cell(_sci(stats["median_error"][i]), bold["median_error"][i]),
+            Cell(_sci(_iqr(scores[label]))),
+            Cell(_seconds(stats["median_time"][i]), bold["median_time"][i]),
+            Cell(_seconds(_iqr(times[label]))),
+            *(Cell(_percent(stats[t][i]), bold[t][i]) for t in TARGETS),
+            Cell(p_text),
+        ))
+    note = ("Failed tasks and designs that are not a converged, stable equilibrium count as an "
+            "infinite error (shown as —).")
+    return Table(name, title, SUMMARY_HEADER, tuple(rows), note)
+
+
+STABILITY_HEADER = (
+    "Family", "Solver", "Tasks", "Error", "Timeout", "Budget spent", "Not converged",
+    "Unstable",
+)
+
+
+def stability_table(frame: pd.DataFrame) -> Table:
+    """Per family and solver: how often a task failed, timed out, ran out of budget, or
+    returned a design whose forward solve did not converge or was unstable."""
+    rows = []
+    for family, fam in frame.groupby("family", sort=True):
+        for label in order(fam):
+            g = fam[fam["label"] == label]
+            returned = g[g["status"].isin(["done", "budget"])]
+            converged = returned["design_converged"].fillna(False).astype(bool)
+            stable = returned["design_stable"].fillna(False).astype(bool)
+            counts = (
+                int((g["status"] == "error").sum()),
+                int((g["status"] == "timeout").sum()),
+                int((g["status"] == "budget").sum()),
+                int((~converged).sum()),
+                int((converged & ~stable).sum()),
+            )
+            rows.append((Cell(str(family)), Cell(label), Cell(str(len(g))),
+                         *(Cell(str(c), c > 0) for c in counts)))
+    note = ("Counts of tasks; non-zero counts are in bold. Budget spent is not a failure: the "
+            "best design found within the budget is scored.")
+    return Table("stability", "Stability", STABILITY_HEADER, tuple(rows), note)

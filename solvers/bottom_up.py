@@ -1,0 +1,117 @@
+"""``bottom-up``: the paper's bottom-up design method with its seeded grid search (Algorithm 1).
+
+Qin, Zhu, Huang (2022), section 3. The natural turning angles are found one at a time from the
+free end: step ``s`` designs the sub-rod made of the last ``s + 1`` edges, clamped along the
+target's edge at its first node (paper Fig. 4C), with the ``s - 1`` angles found before held
+fixed (eq. 13). Only that sub-rod is simulated. Each one-angle search is Algorithm 1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, ClassVar
+
+import numpy as np
+
+from rodbench.objective import Objective
+from rodbench.problem import Problem
+from rodbench.solver import Solver, register
+
+
+@register
+class BottomUp(Solver):
+    """Bottom-up design, one natural turning angle per step, free end first.
+
+    Parameters
+    ----------
+    n_seed : int
+        ``N_seed``, grid points per iteration of the range search (paper: 30).
+    k_r : float
+        Range factor: the next range is the interval of the two best angles widened by
+        ``k_r`` times its width on each side (paper: 0.5).
+    e_tol : float
+        Eq. (7) error of the sub-rod below which a search stops.
+    iter_lim : int
+        Largest number of range iterations per angle.
+    dth_min, dth_max : float
+        Bounds ``[lb, ub]`` of every natural turning angle.
+    rank_guess : bool
+        Also rank the random guess, by its ``e(0)``, with each grid (see Notes).
+
+    Notes
+    -----
+    One search (Algorithm 1): a random angle in ``[dth_min, dth_max]`` gives ``e(0)``; each
+    iteration evaluates ``N_seed`` equally spaced angles over the current range, sorts them by
+    their errors, and shrinks the range to the two best widened by ``k_r``, until the best
+    error is below ``e_tol``, ``iter_lim`` iterations are done, or the range stops changing.
+    With adjacent best grid points a range shrinks by ``(N_seed - 1) / 2`` per iteration, and
+    a minimum of an error that is locally symmetric about it stays bracketed, so each search
+    reaches ``e_tol``. The algorithm's listing is ambiguous here: it sorts
+    ``e = [e(0), e(1), ..., e(N_seed)]`` but takes the two best angles from the sorted
+    ``N_seed``-vector of grid angles. ``rank_guess=True`` ranks the guess too; a guess that
+    ranks second, on the same side of the minimum as the best grid point, can then leave the
+    minimum outside the next range, and the later angles only partly make up for it: eq. (7)
+    errors of 1e-5 to 3e-4 on the exact static model, seed-dependent, where the default
+    reaches 1e-12 to 1e-10. The last step is the whole rod and goes through the full-rod objective.
+    """
+
+    name = "bottom-up"
+    family = "bottom-up"
+    parameters: ClassVar[dict[str, Any]] = {
+        "n_seed": 30,
+        "k_r": 0.5,
+        "e_tol": 1e-12,
+        "iter_lim": 30,
+        "dth_min": -np.pi / 2,
+        "dth_max": np.pi / 2,
+        "rank_guess": False,
+    }
+
+    def solve(
+        self, problem: Problem, objective: Objective, rng: np.random.Generator
+    ) -> np.ndarray:
+        m = problem.n_nodes - 2
+        natural = np.zeros(m)
+        for first_edge in range(m - 1, -1, -1):
+            tail = natural[first_edge + 1 :]
+
+            def errors(angles: np.ndarray, tail=tail, first_edge=first_edge) -> np.ndarray:
+                candidates = np.column_stack(
+                    (angles, np.broadcast_to(tail, (angles.size, tail.size)))
+                )
+                if first_edge == 0:
+                    return objective.batch(candidates)
+                return np.array([objective.subrod(c, first_edge) for c in candidates])
+
+            natural[first_edge] = self._search(errors, rng)
+        return natural
+
+    def _search(
+        self, errors: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator
+    ) -> float:
+        """Algorithm 1: the angle of least sub-rod error by the shrinking seeded grid."""
+        p = self.params
+        lb, ub = float(p["dth_min"]), float(p["dth_max"])
+        guess = np.array([rng.uniform(lb, ub)])
+        guess_error = errors(guess)
+        best, best_error = float(guess[0]), float(guess_error[0])
+        low, high = lb, ub
+        last_pair: tuple[float, float] | None = None
+        iteration = 1
+        while best_error > p["e_tol"] and iteration <= p["iter_lim"]:
+            angles = np.linspace(low, high, int(p["n_seed"]))
+            values = errors(angles)
+            if p["rank_guess"]:
+                angles = np.concatenate((guess, angles))
+                values = np.concatenate((guess_error, values))
+            order = np.argsort(values, kind="stable")
+            best, best_error = float(angles[order[0]]), float(values[order[0]])
+            pair = (min(best, angles[order[1]]), max(best, angles[order[1]]))
+            width = pair[1] - pair[0]
+            if not width > 0 or pair == last_pair:
+                break
+            low = max(pair[0] - width * p["k_r"], lb)
+            high = min(pair[1] + width * p["k_r"], ub)
+            last_pair = pair
+            iteration += 1
+        return best

@@ -1,0 +1,161 @@
+"""The solver contract, checked on every registered solver, plug-ins included.
+
+Run it on one solver with ``python -m pytest tests/test_conformance.py -k NAME``. The example
+plug-in of ``examples/plugin`` is made installed here through a dist-info folder generated from
+its own ``pyproject.toml``, so that the registry finds it through ``importlib.metadata`` entry
+points exactly as it finds a pip-installed package.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import re
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rodbench.solver import ENTRY_POINT_GROUP, Registry, Solver, registry, run_solver
+from rodbench.statics import solve_static
+
+ROOT = Path(__file__).resolve().parents[1]
+PLUGIN = ROOT / "examples" / "plugin"
+BUDGET = 120
+FAST = {
+    "bottom-up": {"n_seed": 8, "iter_lim": 3},
+    "ga": {"population": 12},
+    "pso": {"n_particles": 12},
+    "optuna-tpe": {"n_trials": 60},
+    "optuna-cmaes": {"n_trials": 60},
+}
+"""Smaller settings where the defaults would make the tiny check slow (the budget binds)."""
+
+
+def tiny_problem():
+    from rodbench.problem import Problem
+
+    natural = np.array([0.3, -0.2, 0.25, 0.1])
+    eq = solve_static(natural, 0.3, 0.2)
+    return Problem("conformance", "tiny", 0, eq.xy, 0.3, natural=natural)
+
+
+def check_conformance(name: str) -> None:
+    """Shape of the answer, budget respected, trace monotone, same seed same answer."""
+    cls = registry[name]
+    assert issubclass(cls, Solver) and cls.name == name and cls.family
+    assert isinstance(cls.parameters, dict)
+    if not cls.available():
+        pytest.skip(f"{name} needs {', '.join(cls.requires)}")
+    with pytest.raises(ValueError, match="no parameter"):
+        cls(no_such_parameter=1)
+    problem = tiny_problem()
+    params = FAST.get(name, {})
+    first = run_solver(name, problem, params=params, seed=7, budget_evals=BUDGET)
+    assert first.natural.shape == (problem.n_nodes - 2,)
+    assert np.all(np.isfinite(first.natural)) and np.all(np.abs(first.natural) < math.pi)
+    assert first.status in ("done", "budget")
+    assert first.n_evals <= BUDGET
+    assert first.score.error == problem.score(first.natural).error
+    counts = [p.n_evals for p in first.trace]
+    errors = [p.best_error for p in first.trace]
+    seconds = [p.seconds for p in first.trace]
+    assert counts == sorted(counts) and seconds == sorted(seconds)
+    assert all(b <= a for a, b in itertools.pairwise(errors))
+    assert all(0 < c <= BUDGET for c in counts)
+    second = run_solver(name, problem, params=params, seed=7, budget_evals=BUDGET)
+    assert np.array_equal(first.natural, second.natural)
+    assert first.n_evals == second.n_evals
+
+
+@pytest.mark.parametrize("name", sorted(registry))
+def test_solver_conforms(name):
+    check_conformance(name)
+
+
+def test_builtin_solvers_are_registered_and_available():
+    builtin = {"bottom-up", "sa", "ga", "pso", "least-squares", "optuna-tpe", "optuna-cmaes",
+               "statics", "gauss-newton"}
+    assert builtin <= set(registry)
+    assert all(registry[name].available() for name in builtin)
+
+
+def test_registry_rejects_duplicates_and_flags_missing_dependencies():
+    local = Registry()
+
+    class Needy(Solver):
+        name = "needy"
+        family = "heuristic"
+        requires = ("rodbench_no_such_module",)
+
+    class Impostor(Solver):
+        name = "needy"
+        family = "heuristic"
+
+    local.register(Needy)
+    local.register(Needy)
+    with pytest.raises(ValueError, match="already registered"):
+        local.register(Impostor)
+    assert not Needy.available()
+
+
+def test_budget_exhaustion_is_not_caught_by_solvers():
+    """With a budget of one evaluation the run, not the solver, answers."""
+    problem = tiny_problem()
+    for name in ("bottom-up", "gauss-newton", "least-squares", "sa"):
+        result = run_solver(name, problem, params=FAST.get(name, {}), budget_evals=1)
+        assert result.status == "budget" and "budget" in result.message
+
+
+@pytest.fixture
+def installed_plugin(tmp_path, monkeypatch):
+    """The example plug-in importable, with its entry point, as ``pip install`` leaves it."""
+    project = tomllib.loads((PLUGIN / "pyproject.toml").read_text())["project"]
+    entry_points = project["entry-points"][ENTRY_POINT_GROUP]
+    dist_name = re.sub(r"[-_.]+", "_", project["name"])
+    dist_info = tmp_path / f"{dist_name}-{project['version']}.dist-info"
+    dist_info.mkdir()
+    (dist_info / "METADATA").write_text(
+        f"Metadata-Version: 2.1\nName: {project['name']}\nVersion: {project['version']}\n"
+    )
+    (dist_info / "entry_points.txt").write_text(
+        f"[{ENTRY_POINT_GROUP}]\n" + "".join(f"{k} = {v}\n" for k, v in entry_points.items())
+    )
+    len(registry)
+    modules = set(sys.modules)
+    monkeypatch.syspath_prepend(str(PLUGIN))
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(registry, "_solvers", dict(registry._solvers))
+    monkeypatch.setattr(registry, "_loaded", False)
+    yield entry_points
+    for module in set(sys.modules) - modules:
+        del sys.modules[module]
+
+
+def test_example_plugin_is_found_through_its_entry_point(installed_plugin):
+    import importlib.metadata
+
+    found = {ep.name for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
+    assert set(installed_plugin) <= found
+    for name, target in installed_plugin.items():
+        cls = registry[name]
+        assert f"{cls.__module__}:{cls.__qualname__}" == target
+        assert Path(sys.modules[cls.__module__].__file__).parent == PLUGIN
+        check_conformance(name)
+        assert run_solver(name, tiny_problem(), seed=1).score.error < 0.1
+
+
+def test_readme_section_shows_the_installed_example():
+    """The "Adding a solver" example is the plug-in the test above installs."""
+    readme = ROOT / "README.md"
+    text = readme.read_text() if readme.exists() else ""
+    if "## Adding a solver" not in text:
+        text = (PLUGIN / "README_SECTION.md").read_text()
+    blocks = re.findall(r"```(?:python|toml)\n(.*?)```", text, flags=re.S)
+    source = (PLUGIN / "rodbench_random_search.py").read_text()
+    pyproject = (PLUGIN / "pyproject.toml").read_text()
+    assert source in blocks
+    toml_block = next(b for b in blocks if ENTRY_POINT_GROUP in b)
+    assert toml_block in pyproject

@@ -1,0 +1,138 @@
+"""The ``design`` command: its options, outputs and error handling."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from rodbench import cli
+from rodbench.geometry import read_shape_csv, turning_to_xy, write_shape_csv
+from rodbench.parameters import dl_over_lgb_from_physical
+from rodbench.statics import solve_static
+
+DL = 0.01
+ORIGIN = (0.3, -0.2)
+THETA0 = 0.4
+RATIO = 0.15
+NATURAL = 0.3 * np.sin(np.linspace(0.0, 3.0, 18))
+
+
+@pytest.fixture(autouse=True)
+def design_command(monkeypatch):
+    """``design`` in the command list, as ``rodbench.cli`` will have it."""
+    monkeypatch.setattr(cli, "COMMANDS", tuple(dict.fromkeys((*cli.COMMANDS, "design"))))
+
+
+@pytest.fixture
+def target(tmp_path):
+    """A feasible target in metres, off the origin and with a tilted clamp."""
+    eq = solve_static(NATURAL, RATIO, THETA0)
+    path = tmp_path / "target.csv"
+    write_shape_csv(path, np.asarray(ORIGIN) + DL * eq.xy)
+    return path
+
+
+def design(capsys, *argv):
+    status = cli.main(["design", *map(str, argv)])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
+    out_csv = tmp_path / "natural.csv"
+    status, out, err = design(capsys, target, "-o", out_csv, "--dl-over-lgb", RATIO, "--json")
+    assert status == 0 and err == ""
+    summary = json.loads(out)
+    assert set(summary) == {"solver", "error", "max_deviation", "stable_target", "n_evals",
+                            "wall_time_s"}
+    assert summary["solver"] == "gauss-newton"
+    assert summary["stable_target"] is True
+    assert summary["error"] < 1e-13 and summary["max_deviation"] < 1e-12
+    expected = turning_to_xy(NATURAL, THETA0, DL, ORIGIN)
+    assert np.allclose(read_shape_csv(out_csv), expected, rtol=0, atol=1e-12)
+
+
+def test_physical_inputs_and_other_solvers(tmp_path, target, capsys):
+    youngs = 1e9
+    ratio = dl_over_lgb_from_physical(youngs, 1e-3, 1000.0, DL)
+    status, out, _ = design(capsys, target, "-o", tmp_path / "n.csv", "--youngs-modulus", youngs,
+                            "--radius", 1e-3, "--density", 1000, "--solver", "statics")
+    assert status == 0
+    assert f"dl/L_gb = {ratio:.4g}" in out and "solver statics" in out
+    status, out, _ = design(capsys, target, "-o", tmp_path / "b.csv", "--dl-over-lgb", RATIO,
+                            "--solver", "bottom-up", "--budget-evals", 50, "--json")
+    assert status == 0 and json.loads(out)["n_evals"] <= 50
+
+
+def test_infeasible_target_says_so_and_still_writes(tmp_path, capsys):
+    path = tmp_path / "curl.csv"
+    write_shape_csv(path, DL * turning_to_xy(np.full(6, 0.25)))
+    out_csv = tmp_path / "natural.csv"
+    status, out, err = design(capsys, path, "-o", out_csv, "--dl-over-lgb", 0.6, "--json")
+    assert status == 0
+    summary = json.loads(out)
+    assert summary["stable_target"] is False and 0 < summary["error"] < 0.3
+    assert err.count("\n") == 1 and err.strip().endswith(".") and "no rod can hold" in err
+    assert read_shape_csv(out_csv).shape == (8, 2)
+
+
+def test_resample_and_plot(tmp_path, target, capsys):
+    rng = np.random.default_rng(0)
+    irregular = read_shape_csv(target)[::2] + rng.normal(0.0, 1e-4, (10, 2))
+    irregular[0] = ORIGIN
+    path = tmp_path / "measured.csv"
+    write_shape_csv(path, irregular)
+    plot = tmp_path / "design.png"
+    status, _, err = design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", RATIO,
+                            "--resample", 15, "--plot", plot)
+    assert status == 0, err
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert read_shape_csv(tmp_path / "n.csv").shape == (15, 2)
+    status, _, err = design(capsys, path, "-o", tmp_path / "m.csv", "--dl-over-lgb", RATIO)
+    assert status == 2 and "--resample" in err
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--dl-over-lgb", "-1"], "--dl-over-lgb must be positive"),
+        ([], "give --dl-over-lgb"),
+        (["--dl-over-lgb", "0.1", "--youngs-modulus", "1e9"], "not both"),
+        (["--dl-over-lgb", "0.1", "--solver", "nope"], "no solver named 'nope'"),
+        (["--dl-over-lgb", "0.1", "--budget-evals", "0"], "--budget-evals"),
+        (["--dl-over-lgb", "0.1", "--time-limit", "nan"], "--time-limit"),
+        (["--dl-over-lgb", "0.1", "--plot", "no/such/folder/p.png"], "folder does not exist"),
+    ],
+)
+def test_bad_options(tmp_path, target, capsys, options, message):
+    out_csv = tmp_path / "natural.csv"
+    status, out, err = design(capsys, target, "-o", out_csv, *options)
+    assert status == 2 and out == ""
+    assert err.startswith("rodbench design: error: ") and message in err
+    assert err.count("\n") == 1
+    assert not out_csv.exists()
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (None, "no such file"),
+        ("a,b\n1,2\n", "header"),
+        ("x,y\n0,0\n1,0\n", "at least 3 nodes"),
+        ("x,y\n0,0\n1,0\nfoo,1\n", "not two numbers"),
+    ],
+)
+def test_bad_target_files(tmp_path, capsys, content, message):
+    path = tmp_path / "target.csv"
+    if content is not None:
+        path.write_text(content)
+    status, _, err = design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.1)
+    assert status == 2 and message in err and err.count("\n") == 1
+
+
+def test_missing_output_option_is_a_usage_error(target, capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["design", str(target), "--dl-over-lgb", "0.1"])
+    assert exc.value.code == 2

@@ -1,0 +1,144 @@
+"""The report of a small run: every linked figure and table exists; the tables and figures
+compute what they say."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from runner_helpers import make_problems, plugin_solvers
+
+from rodbench import cli
+from rodbench.report import build_report
+from rodbench.report.data import TARGETS, load_results, run_lengths
+from rodbench.report.figures import pareto_front
+from rodbench.report.tables import summary_table
+from rodbench.runner import make_tasks, run_tasks
+
+FIGURE_KINDS = ("speed-error", "ecdf", "anytime")
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _test_solvers():
+    with plugin_solvers():
+        yield
+
+
+@pytest.fixture(scope="module")
+def run_folder(tmp_path_factory) -> Path:
+    directory = tmp_path_factory.mktemp("run")
+    problems = make_problems(4)
+    tasks = make_tasks(problems, ["test-exact", "test-search", "test-raise"], seeds=2)
+    tasks += make_tasks(problems[:1], ["test-hang"], time_limit=0.5)
+    run_tasks(tasks, directory, workers=2, kill_grace=0.3)
+    return directory
+
+
+@pytest.fixture(scope="module")
+def report(run_folder) -> Path:
+    return build_report(run_folder).parent
+
+
+def _links(report: Path) -> set[str]:
+    html = (report / "index.html").read_text()
+    markdown = (report / "report.md").read_text()
+    links = set(re.findall(r'(?:src|href)="([^"#][^"]*)"', html))
+    links |= set(re.findall(r"\]\(([^)]+)\)", markdown))
+    return links
+
+
+def test_every_linked_figure_and_table_exists(report):
+    links = _links(report)
+    assert links, "the report links nothing"
+    for link in links:
+        assert not link.startswith(("/", "http")), f"{link} is not a relative link"
+        assert (report / link).is_file(), f"{link} is missing"
+    figures = {Path(link).stem for link in links if link.startswith("figures/")}
+    for kind in FIGURE_KINDS:
+        assert {f"{kind}-all", f"{kind}-test-a", f"{kind}-test-b"} <= figures
+    assert any(name.startswith("gallery-") for name in figures)
+    for name in figures:
+        assert (report / "figures" / f"{name}.png").stat().st_size > 0
+        assert (report / "figures" / f"{name}.svg").read_text().lstrip().startswith("<?xml")
+    tables = {Path(link).stem for link in links if link.startswith("tables/")}
+    assert {"summary-custom-all", "summary-custom-test-a", "summary-custom-test-b",
+            "stability"} <= tables
+
+
+def test_the_report_has_every_section(report):
+    html = (report / "index.html").read_text()
+    for title in ("Overview", "Error and time per suite and family", "Speed against error",
+                  "ECDFs of run lengths", "Anytime traces", "Stability", "Galleries"):
+        assert f">{title}</h2>" in html
+    assert html.count("<table>") == 4
+    stability = pd.read_csv(report / "tables" / "stability.csv")
+    hang = stability[stability["Solver"] == "test-hang"]
+    assert hang["Timeout"].sum() == 1
+    assert stability.loc[stability["Solver"] == "test-raise", "Error"].sum() == 8
+
+
+def test_summary_tables_mark_the_best_and_test_against_it(report):
+    table = pd.read_csv(report / "tables" / "summary-custom-all.csv")
+    assert table["Solver"].iloc[0] == "test-exact"
+    assert table["Rank-sum p vs best"].iloc[0] == "best"
+    assert table.set_index("Solver").loc["test-raise", "Median error"] == "—"
+    markdown = (report / "report.md").read_text()
+    assert "| test-exact | 8 | **" in markdown
+
+
+def test_summary_table_on_known_scores():
+    rows = []
+    for label, scores in (("a", [1e-10, 2e-10, 3e-10, 4e-10]), ("b", [1e-3, 2e-3, 5e-5, np.inf])):
+        rows += [{"label": label, "score": s, "wall_time_s": 1.0 if label == "a" else 0.1}
+                 for s in scores]
+    table = summary_table(pd.DataFrame(rows), "t", "t")
+    a, b = table.rows
+    assert a[0].text == "a" and a[2].bold and not b[2].bold
+    assert b[4].bold and not a[4].bold
+    success = dict(zip(TARGETS, b[6:10], strict=True))
+    assert success[1e-3].text == "50%" and success[1e-4].text == "25%"
+    assert a[-1].text == "best" and float(b[-1].text) < 0.05
+
+
+def test_pareto_front_and_run_lengths():
+    times = np.array([1.0, 2.0, 0.5, 3.0])
+    errors = np.array([1e-3, 1e-6, 1e-2, 1e-6])
+    assert list(pareto_front(times, errors)) == [2, 0, 1]
+    trace = np.array([[1, 0.1, 1e-1], [10, 0.2, 1e-4], [100, 0.3, 1e-8]])
+    evals, seconds = run_lengths(trace, np.array([1e-2, 1e-4, 1e-9]))
+    assert list(evals) == [10, 10, np.inf] and list(seconds) == [0.2, 0.2, np.inf]
+
+
+def test_load_results_scores_failures_as_infinite(run_folder):
+    frame = load_results(run_folder)
+    failed = frame[frame["status"].isin(["error", "timeout"])]
+    assert np.isinf(failed["score"]).all() and not failed["solved"].any()
+    done = frame[frame["solver"] == "test-exact"]
+    assert done["solved"].all() and (done["score"] < 1e-10).all()
+    natural = json.loads(done["natural"].iloc[0])
+    assert len(natural) == done["n_nodes"].iloc[0] - 2
+
+
+def test_report_command(run_folder, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(cli, "COMMANDS", tuple(dict.fromkeys((*cli.COMMANDS, "report"))))
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert cli.main(["report", str(empty)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "holds no results" in err
+
+    small = tmp_path / "small"
+    small.mkdir()
+    lines = [line for line in (run_folder / "results.jsonl").read_text().splitlines()
+             if json.loads(line)["problem"] == "test-a/p0@0"]
+    (small / "results.jsonl").write_text("\n".join(lines) + "\n")
+    (small / "problems.jsonl").write_text((run_folder / "problems.jsonl").read_text())
+    out = tmp_path / "elsewhere"
+    assert cli.main(["report", str(small), "-o", str(out)]) == 0
+    assert str(out / "index.html") in capsys.readouterr().out
+    assert (out / "report.md").exists() and not (small / "report").exists()
+    assert all((out / link).is_file() for link in _links(out))

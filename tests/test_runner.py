@@ -1,0 +1,300 @@
+"""The runner, its results store and the ``run`` command, on tiny plug-in solvers."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from runner_helpers import make_problems, plugin_solvers
+
+from rodbench import cli
+from rodbench.errors import InputError
+from rodbench.runner import THREAD_ENV, make_tasks, run_tasks, worker_env
+from rodbench.store import COLUMNS, SCHEMA, ResultStore, load_rows, schema_markdown
+
+TESTS = Path(__file__).parent
+ERROR_COLUMNS = ["status", "error", "max_deviation", "natural_error", "design_converged",
+                 "design_stable", "n_evals", "seed"]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _test_solvers():
+    with plugin_solvers():
+        yield
+
+
+def _by_key(directory: Path) -> pd.DataFrame:
+    frame = pd.read_parquet(directory / "results.parquet")
+    return frame.set_index("task_key").sort_index()
+
+
+def _lines(directory: Path) -> list[str]:
+    return (directory / "results.jsonl").read_text().splitlines()
+
+
+def with_commands(*names: str) -> tuple[str, ...]:
+    """``cli.COMMANDS`` with these added where missing."""
+    return tuple(dict.fromkeys((*cli.COMMANDS, *names)))
+
+
+@pytest.fixture(scope="module")
+def quick_tasks():
+    return make_tasks(make_problems(3), ["test-exact", "test-search"], seeds=2)
+
+
+@pytest.fixture(scope="module")
+def local_run(tmp_path_factory, quick_tasks) -> Path:
+    directory = tmp_path_factory.mktemp("local")
+    run_tasks(quick_tasks, directory, workers=2)
+    return directory
+
+
+@pytest.fixture
+def rodbench_cli(monkeypatch):
+    """``rodbench.cli.main`` with ``run`` and ``report``, and the test problems as suite."""
+    monkeypatch.setattr(cli, "COMMANDS", with_commands("run", "report"))
+    from rodbench.commands import run as run_command
+
+    monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(2))
+    return cli.main
+
+
+# -- tasks -----------------------------------------------------------------------------
+def test_task_seeds_and_keys_are_hashes_of_the_coordinates():
+    problems = make_problems(2)
+    a = make_tasks(problems, ["test-search"], seeds=2)
+    b = make_tasks(make_problems(2), ["test-search"], seeds=2, budget_evals=50)
+    assert [t.seed for t in a] == [t.seed for t in b]
+    assert len({t.seed for t in a}) == len(a)
+    assert not {t.key for t in a} & {t.key for t in b}
+    assert [t.key for t in a] == [t.key for t in make_tasks(problems, ["test-search"], seeds=2)]
+    changed = make_tasks(problems, ["test-search"], params={"test-search": {"iterations": 3}})
+    assert changed[0].seed != a[0].seed and changed[0].params["iterations"] == 3
+
+
+def test_bad_task_arguments_are_input_errors():
+    problems = make_problems(1)
+    with pytest.raises(InputError, match="no solver named"):
+        make_tasks(problems, ["no-such-solver"])
+    with pytest.raises(InputError, match="has no parameter"):
+        make_tasks(problems, ["test-search"], params={"test-search": {"bogus": 1}})
+    with pytest.raises(InputError, match="seeds"):
+        make_tasks(problems, ["test-search"], seeds=0)
+
+
+def test_workers_pin_blas_and_numba_threads():
+    env = worker_env()
+    assert all(env[name] == "1" for name in
+               ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                "NUMBA_NUM_THREADS"))
+    assert set(THREAD_ENV) <= set(env)
+
+
+# -- isolation -------------------------------------------------------------------------
+def test_an_erroring_and_a_hanging_solver_are_recorded_and_the_rest_completes(tmp_path):
+    tasks = make_tasks(make_problems(2), ["test-raise", "test-hang", "test-exact"],
+                       time_limit=1.0)
+    tasks += make_tasks(make_problems(1), ["test-crash"])
+    start = time.perf_counter()
+    summary = run_tasks(tasks, tmp_path, workers=2, kill_grace=0.5)
+    assert time.perf_counter() - start < 40
+    assert summary.counts == {"error": 3, "timeout": 2, "done": 2}
+    rows = {(r["problem"], r["solver"]): r for r in load_rows(tmp_path)}
+    assert len(rows) == 7
+    for (_, solver), row in rows.items():
+        if solver == "test-raise":
+            assert row["status"] == "error"
+            assert row["message"] == "RuntimeError: deliberate failure in test-raise"
+        elif solver == "test-crash":
+            assert row["status"] == "error"
+            assert "worker process died (exit code 7" in row["message"]
+        elif solver == "test-hang":
+            assert row["status"] == "timeout" and row["wall_time_s"] >= 1.0
+            assert row["error"] is None and "killed" in row["message"]
+        else:
+            assert row["status"] == "done" and row["error"] < 1e-10
+            assert row["design_converged"] and row["design_stable"]
+    assert "deliberate failure" in (tmp_path / "logs" / "worker-0.log").read_text() + (
+        tmp_path / "logs" / "worker-1.log").read_text()
+
+
+# -- resume ----------------------------------------------------------------------------
+def test_a_run_killed_midway_resumes_without_lost_or_duplicated_rows(tmp_path):
+    script = "import sys, runner_helpers; runner_helpers.slow_run(sys.argv[1])"
+    command = [sys.executable, "-c", script, str(tmp_path)]
+    proc = subprocess.Popen(command, cwd=TESTS, stderr=subprocess.DEVNULL)
+    results = tmp_path / "results.jsonl"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and proc.poll() is None:
+        if results.exists() and len(_lines(tmp_path)) >= 3:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    before = _lines(tmp_path)
+    assert 3 <= len(before) < 12, "the run should have been killed mid-way"
+
+    subprocess.run(command, cwd=TESTS, check=True, stderr=subprocess.DEVNULL)
+    after = _lines(tmp_path)
+    keys = [json.loads(line)["task_key"] for line in after]
+    assert len(after) == 12 and len(set(keys)) == 12
+    assert after[: len(before)] == before
+    assert len(pd.read_parquet(tmp_path / "results.parquet")) == 12
+
+
+def test_rerun_skips_done_tasks_and_force_reruns_them(tmp_path, quick_tasks):
+    first = run_tasks(quick_tasks[:4], tmp_path, workers=2)
+    assert first.n_run == 4
+    lines = _lines(tmp_path)
+    again = run_tasks(quick_tasks[:4], tmp_path, workers=2)
+    assert again.n_run == 0 and again.n_skipped == 4 and _lines(tmp_path) == lines
+    forced = run_tasks(quick_tasks[:2], tmp_path, workers=2, force=True)
+    assert forced.n_run == 2
+    rows = load_rows(tmp_path)
+    assert len(rows) == 4 and len(_lines(tmp_path)) == 4
+    assert sorted(r["run_id"] for r in rows) == sorted([first.run_id] * 2 + [forced.run_id] * 2)
+
+
+def test_a_partial_last_line_is_cut_and_the_run_goes_on(tmp_path, local_run, quick_tasks):
+    lines = _lines(local_run)
+    (tmp_path / "results.jsonl").write_text("\n".join(lines[:2]) + "\n" + lines[2][:40])
+    assert len(load_rows(tmp_path)) == 2
+    summary = run_tasks(quick_tasks, tmp_path, workers=2)
+    assert summary.n_skipped == 2 and summary.n_run == len(quick_tasks) - 2
+    assert _lines(tmp_path)[:2] == lines[:2]
+    assert len({json.loads(line)["task_key"] for line in _lines(tmp_path)}) == len(quick_tasks)
+
+
+def test_a_second_run_on_the_same_folder_is_refused(tmp_path, quick_tasks):
+    with ResultStore(tmp_path), pytest.raises(InputError, match="another rodbench run"):
+        run_tasks(quick_tasks[:1], tmp_path)
+
+
+# -- reproducibility and executors -----------------------------------------------------
+def test_two_runs_give_the_same_error_columns(tmp_path, local_run, quick_tasks):
+    run_tasks(quick_tasks, tmp_path, workers=1)
+    pd.testing.assert_frame_equal(_by_key(tmp_path)[ERROR_COLUMNS],
+                                  _by_key(local_run)[ERROR_COLUMNS])
+
+
+def test_the_dask_executor_gives_the_same_rows_as_the_local_pool(tmp_path, local_run,
+                                                                 quick_tasks):
+    summary = run_tasks(quick_tasks, tmp_path, workers=2, executor="dask")
+    assert summary.counts == {"done": len(quick_tasks)}
+    dask, local = _by_key(tmp_path), _by_key(local_run)
+    assert list(dask.index) == list(local.index)
+    pd.testing.assert_frame_equal(dask[ERROR_COLUMNS], local[ERROR_COLUMNS])
+
+
+# -- schema ----------------------------------------------------------------------------
+def test_the_files_have_the_documented_schema(local_run):
+    assert len(set(COLUMNS)) == len(COLUMNS) and all(c.description for c in SCHEMA)
+    assert {"run_id", "task_key", "solver", "solver_params", "problem", "family", "instance",
+            "seed", "n_nodes", "dl_over_lgb", "status", "message", "error", "max_deviation",
+            "natural_error", "clean_error", "stable_target", "design_converged",
+            "design_stable", "n_evals", "wall_time_s", "trace", "rodbench_version",
+            "versions", "machine"} <= set(COLUMNS)
+    for line in _lines(local_run):
+        assert tuple(json.loads(line)) == COLUMNS
+    assert tuple(pd.read_parquet(local_run / "results.parquet").columns) == COLUMNS
+    assert tuple(pd.read_csv(local_run / "results.csv").columns) == COLUMNS
+    assert all(f"`{name}`" in schema_markdown() for name in COLUMNS)
+    row = load_rows(local_run)[0]
+    trace = json.loads(row["trace"])
+    assert trace and all(len(point) == 3 for point in trace)
+    assert trace[-1][2] == pytest.approx(row["error"])
+    assert len(json.loads(row["natural"])) == row["n_nodes"] - 2
+    assert "numpy" in json.loads(row["versions"])
+
+
+# -- the run command -------------------------------------------------------------------
+def test_run_command_writes_results_and_says_where(tmp_path, rodbench_cli, capsys):
+    out = tmp_path / "run"
+    argv = ["run", "--solvers", "test-exact,test-search", "--seeds", "1", "--out", str(out),
+            "--set", "test-search.iterations=3", "--time-limit", "20"]
+    assert rodbench_cli(argv) == 0
+    printed = capsys.readouterr().out
+    assert str(out / "results.parquet") in printed and "rodbench report" in printed
+    rows = load_rows(out)
+    assert len(rows) == 4
+    assert {json.loads(r["solver_params"])["iterations"] for r in rows
+            if r["solver"] == "test-search"} == {3}
+    assert rodbench_cli([*argv, "--quiet"]) == 0
+    assert capsys.readouterr().out == "" and len(_lines(out)) == 4
+
+
+def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
+        tmp_path, rodbench_cli, monkeypatch, capsys):
+    from rodbench.commands import run as run_command
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(run_command, "DEFAULT_SOLVERS", ("test-exact",))
+    monkeypatch.setattr(run_command, "DEFAULT_SEEDS", 1)
+    monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(1))
+    assert rodbench_cli(["run"]) == 0
+    printed = capsys.readouterr().out
+    folder = Path("results") / run_command.DEFAULT_SUITE
+    assert str(folder / "results.parquet") in printed
+    assert f"report: {folder / 'report' / 'index.html'}" in printed
+    assert (folder / "report" / "index.html").exists()
+
+
+@pytest.fixture(scope="module")
+def cli_folder(tmp_path_factory) -> Path:
+    """A run folder that the bad-input tests must leave as it is."""
+    directory = tmp_path_factory.mktemp("cli")
+    tasks = make_tasks(make_problems(2), ["test-exact", "test-search"], suite="smoke")
+    run_tasks(tasks, directory, workers=2)
+    return directory
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--solvers", "no-such-solver"], "no solver named no-such-solver"),
+    (["--set", "test-search:iterations=3"], "is not of the form SOLVER.PARAM=VALUE"),
+    (["--set", "test-search.bogus=3"], "has no parameter 'bogus'"),
+    (["--set", "test-search.iterations=many"], "must be of type int"),
+    (["--set", "test-exact.x=1", "--solvers", "test-search"], "not among the solvers run"),
+    (["--scheduler", "tcp://localhost:1"], "--scheduler needs --executor dask"),
+    (["--seeds", "0"], "--seeds must be at least 1"),
+])
+def test_bad_input_is_one_sentence_and_keeps_the_rows(cli_folder, rodbench_cli, capsys, argv,
+                                                      message):
+    lines = _lines(cli_folder)
+    argv = ["run", "--solvers", "test-exact,test-search", "--out", str(cli_folder), *argv]
+    assert rodbench_cli(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and message in err
+    assert _lines(cli_folder) == lines
+
+
+def test_an_unwritable_out_folder_is_one_sentence(tmp_path, rodbench_cli, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    argv = ["run", "--solvers", "test-exact", "--seeds", "1", "--out", str(blocker / "run")]
+    assert rodbench_cli(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "cannot write to" in err
+
+
+def test_an_unknown_suite_is_one_sentence(monkeypatch, capsys):
+    pytest.importorskip("rodbench.suites")
+    monkeypatch.setattr(cli, "COMMANDS", with_commands("run"))
+    assert cli.main(["run", "--suite", "no-such-suite", "--solvers", "test-exact"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "no-such-suite" in err
+
+
+def test_plugins_named_in_the_environment_are_imported(monkeypatch):
+    from rodbench.runner import PLUGINS_ENV, import_plugins
+
+    monkeypatch.setenv(PLUGINS_ENV, "runner_plugins, json")
+    import_plugins()
+    monkeypatch.setenv(PLUGINS_ENV, "no_such_plugin_module")
+    with pytest.raises(InputError, match="no_such_plugin_module"):
+        import_plugins()
