@@ -5,7 +5,7 @@ A solver is a small class with a ``name``, a ``family`` of method, the optional 
 receives the problem, the counted :class:`~rodbench.objective.Objective` and a seeded
 ``numpy.random.Generator``, and returns natural turning angles. Solvers register with the
 :func:`register` decorator (a duplicate name is an error) or, from other installed packages,
-through the entry-point group ``rodbench.solvers``.
+through the entry-point group ``rodbench.solvers``; :meth:`Registry.unregister` removes one.
 """
 
 from __future__ import annotations
@@ -96,6 +96,28 @@ class Registry(Mapping[str, type[Solver]]):
         if cls.name in self._solvers and self._solvers[cls.name] is not cls:
             raise ValueError(f"a solver named {cls.name!r} is already registered")
         self._solvers[cls.name] = cls
+        return cls
+
+    def unregister(self, name: str) -> type[Solver]:
+        """Remove a registered solver, e.g. one a test registered for the duration of a block.
+
+        Parameters
+        ----------
+        name : str
+            Registry name of the solver.
+
+        Returns
+        -------
+        type of Solver
+            The class that was registered under ``name``.
+
+        Raises
+        ------
+        KeyError
+            When no solver of that name is registered.
+        """
+        cls = self[name]
+        del self._solvers[name]
         return cls
 
     def _load(self) -> None:

@@ -30,7 +30,7 @@ def plugin_solvers() -> Iterator[None]:
         yield
     finally:
         for cls in plugins.SOLVERS:
-            registry._solvers.pop(cls.name, None)
+            registry.unregister(cls.name)
 
 
 def make_problems(count: int, seed: int = 0) -> list[Problem]:

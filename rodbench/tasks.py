@@ -1,0 +1,187 @@
+"""Benchmark tasks: one (problem, solver with its parameters, repeat) under one budget.
+
+A task's seed and its key are sha256 hashes of those coordinates (the key also covers the
+budgets), so a task is the same task in every run; the runner uses the key to skip the tasks
+already in a run folder.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from rodbench.errors import InputError
+from rodbench.problem import Problem
+from rodbench.solver import registry
+from rodbench.store import dumps, problem_id
+
+DEFAULT_TIME_LIMIT_S = 600.0
+"""Time limit of a task when none is given."""
+
+
+def _digest(value: Any) -> str:
+    return hashlib.sha256(dumps(value).encode()).hexdigest()
+
+
+@dataclass(frozen=True, eq=False)
+class Task:
+    """One (problem, solver with its parameters, repeat) under one budget.
+
+    Attributes
+    ----------
+    problem : Problem
+    solver : str
+        Registered solver name.
+    params : dict
+        The solver's hyperparameters, defaults included.
+    repeat : int
+        Repeat index; the task seed is derived from it.
+    budget_evals : int or None
+        Evaluation budget.
+    time_limit : float
+        Time limit in seconds, enforced by the objective and, past a grace period, by a kill.
+    suite : str
+        Suite the task was run under (recorded, not part of the key).
+    """
+
+    problem: Problem
+    solver: str
+    params: Mapping[str, Any]
+    repeat: int
+    budget_evals: int | None
+    time_limit: float
+    suite: str = "custom"
+
+    @property
+    def coordinates(self) -> dict[str, Any]:
+        """What the task seed is hashed from: problem id, solver, parameters, repeat."""
+        return {
+            "problem": problem_id(self.problem),
+            "solver": self.solver,
+            "params": dict(self.params),
+            "repeat": self.repeat,
+        }
+
+    @functools.cached_property
+    def seed(self) -> int:
+        """32-bit seed from the sha256 of the coordinates."""
+        return int(_digest(self.coordinates)[:8], 16)
+
+    @functools.cached_property
+    def key(self) -> str:
+        """Hash of the coordinates and the budgets: the task's identity in a run folder."""
+        budgets = {"budget_evals": self.budget_evals, "time_limit_s": self.time_limit}
+        return _digest({**self.coordinates, **budgets})[:20]
+
+    def fields(self) -> dict[str, Any]:
+        """The row columns that the task alone decides."""
+        p = self.problem
+        return {
+            "task_key": self.key,
+            "suite": self.suite,
+            "problem": problem_id(p),
+            "family": p.family,
+            "instance": p.instance,
+            "problem_seed": p.seed,
+            "solver": self.solver,
+            "solver_params": dumps(self.params),
+            "repeat": self.repeat,
+            "seed": self.seed,
+            "budget_evals": self.budget_evals,
+            "time_limit_s": self.time_limit,
+            "n_nodes": p.n_nodes,
+            "dl_over_lgb": p.dl_over_lgb,
+            "stable_target": p.feasible,
+        }
+
+    def payload(self) -> dict[str, Any]:
+        """What a worker needs to run the task."""
+        return {
+            "problem": self.problem,
+            "solver": self.solver,
+            "solver_module": registry[self.solver].__module__,
+            "params": dict(self.params),
+            "seed": self.seed,
+            "budget_evals": self.budget_evals,
+            "time_limit": self.time_limit,
+        }
+
+
+def resolve_params(solver: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """A solver's hyperparameters with ``overrides`` applied, checked against the registry.
+
+    Raises
+    ------
+    InputError
+        For an unknown solver, one defined in ``__main__``, one whose requirements are
+        missing, or an unknown parameter.
+    """
+    try:
+        cls = registry[solver]
+    except KeyError as exc:
+        raise InputError(exc.args[0]) from None
+    if cls.__module__ == "__main__":
+        raise InputError(
+            f"solver {solver!r} is defined in __main__, which worker processes cannot import; "
+            "define it in a module"
+        )
+    if not cls.available():
+        raise InputError(f"solver {solver!r} needs {', '.join(cls.requires)}, not all installed")
+    unknown = sorted(set(overrides or {}) - set(cls.parameters))
+    if unknown:
+        known = ", ".join(sorted(cls.parameters)) or "none"
+        raise InputError(
+            f"solver {solver!r} has no parameter {', '.join(unknown)} (it has: {known})"
+        )
+    return {**cls.parameters, **(overrides or {})}
+
+
+def make_tasks(
+    problems: Sequence[Problem],
+    solvers: Sequence[str],
+    *,
+    params: Mapping[str, Mapping[str, Any]] | None = None,
+    seeds: int = 1,
+    budget_evals: int | None = None,
+    time_limit: float | None = None,
+    suite: str = "custom",
+) -> list[Task]:
+    """Every (problem, solver, repeat) task, problem by problem.
+
+    Parameters
+    ----------
+    problems : sequence of Problem
+    solvers : sequence of str
+        Registered solver names.
+    params : mapping, optional
+        Solver name -> hyperparameter overrides.
+    seeds : int
+        Repeats per (problem, solver); each repeat has its own derived seed.
+    budget_evals : int, optional
+        Evaluation budget of each task.
+    time_limit : float, optional
+        Time limit of each task in seconds (default :data:`DEFAULT_TIME_LIMIT_S`).
+    suite : str
+        Suite name recorded with the rows.
+    """
+    if seeds < 1:
+        raise InputError(f"--seeds must be at least 1, got {seeds}")
+    if budget_evals is not None and budget_evals < 1:
+        raise InputError(f"--budget-evals must be at least 1, got {budget_evals}")
+    limit = DEFAULT_TIME_LIMIT_S if time_limit is None else float(time_limit)
+    if not 0 < limit < float("inf"):
+        raise InputError(f"--time-limit must be positive and finite, got {time_limit}")
+    params = params or {}
+    stray = sorted(set(params) - set(solvers))
+    if stray:
+        raise InputError(f"parameters are set for {', '.join(stray)}, which is not run")
+    resolved = {name: resolve_params(name, params.get(name)) for name in solvers}
+    return [
+        Task(problem, name, resolved[name], repeat, budget_evals, limit, suite)
+        for problem in problems
+        for name in dict.fromkeys(solvers)
+        for repeat in range(seeds)
+    ]
