@@ -78,7 +78,9 @@ def xy_to_turning(xy: np.ndarray) -> tuple[float, np.ndarray, float]:
     xy = np.asarray(xy, dtype=float)
     d = np.diff(xy, axis=0)
     theta = np.arctan2(d[:, 1], d[:, 0])
-    turning = np.angle(np.exp(1j * np.diff(theta)))
+    turning = np.diff(theta)
+    turning[turning > math.pi] -= 2.0 * math.pi
+    turning[turning <= -math.pi] += 2.0 * math.pi
     return float(theta[0]), turning, float(edge_lengths(xy).mean())
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench import _static_kernels as kernels
-from rodbench.geometry import check_shape, edge_angles, xy_to_turning
+from rodbench.geometry import check_shape, xy_to_turning
 from rodbench.parameters import gravity_weight
 from rodbench.statics import STABLE_TOL
 
@@ -58,17 +58,10 @@ def natural_from_turning(
     theta0 : float
         Clamp angle.
     """
-    turning = np.asarray(turning, dtype=float)
-    gamma = gravity_weight(dl_over_lgb)
-    theta = edge_angles(turning, theta0)
-    n_edges = theta.size
-    weight_beyond = (n_edges - 1 - np.arange(n_edges)) + 0.5
-    moment = -gamma * np.cumsum((weight_beyond * np.cos(theta))[::-1])[::-1]
-    kappa = 2.0 * np.tan(0.5 * turning)
-    kappabar = kappa - moment[1:] / (1.0 + 0.25 * kappa**2)
-    natural = 2.0 * np.arctan(0.5 * kappabar)
-    residual, pivot = kernels.equilibrium_check(
-        np.ascontiguousarray(theta), np.ascontiguousarray(kappabar), gamma
+    turning = np.ascontiguousarray(turning, dtype=float)
+    natural = np.empty_like(turning)
+    residual, pivot = kernels.closed_form_inverse(
+        turning, float(theta0), gravity_weight(dl_over_lgb), natural
     )
     return InverseResult(natural, bool(pivot > STABLE_TOL), float(pivot), float(residual))
 

@@ -8,6 +8,7 @@ reported error of a candidate natural shape (paper eq. 7 and physics notes secti
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -102,12 +103,12 @@ class Problem:
     def n_nodes(self) -> int:
         return self.target.shape[0]
 
-    @property
+    @cached_property
     def theta0(self) -> float:
         """Orientation of the clamped first edge."""
         return float(np.arctan2(*(self.target[1] - self.target[0])[::-1]))
 
-    @property
+    @cached_property
     def target_turning(self) -> np.ndarray:
         """Turning angles of the target, shape (N-2,)."""
         return xy_to_turning(self.target)[1]

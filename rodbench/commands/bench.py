@@ -1,4 +1,4 @@
-"""``rodbench bench``: speed (``forward``) and robustness (``stability``) benchmarks."""
+"""``rodbench bench``: speed (``forward``, ``solvers``) and robustness (``stability``)."""
 
 from __future__ import annotations
 
@@ -45,6 +45,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(s)
     s.set_defaults(func=_run_stability)
 
+    v = benches.add_parser(
+        "solvers",
+        help="time statics, gauss-newton and bottom-up on the paper's tendril",
+        description="Wall time and error of the fast solvers on the tendril of paper Fig. 9 "
+        "(N = 101, dl/L_gb = 0.0418), clean and with noise of 1e-3 L, on one thread.",
+    )
+    v.add_argument("--repeats", type=int, default=5, metavar="R",
+                   help="repeats of bottom-up (the fast solvers get 21); median reported")
+    _common(v)
+    v.set_defaults(func=_run_solvers)
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
@@ -74,6 +85,15 @@ def _run_stability(args: argparse.Namespace) -> int:
 
     data = run_stability(_positive_int("--samples", args.samples), seed=args.seed,
                          quick=args.quick, out=args.out)
+    print(data["markdown"])
+    print(f"\nwrote {', '.join(data['files'])}")
+    return 0
+
+
+def _run_solvers(args: argparse.Namespace) -> int:
+    from rodbench.bench.solvers import run_solvers
+
+    data = run_solvers(_positive_int("--repeats", args.repeats), quick=args.quick, out=args.out)
     print(data["markdown"])
     print(f"\nwrote {', '.join(data['files'])}")
     return 0
