@@ -69,6 +69,14 @@ _PAPER = (
     *_all("tendril-sweep"),
 )
 
+_REFERENCE = (
+    *_PAPER,
+    *(("hard", name, 0) for name in ("soft-1", "long-301", "stiff", "bistable", "branch-semicircles")),
+    *(("noisy", name, 0) for name in ("smooth-1e-4", "smooth-1e-3", "smooth-3e-3",
+                                       "smooth-irregular")),
+    ("infeasible", "upright-3", 0),
+)
+
 SUITES: dict[str, Suite] = {
     suite.name: suite
     for suite in (
@@ -78,6 +86,8 @@ SUITES: dict[str, Suite] = {
         Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
               _all("hard")),
         Suite("noisy", 1, "noisy and resampled measured targets", _all("noisy")),
+        Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
+              "of hard, noisy and infeasible instances", _REFERENCE),
         Suite("full", 1, "every instance of every family, seed 0",
               tuple(m for family in FAMILIES for m in _all(family))),
     )
