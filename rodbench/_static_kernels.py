@@ -36,6 +36,11 @@ ROUNDOFF_STEP = 1e-13
 ROUNDOFF_TOL = 1e-8
 """Largest relative residual accepted when the Newton step is at round-off level."""
 
+STABLE_PIVOT = 1e-11
+"""Smallest LDL^T pivot, relative to the largest Hessian diagonal, counted as positive."""
+MAX_ESCAPES = 8
+"""Saddle escapes of one non-strict Newton solve."""
+
 N_WORK = 10
 """Rows of the work array: gradient, diagonal, off-diagonal, pivots, step, trial angles,
 sin and cos of the current angles, sin and cos of the trial angles."""
@@ -137,6 +142,45 @@ def ldlt_solve(off, piv, rhs, out):
 
 
 @njit(cache=True)
+def escape_saddle(theta, kappabar, gamma, w, e0, work):
+    """Step from a saddle along a direction of negative curvature; True if the energy fell.
+
+    With the factorisation ``H = L D L^T`` of :func:`ldlt_factor` in the work array and
+    ``D_k < 0`` its most negative pivot, ``d`` solving ``L^T d = e_k`` has
+    ``d^T H d = D_k < 0``. The step ``alpha d`` (sign chosen downhill, ``alpha`` halved
+    from 0.5 rad of largest angle change) is taken once it lowers the energy.
+    """
+    m = theta.size - 1
+    grad, _, off, piv, step = work_views(work, m)
+    trial = work[5]
+    k = 0
+    for i in range(m):
+        if piv[i] < piv[k]:
+            k = i
+    for i in range(m):
+        step[i] = 0.0
+    step[k] = 1.0
+    for i in range(k - 1, -1, -1):
+        step[i] = -off[i] / piv[i] * step[i + 1]
+    smax = 0.0
+    slope = 0.0
+    for i in range(m):
+        smax = max(smax, abs(step[i]))
+        slope += grad[i] * step[i]
+    sign = -1.0 if slope > 0.0 else 1.0
+    alpha = 0.5 / smax
+    trial[0] = theta[0]
+    for _ in range(40):
+        for i in range(m):
+            trial[i + 1] = theta[i + 1] + sign * alpha * step[i]
+        if energy(trial, kappabar, gamma, w, work[8], work[9]) < e0:
+            theta[:] = trial
+            return True
+        alpha *= 0.5
+    return False
+
+
+@njit(cache=True)
 def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     """Minimise the energy from ``theta`` (updated in place) by damped Newton.
 
@@ -147,6 +191,10 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     positive definite ends the solve as not converged instead: the path then stays in the
     basin of the stable branch it started on, which is how the continuation keeps to the
     branch that grows out of the natural shape.
+
+    Without ``strict``, an equilibrium that is a saddle (a rod balanced upright, say) is left
+    along a direction of negative curvature (:func:`escape_saddle`) and the descent goes on,
+    at most ``MAX_ESCAPES`` times.
 
     Converged when ``max|g| <= tol * (1 + max|tau| + gamma W_0)``, a residual relative to the
     largest moment in the rod, or, where round-off keeps the residual above ``tol`` (turning
@@ -163,6 +211,7 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     e0 = energy(theta, kappabar, gamma, w, sin_t, cos_t)
     slack = 1e-13 * (1.0 + abs(e0) + gamma * w[0] * theta.size)
     residual = math.inf
+    escapes = 0
     for it in range(max_iter + 1):
         tau_max = gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off)
         gmax = 0.0
@@ -172,7 +221,14 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
             dmax = max(dmax, abs(diag[i]))
         residual = gmax / (1.0 + tau_max + gamma * w[0])
         if residual <= tol:
-            return True, it, residual, ldlt_factor(diag, off, 0.0, piv) / max(dmax, 1e-300)
+            pivot = ldlt_factor(diag, off, 0.0, piv) / max(dmax, 1e-300)
+            if strict or pivot > STABLE_PIVOT or escapes == MAX_ESCAPES or it == max_iter:
+                return True, it, residual, pivot
+            escapes += 1
+            if not escape_saddle(theta, kappabar, gamma, w, e0, work):
+                return True, it, residual, pivot
+            e0 = energy(theta, kappabar, gamma, w, sin_t, cos_t)
+            continue
         if it == max_iter:
             break
         shift = 0.0

@@ -27,7 +27,7 @@ TOL = 1e-11
 """Default convergence tolerance: largest gradient over the largest moment in the rod."""
 MAX_ITER = 100
 """Default Newton iteration limit per load level."""
-STABLE_TOL = 1e-11
+STABLE_TOL = kernels.STABLE_PIVOT
 """Smallest LDL^T pivot, relative to the largest Hessian diagonal, counted as positive."""
 
 

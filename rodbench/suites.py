@@ -71,7 +71,8 @@ _PAPER = (
 
 _REFERENCE = (
     *_PAPER,
-    *(("hard", name, 0) for name in ("soft-1", "long-301", "stiff", "bistable", "branch-semicircles")),
+    *(("hard", name, 0)
+      for name in ("soft-1", "long-301", "stiff", "bistable", "branch-semicircles")),
     *(("noisy", name, 0) for name in ("smooth-1e-4", "smooth-1e-3", "smooth-3e-3",
                                        "smooth-irregular")),
     ("infeasible", "upright-3", 0),

@@ -187,3 +187,15 @@ def test_batch_equals_one_by_one():
 def test_bad_inputs_raise_input_error(natural, ratio, message):
     with pytest.raises(rodbench.InputError, match=message):
         rodbench.solve_static(natural, ratio)
+
+
+def test_upright_rod_buckles_past_the_critical_length_and_stands_below_it():
+    # An upright column buckles under its own weight beyond about 2.5 L_gb (Greenhill). The
+    # straight state stays an equilibrium by symmetry; past the critical length it is a
+    # saddle, and the solver must leave it for a stable, bent shape.
+    short = rodbench.solve_static(np.zeros(29), 0.05, np.pi / 2)  # 1.5 L_gb
+    assert short.ok
+    np.testing.assert_allclose(short.turning, 0.0, atol=1e-12)
+    long = rodbench.solve_static(np.zeros(29), 0.1, np.pi / 2)  # 3 L_gb
+    assert long.ok
+    assert abs(long.xy[-1, 0]) > 5.0
