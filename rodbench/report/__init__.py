@@ -44,7 +44,9 @@ _SCORING = (
     "Error is paper eq. (7) between the forward solve of a solver's design and the target. A "
     "task that failed (error or timeout), or whose design is not a converged, stable "
     "equilibrium, counts as an infinite error. Success at a target means such a valid design "
-    f"with an error at most the target ({', '.join(f'{t:g}' for t in TARGETS)})."
+    f"with an error at most the target ({', '.join(f'{t:g}' for t in TARGETS)}). For noisy "
+    "targets a second table scores the same designs against the clean target, the shape the "
+    "measurement was taken of."
 )
 
 
@@ -83,10 +85,13 @@ def _tables(frame: pd.DataFrame) -> Section:
     section = Section("Error and time per suite and family", [_SCORING])
     for suite, rows in frame.groupby("suite", sort=True):
         for stem, title, scope in _scopes(rows):
-            section.blocks.append(
-                summary_table(scope, f"summary-{slug(str(suite))}-{stem}",
-                              f"Suite {suite}, {title}")
-            )
+            name = f"summary-{slug(str(suite))}-{stem}"
+            section.blocks.append(summary_table(scope, name, f"Suite {suite}, {title}"))
+            if scope["clean_error"].notna().all():
+                section.blocks.append(summary_table(
+                    scope.assign(score=scope["clean_score"]), f"{name}-clean",
+                    f"Suite {suite}, {title}, against the clean target",
+                ))
     return section
 
 

@@ -45,7 +45,8 @@ def load_results(directory: str | os.PathLike) -> pd.DataFrame:
     """The results of a run folder with the report's columns added.
 
     Added columns: ``label`` (see :func:`solver_labels`), ``solved`` and ``score`` (see the
-    module docstring), ``failed`` (status error or timeout).
+    module docstring), ``clean_score`` (the same for ``clean_error``; NaN without a clean
+    target), ``failed`` (status error or timeout).
 
     Raises
     ------
@@ -61,10 +62,12 @@ def load_results(directory: str | os.PathLike) -> pd.DataFrame:
     stable = frame["design_stable"].fillna(False).to_numpy(dtype=bool)
     solved = returned & converged & stable
     error = frame["error"].to_numpy(dtype=float, na_value=np.nan)
+    clean_error = frame["clean_error"].to_numpy(dtype=float, na_value=np.nan)
     return frame.assign(
         label=solver_labels(frame),
         solved=solved,
         score=np.where(solved, error, np.inf),
+        clean_score=np.where(solved | np.isnan(clean_error), clean_error, np.inf),
         failed=frame["status"].isin(["error", "timeout"]).to_numpy(),
     )
 
