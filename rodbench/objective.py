@@ -8,10 +8,14 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from rodbench.der import STABLE_TOL as DER_STABLE_TOL
+from rodbench.der import simulate_der
 from rodbench.equilibrium import Equilibrium
 from rodbench.metrics import error_eq7
 from rodbench.problem import Problem
@@ -48,6 +52,21 @@ class Objective:
         :class:`BudgetExhausted` without running.
     time_limit : float, optional
         Wall-time budget in seconds, checked before each call.
+    model : {"static", "der"}, default "static"
+        Forward model of every evaluation: rodbench's inextensible static solver
+        (:func:`~rodbench.statics.solve_static`), or the paper's dynamic DER model
+        (:func:`~rodbench.der.simulate_der`: extensible, relaxed until the free end is slower
+        than a threshold), as in the paper's own searches. Only the objective changes; the
+        reported error (:meth:`Problem.score`) always uses the static model.
+    der_options : dict, optional
+        Keyword arguments of :func:`~rodbench.der.simulate_der` for the DER model
+        (``radius_over_dl``, default 0.1, the paper's 1 mm / 1 cm; ``tip_speed_tol``...);
+        unused by the static model. With the DER model a relaxation counts as converged when
+        it stopped by the paper's rule (the free end slower than the threshold, its assumption
+        4) and as stable when the potential's Hessian is positive definite there; the extra
+        static force check of ``simulate_der`` (residual at most 1e-3 of the rod's weight) is
+        not applied: short sub-rods of stiff rods come to rest at the right shape (within
+        about 1e-7 dl) without meeting it, and penalising them steers searches to wrong angles.
 
     Notes
     -----
@@ -58,9 +77,17 @@ class Objective:
     """
 
     def __init__(
-        self, problem: Problem, budget_evals: int | None = None, time_limit: float | None = None
+        self,
+        problem: Problem,
+        budget_evals: int | None = None,
+        time_limit: float | None = None,
+        *,
+        model: str = "static",
+        der_options: Mapping[str, Any] | None = None,
     ) -> None:
         self.problem = problem
+        self.model = model
+        self._solve, self._solve_batch = _forward_model(model, dict(der_options or {}))
         self.budget_evals = budget_evals
         self.time_limit = time_limit
         self.n_evals = 0
@@ -109,7 +136,7 @@ class Objective:
         """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""
         natural = np.asarray(natural_turning, dtype=float)
         self._charge(1, self.problem.n_nodes)
-        eq = solve_static(natural, self.problem.dl_over_lgb, self.problem.theta0)
+        eq = self._solve(natural, self.problem.dl_over_lgb, self.problem.theta0)
         self._record(np.array([self._value(eq)]), natural[None, :])
         return eq
 
@@ -121,7 +148,7 @@ class Objective:
         """Values of P candidates, shape (P,), solved in one parallel batch (counts P)."""
         naturals = np.atleast_2d(np.asarray(natural_turning, dtype=float))
         self._charge(naturals.shape[0], self.problem.n_nodes)
-        eqs = solve_static_batch(naturals, self.problem.dl_over_lgb, self.problem.theta0)
+        eqs = self._solve_batch(naturals, self.problem.dl_over_lgb, self.problem.theta0)
         values = np.array([self._value(eq) for eq in eqs])
         self._record(values, naturals)
         return values
@@ -148,6 +175,33 @@ class Objective:
             raise ValueError(f"sub-rod from edge {first_edge} needs {tail.shape[0] - 2} angles")
         self._charge(1, tail.shape[0])
         d = tail[1] - tail[0]
-        eq = solve_static(natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
+        eq = self._solve(natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
         error = error_eq7(eq.xy + tail[0], tail)
         return error if eq.ok else error + PENALTY
+
+
+# -- forward models -----------------------------------------------------------------------
+Forward = Callable[[np.ndarray, float, float], Equilibrium]
+ForwardBatch = Callable[[np.ndarray, float, float], list[Equilibrium]]
+FORWARD_MODELS = ("static", "der")
+"""Names accepted by the ``model`` keyword of :class:`Objective`."""
+
+
+def _forward_model(model: str, der_options: dict[str, Any]) -> tuple[Forward, ForwardBatch]:
+    """Single and batch forward solves ``(natural, dl_over_lgb, theta0)`` of ``model``."""
+    if model == "static":
+        return solve_static, solve_static_batch
+    if model == "der":
+
+        def der(natural: np.ndarray, dl_over_lgb: float, theta0: float) -> Equilibrium:
+            eq = simulate_der(natural, dl_over_lgb, theta0, **der_options)
+            info = eq.info
+            eq.converged = not info["step_failed"] and info["tip_speed"] < info["tip_speed_tol"]
+            eq.stable = eq.converged and info["smallest_pivot"] > DER_STABLE_TOL
+            return eq
+
+        def der_batch(naturals: np.ndarray, dl_over_lgb: float, theta0: float) -> list:
+            return [der(natural, dl_over_lgb, theta0) for natural in naturals]
+
+        return der, der_batch
+    raise ValueError(f"forward model must be one of {', '.join(FORWARD_MODELS)}, got {model!r}")

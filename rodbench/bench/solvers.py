@@ -19,7 +19,7 @@ from rodbench.suites import get_problem
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")
-FAST_REPEATS = 21
+FAST_REPEATS = 11
 """Repeats of the solvers that take milliseconds; bottom-up (seconds) gets ``repeats``."""
 
 

@@ -51,8 +51,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Wall time and error of the fast solvers on the tendril of paper Fig. 9 "
         "(N = 101, dl/L_gb = 0.0418), clean and with noise of 1e-3 L, on one thread.",
     )
-    v.add_argument("--repeats", type=int, default=5, metavar="R",
-                   help="repeats of bottom-up (the fast solvers get 21); median reported")
+    v.add_argument("--repeats", type=int, default=3, metavar="R",
+                   help="repeats of bottom-up (the fast solvers get 11); median reported")
     _common(v)
     v.set_defaults(func=_run_solvers)
 
