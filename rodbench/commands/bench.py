@@ -70,14 +70,19 @@ def _positive_int(name: str, value: int) -> int:
     return value
 
 
+def _report(data: dict) -> int:
+    """Print a benchmark's tables and where they were written."""
+    print(data["markdown"])
+    print(f"\nwrote {', '.join(data['files'])}")
+    return 0
+
+
 def _run_forward(args: argparse.Namespace) -> int:
     from rodbench.bench.forward import run_forward
 
     data = run_forward(_positive_int("--repeats", args.repeats), quick=args.quick,
                        peers=args.peers, out=args.out)
-    print(data["markdown"])
-    print(f"\nwrote {', '.join(data['files'])}")
-    return 0
+    return _report(data)
 
 
 def _run_stability(args: argparse.Namespace) -> int:
@@ -85,15 +90,11 @@ def _run_stability(args: argparse.Namespace) -> int:
 
     data = run_stability(_positive_int("--samples", args.samples), seed=args.seed,
                          quick=args.quick, out=args.out)
-    print(data["markdown"])
-    print(f"\nwrote {', '.join(data['files'])}")
-    return 0
+    return _report(data)
 
 
 def _run_solvers(args: argparse.Namespace) -> int:
     from rodbench.bench.solvers import run_solvers
 
     data = run_solvers(_positive_int("--repeats", args.repeats), quick=args.quick, out=args.out)
-    print(data["markdown"])
-    print(f"\nwrote {', '.join(data['files'])}")
-    return 0
+    return _report(data)
