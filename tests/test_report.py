@@ -142,3 +142,36 @@ def test_report_command(run_folder, tmp_path, monkeypatch, capsys):
     assert str(out / "index.html") in capsys.readouterr().out
     assert (out / "report.md").exists() and not (small / "report").exists()
     assert all((out / link).is_file() for link in _links(out))
+
+
+def test_noisy_targets_get_a_table_against_the_clean_target(run_folder):
+    from rodbench.report import _tables
+    from rodbench.report.tables import Table
+
+    frame = load_results(run_folder)
+    assert not frame["has_clean"].any()  # the test problems have no clean target
+    tables = [b for b in _tables(frame).blocks if isinstance(b, Table)]
+    assert not any(t.name.endswith("-clean") for t in tables)
+
+    # Give every returned design a clean error that reverses the order of the errors; the
+    # failed tasks (error, timeout) have none, as in a real run.
+    returned = frame["status"].isin(["done", "budget"])
+    edited = frame.drop(columns=["has_clean", "clean_score"]).assign(
+        clean_error=np.where(returned, 1.0 - frame["error"].fillna(0.0), np.nan)
+    )
+    noisy = load_results_of(edited)
+    assert noisy["has_clean"].all()
+    assert np.isinf(noisy.loc[~noisy["solved"], "clean_score"]).all()
+    clean = [b for b in _tables(noisy).blocks
+             if isinstance(b, Table) and b.name.endswith("-all-clean")]
+    assert len(clean) == 1
+    best = noisy.groupby("label")["clean_score"].median().idxmin()
+    assert clean[0].rows[0][0].text == best
+
+
+def load_results_of(frame: pd.DataFrame) -> pd.DataFrame:
+    """:func:`load_results` applied to an edited frame instead of a run folder."""
+    from unittest import mock
+
+    with mock.patch("rodbench.report.data.load_frame", return_value=frame):
+        return load_results("edited")

@@ -87,7 +87,7 @@ def _tables(frame: pd.DataFrame) -> Section:
         for stem, title, scope in _scopes(rows):
             name = f"summary-{slug(str(suite))}-{stem}"
             section.blocks.append(summary_table(scope, name, f"Suite {suite}, {title}"))
-            if scope["clean_error"].notna().all():
+            if scope["has_clean"].all():
                 section.blocks.append(summary_table(
                     scope.assign(score=scope["clean_score"]), f"{name}-clean",
                     f"Suite {suite}, {title}, against the clean target",

@@ -45,8 +45,9 @@ def load_results(directory: str | os.PathLike) -> pd.DataFrame:
     """The results of a run folder with the report's columns added.
 
     Added columns: ``label`` (see :func:`solver_labels`), ``solved`` and ``score`` (see the
-    module docstring), ``clean_score`` (the same for ``clean_error``; NaN without a clean
-    target), ``failed`` (status error or timeout).
+    module docstring), ``has_clean`` (the task's problem has a clean target: some row of it
+    has a ``clean_error``), ``clean_score`` (the score against the clean target; NaN without
+    one), ``failed`` (status error or timeout).
 
     Raises
     ------
@@ -63,11 +64,14 @@ def load_results(directory: str | os.PathLike) -> pd.DataFrame:
     solved = returned & converged & stable
     error = frame["error"].to_numpy(dtype=float, na_value=np.nan)
     clean_error = frame["clean_error"].to_numpy(dtype=float, na_value=np.nan)
+    has_clean = frame.groupby("problem")["clean_error"].transform(lambda s: s.notna().any())
+    has_clean = has_clean.to_numpy(dtype=bool)
     return frame.assign(
         label=solver_labels(frame),
         solved=solved,
         score=np.where(solved, error, np.inf),
-        clean_score=np.where(solved | np.isnan(clean_error), clean_error, np.inf),
+        has_clean=has_clean,
+        clean_score=np.where(has_clean, np.where(solved, clean_error, np.inf), np.nan),
         failed=frame["status"].isin(["error", "timeout"]).to_numpy(),
     )
 
