@@ -8,6 +8,8 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
+from rodbench.plotting import save_figure
+
 
 @dataclass(frozen=True)
 class FigureResult:
@@ -21,7 +23,4 @@ class FigureResult:
 
 def save(fig: Figure, out_dir: Path, stem: str) -> list[Path]:
     """Write ``stem.png`` (150 dpi) and ``stem.svg`` into ``out_dir``."""
-    paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.svg"]
-    fig.savefig(paths[0], dpi=150)
-    fig.savefig(paths[1])
-    return paths
+    return save_figure(fig, out_dir, stem, dpi=150)

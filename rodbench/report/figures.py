@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from rodbench.plotting import save_figure
 from rodbench.report.data import (
     ECDF_TARGETS,
     ERROR_FLOOR,
@@ -24,7 +25,6 @@ from rodbench.report.data import (
     traces,
 )
 
-FORMATS = ("png", "svg")
 TIME_FLOOR = 1e-6
 """Times below this (seconds) are drawn at it on log axes."""
 
@@ -36,11 +36,8 @@ def colors(labels: Sequence[str]) -> dict[str, tuple]:
 
 
 def save(fig: Figure, directory: Path, name: str) -> list[Path]:
-    """Write ``directory/name.png`` and ``.svg``; returns the paths."""
-    paths = [directory / f"{name}.{fmt}" for fmt in FORMATS]
-    for path in paths:
-        fig.savefig(path, dpi=120)
-    return paths
+    """Write ``directory/name.png`` (120 dpi) and ``.svg``; returns the paths."""
+    return save_figure(fig, directory, name, dpi=120)
 
 
 def pareto_front(times: np.ndarray, errors: np.ndarray) -> np.ndarray:
