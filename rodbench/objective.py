@@ -103,10 +103,6 @@ class Objective:
     def elapsed(self) -> float:
         return time.perf_counter() - self._start
 
-    @property
-    def remaining_evals(self) -> int | None:
-        return None if self.budget_evals is None else self.budget_evals - self.n_evals
-
     def _charge(self, count: int, nodes: int) -> None:
         if self.budget_evals is not None and self.n_evals + count > self.budget_evals:
             raise BudgetExhausted(f"evaluation budget of {self.budget_evals} spent")

@@ -19,12 +19,6 @@ RATIO = 0.15
 NATURAL = 0.3 * np.sin(np.linspace(0.0, 3.0, 18))
 
 
-@pytest.fixture(autouse=True)
-def design_command(monkeypatch):
-    """``design`` in the command list, as ``rodbench.cli`` will have it."""
-    monkeypatch.setattr(cli, "COMMANDS", tuple(dict.fromkeys((*cli.COMMANDS, "design"))))
-
-
 @pytest.fixture
 def target(tmp_path):
     """A feasible target in metres, off the origin and with a tilted clamp."""

@@ -123,8 +123,7 @@ def test_load_results_scores_failures_as_infinite(run_folder):
     assert len(natural) == done["n_nodes"].iloc[0] - 2
 
 
-def test_report_command(run_folder, tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(cli, "COMMANDS", tuple(dict.fromkeys((*cli.COMMANDS, "report"))))
+def test_report_command(run_folder, tmp_path, capsys):
     empty = tmp_path / "empty"
     empty.mkdir()
     assert cli.main(["report", str(empty)]) == 2

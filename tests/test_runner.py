@@ -39,11 +39,6 @@ def _lines(directory: Path) -> list[str]:
     return (directory / "results.jsonl").read_text().splitlines()
 
 
-def with_commands(*names: str) -> tuple[str, ...]:
-    """``cli.COMMANDS`` with these added where missing."""
-    return tuple(dict.fromkeys((*cli.COMMANDS, *names)))
-
-
 @pytest.fixture(scope="module")
 def quick_tasks():
     return make_tasks(make_problems(3), ["test-exact", "test-search"], seeds=2)
@@ -58,8 +53,7 @@ def local_run(tmp_path_factory, quick_tasks) -> Path:
 
 @pytest.fixture
 def rodbench_cli(monkeypatch):
-    """``rodbench.cli.main`` with ``run`` and ``report``, and the test problems as suite."""
-    monkeypatch.setattr(cli, "COMMANDS", with_commands("run", "report"))
+    """``rodbench.cli.main`` with the test problems as the suite."""
     from rodbench.commands import run as run_command
 
     monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(2))
@@ -283,9 +277,7 @@ def test_an_unwritable_out_folder_is_one_sentence(tmp_path, rodbench_cli, capsys
     assert len(err.splitlines()) == 1 and "cannot write to" in err
 
 
-def test_an_unknown_suite_is_one_sentence(monkeypatch, capsys):
-    pytest.importorskip("rodbench.suites")
-    monkeypatch.setattr(cli, "COMMANDS", with_commands("run"))
+def test_an_unknown_suite_is_one_sentence(capsys):
     assert cli.main(["run", "--suite", "no-such-suite", "--solvers", "test-exact"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "no-such-suite" in err

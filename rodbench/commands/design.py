@@ -75,14 +75,15 @@ def _check_arguments(args: argparse.Namespace) -> None:
             raise InputError(f"{option} {path}: its folder does not exist")
 
 
-def _plot(path: str, shape: Shape, natural: np.ndarray, deformed: Equilibrium) -> None:
+def _plot(
+    path: str, shape: Shape, natural: np.ndarray, natural_xy: np.ndarray, deformed: Equilibrium
+) -> None:
     """Target, deformed design and natural shape beside the turning angles along the rod."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(10, 4.5), layout="constrained")
     shapes, angles = fig.subplots(1, 2)
     shapes.plot(*shape.xy.T, "o", ms=3, color="black", label="target")
-    natural_xy = turning_to_xy(natural, shape.theta0, shape.dl, tuple(shape.origin))
     shapes.plot(*shape.to_frame(deformed.xy).T, "-", color="tab:red", label="design, deformed")
     shapes.plot(*natural_xy.T, "--", color="tab:blue", label="design, natural")
     shapes.set_aspect("equal", adjustable="datalim")
@@ -132,12 +133,11 @@ def run(args: argparse.Namespace) -> int:
         budget_evals=args.budget_evals,
         time_limit=args.time_limit,
     )
-    origin = (float(shape.origin[0]), float(shape.origin[1]))
-    natural_xy = turning_to_xy(result.natural, shape.theta0, shape.dl, origin)
+    natural_xy = shape.to_frame(turning_to_xy(result.natural, shape.theta0))
     write_shape_csv(args.output, natural_xy)
     if args.plot is not None:
         deformed = solve_static(result.natural, problem.dl_over_lgb, shape.theta0)
-        _plot(args.plot, shape, result.natural, deformed)
+        _plot(args.plot, shape, result.natural, natural_xy, deformed)
     summary = _summary(result, stable_target)
     if args.json:
         print(json.dumps(summary))
