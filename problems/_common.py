@@ -7,12 +7,12 @@ from typing import Any
 
 import numpy as np
 
+from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
-from rodbench.geometry import edge_lengths, resample_polyline
-from rodbench.inverse import natural_from_target
-from rodbench.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
-from rodbench.problem import Problem
-from rodbench.statics import solve_static
+from rodbench.model.geometry import edge_lengths, resample_polyline
+from rodbench.model.inextensible import solve_static
+from rodbench.model.inverse import natural_from_target
+from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
 
 PAPER_RADIUS = 1e-3
 """Rod radius of the paper's rods, m (paper section 2.1)."""

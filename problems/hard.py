@@ -30,14 +30,20 @@ from collections.abc import Callable
 import numpy as np
 from scipy.optimize import minimize
 
-from problems._common import PAPER_YOUNGS_MODULUS, certified_problem, forward_target, rng_for
-from problems.paper_special import special_problem
-from problems.random_smooth import random_natural
+from rodbench.benchmark.family import ProblemFamily, register_family
+from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
-from rodbench.geometry import edge_angles, xy_to_turning
-from rodbench.inverse import natural_from_turning
-from rodbench.parameters import gravity_weight
-from rodbench.problem import Problem
+from rodbench.model.geometry import edge_angles, xy_to_turning
+from rodbench.model.inverse import natural_from_turning
+from rodbench.model.parameters import gravity_weight
+from rodbench.problems._common import (
+    PAPER_YOUNGS_MODULUS,
+    certified_problem,
+    forward_target,
+    rng_for,
+)
+from rodbench.problems.paper_special import special_problem
+from rodbench.problems.random_smooth import random_natural
 
 FAMILY = "hard"
 
@@ -106,22 +112,26 @@ BUILDERS: dict[str, tuple[Callable[[np.random.Generator], dict], str]] = {
 BRANCH = {"branch-semicircles": "semicircles", "branch-conical": "conical-sine"}
 
 
-def instances() -> list[str]:
-    return list(BUILDERS) + list(BRANCH)
+@register_family
+class Hard(ProblemFamily):
+    """``hard``: instances beyond the paper's ranges, where solvers part ways."""
 
+    name = FAMILY
+    description = "instances beyond the paper's ranges, where solvers part ways."
 
-def make(instance: str, seed: int = 0) -> Problem:
-    """The hard instance ``instance`` drawn with ``seed``."""
-    if instance in BRANCH:
-        return special_problem(FAMILY, instance, seed, BRANCH[instance], PAPER_YOUNGS_MODULUS,
-                               "Fig. 8 at the default rod")
-    if instance not in BUILDERS:
-        raise KeyError(f"{FAMILY} has no instance {instance!r}")
-    build, description = BUILDERS[instance]
-    spec = build(rng_for(FAMILY, instance, seed))
-    target = spec.get("target")
-    if target is None:
-        target = forward_target(spec["natural"], spec["ratio"], spec["theta0"])
-    return certified_problem(FAMILY, instance, seed, target, spec["ratio"],
-                             natural=spec["natural"], description=description,
-                             tags=spec.get("tags"))
+    def instances(self) -> list[str]:
+        return list(BUILDERS) + list(BRANCH)
+
+    def build(self, instance: str, seed: int) -> Problem:
+        """The hard instance ``instance`` drawn with ``seed``."""
+        if instance in BRANCH:
+            return special_problem(FAMILY, instance, seed, BRANCH[instance], PAPER_YOUNGS_MODULUS,
+                                   "Fig. 8 at the default rod")
+        build, description = BUILDERS[instance]
+        spec = build(rng_for(FAMILY, instance, seed))
+        target = spec.get("target")
+        if target is None:
+            target = forward_target(spec["natural"], spec["ratio"], spec["theta0"])
+        return certified_problem(FAMILY, instance, seed, target, spec["ratio"],
+                                 natural=spec["natural"], description=description,
+                                 tags=spec.get("tags"))

@@ -21,9 +21,10 @@ import math
 
 import numpy as np
 
-from problems._common import certified_problem
-from rodbench.geometry import turning_to_xy
-from rodbench.problem import Problem
+from rodbench.benchmark.family import ProblemFamily, register_family
+from rodbench.benchmark.problem import Problem
+from rodbench.model.geometry import turning_to_xy
+from rodbench.problems._common import certified_problem
 
 FAMILY = "infeasible"
 
@@ -39,16 +40,20 @@ SHAPES: dict[str, tuple[int, float, float, float, str]] = {
 """Instance -> (N, dl/L_gb, clamp angle, turning angle at every node, description)."""
 
 
-def instances() -> list[str]:
-    return list(SHAPES)
+@register_family
+class Infeasible(ProblemFamily):
+    """``infeasible``: targets that no natural shape holds as a stable equilibrium."""
 
+    name = FAMILY
+    description = 'targets that no natural shape holds as a stable equilibrium.'
 
-def make(instance: str, seed: int = 0) -> Problem:
-    """The target ``instance`` (fixed; the seed is recorded)."""
-    if instance not in SHAPES:
-        raise KeyError(f"{FAMILY} has no instance {instance!r}")
-    n_nodes, dl_over_lgb, theta0, turning, description = SHAPES[instance]
-    target = turning_to_xy(np.full(n_nodes - 2, turning), theta0)
-    return certified_problem(FAMILY, instance, seed, target, dl_over_lgb,
-                             description=description,
-                             tags={"best_answer": "the closest shape a rod can hold"})
+    def instances(self) -> list[str]:
+        return list(SHAPES)
+
+    def build(self, instance: str, seed: int) -> Problem:
+        """The target ``instance`` (fixed; the seed is recorded)."""
+        n_nodes, dl_over_lgb, theta0, turning, description = SHAPES[instance]
+        target = turning_to_xy(np.full(n_nodes - 2, turning), theta0)
+        return certified_problem(FAMILY, instance, seed, target, dl_over_lgb,
+                                 description=description,
+                                 tags={"best_answer": "the closest shape a rod can hold"})

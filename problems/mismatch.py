@@ -1,17 +1,18 @@
 """``mismatch``: targets made by another model than the one solvers design with.
 
-Solvers design with the inextensible static model (:func:`rodbench.statics.solve_static`);
-these targets come from
+Solvers design with the inextensible static model
+(:func:`rodbench.model.inextensible.solve_static`); these targets come from
 
-- ``der-*``: the paper's extensible, dynamic DER model (:func:`rodbench.der.simulate_der`) of a
-  random smooth natural rod. ``der-paper`` has the paper's r/dl = 0.1 (dl/L_gb = 0.1, N = 41);
-  ``der-soft`` dl/L_gb = 0.3; ``der-thick`` r/dl = 0.5, so stretching matters more.
-- ``elastica-*``: the continuum elastica of a straight cantilever (:mod:`rodbench.elastica`,
+- ``der-*``: the paper's extensible, dynamic DER model
+  (:func:`rodbench.model.der.simulate_der`) of a random smooth natural rod. ``der-paper`` has the
+  paper's r/dl = 0.1 (dl/L_gb = 0.1, N = 41); ``der-soft`` dl/L_gb = 0.3; ``der-thick`` r/dl = 0.5,
+  so stretching matters more.
+- ``elastica-*``: the continuum elastica of a straight cantilever (:mod:`rodbench.model.elastica`,
   physics notes 5) at load q = 1, 25 and 39.24, solved on a fine mesh and resampled to N nodes.
   The discrete model converges to it at first order in dl, so its design differs from straight.
 
 The DER rod's edges stretch a little and the elastica is a smooth curve, so each is resampled
-to N equally spaced nodes (:func:`rodbench.geometry.resample_polyline`; for DER keeping the
+to N equally spaced nodes (:func:`rodbench.model.geometry.resample_polyline`; for DER keeping the
 clamped first edge's direction) and scaled to unit spacing. The elastica's first chord points
 slightly below its clamp tangent, and the target's clamp angle is that chord's. ``natural`` is
 the natural shape the other model was given; its static solve is close to the target but not
@@ -22,12 +23,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from problems._common import certified_problem, clamp_resample, rng_for
-from problems.random_smooth import random_natural
-from rodbench.elastica import cantilever_elastica
+from rodbench.benchmark.family import ProblemFamily, register_family
+from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
-from rodbench.geometry import edge_lengths, resample_polyline
-from rodbench.problem import Problem
+from rodbench.model.elastica import cantilever_elastica
+from rodbench.model.geometry import edge_lengths, resample_polyline
+from rodbench.problems._common import certified_problem, clamp_resample, rng_for
+from rodbench.problems.random_smooth import random_natural
 
 FAMILY = "mismatch"
 ELASTICA_SAMPLES = 16
@@ -45,16 +47,12 @@ ELASTICA = {"elastica-q1": (31, 1.0), "elastica-q25": (41, 25.0), "elastica-q39"
 """Instance -> (N, q = rho A g L^3 / EI)."""
 
 
-def instances() -> list[str]:
-    return list(DER) + list(ELASTICA)
-
-
 def _unit_spacing(nodes: np.ndarray) -> np.ndarray:
     return (nodes - nodes[0]) / edge_lengths(nodes).mean()
 
 
 def _der(instance: str, seed: int) -> Problem:
-    from rodbench.der import simulate_der
+    from rodbench.model.der import simulate_der
 
     n_nodes, dl_over_lgb, radius_over_dl, description = DER[instance]
     natural = random_natural(rng_for(FAMILY, instance, seed), n_nodes)
@@ -82,10 +80,18 @@ def _elastica(instance: str, seed: int) -> Problem:
     )
 
 
-def make(instance: str, seed: int = 0) -> Problem:
-    """Instance ``instance``; DER instances draw their natural shape with ``seed``."""
-    if instance in DER:
-        return _der(instance, seed)
-    if instance in ELASTICA:
+@register_family
+class Mismatch(ProblemFamily):
+    """``mismatch``: targets made by another model than the one solvers design with."""
+
+    name = FAMILY
+    description = 'targets made by another model than the one solvers design with.'
+
+    def instances(self) -> list[str]:
+        return list(DER) + list(ELASTICA)
+
+    def build(self, instance: str, seed: int) -> Problem:
+        """Instance ``instance``; DER instances draw their natural shape with ``seed``."""
+        if instance in DER:
+            return _der(instance, seed)
         return _elastica(instance, seed)
-    raise KeyError(f"{FAMILY} has no instance {instance!r}")

@@ -1,10 +1,10 @@
 """``noisy``: measured targets, with position noise or as polylines that must be resampled.
 
-A measured shape is a polyline, not an equally spaced rod. Each instance measures a clean
-target (a random smooth rod, N = 60, dl/L_gb = 0.1, or the paper's tendril at dl/L_gb = 0.0418,
-N = 101) and turns the measurement into an equally spaced target with
-:func:`rodbench.geometry.resample_polyline`, the clamp (nodes 0 and 1) being known exactly. The
-true natural shape and the clean target are kept, so a design is scored against them and not
+A measured shape is a polyline, not an equally spaced rod. Each instance measures a clean target (a
+random smooth rod, N = 60, dl/L_gb = 0.1, or the paper's tendril at dl/L_gb = 0.0418, N = 101) and
+turns the measurement into an equally spaced target with
+:func:`rodbench.model.geometry.resample_polyline`, the clamp (nodes 0 and 1) being known exactly.
+The true natural shape and the clean target are kept, so a design is scored against them and not
 only against the noisy points (``Score.natural_error``, ``Score.clean_error``).
 
 - ``<shape>-1e-4``, ``<shape>-1e-3``, ``<shape>-3e-3``: Gaussian noise of standard deviation
@@ -27,11 +27,12 @@ from collections.abc import Callable
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from problems import tendril_sweep
-from problems._common import certified_problem, clamp_resample, forward_target, rng_for
-from problems.random_smooth import random_natural
-from rodbench.geometry import edge_lengths
-from rodbench.problem import Problem
+from rodbench.benchmark.family import ProblemFamily, register_family
+from rodbench.benchmark.problem import Problem
+from rodbench.model.geometry import edge_lengths
+from rodbench.problems import tendril_sweep
+from rodbench.problems._common import certified_problem, clamp_resample, forward_target, rng_for
+from rodbench.problems.random_smooth import random_natural
 
 FAMILY = "noisy"
 NOISE_LEVELS = ("1e-4", "1e-3", "3e-3")
@@ -46,7 +47,7 @@ def _smooth(seed: int) -> tuple[np.ndarray, np.ndarray, float, dict]:
 
 
 def _tendril(seed: int) -> tuple[np.ndarray, np.ndarray, float, dict]:
-    problem = tendril_sweep.make(TENDRIL, seed)
+    problem = tendril_sweep.TendrilSweep().make(TENDRIL, seed)
     return problem.natural, problem.target, problem.dl_over_lgb, problem.physical
 
 
@@ -90,22 +91,26 @@ MEASUREMENTS: dict[str, tuple[str, Callable, float, str]] = {
 """Instance -> (clean shape, measurement, noise as a fraction of L, description)."""
 
 
-def instances() -> list[str]:
-    return list(MEASUREMENTS)
+@register_family
+class Noisy(ProblemFamily):
+    """``noisy``: measured targets, with position noise or as polylines that must be resampled."""
 
+    name = FAMILY
+    description = 'measured targets, with position noise or as polylines that must be resampled.'
 
-def make(instance: str, seed: int = 0) -> Problem:
-    """The measured instance ``instance`` of the clean shape drawn with ``seed``."""
-    if instance not in MEASUREMENTS:
-        raise KeyError(f"{FAMILY} has no instance {instance!r}")
-    shape, measure, level, description = MEASUREMENTS[instance]
-    natural, clean, dl_over_lgb, params = SHAPES[shape](seed)
-    polyline = measure(clean, rng_for(FAMILY, instance, seed))
-    target = clamp_resample(polyline, len(clean))
-    return certified_problem(
-        FAMILY, instance, seed, target, dl_over_lgb,
-        natural=natural, clean_target=clean, physical=params,
-        description=f"{shape} rod measured as a {description}",
-        tags={"noise": level, "polyline": polyline,
-              "spacing": float(edge_lengths(target).mean())},
-    )
+    def instances(self) -> list[str]:
+        return list(MEASUREMENTS)
+
+    def build(self, instance: str, seed: int) -> Problem:
+        """The measured instance ``instance`` of the clean shape drawn with ``seed``."""
+        shape, measure, level, description = MEASUREMENTS[instance]
+        natural, clean, dl_over_lgb, params = SHAPES[shape](seed)
+        polyline = measure(clean, rng_for(FAMILY, instance, seed))
+        target = clamp_resample(polyline, len(clean))
+        return certified_problem(
+            FAMILY, instance, seed, target, dl_over_lgb,
+            natural=natural, clean_target=clean, physical=params,
+            description=f"{shape} rod measured as a {description}",
+            tags={"noise": level, "polyline": polyline,
+                  "spacing": float(edge_lengths(target).mean())},
+        )

@@ -1,7 +1,7 @@
 """``paper-special``: the four special target curves of the paper (section 4.2, eqs. 17-20).
 
 Each curve is given in metres with the parameters of the paper's Table 1, inscribed with
-``N - 1`` equal chords (:func:`rodbench.geometry.resample_polyline` on a polyline of 8
+``N - 1`` equal chords (:func:`rodbench.model.geometry.resample_polyline` on a polyline of 8
 arc-length samples per edge) from the clamp at the origin to the curve's end, and scaled so
 that the chord is the edge length ``dl`` = 1 cm exactly; the scale (chord / 1 cm, within 1 %
 of 1) is kept in ``tags["scale"]``. The true natural shape is the closed-form inverse
@@ -61,16 +61,17 @@ import numpy as np
 from scipy.integrate import cumulative_trapezoid, quad
 from scipy.optimize import brentq
 
-from problems._common import (
+from rodbench.benchmark.family import ProblemFamily, register_family
+from rodbench.benchmark.problem import Problem
+from rodbench.model.geometry import edge_lengths, resample_polyline
+from rodbench.model.inverse import natural_from_target
+from rodbench.problems._common import (
     PAPER_DL,
     PAPER_YOUNGS_MODULUS,
     certified_problem,
     eq21_youngs_moduli,
     physical,
 )
-from rodbench.geometry import edge_lengths, resample_polyline
-from rodbench.inverse import natural_from_target
-from rodbench.problem import Problem
 
 FAMILY = "paper-special"
 SAMPLES_PER_EDGE = 8
@@ -171,10 +172,6 @@ CURVES = {
 }
 
 
-def instances() -> list[str]:
-    return list(CURVES)
-
-
 def inscribe(dense: np.ndarray, n_edges: int) -> tuple[np.ndarray, float]:
     """Inscribe ``n_edges`` equal chords in a densely sampled curve.
 
@@ -229,9 +226,17 @@ def special_problem(
     )
 
 
-def make(instance: str, seed: int = 0) -> Problem:
-    """Special curve ``instance``; the seed is recorded but the curves are fixed."""
-    if instance not in CURVES:
-        raise KeyError(f"{FAMILY} has no instance {instance!r}")
-    curve = CURVES[instance]
-    return special_problem(FAMILY, instance, seed, instance, curve.youngs_modulus, "Fig. 8")
+@register_family
+class PaperSpecial(ProblemFamily):
+    """``paper-special``: the four special target curves of the paper (section 4.2, eqs. 17-20)."""
+
+    name = FAMILY
+    description = 'the four special target curves of the paper (section 4.2, eqs. 17-20).'
+
+    def instances(self) -> list[str]:
+        return list(CURVES)
+
+    def build(self, instance: str, seed: int) -> Problem:
+        """Special curve ``instance``; the seed is recorded but the curves are fixed."""
+        curve = CURVES[instance]
+        return special_problem(FAMILY, instance, seed, instance, curve.youngs_modulus, "Fig. 8")

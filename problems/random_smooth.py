@@ -19,8 +19,9 @@ import math
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from problems._common import certified_problem, forward_target, rng_for
-from rodbench.problem import Problem
+from rodbench.benchmark.family import ProblemFamily, register_family
+from rodbench.benchmark.problem import Problem
+from rodbench.problems._common import certified_problem, forward_target, rng_for
 
 FAMILY = "random-smooth"
 MAX_TURNING = math.pi / 5
@@ -32,11 +33,6 @@ DL_OVER_LGB_RANGE = (2e-2, 2e-1)
 N_DRAWN = 12
 FIG3 = {"fig3-n33": (33, 0.1639), "fig3-n62": (62, 0.1427), "fig3-n94": (94, 0.0799)}
 """Nodes and dl/L_gb of the sample curves of paper Fig. 3."""
-
-
-def instances() -> list[str]:
-    """Instance ids: the drawn ones, then the Fig. 3 sizes."""
-    return [f"{i:02d}" for i in range(N_DRAWN)] + list(FIG3)
 
 
 def random_natural(
@@ -64,26 +60,37 @@ def random_natural(
     return np.clip(spline(np.linspace(0.0, 1.0, n_nodes - 2)), -max_turning, max_turning)
 
 
-def make(instance: str, seed: int = 0) -> Problem:
-    """The instance ``instance`` drawn with ``seed``."""
-    rng = rng_for(FAMILY, instance, seed)
-    if instance in FIG3:
-        n_nodes, dl_over_lgb = FIG3[instance]
-        description = f"random smooth rod with the size and dl/L_gb of paper Fig. 3 ({instance})"
-    elif instance in instances():
-        n_nodes = int(rng.integers(N_RANGE[0], N_RANGE[1] + 1))
-        dl_over_lgb = float(np.exp(rng.uniform(*np.log(DL_OVER_LGB_RANGE))))
-        description = "random smooth rod over the paper's ranges of N and dl/L_gb (Fig. 7)"
-    else:
-        raise KeyError(f"{FAMILY} has no instance {instance!r}")
-    natural = random_natural(rng, n_nodes)
-    return certified_problem(
-        FAMILY,
-        instance,
-        seed,
-        forward_target(natural, dl_over_lgb),
-        dl_over_lgb,
-        natural=natural,
-        description=description,
-        tags={"paper": "section 4.1, Fig. 3 and 7"},
-    )
+@register_family
+class RandomSmooth(ProblemFamily):
+    """``random-smooth``: random smooth natural rods forward-solved to targets (section 4.1)."""
+
+    name = FAMILY
+    description = 'random smooth natural rods forward-solved to targets (paper section 4.1).'
+
+    def instances(self) -> list[str]:
+        """Instance ids: the drawn ones, then the Fig. 3 sizes."""
+        return [f"{i:02d}" for i in range(N_DRAWN)] + list(FIG3)
+
+    def build(self, instance: str, seed: int) -> Problem:
+        """The instance ``instance`` drawn with ``seed``."""
+        rng = rng_for(FAMILY, instance, seed)
+        if instance in FIG3:
+            n_nodes, dl_over_lgb = FIG3[instance]
+            description = (
+                f"random smooth rod with the size and dl/L_gb of paper Fig. 3 ({instance})"
+            )
+        else:
+            n_nodes = int(rng.integers(N_RANGE[0], N_RANGE[1] + 1))
+            dl_over_lgb = float(np.exp(rng.uniform(*np.log(DL_OVER_LGB_RANGE))))
+            description = "random smooth rod over the paper's ranges of N and dl/L_gb (Fig. 7)"
+        natural = random_natural(rng, n_nodes)
+        return certified_problem(
+            FAMILY,
+            instance,
+            seed,
+            forward_target(natural, dl_over_lgb),
+            dl_over_lgb,
+            natural=natural,
+            description=description,
+            tags={"paper": "section 4.1, Fig. 3 and 7"},
+        )

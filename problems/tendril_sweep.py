@@ -11,21 +11,26 @@ r = 1 mm, rho = 1000 kg/m^3 and dl = 1 cm the governing number dl/L_gb falls fro
 
 from __future__ import annotations
 
-from problems._common import eq21_youngs_moduli
-from problems.paper_special import special_problem
-from rodbench.problem import Problem
+from rodbench.benchmark.family import ProblemFamily, register_family
+from rodbench.benchmark.problem import Problem
+from rodbench.problems._common import eq21_youngs_moduli
+from rodbench.problems.paper_special import special_problem
 
 FAMILY = "tendril-sweep"
 YOUNGS_MODULI = eq21_youngs_moduli()
 
 
-def instances() -> list[str]:
-    return [f"E{i}" for i in range(1, YOUNGS_MODULI.size + 1)]
+@register_family
+class TendrilSweep(ProblemFamily):
+    """``tendril-sweep``: the tendril (curve IV) on seven rods of eq. 21 (paper Fig. 9)."""
 
+    name = FAMILY
+    description = 'the tendril (curve IV) on seven rods of eq. 21 (paper Fig. 9).'
 
-def make(instance: str, seed: int = 0) -> Problem:
-    """Tendril on the rod ``E<i>``; the seed is recorded but the instances are fixed."""
-    if instance not in instances():
-        raise KeyError(f"{FAMILY} has no instance {instance!r}")
-    youngs_modulus = float(YOUNGS_MODULI[int(instance[1:]) - 1])
-    return special_problem(FAMILY, instance, seed, "tendril", youngs_modulus, "Fig. 9, eq. 21")
+    def instances(self) -> list[str]:
+        return [f"E{i}" for i in range(1, YOUNGS_MODULI.size + 1)]
+
+    def build(self, instance: str, seed: int) -> Problem:
+        """Tendril on the rod ``E<i>``; the seed is recorded but the instances are fixed."""
+        youngs_modulus = float(YOUNGS_MODULI[int(instance[1:]) - 1])
+        return special_problem(FAMILY, instance, seed, "tendril", youngs_modulus, "Fig. 9, eq. 21")

@@ -4,11 +4,11 @@ The forward models (the exact static solver, the paper's dynamic DER model), geo
 measures, and the benchmark framework around them.
 """
 
-from rodbench.der import simulate_der
-from rodbench.elastica import cantilever_elastica
-from rodbench.equilibrium import Equilibrium
 from rodbench.errors import InputError, SolveError
-from rodbench.geometry import (
+from rodbench.model.der import simulate_der
+from rodbench.model.elastica import cantilever_elastica
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.geometry import (
     check_shape,
     edge_angles,
     read_shape_csv,
@@ -17,9 +17,9 @@ from rodbench.geometry import (
     write_shape_csv,
     xy_to_turning,
 )
-from rodbench.metrics import error_eq7, max_deviation, turning_rms_error
-from rodbench.parameters import dl_over_lgb_from_physical, gravito_bending_length
-from rodbench.statics import solve_static, solve_static_batch
+from rodbench.model.inextensible import solve_static, solve_static_batch
+from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
+from rodbench.model.parameters import dl_over_lgb_from_physical, gravito_bending_length
 
 __version__ = "0.1.0"
 

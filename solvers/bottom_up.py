@@ -13,9 +13,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.solver import Solver, register
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver, register
 
 
 @register

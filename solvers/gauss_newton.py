@@ -1,7 +1,7 @@
 """``gauss-newton``: Levenberg-Marquardt on the node residuals with the exact Jacobian.
 
 The Jacobian of the equilibrium nodes with respect to the natural turning angles comes from the
-implicit function theorem (:mod:`rodbench.sensitivity`), so one iteration costs one forward
+implicit function theorem (:mod:`rodbench.model.sensitivity`), so one iteration costs one forward
 solve and O(N^2) for the Jacobian. On noisy targets the closed form fits the noise with a
 zigzag natural shape (physics notes section 4, after Tong, Hao, Li, Huang, IJNME 2025); there
 the residual is augmented by a smoothness penalty on the natural turning angles whose weight
@@ -16,12 +16,12 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from rodbench.equilibrium import Equilibrium
-from rodbench.inverse import natural_from_turning
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.sensitivity import node_jacobian
-from rodbench.solver import Solver, register
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver, register
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.inverse import natural_from_turning
+from rodbench.model.sensitivity import node_jacobian
 
 BOUND = math.pi - 1e-3
 """Largest natural turning angle an iterate may take (the forward model needs ``< pi``)."""

@@ -3,7 +3,7 @@
 The baseline a user tries first: a trust-region reflective least-squares fit of the natural
 turning angles to the target's nodes, with a finite-difference Jacobian (``jac="2-point"``,
 N - 2 extra forward solves per Jacobian) or the exact one from the implicit function theorem
-(``jac="exact"``, :mod:`rodbench.sensitivity`, no extra forward solve).
+(``jac="exact"``, :mod:`rodbench.model.sensitivity`, no extra forward solve).
 """
 
 from __future__ import annotations
@@ -14,11 +14,11 @@ from typing import Any, ClassVar
 import numpy as np
 from scipy.optimize import least_squares
 
-from rodbench.equilibrium import Equilibrium
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.sensitivity import node_jacobian
-from rodbench.solver import Solver, register
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver, register
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.sensitivity import node_jacobian
 
 BOUND = math.pi - 1e-3
 """Bound of the natural turning angles (the forward model needs ``|dthbar| < pi``)."""

@@ -11,11 +11,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from rodbench.inverse import natural_from_turning
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.solver import Solver, register
-from solvers.gauss_newton import GaussNewton
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver, register
+from rodbench.model.inverse import natural_from_turning
+from rodbench.solvers.gauss_newton import GaussNewton
 
 
 @register

@@ -14,10 +14,10 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from rodbench.problem import Problem
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import register, registry
+from rodbench.model.inextensible import solve_static
 from rodbench.runner import make_tasks, run_tasks
-from rodbench.solver import register, registry
-from rodbench.statics import solve_static
 
 
 @contextmanager

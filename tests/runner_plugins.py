@@ -13,10 +13,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from rodbench.inverse import natural_from_target
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.solver import Solver, register
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver, register
+from rodbench.model.inverse import natural_from_target
 
 
 @register

@@ -18,8 +18,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rodbench.solver import ENTRY_POINT_GROUP, Registry, Solver, registry, run_solver
-from rodbench.statics import solve_static
+from rodbench.benchmark.registry import Registry
+from rodbench.benchmark.solver import ENTRY_POINT_GROUP, Solver, registry, run_solver
+from rodbench.model.inextensible import solve_static
 
 ROOT = Path(__file__).resolve().parents[1]
 PLUGIN = ROOT / "examples" / "plugin"
@@ -35,7 +36,7 @@ FAST = {
 
 
 def tiny_problem():
-    from rodbench.problem import Problem
+    from rodbench.benchmark.problem import Problem
 
     natural = np.array([0.3, -0.2, 0.25, 0.1])
     eq = solve_static(natural, 0.3, 0.2)
@@ -83,7 +84,7 @@ def test_builtin_solvers_are_registered_and_available():
 
 
 def test_registry_rejects_duplicates_and_flags_missing_dependencies():
-    local = Registry()
+    local = Registry("solver", "rodbench.solvers", ENTRY_POINT_GROUP)
 
     class Needy(Solver):
         name = "needy"
@@ -127,11 +128,12 @@ def installed_plugin(tmp_path, monkeypatch):
     modules = set(sys.modules)
     monkeypatch.syspath_prepend(str(PLUGIN))
     monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setattr(registry, "_solvers", dict(registry._solvers))
-    monkeypatch.setattr(registry, "_loaded", False)
+    registry.reload()
     yield entry_points
+    monkeypatch.undo()
     for module in set(sys.modules) - modules:
         del sys.modules[module]
+    registry.reload()
 
 
 def test_example_plugin_is_found_through_its_entry_point(installed_plugin):

@@ -1,4 +1,4 @@
-"""Tests of the extensible dynamic DER model (rodbench.der, paper section 2.1)."""
+"""Tests of the extensible dynamic DER model (rodbench.model.der, paper section 2.1)."""
 
 from __future__ import annotations
 
@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from rodbench import _der_kernels as kernels
-from rodbench.der import simulate_der
 from rodbench.errors import InputError
-from rodbench.geometry import turning_to_xy
-from rodbench.statics import solve_static
+from rodbench.model import _der_kernels as kernels
+from rodbench.model.der import simulate_der
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.inextensible import solve_static
 
 
 def _dense(band: np.ndarray) -> np.ndarray:

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from rodbench import cli
-from rodbench.geometry import read_shape_csv, turning_to_xy, write_shape_csv
-from rodbench.parameters import dl_over_lgb_from_physical
-from rodbench.statics import solve_static
+from rodbench.model.geometry import read_shape_csv, turning_to_xy, write_shape_csv
+from rodbench.model.inextensible import solve_static
+from rodbench.model.parameters import dl_over_lgb_from_physical
 
 DL = 0.01
 ORIGIN = (0.3, -0.2)

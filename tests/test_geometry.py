@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import rodbench
-from rodbench.geometry import check_shape, edge_lengths
+from rodbench.model.geometry import check_shape, edge_lengths
 
 
 def test_turning_xy_round_trip():

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rodbench.objective import Objective
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.suites import get_problem
 from rodbench.paper import FIGURES, fig7, fig8, fig9
 from rodbench.paper._plot import save
-from rodbench.suites import get_problem
 
 
 def _written(tmp_path, stem):

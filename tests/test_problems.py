@@ -7,17 +7,25 @@ import math
 import numpy as np
 import pytest
 
-from problems import paper_special, random_smooth
-from problems._common import rng_for
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.family import get_family
+from rodbench.benchmark.suites import (
+    BUILTIN_FAMILIES,
+    SUITES,
+    get_problem,
+    make_problem,
+    suite,
+    suite_members,
+)
 from rodbench.cli import _Parser
 from rodbench.commands import list as list_command
 from rodbench.commands import show as show_command
 from rodbench.errors import InputError
-from rodbench.geometry import edge_lengths
-from rodbench.inverse import natural_from_target, natural_from_turning
-from rodbench.problem import Problem
-from rodbench.statics import solve_static
-from rodbench.suites import FAMILIES, SUITES, get_problem, make_problem, suite, suite_members
+from rodbench.model.geometry import edge_lengths
+from rodbench.model.inextensible import solve_static
+from rodbench.model.inverse import natural_from_target, natural_from_turning
+from rodbench.problems import paper_special, random_smooth
+from rodbench.problems._common import rng_for
 
 UNREACHABLE = {"hard/branch-semicircles", "hard/branch-conical", "tendril-sweep/E4"}
 """Stable targets that loading their natural shape does not reach (besides ``mismatch``)."""
@@ -38,9 +46,9 @@ def _arrays(p: Problem) -> list[np.ndarray]:
 
 def test_full_suite_holds_every_instance_of_every_family_once(problems):
     names = [f"{f}/{i}" for f, i, _ in suite_members("full")]
-    expected = [f"{f}/{i}" for f, module in FAMILIES.items() for i in module.instances()]
+    expected = [f"{f}/{i}" for f in BUILTIN_FAMILIES for i in get_family(f).instances()]
     assert names == expected and len(set(names)) == len(names) == len(problems)
-    assert {f for f, _, _ in suite_members("smoke")} == set(FAMILIES)
+    assert {f for f, _, _ in suite_members("smoke")} == set(BUILTIN_FAMILIES)
     for s in SUITES.values():
         assert s.version >= 1 and s.members
         assert {f"{f}/{i}" for f, i, _ in s.members} <= set(names)
@@ -210,14 +218,24 @@ def _command(module, argv):
 def test_list_problems_prints_families_and_suites_with_sizes(capsys):
     assert _command(list_command, ["list", "problems"]) == 0
     out = capsys.readouterr().out
-    for name, module in FAMILIES.items():
-        assert f"{name:<15} {len(module.instances()):>3}" in out
+    for name in BUILTIN_FAMILIES:
+        assert f"{name:<15} {len(get_family(name).instances()):>3}" in out
     for s in SUITES.values():
         assert f"{s.label:<15} {len(s.members):>3}" in out
 
 
+def test_list_instances_prints_the_ids_show_takes(capsys):
+    assert _command(list_command, ["list", "instances", "infeasible"]) == 0
+    ids = [line.split()[0] for line in capsys.readouterr().out.splitlines()[1:]]
+    assert ids == [f"infeasible/{i}" for i in get_family("infeasible").instances()]
+    with pytest.raises(InputError, match="name the family"):
+        _command(list_command, ["list", "instances"])
+    with pytest.raises(InputError, match="list instances hard"):
+        _command(list_command, ["list", "problems", "hard"])
+
+
 def test_list_solvers_runs_whatever_the_registry_holds(capsys):
-    from rodbench.solver import registry
+    from rodbench.benchmark.solver import registry
 
     assert _command(list_command, ["list", "solvers"]) == 0
     out = capsys.readouterr().out

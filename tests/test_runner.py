@@ -16,8 +16,8 @@ from runner_helpers import make_problems, plugin_solvers
 from rodbench import cli
 from rodbench.errors import InputError
 from rodbench.runner import make_tasks, run_tasks
-from rodbench.store import COLUMNS, SCHEMA, ResultStore, load_rows, schema_markdown
-from rodbench.worker import THREAD_ENV, worker_env
+from rodbench.runner.store import COLUMNS, SCHEMA, ResultStore, load_rows, schema_markdown
+from rodbench.runner.worker import THREAD_ENV, worker_env
 
 TESTS = Path(__file__).parent
 ERROR_COLUMNS = ["status", "error", "max_deviation", "natural_error", "design_converged",

@@ -1,12 +1,12 @@
-"""The implicit-function-theorem Jacobian of the equilibrium nodes (rodbench.sensitivity)."""
+"""The implicit-function-theorem Jacobian of the equilibrium nodes (rodbench.model.sensitivity)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from rodbench.sensitivity import node_jacobian, node_jacobian_t
-from rodbench.statics import solve_static
+from rodbench.model.inextensible import solve_static
+from rodbench.model.sensitivity import node_jacobian, node_jacobian_t
 
 CASES = [(3, 0.5, 0.0), (8, 0.3, 0.4), (30, 0.12, -1.0), (61, 0.05, 1.5)]
 """(N, dl/L_gb, clamp angle): from the 3-node rod to a soft 61-node rod."""

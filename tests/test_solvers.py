@@ -9,12 +9,12 @@ import random
 import numpy as np
 import pytest
 
-from rodbench.geometry import resample_polyline, turning_to_xy
-from rodbench.inverse import natural_from_target
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.solver import run_solver
-from rodbench.statics import solve_static
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import run_solver
+from rodbench.model.geometry import resample_polyline, turning_to_xy
+from rodbench.model.inextensible import solve_static
+from rodbench.model.inverse import natural_from_target
 
 
 def clean_problem(n_nodes: int, ratio: float, seed: int, theta0: float = 0.0,
@@ -121,7 +121,7 @@ def test_bottom_up_simulates_only_sub_rods():
     """Steps 1..N-3 are sub-rod solves, only the last (whole rod) is a full-rod batch."""
     problem = CLEAN[0]
     objective = Objective(problem)
-    from solvers.bottom_up import BottomUp
+    from rodbench.solvers.bottom_up import BottomUp
 
     BottomUp().solve(problem, objective, np.random.default_rng(0))
     n_full = objective.trace[-1].n_evals - objective.trace[0].n_evals

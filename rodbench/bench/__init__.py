@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from rodbench.parameters import STANDARD_GRAVITY, gravito_bending_length
+from rodbench.model.parameters import STANDARD_GRAVITY, gravito_bending_length
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ so ``dl / L_gb = (L / L_gb) / (N - 1)``):
   every N), with Newton iteration counts and, for the cantilever, the tip's distance from the
   continuum elastica;
 - the batch throughput of :func:`rodbench.solve_static_batch` with all Numba threads and with one;
-- :func:`rodbench.der.simulate_der` (the paper's dynamic model) on the cantilever, if present;
+- :func:`rodbench.model.der.simulate_der` (the paper's dynamic model) on the cantilever, if present;
 - with ``peers``: PyElastica relaxing the same cantilever (:mod:`rodbench.bench.peers`).
 """
 
@@ -32,8 +32,8 @@ from rodbench.bench import (
     write_report,
 )
 from rodbench.bench.machine import describe_machine, machine_markdown
-from rodbench.elastica import cantilever_elastica
-from rodbench.statics import solve_static, solve_static_batch
+from rodbench.model.elastica import cantilever_elastica
+from rodbench.model.inextensible import solve_static, solve_static_batch
 
 NODES = (31, 101, 301, 1001)
 """Node counts of the per-solve timings."""
@@ -118,9 +118,9 @@ def _batch(rod: Rod, n_shapes: int, repeats: int, min_time: float) -> dict:
 
 def _load_der() -> tuple[Callable | None, str]:
     try:
-        from rodbench.der import simulate_der
+        from rodbench.model.der import simulate_der
     except ImportError as exc:
-        return None, f"rodbench.der.simulate_der is not available ({exc}); DER rows skipped"
+        return None, f"rodbench.model.der.simulate_der is not available ({exc}); DER rows skipped"
     return simulate_der, ""
 
 

@@ -1,8 +1,8 @@
 """``bench solvers``: wall time and error of the fast solvers on the paper's tendril.
 
-The tendril of paper Fig. 9 (curve IV, N = 101) at dl/L_gb = 0.0418, the stiffness from which
-the paper reports errors of about 5e-5, and the same tendril measured with noise of 1e-3 L
-(scored against the clean target). Each solver runs through :func:`rodbench.solver.run_solver`
+The tendril of paper Fig. 9 (curve IV, N = 101) at dl/L_gb = 0.0418, the stiffness from which the
+paper reports errors of about 5e-5, and the same tendril measured with noise of 1e-3 L (scored
+against the clean target). Each solver runs through :func:`rodbench.benchmark.solver.run_solver`
 (the counted objective, scored by the problem) on one thread; times are medians over repeats.
 """
 
@@ -14,8 +14,8 @@ import numba
 
 from rodbench.bench import fmt_time, markdown_table, write_report
 from rodbench.bench.machine import describe_machine, machine_markdown
-from rodbench.solver import run_solver
-from rodbench.suites import get_problem
+from rodbench.benchmark.solver import run_solver
+from rodbench.benchmark.suites import get_problem
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")

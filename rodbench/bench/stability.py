@@ -36,7 +36,7 @@ from scipy.linalg import eigvalsh_tridiagonal
 
 from rodbench.bench import fmt_time, markdown_table, spline_turning, write_report
 from rodbench.bench.machine import describe_machine, machine_markdown
-from rodbench.statics import solve_static_batch
+from rodbench.model.inextensible import solve_static_batch
 
 RESIDUAL_TOL = 1e-8
 """Largest independent gradient, relative to the moment scale, accepted as an equilibrium

@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.errors import InputError
-from rodbench.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
-from rodbench.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
+from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
+from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
 
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:

@@ -10,19 +10,19 @@ from pathlib import Path
 
 import numpy as np
 
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import SolveResult, registry, run_solver
 from rodbench.commands._common import (
     Shape,
     add_material_arguments,
     read_shape,
     resolve_material,
 )
-from rodbench.equilibrium import Equilibrium
 from rodbench.errors import InputError
-from rodbench.geometry import turning_to_xy, write_shape_csv
-from rodbench.inverse import natural_from_target
-from rodbench.problem import Problem
-from rodbench.solver import SolveResult, registry, run_solver
-from rodbench.statics import solve_static
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.geometry import turning_to_xy, write_shape_csv
+from rodbench.model.inextensible import solve_static
+from rodbench.model.inverse import natural_from_target
 
 DEFAULT_SOLVER = "gauss-newton"
 """Levenberg-Marquardt with the exact Jacobian from the closed-form start: round-off accuracy

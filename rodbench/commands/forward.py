@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 
 from rodbench.commands._common import add_material_arguments, read_shape, resolve_material
-from rodbench.equilibrium import Equilibrium
 from rodbench.errors import InputError, SolveError
-from rodbench.geometry import write_shape_csv
-from rodbench.statics import solve_static
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.geometry import write_shape_csv
+from rodbench.model.inextensible import solve_static
 
 DEFAULT_RADIUS_OVER_DL = 0.1
 
@@ -45,7 +45,7 @@ def _solve(args: argparse.Namespace, turning, theta0: float, material, dl: float
                 f"zero gravity; relative residual {eq.residual:.2g})"
             )
         return eq
-    from rodbench.der import simulate_der
+    from rodbench.model.der import simulate_der
 
     if material.radius is not None:
         if args.radius_over_dl is not None:

@@ -13,10 +13,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
-from rodbench.problem import Problem
 from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, run_tasks
-from rodbench.solver import registry
 
 DEFAULT_SUITE = "smoke"
 DEFAULT_SOLVERS = ("statics", "gauss-newton", "least-squares", "bottom-up", "pso")
@@ -69,7 +69,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def load_suite(name: str) -> list[Problem]:
     """The problems of a named suite; an unknown name is an :class:`InputError`."""
-    from rodbench.suites import suite
+    from rodbench.benchmark.suites import suite
 
     try:
         return list(suite(name))

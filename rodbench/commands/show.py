@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from rodbench.geometry import turning_to_xy
-from rodbench.problem import Problem
+from rodbench.benchmark.problem import Problem
+from rodbench.model.geometry import turning_to_xy
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="plot a problem's target shape to a PNG",
         description="Plot the target deformed shape of a problem, with its true natural shape "
         "where known and the clean target of noisy instances. PROBLEM is family/instance or "
-        "family/instance@seed (see 'rodbench list problems').",
+        "family/instance@seed (see 'rodbench list instances FAMILY' for the ids).",
     )
     p.add_argument("problem", metavar="PROBLEM", help="family/instance[@seed]")
     p.add_argument("-o", "--output", metavar="FILE.png",
@@ -55,7 +55,7 @@ def plot_problem(problem: Problem, path: Path) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rodbench.suites import get_problem
+    from rodbench.benchmark.suites import get_problem
 
     problem = get_problem(args.problem)
     default = f"{problem.family}_{problem.instance}.png"

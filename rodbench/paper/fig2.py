@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from rodbench.elastica import cantilever_elastica, q_from_length
+from rodbench.model.elastica import cantilever_elastica, q_from_length
+from rodbench.model.inextensible import solve_static
+from rodbench.model.parameters import gravito_bending_length
 from rodbench.paper._plot import FigureResult, save
-from rodbench.parameters import gravito_bending_length
-from rodbench.statics import solve_static
 
 LENGTH = 0.6
 RADIUS, DENSITY = 1e-3, 1000.0

@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from rodbench.geometry import edge_angles, turning_to_xy
-from rodbench.metrics import error_eq7
+from rodbench.benchmark.problem import Problem
+from rodbench.model.geometry import edge_angles, turning_to_xy
+from rodbench.model.inextensible import solve_static_batch
+from rodbench.model.metrics import error_eq7
 from rodbench.paper._plot import FigureResult, save
-from rodbench.problem import Problem
-from rodbench.statics import solve_static_batch
 
 CASES = ("random-smooth/fig3-n33", "random-smooth/fig3-n62", "random-smooth/fig3-n94")
 GUESS_BOUND = np.pi / 5
@@ -56,7 +56,7 @@ def replacement_errors(problem: Problem, rng: np.random.Generator) -> Replacemen
 
 
 def compute(cases=CASES) -> list[Replacement]:
-    from rodbench.suites import get_problem
+    from rodbench.benchmark.suites import get_problem
 
     rng = np.random.default_rng(GUESS_SEED)
     return [replacement_errors(get_problem(name), rng) for name in cases]

@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from rodbench.inverse import natural_from_turning
+from rodbench.model.inverse import natural_from_turning
+from rodbench.model.parameters import gravity_weight
 from rodbench.paper._plot import FigureResult, save
-from rodbench.parameters import gravity_weight
 
 RATIOS = (1.0, 2.0)
 FREE_END_WEIGHT = 0.5
@@ -50,7 +50,7 @@ class AngleMap:
     deformed: np.ndarray
     natural: np.ndarray
     stable: np.ndarray
-    """The LDL^T certificate of :func:`rodbench.inverse.natural_from_turning`."""
+    """The LDL^T certificate of :func:`rodbench.model.inverse.natural_from_turning`."""
     curvature_test: np.ndarray
     """``d2E/dtheta2 > 0`` from the formula above (agrees with ``stable``)."""
 

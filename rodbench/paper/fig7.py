@@ -1,13 +1,13 @@
 """Paper Fig. 7: four random smooth rods designed by the bottom-up method, ``statics`` beside.
 
 The paper (section 4.1) draws random smooth natural rods, forward-solves them to their deformed
-shapes and designs the natural shape back from the deformed one with its bottom-up method
-(Algorithm 1), for curves of different N and dl/L_gb. Here the four drawn instances of the
-paper suite (``random-smooth/00``..``03``, N = 30..100, dl/L_gb = 0.02..0.2) are designed by
-``bottom-up`` (the paper's method, default search) and by ``statics`` (the closed form of
-physics notes 4), each through :func:`rodbench.solver.run_solver` and scored by the problem:
-eq. (7) error of the static forward solve of the design against the target, and the RMS error
-of the natural turning angles against the true ones.
+shapes and designs the natural shape back from the deformed one with its bottom-up method (Algorithm
+1), for curves of different N and dl/L_gb. Here the four drawn instances of the paper suite
+(``random-smooth/00``..``03``, N = 30..100, dl/L_gb = 0.02..0.2) are designed by ``bottom-up`` (the
+paper's method, default search) and by ``statics`` (the closed form of physics notes 4), each
+through :func:`rodbench.benchmark.solver.run_solver` and scored by the problem: eq. (7) error of the
+static forward solve of the design against the target, and the RMS error of the natural turning
+angles against the true ones.
 
 The helpers :class:`Design`, :func:`design`, :func:`plot_design` and :func:`machine_line` are
 shared with Figs. 8 and 9.
@@ -23,11 +23,11 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from rodbench.bench.machine import describe_machine
-from rodbench.geometry import turning_to_xy
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import SolveResult, run_solver
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.inextensible import solve_static
 from rodbench.paper._plot import FigureResult, save
-from rodbench.problem import Problem
-from rodbench.solver import SolveResult, run_solver
-from rodbench.statics import solve_static
 
 CASES = ("random-smooth/00", "random-smooth/01", "random-smooth/02", "random-smooth/03")
 SOLVERS = ("bottom-up", "statics")
@@ -126,7 +126,7 @@ def plot_designs(designs: list[Design], titles: list[str], truth: str = "true") 
 
 
 def compute(cases=CASES) -> list[Design]:
-    from rodbench.suites import get_problem
+    from rodbench.benchmark.suites import get_problem
 
     return [design(get_problem(name)) for name in cases]
 

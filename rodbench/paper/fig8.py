@@ -15,10 +15,10 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from problems.paper_special import CURVES
-from rodbench.inverse import natural_from_target
+from rodbench.model.inverse import natural_from_target
 from rodbench.paper._plot import FigureResult, save
 from rodbench.paper.fig7 import Design, design, machine_line, plot_designs, table_header
+from rodbench.problems.paper_special import CURVES
 
 CASES = ("paper-special/conical-sine", "paper-special/semicircles", "paper-special/parabola",
          "paper-special/tendril")
@@ -29,7 +29,7 @@ COLUMNS = ("curve", "N", "E (Pa)", "dl/L_gb", "held", "reached", "held at 0.1639
 
 
 def compute(cases=CASES) -> list[Design]:
-    from rodbench.suites import get_problem
+    from rodbench.benchmark.suites import get_problem
 
     return [design(get_problem(name)) for name in cases]
 

@@ -3,7 +3,7 @@
 The tendril (curve IV, instances ``tendril-sweep/E1``..``E7``: E = 5e7..5e9 Pa, dl/L_gb =
 0.1162..0.0250) is designed by ``bottom-up`` and ``statics`` on the exact static forward model,
 and the designs are re-evaluated with the paper's own forward model, the dynamic DER rod
-(:func:`rodbench.der.simulate_der`, r/dl = 0.1 for r = 1 mm, dl = 1 cm, stopped once the free
+(:func:`rodbench.model.der.simulate_der`, r/dl = 0.1 for r = 1 mm, dl = 1 cm, stopped once the free
 end is slower than the paper's 1e-6 m/s). The paper reports errors of about 5e-5 once
 dl/L_gb < 0.0418. To find where that floor comes from, ``bottom-up`` is also run with a
 paper-like search (e_tol = 1e-6 and a small ``iter_lim``), on the static model for every rod
@@ -22,14 +22,14 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from rodbench.der import simulate_der
-from rodbench.geometry import turning_to_xy
-from rodbench.metrics import error_eq7
-from rodbench.objective import Objective
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import registry, run_solver
+from rodbench.model.der import simulate_der
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.metrics import error_eq7
 from rodbench.paper._plot import FigureResult, save
 from rodbench.paper.fig7 import STYLE, Design, design, machine_line, table_header
-from rodbench.problem import Problem
-from rodbench.solver import registry, run_solver
 
 CASES = tuple(f"tendril-sweep/E{i}" for i in range(1, 8))
 DER_CASES = ("tendril-sweep/E5", "tendril-sweep/E6", "tendril-sweep/E7")
@@ -129,7 +129,7 @@ class Case:
 
 
 def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS) -> list[Case]:
-    from rodbench.suites import get_problem
+    from rodbench.benchmark.suites import get_problem
 
     out = []
     for name in cases:

@@ -36,7 +36,7 @@ from rodbench.report.document import (
 from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
 from rodbench.report.gallery import gallery, gallery_problems
 from rodbench.report.tables import stability_table, summary_table
-from rodbench.store import load_problems
+from rodbench.runner.store import load_problems
 
 __all__ = ["build_report"]
 

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from rodbench.errors import InputError
-from rodbench.store import RESULTS_JSONL, load_frame
+from rodbench.runner.store import RESULTS_JSONL, load_frame
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
 """Error targets of the success-rate columns."""

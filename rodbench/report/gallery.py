@@ -13,10 +13,10 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from rodbench.geometry import turning_to_xy
-from rodbench.problem import Problem
+from rodbench.benchmark.problem import Problem
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.inextensible import solve_static
 from rodbench.report.data import order
-from rodbench.statics import solve_static
 
 GALLERY_SIZE = 4
 """Instances drawn."""

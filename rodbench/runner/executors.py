@@ -1,6 +1,6 @@
 """Executors: run tasks on worker subprocesses and yield their outcomes as they finish.
 
-The local executor keeps one long-lived :class:`~rodbench.worker.Worker` per slot; the Dask
+The local executor keeps one long-lived :class:`~rodbench.runner.worker.Worker` per slot; the Dask
 executor gives each Dask worker thread one such subprocess of its own, so the rows are the same.
 Both yield ``(task, outcome)`` pairs in the order the tasks finish.
 """
@@ -15,8 +15,8 @@ from queue import SimpleQueue
 from typing import Any
 
 from rodbench.errors import InputError
-from rodbench.tasks import Task
-from rodbench.worker import Worker
+from rodbench.runner.tasks import Task
+from rodbench.runner.worker import Worker
 
 
 def local_outcomes(

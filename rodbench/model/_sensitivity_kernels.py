@@ -22,7 +22,12 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench._static_kernels import gradient_hessian, ldlt_factor, ldlt_solve, weights_beyond
+from rodbench.model._inextensible_kernels import (
+    gradient_hessian,
+    ldlt_factor,
+    ldlt_solve,
+    weights_beyond,
+)
 
 
 @njit(cache=True)

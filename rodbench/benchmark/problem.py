@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from rodbench.geometry import check_shape, xy_to_turning
-from rodbench.metrics import error_eq7, max_deviation, turning_rms_error
-from rodbench.statics import solve_static
+from rodbench.model.geometry import check_shape, xy_to_turning
+from rodbench.model.inextensible import solve_static
+from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
 
 
 @dataclass(frozen=True)

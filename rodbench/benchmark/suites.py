@@ -1,35 +1,24 @@
-"""Registry of problem families and the named, versioned benchmark suites.
+"""The named, versioned benchmark suites, and problems by name.
 
-A family is a module of :mod:`problems` with ``FAMILY``, ``instances()`` and
-``make(instance, seed)``. A suite is a fixed list of ``(family, instance, seed)``; a suite's
-version changes whenever its list or the generator of one of its members changes, so results
-of one version stay comparable.
+Families are plug-ins (:mod:`rodbench.benchmark.family`). A suite is a fixed list of ``(family,
+instance, seed)``; a suite's version changes whenever its list or the generator of one of its
+members changes, so results of one version stay comparable.
 """
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from types import ModuleType
 
-from problems import (
-    hard,
-    infeasible,
-    mismatch,
-    noisy,
-    paper_special,
-    random_smooth,
-    tendril_sweep,
-)
+from rodbench.benchmark.family import family_registry, get_family
+from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
-from rodbench.problem import Problem
+from rodbench.problems import random_smooth
 
-FAMILIES: dict[str, ModuleType] = {
-    module.FAMILY: module
-    for module in (random_smooth, paper_special, tendril_sweep, hard, noisy, infeasible,
-                   mismatch)
-}
-"""Family name -> generator module, in the order of the issue's list."""
+BUILTIN_FAMILIES = (
+    "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
+)
+"""The built-in families, in the order the suites and listings show them."""
 
 Member = tuple[str, str, int]
 
@@ -49,7 +38,7 @@ class Suite:
 
 
 def _all(family: str, seed: int = 0) -> tuple[Member, ...]:
-    return tuple((family, instance, seed) for instance in FAMILIES[family].instances())
+    return tuple((family, instance, seed) for instance in get_family(family).instances())
 
 
 _SMOKE = (
@@ -90,14 +79,14 @@ SUITES: dict[str, Suite] = {
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
         Suite("full", 1, "every instance of every family, seed 0",
-              tuple(m for family in FAMILIES for m in _all(family))),
+              tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
     )
 }
 
 
-def families() -> dict[str, ModuleType]:
-    """Family name -> generator module."""
-    return dict(FAMILIES)
+def family_names() -> list[str]:
+    """Registered family names: the built-in ones in their order, then plug-ins by name."""
+    return [*BUILTIN_FAMILIES, *(name for name in family_registry if name not in BUILTIN_FAMILIES)]
 
 
 def suite_members(name: str) -> list[Member]:
@@ -109,15 +98,7 @@ def suite_members(name: str) -> list[Member]:
 
 def make_problem(family: str, instance: str, seed: int = 0) -> Problem:
     """Generate one instance; unknown names raise :class:`InputError` listing the known ones."""
-    if family not in FAMILIES:
-        raise InputError(f"no problem family {family!r}; families: {', '.join(FAMILIES)}")
-    module = FAMILIES[family]
-    if instance not in module.instances():
-        raise InputError(
-            f"family {family!r} has no instance {instance!r}; "
-            f"instances: {', '.join(module.instances())}"
-        )
-    return module.make(instance, seed)
+    return get_family(family).make(instance, seed)
 
 
 def suite(name: str) -> list[Problem]:

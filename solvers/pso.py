@@ -19,9 +19,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.solver import Solver, register
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver, register
 
 LOGGING_CONFIG = Path(__file__).with_name("pyswarms_logging.yaml")
 

@@ -15,10 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from rodbench import _sensitivity_kernels as kernels
-from rodbench.equilibrium import Equilibrium
-from rodbench.geometry import edge_angles
-from rodbench.parameters import gravity_weight
+from rodbench.model import _sensitivity_kernels as kernels
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.geometry import edge_angles
+from rodbench.model.parameters import gravity_weight
 
 
 def _arguments(

@@ -13,10 +13,10 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
-from rodbench.problem import Problem
-from rodbench.solver import registry
-from rodbench.store import dumps, problem_id
+from rodbench.runner.store import dumps, problem_id
 
 DEFAULT_TIME_LIMIT_S = 600.0
 """Time limit of a task when none is given."""

@@ -11,7 +11,8 @@ beyond edge ``j``. Its gradient and tridiagonal Hessian are
     dE/dtheta_j = tau_j - tau_{j+1} + gamma W_j cos(theta_j),
     tau_i = (kappa_i - kappabar_i) (1 + kappa_i^2 / 4),  tau_{N-1} = 0.
 
-The kernels are small and allocation-light; :mod:`rodbench.statics` wraps and checks them.
+The kernels are small and allocation-light; :mod:`rodbench.model.inextensible` wraps and checks
+them.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""``optuna-tpe`` and ``optuna-cmaes``: Optuna's samplers through its ask/tell interface.
+"""The ask/tell loop shared by the Optuna solvers (``optuna-tpe``, ``optuna-cmaes``).
 
 Model-based black-box search over the N - 2 natural turning angles: the tree-structured Parzen
 estimator (TPE) and the covariance matrix adaptation evolution strategy (CMA-ES, from the
@@ -13,9 +13,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from rodbench.objective import Objective
-from rodbench.problem import Problem
-from rodbench.solver import Solver, register
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver
 
 
 @contextmanager
@@ -69,24 +69,3 @@ class OptunaSampler(Solver):
                 study.tell(trial, objective(np.array(list(trial.params.values()))))
             return np.array(list(study.best_params.values()))
 
-
-@register
-class OptunaTPE(OptunaSampler):
-    """Optuna's tree-structured Parzen estimator (multivariate)."""
-
-    name = "optuna-tpe"
-    requires = ("optuna",)
-
-    def sampler(self, optuna: Any, seed: int) -> Any:
-        return optuna.samplers.TPESampler(seed=seed)
-
-
-@register
-class OptunaCMAES(OptunaSampler):
-    """Optuna's CMA-ES sampler (the ``cmaes`` package)."""
-
-    name = "optuna-cmaes"
-    requires = ("optuna", "cmaes")
-
-    def sampler(self, optuna: Any, seed: int) -> Any:
-        return optuna.samplers.CmaEsSampler(seed=seed)

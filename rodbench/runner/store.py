@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
+from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
-from rodbench.problem import Problem
 
 if TYPE_CHECKING:
     import pandas as pd

@@ -1,6 +1,6 @@
 """The worker subprocess that runs tasks one at a time, and its parent-side handle.
 
-A worker is started as ``python -m rodbench.worker FD``, where ``FD`` is its end of a socket
+A worker is started as ``python -m rodbench.runner.worker FD``, where ``FD`` is its end of a socket
 pair, with BLAS, OpenMP and numba threads pinned to one (:data:`THREAD_ENV`). The protocol on
 that connection, all messages pickled:
 
@@ -8,7 +8,7 @@ that connection, all messages pickled:
    modules named in ``RODBENCH_PLUGINS`` and warms up the forward model's kernels;
 2. the worker answers with its environment, the row columns ``rodbench_version``, ``versions``
    and ``machine``;
-3. then, one at a time, the parent sends a task payload (:meth:`rodbench.tasks.Task.payload`)
+3. then, one at a time, the parent sends a task payload (:meth:`rodbench.runner.tasks.Task.payload`)
    and the worker answers with the outcome, row columns from ``status`` on, until the parent
    closes the connection.
 
@@ -38,10 +38,10 @@ from pathlib import Path
 from typing import Any
 
 import rodbench
-from rodbench.objective import PENALTY
-from rodbench.plugins import import_plugins
-from rodbench.solver import registry, run_solver
-from rodbench.store import dumps
+from rodbench.benchmark.objective import PENALTY
+from rodbench.benchmark.solver import registry, run_solver
+from rodbench.runner.plugins import import_plugins
+from rodbench.runner.store import dumps
 
 THREAD_ENV = {
     name: "1"
@@ -78,8 +78,8 @@ def _warm_up() -> None:
     """Load (or compile) the forward model's kernels before the first timed task."""
     import numpy as np
 
-    from rodbench.inverse import natural_from_turning
-    from rodbench.statics import solve_static, solve_static_batch
+    from rodbench.model.inextensible import solve_static, solve_static_batch
+    from rodbench.model.inverse import natural_from_turning
 
     solve_static(np.zeros(3), 0.1)
     solve_static_batch(np.zeros((2, 3)), 0.1)
@@ -216,7 +216,7 @@ class Worker:
             ours, theirs = socket.socketpair()
             with self.log_path.open("ab") as log:
                 self._proc = subprocess.Popen(
-                    [sys.executable, "-m", "rodbench.worker", str(theirs.fileno())],
+                    [sys.executable, "-m", "rodbench.runner.worker", str(theirs.fileno())],
                     pass_fds=(theirs.fileno(),),
                     env=worker_env(),
                     stdin=subprocess.DEVNULL,

@@ -12,7 +12,7 @@ Units: lengths ``dl``, energies ``EI / dl``, masses ``rho A dl``, time
 6.7 m/s for the paper's default rod: E = 1.78e7 Pa, r = 1 mm, rho = 1000 kg/m^3, dl = 1 cm).
 Stretching stiffness ``k_s = EA dl^2 / EI = 4 / (r/dl)^2``; gravity per unit mass
 ``gamma = (dl / L_gb)^3 / 2``. As ``r/dl -> 0`` the equilibrium tends to that of the
-inextensible model :func:`rodbench.statics.solve_static`.
+inextensible model :func:`rodbench.model.inextensible.solve_static`.
 
 Defaults (all from the slowest mode of the rod, ``L = N - 1``)::
 
@@ -35,11 +35,11 @@ import math
 
 import numpy as np
 
-from rodbench import _der_kernels as kernels
-from rodbench.equilibrium import Equilibrium
 from rodbench.errors import InputError
-from rodbench.parameters import gravity_weight
-from rodbench.validation import check_scalar, check_turning
+from rodbench.model import _der_kernels as kernels
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.parameters import gravity_weight
+from rodbench.model.validation import check_scalar, check_turning
 
 CANTILEVER_EIGENVALUE = 3.516
 """``(beta_1 L)^2`` of the first clamped-free mode: ``omega_1 = 3.516 sqrt(EI / (rho A L^4))``."""

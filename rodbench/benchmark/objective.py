@@ -14,12 +14,12 @@ from typing import Any
 
 import numpy as np
 
-from rodbench.der import STABLE_TOL as DER_STABLE_TOL
-from rodbench.der import simulate_der
-from rodbench.equilibrium import Equilibrium
-from rodbench.metrics import error_eq7
-from rodbench.problem import Problem
-from rodbench.statics import solve_static, solve_static_batch
+from rodbench.benchmark.problem import Problem
+from rodbench.model.der import STABLE_TOL as DER_STABLE_TOL
+from rodbench.model.der import simulate_der
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.inextensible import solve_static, solve_static_batch
+from rodbench.model.metrics import error_eq7
 
 PENALTY = 1.0
 """Added to the error of a candidate whose forward solve is not a converged, stable
@@ -54,12 +54,12 @@ class Objective:
         Wall-time budget in seconds, checked before each call.
     model : {"static", "der"}, default "static"
         Forward model of every evaluation: rodbench's inextensible static solver
-        (:func:`~rodbench.statics.solve_static`), or the paper's dynamic DER model
-        (:func:`~rodbench.der.simulate_der`: extensible, relaxed until the free end is slower
+        (:func:`~rodbench.model.inextensible.solve_static`), or the paper's dynamic DER model
+        (:func:`~rodbench.model.der.simulate_der`: extensible, relaxed until the free end is slower
         than a threshold), as in the paper's own searches. Only the objective changes; the
         reported error (:meth:`Problem.score`) always uses the static model.
     der_options : dict, optional
-        Keyword arguments of :func:`~rodbench.der.simulate_der` for the DER model
+        Keyword arguments of :func:`~rodbench.model.der.simulate_der` for the DER model
         (``radius_over_dl``, default 0.1, the paper's 1 mm / 1 cm; ``tip_speed_tol``...);
         unused by the static model. With the DER model a relaxation counts as converged when
         it stopped by the paper's rule (the free end slower than the threshold, its assumption

@@ -2,39 +2,27 @@
 
 A solver is a small class with a ``name``, a ``family`` of method, the optional packages it
 ``requires``, and ``parameters`` (hyperparameters with defaults). Its :meth:`Solver.solve`
-receives the problem, the counted :class:`~rodbench.objective.Objective` and a seeded
+receives the problem, the counted :class:`~rodbench.benchmark.objective.Objective` and a seeded
 ``numpy.random.Generator``, and returns natural turning angles. Solvers register with the
 :func:`register` decorator (a duplicate name is an error) or, from other installed packages,
-through the entry-point group ``rodbench.solvers``; :meth:`Registry.unregister` removes one.
+through the entry-point group ``rodbench.solvers`` (see :mod:`rodbench.benchmark.registry`).
 """
 
 from __future__ import annotations
 
-import importlib
-import importlib.metadata
 import importlib.util
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
 
-from rodbench.objective import BudgetExhausted, Objective, TracePoint
-from rodbench.problem import Problem, Score
+from rodbench.benchmark.objective import BudgetExhausted, Objective, TracePoint
+from rodbench.benchmark.problem import Problem, Score
+from rodbench.benchmark.registry import Registry
 
 ENTRY_POINT_GROUP = "rodbench.solvers"
-BUILTIN_MODULES = (
-    "annealing",
-    "bottom_up",
-    "gauss_newton",
-    "genetic",
-    "least_squares",
-    "optuna_samplers",
-    "statics",
-    "swarm",
-)
-"""Modules of the :mod:`solvers` package imported to register the built-in solvers."""
 
 
 class Solver:
@@ -83,70 +71,8 @@ class Solver:
         return all(importlib.util.find_spec(m) is not None for m in cls.requires)
 
 
-class Registry(Mapping[str, type[Solver]]):
-    """Name -> solver class; use :meth:`register` as a class decorator."""
-
-    def __init__(self) -> None:
-        self._solvers: dict[str, type[Solver]] = {}
-        self._loaded = False
-
-    def register(self, cls: type[Solver]) -> type[Solver]:
-        if not cls.name:
-            raise ValueError(f"{cls.__qualname__} has no name")
-        if cls.name in self._solvers and self._solvers[cls.name] is not cls:
-            raise ValueError(f"a solver named {cls.name!r} is already registered")
-        self._solvers[cls.name] = cls
-        return cls
-
-    def unregister(self, name: str) -> type[Solver]:
-        """Remove a registered solver, e.g. one a test registered for the duration of a block.
-
-        Parameters
-        ----------
-        name : str
-            Registry name of the solver.
-
-        Returns
-        -------
-        type of Solver
-            The class that was registered under ``name``.
-
-        Raises
-        ------
-        KeyError
-            When no solver of that name is registered.
-        """
-        cls = self[name]
-        del self._solvers[name]
-        return cls
-
-    def _load(self) -> None:
-        if self._loaded:
-            return
-        self._loaded = True
-        for module in BUILTIN_MODULES:
-            importlib.import_module(f"solvers.{module}")
-        for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-            ep.load()
-
-    def __getitem__(self, name: str) -> type[Solver]:
-        self._load()
-        try:
-            return self._solvers[name]
-        except KeyError:
-            known = ", ".join(sorted(self._solvers))
-            raise KeyError(f"no solver named {name!r}; known solvers: {known}") from None
-
-    def __iter__(self) -> Iterator[str]:
-        self._load()
-        return iter(sorted(self._solvers))
-
-    def __len__(self) -> int:
-        self._load()
-        return len(self._solvers)
-
-
-registry = Registry()
+registry: Registry[type[Solver]] = Registry("solver", "rodbench.solvers", ENTRY_POINT_GROUP)
+"""The solvers: the public modules of :mod:`rodbench.solvers` and the entry-point group."""
 register = registry.register
 
 
@@ -179,7 +105,7 @@ def run_solver(
 
     ``status`` is ``"done"`` when the solver returned, ``"budget"`` when it ran out of budget
     (the best full-rod candidate it evaluated is then the answer). Exceptions other than
-    :class:`~rodbench.objective.BudgetExhausted` propagate to the caller.
+    :class:`~rodbench.benchmark.objective.BudgetExhausted` propagate to the caller.
     """
     cls = registry[name]
     solver = cls(**dict(params or {}))

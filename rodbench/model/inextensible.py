@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from rodbench import _static_kernels as kernels
-from rodbench.equilibrium import Equilibrium
 from rodbench.errors import InputError
-from rodbench.parameters import gravity_weight
-from rodbench.validation import check_scalar, check_turning
+from rodbench.model import _inextensible_kernels as kernels
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.parameters import gravity_weight
+from rodbench.model.validation import check_scalar, check_turning
 
 TOL = 1e-11
 """Default convergence tolerance: largest gradient over the largest moment in the rod."""

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rodbench import _static_kernels as kernels
-from rodbench.geometry import check_shape, xy_to_turning
-from rodbench.parameters import gravity_weight
-from rodbench.statics import STABLE_TOL
+from rodbench.model import _inextensible_kernels as kernels
+from rodbench.model.geometry import check_shape, xy_to_turning
+from rodbench.model.inextensible import STABLE_TOL
+from rodbench.model.parameters import gravity_weight
 
 
 @dataclass(frozen=True)

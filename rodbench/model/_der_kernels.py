@@ -16,7 +16,7 @@ e^{i-1} . e^i)`` with ``phi_i`` the signed angle from ``e^{i-1}`` to ``e^i``, lu
 A stretching term couples two nodes and a bending term three, so the Hessian over the
 ``n`` coordinates is a symmetric band matrix of half-bandwidth 5. It is stored in upper band
 form: ``band[i, d] = H[i, i + d]`` for ``d = 0..5``. The kernels are small and allocation-light;
-:mod:`rodbench.der` wraps and checks them.
+:mod:`rodbench.model.der` wraps and checks them.
 """
 
 from __future__ import annotations

@@ -1,19 +1,20 @@
 """The benchmark runner: run tasks into a run folder, skipping those already there (resume).
 
 A task is one (problem, solver with its parameters, repeat); :func:`make_tasks` builds them
-(see :mod:`rodbench.tasks`). Its seed and its key are sha256 hashes of those coordinates (the
+(see :mod:`rodbench.runner.tasks`). Its seed and its key are sha256 hashes of those coordinates (the
 key also covers the budgets), so a task is the same task in every run. :func:`run_tasks` skips
 tasks whose key is already in the run folder (``force`` drops and reruns them) and appends one
 row per finished task to the store.
 
-Each task runs in a worker subprocess (``python -m rodbench.worker FD``, see
-:mod:`rodbench.worker`) started with BLAS, OpenMP and numba threads pinned to one, that has
+Each task runs in a worker subprocess (``python -m rodbench.runner.worker FD``, see
+:mod:`rodbench.runner.worker`) started with BLAS, OpenMP and numba threads pinned to one, that has
 warmed up the forward model's kernels before its first task. The parent enforces the time limit
 from outside: a task still running ``time_limit`` plus a grace period after it was sent is
 killed and recorded as ``timeout``, and a fresh worker takes the next task. An exception in the
 solver is recorded as ``error`` with its message (the traceback goes to the worker's log). The
 local executor keeps one long-lived worker per slot; the Dask executor gives each Dask worker
-thread one such subprocess of its own, so the rows are the same (see :mod:`rodbench.executors`).
+thread one such subprocess of its own, so the rows are the same (see
+:mod:`rodbench.runner.executors`).
 
 Plug-in solvers reach the workers in three ways: the module that defines a task's solver class
 is imported by the worker before the task runs (so define plug-ins in an importable module, not
@@ -40,10 +41,10 @@ from typing import Any
 from tqdm import tqdm
 
 from rodbench.errors import InputError
-from rodbench.executors import dask_outcomes, local_outcomes
-from rodbench.plugins import PLUGINS_ENV, import_plugins
-from rodbench.store import COLUMNS, ResultStore, problem_id
-from rodbench.tasks import DEFAULT_TIME_LIMIT_S, Task, make_tasks
+from rodbench.runner.executors import dask_outcomes, local_outcomes
+from rodbench.runner.plugins import PLUGINS_ENV, import_plugins
+from rodbench.runner.store import COLUMNS, ResultStore, problem_id
+from rodbench.runner.tasks import DEFAULT_TIME_LIMIT_S, Task, make_tasks
 
 __all__ = [
     "DEFAULT_TIME_LIMIT_S",
@@ -92,7 +93,7 @@ def new_run_id() -> str:
 
 
 def _row(task: Task, outcome: Mapping[str, Any], run_id: str) -> dict[str, Any]:
-    """The results row of a finished task, columns in :data:`~rodbench.store.COLUMNS` order."""
+    """The results row of a finished task, in :data:`~rodbench.runner.store.COLUMNS` order."""
     values = {"run_id": run_id, **task.fields(), **outcome}
     return {name: values.get(name) for name in COLUMNS}
 

@@ -1,0 +1,90 @@
+"""A name -> plug-in class registry, shared by solvers and problem families.
+
+Built-in plug-ins are the public modules of one package (``rodbench.solvers``,
+``rodbench.problems``), each registering its classes with the :meth:`Registry.register`
+decorator when imported; plug-ins of other installed distributions are the classes named in
+one entry-point group (``rodbench.solvers``, ``rodbench.problems``). Both are loaded on first
+use. A duplicate name is an error.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.metadata
+import pkgutil
+from collections.abc import Iterator, Mapping
+from typing import Generic, TypeVar
+
+T = TypeVar("T", bound=type)
+
+
+class Registry(Mapping[str, T], Generic[T]):
+    """Registered name -> class; :meth:`register` doubles as a class decorator.
+
+    Parameters
+    ----------
+    kind : str
+        What the registry holds, for messages ("solver", "problem family").
+    package : str
+        Package whose public modules define the built-in plug-ins.
+    group : str
+        Entry-point group of plug-ins from other distributions.
+    """
+
+    def __init__(self, kind: str, package: str, group: str) -> None:
+        self.kind, self.package, self.group = kind, package, group
+        self._classes: dict[str, T] = {}
+        self._installed: dict[str, T] | None = None
+
+    def register(self, cls: T) -> T:
+        """Add ``cls`` under ``cls.name``; a different class of the same name is an error."""
+        name = getattr(cls, "name", "")
+        if not name:
+            raise ValueError(f"{cls.__qualname__} has no name")
+        if self._classes.get(name, cls) is not cls:
+            raise ValueError(f"a {self.kind} named {name!r} is already registered")
+        self._classes[name] = cls
+        return cls
+
+    def unregister(self, name: str) -> T:
+        """Remove and return the class registered under ``name`` (``KeyError`` if none)."""
+        cls = self[name]
+        del self._classes[name]
+        return cls
+
+    def reload(self) -> None:
+        """Forget classes registered at run time and look for installed plug-ins again.
+
+        Afterwards the registry holds the built-in classes and those named by the
+        entry-point group now, e.g. after a plug-in distribution was installed.
+        """
+        if self._installed is not None:
+            self._classes = dict(self._installed)
+        self._installed = None
+
+    def _load(self) -> None:
+        if self._installed is not None:
+            return
+        package = importlib.import_module(self.package)
+        for module in pkgutil.iter_modules(package.__path__):
+            if not module.name.startswith("_"):
+                importlib.import_module(f"{self.package}.{module.name}")
+        for ep in importlib.metadata.entry_points(group=self.group):
+            self.register(ep.load())
+        self._installed = dict(self._classes)
+
+    def __getitem__(self, name: str) -> T:
+        self._load()
+        try:
+            return self._classes[name]
+        except KeyError:
+            known = ", ".join(sorted(self._classes))
+            raise KeyError(f"no {self.kind} named {name!r}; known: {known}") from None
+
+    def __iter__(self) -> Iterator[str]:
+        self._load()
+        return iter(sorted(self._classes))
+
+    def __len__(self) -> int:
+        self._load()
+        return len(self._classes)

@@ -1,0 +1,19 @@
+"""``optuna-cmaes``: Optuna's CMA-ES sampler (the ``cmaes`` package), one forward solve a trial."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rodbench.benchmark.solver import register
+from rodbench.solvers._optuna import OptunaSampler
+
+
+@register
+class OptunaCMAES(OptunaSampler):
+    """Optuna's CMA-ES sampler (the ``cmaes`` package)."""
+
+    name = "optuna-cmaes"
+    requires = ("optuna", "cmaes")
+
+    def sampler(self, optuna: Any, seed: int) -> Any:
+        return optuna.samplers.CmaEsSampler(seed=seed)
