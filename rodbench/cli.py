@@ -2,7 +2,8 @@
 
 Each command lives in its own module under :mod:`rodbench.commands` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func(args) -> int``. Bad input is
-reported as one sentence on stderr with exit status 2; a failed solve with exit status 3.
+reported as one sentence on stderr with exit status 2; a failed solve with exit status 3; a run
+whose worker processes cannot start with exit status 4.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from rodbench.errors import InputError, SolveError
+from rodbench.errors import InputError, SolveError, WorkerError
 
 COMMANDS = ("run", "report", "design", "forward", "list", "show", "paper", "bench")
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
@@ -51,6 +52,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SolveError as exc:
         print(f"rodbench {args.command}: error: {exc}", file=sys.stderr)
         return 3
+    except WorkerError as exc:
+        print(f"rodbench {args.command}: error: {exc}", file=sys.stderr)
+        return 4
     except KeyboardInterrupt:
         print(f"rodbench {args.command}: interrupted", file=sys.stderr)
         return 130

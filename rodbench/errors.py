@@ -13,3 +13,11 @@ class SolveError(RuntimeError):
 
     The message says what was tried.
     """
+
+
+class WorkerError(RuntimeError):
+    """A worker process of a run that could not start.
+
+    The message is one sentence: the worker's exit code, the last line of its log and where the
+    log is.
+    """

@@ -15,9 +15,9 @@ import pytest
 import rodbench
 from rodbench.bench import CANTILEVER, markdown_table, spline_turning, stability
 from rodbench.bench import peers as bench_peers
-from rodbench.bench.machine import describe_machine
 from rodbench.cli import _Parser
 from rodbench.commands import bench
+from rodbench.machine import describe_machine
 
 
 def _main(argv: list[str]) -> int:

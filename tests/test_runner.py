@@ -79,8 +79,10 @@ def test_bad_task_arguments_are_input_errors():
         make_tasks(problems, ["no-such-solver"])
     with pytest.raises(InputError, match="has no parameter"):
         make_tasks(problems, ["test-search"], params={"test-search": {"bogus": 1}})
-    with pytest.raises(InputError, match="seeds"):
+    with pytest.raises(InputError, match="^seeds must be a whole number of at least 1, got 0$"):
         make_tasks(problems, ["test-search"], seeds=0)
+    with pytest.raises(InputError, match="^time_limit must be positive and finite"):
+        make_tasks(problems, ["test-search"], time_limit=float("inf"))
 
 
 def test_workers_pin_blas_and_numba_threads():
@@ -89,6 +91,36 @@ def test_workers_pin_blas_and_numba_threads():
                ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                 "NUMBA_NUM_THREADS"))
     assert set(THREAD_ENV) <= set(env)
+
+
+def test_workers_do_not_import_a_rodbench_folder_where_they_start(tmp_path, monkeypatch,
+                                                                  quick_tasks):
+    """A folder named ``rodbench`` where a run starts (the parent of a clone) is not imported."""
+    (tmp_path / "rodbench").mkdir()
+    (tmp_path / "rodbench" / "README.md").write_text("a clone's root: no __init__.py\n")
+    monkeypatch.chdir(tmp_path)
+    summary = run_tasks(quick_tasks[:2], tmp_path / "run", workers=1, quiet=True)
+    assert summary.counts == {"done": 2}
+
+
+def test_a_worker_that_cannot_start_is_one_sentence(tmp_path, monkeypatch, rodbench_cli,
+                                                    capsys):
+    from rodbench.runner import PLUGINS_ENV
+
+    (tmp_path / "refuses_workers.py").write_text(
+        "import os\n"
+        "if os.environ.get('NUMBA_NUM_THREADS') == '1':\n"
+        "    raise SystemExit('this plug-in does not load in a worker')\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv(PLUGINS_ENV, "refuses_workers")
+    monkeypatch.delenv("NUMBA_NUM_THREADS", raising=False)
+    argv = ["run", "--solvers", "test-exact", "--seeds", "1", "--quiet", "--out",
+            str(tmp_path / "run")]
+    assert rodbench_cli(argv) == 4
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "a worker process did not start" in err and "does not load in a worker" in err
 
 
 # -- isolation -------------------------------------------------------------------------
@@ -256,13 +288,17 @@ def cli_folder(tmp_path_factory) -> Path:
     (["--set", "test-search.iterations=many"], "must be of type int"),
     (["--set", "test-exact.x=1", "--solvers", "test-search"], "not among the solvers run"),
     (["--scheduler", "tcp://localhost:1"], "--scheduler needs --executor dask"),
-    (["--seeds", "0"], "--seeds must be at least 1"),
+    (["--seeds", "0"], "argument --seeds: must be a whole number of at least 1, got '0'"),
 ])
 def test_bad_input_is_one_sentence_and_keeps_the_rows(cli_folder, rodbench_cli, capsys, argv,
                                                       message):
     lines = _lines(cli_folder)
     argv = ["run", "--solvers", "test-exact,test-search", "--out", str(cli_folder), *argv]
-    assert rodbench_cli(argv) == 2
+    try:
+        code = rodbench_cli(argv)
+    except SystemExit as exc:  # argparse rejects a flag's value itself
+        code = exc.code
+    assert code == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and message in err
     assert _lines(cli_folder) == lines

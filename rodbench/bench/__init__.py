@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from rodbench.jsonable import jsonable
 from rodbench.model.parameters import STANDARD_GRAVITY, gravito_bending_length
 
 
@@ -144,28 +145,14 @@ def fmt_time(seconds: float | None) -> str:
     return f"{seconds / 1e-9:.4g} ns"
 
 
-def _jsonable(value: object) -> object:
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, np.generic):
-        return _jsonable(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
-    return value
-
-
 def write_report(out: str | os.PathLike[str], name: str, data: dict, markdown: str) -> list[Path]:
-    """Write ``name.json`` (``data``, non-finite floats as strings) and ``name.md``.
+    """Write ``name.json`` (``data``, non-finite floats as null) and ``name.md``.
 
     Returns the two paths.
     """
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     paths = [folder / f"{name}.json", folder / f"{name}.md"]
-    paths[0].write_text(json.dumps(_jsonable(data), indent=2) + "\n")
+    paths[0].write_text(json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n")
     paths[1].write_text(markdown.rstrip() + "\n")
     return paths

@@ -31,7 +31,7 @@ from rodbench.bench import (
     spline_turning,
     write_report,
 )
-from rodbench.bench.machine import describe_machine, machine_markdown
+from rodbench.machine import describe_machine, machine_markdown, package_version
 from rodbench.model.elastica import cantilever_elastica
 from rodbench.model.inextensible import solve_static, solve_static_batch
 
@@ -164,7 +164,9 @@ def _peers(rod: Rod, repeats: int, min_time: float, tip, quick: bool) -> dict:
     )
     return {
         "requested": True, "available": True, "note": note,
-        "pyelastica_version": getattr(elastica, "__version__", None) or _dist_version(),
+        "pyelastica_version": (
+            getattr(elastica, "__version__", None) or package_version("pyelastica")
+        ),
         "n_nodes": PEER_NODES, "pyelastica_compile_s": compile_s, "pyelastica": pe,
         "rodbench_time_s": t, "rodbench_iterations": eq.iterations,
         "rodbench_tip_over_L": (eq.xy[-1] / (PEER_NODES - 1)).tolist(),
@@ -172,15 +174,6 @@ def _peers(rod: Rod, repeats: int, min_time: float, tip, quick: bool) -> dict:
         "pyelastica_tip_error_over_L": pe_error,
         "time_ratio_pyelastica_over_rodbench": pe["wall_s"] / t,
     }
-
-
-def _dist_version() -> str | None:
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("pyelastica")
-    except PackageNotFoundError:
-        return None
 
 
 def run_forward(

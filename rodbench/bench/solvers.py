@@ -13,9 +13,9 @@ import statistics
 import numba
 
 from rodbench.bench import fmt_time, markdown_table, write_report
-from rodbench.bench.machine import describe_machine, machine_markdown
 from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.suites import get_problem
+from rodbench.machine import describe_machine, machine_markdown
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")

@@ -35,7 +35,7 @@ import numpy as np
 from scipy.linalg import eigvalsh_tridiagonal
 
 from rodbench.bench import fmt_time, markdown_table, spline_turning, write_report
-from rodbench.bench.machine import describe_machine, machine_markdown
+from rodbench.machine import describe_machine, machine_markdown
 from rodbench.model.inextensible import solve_static_batch
 
 RESIDUAL_TOL = 1e-8

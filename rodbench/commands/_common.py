@@ -11,6 +11,7 @@ import numpy as np
 from rodbench.errors import InputError
 from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
 from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
+from rodbench.validation import check_real
 
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:
@@ -37,12 +38,6 @@ class Material:
     radius: float | None = None
 
 
-def _positive(name: str, value: float) -> float:
-    if not math.isfinite(value) or value <= 0.0:
-        raise InputError(f"{name} must be positive and finite, got {value:g}")
-    return value
-
-
 def resolve_material(args: argparse.Namespace, dl: float) -> Material:
     """The material of the command line, for a shape with edge length ``dl`` (its units)."""
     physical = {
@@ -54,7 +49,7 @@ def resolve_material(args: argparse.Namespace, dl: float) -> Material:
     if args.dl_over_lgb is not None:
         if given or args.gravity is not None:
             raise InputError("give either --dl-over-lgb or the physical inputs, not both")
-        return Material(_positive("--dl-over-lgb", args.dl_over_lgb))
+        return Material(check_real("--dl-over-lgb", args.dl_over_lgb, "positive"))
     if not given:
         raise InputError(
             "give --dl-over-lgb X, or --youngs-modulus E --radius r --density rho"
@@ -62,8 +57,11 @@ def resolve_material(args: argparse.Namespace, dl: float) -> Material:
     missing = [k for k, v in physical.items() if v is None]
     if missing:
         raise InputError(f"physical inputs need {', '.join(missing)} as well")
-    values = {k: _positive(k, v) for k, v in physical.items()}
-    gravity = STANDARD_GRAVITY if args.gravity is None else _positive("--gravity", args.gravity)
+    values = {k: check_real(k, v, "positive") for k, v in physical.items()}
+    gravity = (
+        STANDARD_GRAVITY if args.gravity is None
+        else check_real("--gravity", args.gravity, "positive")
+    )
     ratio = dl_over_lgb_from_physical(
         values["--youngs-modulus"], values["--radius"], values["--density"], dl, gravity
     )

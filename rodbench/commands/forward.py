@@ -9,6 +9,7 @@ from rodbench.errors import InputError, SolveError
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import write_shape_csv
 from rodbench.model.inextensible import solve_static
+from rodbench.validation import check_real
 
 DEFAULT_RADIUS_OVER_DL = 0.1
 
@@ -55,8 +56,7 @@ def _solve(args: argparse.Namespace, turning, theta0: float, material, dl: float
         radius_over_dl = (
             DEFAULT_RADIUS_OVER_DL if args.radius_over_dl is None else args.radius_over_dl
         )
-        if not radius_over_dl > 0 or radius_over_dl == float("inf"):
-            raise InputError(f"--radius-over-dl must be positive and finite, got {radius_over_dl}")
+        radius_over_dl = check_real("--radius-over-dl", radius_over_dl, "positive")
     eq = simulate_der(turning, material.dl_over_lgb, theta0, radius_over_dl=radius_over_dl)
     if not eq.ok:
         what = "did not come to rest" if not eq.converged else "came to rest at an unstable state"

@@ -17,6 +17,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
 from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, run_tasks
+from rodbench.validation import argument_type
 
 DEFAULT_SUITE = "smoke"
 DEFAULT_SOLVERS = ("statics", "gauss-newton", "least-squares", "bottom-up", "pso")
@@ -45,16 +46,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--suite", metavar="NAME", help=f"problem suite (default {DEFAULT_SUITE})")
     p.add_argument("--solvers", metavar="A,B,...",
                    help=f"solvers to run (default {','.join(DEFAULT_SOLVERS)})")
-    p.add_argument("--seeds", type=int, metavar="K",
+    p.add_argument("--seeds", type=argument_type(1), metavar="K",
                    help=f"seeded repeats per problem and solver (default {DEFAULT_SEEDS})")
-    p.add_argument("--budget-evals", type=int, metavar="N",
+    p.add_argument("--budget-evals", type=argument_type(1), metavar="N",
                    help=f"forward solves per task (default {DEFAULT_BUDGET_EVALS})")
-    p.add_argument("--time-limit", type=float, metavar="S",
+    p.add_argument("--time-limit", type=argument_type("positive"), metavar="S",
                    help=f"seconds per task (default {DEFAULT_TIME_LIMIT_S:g}); a task still "
                    "running a few seconds past it is killed and recorded as timeout")
     p.add_argument("--set", action="append", dest="settings", metavar="SOLVER.PARAM=VALUE",
                    help="override a solver hyperparameter (repeatable)")
-    p.add_argument("--workers", type=int, metavar="W",
+    p.add_argument("--workers", type=argument_type(1), metavar="W",
                    help="tasks in parallel (default: the available CPUs)")
     p.add_argument("--executor", choices=EXECUTORS,
                    help="local worker processes (default) or a Dask distributed cluster")
@@ -146,6 +147,8 @@ def run(args: argparse.Namespace) -> int:
     """Build the tasks, run the missing ones, say where the results went (and the report)."""
     options = {k: v for k, v in vars(args).items() if k not in ("func", "command")}
     main_job = not any(options.values())
+    if args.scheduler is not None and args.executor != "dask":
+        raise InputError("--scheduler needs --executor dask")
     import_plugins()
     solvers = _solver_names(args.solvers)
     settings = parse_settings(args.settings or [], solvers)

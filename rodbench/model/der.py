@@ -39,7 +39,7 @@ from rodbench.errors import InputError
 from rodbench.model import _der_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.parameters import gravity_weight
-from rodbench.model.validation import check_scalar, check_turning
+from rodbench.validation import check_scalar, check_turning
 
 CANTILEVER_EIGENVALUE = 3.516
 """``(beta_1 L)^2`` of the first clamped-free mode: ``omega_1 = 3.516 sqrt(EI / (rho A L^4))``."""

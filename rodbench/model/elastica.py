@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_bvp
 
+from rodbench.validation import check_real
+
 
 @dataclass(frozen=True)
 class Elastica:
@@ -65,8 +67,7 @@ def cantilever_elastica(q: float, theta0: float = 0.0, tol: float = 1e-10) -> El
     >>> [round(float(v), 4) for v in tip]
     [0.2871, -0.8934]
     """
-    if not np.isfinite(q) or q < 0:
-        raise ValueError(f"q must be non-negative and finite, got {q!r}")
+    q = check_real("q", q, "nonnegative")
     s = np.linspace(0.0, 1.0, 201)
     state = np.vstack([np.full_like(s, theta0), np.zeros_like(s), s * np.cos(theta0),
                        s * np.sin(theta0)])

@@ -21,7 +21,7 @@ from rodbench.errors import InputError
 from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.parameters import gravity_weight
-from rodbench.model.validation import check_scalar, check_turning
+from rodbench.validation import check_scalar, check_turning
 
 TOL = 1e-11
 """Default convergence tolerance: largest gradient over the largest moment in the rod."""

@@ -7,17 +7,10 @@ static shape of an inextensible rod depends only on its natural shape and on
 
 from __future__ import annotations
 
-import math
+from rodbench.validation import check_real
 
 STANDARD_GRAVITY = 9.8
 """Gravitational acceleration used by the paper, in m/s^2."""
-
-
-def _require_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value <= 0.0:
-        raise ValueError(f"{name} must be positive and finite, got {value!r}")
-    return value
 
 
 def gravito_bending_length(
@@ -48,10 +41,10 @@ def gravito_bending_length(
     >>> round(gravito_bending_length(1e9, 1e-3, 1000.0), 4)
     0.2337
     """
-    e = _require_positive("youngs_modulus", youngs_modulus)
-    r = _require_positive("radius", radius)
-    rho = _require_positive("density", density)
-    g = _require_positive("gravity", gravity)
+    e = check_real("youngs_modulus", youngs_modulus, "positive")
+    r = check_real("radius", radius, "positive")
+    rho = check_real("density", density, "positive")
+    g = check_real("gravity", gravity, "positive")
     return (r * r * e / (8.0 * rho * g)) ** (1.0 / 3.0)
 
 
@@ -81,7 +74,7 @@ def dl_over_lgb_from_physical(
     >>> round(dl_over_lgb_from_physical(1.78e7, 1e-3, 1000.0, 0.01), 4)
     0.1639
     """
-    return _require_positive("dl", dl) / gravito_bending_length(
+    return check_real("dl", dl, "positive") / gravito_bending_length(
         youngs_modulus, radius, density, gravity
     )
 
@@ -93,4 +86,4 @@ def gravity_weight(dl_over_lgb: float) -> float:
     ``sum 1/2 (kappa - kappabar)^2 + gamma * sum w_k y_k`` with ``y`` in units of ``dl``.
     It equals ``K1 * 4`` with the corrected ``K1 = (dl/L_gb)^3 / 8`` of paper eq. (16).
     """
-    return 0.5 * _require_positive("dl_over_lgb", dl_over_lgb) ** 3
+    return 0.5 * check_real("dl_over_lgb", dl_over_lgb, "positive") ** 3

@@ -22,9 +22,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from rodbench.bench.machine import describe_machine
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, run_solver
+from rodbench.machine import describe_machine
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.paper._plot import FigureResult, save

@@ -45,6 +45,7 @@ from rodbench.runner.executors import dask_outcomes, local_outcomes
 from rodbench.runner.plugins import PLUGINS_ENV, import_plugins
 from rodbench.runner.store import COLUMNS, ResultStore, problem_id
 from rodbench.runner.tasks import DEFAULT_TIME_LIMIT_S, Task, make_tasks
+from rodbench.validation import check_count
 
 __all__ = [
     "DEFAULT_TIME_LIMIT_S",
@@ -145,11 +146,11 @@ def run_tasks(
         run ends, also when it is interrupted.
     """
     if executor not in EXECUTORS:
-        raise InputError(f"--executor must be one of {', '.join(EXECUTORS)}, got {executor!r}")
+        raise InputError(f"executor must be one of {', '.join(EXECUTORS)}, got {executor!r}")
     if scheduler is not None and executor != "dask":
-        raise InputError("--scheduler needs --executor dask")
-    if workers is not None and workers < 1:
-        raise InputError(f"--workers must be at least 1, got {workers}")
+        raise InputError("a scheduler address needs the dask executor")
+    if workers is not None:
+        workers = check_count("workers", workers)
     unique = list({t.key: t for t in tasks}.values())
     run_id = new_run_id()
     counts: Counter = Counter()

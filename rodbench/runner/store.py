@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import fcntl
 import json
-import math
 import os
 from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
@@ -22,6 +21,7 @@ import numpy as np
 
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
+from rodbench.jsonable import jsonable
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -97,27 +97,14 @@ def schema_markdown() -> str:
 
 
 # -- writing ---------------------------------------------------------------------------
-def _finite(value: Any) -> Any:
-    """JSON-safe copy: non-finite floats become ``None``, numpy scalars Python numbers."""
-    if isinstance(value, float | np.floating):
-        return float(value) if math.isfinite(value) else None
-    if isinstance(value, np.integer | np.bool_):
-        return value.item()
-    if isinstance(value, Mapping):
-        return {str(k): _finite(v) for k, v in value.items()}
-    if isinstance(value, list | tuple | np.ndarray):
-        return [_finite(v) for v in value]
-    return value
-
-
 def dumps(value: Any) -> str:
     """Canonical JSON: sorted keys, no spaces, non-finite floats as null."""
-    return json.dumps(_finite(value), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return json.dumps(jsonable(value), sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
 def _line(record: Mapping[str, Any]) -> str:
     """One JSON line, keys in the record's order."""
-    return json.dumps(_finite(record), separators=(",", ":"), allow_nan=False) + "\n"
+    return json.dumps(jsonable(record), separators=(",", ":"), allow_nan=False) + "\n"
 
 
 def append_line(path: Path, record: Mapping[str, Any]) -> None:

@@ -17,6 +17,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
 from rodbench.runner.store import dumps, problem_id
+from rodbench.validation import check_count, check_real
 
 DEFAULT_TIME_LIMIT_S = 600.0
 """Time limit of a task when none is given."""
@@ -167,13 +168,12 @@ def make_tasks(
     suite : str
         Suite name recorded with the rows.
     """
-    if seeds < 1:
-        raise InputError(f"--seeds must be at least 1, got {seeds}")
-    if budget_evals is not None and budget_evals < 1:
-        raise InputError(f"--budget-evals must be at least 1, got {budget_evals}")
-    limit = DEFAULT_TIME_LIMIT_S if time_limit is None else float(time_limit)
-    if not 0 < limit < float("inf"):
-        raise InputError(f"--time-limit must be positive and finite, got {time_limit}")
+    seeds = check_count("seeds", seeds)
+    if budget_evals is not None:
+        budget_evals = check_count("budget_evals", budget_evals)
+    limit = DEFAULT_TIME_LIMIT_S if time_limit is None else check_real(
+        "time_limit", time_limit, "positive"
+    )
     params = params or {}
     stray = sorted(set(params) - set(solvers))
     if stray:

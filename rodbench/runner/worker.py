@@ -1,7 +1,9 @@
 """The worker subprocess that runs tasks one at a time, and its parent-side handle.
 
-A worker is started as ``python -m rodbench.runner.worker FD``, where ``FD`` is its end of a socket
-pair, with BLAS, OpenMP and numba threads pinned to one (:data:`THREAD_ENV`). The protocol on
+A worker is started as ``python -P -m rodbench.runner.worker FD``, where ``FD`` is its end of a
+socket pair, with BLAS, OpenMP and numba threads pinned to one (:data:`THREAD_ENV`). ``-P`` keeps
+the folder it starts in off ``sys.path``, so a folder named ``rodbench`` there (the parent of a
+clone, say) cannot shadow the installed package. The protocol on
 that connection, all messages pickled:
 
 1. the parent sends ``{"sys_path": [...]}``; the worker takes that ``sys.path``, imports the
@@ -23,9 +25,7 @@ from __future__ import annotations
 
 import datetime
 import importlib
-import importlib.metadata
 import os
-import platform
 import socket
 import subprocess
 import sys
@@ -40,6 +40,8 @@ from typing import Any
 import rodbench
 from rodbench.benchmark.objective import PENALTY
 from rodbench.benchmark.solver import registry, run_solver
+from rodbench.errors import WorkerError
+from rodbench.machine import machine_line, package_versions
 from rodbench.runner.plugins import import_plugins
 from rodbench.runner.store import dumps
 
@@ -86,37 +88,11 @@ def _warm_up() -> None:
     natural_from_turning(np.zeros(3), 0.1)
 
 
-def _machine() -> str:
-    """Host, architecture, OS, CPU model and CPU count, in one line."""
-    cpu = platform.processor()
-    cpuinfo = Path("/proc/cpuinfo")
-    if cpuinfo.exists():
-        models = [ln.split(":", 1)[1].strip() for ln in cpuinfo.read_text().splitlines()
-                  if ln.startswith("model name")]
-        cpu = models[0] if models else cpu
-    return (f"{platform.node()}: {platform.machine()}, {platform.system()} {platform.release()}, "
-            f"{cpu or 'unknown CPU'}, {os.cpu_count()} CPUs")
-
-
-def _version(module: str) -> str | None:
-    """Installed version of the distribution that provides ``module``, if any."""
-    try:
-        return importlib.metadata.version(module)
-    except importlib.metadata.PackageNotFoundError:
-        pass
-    for dist in importlib.metadata.packages_distributions().get(module, []):
-        try:
-            return importlib.metadata.version(dist)
-        except importlib.metadata.PackageNotFoundError:
-            continue
-    return None
-
-
 def _versions() -> dict[str, str]:
     """Python, :data:`BASE_PACKAGES` and every registered solver's requirements."""
-    modules = [*BASE_PACKAGES, *(m for name in registry for m in registry[name].requires)]
-    versions = {m: _version(m) for m in dict.fromkeys(modules)}
-    return {"python": platform.python_version(), **{m: v for m, v in versions.items() if v}}
+    return package_versions(
+        [*BASE_PACKAGES, *(m for name in registry for m in registry[name].requires)]
+    )
 
 
 def _solve(payload: Mapping[str, Any]) -> dict[str, Any]:
@@ -168,7 +144,7 @@ def _serve(fd: int) -> None:
     conn.send({
         "rodbench_version": rodbench.__version__,
         "versions": dumps(_versions()),
-        "machine": _machine(),
+        "machine": machine_line(),
     })
     while True:
         try:
@@ -216,7 +192,7 @@ class Worker:
             ours, theirs = socket.socketpair()
             with self.log_path.open("ab") as log:
                 self._proc = subprocess.Popen(
-                    [sys.executable, "-m", "rodbench.runner.worker", str(theirs.fileno())],
+                    [sys.executable, "-P", "-m", "rodbench.runner.worker", str(theirs.fileno())],
                     pass_fds=(theirs.fileno(),),
                     env=worker_env(),
                     stdin=subprocess.DEVNULL,
@@ -233,8 +209,8 @@ class Worker:
             self._environment = self._conn.recv()
         except (EOFError, OSError):
             code = self.stop()
-            raise RuntimeError(
-                f"a worker did not start (exit code {code}; {self._log_tail()}; "
+            raise WorkerError(
+                f"a worker process did not start (exit code {code}; {self._log_tail()}; "
                 f"log in {self.log_path})"
             ) from None
 

@@ -1,14 +1,22 @@
-"""Description of the machine a benchmark ran on: CPU, cores, memory, OS, library versions."""
+"""The machine a run or a benchmark ran on: CPU, cores, memory, OS and package versions.
+
+The one place that reads ``/proc/cpuinfo`` and the installed versions: :func:`describe_machine`
+for the benchmark reports, :func:`machine_line` and :func:`package_versions` for the rows of a
+run.
+"""
 
 from __future__ import annotations
 
+import importlib.metadata
 import os
 import platform
 import sys
+from collections.abc import Iterable
 from pathlib import Path
 
 
-def _cpu_model() -> str:
+def cpu_model() -> str:
+    """The CPU model from ``/proc/cpuinfo`` where there is one, else what ``platform`` says."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             key, _, value = line.partition(":")
@@ -57,7 +65,7 @@ def describe_machine() -> dict:
 
     memory = _memory_bytes()
     return {
-        "cpu_model": _cpu_model(),
+        "cpu_model": cpu_model(),
         "logical_cores": os.cpu_count(),
         "usable_cores": _usable_cores(),
         "memory_gib": None if memory is None else round(memory / 2**30, 1),
@@ -74,3 +82,29 @@ def describe_machine() -> dict:
 def machine_markdown(machine: dict) -> str:
     """The machine description as a Markdown bullet list."""
     return "\n".join(f"- {key.replace('_', ' ')}: {value}" for key, value in machine.items())
+
+
+def machine_line() -> str:
+    """Host, architecture, OS, CPU model and CPU count, in one line (the ``machine`` column)."""
+    return (f"{platform.node()}: {platform.machine()}, {platform.system()} {platform.release()}, "
+            f"{cpu_model()}, {os.cpu_count()} CPUs")
+
+
+def package_version(module: str) -> str | None:
+    """Installed version of the distribution that provides ``module``, if any."""
+    try:
+        return importlib.metadata.version(module)
+    except importlib.metadata.PackageNotFoundError:
+        pass
+    for dist in importlib.metadata.packages_distributions().get(module, []):
+        try:
+            return importlib.metadata.version(dist)
+        except importlib.metadata.PackageNotFoundError:
+            continue
+    return None
+
+
+def package_versions(modules: Iterable[str]) -> dict[str, str]:
+    """Python's version and those of the installed ``modules`` (missing ones left out)."""
+    versions = {m: package_version(m) for m in dict.fromkeys(modules)}
+    return {"python": platform.python_version(), **{m: v for m, v in versions.items() if v}}
