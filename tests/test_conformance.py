@@ -12,11 +12,11 @@ import itertools
 import math
 import re
 import sys
-import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
+from plugin_install import installed_example
 
 from rodbench.benchmark.registry import Registry
 from rodbench.benchmark.solver import ENTRY_POINT_GROUP, Solver, registry, run_solver
@@ -112,28 +112,9 @@ def test_budget_exhaustion_is_not_caught_by_solvers():
 
 @pytest.fixture
 def installed_plugin(tmp_path, monkeypatch):
-    """The example plug-in importable, with its entry point, as ``pip install`` leaves it."""
-    project = tomllib.loads((PLUGIN / "pyproject.toml").read_text())["project"]
-    entry_points = project["entry-points"][ENTRY_POINT_GROUP]
-    dist_name = re.sub(r"[-_.]+", "_", project["name"])
-    dist_info = tmp_path / f"{dist_name}-{project['version']}.dist-info"
-    dist_info.mkdir()
-    (dist_info / "METADATA").write_text(
-        f"Metadata-Version: 2.1\nName: {project['name']}\nVersion: {project['version']}\n"
-    )
-    (dist_info / "entry_points.txt").write_text(
-        f"[{ENTRY_POINT_GROUP}]\n" + "".join(f"{k} = {v}\n" for k, v in entry_points.items())
-    )
-    len(registry)
-    modules = set(sys.modules)
-    monkeypatch.syspath_prepend(str(PLUGIN))
-    monkeypatch.syspath_prepend(str(tmp_path))
-    registry.reload()
-    yield entry_points
-    monkeypatch.undo()
-    for module in set(sys.modules) - modules:
-        del sys.modules[module]
-    registry.reload()
+    """The example solver plug-in installed, with its entry point."""
+    with installed_example("plugin", registry, tmp_path, monkeypatch) as entry_points:
+        yield entry_points
 
 
 def test_example_plugin_is_found_through_its_entry_point(installed_plugin):

@@ -79,9 +79,9 @@ def test_bad_task_arguments_are_input_errors():
         make_tasks(problems, ["no-such-solver"])
     with pytest.raises(InputError, match="has no parameter"):
         make_tasks(problems, ["test-search"], params={"test-search": {"bogus": 1}})
-    with pytest.raises(InputError, match="^seeds must be a whole number of at least 1, got 0$"):
+    with pytest.raises(InputError, match=r"^seeds must be a whole number of at least 1, got 0$"):
         make_tasks(problems, ["test-search"], seeds=0)
-    with pytest.raises(InputError, match="^time_limit must be positive and finite"):
+    with pytest.raises(InputError, match=r"^time_limit must be positive and finite"):
         make_tasks(problems, ["test-search"], time_limit=float("inf"))
 
 

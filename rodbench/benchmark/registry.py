@@ -34,7 +34,8 @@ class Registry(Mapping[str, T], Generic[T]):
     def __init__(self, kind: str, package: str, group: str) -> None:
         self.kind, self.package, self.group = kind, package, group
         self._classes: dict[str, T] = {}
-        self._installed: dict[str, T] | None = None
+        self._builtin: dict[str, T] | None = None
+        self._loaded = False
 
     def register(self, cls: T) -> T:
         """Add ``cls`` under ``cls.name``; a different class of the same name is an error."""
@@ -58,20 +59,25 @@ class Registry(Mapping[str, T], Generic[T]):
         Afterwards the registry holds the built-in classes and those named by the
         entry-point group now, e.g. after a plug-in distribution was installed.
         """
-        if self._installed is not None:
-            self._classes = dict(self._installed)
-        self._installed = None
+        if self._builtin is not None:
+            self._classes = dict(self._builtin)
+        self._loaded = False
 
     def _load(self) -> None:
-        if self._installed is not None:
+        if self._loaded:
             return
-        package = importlib.import_module(self.package)
-        for module in pkgutil.iter_modules(package.__path__):
-            if not module.name.startswith("_"):
-                importlib.import_module(f"{self.package}.{module.name}")
+        if self._builtin is None:
+            package = importlib.import_module(self.package)
+            for module in pkgutil.iter_modules(package.__path__):
+                if not module.name.startswith("_"):
+                    importlib.import_module(f"{self.package}.{module.name}")
+            self._builtin = {
+                name: cls for name, cls in self._classes.items()
+                if cls.__module__.startswith(f"{self.package}.")
+            }
         for ep in importlib.metadata.entry_points(group=self.group):
             self.register(ep.load())
-        self._installed = dict(self._classes)
+        self._loaded = True
 
     def __getitem__(self, name: str) -> T:
         self._load()

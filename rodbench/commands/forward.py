@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+import numpy as np
+
 from rodbench.commands._common import add_material_arguments, read_shape, resolve_material
 from rodbench.errors import InputError, SolveError
 from rodbench.model.equilibrium import Equilibrium
@@ -72,9 +74,11 @@ def run(args: argparse.Namespace) -> int:
     material = resolve_material(args, shape.dl)
     eq = _solve(args, shape.turning, shape.theta0, material, shape.dl)
     write_shape_csv(args.output, shape.to_frame(eq.xy))
+    tip_moved = float(np.hypot(*(shape.to_frame(eq.xy)[-1] - shape.xy[-1])))
+    length = (shape.xy.shape[0] - 1) * shape.dl
     print(
         f"wrote {args.output}: {shape.xy.shape[0]} nodes, dl/L_gb = {material.dl_over_lgb:.4g}, "
-        f"model {args.model}, {eq.iterations} iterations, tip moved "
-        f"{((eq.xy[-1] * shape.dl + shape.origin - shape.xy[-1]) ** 2).sum() ** 0.5:.4g}"
+        f"model {args.model}, {eq.iterations} iterations, tip moved {tip_moved:.4g} "
+        f"(the CSV's units; {tip_moved / length:.3g} of the rod length)"
     )
     return 0
