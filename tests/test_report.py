@@ -15,7 +15,7 @@ from runner_helpers import make_problems, plugin_solvers
 from rodbench import cli
 from rodbench.report import build_report
 from rodbench.report.data import TARGETS, load_results, run_lengths
-from rodbench.report.figures import pareto_front
+from rodbench.report.figures import anytime, pareto_front
 from rodbench.report.tables import summary_table
 from rodbench.runner import make_tasks, run_tasks
 
@@ -92,16 +92,34 @@ def test_summary_tables_mark_the_best_and_test_against_it(report):
 
 def test_summary_table_on_known_scores():
     rows = []
-    for label, scores in (("a", [1e-10, 2e-10, 3e-10, 4e-10]), ("b", [1e-3, 2e-3, 5e-5, np.inf])):
+    for label, scores in (("a", [1e-10, 2e-10, 3e-10, 4e-10, 5e-10, 6e-10]),
+                          ("b", [1e-3, 2e-3, 5e-5, np.inf, 4e-3, 5e-2]),
+                          ("c", [1e-2])):
         rows += [{"label": label, "score": s, "wall_time_s": 1.0 if label == "a" else 0.1}
                  for s in scores]
     table = summary_table(pd.DataFrame(rows), "t", "t")
-    a, b = table.rows
+    a, b, c = table.rows
     assert a[0].text == "a" and a[2].bold and not b[2].bold
     assert b[4].bold and not a[4].bold
     success = dict(zip(TARGETS, b[6:10], strict=True))
-    assert success[1e-3].text == "50%" and success[1e-4].text == "25%"
+    assert success[1e-3].text == "33%"
+    assert success[1e-4].text == "17%"
     assert a[-1].text == "best" and float(b[-1].text) < 0.05
+    assert c[-1].text == "—"  # one task: no rank-sum test
+
+
+def test_anytime_medians_never_rise_when_tasks_start_late():
+    """A task whose first point comes late counts as infinitely bad until then."""
+    early = [[[1, 1e-3, 1e-1], [50, 5e-2, 1e-3]]] * 2
+    late = [[[40, 4e-2, 5e-1], [80, 8e-2, 1e-2]]] * 3
+    frame = pd.DataFrame({"label": "s", "score": 1e-3, "problem": "p",
+                          "trace": [json.dumps(t) for t in early + late]})
+    fig = anytime(frame, {"s": (0, 0, 1, 1)}, "t")
+    for ax in fig.axes[:2]:
+        (line,) = ax.get_lines()
+        y = line.get_ydata()
+        assert y.size and np.all(np.diff(y) <= 0)
+        assert y[-1] == pytest.approx(1e-2)
 
 
 def test_pareto_front_and_run_lengths():

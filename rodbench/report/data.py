@@ -18,7 +18,7 @@ from rodbench.runner.store import RESULTS_JSONL, load_frame
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
 """Error targets of the success-rate columns."""
-ECDF_TARGETS = tuple(10.0 ** -np.arange(1.0, 9.01, 0.5))
+ECDF_TARGETS = tuple(10.0 ** -np.arange(3.0, 9.01, 0.5))
 """Targets of the ECDFs: 1e-1 to 1e-9, two per decade."""
 ERROR_FLOOR = 1e-17
 """Errors below this are drawn at it on log axes."""

@@ -75,11 +75,15 @@ def speed_vs_error(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -
         ax.step(x, y, where="post", color="black", linestyle="--", linewidth=1)
         ax.scatter(x, y, s=260, facecolors="none", edgecolors="black", linestyle="--",
                    zorder=4, label="Pareto front")
-    for target in TARGETS:
-        ax.axhline(target, color="0.85", linewidth=0.8, zorder=0)
+    for i, target in enumerate(TARGETS):
+        ax.axhline(target, color="0.8", linewidth=0.8, zorder=0,
+                   label="error targets of the tables" if i == 0 else None)
+        ax.annotate(f"{target:.0e}", (1.0, target), xycoords=("axes fraction", "data"),
+                    xytext=(2, 0), textcoords="offset points", va="center", fontsize=7,
+                    color="0.45")
     ax.set(xscale="log", yscale="log", xlabel="wall time (s)", ylabel="error (eq. 7)",
            title=title)
-    ax.legend(fontsize=8, loc="best")
+    fig.legend(fontsize=8, loc="outside right upper")
     return fig
 
 
@@ -120,23 +124,32 @@ def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
         ax.set(xscale="log", xlabel=xlabel, ylim=(0, 1.02))
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("fraction of (task, target) pairs")
-    axes[1].legend(fontsize=8, loc="lower right")
-    fig.suptitle(f"{title}: targets 1e-1 to 1e-9")
+    handles, labels = axes[1].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc="outside right upper")
+    fig.suptitle(f"{title}: {targets.size} error targets from {targets[0]:.0e} to "
+                 f"{targets[-1]:.0e}")
     return fig
 
 
 def _on_grid(trace: np.ndarray, column: int, grid: np.ndarray) -> np.ndarray:
-    """Best error so far at each grid point (NaN before the first trace point)."""
+    """Best error so far at each grid point: infinite before the first trace point, and the
+    last value carried to the end of the axis after the task ended."""
     if trace.shape[0] == 0:
-        return np.full(grid.size, np.nan)
+        return np.full(grid.size, np.inf)
     index = np.searchsorted(trace[:, column], grid, side="right") - 1
     values = trace[np.maximum(index, 0), 2]
-    return np.where(index >= 0, values, np.nan)
+    return np.where(index >= 0, values, np.inf)
 
 
 def anytime(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
     """Median (line) and interquartile spread (band) of the best error so far, per solver,
-    against evaluations and against seconds, where at least half the tasks have started."""
+    against evaluations and against seconds.
+
+    Every task counts at every point of the axis (COCO's convention): before its first trace
+    point its best error is infinite, after its end its final best is carried on. Quantiles
+    are order statistics (no interpolation), so each curve is monotone by construction; a
+    curve starts where its median becomes finite.
+    """
     all_traces = traces(frame)
     fig = Figure(figsize=(11, 4.2), layout="constrained")
     axes = fig.subplots(1, 2, sharey=True)
@@ -147,17 +160,19 @@ def anytime(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figur
         for label in order(frame):
             mine = [t for t, lb in zip(all_traces, frame["label"], strict=True) if lb == label]
             values = np.array([_on_grid(t, column, grid) for t in mine])
-            enough = np.sum(np.isfinite(values), axis=0) >= max(1, len(mine) / 2)
-            if not enough.any():
+            q25, q50, q75 = np.quantile(values, [0.25, 0.5, 0.75], axis=0,
+                                        method="inverted_cdf")
+            shown = np.isfinite(q50)
+            if not shown.any():
                 continue
-            q25, q50, q75 = np.nanpercentile(values[:, enough], [25, 50, 75], axis=0)
-            x = grid[enough]
-            ax.plot(x, np.maximum(q50, ERROR_FLOOR), color=palette[label], label=label)
-            ax.fill_between(x, np.maximum(q25, ERROR_FLOOR), np.maximum(q75, ERROR_FLOOR),
+            x, top = grid[shown], np.where(np.isfinite(q75), q75, np.nan)[shown]
+            ax.plot(x, np.maximum(q50[shown], ERROR_FLOOR), color=palette[label], label=label)
+            ax.fill_between(x, np.maximum(q25[shown], ERROR_FLOOR), np.maximum(top, ERROR_FLOOR),
                             color=palette[label], alpha=0.2, linewidth=0)
         ax.set(xscale="log", yscale="log", xlabel=xlabel)
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("best error so far")
-    axes[1].legend(fontsize=8, loc="best")
+    handles, labels = axes[1].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc="outside right upper")
     fig.suptitle(f"{title}: median and interquartile range")
     return fig

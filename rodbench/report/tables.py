@@ -98,6 +98,8 @@ def _bold_best(values: list[float], best: float) -> list[bool]:
 
 
 # -- tables ----------------------------------------------------------------------------
+MIN_RANK_SUM_TASKS = 5
+"""Fewest tasks per solver for which the rank-sum test is shown (below it, "—")."""
 SUMMARY_HEADER = (
     "Solver", "Tasks", "Median error", "IQR error", "Median time (s)", "IQR time (s)",
     *(f"Error ≤ {t:.0e}" for t in TARGETS), "Rank-sum p vs best",
@@ -109,7 +111,8 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
 
     The best solver has the lowest median score (failed and unsolved tasks count as an
     infinite error); the last column is the two-sided Wilcoxon rank-sum p-value of each
-    solver's scores against the best solver's. The best value of each column is in bold: the
+    solver's scores against the best solver's, shown where both have at least
+    :data:`MIN_RANK_SUM_TASKS` tasks. The best value of each column is in bold: the
     best median time only among solvers with a finite median error, success rates only when
     above zero.
     """
@@ -135,6 +138,8 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
     for i, label in enumerate(labels):
         if label == best:
             p_text = "best"
+        elif min(len(scores[label]), len(scores[best])) < MIN_RANK_SUM_TASKS:
+            p_text = "—"
         elif np.array_equal(scores[label], scores[best]):
             p_text = "1.000"
         else:
@@ -181,4 +186,5 @@ def stability_table(frame: pd.DataFrame) -> Table:
                          *(Cell(str(c), c > 0) for c in counts)))
     note = ("Counts of tasks; non-zero counts are in bold. Budget spent is not a failure: the "
             "best design found within the budget is scored.")
-    return Table("stability", "Stability", STABILITY_HEADER, tuple(rows), note)
+    return Table("stability", "Failures and budget use per family and solver", STABILITY_HEADER,
+                 tuple(rows), note)
