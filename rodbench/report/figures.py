@@ -121,7 +121,8 @@ def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
         best = np.array([lengths[problems == p].min(axis=0) for p in np.unique(problems)])
         ax.step(*_ecdf_steps(best.ravel(), best.size, x_max), where="post", color="0.4",
                 linewidth=3, alpha=0.4, label="best of all")
-        ax.set(xscale="log", xlabel=xlabel, ylim=(0, 1.02))
+        x_min = finite.min() / 1.5 if finite.size else floor
+        ax.set(xscale="log", xlabel=xlabel, xlim=(x_min, x_max), ylim=(0, 1.02))
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("fraction of (task, target) pairs")
     handles, labels = axes[1].get_legend_handles_labels()
