@@ -47,19 +47,6 @@ from rodbench.runner.store import COLUMNS, ResultStore, problem_id
 from rodbench.runner.tasks import DEFAULT_TIME_LIMIT_S, Task, make_tasks
 from rodbench.validation import check_count
 
-__all__ = [
-    "DEFAULT_TIME_LIMIT_S",
-    "EXECUTORS",
-    "KILL_GRACE_S",
-    "PLUGINS_ENV",
-    "RunSummary",
-    "Task",
-    "import_plugins",
-    "make_tasks",
-    "new_run_id",
-    "run_tasks",
-]
-
 EXECUTORS = ("local", "dask")
 KILL_GRACE_S = 5.0
 """How long past its time limit a task may run before it is killed."""
