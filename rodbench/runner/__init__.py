@@ -1,18 +1,9 @@
 """The benchmark runner: tasks, worker subprocesses, executors (local and Dask), the
 resumable result store and plug-in loading. :func:`run_tasks` is the entry point."""
 
-from rodbench.runner.run import (
-    DEFAULT_TIME_LIMIT_S,
-    EXECUTORS,
-    KILL_GRACE_S,
-    PLUGINS_ENV,
-    RunSummary,
-    Task,
-    import_plugins,
-    make_tasks,
-    new_run_id,
-    run_tasks,
-)
+from rodbench.runner.plugins import PLUGINS_ENV, import_plugins
+from rodbench.runner.run import EXECUTORS, KILL_GRACE_S, RunSummary, new_run_id, run_tasks
+from rodbench.runner.tasks import DEFAULT_TIME_LIMIT_S, Task, make_tasks
 
 __all__ = [
     "DEFAULT_TIME_LIMIT_S",

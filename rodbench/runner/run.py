@@ -42,9 +42,8 @@ from tqdm import tqdm
 
 from rodbench.errors import InputError
 from rodbench.runner.executors import dask_outcomes, local_outcomes
-from rodbench.runner.plugins import PLUGINS_ENV, import_plugins
 from rodbench.runner.store import COLUMNS, ResultStore, problem_id
-from rodbench.runner.tasks import DEFAULT_TIME_LIMIT_S, Task, make_tasks
+from rodbench.runner.tasks import Task
 from rodbench.validation import check_count
 
 EXECUTORS = ("local", "dask")
