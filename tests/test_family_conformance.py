@@ -88,3 +88,19 @@ def test_a_family_with_a_false_claim_fails_the_check():
             check_family("liar")
     finally:
         family_registry.unregister("liar")
+
+
+def test_readme_section_shows_the_example_family():
+    """The "Adding a problem family" example is the plug-in the test above installs."""
+    import re
+
+    from plugin_install import EXAMPLES
+
+    readme = EXAMPLES.parent / "README.md"
+    if not readme.exists():
+        pytest.skip("README.md is not beside the tests (installed copy)")
+    text = readme.read_text().split("## Adding a problem family", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```(?:python|toml)\n(.*?)```", text, flags=re.S)
+    assert (EXAMPLES / "family" / "rodbench_natural_arcs.py").read_text() in blocks
+    toml_block = next(b for b in blocks if "rodbench.problems" in b)
+    assert toml_block in (EXAMPLES / "family" / "pyproject.toml").read_text()
