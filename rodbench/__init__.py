@@ -1,9 +1,19 @@
 """rodbench: inverse design of planar clamped-free elastic rods under gravity.
 
 The forward models (the exact static solver, the paper's dynamic DER model), geometry, error
-measures, and the benchmark framework around them.
+measures, and the benchmark framework around them. From Python as from the command line:
+:func:`design` and :func:`forward` for a shape in its own units (the material as a :class:`Rod`
+or as ``dl_over_lgb``), :func:`load_results` and :func:`write_report` for run folders.
 """
 
+from rodbench.api import (
+    DesignResult,
+    ForwardResult,
+    design,
+    forward,
+    load_results,
+    write_report,
+)
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
 from rodbench.model.elastica import cantilever_elastica
@@ -19,21 +29,27 @@ from rodbench.model.geometry import (
 )
 from rodbench.model.inextensible import solve_static, solve_static_batch
 from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
-from rodbench.model.parameters import dl_over_lgb_from_physical, gravito_bending_length
+from rodbench.model.parameters import Rod, dl_over_lgb_from_physical, gravito_bending_length
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "DesignResult",
     "Equilibrium",
+    "ForwardResult",
     "InputError",
+    "Rod",
     "SolveError",
     "__version__",
     "cantilever_elastica",
     "check_shape",
+    "design",
     "dl_over_lgb_from_physical",
     "edge_angles",
     "error_eq7",
+    "forward",
     "gravito_bending_length",
+    "load_results",
     "max_deviation",
     "read_shape_csv",
     "resample_polyline",
@@ -42,6 +58,7 @@ __all__ = [
     "solve_static_batch",
     "turning_rms_error",
     "turning_to_xy",
+    "write_report",
     "write_shape_csv",
     "xy_to_turning",
 ]

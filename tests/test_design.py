@@ -39,8 +39,10 @@ def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
     status, out, err = design(capsys, target, "-o", out_csv, "--dl-over-lgb", RATIO, "--json")
     assert status == 0 and err == ""
     summary = json.loads(out)
-    assert set(summary) == {"solver", "error", "max_deviation", "stable_target", "n_evals",
-                            "wall_time_s"}
+    assert set(summary) == {"solver", "status", "n_nodes", "dl_over_lgb", "error",
+                            "max_deviation", "stable_target", "margin", "margin_held", "n_evals",
+                            "wall_time_s", "message"}
+    assert summary["margin_held"] is True and summary["n_nodes"] == NATURAL.size + 2
     assert summary["solver"] == "gauss-newton"
     assert summary["stable_target"] is True
     assert summary["error"] < 1e-13 and summary["max_deviation"] < 1e-12
@@ -91,12 +93,12 @@ def test_resample_and_plot(tmp_path, target, capsys):
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        (["--dl-over-lgb", "-1"], "--dl-over-lgb must be positive"),
-        ([], "give --dl-over-lgb"),
+        (["--dl-over-lgb", "-1"], "dl_over_lgb must be positive"),
+        ([], "give dl_over_lgb"),
         (["--dl-over-lgb", "0.1", "--youngs-modulus", "1e9"], "not both"),
         (["--dl-over-lgb", "0.1", "--solver", "nope"], "no solver named 'nope'"),
-        (["--dl-over-lgb", "0.1", "--budget-evals", "0"], "--budget-evals"),
-        (["--dl-over-lgb", "0.1", "--time-limit", "nan"], "--time-limit"),
+        (["--dl-over-lgb", "0.1", "--budget-evals", "0"], "budget_evals"),
+        (["--dl-over-lgb", "0.1", "--time-limit", "nan"], "time_limit"),
         (["--dl-over-lgb", "0.1", "--plot", "no/such/folder/p.png"], "folder does not exist"),
     ],
 )

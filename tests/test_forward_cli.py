@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import subprocess
 import sys
 
@@ -95,7 +96,7 @@ BAD = {
                          "positive and finite"),
     "partial physical": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"),
                          ["--youngs-modulus", "1e9"], "as well"),
-    "no material": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), [], "give --dl-over-lgb"),
+    "no material": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), [], "give dl_over_lgb"),
 }
 
 
@@ -113,7 +114,7 @@ def test_bad_input_gives_one_sentence_and_nonzero_exit(case, tmp_path, capsys):
 
 
 def test_unconverged_solve_says_what_was_tried(tmp_path, capsys, monkeypatch):
-    from rodbench.commands import forward
+    forward = importlib.import_module("rodbench.api.forward")
 
     def no_convergence(turning, ratio, theta0):
         return rodbench.solve_static(turning, ratio, theta0, max_iter=0)

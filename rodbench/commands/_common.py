@@ -1,16 +1,18 @@
-"""Options and input handling shared by the commands that read a rod shape."""
+"""Options shared by the commands that read a rod shape: the material and resampling.
+
+The commands pass them on to :func:`rodbench.design` and :func:`rodbench.forward`, which do
+every check, so that the command line and Python give the same error sentences.
+"""
 
 from __future__ import annotations
 
 import argparse
-import math
-from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
-import numpy as np
-
+from rodbench.api.material import BOTH_MATERIALS
 from rodbench.errors import InputError
-from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
-from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
+from rodbench.model.parameters import STANDARD_GRAVITY, Rod
 
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,73 +31,19 @@ def add_material_arguments(parser: argparse.ArgumentParser) -> None:
                         help="first resample the polyline to N equally spaced nodes")
 
 
-@dataclass(frozen=True)
-class Material:
-    """The governing number and, for physical inputs, the radius in metres."""
-
-    dl_over_lgb: float
-    radius: float | None = None
-
-
-def _positive(name: str, value: float) -> float:
-    if not math.isfinite(value) or value <= 0.0:
-        raise InputError(f"{name} must be positive and finite, got {value:g}")
-    return value
-
-
-def resolve_material(args: argparse.Namespace, dl: float) -> Material:
-    """The material of the command line, for a shape with edge length ``dl`` (its units)."""
-    physical = {
-        "--youngs-modulus": args.youngs_modulus,
-        "--radius": args.radius,
-        "--density": args.density,
-    }
-    given = [k for k, v in physical.items() if v is not None]
+def material_keywords(args: argparse.Namespace) -> dict[str, Any]:
+    """The material options as the keywords ``dl_over_lgb`` and ``rod`` of the functions."""
+    physical = (args.youngs_modulus, args.radius, args.density, args.gravity)
+    if all(value is None for value in physical):
+        return {"dl_over_lgb": args.dl_over_lgb, "rod": None}
     if args.dl_over_lgb is not None:
-        if given or args.gravity is not None:
-            raise InputError("give either --dl-over-lgb or the physical inputs, not both")
-        return Material(_positive("--dl-over-lgb", args.dl_over_lgb))
-    if not given:
-        raise InputError(
-            "give --dl-over-lgb X, or --youngs-modulus E --radius r --density rho"
-        )
-    missing = [k for k, v in physical.items() if v is None]
-    if missing:
-        raise InputError(f"physical inputs need {', '.join(missing)} as well")
-    values = {k: _positive(k, v) for k, v in physical.items()}
-    gravity = STANDARD_GRAVITY if args.gravity is None else _positive("--gravity", args.gravity)
-    ratio = dl_over_lgb_from_physical(
-        values["--youngs-modulus"], values["--radius"], values["--density"], dl, gravity
-    )
-    return Material(ratio, values["--radius"])
+        raise InputError(BOTH_MATERIALS)
+    gravity = STANDARD_GRAVITY if args.gravity is None else args.gravity
+    return {"dl_over_lgb": None,
+            "rod": Rod(args.youngs_modulus, args.radius, args.density, gravity)}
 
 
-@dataclass(frozen=True)
-class Shape:
-    """A rod shape read from a CSV: its frame (origin, clamp angle, edge length) and angles."""
-
-    xy: np.ndarray
-    origin: np.ndarray
-    theta0: float
-    turning: np.ndarray
-    dl: float
-
-    def to_frame(self, xy_in_dl: np.ndarray) -> np.ndarray:
-        """Coordinates in units of ``dl`` with node 0 at the origin -> this shape's frame."""
-        return self.origin + self.dl * np.asarray(xy_in_dl)
-
-
-def read_shape(path: str, resample: int | None) -> Shape:
-    """Read, optionally resample, and validate a shape CSV."""
-    xy = read_shape_csv(path)
-    if resample is not None:
-        xy = resample_polyline(xy, resample)
-    try:
-        xy = check_shape(xy)
-    except InputError as exc:
-        raise InputError(f"{path}: {exc}") from None
-    theta0, turning, dl = xy_to_turning(xy)
-    if np.any(np.abs(turning) >= math.pi - 1e-9):
-        i = int(np.argmax(np.abs(turning))) + 1
-        raise InputError(f"{path}: the rod folds back on itself at node {i} (turning angle pi)")
-    return Shape(xy=xy, origin=xy[0].copy(), theta0=theta0, turning=turning, dl=dl)
+def check_output_folder(option: str, path: str | None) -> None:
+    """A file the command will write must go to a folder that exists."""
+    if path is not None and not Path(path).resolve().parent.is_dir():
+        raise InputError(f"{option} {path}: its folder does not exist")

@@ -1,32 +1,20 @@
-"""``rodbench design``: the natural shape that sags under gravity into a target shape."""
+"""``rodbench design``: the natural shape that sags under gravity into a target shape.
+
+A thin wrapper of :func:`rodbench.design`: the command reads its options, calls the function
+(which does every check), writes the natural shape and, on request, the summary as JSON and
+the figure.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
-from pathlib import Path
 
-import numpy as np
-
-from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import SolveResult, registry, run_solver
-from rodbench.commands._common import (
-    Shape,
-    add_material_arguments,
-    read_shape,
-    resolve_material,
-)
+from rodbench.api.design import AUTO_SOLVER, design
+from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
 from rodbench.errors import InputError
-from rodbench.model.equilibrium import Equilibrium
-from rodbench.model.geometry import turning_to_xy, write_shape_csv
-from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_target
-
-DEFAULT_SOLVER = "gauss-newton"
-"""Levenberg-Marquardt with the exact Jacobian from the closed-form start: round-off accuracy
-on targets a rod can hold, the closest stable design on the others."""
+from rodbench.model.geometry import write_shape_csv
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -44,8 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", metavar="NATURAL.csv", required=True,
                    help="where to write the natural shape")
     add_material_arguments(p)
-    p.add_argument("--solver", metavar="NAME", default=DEFAULT_SOLVER,
-                   help=f"solver (default {DEFAULT_SOLVER}; see: rodbench list solvers)")
+    p.add_argument("--solver", metavar="NAME", default="auto",
+                   help=f"solver (default auto: {AUTO_SOLVER}; see: rodbench list solvers)")
     p.add_argument("--budget-evals", type=int, metavar="N", help="largest number of forward solves")
     p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget, seconds")
     p.add_argument("--seed", type=int, default=0, help="seed of randomised solvers (default 0)")
@@ -57,102 +45,33 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _check_arguments(args: argparse.Namespace) -> None:
-    if args.budget_evals is not None and args.budget_evals < 1:
-        raise InputError(f"--budget-evals must be at least 1, got {args.budget_evals}")
-    if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
-        raise InputError(f"--time-limit must be positive and finite, got {args.time_limit:g}")
-    try:
-        cls = registry[args.solver]
-    except KeyError as exc:
-        raise InputError(exc.args[0]) from None
-    if not cls.available():
-        raise InputError(
-            f"solver {args.solver!r} needs {', '.join(cls.requires)}, which is not installed"
-        )
-    for option, path in (("-o", args.output), ("--plot", args.plot)):
-        if path is not None and not Path(path).resolve().parent.is_dir():
-            raise InputError(f"{option} {path}: its folder does not exist")
-
-
-def _plot(
-    path: str, shape: Shape, natural: np.ndarray, natural_xy: np.ndarray, deformed: Equilibrium
-) -> None:
-    """Target, deformed design and natural shape beside the turning angles along the rod."""
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(10, 4.5), layout="constrained")
-    shapes, angles = fig.subplots(1, 2)
-    shapes.plot(*shape.xy.T, "o", ms=3, color="black", label="target")
-    shapes.plot(*shape.to_frame(deformed.xy).T, "-", color="tab:red", label="design, deformed")
-    shapes.plot(*natural_xy.T, "--", color="tab:blue", label="design, natural")
-    shapes.set_aspect("equal", adjustable="datalim")
-    shapes.set(xlabel="x", ylabel="y", title="shapes")
-    shapes.legend()
-    nodes = np.arange(1, natural.size + 1)
-    angles.plot(nodes, shape.turning, "o", ms=3, color="black", label="target")
-    angles.plot(nodes, deformed.turning, "-", color="tab:red", label="design, deformed")
-    angles.plot(nodes, natural, "--", color="tab:blue", label="design, natural")
-    angles.set(xlabel="node", ylabel="turning angle, rad", title="turning angles")
-    angles.legend()
-    try:
-        fig.savefig(path, dpi=120)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"--plot {path}: cannot write the plot ({exc})") from None
-
-
-def _summary(result: SolveResult, stable_target: bool) -> dict:
-    return {
-        "solver": result.solver,
-        "error": result.score.error,
-        "max_deviation": result.score.max_deviation,
-        "stable_target": stable_target,
-        "n_evals": result.n_evals,
-        "wall_time_s": result.wall_time_s,
-    }
-
-
 def run(args: argparse.Namespace) -> int:
-    shape = read_shape(args.target, args.resample)
-    material = resolve_material(args, shape.dl)
-    _check_arguments(args)
-    problem = Problem(
-        family="design",
-        instance=Path(args.target).stem,
-        seed=args.seed,
-        target=(shape.xy - shape.origin) / shape.dl,
-        dl_over_lgb=material.dl_over_lgb,
-    )
-    stable_target = natural_from_target(problem.target, problem.dl_over_lgb).stable
-    measured = args.resample is not None and "noise" in registry[args.solver].parameters
-    result = run_solver(
-        args.solver,
-        problem,
-        params={"noise": "auto"} if measured else None,
-        seed=args.seed,
+    check_output_folder("-o", args.output)
+    check_output_folder("--plot", args.plot)
+    result = design(
+        args.target,
+        **material_keywords(args),
+        solver=args.solver,
         budget_evals=args.budget_evals,
         time_limit=args.time_limit,
+        seed=args.seed,
+        resample=args.resample,
     )
-    natural_xy = shape.to_frame(turning_to_xy(result.natural, shape.theta0))
-    write_shape_csv(args.output, natural_xy)
+    write_shape_csv(args.output, result.natural)
     if args.plot is not None:
-        deformed = solve_static(result.natural, problem.dl_over_lgb, shape.theta0)
-        _plot(args.plot, shape, result.natural, natural_xy, deformed)
-    summary = _summary(result, stable_target)
+        try:
+            result.plot().savefig(args.plot, dpi=120)
+        except (OSError, ValueError) as exc:
+            raise InputError(f"--plot {args.plot}: cannot write the plot ({exc})") from None
     if args.json:
-        print(json.dumps(summary))
+        print(json.dumps(result.to_dict()))
     else:
-        print(
-            f"wrote {args.output}: {shape.xy.shape[0]} nodes, dl/L_gb = "
-            f"{material.dl_over_lgb:.4g}, solver {result.solver}, error {result.score.error:.3g} "
-            f"(eq. 7), max deviation {result.score.max_deviation:.3g} L, "
-            f"{result.n_evals} forward solves, {result.wall_time_s:.3g} s"
-        )
-    if not stable_target:
+        print(f"wrote {args.output}: {result}")
+    if not result.stable_target:
         print(
             f"rodbench design: no rod can hold {args.target} as a stable equilibrium at "
-            f"dl/L_gb = {material.dl_over_lgb:.4g}; wrote the closest design found "
-            f"(error {result.score.error:.3g}).",
+            f"dl/L_gb = {result.dl_over_lgb:.4g}; wrote the closest design found "
+            f"(error {result.error:.3g}).",
             file=sys.stderr,
         )
     return 0

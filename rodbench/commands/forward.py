@@ -1,16 +1,16 @@
-"""``rodbench forward``: the deformed shape of a natural shape under gravity."""
+"""``rodbench forward``: the deformed shape of a natural shape under gravity.
+
+A thin wrapper of :func:`rodbench.forward`: the command reads its options, calls the function
+(which does every check) and writes the deformed shape.
+"""
 
 from __future__ import annotations
 
 import argparse
 
-from rodbench.commands._common import add_material_arguments, read_shape, resolve_material
-from rodbench.errors import InputError, SolveError
-from rodbench.model.equilibrium import Equilibrium
+from rodbench.api.forward import DEFAULT_RADIUS_OVER_DL, MODELS, forward
+from rodbench.commands._common import add_material_arguments, material_keywords
 from rodbench.model.geometry import write_shape_csv
-from rodbench.model.inextensible import solve_static
-
-DEFAULT_RADIUS_OVER_DL = 0.1
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -25,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", metavar="DEFORMED.csv", required=True,
                    help="where to write the deformed shape")
     add_material_arguments(p)
-    p.add_argument("--model", choices=("static", "der"), default="static",
+    p.add_argument("--model", choices=MODELS, default="static",
                    help="inextensible statics (default) or the paper's dynamic DER model")
     p.add_argument("--radius-over-dl", type=float, metavar="R",
                    help="DER only, nondimensional inputs: rod radius over edge length "
@@ -33,48 +33,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _solve(args: argparse.Namespace, turning, theta0: float, material, dl: float) -> Equilibrium:
-    if args.model == "static":
-        if args.radius_over_dl is not None:
-            raise InputError("--radius-over-dl applies to --model der only")
-        eq = solve_static(turning, material.dl_over_lgb, theta0)
-        if not eq.ok:
-            what = "did not converge" if not eq.converged else "ended at an unstable equilibrium"
-            raise SolveError(
-                f"the static solve {what} (full-load Newton, then load continuation from "
-                f"zero gravity; relative residual {eq.residual:.2g})"
-            )
-        return eq
-    from rodbench.model.der import simulate_der
-
-    if material.radius is not None:
-        if args.radius_over_dl is not None:
-            raise InputError("--radius-over-dl is r / dl with physical inputs; leave it out")
-        radius_over_dl = material.radius / dl
-    else:
-        radius_over_dl = (
-            DEFAULT_RADIUS_OVER_DL if args.radius_over_dl is None else args.radius_over_dl
-        )
-        if not radius_over_dl > 0 or radius_over_dl == float("inf"):
-            raise InputError(f"--radius-over-dl must be positive and finite, got {radius_over_dl}")
-    eq = simulate_der(turning, material.dl_over_lgb, theta0, radius_over_dl=radius_over_dl)
-    if not eq.ok:
-        what = "did not come to rest" if not eq.converged else "came to rest at an unstable state"
-        raise SolveError(
-            f"the DER relaxation {what} after {eq.iterations} time steps "
-            f"(relative residual {eq.residual:.2g})"
-        )
-    return eq
-
-
 def run(args: argparse.Namespace) -> int:
-    shape = read_shape(args.natural, args.resample)
-    material = resolve_material(args, shape.dl)
-    eq = _solve(args, shape.turning, shape.theta0, material, shape.dl)
-    write_shape_csv(args.output, shape.to_frame(eq.xy))
+    result = forward(args.natural, **material_keywords(args), model=args.model,
+                     radius_over_dl=args.radius_over_dl, resample=args.resample)
+    write_shape_csv(args.output, result.xy)
     print(
-        f"wrote {args.output}: {shape.xy.shape[0]} nodes, dl/L_gb = {material.dl_over_lgb:.4g}, "
-        f"model {args.model}, {eq.iterations} iterations, tip moved "
-        f"{((eq.xy[-1] * shape.dl + shape.origin - shape.xy[-1]) ** 2).sum() ** 0.5:.4g}"
+        f"wrote {args.output}: {result.natural.n_nodes} nodes, dl/L_gb = "
+        f"{result.dl_over_lgb:.4g}, model {args.model}, {result.equilibrium.iterations} "
+        f"iterations, tip moved {result.tip_displacement:.4g}"
     )
     return 0

@@ -1,27 +1,33 @@
-"""``rodbench report``: the HTML and Markdown report of a run folder."""
+"""``rodbench report``: the HTML and Markdown report of a run folder, or of several merged.
+
+A thin wrapper of :func:`rodbench.write_report`.
+"""
 
 from __future__ import annotations
 
 import argparse
 
-from rodbench.report import build_report
+from rodbench.api.results import write_report
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "report",
-        help="write the report of a run folder",
+        help="write the report of a run folder (or of several, merged)",
         description="Read DIR/results.jsonl and write OUT/index.html (opens from disk) and "
         "OUT/report.md, with figures as PNG and SVG and tables as CSV beside them: error and "
         "time tables per suite and family, speed against error, ECDFs, anytime traces, "
-        "stability and galleries.",
+        "stability and galleries. Several run folders are merged into one report when every "
+        "suite they ran has the same version in all of them.",
     )
-    p.add_argument("directory", metavar="DIR", help="run folder written by `rodbench run`")
-    p.add_argument("-o", "--output", metavar="OUT", help="report folder (default DIR/report)")
+    p.add_argument("directories", nargs="+", metavar="DIR",
+                   help="run folder written by `rodbench run`")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="report folder (default DIR/report; required for several folders)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    index = build_report(args.directory, args.output)
+    index = write_report(args.directories, args.output)
     print(f"wrote {index} and {index.with_name('report.md')}")
     return 0

@@ -80,6 +80,13 @@ def load_suite(name: str) -> list[Problem]:
         raise InputError(f"there is no suite {name!r} ({detail})") from None
 
 
+def suite_label(name: str) -> str:
+    """``NAME@vVERSION``, what the rows record, so that results of versions stay apart."""
+    from rodbench.benchmark.suites import SUITES
+
+    return SUITES[name].label if name in SUITES else name
+
+
 def _coerce(text: str, default: Any, item: str) -> Any:
     """``text`` as a value of the type of the parameter's default (JSON when untyped)."""
     if isinstance(default, bool):
@@ -158,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
         seeds=DEFAULT_SEEDS if args.seeds is None else args.seeds,
         budget_evals=DEFAULT_BUDGET_EVALS if args.budget_evals is None else args.budget_evals,
         time_limit=DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit,
-        suite=suite,
+        suite=suite_label(suite),
     )
     summary = run_tasks(
         tasks,

@@ -112,7 +112,8 @@ def check_shape(xy: np.ndarray, *, require_equal_spacing: bool = True) -> np.nda
         if spread > SPACING_RTOL:
             raise InputError(
                 f"edge lengths differ by {spread:.2g} relative (more than {SPACING_RTOL:g}); "
-                "resample the shape to equally spaced nodes with --resample N"
+                "resample it to N equally spaced nodes (resample=N, on the command line "
+                "--resample N)"
             )
     return xy
 
@@ -171,7 +172,7 @@ def resample_polyline(xy: np.ndarray, n_nodes: int) -> np.ndarray:
     ndarray, shape (n_nodes, 2)
     """
     if int(n_nodes) != n_nodes or n_nodes < 3:
-        raise InputError(f"--resample needs an integer of at least 3 nodes, got {n_nodes}")
+        raise InputError(f"resample needs an integer of at least 3 nodes, got {n_nodes}")
     n_nodes = int(n_nodes)
     xy = check_shape(xy, require_equal_spacing=False)
     n_edges = n_nodes - 1

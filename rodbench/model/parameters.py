@@ -8,15 +8,21 @@ static shape of an inextensible rod depends only on its natural shape and on
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+
+from rodbench.errors import InputError
 
 STANDARD_GRAVITY = 9.8
 """Gravitational acceleration used by the paper, in m/s^2."""
 
 
-def _require_positive(name: str, value: float) -> float:
-    value = float(value)
+def require_positive(name: str, value: float) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number, got {value!r}") from None
     if not math.isfinite(value) or value <= 0.0:
-        raise ValueError(f"{name} must be positive and finite, got {value!r}")
+        raise InputError(f"{name} must be positive and finite, got {value:g}")
     return value
 
 
@@ -48,10 +54,10 @@ def gravito_bending_length(
     >>> round(gravito_bending_length(1e9, 1e-3, 1000.0), 4)
     0.2337
     """
-    e = _require_positive("youngs_modulus", youngs_modulus)
-    r = _require_positive("radius", radius)
-    rho = _require_positive("density", density)
-    g = _require_positive("gravity", gravity)
+    e = require_positive("youngs_modulus", youngs_modulus)
+    r = require_positive("radius", radius)
+    rho = require_positive("density", density)
+    g = require_positive("gravity", gravity)
     return (r * r * e / (8.0 * rho * g)) ** (1.0 / 3.0)
 
 
@@ -81,7 +87,7 @@ def dl_over_lgb_from_physical(
     >>> round(dl_over_lgb_from_physical(1.78e7, 1e-3, 1000.0, 0.01), 4)
     0.1639
     """
-    return _require_positive("dl", dl) / gravito_bending_length(
+    return require_positive("dl", dl) / gravito_bending_length(
         youngs_modulus, radius, density, gravity
     )
 
@@ -93,4 +99,66 @@ def gravity_weight(dl_over_lgb: float) -> float:
     ``sum 1/2 (kappa - kappabar)^2 + gamma * sum w_k y_k`` with ``y`` in units of ``dl``.
     It equals ``K1 * 4`` with the corrected ``K1 = (dl/L_gb)^3 / 8`` of paper eq. (16).
     """
-    return 0.5 * _require_positive("dl_over_lgb", dl_over_lgb) ** 3
+    return 0.5 * require_positive("dl_over_lgb", dl_over_lgb) ** 3
+
+
+@dataclass(frozen=True)
+class Rod:
+    """A rod's material and cross-section, in SI units: what ``dl_over_lgb`` is made of.
+
+    Parameters
+    ----------
+    youngs_modulus : float
+        Young's modulus ``E`` in Pa.
+    radius : float
+        Radius ``r`` of the circular cross-section in m.
+    density : float
+        Mass density ``rho`` in kg/m^3.
+    gravity : float, default 9.8
+        Gravitational acceleration ``g`` in m/s^2.
+
+    Raises
+    ------
+    InputError
+        When a value is missing (``None``), not positive or not finite.
+
+    Examples
+    --------
+    The paper's rods (r = 1 mm, rho = 1000 kg/m^3); at E = 1.78e7 Pa and dl = 1 cm,
+    dl/L_gb = 0.1639 (paper Figs. 3 and 5):
+
+    >>> rod = Rod(youngs_modulus=1.78e7, radius=1e-3, density=1000.0)
+    >>> round(rod.dl_over_lgb(0.01), 4)
+    0.1639
+    >>> round(Rod(1e9, 1e-3, 1000.0).gravito_bending_length, 4)
+    0.2337
+    """
+
+    youngs_modulus: float
+    radius: float
+    density: float
+    gravity: float = STANDARD_GRAVITY
+
+    def __post_init__(self) -> None:
+        values = {"youngs_modulus": self.youngs_modulus, "radius": self.radius,
+                  "density": self.density, "gravity": self.gravity}
+        missing = [name for name, value in values.items() if value is None]
+        if missing:
+            names = ", ".join(missing[:-1]) + " and " * (len(missing) > 1) + missing[-1]
+            raise InputError(f"the rod's material needs {names} as well")
+        for name, value in values.items():
+            object.__setattr__(self, name, require_positive(name, value))
+
+    @property
+    def gravito_bending_length(self) -> float:
+        """``L_gb = (r^2 E / (8 rho g))^(1/3)`` in m (paper eq. 5)."""
+        return gravito_bending_length(self.youngs_modulus, self.radius, self.density,
+                                      self.gravity)
+
+    def dl_over_lgb(self, dl: float) -> float:
+        """The governing number ``dl / L_gb`` for edges of length ``dl`` m (paper eq. 5)."""
+        return require_positive("the edge length", dl) / self.gravito_bending_length
+
+    def radius_over_dl(self, dl: float) -> float:
+        """``r / dl``, the extra number of the extensible DER model (physics notes section 2)."""
+        return self.radius / require_positive("the edge length", dl)

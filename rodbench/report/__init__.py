@@ -2,7 +2,8 @@
 
 :func:`build_report` reads ``DIR/results.jsonl`` and ``DIR/problems.jsonl`` and writes
 ``OUT/index.html`` and ``OUT/report.md`` (default ``OUT = DIR/report``), with figures as PNG and
-SVG under ``OUT/figures/`` and every table as CSV under ``OUT/tables/``:
+SVG under ``OUT/figures/`` and every table as CSV under ``OUT/tables/``. Given several run
+folders it merges their rows into one report (:mod:`rodbench.runner.merge`):
 
 - per suite, and per family within it, the median and interquartile range of error and wall
   time per solver, success rates at the error targets, the best value in bold, and a rank-sum
@@ -36,7 +37,7 @@ from rodbench.report.document import (
 from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
 from rodbench.report.gallery import gallery, gallery_problems
 from rodbench.report.tables import stability_table, summary_table
-from rodbench.runner.store import load_problems
+from rodbench.runner.merge import RunFolders, folders, merge_problems
 
 __all__ = ["build_report"]
 
@@ -58,7 +59,7 @@ def _scopes(frame: pd.DataFrame) -> list[tuple[str, str, pd.DataFrame]]:
     return scopes
 
 
-def _overview(frame: pd.DataFrame, directory: Path) -> Section:
+def _overview(frame: pd.DataFrame, directories: list[Path]) -> Section:
     counts = frame["status"].value_counts()
     versions = sorted({(r, v) for r, v in zip(frame["rodbench_version"], frame["versions"],
                                                strict=True) if isinstance(v, str)})
@@ -67,7 +68,8 @@ def _overview(frame: pd.DataFrame, directory: Path) -> Section:
         for r, v in versions
     )
     blocks = [
-        f"Run folder {os.fspath(directory)}: {len(frame)} tasks ("
+        f"Run folder{'s' * (len(directories) > 1)} "
+        f"{', '.join(os.fspath(d) for d in directories)}: {len(frame)} tasks ("
         + ", ".join(f"{n} {status}" for status, n in counts.items())
         + f") on {frame['problem'].nunique()} problems.",
         "Suites: " + ", ".join(sorted(frame["suite"].unique())) + ". Families: "
@@ -118,8 +120,10 @@ def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path) -> list[
     return sections
 
 
-def _galleries(frame: pd.DataFrame, palette: dict, directory: Path, figures: Path) -> Section:
-    problems = load_problems(directory)
+def _galleries(
+    frame: pd.DataFrame, palette: dict, directories: list[Path], figures: Path
+) -> Section:
+    problems = merge_problems(directories)
     section = Section("Galleries", [
         "In the manner of paper Figs. 7 and 8: the target with each solver's deformed design "
         "(its error in the legend), the natural shapes, and the turning angles. Each solver "
@@ -132,17 +136,21 @@ def _galleries(frame: pd.DataFrame, palette: dict, directory: Path, figures: Pat
     return section
 
 
-def build_report(directory: str | os.PathLike, out: str | os.PathLike | None = None) -> Path:
-    """Write the report of a run folder; returns the path of ``index.html``.
+def build_report(directories: RunFolders, out: str | os.PathLike | None = None) -> Path:
+    """Write the report of a run folder, or of several merged; returns ``index.html``'s path.
 
     Raises
     ------
     InputError
-        When the folder holds no results or the output folder cannot be written.
+        When a folder holds no results, the folders cannot be merged, several folders come
+        without ``out``, or the output folder cannot be written.
     """
-    directory = Path(directory)
-    out = directory / "report" if out is None else Path(out)
-    frame = load_results(directory)
+    paths = folders(directories)
+    if out is None and len(paths) > 1:
+        raise InputError("the report of several run folders needs an output folder (out=OUT, "
+                         "on the command line -o OUT)")
+    out = paths[0] / "report" if out is None else Path(out)
+    frame = load_results(paths)
     try:
         for sub in (FIGURES_DIR, TABLES_DIR):
             (out / sub).mkdir(parents=True, exist_ok=True)
@@ -151,13 +159,13 @@ def build_report(directory: str | os.PathLike, out: str | os.PathLike | None = N
     palette = colors(list(frame["label"].unique()))
     figures = out / FIGURES_DIR
     sections = [
-        _overview(frame, directory),
+        _overview(frame, paths),
         _tables(frame),
         *_figure_sections(frame, palette, figures),
         Section("Stability", [stability_table(frame)]),
-        _galleries(frame, palette, directory, figures),
+        _galleries(frame, palette, paths, figures),
     ]
-    title = f"rodbench report: {directory.name or os.fspath(directory)}"
+    title = "rodbench report: " + ", ".join(p.name or os.fspath(p) for p in paths)
     write_tables(out, sections)
     write_html(out / "index.html", title, sections)
     write_markdown(out / "report.md", title, sections)

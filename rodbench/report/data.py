@@ -8,13 +8,11 @@ infinity otherwise, so that failed tasks and designs no rod can hold rank last.
 from __future__ import annotations
 
 import json
-import os
 
 import numpy as np
 import pandas as pd
 
-from rodbench.errors import InputError
-from rodbench.runner.store import RESULTS_JSONL, load_frame
+from rodbench.runner.merge import RunFolders, merge_frames
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
 """Error targets of the success-rate columns."""
@@ -41,8 +39,8 @@ def solver_labels(frame: pd.DataFrame) -> pd.Series:
     return labels.astype(str)
 
 
-def load_results(directory: str | os.PathLike) -> pd.DataFrame:
-    """The results of a run folder with the report's columns added.
+def load_results(directories: RunFolders) -> pd.DataFrame:
+    """The results of a run folder, or of several merged, with the report's columns added.
 
     Added columns: ``label`` (see :func:`solver_labels`), ``solved`` and ``score`` (see the
     module docstring), ``has_clean`` (the task's problem has a clean target: some row of it
@@ -52,12 +50,10 @@ def load_results(directory: str | os.PathLike) -> pd.DataFrame:
     Raises
     ------
     InputError
-        When the folder holds no results.
+        When a folder holds no results, or the folders cannot be merged
+        (:func:`~rodbench.runner.merge.merge_frames`).
     """
-    frame = load_frame(directory)
-    if frame.empty:
-        raise InputError(f"{os.fspath(directory)} holds no results ({RESULTS_JSONL} is missing "
-                         "or empty)")
+    frame = merge_frames(directories)
     returned = frame["status"].isin(["done", "budget"]).to_numpy()
     converged = frame["design_converged"].fillna(False).to_numpy(dtype=bool)
     stable = frame["design_stable"].fillna(False).to_numpy(dtype=bool)

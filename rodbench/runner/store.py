@@ -49,7 +49,7 @@ class Column(NamedTuple):
 SCHEMA: tuple[Column, ...] = (
     Column("run_id", "str", "id of the `run` invocation that wrote the row (UTC time + random)"),
     Column("task_key", "str", "hash of the task's coordinates; unique in a run folder"),
-    Column("suite", "str", "suite the task was run under"),
+    Column("suite", "str", "suite the task was run under, NAME@vVERSION"),
     Column("problem", "str", "problem id, family/instance@seed"),
     Column("family", "str", "problem family"),
     Column("instance", "str", "instance id within the family"),

@@ -1,0 +1,340 @@
+"""``rodbench.design``: the natural shape that sags under gravity into a target shape.
+
+The function behind ``rodbench design``. It reads the target (a CSV path or an array), puts it
+in the models' frame (units of ``dl``, node 0 at the origin), runs a registered solver on it
+through the counted objective, and returns the design in the target's units and frame as a
+:class:`DesignResult`. Its steps are small functions so that options slot in: checking
+(:func:`_options`), choosing the solver's parameters (:func:`_solver_params`), and measuring the
+design (:func:`_measure`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rodbench.api.material import resolve_dl_over_lgb
+from rodbench.api.shapes import Shape, ShapeSource, load_shape
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import SolveResult, registry, run_solver
+from rodbench.errors import InputError
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.inextensible import solve_static
+from rodbench.model.inverse import natural_from_target
+from rodbench.model.parameters import Rod
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+AUTO_SOLVER = "gauss-newton"
+"""What ``solver="auto"`` runs: Levenberg-Marquardt with the exact Jacobian from the
+closed-form start; round-off accuracy on targets a rod can hold, the closest stable design it
+reaches on the others."""
+DEFAULT_MARGIN = 0.0
+"""Relative change of Young's modulus, both ways, under which the design must still hold."""
+
+
+@dataclass(frozen=True)
+class DesignOptions:
+    """The checked options of one design run (see :func:`design` for their meaning)."""
+
+    solver: str
+    noise: float | str | None
+    margin: float
+    budget_evals: int | None
+    time_limit: float | None
+    seed: int
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """A natural shape designed for a target, in the target's units and frame.
+
+    Attributes
+    ----------
+    natural : ndarray, shape (N, 2)
+        The design: the natural (undeformed) shape, same node 0 and clamped first edge as the
+        target.
+    deformed : ndarray, shape (N, 2)
+        The design's static equilibrium under gravity, to compare with ``target``.
+    target : ndarray, shape (N, 2)
+        The target as designed for (after resampling).
+    natural_turning : ndarray, shape (N-2,)
+        The design's natural turning angles, radians.
+    target_turning : ndarray, shape (N-2,)
+        The target's turning angles, radians.
+    deformed_turning : ndarray, shape (N-2,)
+        The deformed design's turning angles, radians.
+    dl_over_lgb : float
+        Edge length over the gravito-bending length.
+    error : float
+        Paper eq. (7) between the deformed design and the target, over the rod length.
+    max_deviation : float
+        Largest node distance between them, over the rod length.
+    stable_target : bool
+        Some natural shape holds the target as a stable equilibrium (the closed form's
+        certificate, physics notes section 4). When false the design is the closest one found.
+    margin : float
+        The relative change of Young's modulus asked for (``dl_over_lgb`` scales as
+        ``E^(-1/3)``).
+    margin_held : bool
+        The design's forward solve is a converged, stable equilibrium at the nominal modulus
+        and at ``E (1 - margin)`` and ``E (1 + margin)``.
+    n_evals : int
+        Forward solves the solver used.
+    wall_time_s : float
+        Wall time of the solve, seconds.
+    solver : str
+        Registered name of the solver that ran.
+    status : str
+        ``"done"``, or ``"budget"`` when the budget stopped the solver (its best design is
+        then the answer).
+    message : str
+        The solver's notes (e.g. that no rod holds the target); empty when none.
+    """
+
+    natural: np.ndarray
+    deformed: np.ndarray
+    target: np.ndarray
+    natural_turning: np.ndarray
+    target_turning: np.ndarray
+    deformed_turning: np.ndarray
+    dl_over_lgb: float
+    error: float
+    max_deviation: float
+    stable_target: bool
+    margin: float
+    margin_held: bool
+    n_evals: int
+    wall_time_s: float
+    solver: str
+    status: str
+    message: str
+
+    @property
+    def n_nodes(self) -> int:
+        return self.target.shape[0]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The summary that ``rodbench design --json`` prints, as plain Python values."""
+        return {
+            "solver": self.solver,
+            "status": self.status,
+            "n_nodes": self.n_nodes,
+            "dl_over_lgb": self.dl_over_lgb,
+            "error": self.error,
+            "max_deviation": self.max_deviation,
+            "stable_target": self.stable_target,
+            "margin": self.margin,
+            "margin_held": self.margin_held,
+            "n_evals": self.n_evals,
+            "wall_time_s": self.wall_time_s,
+            "message": self.message,
+        }
+
+    def __str__(self) -> str:
+        return (
+            f"{self.n_nodes} nodes, dl/L_gb = {self.dl_over_lgb:.4g}, solver {self.solver}, "
+            f"error {self.error:.3g} (eq. 7), max deviation {self.max_deviation:.3g} L, "
+            f"{self.n_evals} forward solves, {self.wall_time_s:.3g} s"
+        )
+
+    def plot(self, ax: Axes | Sequence[Axes] | None = None) -> Figure:
+        """The figure of ``rodbench design --plot``: shapes and turning angles along the rod.
+
+        Parameters
+        ----------
+        ax : Axes or pair of Axes, optional
+            Where to draw: one Axes gets the shapes, a pair the shapes and the turning angles;
+            without one, a new two-panel figure.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on (save it with ``savefig``).
+        """
+        from rodbench.api.figures import design_figure
+
+        return design_figure(self, ax)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float | np.integer | np.floating) and not isinstance(
+        value, bool
+    )
+
+
+def _options(
+    solver: str, noise: float | str | None, margin: float, budget_evals: int | None,
+    time_limit: float | None, seed: int,
+) -> DesignOptions:
+    """Check the options; an unknown or unavailable solver is an :class:`InputError`."""
+    if budget_evals is not None and not (_is_number(budget_evals) and budget_evals >= 1
+                                         and int(budget_evals) == budget_evals):
+        raise InputError(f"budget_evals must be an integer of at least 1, got {budget_evals}")
+    if time_limit is not None and not (_is_number(time_limit) and math.isfinite(time_limit)
+                                       and time_limit > 0):
+        raise InputError(f"time_limit must be positive and finite, got {time_limit}")
+    if not (_is_number(margin) and 0.0 <= margin < 1.0):
+        raise InputError(f"margin must be a number from 0 up to (not including) 1, got {margin}")
+    name = AUTO_SOLVER if solver == "auto" else solver
+    try:
+        cls = registry[name]
+    except KeyError as exc:
+        raise InputError(exc.args[0]) from None
+    if not cls.available():
+        raise InputError(f"solver {name!r} needs {', '.join(cls.requires)}, which is not installed")
+    if noise is not None:
+        if "noise" not in cls.parameters:
+            raise InputError(f"solver {name!r} takes no noise level; leave noise out or use "
+                             f"{AUTO_SOLVER}")
+        if noise != "auto" and not (_is_number(noise) and math.isfinite(noise) and noise >= 0):
+            raise InputError(f"noise must be 'auto' or a standard deviation of at least 0, "
+                             f"got {noise!r}")
+    return DesignOptions(name, noise, float(margin),
+                         None if budget_evals is None else int(budget_evals), time_limit,
+                         int(seed))
+
+
+def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict[str, Any]:
+    """Hyperparameters for the solver: the noise level of a measured target, over ``L``.
+
+    Without a stated ``noise``, a resampled target counts as measured and a solver that takes a
+    noise level estimates it (``"auto"``); a clean target is fitted without regularisation.
+    """
+    if "noise" not in registry[options.solver].parameters:
+        return {}
+    if options.noise is None:
+        return {"noise": "auto"} if measured else {}
+    if options.noise == "auto":
+        return {"noise": "auto"}
+    return {"noise": float(options.noise) / (shape.dl * (shape.n_nodes - 1))}
+
+
+def _margin_held(natural: np.ndarray, problem: Problem, margin: float) -> bool:
+    """The design holds at the nominal modulus and at ``E (1 -+ margin)``.
+
+    ``dl / L_gb`` scales as ``E^(-1/3)`` (paper eq. 5).
+    """
+    factors = (1.0,) if margin == 0.0 else (1.0, (1.0 - margin) ** (-1 / 3),
+                                            (1.0 + margin) ** (-1 / 3))
+    return all(solve_static(natural, problem.dl_over_lgb * f, problem.theta0).ok
+               for f in factors)
+
+
+def _measure(
+    shape: Shape, problem: Problem, solved: SolveResult, options: DesignOptions,
+    stable_target: bool,
+) -> DesignResult:
+    """The design in the target's frame, its deformed shape and the summary numbers."""
+    deformed = solve_static(solved.natural, problem.dl_over_lgb, problem.theta0)
+    return DesignResult(
+        natural=shape.to_frame(turning_to_xy(solved.natural, shape.theta0)),
+        deformed=shape.to_frame(deformed.xy),
+        target=shape.xy,
+        natural_turning=solved.natural,
+        target_turning=shape.turning,
+        deformed_turning=deformed.turning,
+        dl_over_lgb=problem.dl_over_lgb,
+        error=solved.score.error,
+        max_deviation=solved.score.max_deviation,
+        stable_target=stable_target,
+        margin=options.margin,
+        margin_held=_margin_held(solved.natural, problem, options.margin),
+        n_evals=solved.n_evals,
+        wall_time_s=solved.wall_time_s,
+        solver=solved.solver,
+        status=solved.status,
+        message=solved.message,
+    )
+
+
+def design(
+    target: ShapeSource,
+    *,
+    dl_over_lgb: float | None = None,
+    rod: Rod | None = None,
+    solver: str = "auto",
+    noise: float | str | None = None,
+    margin: float = DEFAULT_MARGIN,
+    budget_evals: int | None = None,
+    time_limit: float | None = None,
+    seed: int = 0,
+    resample: int | None = None,
+) -> DesignResult:
+    """The natural shape whose static equilibrium under gravity is the target shape.
+
+    Parameters
+    ----------
+    target : path or array_like, shape (N, 2)
+        Target deformed shape: a CSV file with header ``x,y`` or node coordinates, node 0 and
+        the first edge clamped, equally spaced unless ``resample`` is given.
+    dl_over_lgb : float, optional
+        Edge length over the gravito-bending length (paper eq. 5).
+    rod : Rod, optional
+        The rod's material instead of ``dl_over_lgb``; the edge length is read from the
+        target, in metres.
+    solver : str, default "auto"
+        A registered solver (``rodbench list solvers``); ``"auto"`` is ``gauss-newton``.
+    noise : "auto" or float, optional
+        Standard deviation of the measurement noise on each coordinate, in the target's units,
+        or ``"auto"`` to estimate it; the solver then smooths the design to that level
+        (discrepancy principle). Without it, a resampled target counts as measured
+        (``"auto"``) and any other as exact. Only solvers with a ``noise`` parameter take it.
+    margin : float, default 0
+        The design must still hold (converged, stable) when Young's modulus is ``margin``
+        lower and higher; ``margin_held`` says whether it does.
+    budget_evals : int, optional
+        Largest number of forward solves.
+    time_limit : float, optional
+        Wall-time budget in seconds.
+    seed : int, default 0
+        Seed of randomised solvers.
+    resample : int, optional
+        First resample the polyline to this many equally spaced nodes.
+
+    Returns
+    -------
+    DesignResult
+        The natural shape in the target's units and frame, its deformed shape, the errors
+        (paper eq. 7) and flags, ``to_dict()`` and ``plot()``.
+
+    Raises
+    ------
+    InputError
+        Bad target, material or option, in the sentence ``rodbench design`` prints.
+
+    Examples
+    --------
+    A 20-node rod sagging under gravity; the design recovers its natural shape:
+
+    >>> import numpy as np
+    >>> from rodbench import design, forward, turning_to_xy
+    >>> natural = turning_to_xy(0.3 * np.sin(np.linspace(0.0, 3.0, 18)), theta0=0.4, dl=0.01)
+    >>> target = forward(natural, dl_over_lgb=0.15).xy
+    >>> result = design(target, dl_over_lgb=0.15)
+    >>> result.solver, result.stable_target, bool(result.error < 1e-12)
+    ('gauss-newton', True, True)
+    >>> bool(np.abs(result.natural - natural).max() < 1e-12)
+    True
+    """
+    shape = load_shape(target, resample)
+    ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
+    options = _options(solver, noise, margin, budget_evals, time_limit, seed)
+    problem = Problem(family="design", instance=shape.name, seed=options.seed,
+                      target=shape.in_dl, dl_over_lgb=ratio)
+    stable_target = natural_from_target(problem.target, ratio).stable
+    solved = run_solver(
+        options.solver,
+        problem,
+        params=_solver_params(options, shape, measured=resample is not None),
+        seed=options.seed,
+        budget_evals=options.budget_evals,
+        time_limit=options.time_limit,
+    )
+    return _measure(shape, problem, solved, options, stable_target)

@@ -1,0 +1,61 @@
+"""The figure of a design: target, deformed design and natural shape, and their turning angles.
+
+In the manner of paper Figs. 7 and 8, for one design (``rodbench design --plot`` and
+:meth:`rodbench.DesignResult.plot`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from rodbench.api.design import DesignResult
+
+
+def _draw_shapes(ax: Axes, result: DesignResult) -> None:
+    ax.plot(*result.target.T, "o", ms=3, color="black", label="target")
+    ax.plot(*result.deformed.T, "-", color="tab:red", label="design, deformed")
+    ax.plot(*result.natural.T, "--", color="tab:blue", label="design, natural")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set(xlabel="x", ylabel="y", title="shapes")
+    ax.legend()
+
+
+def _draw_angles(ax: Axes, result: DesignResult) -> None:
+    nodes = np.arange(1, result.n_nodes - 1)
+    ax.plot(nodes, result.target_turning, "o", ms=3, color="black", label="target")
+    ax.plot(nodes, result.deformed_turning, "-", color="tab:red", label="design, deformed")
+    ax.plot(nodes, result.natural_turning, "--", color="tab:blue", label="design, natural")
+    ax.set(xlabel="node", ylabel="turning angle, rad", title="turning angles")
+    ax.legend()
+
+
+def design_figure(result: DesignResult, ax: Axes | Sequence[Axes] | None = None) -> Figure:
+    """Draw a design; returns the figure drawn on.
+
+    Parameters
+    ----------
+    result : DesignResult
+    ax : Axes or pair of Axes, optional
+        One Axes gets the shapes, a pair the shapes and the turning angles; without one, a new
+        two-panel figure (not registered with pyplot).
+    """
+    if ax is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(10, 4.5), layout="constrained")
+        shapes, angles = fig.subplots(1, 2)
+    elif isinstance(ax, Sequence):
+        shapes, angles = ax
+    else:
+        shapes, angles = ax, None
+    _draw_shapes(shapes, result)
+    if angles is not None:
+        _draw_angles(angles, result)
+    return shapes.figure

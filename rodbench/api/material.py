@@ -1,0 +1,42 @@
+"""The governing number ``dl_over_lgb`` of a shape, given directly or by the rod's material.
+
+Every user-facing function takes either ``dl_over_lgb`` or ``rod=Rod(...)``; with a rod, the
+edge length ``dl`` is read from the shape, in metres (paper eq. 5, physics notes section 2).
+"""
+
+from __future__ import annotations
+
+from rodbench.errors import InputError
+from rodbench.model.parameters import Rod, require_positive
+
+NO_MATERIAL = (
+    "give dl_over_lgb, or the rod's youngs_modulus, radius and density (on the command line "
+    "--dl-over-lgb, or --youngs-modulus, --radius and --density)"
+)
+BOTH_MATERIALS = "give either dl_over_lgb or the rod's material, not both"
+
+
+def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: Rod | None, dl: float) -> float:
+    """``dl / L_gb`` from exactly one of ``dl_over_lgb`` and ``rod`` (edge length ``dl`` in m).
+
+    Raises
+    ------
+    InputError
+        When neither or both are given, or a value is not positive and finite.
+
+    Examples
+    --------
+    >>> round(resolve_dl_over_lgb(None, Rod(1e9, 1e-3, 1000.0), 0.01), 4)
+    0.0428
+    >>> resolve_dl_over_lgb(0.1, None, 0.01)
+    0.1
+    """
+    if dl_over_lgb is not None and rod is not None:
+        raise InputError(BOTH_MATERIALS)
+    if rod is not None:
+        if not isinstance(rod, Rod):
+            raise InputError(f"rod must be a rodbench.Rod, got {type(rod).__name__}")
+        return rod.dl_over_lgb(dl)
+    if dl_over_lgb is None:
+        raise InputError(NO_MATERIAL)
+    return require_positive("dl_over_lgb", dl_over_lgb)

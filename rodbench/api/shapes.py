@@ -1,0 +1,114 @@
+"""A user's rod shape in its own units and frame, and the turning angles the models work in.
+
+The models take a shape as its clamp angle ``theta0`` and turning angles (paper eq. 11), with
+lengths in units of the edge length ``dl`` and node 0 at the origin. :func:`load_shape` reads a
+shape from a CSV file or an array, resamples and checks it, and keeps its frame (node 0, ``dl``)
+so that answers go back to the user's units and frame.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Union
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from rodbench.errors import InputError
+from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
+
+ShapeSource = Union[str, os.PathLike, ArrayLike]  # noqa: UP007 (ArrayLike is not a class)
+"""A shape: a CSV path (header ``x,y``, node 0 first) or an (N, 2) array of node coordinates."""
+
+
+@dataclass(frozen=True)
+class Shape:
+    """A rod shape and its frame.
+
+    Attributes
+    ----------
+    xy : ndarray, shape (N, 2)
+        Node coordinates in the user's units and frame, node 0 (the clamped one) first.
+    origin : ndarray, shape (2,)
+        Node 0.
+    theta0 : float
+        Orientation of the clamped first edge, radians from the x axis.
+    turning : ndarray, shape (N-2,)
+        Turning angles at the interior nodes (paper eq. 11), radians.
+    dl : float
+        Edge length, in the user's units.
+    name : str
+        The file's stem, or ``"shape"`` for an array.
+    """
+
+    xy: np.ndarray
+    origin: np.ndarray
+    theta0: float
+    turning: np.ndarray
+    dl: float
+    name: str = "shape"
+
+    @property
+    def n_nodes(self) -> int:
+        return self.xy.shape[0]
+
+    @property
+    def in_dl(self) -> np.ndarray:
+        """Node coordinates in units of ``dl`` with node 0 at the origin (the models' frame)."""
+        return (self.xy - self.origin) / self.dl
+
+    def to_frame(self, xy_in_dl: np.ndarray) -> np.ndarray:
+        """Coordinates in units of ``dl`` with node 0 at the origin -> this shape's frame."""
+        return self.origin + self.dl * np.asarray(xy_in_dl)
+
+
+def load_shape(source: ShapeSource, resample: int | None = None) -> Shape:
+    """Read (from a CSV path), optionally resample, and check a rod shape.
+
+    Parameters
+    ----------
+    source : path or array_like, shape (N, 2)
+        A CSV file with header ``x,y``, or node coordinates; node 0 is the clamped one.
+    resample : int, optional
+        First resample the polyline to this many equally spaced nodes; without it the nodes
+        must already be equally spaced.
+
+    Raises
+    ------
+    InputError
+        One sentence, prefixed with the file name for a file: unreadable file, bad values,
+        fewer than 3 nodes, repeated or unequally spaced nodes, or a rod that folds back on
+        itself (a turning angle of pi).
+
+    Examples
+    --------
+    >>> shape = load_shape([[1.0, 2.0], [1.0, 2.5], [1.5, 2.5]])
+    >>> round(shape.theta0, 4), shape.turning.round(4).tolist(), shape.dl
+    (1.5708, [-1.5708], 0.5)
+    >>> shape.in_dl.tolist()
+    [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
+    """
+    is_path = isinstance(source, str | os.PathLike)
+    where = f"{os.fspath(source)}: " if is_path else ""
+    if is_path:
+        xy = read_shape_csv(source)
+    else:
+        try:
+            xy = np.asarray(source, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError("a shape must be a CSV path or an (N, 2) array of node "
+                             "coordinates") from None
+    if resample is not None:
+        xy = resample_polyline(xy, resample)
+    try:
+        xy = check_shape(xy)
+    except InputError as exc:
+        raise InputError(f"{where}{exc}") from None
+    theta0, turning, dl = xy_to_turning(xy)
+    if np.any(np.abs(turning) >= math.pi - 1e-9):
+        i = int(np.argmax(np.abs(turning))) + 1
+        raise InputError(f"{where}the rod folds back on itself at node {i} (turning angle pi)")
+    name = os.path.splitext(os.path.basename(os.fspath(source)))[0] if is_path else "shape"
+    return Shape(xy=xy, origin=xy[0].copy(), theta0=theta0, turning=turning, dl=dl, name=name)
