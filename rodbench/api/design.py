@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from rodbench.api.material import resolve_dl_over_lgb
+from rodbench.api.material import RodLike, resolve_dl_over_lgb
 from rodbench.api.shapes import Shape, ShapeSource, load_shape
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, registry, run_solver
@@ -25,7 +25,7 @@ from rodbench.errors import InputError
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target
-from rodbench.model.parameters import Rod
+from rodbench.model.metrics import error_eq7
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -83,8 +83,12 @@ class DesignResult:
         The relative change of Young's modulus asked for (``dl_over_lgb`` scales as
         ``E^(-1/3)``).
     margin_held : bool
-        The design's forward solve is a converged, stable equilibrium at the nominal modulus
-        and at ``E (1 - margin)`` and ``E (1 + margin)``.
+        The design's forward solve (the loading branch from the natural shape) is a
+        converged, stable equilibrium at the nominal modulus and at ``E (1 - margin)`` and
+        ``E (1 + margin)``.
+    margin_error : float
+        The largest eq. (7) error against the target over those moduli: near ``error`` when
+        the design stays on its branch, far above it when the rod snaps to another shape.
     n_evals : int
         Forward solves the solver used.
     wall_time_s : float
@@ -110,6 +114,7 @@ class DesignResult:
     stable_target: bool
     margin: float
     margin_held: bool
+    margin_error: float
     n_evals: int
     wall_time_s: float
     solver: str
@@ -132,6 +137,7 @@ class DesignResult:
             "stable_target": self.stable_target,
             "margin": self.margin,
             "margin_held": self.margin_held,
+            "margin_error": self.margin_error,
             "n_evals": self.n_evals,
             "wall_time_s": self.wall_time_s,
             "message": self.message,
@@ -216,15 +222,19 @@ def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict
     return {"noise": float(options.noise) / (shape.dl * (shape.n_nodes - 1))}
 
 
-def _margin_held(natural: np.ndarray, problem: Problem, margin: float) -> bool:
-    """The design holds at the nominal modulus and at ``E (1 -+ margin)``.
+def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool, float]:
+    """Whether the design holds at ``E`` and ``E (1 -+ margin)``, and its largest error there.
 
     ``dl / L_gb`` scales as ``E^(-1/3)`` (paper eq. 5).
     """
     factors = (1.0,) if margin == 0.0 else (1.0, (1.0 - margin) ** (-1 / 3),
                                             (1.0 + margin) ** (-1 / 3))
-    return all(solve_static(natural, problem.dl_over_lgb * f, problem.theta0).ok
-               for f in factors)
+    held, error = True, 0.0
+    for factor in factors:
+        eq = solve_static(natural, problem.dl_over_lgb * factor, problem.theta0)
+        held = held and eq.ok
+        error = max(error, error_eq7(eq.xy + problem.target[0], problem.target))
+    return held, error
 
 
 def _measure(
@@ -233,6 +243,7 @@ def _measure(
 ) -> DesignResult:
     """The design in the target's frame, its deformed shape and the summary numbers."""
     deformed = solve_static(solved.natural, problem.dl_over_lgb, problem.theta0)
+    margin_held, margin_error = _margin(solved.natural, problem, options.margin)
     return DesignResult(
         natural=shape.to_frame(turning_to_xy(solved.natural, shape.theta0)),
         deformed=shape.to_frame(deformed.xy),
@@ -245,7 +256,8 @@ def _measure(
         max_deviation=solved.score.max_deviation,
         stable_target=stable_target,
         margin=options.margin,
-        margin_held=_margin_held(solved.natural, problem, options.margin),
+        margin_held=margin_held,
+        margin_error=margin_error,
         n_evals=solved.n_evals,
         wall_time_s=solved.wall_time_s,
         solver=solved.solver,
@@ -258,7 +270,7 @@ def design(
     target: ShapeSource,
     *,
     dl_over_lgb: float | None = None,
-    rod: Rod | None = None,
+    rod: RodLike | None = None,
     solver: str = "auto",
     noise: float | str | None = None,
     margin: float = DEFAULT_MARGIN,
@@ -276,9 +288,9 @@ def design(
         the first edge clamped, equally spaced unless ``resample`` is given.
     dl_over_lgb : float, optional
         Edge length over the gravito-bending length (paper eq. 5).
-    rod : Rod, optional
-        The rod's material instead of ``dl_over_lgb``; the edge length is read from the
-        target, in metres.
+    rod : Rod or mapping, optional
+        The rod's material instead of ``dl_over_lgb`` (a :class:`~rodbench.Rod` or a mapping
+        of its fields); the edge length is read from the target, in metres.
     solver : str, default "auto"
         A registered solver (``rodbench list solvers``); ``"auto"`` is ``gauss-newton``.
     noise : "auto" or float, optional
@@ -287,8 +299,10 @@ def design(
         (discrepancy principle). Without it, a resampled target counts as measured
         (``"auto"``) and any other as exact. Only solvers with a ``noise`` parameter take it.
     margin : float, default 0
-        The design must still hold (converged, stable) when Young's modulus is ``margin``
-        lower and higher; ``margin_held`` says whether it does.
+        Relative change of Young's modulus, both ways, under which the design should still
+        hold: ``margin_held`` says whether its forward solve stays converged and stable there,
+        ``margin_error`` how far it then is from the target. Today's solvers do not search
+        for a design that keeps a margin; this checks the one they found.
     budget_evals : int, optional
         Largest number of forward solves.
     time_limit : float, optional

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rodbench.api.material import resolve_dl_over_lgb
+from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
 from rodbench.api.shapes import Shape, ShapeSource, load_shape
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
@@ -107,7 +107,7 @@ def forward(
     natural: ShapeSource,
     *,
     dl_over_lgb: float | None = None,
-    rod: Rod | None = None,
+    rod: RodLike | None = None,
     model: str = "static",
     radius_over_dl: float | None = None,
     resample: int | None = None,
@@ -122,9 +122,9 @@ def forward(
         clamped and the first edge clamped, equally spaced unless ``resample`` is given.
     dl_over_lgb : float, optional
         Edge length over the gravito-bending length (paper eq. 5).
-    rod : Rod, optional
-        The rod's material instead of ``dl_over_lgb``; the edge length is read from the shape,
-        in metres.
+    rod : Rod or mapping, optional
+        The rod's material instead of ``dl_over_lgb`` (a :class:`~rodbench.Rod` or a mapping
+        of its fields); the edge length is read from the shape, in metres.
     model : {"static", "der"}
         Inextensible statics (energy of paper eqs. 2, 12, minimised by Newton) or the paper's
         dynamic DER model (eqs. 1-3).
@@ -166,7 +166,8 @@ def forward(
     ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
     if model == "static" and radius_over_dl is not None:
         raise InputError("radius_over_dl applies to the DER model only (model='der')")
-    radius = _radius_over_dl(rod, radius_over_dl, shape.dl) if model == "der" else 0.0
+    radius = (_radius_over_dl(None if rod is None else as_rod(rod), radius_over_dl, shape.dl)
+              if model == "der" else 0.0)
     eq = _solve(shape, ratio, model, radius)
     result = ForwardResult(shape.to_frame(eq.xy), shape, eq, ratio, model)
     if check and not result.ok:

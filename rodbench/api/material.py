@@ -6,8 +6,15 @@ edge length ``dl`` is read from the shape, in metres (paper eq. 5, physics notes
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import fields
+
 from rodbench.errors import InputError
-from rodbench.model.parameters import Rod, require_positive
+from rodbench.model.parameters import STANDARD_GRAVITY, Rod, require_positive
+
+RodLike = Rod | Mapping[str, float | None]
+"""A :class:`Rod`, or a mapping of its fields (``youngs_modulus``, ``radius``, ``density``,
+``gravity``), as the command line gathers them."""
 
 NO_MATERIAL = (
     "give dl_over_lgb, or the rod's youngs_modulus, radius and density (on the command line "
@@ -16,13 +23,29 @@ NO_MATERIAL = (
 BOTH_MATERIALS = "give either dl_over_lgb or the rod's material, not both"
 
 
-def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: Rod | None, dl: float) -> float:
+def as_rod(rod: RodLike) -> Rod:
+    """The :class:`Rod` itself, or one made of a mapping of its fields (gravity optional)."""
+    if isinstance(rod, Rod):
+        return rod
+    if not isinstance(rod, Mapping):
+        raise InputError(f"rod must be a rodbench.Rod, got {type(rod).__name__}")
+    names = [f.name for f in fields(Rod)]
+    unknown = sorted(set(rod) - set(names))
+    if unknown:
+        raise InputError(f"a rod has no {', '.join(unknown)}; its fields are {', '.join(names)}")
+    gravity = rod.get("gravity")
+    return Rod(rod.get("youngs_modulus"), rod.get("radius"), rod.get("density"),
+               STANDARD_GRAVITY if gravity is None else gravity)
+
+
+def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: RodLike | None, dl: float) -> float:
     """``dl / L_gb`` from exactly one of ``dl_over_lgb`` and ``rod`` (edge length ``dl`` in m).
 
     Raises
     ------
     InputError
-        When neither or both are given, or a value is not positive and finite.
+        When neither or both are given, a rod's field is missing, or a value is not positive
+        and finite.
 
     Examples
     --------
@@ -30,13 +53,15 @@ def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: Rod | None, dl: float) -
     0.0428
     >>> resolve_dl_over_lgb(0.1, None, 0.01)
     0.1
+    >>> resolve_dl_over_lgb(0.1, {"youngs_modulus": 1e9}, 0.01)
+    Traceback (most recent call last):
+    ...
+    rodbench.errors.InputError: give either dl_over_lgb or the rod's material, not both
     """
     if dl_over_lgb is not None and rod is not None:
         raise InputError(BOTH_MATERIALS)
     if rod is not None:
-        if not isinstance(rod, Rod):
-            raise InputError(f"rod must be a rodbench.Rod, got {type(rod).__name__}")
-        return rod.dl_over_lgb(dl)
+        return as_rod(rod).dl_over_lgb(dl)
     if dl_over_lgb is None:
         raise InputError(NO_MATERIAL)
     return require_positive("dl_over_lgb", dl_over_lgb)

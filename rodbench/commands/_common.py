@@ -10,9 +10,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from rodbench.api.material import BOTH_MATERIALS
 from rodbench.errors import InputError
-from rodbench.model.parameters import STANDARD_GRAVITY, Rod
+from rodbench.model.parameters import STANDARD_GRAVITY
 
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:
@@ -32,15 +31,15 @@ def add_material_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def material_keywords(args: argparse.Namespace) -> dict[str, Any]:
-    """The material options as the keywords ``dl_over_lgb`` and ``rod`` of the functions."""
-    physical = (args.youngs_modulus, args.radius, args.density, args.gravity)
-    if all(value is None for value in physical):
-        return {"dl_over_lgb": args.dl_over_lgb, "rod": None}
-    if args.dl_over_lgb is not None:
-        raise InputError(BOTH_MATERIALS)
-    gravity = STANDARD_GRAVITY if args.gravity is None else args.gravity
-    return {"dl_over_lgb": None,
-            "rod": Rod(args.youngs_modulus, args.radius, args.density, gravity)}
+    """The material options as the keywords ``dl_over_lgb`` and ``rod`` of the functions.
+
+    The rod's fields go as given, a mapping that the functions check and make a
+    :class:`~rodbench.Rod` of.
+    """
+    physical = {"youngs_modulus": args.youngs_modulus, "radius": args.radius,
+                "density": args.density, "gravity": args.gravity}
+    given = {name: value for name, value in physical.items() if value is not None}
+    return {"dl_over_lgb": args.dl_over_lgb, "rod": given or None}
 
 
 def check_output_folder(option: str, path: str | None) -> None:

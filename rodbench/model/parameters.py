@@ -52,7 +52,7 @@ def gravito_bending_length(
     Examples
     --------
     >>> round(gravito_bending_length(1e9, 1e-3, 1000.0), 4)
-    0.2337
+    0.2336
     """
     e = require_positive("youngs_modulus", youngs_modulus)
     r = require_positive("radius", radius)
@@ -131,7 +131,7 @@ class Rod:
     >>> round(rod.dl_over_lgb(0.01), 4)
     0.1639
     >>> round(Rod(1e9, 1e-3, 1000.0).gravito_bending_length, 4)
-    0.2337
+    0.2336
     """
 
     youngs_modulus: float

@@ -1,0 +1,197 @@
+"""The Python API against the command line: the same outputs and the same error sentences.
+
+``rodbench design`` and ``rodbench forward`` are thin wrappers of :func:`rodbench.design` and
+:func:`rodbench.forward`. Every bad input of the command-line tests is given to both here: the
+function raises an :class:`InputError` whose sentence is exactly what the command prints.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from test_design import NATURAL, ORIGIN, RATIO, THETA0
+from test_design import target as target
+from test_forward_cli import BAD as FORWARD_BAD
+
+import rodbench
+from rodbench import InputError, Rod, cli
+from rodbench.model.parameters import dl_over_lgb_from_physical
+
+PHYSICAL = {"--youngs-modulus": "youngs_modulus", "--radius": "radius", "--density": "density",
+            "--gravity": "gravity"}
+
+
+def keywords(options: list[str]) -> dict:
+    """The keywords of the Python call that the command-line options ask for."""
+    values = dict(zip(options[::2], options[1::2], strict=True))
+    kwargs: dict = {}
+    physical = {PHYSICAL[k]: float(v) for k, v in values.items() if k in PHYSICAL}
+    if physical:
+        kwargs["rod"] = physical
+    for option, value in values.items():
+        if option in PHYSICAL:
+            continue
+        name = option.lstrip("-").replace("-", "_")
+        kwargs[name] = value if name == "solver" else float(value)
+    if "budget_evals" in kwargs:
+        kwargs["budget_evals"] = int(kwargs["budget_evals"])
+    return kwargs
+
+
+def python_error(function, source, options: list[str]) -> str:
+    """The sentence of the InputError that the Python call raises."""
+    with pytest.raises(InputError) as exc:
+        function(source, **keywords(options))
+    return str(exc.value)
+
+
+def cli_error(capsys, command: str, source, options: list[str], output) -> str:
+    status = cli.main([command, str(source), "-o", str(output), *options])
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1
+    prefix = f"rodbench {command}: error: "
+    assert err.startswith(prefix)
+    return err[len(prefix):].rstrip("\n")
+
+
+@pytest.mark.parametrize("case", sorted(FORWARD_BAD))
+def test_forward_bad_inputs_give_the_same_sentence(case, tmp_path, capsys):
+    make, options, message = FORWARD_BAD[case]
+    source = make(tmp_path)
+    sentence = cli_error(capsys, "forward", source, options, tmp_path / "out.csv")
+    assert message in sentence
+    assert python_error(rodbench.forward, source, options) == sentence
+
+
+DESIGN_BAD_OPTIONS = [
+    ["--dl-over-lgb", "-1"],
+    [],
+    ["--dl-over-lgb", "0.1", "--youngs-modulus", "1e9"],
+    ["--dl-over-lgb", "0.1", "--solver", "nope"],
+    ["--dl-over-lgb", "0.1", "--budget-evals", "0"],
+    ["--dl-over-lgb", "0.1", "--time-limit", "nan"],
+    ["--youngs-modulus", "1e9", "--radius", "1e-3"],
+    ["--youngs-modulus", "1e9", "--radius", "1e-3", "--density", "0"],
+]
+"""The bad options of ``tests/test_design.py`` (its ``--plot`` folder case is about a file the
+command writes, which the function does not), and two of the material."""
+
+
+@pytest.mark.parametrize("options", DESIGN_BAD_OPTIONS, ids=" ".join)
+def test_design_bad_options_give_the_same_sentence(options, target, tmp_path, capsys):
+    sentence = cli_error(capsys, "design", target, options, tmp_path / "n.csv")
+    assert python_error(rodbench.design, target, options) == sentence
+
+
+@pytest.mark.parametrize(
+    "content", [None, "a,b\n1,2\n", "x,y\n0,0\n1,0\n", "x,y\n0,0\n1,0\nfoo,1\n",
+                "x,y\n0,0\n1,0\n3,0\n"],
+)
+def test_design_bad_targets_give_the_same_sentence(content, tmp_path, capsys):
+    path = tmp_path / "target.csv"
+    if content is not None:
+        path.write_text(content)
+    options = ["--dl-over-lgb", "0.1"]
+    sentence = cli_error(capsys, "design", path, options, tmp_path / "n.csv")
+    assert python_error(rodbench.design, path, options) == sentence
+
+
+def test_design_gives_what_the_command_writes(target, tmp_path, capsys):
+    out = tmp_path / "natural.csv"
+    options = ["--youngs-modulus", "1e9", "--radius", "1e-3", "--density", "1000"]
+    assert cli.main(["design", str(target), "-o", str(out), *options, "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    result = rodbench.design(target, rod=Rod(1e9, 1e-3, 1000.0))
+    np.testing.assert_array_equal(rodbench.read_shape_csv(out), result.natural)
+    expected = {k: v for k, v in result.to_dict().items() if k != "wall_time_s"}
+    assert {k: v for k, v in summary.items() if k != "wall_time_s"} == expected
+    from_array = rodbench.design(rodbench.read_shape_csv(target), rod=Rod(1e9, 1e-3, 1000.0))
+    np.testing.assert_array_equal(from_array.natural, result.natural)
+    truth = rodbench.turning_to_xy(NATURAL, THETA0, 0.01, ORIGIN)
+    ratio = dl_over_lgb_from_physical(1e9, 1e-3, 1000.0, 0.01)
+    assert result.dl_over_lgb == pytest.approx(ratio, rel=1e-9)
+    assert np.abs(result.deformed - result.target).max() < 1e-12
+    assert result.stable_target and result.margin_held
+    exact = rodbench.design(target, dl_over_lgb=RATIO)
+    assert np.abs(exact.natural - truth).max() < 1e-12
+
+
+def test_forward_gives_what_the_command_writes(tmp_path, capsys):
+    natural = rodbench.turning_to_xy(np.linspace(0.0, 0.3, 28), theta0=0.4, dl=0.01,
+                                     origin=(2, 3))
+    path = tmp_path / "natural.csv"
+    rodbench.write_shape_csv(path, natural)
+    for model in ("static", "der"):
+        out = tmp_path / f"{model}.csv"
+        assert cli.main(["forward", str(path), "-o", str(out), "--dl-over-lgb", "0.2",
+                         "--model", model]) == 0
+        result = rodbench.forward(path, dl_over_lgb=0.2, model=model)
+        np.testing.assert_array_equal(rodbench.read_shape_csv(out), result.xy)
+        assert result.ok and f"tip moved {result.tip_displacement:.4g}" in capsys.readouterr().out
+    result = rodbench.forward(natural, dl_over_lgb=0.2)
+    np.testing.assert_allclose(result.xy[:2], natural[:2], atol=1e-12)  # clamp kept
+    eq = rodbench.solve_static(np.linspace(0.0, 0.3, 28), 0.2, 0.4)
+    np.testing.assert_allclose(result.xy, natural[0] + 0.01 * eq.xy, atol=1e-12)
+
+
+def test_rod_is_the_ratio_of_its_material():
+    rod = Rod(1e8, 1e-3, 1000.0)
+    assert rod.dl_over_lgb(0.01) == dl_over_lgb_from_physical(1e8, 1e-3, 1000.0, 0.01)
+    assert rod.gravito_bending_length == pytest.approx(0.1084, abs=1e-4)  # paper Fig. 2
+    assert Rod(1e8, 1e-3, 1000.0, gravity=9.8 / 8).dl_over_lgb(0.01) == pytest.approx(
+        rod.dl_over_lgb(0.01) / 2, rel=1e-12)  # L_gb ~ g^(-1/3)
+    with pytest.raises(InputError, match="radius must be positive and finite"):
+        Rod(1e8, -1e-3, 1000.0)
+    with pytest.raises(InputError, match=r"rod must be a rodbench\.Rod"):
+        rodbench.forward([[0, 0], [1, 0], [2, 0]], rod=0.1)
+    with pytest.raises(InputError, match="a rod has no modulus"):
+        rodbench.forward([[0, 0], [1, 0], [2, 0]], rod={"modulus": 1e9})
+    fields = {"youngs_modulus": 1e8, "radius": 1e-3, "density": 1000.0}
+    straight = [[0, 0], [0.01, 0], [0.02, 0], [0.03, 0]]
+    np.testing.assert_array_equal(rodbench.forward(straight, rod=fields).xy,
+                                  rodbench.forward(straight, rod=rod).xy)
+
+
+def test_noise_and_margin_options(tmp_path):
+    upright = np.column_stack([np.zeros(12), np.arange(12.0)])  # a straight column, dl = 1
+    lo, hi = 0.05, 1.0  # bisect for the ratio at which the column buckles
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        bent = np.abs(rodbench.solve_static(np.zeros(10), mid, np.pi / 2).turning).max() > 1e-9
+        lo, hi = (lo, mid) if bent else (mid, hi)
+    critical = lo
+    below = critical * (1 - 2e-3)
+    held = rodbench.design(upright, dl_over_lgb=below, solver="statics")
+    assert held.stable_target and held.margin_held and held.margin == 0.0
+    assert held.margin_error == held.error < 1e-15
+    lost = rodbench.design(upright, dl_over_lgb=below, solver="statics", margin=0.05)
+    assert lost.error == held.error and lost.margin_error > 0.1  # 5% softer: it buckles
+    kept = rodbench.design(upright, dl_over_lgb=0.5 * critical, solver="statics", margin=0.05)
+    assert kept.margin_held and kept.margin_error < 1e-12  # the straight column stays up
+    with pytest.raises(InputError, match="takes no noise level"):
+        rodbench.design(upright, dl_over_lgb=0.1, solver="statics", noise=0.01)
+    with pytest.raises(InputError, match="margin must be"):
+        rodbench.design(upright, dl_over_lgb=0.1, margin=1.5)
+    rng = np.random.default_rng(1)
+    clean = rodbench.forward(rodbench.turning_to_xy(np.full(39, 0.02)), dl_over_lgb=0.1)
+    noisy = rodbench.turning_to_xy(clean.equilibrium.turning + rng.normal(0.0, 0.02, 39))
+    exact = rodbench.design(noisy, dl_over_lgb=0.1, noise=0.0)
+    smooth = rodbench.design(noisy, dl_over_lgb=0.1, noise=0.05)
+    assert exact.error < 1e-10 < smooth.error  # no noise stated: the noise is fitted
+    roughness = [np.abs(np.diff(r.natural_turning, 2)).mean() for r in (exact, smooth)]
+    assert roughness[1] < 0.2 * roughness[0]
+
+
+def test_design_plot_draws_both_panels(target):
+    from matplotlib.figure import Figure
+
+    result = rodbench.design(target, dl_over_lgb=RATIO)
+    fig = result.plot()
+    assert isinstance(fig, Figure) and len(fig.axes) == 2
+    lines = fig.axes[0].get_lines()
+    np.testing.assert_array_equal(lines[0].get_xydata(), result.target)
+    np.testing.assert_array_equal(lines[2].get_xydata(), result.natural)
+    ax = Figure().subplots()
+    assert result.plot(ax) is ax.figure and len(ax.get_lines()) == 3
