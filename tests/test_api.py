@@ -7,6 +7,7 @@ function raises an :class:`InputError` whose sentence is exactly what the comman
 
 from __future__ import annotations
 
+import importlib
 import json
 
 import numpy as np
@@ -195,3 +196,22 @@ def test_design_plot_draws_both_panels(target):
     np.testing.assert_array_equal(lines[2].get_xydata(), result.natural)
     ax = Figure().subplots()
     assert result.plot(ax) is ax.figure and len(ax.get_lines()) == 3
+
+
+def test_an_unconverged_solve_is_the_same_error_and_never_ok(tmp_path, capsys, monkeypatch):
+    module = importlib.import_module("rodbench.api.forward")
+
+    def no_convergence(turning, ratio, theta0):
+        return rodbench.solve_static(turning, ratio, theta0, max_iter=0)
+
+    monkeypatch.setattr(module, "solve_static", no_convergence)
+    path = tmp_path / "straight.csv"
+    path.write_text("x,y\n0,0\n1,0\n2,0\n3,0\n4,0\n")
+    assert cli.main(["forward", str(path), "-o", str(tmp_path / "o.csv"),
+                     "--dl-over-lgb", "0.5"]) == 3
+    sentence = capsys.readouterr().err.removeprefix("rodbench forward: error: ").rstrip("\n")
+    with pytest.raises(rodbench.SolveError) as exc:
+        rodbench.forward(path, dl_over_lgb=0.5)
+    assert str(exc.value) == sentence and "did not converge" in sentence
+    flagged = rodbench.forward(path, dl_over_lgb=0.5, check=False)
+    assert not flagged.ok and not flagged.converged and flagged.message == sentence

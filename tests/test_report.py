@@ -172,5 +172,5 @@ def load_results_of(frame: pd.DataFrame) -> pd.DataFrame:
     """:func:`load_results` applied to an edited frame instead of a run folder."""
     from unittest import mock
 
-    with mock.patch("rodbench.report.data.load_frame", return_value=frame):
+    with mock.patch("rodbench.report.data.merge_frames", return_value=frame):
         return load_results("edited")

@@ -51,7 +51,7 @@ class DesignOptions:
     seed: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class DesignResult:
     """A natural shape designed for a target, in the target's units and frame.
 
@@ -142,6 +142,9 @@ class DesignResult:
             "wall_time_s": self.wall_time_s,
             "message": self.message,
         }
+
+    def __repr__(self) -> str:
+        return f"DesignResult({self})"
 
     def __str__(self) -> str:
         return (

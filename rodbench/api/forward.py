@@ -26,7 +26,7 @@ DEFAULT_RADIUS_OVER_DL = 0.1
 """``r / dl`` of the DER model without a rod: the paper's r = 1 mm, dl = 1 cm."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ForwardResult:
     """The deformed shape of a natural shape and how it was reached.
 
@@ -50,6 +50,12 @@ class ForwardResult:
     equilibrium: Equilibrium
     dl_over_lgb: float
     model: str
+
+    def __repr__(self) -> str:
+        eq = self.equilibrium
+        return (f"ForwardResult({self.natural.n_nodes} nodes, dl/L_gb = {self.dl_over_lgb:.4g}, "
+                f"model {self.model}, converged {eq.converged}, stable {eq.stable}, "
+                f"{eq.iterations} iterations, tip moved {self.tip_displacement:.4g})")
 
     @property
     def converged(self) -> bool:
