@@ -36,8 +36,9 @@ def keywords(options: list[str]) -> dict:
             continue
         name = option.lstrip("-").replace("-", "_")
         kwargs[name] = value if name == "solver" else float(value)
-    if "budget_evals" in kwargs:
-        kwargs["budget_evals"] = int(kwargs["budget_evals"])
+    for name in ("budget_evals", "seed"):
+        if name in kwargs:
+            kwargs[name] = int(kwargs[name])
     return kwargs
 
 
@@ -73,6 +74,7 @@ DESIGN_BAD_OPTIONS = [
     ["--dl-over-lgb", "0.1", "--solver", "nope"],
     ["--dl-over-lgb", "0.1", "--budget-evals", "0"],
     ["--dl-over-lgb", "0.1", "--time-limit", "nan"],
+    ["--dl-over-lgb", "0.1", "--seed", "-1"],
     ["--youngs-modulus", "1e9", "--radius", "1e-3"],
     ["--youngs-modulus", "1e9", "--radius", "1e-3", "--density", "0"],
 ]

@@ -189,6 +189,8 @@ def _options(
     if time_limit is not None and not (_is_number(time_limit) and math.isfinite(time_limit)
                                        and time_limit > 0):
         raise InputError(f"time_limit must be positive and finite, got {time_limit}")
+    if not (_is_number(seed) and seed >= 0 and int(seed) == seed):
+        raise InputError(f"seed must be an integer of at least 0, got {seed}")
     if not (_is_number(margin) and 0.0 <= margin < 1.0):
         raise InputError(f"margin must be a number from 0 up to (not including) 1, got {margin}")
     name = AUTO_SOLVER if solver == "auto" else solver
