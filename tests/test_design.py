@@ -40,8 +40,8 @@ def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
     assert status == 0 and err == ""
     summary = json.loads(out)
     assert set(summary) == {"solver", "status", "n_nodes", "dl_over_lgb", "error",
-                            "max_deviation", "stable_target", "margin", "margin_held", "n_evals",
-                            "wall_time_s", "message"}
+                            "max_deviation", "stable_target", "margin", "margin_held",
+                            "margin_error", "n_evals", "wall_time_s", "message"}
     assert summary["margin_held"] is True and summary["n_nodes"] == NATURAL.size + 2
     assert summary["solver"] == "gauss-newton"
     assert summary["stable_target"] is True
