@@ -7,6 +7,9 @@ static shape of an inextensible rod depends only on its natural shape and on
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+from rodbench.errors import InputError
 from rodbench.validation import check_real
 
 STANDARD_GRAVITY = 9.8
@@ -39,7 +42,7 @@ def gravito_bending_length(
     Examples
     --------
     >>> round(gravito_bending_length(1e9, 1e-3, 1000.0), 4)
-    0.2337
+    0.2336
     """
     e = check_real("youngs_modulus", youngs_modulus, "positive")
     r = check_real("radius", radius, "positive")
@@ -87,3 +90,65 @@ def gravity_weight(dl_over_lgb: float) -> float:
     It equals ``K1 * 4`` with the corrected ``K1 = (dl/L_gb)^3 / 8`` of paper eq. (16).
     """
     return 0.5 * check_real("dl_over_lgb", dl_over_lgb, "positive") ** 3
+
+
+@dataclass(frozen=True)
+class Rod:
+    """A rod's material and cross-section, in SI units: what ``dl_over_lgb`` is made of.
+
+    Parameters
+    ----------
+    youngs_modulus : float
+        Young's modulus ``E`` in Pa.
+    radius : float
+        Radius ``r`` of the circular cross-section in m.
+    density : float
+        Mass density ``rho`` in kg/m^3.
+    gravity : float, default 9.8
+        Gravitational acceleration ``g`` in m/s^2.
+
+    Raises
+    ------
+    InputError
+        When a value is missing (``None``), not positive or not finite.
+
+    Examples
+    --------
+    The paper's rods (r = 1 mm, rho = 1000 kg/m^3); at E = 1.78e7 Pa and dl = 1 cm,
+    dl/L_gb = 0.1639 (paper Figs. 3 and 5):
+
+    >>> rod = Rod(youngs_modulus=1.78e7, radius=1e-3, density=1000.0)
+    >>> round(rod.dl_over_lgb(0.01), 4)
+    0.1639
+    >>> round(Rod(1e9, 1e-3, 1000.0).gravito_bending_length, 4)
+    0.2336
+    """
+
+    youngs_modulus: float
+    radius: float
+    density: float
+    gravity: float = STANDARD_GRAVITY
+
+    def __post_init__(self) -> None:
+        values = {"youngs_modulus": self.youngs_modulus, "radius": self.radius,
+                  "density": self.density, "gravity": self.gravity}
+        missing = [name for name, value in values.items() if value is None]
+        if missing:
+            names = ", ".join(missing[:-1]) + " and " * (len(missing) > 1) + missing[-1]
+            raise InputError(f"the rod's material needs {names} as well")
+        for name, value in values.items():
+            object.__setattr__(self, name, check_real(name, value, "positive"))
+
+    @property
+    def gravito_bending_length(self) -> float:
+        """``L_gb = (r^2 E / (8 rho g))^(1/3)`` in m (paper eq. 5)."""
+        return gravito_bending_length(self.youngs_modulus, self.radius, self.density,
+                                      self.gravity)
+
+    def dl_over_lgb(self, dl: float) -> float:
+        """The governing number ``dl / L_gb`` for edges of length ``dl`` m (paper eq. 5)."""
+        return check_real("the edge length", dl, "positive") / self.gravito_bending_length
+
+    def radius_over_dl(self, dl: float) -> float:
+        """``r / dl``, the extra number of the extensible DER model (physics notes section 2)."""
+        return self.radius / check_real("the edge length", dl, "positive")
