@@ -20,7 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
+
+from rodbench.model._branch_kernels import branch_certificate
 
 
 @njit(cache=True)
@@ -269,55 +271,135 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     return False, max_iter, residual, -math.inf
 
 
+MAX_LOAD_STEP = 0.125
+"""Largest load step of :func:`continuation`, as a fraction of the full load."""
+MAX_PREDICTOR = 0.05
+"""Largest edge-angle change, radians, of one tangent predictor of :func:`continuation`."""
+MAX_CORRECTION = 0.01
+"""Largest edge-angle change, radians, that the Newton corrector of :func:`continuation` may
+make to the predicted shape; a larger one rejects the step (it may have changed branch)."""
+FOLD_STEP = 1e-6
+"""Load step, as a fraction of the full load, below which :func:`continuation` calls the end
+of the stable branch a fold."""
+
+
+@njit(cache=True)
+def tangent(theta, gamma, w, off, piv, out):
+    """``dtheta / dlam = -H^-1 gamma W cos(theta)`` with the factorisation in ``off``, ``piv``.
+
+    Returns the largest entry of ``|out|``.
+    """
+    m = theta.size - 1
+    for i in range(m):
+        out[i] = -gamma * w[i + 1] * math.cos(theta[i + 1])
+    ldlt_solve(off, piv, out.copy(), out)
+    smax = 0.0
+    for i in range(m):
+        smax = max(smax, abs(out[i]))
+    return smax
+
+
+@njit(cache=True)
+def predict(theta, lam_step, slope, saved):
+    """Tangent predictor ``theta + lam_step * slope``; keeps ``theta`` if a turning reaches pi."""
+    m = theta.size - 1
+    for i in range(m):
+        theta[i + 1] = saved[i + 1] + lam_step * slope[i]
+    for i in range(m):
+        if abs(theta[i + 1] - theta[i]) >= math.pi:
+            theta[:] = saved
+            return
+
+
 @njit(cache=True)
 def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     """Follow the stable equilibrium from zero load to ``gamma`` (``theta`` in place).
 
-    Load steps start at 1/8 of the full load, grow by 1.5 after a success and halve after a
-    failure, each with a tangent predictor ``H dtheta/dlam = -gamma W cos(theta)``. Where the
-    branch ends in a fold (the step falls below 1e-6 of the load), the rod snaps through: an
-    energy descent at a slightly larger load finds the branch it lands on, as slow loading
-    would. Returns ``(reached_full_load, iterations, steps)``.
+    Natural-parameter continuation in the load fraction ``lam``: each step
+    predicts along the tangent (:func:`tangent`), at most :data:`MAX_PREDICTOR` radians of
+    edge-angle change and :data:`MAX_LOAD_STEP` of load, and corrects by strict Newton
+    (:func:`newton`). A step is accepted when the corrector converges to a stable
+    equilibrium within :data:`MAX_CORRECTION` radians of the prediction; the step then
+    grows by 1.5, else it halves. The branch is followed as a fine continuation follows it.
+
+    Where the step falls below :data:`FOLD_STEP`, the stable branch ends in a fold: the rod
+    snaps through, and an energy descent at a load 1e-3 larger finds a shape it may land on
+    (which one depends on the dynamics, not the statics); the load fraction of the first
+    fold is returned. Returns ``(reached_full_load, iterations, steps, fold_load)``,
+    ``fold_load`` NaN when the branch has no fold.
     """
     m = theta.size - 1
-    grad, _, off, piv, step = work_views(work, m)
+    _, _, off, piv, _ = work_views(work, m)
+    slope = np.empty(m)
     saved = np.empty(theta.size)
-    lam, dlam = 0.0, 0.125
+    predicted = np.empty(theta.size)
+    fold_load = math.nan
+    lam, dlam = 0.0, MAX_LOAD_STEP
     ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
+    smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
         steps += 1
-        target = min(1.0, lam + dlam)
         saved[:] = theta
-        if pivot > stable_tol:
-            for i in range(m):
-                grad[i] = -(target - lam) * gamma * w[i + 1] * math.cos(theta[i + 1])
-            ldlt_solve(off, piv, grad, step)
-            for i in range(m):
-                theta[i + 1] += step[i]
-            for i in range(m):
-                if abs(theta[i + 1] - theta[i]) >= math.pi:
-                    theta[:] = saved
-                    break
+        lam_step = min(dlam, 1.0 - lam)
+        if smax >= 0.0:
+            lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
+            predict(theta, lam_step, slope, saved)
+        predicted[:] = theta
+        target = 1.0 if lam + lam_step >= 1.0 - 1e-12 else lam + lam_step
         ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
         iterations += its
-        if ok and pivot > stable_tol:
+        correction = 0.0
+        for i in range(1, theta.size):
+            correction = max(correction, abs(theta[i] - predicted[i]))
+        if ok and pivot > stable_tol and correction <= MAX_CORRECTION:
             lam = target
-            dlam = min(1.5 * dlam, 0.5)
+            dlam = min(1.5 * lam_step, MAX_LOAD_STEP)
+            smax = tangent(theta, gamma, w, off, piv, slope)
             continue
         theta[:] = saved
-        dlam *= 0.5
-        if dlam < 1e-6:
+        dlam = 0.5 * lam_step
+        ok = True
+        if dlam < FOLD_STEP:
+            if math.isnan(fold_load):
+                fold_load = lam
             lam = min(1.0, lam + 1e-3)
-            dlam = 0.125
+            dlam = MAX_LOAD_STEP
             ok, its, _, pivot = newton(
                 theta, kappabar, gamma * lam, w, tol, 20 * max_iter, False, work
             )
             iterations += its
-        else:
-            ok = True
-            pivot = -math.inf
-    return ok and lam >= 1.0, iterations, steps
+            smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
+    return ok and lam >= 1.0, iterations, steps, fold_load
+
+
+@njit(cache=True)
+def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work):
+    """Reference continuation in ``n_steps`` equal load steps (``theta`` in place).
+
+    Each step predicts along the tangent and corrects by strict Newton at the next load.
+    Stops at the first step whose corrector does not reach a stable equilibrium (the branch
+    ends in a fold between the two loads). Returns ``(reached_full_load, iterations,
+    last_stable_load)``; ``theta`` holds the equilibrium at ``last_stable_load``.
+    """
+    m = theta.size - 1
+    _, _, off, piv, _ = work_views(work, m)
+    slope = np.empty(m)
+    saved = np.empty(theta.size)
+    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
+    if not (ok and pivot > stable_tol):
+        return False, iterations, 0.0
+    for k in range(1, n_steps + 1):
+        saved[:] = theta
+        tangent(theta, gamma, w, off, piv, slope)
+        predict(theta, 1.0 / n_steps, slope, saved)
+        ok, its, _, pivot = newton(theta, kappabar, gamma * k / n_steps, w, tol, max_iter, True,
+                                   work)
+        iterations += its
+        if not (ok and pivot > stable_tol):
+            theta[:] = saved
+            return False, iterations, (k - 1) / n_steps
+    return True, iterations, 1.0
 
 
 @njit(cache=True)
@@ -332,17 +414,36 @@ def shape_from_angles(theta, turning, xy):
         xy[j + 1, 1] = xy[j, 1] + math.sin(theta[j])
 
 
+CONVERGED = 0
+"""Index in ``stats`` of :func:`solve_one`: 1 when the solve converged, else 0."""
+STABLE = 1
+"""Index of the stability flag: 1 when converged and every LDL^T pivot is positive."""
+ITERATIONS = 2
+"""Index of the Newton iteration count, all load levels together."""
+RESIDUAL = 3
+"""Index of the final relative residual."""
+CONTINUATION_STEPS = 4
+"""Index of the number of load steps (0 when the certified full-load Newton was used)."""
+SMALLEST_PIVOT = 5
+"""Index of the smallest relative LDL^T pivot of the final Hessian."""
+CERTIFICATE = 6
+"""Index of the branch certificate (:func:`branch_certificate`); positive when it holds."""
+FOLD_LOAD = 7
+"""Index of the load fraction of the first fold of the stable branch; NaN when none."""
+N_STATS = 8
+"""Entries of ``stats`` per rod."""
+
+
 @njit(cache=True)
 def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
     """Static equilibrium of one rod, written into ``turning`` (N-2) and ``xy`` (N, 2).
 
     The equilibrium wanted is the stable one that grows out of the natural shape as the load
-    rises from zero (slow loading). A full-load Newton from the natural shape is tried first
-    and accepted only when every iterate had a positive-definite Hessian, so that its path
-    never left the basin it started in; otherwise load continuation from zero gravity,
-    then a final Newton check at full load.
-    ``stats`` receives ``(converged, stable, iterations, residual, continuation_steps,
-    smallest_pivot)``.
+    rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
+    unique at every load up to the full one, a strict full-load Newton from the natural shape
+    finds it; otherwise (or if that Newton fails) :func:`continuation` follows the branch
+    from zero load, then a final Newton check at full load. ``stats`` receives the entries
+    named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
     """
     n_edges = natural.size + 1
     w = weights_beyond(n_edges)
@@ -353,31 +454,64 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
         kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
         theta[i + 1] = theta[i] + natural[i]
     work = np.zeros((N_WORK, n_edges))
+    certificate = branch_certificate(kappabar, np.cos(theta[1:]), np.sin(theta[1:]), gamma, w)
     start = theta.copy()
-    ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, True, work)
+    ok, its, residual, pivot = False, 0, math.inf, -math.inf
+    if certificate > 0.0:
+        ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, True, work)
     steps = 0
+    fold_load = math.nan
     if not (ok and pivot > stable_tol):
         theta[:] = start
-        _, its2, steps = continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work)
+        _, its2, steps, fold_load = continuation(
+            theta, kappabar, gamma, w, tol, max_iter, stable_tol, work
+        )
         ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
         its += its2 + its3
     shape_from_angles(theta, turning, xy)
-    stats[0] = 1.0 if ok else 0.0
-    stats[1] = 1.0 if (ok and pivot > stable_tol) else 0.0
-    stats[2] = its
-    stats[3] = residual
-    stats[4] = steps
-    stats[5] = pivot
+    stats[CONVERGED] = 1.0 if ok else 0.0
+    stats[STABLE] = 1.0 if (ok and pivot > stable_tol) else 0.0
+    stats[ITERATIONS] = its
+    stats[RESIDUAL] = residual
+    stats[CONTINUATION_STEPS] = steps
+    stats[SMALLEST_PIVOT] = pivot
+    stats[CERTIFICATE] = certificate
+    stats[FOLD_LOAD] = fold_load
 
 
-@njit(cache=True, parallel=True)
-def solve_batch(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
-    """:func:`solve_one` over the rows of ``natural``, spread over threads with prange."""
-    for p in prange(natural.shape[0]):
+@njit(cache=True, nogil=True)
+def solve_rows(natural, theta0, gamma, tol, max_iter, stable_tol, start, stop, turning, xy, stats):
+    """:func:`solve_one` for rows ``start:stop`` of ``natural``, without the GIL.
+
+    The single solve and the batch both run this one compiled kernel (the batch splits its
+    rows over threads), so their results are identical by construction.
+    """
+    for p in range(start, stop):
         solve_one(
             natural[p], theta0[p], gamma[p], tol, max_iter, stable_tol, turning[p], xy[p], stats[p]
         )
 
+
+@njit(cache=True)
+def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turning, xy):
+    """:func:`fixed_step_continuation` from the natural shape; writes the shape it ends on.
+
+    Returns ``(reached_full_load, last_stable_load)``.
+    """
+    n_edges = natural.size + 1
+    w = weights_beyond(n_edges)
+    kappabar = np.empty(natural.size)
+    theta = np.empty(n_edges)
+    theta[0] = theta0
+    for i in range(natural.size):
+        kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
+        theta[i + 1] = theta[i] + natural[i]
+    work = np.zeros((N_WORK, n_edges))
+    reached, _, load = fixed_step_continuation(
+        theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work
+    )
+    shape_from_angles(theta, turning, xy)
+    return reached, load
 
 
 @njit(cache=True)

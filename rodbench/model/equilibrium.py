@@ -29,6 +29,12 @@ class Equilibrium:
         force relative to the rod's weight (DER).
     theta0 : float
         Orientation of the clamped first edge.
+    fold : bool
+        The slowly-loaded stable branch ends in a fold before full load (static solver): the
+        rod snaps through there, and the shape it lands on depends on the dynamics, so the
+        returned shape is one possible landing, not the statics' answer.
+    fold_load : float or None
+        Load fraction (0 to 1) of the first fold; None when ``fold`` is false.
     info : dict
         Solver-specific details (continuation steps, smallest pivot, simulated time...).
     """
@@ -40,6 +46,8 @@ class Equilibrium:
     iterations: int
     residual: float
     theta0: float = 0.0
+    fold: bool = False
+    fold_load: float | None = None
     info: dict = field(default_factory=dict)
 
     @property

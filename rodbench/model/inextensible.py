@@ -1,20 +1,26 @@
 """Inextensible static solver: the default forward model of rodbench.
 
 Newton on the edge angles with the tridiagonal Hessian, a backtracking line search, load
-continuation from zero gravity when the full-load Newton does not reach a stable equilibrium,
-and the LDL^T stability certificate (physics notes section 3). One solve costs a handful of
-O(N) Newton steps.
+continuation from zero gravity, and the LDL^T stability certificate (physics notes section 3).
 
-Which equilibrium: soft rods can have several. The one returned is meant to be the stable
-equilibrium that grows out of the natural shape as gravity rises from zero (slow loading;
-heavily damped dynamics such as :func:`rodbench.simulate_der` land there too). A full-load
-Newton from the natural shape is accepted only if every iterate had a positive-definite
-Hessian; otherwise the load is followed from zero by continuation, with snap-through where
-the branch ends in a fold.
+Which equilibrium: soft rods can have several. The one returned is the stable equilibrium a
+quasi-static load path from the natural shape reaches (gravity raised slowly from zero), as a
+fine continuation finds it. A full-load Newton from the natural shape is used only where the
+branch certificate (:mod:`rodbench.model._branch_kernels`) proves the equilibrium unique at
+every load up to the full one, which makes any equilibrium found the end of that path; this
+holds for stiff rods, at one O(N) pass. Elsewhere the load is followed from zero by a
+step-controlled continuation. Where the stable branch ends in a fold before full load, the
+result says so (``fold``, ``fold_load``): the rod snaps there, and where it lands is a question
+of dynamics.
 """
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+from functools import cache
+from itertools import pairwise
+
+import numba
 import numpy as np
 
 from rodbench.errors import InputError
@@ -32,17 +38,35 @@ STABLE_TOL = kernels.STABLE_PIVOT
 
 
 def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.ndarray):
-    converged = bool(stats[0])
+    converged = bool(stats[kernels.CONVERGED])
+    fold_load = float(stats[kernels.FOLD_LOAD])
+    fold = not np.isnan(fold_load)
     return Equilibrium(
         turning=turning,
         xy=xy,
         converged=converged,
-        stable=converged and bool(stats[1]),
-        iterations=int(stats[2]),
-        residual=float(stats[3]),
+        stable=converged and bool(stats[kernels.STABLE]),
+        iterations=int(stats[kernels.ITERATIONS]),
+        residual=float(stats[kernels.RESIDUAL]),
         theta0=theta0,
-        info={"continuation_steps": int(stats[4]), "smallest_pivot": float(stats[5])},
+        fold=fold,
+        fold_load=fold_load if fold else None,
+        info={
+            "continuation_steps": int(stats[kernels.CONTINUATION_STEPS]),
+            "smallest_pivot": float(stats[kernels.SMALLEST_PIVOT]),
+            "branch_certificate": float(stats[kernels.CERTIFICATE]),
+        },
     )
+
+
+def _solve_rows(natural, theta0, gamma, tol, max_iter, start, stop, turning, xy, stats) -> None:
+    kernels.solve_rows(natural, theta0, gamma, tol, max_iter, STABLE_TOL, start, stop, turning,
+                       xy, stats)
+
+
+@cache
+def _pool(threads: int) -> ThreadPoolExecutor:
+    return ThreadPoolExecutor(max_workers=threads, thread_name_prefix="rodbench-static")
 
 
 def solve_static(
@@ -75,17 +99,22 @@ def solve_static(
     Returns
     -------
     Equilibrium
-        ``converged`` and ``stable`` are only true when the gradient criterion is met and every
-        LDL^T pivot of the Hessian is positive.
+        The stable equilibrium that a quasi-static load path from the natural shape reaches
+        (module docstring). ``converged`` and ``stable`` are only true when the gradient
+        criterion is met and every LDL^T pivot of the Hessian is positive. ``fold`` and
+        ``fold_load`` report a fold of the branch before full load; ``info`` holds
+        ``continuation_steps`` (0 when the certified full-load Newton sufficed),
+        ``smallest_pivot`` and ``branch_certificate`` (positive when the certificate holds).
     """
     natural = check_turning(natural_turning, 1)
     gamma = gravity_weight(check_scalar("dl_over_lgb", dl_over_lgb, True))
     theta0 = check_scalar("theta0", theta0, False)
-    turning = np.empty(natural.size)
-    xy = np.empty((natural.size + 2, 2))
-    stats = np.empty(6)
-    kernels.solve_one(natural, theta0, gamma, tol, max_iter, STABLE_TOL, turning, xy, stats)
-    return _equilibrium(turning, xy, theta0, stats)
+    turning = np.empty((1, natural.size))
+    xy = np.empty((1, natural.size + 2, 2))
+    stats = np.empty((1, kernels.N_STATS))
+    _solve_rows(natural.reshape(1, -1), np.array([theta0]), np.array([gamma]), tol, max_iter,
+                0, 1, turning, xy, stats)
+    return _equilibrium(turning[0], xy[0], theta0, stats[0])
 
 
 def solve_static_batch(
@@ -108,8 +137,10 @@ def solve_static_batch(
     Returns
     -------
     list of Equilibrium
-        Identical to ``[solve_static(row, ...) for row in natural_turning]``: the same kernel
-        runs for each row, with the rows spread over threads by ``numba.prange``.
+        Identical to ``[solve_static(row, ...) for row in natural_turning]``, bit for bit:
+        both run the one compiled row-range kernel ``solve_rows``, here on contiguous blocks of
+        rows, one block per thread (``numba.get_num_threads()`` threads; the kernel releases
+        the GIL).
     """
     natural = check_turning(natural_turning, 2)
     n_rows = natural.shape[0]
@@ -119,9 +150,19 @@ def solve_static_batch(
         raise InputError("dl_over_lgb must be positive and finite")
     if not np.all(np.isfinite(clamp)):
         raise InputError("theta0 must be finite")
-    gamma = np.ascontiguousarray(0.5 * ratio**3)
+    # gravity_weight per row, as in solve_static: NumPy's vectorised power may round differently
+    gamma = np.array([gravity_weight(float(r)) for r in ratio])
     turning = np.empty_like(natural)
     xy = np.empty((n_rows, natural.shape[1] + 2, 2))
-    stats = np.empty((n_rows, 6))
-    kernels.solve_batch(natural, clamp, gamma, tol, max_iter, STABLE_TOL, turning, xy, stats)
+    stats = np.empty((n_rows, kernels.N_STATS))
+    threads = min(numba.get_num_threads(), n_rows)
+    args = (natural, clamp, gamma, tol, max_iter)
+    if threads <= 1:
+        _solve_rows(*args, 0, n_rows, turning, xy, stats)
+    else:
+        bounds = np.linspace(0, n_rows, threads + 1).astype(int)
+        jobs = [_pool(threads).submit(_solve_rows, *args, int(a), int(b), turning, xy, stats)
+                for a, b in pairwise(bounds)]
+        for job in jobs:
+            job.result()
     return [_equilibrium(turning[p], xy[p], float(clamp[p]), stats[p]) for p in range(n_rows)]
