@@ -1,4 +1,5 @@
-"""``rodbench bench``: speed (``forward``, ``solvers``) and robustness (``stability``)."""
+"""``rodbench bench``: speed (``forward``, ``solvers``) and robustness (``stability``,
+``branch``)."""
 
 from __future__ import annotations
 
@@ -56,6 +57,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(v)
     v.set_defaults(func=_run_solvers)
 
+    b = benches.add_parser(
+        "branch",
+        help="does solve_static land on the slowly-loaded branch? (and its time per solve)",
+        description="Solve random soft natural rods (L/L_gb 1 to 50, several clamp angles) "
+        "and compare each with plain continuations in 400 and 4000 load steps; count "
+        "disagreements and folds, and time solve_static on stiff and soft rods, beside "
+        "another checkout's with --baseline.",
+    )
+    b.add_argument("--samples", type=int, default=1000, metavar="S",
+                   help="random rods (default 1000)")
+    b.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    b.add_argument("--baseline", metavar="DIR",
+                   help="root of another rodbench checkout to time beside this one")
+    _common(b)
+    b.set_defaults(func=_run_branch)
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
@@ -97,4 +114,12 @@ def _run_solvers(args: argparse.Namespace) -> int:
     from rodbench.bench.solvers import run_solvers
 
     data = run_solvers(_positive_int("--repeats", args.repeats), quick=args.quick, out=args.out)
+    return _report(data)
+
+
+def _run_branch(args: argparse.Namespace) -> int:
+    from rodbench.bench.branch import run_branch
+
+    data = run_branch(_positive_int("--samples", args.samples), seed=args.seed,
+                      baseline=args.baseline, quick=args.quick, out=args.out)
     return _report(data)

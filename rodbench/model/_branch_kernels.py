@@ -33,7 +33,7 @@ import math
 import numpy as np
 from numba import njit
 
-PASSES = 4
+PASSES = 3
 """Passes of the box tightening of step 1."""
 
 

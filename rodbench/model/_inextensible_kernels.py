@@ -373,14 +373,19 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     return ok and lam >= 1.0, iterations, steps, fold_load
 
 
+MAX_HALVINGS = 30
+"""Halvings of one load step of :func:`fixed_step_continuation` before it calls a fold."""
+
+
 @njit(cache=True)
 def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work):
     """Reference continuation in ``n_steps`` equal load steps (``theta`` in place).
 
-    Each step predicts along the tangent and corrects by strict Newton at the next load.
-    Stops at the first step whose corrector does not reach a stable equilibrium (the branch
-    ends in a fold between the two loads). Returns ``(reached_full_load, iterations,
-    last_stable_load)``; ``theta`` holds the equilibrium at ``last_stable_load``.
+    Each step predicts along the tangent and corrects by strict Newton at the next load. A
+    step whose corrector does not reach a stable equilibrium is halved (and the halves taken
+    in turn); after :data:`MAX_HALVINGS` halvings the stable branch has ended in a fold.
+    Returns ``(reached_full_load, iterations, last_stable_load)``; ``theta`` holds the
+    equilibrium at ``last_stable_load``.
     """
     m = theta.size - 1
     _, _, off, piv, _ = work_views(work, m)
@@ -389,16 +394,30 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
     if not (ok and pivot > stable_tol):
         return False, iterations, 0.0
-    for k in range(1, n_steps + 1):
+    tangent(theta, gamma, w, off, piv, slope)
+    base = 1.0 / n_steps
+    lam = 0.0
+    h = base
+    k = 1
+    while k <= n_steps:
+        end = k * base
+        last = lam + h >= end - 1e-12 * base
+        target = end if last else lam + h
         saved[:] = theta
-        tangent(theta, gamma, w, off, piv, slope)
-        predict(theta, 1.0 / n_steps, slope, saved)
-        ok, its, _, pivot = newton(theta, kappabar, gamma * k / n_steps, w, tol, max_iter, True,
-                                   work)
+        predict(theta, target - lam, slope, saved)
+        ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
         iterations += its
-        if not (ok and pivot > stable_tol):
-            theta[:] = saved
-            return False, iterations, (k - 1) / n_steps
+        if ok and pivot > stable_tol:
+            lam = target
+            tangent(theta, gamma, w, off, piv, slope)
+            if last:
+                k += 1
+                h = base
+            continue
+        theta[:] = saved
+        h = 0.5 * (target - lam)
+        if h < base * 0.5**MAX_HALVINGS:
+            return False, iterations, lam
     return True, iterations, 1.0
 
 

@@ -16,6 +16,7 @@ of dynamics.
 
 from __future__ import annotations
 
+import math
 from concurrent.futures import ThreadPoolExecutor
 from functools import cache
 from itertools import pairwise
@@ -166,3 +167,48 @@ def solve_static_batch(
         for job in jobs:
             job.result()
     return [_equilibrium(turning[p], xy[p], float(clamp[p]), stats[p]) for p in range(n_rows)]
+
+
+def follow_load(
+    natural_turning: np.ndarray,
+    dl_over_lgb: float,
+    theta0: float = 0.0,
+    *,
+    steps: int = 4000,
+    tol: float = TOL,
+    max_iter: int = MAX_ITER,
+) -> Equilibrium:
+    """The slowly-loaded branch by a plain continuation in ``steps`` equal load steps.
+
+    The reference for :func:`solve_static`'s choice of equilibrium: from the natural shape
+    (the unique equilibrium at zero load), each step predicts along the branch tangent
+    ``H dtheta/dlam = -gamma W cos(theta)`` and corrects by Newton at the next load fraction,
+    accepting only iterates with a positive-definite Hessian; a step whose corrector fails is
+    halved, up to 30 times. Where even that finds no stable equilibrium the branch has ended
+    in a fold: the result is then the last stable
+    equilibrium, with ``fold`` set, ``fold_load`` the last load fraction reached, and
+    ``converged`` false (it is not an equilibrium under the full load).
+
+    Parameters
+    ----------
+    natural_turning, dl_over_lgb, theta0, tol, max_iter
+        As for :func:`solve_static`.
+    steps : int
+        Number of equal load steps, at least 1.
+
+    Returns
+    -------
+    Equilibrium
+    """
+    natural = check_turning(natural_turning, 1)
+    gamma = gravity_weight(check_scalar("dl_over_lgb", dl_over_lgb, True))
+    theta0 = check_scalar("theta0", theta0, False)
+    if int(steps) != steps or steps < 1:
+        raise InputError(f"steps must be a positive integer, got {steps}")
+    turning = np.empty(natural.size)
+    xy = np.empty((natural.size + 2, 2))
+    reached, load = kernels.follow_load(natural, theta0, gamma, int(steps), tol, max_iter,
+                                        STABLE_TOL, turning, xy)
+    return Equilibrium(turning=turning, xy=xy, converged=bool(reached), stable=bool(reached),
+                       iterations=int(steps), residual=math.nan, theta0=theta0,
+                       fold=not reached, fold_load=None if reached else float(load))
