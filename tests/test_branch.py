@@ -1,0 +1,83 @@
+"""Which equilibrium ``solve_static`` returns: the slowly-loaded branch, certified or followed.
+
+The reference is :func:`rodbench.model.inextensible.follow_load`, a plain continuation in
+equal load steps.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import rodbench
+from rodbench.bench.branch import node_distance
+from rodbench.model.inextensible import follow_load
+
+# A soft rod (N = 40, L/L_gb = 14.67, dl/L_gb = 0.376) on which the strict full-load Newton of
+# rodbench 0.1 (commit a8b4b2d) ends 0.118 L away from the slowly-loaded branch, on another
+# stable equilibrium. Found by a seeded search: numpy default_rng(7), 3000 rods with N uniform
+# in [10, 100], L/L_gb log-uniform in [1, 50], theta0 uniform; this is rod 2459 (natural angles
+# normal with a random scale), the smallest N of the four rods where that Newton and a
+# 400-step continuation differ by more than 1e-3 L.
+SOFT_NATURAL = np.array([
+    -0.4210217755521139, 0.5552770563464302, 0.07636222853112877, 0.7343119590083841,
+    0.19313371216637923, 0.35654249321240294, -0.24367566899452858, 0.8391486906736647,
+    1.0957936867305043, -0.10854061130606303, -0.20639971618010777, -0.191021560243136,
+    0.3414200612628057, -0.06477882718112828, -0.003502539576553895, -0.08912868813205287,
+    0.22745598056014688, 0.2008012072785432, -0.7188313433549071, -0.6884110702650664,
+    -0.7338059911142706, 0.22024792019968514, -0.25602025713984566, 0.43276389773283425,
+    -0.3804834739439036, -0.16354635787904911, -0.04156572649766188, -0.4683667500981547,
+    -1.020115105793869, -0.5180274431305764, 0.05431169969827062, 0.13177572093273385,
+    -0.6369073332189712, 0.4576618346911221, -0.36658329044898413, -1.0881341371755524,
+    -0.2936418805256547, 0.4683712092312895,
+])
+SOFT_RATIO = 0.37616399207258683
+SOFT_THETA0 = 1.7159964788556454
+
+
+def test_soft_rod_returns_the_continuation_branch():
+    eq = rodbench.solve_static(SOFT_NATURAL, SOFT_RATIO, SOFT_THETA0)
+    coarse, fine = (follow_load(SOFT_NATURAL, SOFT_RATIO, SOFT_THETA0, steps=s)
+                    for s in (400, 4000))
+    assert coarse.converged and fine.converged
+    assert node_distance(coarse.xy, fine.xy) < 1e-9
+    assert eq.ok and not eq.fold
+    assert node_distance(eq.xy, fine.xy) < 1e-9
+    assert eq.info["branch_certificate"] <= 0.0 and eq.info["continuation_steps"] > 0
+
+
+def test_certified_rods_match_the_continuation():
+    rng = np.random.default_rng(5)
+    certified = 0
+    for _ in range(20):
+        n = int(rng.integers(10, 40))
+        natural = rng.normal(0.0, 0.2, n - 2)
+        ratio = rng.uniform(0.5, 3.0) / (n - 1)
+        theta0 = rng.uniform(-math.pi, math.pi)
+        eq = rodbench.solve_static(natural, ratio, theta0)
+        if eq.info["branch_certificate"] > 0.0:
+            certified += 1
+            assert eq.info["continuation_steps"] == 0
+            ref = follow_load(natural, ratio, theta0, steps=400)
+            assert node_distance(eq.xy, ref.xy) < 1e-9
+    assert certified >= 10
+
+
+@pytest.mark.parametrize(("n_nodes", "error"), [(41, 0.03), (101, 0.012)])
+def test_upright_column_flags_the_fold_at_its_buckling_load(n_nodes, error):
+    # A straight upright rod at L/L_gb = 3 buckles at q = (L/L_gb)^3 / 2 = 7.837 (Greenhill's
+    # heavy column, L/L_gb = 2.503): its stable straight branch ends at load fraction
+    # 7.837 / 13.5 = 0.5805, up to the first-order discretisation error.
+    eq = rodbench.solve_static(np.zeros(n_nodes - 2), 3.0 / (n_nodes - 1), math.pi / 2)
+    assert eq.fold and 0.0 < eq.fold_load - 7.837 / 13.5 < error
+    ref = follow_load(np.zeros(n_nodes - 2), 3.0 / (n_nodes - 1), math.pi / 2, steps=400)
+    assert ref.fold and ref.fold_load == pytest.approx(eq.fold_load, abs=1e-5)
+    below = rodbench.solve_static(np.zeros(n_nodes - 2), 2.4 / (n_nodes - 1), math.pi / 2)
+    assert not below.fold and below.info["branch_certificate"] > 0.0
+
+
+def test_follow_load_rejects_a_bad_step_count():
+    with pytest.raises(rodbench.InputError, match="steps"):
+        follow_load(np.zeros(3), 0.1, steps=0)
