@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -173,3 +174,22 @@ def test_independent_check_refutes_an_unstable_equilibrium():
     check = stability.independent_check(up, np.zeros(n - 2), rodbench.turning_to_xy(
         np.zeros(n - 2), math.pi / 2))
     assert check["residual"] < 1e-12 and check["eig_min_rel"] < 0 and check["refuted"]
+
+
+def test_bench_branch_quick_writes_the_report(tmp_path, capsys):
+    checkout = Path(rodbench.__file__).resolve().parents[1]
+    assert _main(["bench", "branch", "--quick", "--samples", "4", "--baseline", str(checkout),
+                  "--out", str(tmp_path)]) == 0
+    assert "loading-branch benchmark" in capsys.readouterr().out
+    data = json.loads((tmp_path / "branch.json").read_text())
+    assert data["benchmark"] == "branch" and data["counts"]["rods"] == 4
+    assert data["counts"]["disagreements"] == len(data["disagreements"]) == 0
+    assert len(data["records"]) == 4 and all(r["ok"] for r in data["records"])
+    for row in data["timings"].values():
+        assert row["current"] > 0 and row["baseline"] > 0
+
+
+def test_bench_branch_rejects_a_baseline_that_is_no_checkout(tmp_path):
+    with pytest.raises(rodbench.InputError, match="not a rodbench checkout"):
+        _main(["bench", "branch", "--quick", "--samples", "1", "--baseline", str(tmp_path),
+               "--out", str(tmp_path)])

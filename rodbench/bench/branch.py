@@ -48,7 +48,9 @@ NODE_RANGE = (20, 120)
 CLAMP_ANGLES = (-0.5 * math.pi, -0.25 * math.pi, 0.0, 0.25 * math.pi, 0.5 * math.pi)
 """Clamp angles theta0 of the sampled rods, drawn uniformly from this set."""
 TURNING_RANGE = (0.0, 6.0)
-"""Range of the total absolute natural turning, radians (uniform)."""
+"""Range of the total absolute natural turning of the smooth shapes, radians (uniform)."""
+ROUGH_SCALE = (0.01, 0.5)
+"""Range of the standard deviation, radians, of the rough shapes' turning angles (uniform)."""
 STEPS = (400, 4000)
 """Load steps of the two reference continuations."""
 AGREE = 1e-6
@@ -79,15 +81,22 @@ class Rod:
 
 
 def sample_rods(count: int, seed: int) -> list[Rod]:
-    """``count`` random soft rods: smooth natural shapes (:func:`spline_turning`, 6 knots)
-    with total turning uniform in :data:`TURNING_RANGE`, N uniform in :data:`NODE_RANGE`,
-    L/L_gb log-uniform in :data:`LENGTH_RANGE`, theta0 from :data:`CLAMP_ANGLES`."""
+    """``count`` random soft rods, smooth and rough in turn.
+
+    Smooth: :func:`spline_turning` (6 knots) with total turning uniform in
+    :data:`TURNING_RANGE`; rough: independent normal turning angles with a standard deviation
+    uniform in :data:`ROUGH_SCALE` (clipped to +-3 rad). N is uniform in :data:`NODE_RANGE`,
+    L/L_gb log-uniform in :data:`LENGTH_RANGE`, theta0 drawn from :data:`CLAMP_ANGLES`.
+    """
     rng = np.random.default_rng(seed)
     rods = []
-    for _ in range(count):
+    for k in range(count):
         n = int(rng.integers(NODE_RANGE[0], NODE_RANGE[1] + 1))
         length = math.exp(rng.uniform(*np.log(LENGTH_RANGE)))
-        natural = spline_turning(random_knots(rng), n, rng.uniform(*TURNING_RANGE))
+        if k % 2 == 0:
+            natural = spline_turning(random_knots(rng), n, rng.uniform(*TURNING_RANGE))
+        else:
+            natural = np.clip(rng.normal(0.0, rng.uniform(*ROUGH_SCALE), n - 2), -3.0, 3.0)
         theta0 = float(CLAMP_ANGLES[rng.integers(len(CLAMP_ANGLES))])
         rods.append(Rod(natural, length / (n - 1), theta0))
     return rods
@@ -205,7 +214,8 @@ def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quic
         "distribution": {"length_over_lgb": f"log-uniform in {list(LENGTH_RANGE)}",
                          "n_nodes": f"uniform in {list(NODE_RANGE)}",
                          "theta0": list(CLAMP_ANGLES),
-                         "total_turning": f"uniform in {list(TURNING_RANGE)}"},
+                         "smooth_total_turning": f"uniform in {list(TURNING_RANGE)}",
+                         "rough_turning_std": f"uniform in {list(ROUGH_SCALE)}"},
         "steps": list(STEPS), "agree": AGREE,
         "counts": _counts(records), "wall_s": wall, "timings": timings,
         "baseline": str(base) if base is not None else None,
@@ -255,8 +265,10 @@ def branch_markdown(data: dict) -> str:
         "",
         f"{c['rods']} random soft natural rods (seed {data['seed']}): L/L_gb log-uniform in "
         f"[{LENGTH_RANGE[0]:g}, {LENGTH_RANGE[1]:g}], N uniform in [{NODE_RANGE[0]}, "
-        f"{NODE_RANGE[1]}], clamp angle from {{-pi/2, -pi/4, 0, pi/4, pi/2}}, smooth natural "
-        f"shapes with total turning uniform in [0, {TURNING_RANGE[1]:g}] rad. Each is solved "
+        f"{NODE_RANGE[1]}], clamp angle from {{-pi/2, -pi/4, 0, pi/4, pi/2}}; natural shapes "
+        f"smooth (total turning uniform in [0, {TURNING_RANGE[1]:g}] rad) and rough (normal "
+        f"turning angles, standard deviation uniform in [{ROUGH_SCALE[0]:g}, "
+        f"{ROUGH_SCALE[1]:g}] rad) in turn. Each is solved "
         f"by `solve_static` and followed from zero load by plain continuations in "
         f"{STEPS[0]} and {STEPS[1]} equal load steps. Disagreement: the two continuations "
         f"reach full load within {AGREE:g} L of each other, `solve_static` flags no fold, "
@@ -268,13 +280,17 @@ def branch_markdown(data: dict) -> str:
             ["compared (continuations agree, no fold flagged)", c["compared"]],
             ["**disagreements**", c["disagreements"]],
             ["folds flagged by solve_static", c["folds_flagged"]],
-            ["  of which the continuations agree (reach full load)",
+            ["  of which both continuations reach full load (stepping over it)",
              c["folds_flagged_refs_agree"]],
             ["continuations end in a fold", c["refs_fold"]],
             ["  of which solve_static flags no fold", c["refs_fold_not_flagged"]],
             ["continuations reach full load but differ", c["refs_disagree"]],
             ["solve_static result not ok", c["not_ok"]],
         ]),
+        "",
+        "Where `solve_static` flags a fold and both continuations reach full load, their "
+        "equal steps may have stepped over the fold onto the branch the rod snaps to: "
+        "`solve_static` halves its load step down to 1e-6 before it calls a fold.",
         "",
         f"Wall time of the comparison: {data['wall_s']:.1f} s.",
         "",

@@ -399,6 +399,26 @@ def implicit_step(
     return ok, it
 
 
+TIP_CRITERION_MET = 0
+"""Index in the ``stats`` of :func:`relax`: 1 when the free end came to rest, else 0."""
+STEPS = 1
+"""Index of the number of implicit time steps."""
+TIME = 2
+"""Index of the simulated time."""
+TIP_SPEED = 3
+"""Index of the final tip speed."""
+NEWTON_ITERATIONS = 4
+"""Index of the Newton iterations, all time steps together."""
+STEP_HALVINGS = 5
+"""Index of the number of time-step halvings."""
+STEP_FAILED = 6
+"""Index of the failure flag: 1 when a time step failed at the smallest step size."""
+STATIC_GRADIENT_MAX = 7
+"""Index of the largest static gradient entry at the final state."""
+MAX_STRAIN = 8
+"""Index of the largest edge strain."""
+SMALLEST_PIVOT = 9
+"""Index of the smallest Cholesky pivot of the static Hessian over its largest diagonal."""
 N_STATS = 10
 """Entries of the ``stats`` array written by :func:`relax`."""
 
@@ -414,9 +434,9 @@ def relax(
     after each success. Stops once the speed of the free end falls below ``tip_tol`` after at
     least ``min_steps`` steps (paper assumption 4), or after ``max_steps`` steps.
 
-    ``xy`` (N, 2) receives the final node coordinates. ``stats`` receives ``(tip_criterion_met,
-    steps, time, tip_speed, newton_iterations, halvings, failed, static_gradient_max,
-    max_strain, smallest_pivot)``: ``static_gradient_max`` is the largest entry of
+    ``xy`` (N, 2) receives the final node coordinates. ``stats`` receives the entries named
+    by :data:`TIP_CRITERION_MET` ... :data:`SMALLEST_PIVOT`: ``static_gradient_max`` is the
+    largest entry of
     the gradient of the potential (the static force residual) at the final state and
     ``smallest_pivot`` the smallest Cholesky pivot of its Hessian (no mass term) over its
     largest diagonal entry, or the first non-positive one.
@@ -467,13 +487,13 @@ def relax(
     for i in range(n):
         gmax = max(gmax, abs(grad[i]))
     pivot = band_cholesky(band, np.zeros(n), upper)
-    stats[0] = 1.0 if met else 0.0
-    stats[1] = steps
-    stats[2] = t
-    stats[3] = tip_speed
-    stats[4] = newton_total
-    stats[5] = halvings
-    stats[6] = 1.0 if failed else 0.0
-    stats[7] = gmax
-    stats[8] = max_strain
-    stats[9] = pivot
+    stats[TIP_CRITERION_MET] = 1.0 if met else 0.0
+    stats[STEPS] = steps
+    stats[TIME] = t
+    stats[TIP_SPEED] = tip_speed
+    stats[NEWTON_ITERATIONS] = newton_total
+    stats[STEP_HALVINGS] = halvings
+    stats[STEP_FAILED] = 1.0 if failed else 0.0
+    stats[STATIC_GRADIENT_MAX] = gmax
+    stats[MAX_STRAIN] = max_strain
+    stats[SMALLEST_PIVOT] = pivot

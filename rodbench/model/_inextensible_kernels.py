@@ -271,11 +271,11 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     return False, max_iter, residual, -math.inf
 
 
-MAX_LOAD_STEP = 0.125
+MAX_LOAD_STEP = 0.25
 """Largest load step of :func:`continuation`, as a fraction of the full load."""
-MAX_PREDICTOR = 0.05
+MAX_PREDICTOR = 0.3
 """Largest edge-angle change, radians, of one tangent predictor of :func:`continuation`."""
-MAX_CORRECTION = 0.01
+MAX_CORRECTION = 0.1
 """Largest edge-angle change, radians, that the Newton corrector of :func:`continuation` may
 make to the predicted shape; a larger one rejects the step (it may have changed branch)."""
 FOLD_STEP = 1e-6

@@ -172,28 +172,28 @@ def simulate_der(
     turning = np.empty(natural.size)
     kernels.turning_from_positions(xy, turning)
     scale = gamma * (n_nodes - 1.5) + FORCE_FLOOR * (1.0 + ks) * n_nodes
-    residual = float(stats[7]) / scale
-    converged = bool(stats[0]) and residual <= RESIDUAL_TOL
-    pivot = float(stats[9])
+    residual = float(stats[kernels.STATIC_GRADIENT_MAX]) / scale
+    converged = bool(stats[kernels.TIP_CRITERION_MET]) and residual <= RESIDUAL_TOL
+    pivot = float(stats[kernels.SMALLEST_PIVOT])
     return Equilibrium(
         turning=turning,
         xy=xy,
         converged=converged,
         stable=converged and pivot > STABLE_TOL,
-        iterations=int(stats[1]),
+        iterations=int(stats[kernels.STEPS]),
         residual=residual,
         theta0=theta0,
         info={
-            "time": float(stats[2]),
+            "time": float(stats[kernels.TIME]),
             "time_step": h,
             "damping": c,
             "tip_speed_tol": v_tol,
             "omega": omega,
-            "max_strain": float(stats[8]),
-            "tip_speed": float(stats[3]),
-            "newton_iterations": int(stats[4]),
-            "step_halvings": int(stats[5]),
+            "max_strain": float(stats[kernels.MAX_STRAIN]),
+            "tip_speed": float(stats[kernels.TIP_SPEED]),
+            "newton_iterations": int(stats[kernels.NEWTON_ITERATIONS]),
+            "step_halvings": int(stats[kernels.STEP_HALVINGS]),
             "smallest_pivot": pivot,
-            "step_failed": bool(stats[6]),
+            "step_failed": bool(stats[kernels.STEP_FAILED]),
         },
     )
