@@ -30,10 +30,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
-PASSES = 3
+PASSES = 2
 """Passes of the box tightening of step 1."""
 
 
@@ -54,19 +53,20 @@ def trig_bounds(c, s, d_lo, d_hi):
 
 
 @njit(cache=True)
-def equilibrium_box(cos_n, sin_n, gamma, w, dk_lo, dk_hi, d_lo, d_hi):
+def equilibrium_box(cos_n, sin_n, gamma, w, dk_lo, dk_hi, d_lo, d_hi, cos_lo, cos_hi):
     """Step 1: the box holding every equilibrium at every load fraction ``lam <= 1``.
 
     ``cos_n``, ``sin_n`` are the cosines and sines of the natural shape's free edge angles,
     ``w`` is ``W_j`` per edge (:func:`rodbench.model._inextensible_kernels.weights_beyond`).
     Writes the bounds of the curvature change ``kappa_i - kappabar_i`` per turning angle
-    (``dk_lo``, ``dk_hi``) and of ``theta_j - thetabar_j`` per free edge (``d_lo``, ``d_hi``).
+    (``dk_lo``, ``dk_hi``) and of ``theta_j - thetabar_j`` per free edge (``d_lo``, ``d_hi``);
+    ``cos_lo``, ``cos_hi`` are work arrays.
     A turning angle changes by at most its curvature change, with the same sign
     (``2 atan(k / 2)`` is increasing and 1-Lipschitz).
     """
     m = cos_n.size
-    cos_lo = np.full(m, -1.0)
-    cos_hi = np.full(m, 1.0)
+    cos_lo[:] = -1.0
+    cos_hi[:] = 1.0
     d_lo[:] = -math.inf
     d_hi[:] = math.inf
     for _ in range(PASSES):
@@ -105,20 +105,19 @@ def bending_stiffness_bound(kbar, k_lo, k_hi):
 
 
 @njit(cache=True)
-def branch_certificate(kappabar, cos_n, sin_n, gamma, w):
+def branch_certificate(kappabar, cos_n, sin_n, gamma, w, scratch):
     """Smallest LDL^T pivot of the bound matrix ``A`` of step 2, over its largest diagonal.
 
-    ``cos_n``, ``sin_n``: cosines and sines of the natural shape's free edge angles. Positive:
+    ``cos_n``, ``sin_n``: cosines and sines of the natural shape's free edge angles;
+    ``scratch``: a work array of at least 7 rows of ``N - 1`` entries. Positive:
     the equilibrium is unique at every load fraction in ``[0, 1]`` and the slowly-loaded
     branch has no fold (module docstring). Not positive: nothing is proved.
     """
     m = kappabar.size
-    dk_lo = np.empty(m)
-    dk_hi = np.empty(m)
-    d_lo = np.empty(m)
-    d_hi = np.empty(m)
-    equilibrium_box(cos_n, sin_n, gamma, w, dk_lo, dk_hi, d_lo, d_hi)
-    c_lo = np.empty(m + 1)
+    dk_lo, dk_hi, d_lo, d_hi = scratch[0, :m], scratch[1, :m], scratch[2, :m], scratch[3, :m]
+    equilibrium_box(cos_n, sin_n, gamma, w, dk_lo, dk_hi, d_lo, d_hi, scratch[4, :m],
+                    scratch[5, :m])
+    c_lo = scratch[6, : m + 1]
     c_lo[m] = 0.0
     for i in range(m):
         c_lo[i] = bending_stiffness_bound(

@@ -312,8 +312,10 @@ def predict(theta, lam_step, slope, saved):
 
 
 @njit(cache=True)
-def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
-    """Follow the stable equilibrium from zero load to ``gamma`` (``theta`` in place).
+def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work):
+    """Follow the stable equilibrium from load fraction ``lam0`` to 1 (``theta`` in place).
+
+    ``theta`` is the branch's equilibrium at ``lam0`` (the natural shape for ``lam0 = 0``).
 
     Natural-parameter continuation in the load fraction ``lam``: each step
     predicts along the tangent (:func:`tangent`), at most :data:`MAX_PREDICTOR` radians of
@@ -334,8 +336,8 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     saved = np.empty(theta.size)
     predicted = np.empty(theta.size)
     fold_load = math.nan
-    lam, dlam = 0.0, MAX_LOAD_STEP
-    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
+    lam, dlam = lam0, MAX_LOAD_STEP
+    ok, iterations, _, pivot = newton(theta, kappabar, gamma * lam0, w, tol, max_iter, True, work)
     smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
@@ -433,6 +435,10 @@ def shape_from_angles(theta, turning, xy):
         xy[j + 1, 1] = xy[j, 1] + math.sin(theta[j])
 
 
+START_LOADS = (0.85, 0.7, 0.5, 0.25)
+"""Load fractions, largest first, from which :func:`solve_one` starts the continuation where
+the branch certificate fails at full load but holds there."""
+
 CONVERGED = 0
 """Index in ``stats`` of :func:`solve_one`: 1 when the solve converged, else 0."""
 STABLE = 1
@@ -461,7 +467,9 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
     unique at every load up to the full one, a strict full-load Newton from the natural shape
     finds it; otherwise (or if that Newton fails) :func:`continuation` follows the branch
-    from zero load, then a final Newton check at full load. ``stats`` receives the entries
+    from the largest load of :data:`START_LOADS` at which the certificate holds (its
+    equilibrium found the same way), else from zero load, then a final Newton check at full
+    load. ``stats`` receives the entries
     named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
     """
     n_edges = natural.size + 1
@@ -473,7 +481,12 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
         kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
         theta[i + 1] = theta[i] + natural[i]
     work = np.zeros((N_WORK, n_edges))
-    certificate = branch_certificate(kappabar, np.cos(theta[1:]), np.sin(theta[1:]), gamma, w)
+    scratch = np.empty((9, n_edges))
+    cos_n, sin_n = scratch[7, : natural.size], scratch[8, : natural.size]
+    for i in range(natural.size):
+        cos_n[i] = math.cos(theta[i + 1])
+        sin_n[i] = math.sin(theta[i + 1])
+    certificate = branch_certificate(kappabar, cos_n, sin_n, gamma, w, scratch)
     start = theta.copy()
     ok, its, residual, pivot = False, 0, math.inf, -math.inf
     if certificate > 0.0:
@@ -482,8 +495,20 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     fold_load = math.nan
     if not (ok and pivot > stable_tol):
         theta[:] = start
+        lam0 = 0.0
+        for fraction in START_LOADS:
+            if branch_certificate(kappabar, cos_n, sin_n, gamma * fraction, w, scratch) > 0.0:
+                ok, its0, _, pivot = newton(
+                    theta, kappabar, gamma * fraction, w, tol, max_iter, True, work
+                )
+                its += its0
+                if ok and pivot > stable_tol:
+                    lam0 = fraction
+                else:
+                    theta[:] = start
+                break
         _, its2, steps, fold_load = continuation(
-            theta, kappabar, gamma, w, tol, max_iter, stable_tol, work
+            theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
         )
         ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
         its += its2 + its3

@@ -41,7 +41,7 @@ STABLE_TOL = kernels.STABLE_PIVOT
 def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.ndarray):
     converged = bool(stats[kernels.CONVERGED])
     fold_load = float(stats[kernels.FOLD_LOAD])
-    fold = not np.isnan(fold_load)
+    fold = not math.isnan(fold_load)
     return Equilibrium(
         turning=turning,
         xy=xy,
@@ -58,11 +58,6 @@ def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.n
             "branch_certificate": float(stats[kernels.CERTIFICATE]),
         },
     )
-
-
-def _solve_rows(natural, theta0, gamma, tol, max_iter, start, stop, turning, xy, stats) -> None:
-    kernels.solve_rows(natural, theta0, gamma, tol, max_iter, STABLE_TOL, start, stop, turning,
-                       xy, stats)
 
 
 @cache
@@ -113,8 +108,8 @@ def solve_static(
     turning = np.empty((1, natural.size))
     xy = np.empty((1, natural.size + 2, 2))
     stats = np.empty((1, kernels.N_STATS))
-    _solve_rows(natural.reshape(1, -1), np.array([theta0]), np.array([gamma]), tol, max_iter,
-                0, 1, turning, xy, stats)
+    kernels.solve_rows(natural.reshape(1, -1), np.array([theta0]), np.array([gamma]), tol,
+                       max_iter, STABLE_TOL, 0, 1, turning, xy, stats)
     return _equilibrium(turning[0], xy[0], theta0, stats[0])
 
 
@@ -157,13 +152,13 @@ def solve_static_batch(
     xy = np.empty((n_rows, natural.shape[1] + 2, 2))
     stats = np.empty((n_rows, kernels.N_STATS))
     threads = min(numba.get_num_threads(), n_rows)
-    args = (natural, clamp, gamma, tol, max_iter)
+    args = (natural, clamp, gamma, tol, max_iter, STABLE_TOL)
     if threads <= 1:
-        _solve_rows(*args, 0, n_rows, turning, xy, stats)
+        kernels.solve_rows(*args, 0, n_rows, turning, xy, stats)
     else:
         bounds = np.linspace(0, n_rows, threads + 1).astype(int)
-        jobs = [_pool(threads).submit(_solve_rows, *args, int(a), int(b), turning, xy, stats)
-                for a, b in pairwise(bounds)]
+        jobs = [_pool(threads).submit(kernels.solve_rows, *args, int(a), int(b), turning, xy,
+                                      stats) for a, b in pairwise(bounds)]
         for job in jobs:
             job.result()
     return [_equilibrium(turning[p], xy[p], float(clamp[p]), stats[p]) for p in range(n_rows)]
