@@ -184,7 +184,7 @@ def test_bench_branch_quick_writes_the_report(tmp_path, capsys):
     data = json.loads((tmp_path / "branch.json").read_text())
     assert data["benchmark"] == "branch" and data["counts"]["rods"] == 4
     assert data["counts"]["disagreements"] == len(data["disagreements"]) == 0
-    assert len(data["records"]) == 4 and all(r["ok"] for r in data["records"])
+    assert data["counts"]["not_ok"] == 0 and data["counts"]["compared"] >= 1
     for row in data["timings"].values():
         assert row["current"] > 0 and row["baseline"] > 0
 

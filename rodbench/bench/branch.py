@@ -61,6 +61,8 @@ STIFF_SHAPES = 10
 """Random smooth natural shapes of the stiff timing set."""
 SOFT_TIMED = 100
 """Soft rods of the sample that are timed."""
+ROUNDS = 7
+"""Timing rounds (fresh processes) per code version."""
 
 
 @dataclass(frozen=True)
@@ -208,7 +210,8 @@ def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quic
     start = time.perf_counter()
     records = [compare(rod) for rod in rods]
     wall = time.perf_counter() - start
-    timings = _timings(rods, base, 1 if quick else 5)
+    rounds = 1 if quick else ROUNDS
+    timings = _timings(rods, base, rounds)
     data = {
         "benchmark": "branch", "samples": samples, "seed": seed, "quick": quick,
         "distribution": {"length_over_lgb": f"log-uniform in {list(LENGTH_RANGE)}",
@@ -217,14 +220,16 @@ def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quic
                          "smooth_total_turning": f"uniform in {list(TURNING_RANGE)}",
                          "rough_turning_std": f"uniform in {list(ROUGH_SCALE)}"},
         "steps": list(STEPS), "agree": AGREE,
-        "counts": _counts(records), "wall_s": wall, "timings": timings,
+        "counts": _counts(records), "wall_s": wall, "timings": timings, "rounds": rounds,
         "baseline": str(base) if base is not None else None,
         "disagreements": [r | {"index": i} for i, r in enumerate(records) if r["disagreement"]],
-        "records": records, "machine": describe_machine(),
+        "notable": [r | {"index": i} for i, r in enumerate(records)
+                    if r["fold"] or not r["refs_agree"] or not r["ok"]],
+        "machine": describe_machine(),
     }
     markdown = branch_markdown(data)
     files = write_report(out, "branch", data, markdown)
-    return {"markdown": markdown, "files": [str(p) for p in files], **data}
+    return {"markdown": markdown, "files": [str(p) for p in files], "records": records, **data}
 
 
 def _counts(records: list[dict]) -> dict:
@@ -296,9 +301,10 @@ def branch_markdown(data: dict) -> str:
         "",
         "## Time per solve",
         "",
-        "Medians over 5 rounds of 3 repeats, each round a fresh process, the current code and "
-        "the baseline alternating" + (f"; baseline: `solve_static` of `{data['baseline']}`."
-                                      if data["baseline"] else " (no --baseline given)."),
+        f"Medians over {data['rounds']} rounds of 3 repeats, each round a fresh process, the "
+        "current code and the baseline alternating"
+        + (f"; baseline: `solve_static` of `{data['baseline']}`." if data["baseline"]
+           else " (no --baseline given)."),
         f" Stiff: the benchmark cantilever (L/L_gb = {CANTILEVER.length_over_lgb:.2f}, "
         f"N = {STIFF_NODES}) straight and with {STIFF_SHAPES} random smooth natural shapes "
         f"(as in `bench forward`); soft: the first {SOFT_TIMED} rods above.",
