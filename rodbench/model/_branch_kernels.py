@@ -7,23 +7,28 @@ whichever way a solver finds it, and the branch has no fold. The argument, by in
 
 1. Every equilibrium at load ``lam`` satisfies ``tau_i = -lam gamma sum_{l >= i} W_l
    cos(theta_l)`` (physics notes section 4) and ``kappa_i - kappabar_i = tau_i / s_i`` with
-   ``s_i = 1 + kappa_i^2 / 4 >= 1``, so ``kappa_i - kappabar_i`` lies between 0 and ``tau_i``.
-   Starting from ``cos in [-1, 1]``, this bounds every turning angle, hence (by cumulative
-   sums from the clamp) every edge angle, hence every ``cos(theta_l)``; a few passes tighten
-   the box ``K`` that holds every equilibrium at every ``lam <= 1``. ``K`` is convex in the
-   edge angles (a box in the turning angles, which are linear in them).
+   ``s_i = 1 + kappa_i^2 / 4 >= 1``, so ``kappa_i - kappabar_i`` lies between 0 and ``tau_i``,
+   and the turning angle moves from its natural value by at most as much, with the same
+   sign. Starting from ``cos in [-1, 1]``, this bounds every curvature and (summed from the
+   clamp) every edge angle's deviation from the natural shape, hence every ``cos(theta_l)``
+   (:func:`trig_bounds`); :data:`PASSES` passes tighten the bounds. The set ``K`` of edge
+   angles within them (a box in the curvatures, i.e. in the turning angles, intersected with
+   a box in the edge angles) holds every equilibrium at every ``lam <= 1``, and it is convex
+   in the edge angles, the turning angles being linear in them.
 2. The Hessian is ``J^T diag(c) J + diag(-lam gamma W_j sin(theta_j))`` with ``J`` the
    difference operator and ``c_i = s_i (s_i + (kappa_i - kappabar_i) kappa_i / 2)``. Over ``K``,
    ``c_i >= c_lo_i`` (bounds of the two factors of ``c_i``, a quadratic and ``s_i``, over the
    curvature interval) and ``-lam gamma W_j sin(theta_j) >= -gamma W_j max(0, max_K sin)``.
    If the tridiagonal ``A = J^T diag(c_lo) J - diag(gamma W max(0, max_K sin))`` is positive
    definite (one LDL^T), every Hessian on ``K`` at every ``lam`` is: the energy is strictly
-   convex on ``K``, so it has at most one equilibrium there, and the branch from the natural
-   shape (an equilibrium in ``K`` at ``lam = 0``) continues to ``lam = 1`` without a fold.
+   convex on ``K``, so it has at most one equilibrium there, hence at most one at all. The
+   branch from the natural shape (the equilibrium at ``lam = 0``) continues while the Hessian
+   is positive definite (implicit function theorem), cannot leave ``K``, and so reaches
+   ``lam = 1`` without a fold; any equilibrium found at full load is its end.
 
-The certificate is sufficient, not necessary: it holds for stiff rods (about L/L_gb < 2.5 for
-a straight horizontal cantilever) and fails for soft ones, whose branch is then followed by
-continuation.
+The certificate is sufficient, not necessary: it holds for stiff rods (a straight horizontal
+cantilever up to L/L_gb = 2.8 at N = 31 to 1001, not at 3.0) and fails for soft ones, whose
+branch is then followed by continuation. It costs less than one Newton iteration.
 """
 
 from __future__ import annotations

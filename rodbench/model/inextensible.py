@@ -17,6 +17,7 @@ of dynamics.
 from __future__ import annotations
 
 import math
+import os
 from concurrent.futures import ThreadPoolExecutor
 from functools import cache
 from itertools import pairwise
@@ -61,7 +62,9 @@ def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.n
 
 
 @cache
-def _pool(threads: int) -> ThreadPoolExecutor:
+def _pool(threads: int, pid: int) -> ThreadPoolExecutor:
+    """The batch's thread pool; keyed by process id, so that a forked child (whose copy of
+    the parent's pool has no threads) makes its own."""
     return ThreadPoolExecutor(max_workers=threads, thread_name_prefix="rodbench-static")
 
 
@@ -157,8 +160,9 @@ def solve_static_batch(
         kernels.solve_rows(*args, 0, n_rows, turning, xy, stats)
     else:
         bounds = np.linspace(0, n_rows, threads + 1).astype(int)
-        jobs = [_pool(threads).submit(kernels.solve_rows, *args, int(a), int(b), turning, xy,
-                                      stats) for a, b in pairwise(bounds)]
+        pool = _pool(threads, os.getpid())
+        jobs = [pool.submit(kernels.solve_rows, *args, int(a), int(b), turning, xy, stats)
+                for a, b in pairwise(bounds)]
         for job in jobs:
             job.result()
     return [_equilibrium(turning[p], xy[p], float(clamp[p]), stats[p]) for p in range(n_rows)]
