@@ -37,7 +37,7 @@ from rodbench.bench import (
     spline_turning,
     write_report,
 )
-from rodbench.bench.machine import describe_machine, machine_markdown
+from rodbench.machine import describe_machine, machine_markdown
 from rodbench.errors import InputError
 from rodbench.model.inextensible import follow_load, solve_static
 
