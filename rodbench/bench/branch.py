@@ -262,6 +262,10 @@ def _timing_table(data: dict) -> str:
                           rows)
 
 
+def _load(fraction: float | None) -> str:
+    return "-" if fraction is None else f"{fraction:.6f}"
+
+
 def branch_markdown(data: dict) -> str:
     """The branch report as Markdown (also what the command prints)."""
     c = data["counts"]
@@ -312,6 +316,14 @@ def branch_markdown(data: dict) -> str:
         _timing_table(data),
         "",
     ]
+    if data["notable"]:
+        lines += ["## Folds and disagreeing continuations", "", markdown_table(
+            ["rod", "N", "L/L_gb", "theta0", "fold load", "fold loads (400 / 4000)",
+             "400 vs 4000 / L", "solve_static vs 4000 / L"],
+            [[r["index"], r["n_nodes"], f"{r['length_over_lgb']:.3g}", f"{r['theta0']:.3f}",
+              _load(r["fold_load"]), " / ".join(_load(x) for x in r["refs_fold_load"]),
+              f"{r['refs_distance']:.2e}", f"{r['distance']:.2e}"]
+             for r in data["notable"]]), ""]
     if data["disagreements"]:
         lines += ["## Disagreements", "", markdown_table(
             ["rod", "N", "L/L_gb", "theta0", "distance / L", "certified", "cont. steps"],
