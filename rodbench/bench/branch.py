@@ -37,8 +37,8 @@ from rodbench.bench import (
     spline_turning,
     write_report,
 )
-from rodbench.machine import describe_machine, machine_markdown
 from rodbench.errors import InputError
+from rodbench.machine import describe_machine, machine_markdown
 from rodbench.model.inextensible import follow_load, solve_static
 
 LENGTH_RANGE = (1.0, 50.0)
