@@ -3,6 +3,11 @@
 Model-based black-box search over the N - 2 natural turning angles: the tree-structured Parzen
 estimator (TPE) and the covariance matrix adaptation evolution strategy (CMA-ES, from the
 ``cmaes`` package), each trial one forward solve. Optuna's logging is silenced for the run.
+The trials go on until the budget is spent; a study whose best has not improved for ``stall``
+trials is replaced by a fresh one (a restart) and the best trial ever is the answer. A run's
+row records the time spent in the sampler apart from the time in forward solves
+(``solver_time_s``, ``forward_time_s``): a trial of TPE costs milliseconds, a forward solve
+tens of microseconds.
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver
+from rodbench.solvers._box import BOX, box_bounds
 
 
 @contextmanager
@@ -36,17 +42,19 @@ class OptunaSampler(Solver):
 
     Parameters
     ----------
-    n_trials : int
-        Trials (forward solves).
+    n_trials : int or None
+        Trials (forward solves); ``None``: until the budget is spent.
+    stall : int
+        Trials without a better best after which the study restarts.
     dth_min, dth_max : float
         Box of the natural turning angles.
     """
 
     family = "model-based"
     parameters: ClassVar[dict[str, Any]] = {
-        "n_trials": 500,
-        "dth_min": -np.pi / 2,
-        "dth_max": np.pi / 2,
+        **BOX,
+        "n_trials": None,
+        "stall": 1000,
     }
 
     def sampler(self, optuna: Any, seed: int) -> Any:
@@ -56,16 +64,23 @@ class OptunaSampler(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         p = self.params
+        low, high = box_bounds(p)
+        n_trials = p["n_trials"]
         with quiet_optuna() as optuna:
             space = {
-                f"dth{i}": optuna.distributions.FloatDistribution(p["dth_min"], p["dth_max"])
+                f"dth{i}": optuna.distributions.FloatDistribution(low, high)
                 for i in range(1, problem.n_nodes - 1)
             }
-            study = optuna.create_study(
-                direction="minimize", sampler=self.sampler(optuna, int(rng.integers(2**31)))
-            )
-            for _ in range(int(p["n_trials"])):
+            trials, stalled, study = 0, 0, None
+            while not objective.solved and (n_trials is None or trials < n_trials):
+                if study is None or stalled >= p["stall"]:
+                    sampler = self.sampler(optuna, int(rng.integers(2**31)))
+                    study = optuna.create_study(direction="minimize", sampler=sampler)
+                    stalled = 0
+                best = objective.best_error
                 trial = study.ask(space)
                 study.tell(trial, objective(np.array(list(trial.params.values()))))
-            return np.array(list(study.best_params.values()))
+                stalled = 0 if objective.best_error < best else stalled + 1
+                trials += 1
+        return objective.best_natural
 

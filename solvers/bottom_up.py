@@ -3,7 +3,12 @@
 Qin, Zhu, Huang (2022), section 3. The natural turning angles are found one at a time from the
 free end: step ``s`` designs the sub-rod made of the last ``s + 1`` edges, clamped along the
 target's edge at its first node (paper Fig. 4C), with the ``s - 1`` angles found before held
-fixed (eq. 13). Only that sub-rod is simulated. Each one-angle search is Algorithm 1.
+fixed (eq. 13). Only that sub-rod is simulated. Each one-angle search is Algorithm 1. A sub-rod
+solve of n nodes costs n / N of a full solve in a work budget (``--budget-work``).
+
+The paper runs one sweep. Here a sweep whose whole rod misses ``e_tol`` is followed, while
+budget is left, by another with ten times less asked of each sub-rod and twice the grid
+points (a restart that can only refine), and the best whole rod of all sweeps is the answer.
 """
 
 from __future__ import annotations
@@ -15,7 +20,9 @@ import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
+from rodbench.solvers._box import BOX, box_bounds
 
 
 @register
@@ -30,13 +37,16 @@ class BottomUp(Solver):
         Range factor: the next range is the interval of the two best angles widened by
         ``k_r`` times its width on each side (paper: 0.5).
     e_tol : float
-        Eq. (7) error of the sub-rod below which a search stops.
+        Eq. (7) error of the sub-rod below which a search stops; also the error of the whole
+        rod at which the run ends.
     iter_lim : int
         Largest number of range iterations per angle.
     dth_min, dth_max : float
         Bounds ``[lb, ub]`` of every natural turning angle.
     rank_guess : bool
         Also rank the random guess, by its ``e(0)``, with each grid (see Notes).
+    sweeps : int or None
+        Sweeps from the free end; ``None``: as many as the budget allows (see above).
 
     Notes
     -----
@@ -58,18 +68,43 @@ class BottomUp(Solver):
     name = "bottom-up"
     family = "bottom-up"
     parameters: ClassVar[dict[str, Any]] = {
+        **BOX,
         "n_seed": 30,
         "k_r": 0.5,
         "e_tol": 1e-12,
         "iter_lim": 30,
-        "dth_min": -np.pi / 2,
-        "dth_max": np.pi / 2,
         "rank_guess": False,
+        "sweeps": None,
+    }
+    search_space: ClassVar[dict[str, Range | Choice]] = {
+        "n_seed": Range(5, 60, integer=True),
+        "k_r": Range(0.1, 2.0),
+        "iter_lim": Range(3, 60, integer=True),
     }
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
+        p = self.params
+        sweeps, sweep = p["sweeps"], 0
+        n_seed, e_tol = int(p["n_seed"]), float(p["e_tol"])
+        while sweeps is None or sweep < sweeps:
+            self._sweep(problem, objective, rng, n_seed, e_tol)
+            sweep += 1
+            if objective.best_error <= p["e_tol"]:
+                break
+            n_seed, e_tol = 2 * n_seed, e_tol / 10.0
+        return objective.best_natural
+
+    def _sweep(
+        self,
+        problem: Problem,
+        objective: Objective,
+        rng: np.random.Generator,
+        n_seed: int,
+        e_tol: float,
+    ) -> np.ndarray:
+        """One sweep from the free end (the paper's method) with a grid and a tolerance."""
         m = problem.n_nodes - 2
         natural = np.zeros(m)
         for first_edge in range(m - 1, -1, -1):
@@ -83,23 +118,27 @@ class BottomUp(Solver):
                     return objective.batch(candidates)
                 return np.array([objective.subrod(c, first_edge) for c in candidates])
 
-            natural[first_edge] = self._search(errors, rng)
+            natural[first_edge] = self._search(errors, rng, n_seed, e_tol)
         return natural
 
     def _search(
-        self, errors: Callable[[np.ndarray], np.ndarray], rng: np.random.Generator
+        self,
+        errors: Callable[[np.ndarray], np.ndarray],
+        rng: np.random.Generator,
+        n_seed: int,
+        e_tol: float,
     ) -> float:
         """Algorithm 1: the angle of least sub-rod error by the shrinking seeded grid."""
         p = self.params
-        lb, ub = float(p["dth_min"]), float(p["dth_max"])
+        lb, ub = box_bounds(p)
         guess = np.array([rng.uniform(lb, ub)])
         guess_error = errors(guess)
         best, best_error = float(guess[0]), float(guess_error[0])
         low, high = lb, ub
         last_pair: tuple[float, float] | None = None
         iteration = 1
-        while best_error > p["e_tol"] and iteration <= p["iter_lim"]:
-            angles = np.linspace(low, high, int(p["n_seed"]))
+        while best_error > e_tol and iteration <= p["iter_lim"]:
+            angles = np.linspace(low, high, n_seed)
             values = errors(angles)
             if p["rank_guess"]:
                 angles = np.concatenate((guess, angles))

@@ -3,7 +3,9 @@
 A heuristic of the paper's section 5: a population of natural shapes (lists of N - 2 turning
 angles) evolves by tournament selection, simulated binary crossover and polynomial mutation
 bounded to the box (Deb's operators), with the best individuals kept (elitism). Each
-generation's new individuals are one batch of forward solves.
+generation's new individuals are one batch of forward solves. The run lasts until the budget is
+spent: a population whose best has not improved for ``stall`` generations is replaced by a
+fresh random one (a restart), and the best individual ever evaluated is the answer.
 
 DEAP draws from the stdlib ``random`` module; this wrapper seeds it and restores its state.
 """
@@ -19,7 +21,9 @@ import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
+from rodbench.solvers._box import BOX, box_bounds
 
 FITNESS = "RodbenchFitnessMin"
 INDIVIDUAL = "RodbenchIndividual"
@@ -55,8 +59,10 @@ class GeneticAlgorithm(Solver):
     ----------
     population : int
         Individuals per generation.
-    generations : int
-        Generations after the initial population.
+    generations : int or None
+        Generations in all, restarts included; ``None``: until the budget is spent.
+    stall : int
+        Generations without a better best individual after which the population restarts.
     cxpb, mutpb : float
         Probability that a pair is crossed and that an individual is mutated.
     eta : float
@@ -75,16 +81,25 @@ class GeneticAlgorithm(Solver):
     family = "heuristic"
     requires = ("deap",)
     parameters: ClassVar[dict[str, Any]] = {
+        **BOX,
         "population": 60,
-        "generations": 300,
+        "generations": None,
+        "stall": 100,
         "cxpb": 0.9,
         "mutpb": 0.3,
         "eta": 20.0,
         "indpb": 0.1,
         "tournament": 3,
         "elite": 2,
-        "dth_min": -np.pi / 2,
-        "dth_max": np.pi / 2,
+    }
+    search_space: ClassVar[dict[str, Range | Choice]] = {
+        "population": Range(10, 300, log=True, integer=True),
+        "stall": Range(10, 500, log=True, integer=True),
+        "cxpb": Range(0.3, 1.0),
+        "mutpb": Range(0.05, 1.0),
+        "eta": Range(1.0, 100.0, log=True),
+        "indpb": Range(0.01, 0.5, log=True),
+        "tournament": Range(2, 8, integer=True),
     }
 
     def solve(
@@ -94,7 +109,7 @@ class GeneticAlgorithm(Solver):
 
         p = self.params
         m = problem.n_nodes - 2
-        low, up = float(p["dth_min"]), float(p["dth_max"])
+        low, up = box_bounds(p)
         individual = _individual_class()
         toolbox = base.Toolbox()
         toolbox.register("mate", tools.cxSimulatedBinaryBounded, eta=p["eta"], low=low, up=up)
@@ -109,17 +124,27 @@ class GeneticAlgorithm(Solver):
                 for ind, value in zip(fresh, objective.batch(np.array(fresh)), strict=True):
                     ind.fitness.values = (float(value),)
 
-        with seeded_random(int(rng.integers(2**32))):
+        def new_population() -> list:
             population = [
                 individual(random.uniform(low, up) for _ in range(m))
                 for _ in range(int(p["population"]))
             ]
             evaluate(population)
-            for _ in range(int(p["generations"])):
+            return population
+
+        generations = p["generations"]
+        with seeded_random(int(rng.integers(2**32))):
+            population, stalled, best = new_population(), 0, objective.best_error
+            generation = 0
+            while not objective.solved and (generations is None or generation < generations):
                 elite = tools.selBest(population, int(p["elite"]))
                 offspring = toolbox.select(population, len(population) - len(elite))
                 offspring = algorithms.varAnd(offspring, toolbox, p["cxpb"], p["mutpb"])
                 evaluate(offspring)
                 population = [toolbox.clone(ind) for ind in elite] + offspring
-            best = tools.selBest(population, 1)[0]
-        return np.array(best, dtype=float)
+                generation += 1
+                stalled = 0 if objective.best_error < best else stalled + 1
+                best = objective.best_error
+                if stalled >= p["stall"]:
+                    population, stalled = new_population(), 0
+        return objective.best_natural

@@ -5,7 +5,9 @@ implicit function theorem (:mod:`rodbench.model.sensitivity`), so one iteration 
 solve and O(N^2) for the Jacobian. On noisy targets the closed form fits the noise with a
 zigzag natural shape (physics notes section 4, after Tong, Hao, Li, Huang, IJNME 2025); there
 the residual is augmented by a smoothness penalty on the natural turning angles whose weight
-follows the discrepancy principle.
+follows the discrepancy principle. A fit without noise that ends at a stationary point short
+of the target (no rod holds it) is followed, while budget is left, by further runs from the best
+shape perturbed by ``spread`` radians; a regularised fit is the answer at its stationary point.
 """
 
 from __future__ import annotations
@@ -18,10 +20,12 @@ import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inverse import natural_from_turning
-from rodbench.model.sensitivity import node_jacobian
+from rodbench.model.metrics import node_residuals
+from rodbench.model.sensitivity import residual_jacobian
 
 BOUND = math.pi - 1e-3
 """Largest natural turning angle an iterate may take (the forward model needs ``< pi``)."""
@@ -74,6 +78,11 @@ class GaussNewton(Solver):
         clean shapes; 0.7 also tolerates an estimated ``sigma`` that reads high.
     max_iter : int
         Iterations, one forward solve each, per Levenberg-Marquardt run.
+    starts : int or None
+        Further runs of an unregularised fit that misses the target; ``None``: as many as
+        the budget allows.
+    spread : float
+        Standard deviation of the perturbation of a further start, radians.
 
     Notes
     -----
@@ -96,6 +105,12 @@ class GaussNewton(Solver):
         "noise": "stated",
         "discrepancy": 0.7,
         "max_iter": 100,
+        "starts": None,
+        "spread": 0.1,
+    }
+    search_space: ClassVar[dict[str, Range | Choice]] = {
+        "discrepancy": Range(0.3, 1.5),
+        "spread": Range(0.01, 1.0, log=True),
     }
 
     def solve(
@@ -115,9 +130,32 @@ class GaussNewton(Solver):
                 other = lm.run(lm.evaluate(np.clip(turning, -BOUND, BOUND), 0.0), 0.0)
                 fit = min(fit, other, key=lambda f: f.cost)
         level = p["discrepancy"] * self._noise(problem)
-        if problem.n_nodes < 5 or fit.rms >= level:
-            return fit.natural
-        return lm.discrepancy(fit, level).natural
+        if problem.n_nodes >= 5 and fit.rms < level:
+            self.message = (
+                "stopped at a stationary point of the regularised least-squares problem "
+                "(discrepancy principle)"
+            )
+            return lm.discrepancy(fit, level).natural
+        return self._restart(lm, fit, rng)
+
+    def _restart(
+        self, lm: LevenbergMarquardt, fit: Fit, rng: np.random.Generator
+    ) -> np.ndarray:
+        """Further runs from the best fit, perturbed, until the target is met or ``starts``."""
+        p = self.params
+        runs = 0
+        while not lm.objective.solved:
+            if p["starts"] is not None and runs >= p["starts"]:
+                self.message = (
+                    f"stopped at a stationary point of the node residuals after {runs + 1} "
+                    "Levenberg-Marquardt runs"
+                )
+                break
+            start = np.clip(fit.natural + rng.normal(0.0, p["spread"], fit.natural.size),
+                            -BOUND, BOUND)
+            fit = min(fit, lm.run(lm.evaluate(start, 0.0), 0.0), key=lambda f: f.cost)
+            runs += 1
+        return fit.natural
 
     def _noise(self, problem: Problem) -> float:
         """The noise level ``sigma`` (over ``L``) that the ``noise`` parameter selects."""
@@ -170,8 +208,7 @@ class LevenbergMarquardt:
     def evaluate(self, natural: np.ndarray, alpha: float) -> Fit:
         """Forward-solve ``natural`` (one counted evaluation) and form its residuals."""
         eq = self.objective.equilibrium(natural)
-        target = self.problem.target
-        residuals = ((eq.xy + target[0] - target) / (target.shape[0] - 1)).ravel()
+        residuals = node_residuals(eq.xy, self.problem.target)
         return self.reweigh(Fit(natural, eq, residuals, math.inf), alpha)
 
     def reweigh(self, fit: Fit, alpha: float) -> Fit:
@@ -181,9 +218,7 @@ class LevenbergMarquardt:
 
     def jacobian(self, fit: Fit) -> np.ndarray:
         """``dr/dx`` from the equilibrium of ``fit``: no further forward solve."""
-        n = self.problem.n_nodes
-        jac = node_jacobian(fit.eq, fit.natural, self.problem.dl_over_lgb)
-        return jac.reshape(2 * n, n - 2) / (n - 1)
+        return residual_jacobian(fit.eq, fit.natural, self.problem.dl_over_lgb)
 
     def run(self, fit: Fit, alpha: float) -> Fit:
         """Iterate from ``fit`` (already evaluated at ``alpha``) until converged."""

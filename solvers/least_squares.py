@@ -3,7 +3,10 @@
 The baseline a user tries first: a trust-region reflective least-squares fit of the natural
 turning angles to the target's nodes, with a finite-difference Jacobian (``jac="2-point"``,
 N - 2 extra forward solves per Jacobian) or the exact one from the implicit function theorem
-(``jac="exact"``, :mod:`rodbench.model.sensitivity`, no extra forward solve).
+(``jac="exact"``, :mod:`rodbench.model.sensitivity`, no extra forward solve). A fit that ends
+at a stationary point short of the target is followed, while budget is left, by further fits
+from the best shape so far perturbed by ``spread`` radians (the problem is not convex); the
+best of all is the answer.
 """
 
 from __future__ import annotations
@@ -16,9 +19,11 @@ from scipy.optimize import least_squares
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
 from rodbench.model.equilibrium import Equilibrium
-from rodbench.model.sensitivity import node_jacobian
+from rodbench.model.metrics import node_residuals
+from rodbench.model.sensitivity import residual_jacobian
 
 BOUND = math.pi - 1e-3
 """Bound of the natural turning angles (the forward model needs ``|dthbar| < pi``)."""
@@ -35,10 +40,15 @@ class LeastSquares(Solver):
         at the equilibrium of the last residual evaluation.
     start : {"target", "straight"}
         Start from the target's own turning angles or from a straight rod.
-    max_nfev : int
-        Residual evaluations allowed to scipy (finite-difference ones not included).
+    max_nfev : int or None
+        Residual evaluations of one fit (finite-difference ones not included); ``None``:
+        scipy's default, ``100 (N - 2)``.
     tol : float
         ``ftol``, ``xtol`` and ``gtol`` of :func:`scipy.optimize.least_squares`.
+    starts : int or None
+        Fits in all; ``None``: as many as the budget allows, until one reaches the target.
+    spread : float
+        Standard deviation of the perturbation of a further start, radians.
     """
 
     name = "least-squares"
@@ -46,8 +56,15 @@ class LeastSquares(Solver):
     parameters: ClassVar[dict[str, Any]] = {
         "jac": "2-point",
         "start": "target",
-        "max_nfev": 200,
+        "max_nfev": None,
         "tol": 1e-15,
+        "starts": None,
+        "spread": 0.1,
+    }
+    search_space: ClassVar[dict[str, Range | Choice]] = {
+        "jac": Choice(("2-point", "exact")),
+        "start": Choice(("target", "straight")),
+        "spread": Range(0.01, 1.0, log=True),
     }
 
     def solve(
@@ -66,11 +83,24 @@ class LeastSquares(Solver):
         else:
             residuals = ExactResiduals(problem, objective)
             fun, jac = residuals, residuals.jacobian
-        result = least_squares(
-            fun, x0, jac=jac, bounds=(-BOUND, BOUND), method="trf",
-            ftol=p["tol"], xtol=p["tol"], gtol=p["tol"], max_nfev=int(p["max_nfev"]),
-        )
-        return result.x
+        max_nfev = None if p["max_nfev"] is None else int(p["max_nfev"])
+        fits = 0
+        while True:
+            result = least_squares(
+                fun, x0, jac=jac, bounds=(-BOUND, BOUND), method="trf",
+                ftol=p["tol"], xtol=p["tol"], gtol=p["tol"], max_nfev=max_nfev,
+            )
+            fits += 1
+            if objective.solved:
+                return objective.best_natural
+            if p["starts"] is not None and fits >= p["starts"]:
+                self.message = (
+                    f"stopped at a stationary point of the node residuals after {fits} fits "
+                    f"(scipy: {result.message})"
+                )
+                return objective.best_natural
+            x0 = np.clip(objective.best_natural + rng.normal(0.0, p["spread"], m),
+                         -0.999 * BOUND, 0.999 * BOUND)
 
 
 class ExactResiduals:
@@ -88,12 +118,9 @@ class ExactResiduals:
 
     def __call__(self, natural: np.ndarray) -> np.ndarray:
         """``(X_i - Xhat_i) / L`` flattened, as :meth:`Objective.residuals` (counts one)."""
-        target = self.problem.target
-        eq = self._equilibrium(natural)
-        return ((eq.xy + target[0] - target) / (target.shape[0] - 1)).ravel()
+        return node_residuals(self._equilibrium(natural).xy, self.problem.target)
 
     def jacobian(self, natural: np.ndarray) -> np.ndarray:
         """Exact ``dr/dx`` at ``natural``; a forward solve only if it was not just evaluated."""
-        n = self.problem.n_nodes
         eq = self._equilibrium(natural)
-        return node_jacobian(eq, natural, self.problem.dl_over_lgb).reshape(2 * n, n - 2) / (n - 1)
+        return residual_jacobian(eq, natural, self.problem.dl_over_lgb)

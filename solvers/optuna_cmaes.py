@@ -1,4 +1,10 @@
-"""``optuna-cmaes``: Optuna's CMA-ES sampler (the ``cmaes`` package), one forward solve a trial."""
+"""``optuna-cmaes``: Optuna's CMA-ES sampler (the ``cmaes`` package), one forward solve a trial.
+
+Optuna 4.4 dropped the sampler's own restarts; the study restarts when it stalls
+(:class:`~rodbench.solvers._optuna.OptunaSampler`). ``cma-es`` is the same method on the
+``cmaes`` package directly, with IPOP restarts and a generation per batch, without Optuna's
+per-trial bookkeeping.
+"""
 
 from __future__ import annotations
 

@@ -2,7 +2,9 @@
 
 The heuristic the paper names first (section 5): all N - 2 natural turning angles are searched
 at once in a box, with generalized simulated annealing (Tsallis visiting distribution) and
-scipy's local L-BFGS-B polish, on the eq. (7) error of the forward model.
+scipy's local L-BFGS-B polish, on the eq. (7) error of the forward model. The run lasts until
+the budget is spent: annealing reheats when it stalls (``restart_temp_ratio``), and a run that
+scipy ends anyway is restarted from a random point.
 """
 
 from __future__ import annotations
@@ -14,22 +16,23 @@ from scipy.optimize import dual_annealing
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
+from rodbench.solvers._box import BOX, box_bounds
+
+UNBOUNDED = 10**9
+"""Iteration and evaluation limits handed to scipy: the objective's budget ends the run."""
 
 
 @register
 class SimulatedAnnealing(Solver):
-    """Dual annealing over ``[dth_min, dth_max]^(N-2)``.
+    """Dual annealing over ``[dth_min, dth_max]^(N-2)``, restarted until the budget is spent.
 
     Parameters
     ----------
     dth_min, dth_max : float
         Box of the natural turning angles.
-    maxiter : int
-        Global annealing iterations.
-    maxfun : int
-        Forward solves scipy may spend (the objective's budget still applies).
-    initial_temp, visit, accept : float
+    initial_temp, visit, accept, restart_temp_ratio : float
         Annealing schedule of :func:`scipy.optimize.dual_annealing`.
     no_local_search : bool
         Plain generalized annealing, without the local polish.
@@ -38,30 +41,42 @@ class SimulatedAnnealing(Solver):
     name = "sa"
     family = "heuristic"
     parameters: ClassVar[dict[str, Any]] = {
-        "dth_min": -np.pi / 2,
-        "dth_max": np.pi / 2,
-        "maxiter": 1000,
-        "maxfun": 100_000,
+        **BOX,
         "initial_temp": 5230.0,
         "visit": 2.62,
         "accept": -5.0,
+        "restart_temp_ratio": 2e-5,
         "no_local_search": False,
+    }
+    search_space: ClassVar[dict[str, Range | Choice]] = {
+        "initial_temp": Range(10.0, 5e4, log=True),
+        "visit": Range(1.5, 2.95),
+        "accept": Range(-50.0, -1.5),
+        "restart_temp_ratio": Range(1e-6, 1e-2, log=True),
+        "no_local_search": Choice((False, True)),
     }
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         p = self.params
-        bounds = [(p["dth_min"], p["dth_max"])] * (problem.n_nodes - 2)
-        result = dual_annealing(
-            objective,
-            bounds,
-            maxiter=int(p["maxiter"]),
-            maxfun=int(p["maxfun"]),
-            initial_temp=p["initial_temp"],
-            visit=p["visit"],
-            accept=p["accept"],
-            no_local_search=bool(p["no_local_search"]),
-            rng=rng,
-        )
-        return result.x
+        low, high = box_bounds(p)
+        m = problem.n_nodes - 2
+        x0 = None
+        while not objective.solved:
+            left = objective.evals_left()
+            dual_annealing(
+                objective,
+                [(low, high)] * m,
+                maxiter=UNBOUNDED,
+                maxfun=UNBOUNDED if left is None else left,
+                initial_temp=p["initial_temp"],
+                visit=p["visit"],
+                accept=p["accept"],
+                restart_temp_ratio=p["restart_temp_ratio"],
+                no_local_search=bool(p["no_local_search"]),
+                x0=x0,
+                rng=rng,
+            )
+            x0 = rng.uniform(low, high, m)
+        return objective.best_natural

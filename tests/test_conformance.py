@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from rodbench.benchmark.objective import SOLVED
 from rodbench.benchmark.registry import Registry
 from rodbench.benchmark.solver import ENTRY_POINT_GROUP, Solver, registry, run_solver
 from rodbench.model.inextensible import solve_static
@@ -29,10 +30,11 @@ FAST = {
     "bottom-up": {"n_seed": 8, "iter_lim": 3},
     "ga": {"population": 12},
     "pso": {"n_particles": 12},
-    "optuna-tpe": {"n_trials": 60},
-    "optuna-cmaes": {"n_trials": 60},
 }
 """Smaller settings where the defaults would make the tiny check slow (the budget binds)."""
+SPEND_BUDGET = 400
+SPEND_TIME_S = 3.0
+"""Budgets of the check that a solver spends what it is given (on a target no rod holds)."""
 
 
 def tiny_problem():
@@ -41,6 +43,31 @@ def tiny_problem():
     natural = np.array([0.3, -0.2, 0.25, 0.1])
     eq = solve_static(natural, 0.3, 0.2)
     return Problem("conformance", "tiny", 0, eq.xy, 0.3, natural=natural)
+
+
+def unreachable_problem():
+    """A soft 8-node rod asked to curl upwards: no natural shape holds it (paper Fig. 6)."""
+    from rodbench.benchmark.problem import Problem
+    from rodbench.model.geometry import turning_to_xy
+
+    return Problem("conformance", "unreachable", 0, turning_to_xy(np.full(6, 0.25)), 0.6,
+                   feasible=False)
+
+
+def check_spends_budget(name: str) -> None:
+    """On a target it does not solve to 1e-12, a solver spends at least 90% of its evaluation
+    budget or of its time limit, or its message names the stationary point that stopped it."""
+    problem = unreachable_problem()
+    result = run_solver(name, problem, params=FAST.get(name, {}), seed=3,
+                        budget_evals=SPEND_BUDGET, time_limit=SPEND_TIME_S)
+    assert result.score.error > SOLVED
+    spent = (result.n_evals >= 0.9 * SPEND_BUDGET or result.wall_time_s >= 0.9 * SPEND_TIME_S
+             or "stationary point" in result.message)
+    assert spent, (f"{name} stopped after {result.n_evals} of {SPEND_BUDGET} evaluations and "
+                   f"{result.wall_time_s:.2f} of {SPEND_TIME_S} s: {result.message!r}")
+    assert result.n_evals <= SPEND_BUDGET
+    assert result.work == pytest.approx(result.n_node_evals / problem.n_nodes)
+    assert 0.0 <= result.forward_time_s <= result.wall_time_s
 
 
 def check_conformance(name: str) -> None:
@@ -69,6 +96,7 @@ def check_conformance(name: str) -> None:
     second = run_solver(name, problem, params=params, seed=7, budget_evals=BUDGET)
     assert np.array_equal(first.natural, second.natural)
     assert first.n_evals == second.n_evals
+    check_spends_budget(name)
 
 
 @pytest.mark.parametrize("name", sorted(registry))
@@ -78,7 +106,7 @@ def test_solver_conforms(name):
 
 def test_builtin_solvers_are_registered_and_available():
     builtin = {"bottom-up", "sa", "ga", "pso", "least-squares", "optuna-tpe", "optuna-cmaes",
-               "statics", "gauss-newton"}
+               "cma-es", "statics", "gauss-newton"}
     assert builtin <= set(registry)
     assert all(registry[name].available() for name in builtin)
 

@@ -194,7 +194,8 @@ def test_the_files_have_the_documented_schema(local_run):
             "seed", "n_nodes", "dl_over_lgb", "status", "message", "error", "max_deviation",
             "natural_error", "clean_error", "stable_target", "design_converged",
             "design_stable", "n_evals", "wall_time_s", "trace", "rodbench_version",
-            "versions", "machine"} <= set(COLUMNS)
+            "versions", "machine", "budget_work", "work", "forward_time_s",
+            "solver_time_s"} <= set(COLUMNS)
     for line in _lines(local_run):
         assert tuple(json.loads(line)) == COLUMNS
     assert tuple(pd.read_parquet(local_run / "results.parquet").columns) == COLUMNS
@@ -202,8 +203,10 @@ def test_the_files_have_the_documented_schema(local_run):
     assert all(f"`{name}`" in schema_markdown() for name in COLUMNS)
     row = load_rows(local_run)[0]
     trace = json.loads(row["trace"])
-    assert trace and all(len(point) == 3 for point in trace)
+    assert trace and all(len(point) == 4 for point in trace)
     assert trace[-1][2] == pytest.approx(row["error"])
+    assert trace[-1][3] == pytest.approx(row["work"]) and row["work"] <= row["n_evals"]
+    assert row["forward_time_s"] + row["solver_time_s"] == pytest.approx(row["wall_time_s"])
     assert len(json.loads(row["natural"])) == row["n_nodes"] - 2
     assert "numpy" in json.loads(row["versions"])
 

@@ -79,11 +79,12 @@ def test_gauss_newton_from_a_straight_rod():
 def test_infeasible_target_is_flagged_and_refined():
     problem = infeasible_problem()
     closed_form = natural_from_target(problem.target, problem.dl_over_lgb).natural
-    result = run_solver("statics", problem)
+    result = run_solver("statics", problem, budget_evals=2000)
     assert "no rod holds the target" in result.message
-    assert result.score.stable
+    assert result.score.stable and result.status == "budget" and result.n_evals == 2000
     assert result.score.error < 0.8 * problem.score(closed_form).error
-    assert run_solver("gauss-newton", problem).score.error <= result.score.error + 1e-12
+    refined = run_solver("gauss-newton", problem, budget_evals=2000).score
+    assert refined.error <= result.score.error + 1e-12
 
 
 def test_gauss_newton_is_best_on_noisy_targets():
@@ -103,7 +104,7 @@ def test_gauss_newton_is_best_on_noisy_targets():
 @pytest.mark.parametrize("seed", [0, 1])
 def test_bottom_up_is_far_below_the_papers_error(seed):
     problem = CLEAN[1]
-    result = run_solver("bottom-up", problem, seed=seed)
+    result = run_solver("bottom-up", problem, params={"sweeps": 1}, seed=seed)
     assert result.status == "done"
     assert result.score.error < 1e-11
     assert result.score.natural_error < 1e-9
@@ -112,9 +113,9 @@ def test_bottom_up_is_far_below_the_papers_error(seed):
 
 def test_bottom_up_ranking_the_guess_can_lose_the_minimum():
     """The other reading of Algorithm 1 (see BottomUp's notes) ends near the paper's error."""
-    variant = run_solver("bottom-up", CLEAN[2], params={"rank_guess": True}, seed=1)
+    variant = run_solver("bottom-up", CLEAN[2], params={"rank_guess": True, "sweeps": 1}, seed=1)
     assert 1e-5 < variant.score.error < 1e-3
-    assert run_solver("bottom-up", CLEAN[2], seed=1).score.error < 1e-10
+    assert run_solver("bottom-up", CLEAN[2], params={"sweeps": 1}, seed=1).score.error < 1e-10
 
 
 def test_bottom_up_simulates_only_sub_rods():
@@ -123,7 +124,7 @@ def test_bottom_up_simulates_only_sub_rods():
     objective = Objective(problem)
     from rodbench.solvers.bottom_up import BottomUp
 
-    BottomUp().solve(problem, objective, np.random.default_rng(0))
+    BottomUp(sweeps=1).solve(problem, objective, np.random.default_rng(0))
     n_full = objective.trace[-1].n_evals - objective.trace[0].n_evals
     assert objective.n_node_evals < objective.n_evals * problem.n_nodes
     assert 0 < n_full <= objective.n_evals // (problem.n_nodes - 2) + 31 * 30
@@ -180,3 +181,19 @@ def test_ga_and_optuna_restore_global_state():
     run_solver("optuna-tpe", TINY, params={"n_trials": 5})
     assert random.random() == expected
     assert optuna.logging.get_verbosity() == verbosity
+
+
+def test_a_work_budget_lets_bottom_up_finish_a_long_rod():
+    """Sub-rod solves cost n/N of a full solve: 15 000 full-rod solves of work finish the
+    301-node rod, where 15 000 evaluations end before the first full-rod solve."""
+    from rodbench.benchmark.suites import get_problem
+
+    problem = get_problem("hard/long-301")
+    params = {"n_seed": 10, "e_tol": 1e-6}
+    by_work = run_solver("bottom-up", problem, params=params, budget_work=15_000)
+    assert by_work.status == "done" and by_work.score.error < 1e-6
+    assert by_work.n_evals > 15_000 >= by_work.work
+    by_evals = run_solver("bottom-up", problem, params=params, budget_evals=15_000)
+    assert by_evals.status == "budget" and "straight rod" in by_evals.message
+    assert by_evals.n_evals == 15_000 and by_evals.work < 15_000
+    assert by_evals.score.error > 1e3 * by_work.score.error

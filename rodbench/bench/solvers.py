@@ -19,6 +19,8 @@ from rodbench.benchmark.suites import get_problem
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")
+PAPER_PARAMS = {"bottom-up": {"sweeps": 1}}
+"""Bottom-up as the paper runs it: one sweep from the free end."""
 FAST_REPEATS = 11
 """Repeats of the solvers that take milliseconds; bottom-up (seconds) gets ``repeats``."""
 
@@ -46,9 +48,10 @@ def run_solvers(repeats: int, *, quick: bool = False, out: str = "reports/bench"
         for name in PROBLEMS:
             problem = get_problem(name)
             for solver in SOLVERS:
-                run_solver(solver, problem)  # warm-up: compile
+                params = PAPER_PARAMS.get(solver)
+                run_solver(solver, problem, params=params)  # warm-up: compile
                 n = 1 if quick else (repeats if solver == "bottom-up" else FAST_REPEATS)
-                results = [run_solver(solver, problem, seed=i) for i in range(n)]
+                results = [run_solver(solver, problem, params=params, seed=i) for i in range(n)]
                 wall = statistics.median(r.wall_time_s for r in results)
                 best = results[0]
                 record = {

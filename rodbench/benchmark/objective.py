@@ -1,7 +1,9 @@
 """The counted objective: the only way a solver runs the forward model.
 
-It counts forward solves (a batch of P shapes counts P, a sub-rod solve counts one), enforces
-the evaluation and wall-time budget, and records an anytime trace of the best error so far.
+It counts forward solves (a batch of P shapes counts P, a sub-rod solve counts one) and their
+work (a solve of an n-node rod costs n / N of a full solve), enforces the evaluation, work and
+wall-time budgets, times the forward solves apart from the solver's own work, and records an
+anytime trace of the best error so far.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from rodbench.model.der import STABLE_TOL as DER_STABLE_TOL
 from rodbench.model.der import simulate_der
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inextensible import solve_static, solve_static_batch
-from rodbench.model.metrics import error_eq7
+from rodbench.model.metrics import error_eq7, node_residuals, rod_length
 
 PENALTY = 1.0
 """Added to the error of a candidate whose forward solve is not a converged, stable
@@ -27,17 +29,27 @@ equilibrium, so that a solver never prefers a shape no rod can hold. Eq. (7) err
 sensible candidates are well below 1."""
 
 
+SOLVED = 1e-12
+"""Eq. (7) error at which a run counts as solved: a solver may stop there with budget left;
+elsewhere it spends its budget (restarting) or stops at a stationary point and says so."""
+DEFAULT_BUDGET_WORK = 20_000.0
+"""Work budget (full-rod solves) of a solver run given no budget at all (no evaluations, work
+or time): solvers size their runs from the budget, so a run always has one."""
+
+
 class BudgetExhausted(Exception):
-    """Raised by the objective once the evaluation or time budget is spent."""
+    """Raised by the objective once the evaluation, work or time budget is spent."""
 
 
 @dataclass(frozen=True)
 class TracePoint:
-    """Best error after ``n_evals`` forward solves and ``seconds`` of wall time."""
+    """Best error after ``n_evals`` forward solves, ``work`` full-rod equivalents and
+    ``seconds`` of wall time."""
 
     n_evals: int
     seconds: float
     best_error: float
+    work: float
 
 
 class Objective:
@@ -48,10 +60,14 @@ class Objective:
     problem : Problem
         The instance; its target is what candidates are compared with.
     budget_evals : int, optional
-        Largest number of forward solves; the call that would exceed it raises
-        :class:`BudgetExhausted` without running.
+        Largest number of forward solves. A call that would exceed it raises
+        :class:`BudgetExhausted`; a batch first runs the candidates that still fit.
     time_limit : float, optional
-        Wall-time budget in seconds, checked before each call.
+        Wall-time budget in seconds, checked before each call. With none of the three budgets
+        given, ``budget_work`` is :data:`DEFAULT_BUDGET_WORK`.
+    budget_work : float, optional
+        Largest work in full-rod equivalents: a solve of an n-node rod (a sub-rod of
+        :meth:`subrod`) costs ``n / N``, a full-rod solve 1. Enforced like ``budget_evals``.
     model : {"static", "der"}, default "static"
         Forward model of every evaluation: rodbench's inextensible static solver
         (:func:`~rodbench.model.inextensible.solve_static`), or the paper's dynamic DER model
@@ -73,7 +89,8 @@ class Objective:
     The value of a candidate is its eq. (7) error against the target, plus :data:`PENALTY`
     when its forward solve is not converged and stable. The best candidate so far (lowest
     value over full-rod evaluations) is kept in ``best_natural``; the trace records
-    ``(n_evals, seconds, best_error)`` on every improvement and at log-spaced counts.
+    ``(n_evals, seconds, best_error, work)`` on every improvement and at log-spaced counts.
+    ``forward_seconds`` is the wall time spent inside forward solves.
     """
 
     def __init__(
@@ -82,16 +99,22 @@ class Objective:
         budget_evals: int | None = None,
         time_limit: float | None = None,
         *,
+        budget_work: float | None = None,
         model: str = "static",
         der_options: Mapping[str, Any] | None = None,
     ) -> None:
         self.problem = problem
         self.model = model
         self._solve, self._solve_batch = _forward_model(model, dict(der_options or {}))
+        if budget_evals is None and budget_work is None and time_limit is None:
+            budget_work = DEFAULT_BUDGET_WORK
         self.budget_evals = budget_evals
         self.time_limit = time_limit
+        self.budget_work = budget_work
         self.n_evals = 0
         self.n_node_evals = 0
+        self.forward_seconds = 0.0
+        self._norm = problem.n_nodes * rod_length(problem.target)
         self.best_error = math.inf
         self.best_natural: np.ndarray | None = None
         self.trace: list[TracePoint] = []
@@ -103,13 +126,47 @@ class Objective:
     def elapsed(self) -> float:
         return time.perf_counter() - self._start
 
-    def _charge(self, count: int, nodes: int) -> None:
-        if self.budget_evals is not None and self.n_evals + count > self.budget_evals:
-            raise BudgetExhausted(f"evaluation budget of {self.budget_evals} spent")
+    @property
+    def work(self) -> float:
+        """Work so far in full-rod equivalents: node solves over ``N``."""
+        return self.n_node_evals / self.problem.n_nodes
+
+    def evals_left(self, nodes: int | None = None) -> int | None:
+        """Solves of ``nodes`` nodes (default ``N``) that the evaluation and work budgets still
+        allow; ``None`` when neither is set."""
+        nodes = self.problem.n_nodes if nodes is None else nodes
+        left = []
+        if self.budget_evals is not None:
+            left.append(self.budget_evals - self.n_evals)
+        if self.budget_work is not None:
+            spare = self.budget_work * self.problem.n_nodes - self.n_node_evals
+            left.append(math.floor(spare / nodes + 1e-9))
+        return max(min(left), 0) if left else None
+
+    @property
+    def solved(self) -> bool:
+        """The best full-rod candidate so far has an eq. (7) error of at most :data:`SOLVED`."""
+        return self.best_error <= SOLVED
+
+    def _charge(self, count: int, nodes: int) -> int:
+        """Charge up to ``count`` solves of ``nodes`` nodes; returns how many fit (at least 1).
+
+        Raises :class:`BudgetExhausted` when none fits or the time is spent.
+        """
         if self.time_limit is not None and self.elapsed > self.time_limit:
             raise BudgetExhausted(f"time limit of {self.time_limit:g} s spent")
-        self.n_evals += count
-        self.n_node_evals += count * nodes
+        left = self.evals_left(nodes)
+        fits = count if left is None else min(count, left)
+        if fits < 1:
+            raise BudgetExhausted(self._spent_message())
+        self.n_evals += fits
+        self.n_node_evals += fits * nodes
+        return fits
+
+    def _spent_message(self) -> str:
+        if self.budget_evals is not None and self.n_evals >= self.budget_evals:
+            return f"evaluation budget of {self.budget_evals} spent"
+        return f"work budget of {self.budget_work:g} full-rod solves spent"
 
     def _record(self, values: np.ndarray, naturals: np.ndarray) -> None:
         i = int(np.argmin(values))
@@ -118,21 +175,31 @@ class Objective:
             self.best_error = float(values[i])
             self.best_natural = np.array(naturals[i], dtype=float)
         if improved or self.n_evals >= self._next_log:
-            self.trace.append(TracePoint(self.n_evals, self.elapsed, self.best_error))
+            self.trace.append(TracePoint(self.n_evals, self.elapsed, self.best_error, self.work))
             while self._next_log <= self.n_evals:
                 self._next_log = max(self._next_log + 1, int(self._next_log * 1.25))
 
     def _value(self, eq: Equilibrium) -> float:
-        problem = self.problem
-        error = error_eq7(eq.xy + problem.target[0], problem.target)
+        """Eq. (7) against the target (``_norm`` is ``N L``), plus the penalty."""
+        target = self.problem.target
+        d = eq.xy + target[0] - target
+        error = float(np.hypot(d[:, 0], d[:, 1]).sum() / self._norm)
         return error if eq.ok else error + PENALTY
+
+    def _forward(self, solve: Callable[..., Any], *args: Any) -> Any:
+        """Run one forward (or batch) solve, adding its wall time to ``forward_seconds``."""
+        start = time.perf_counter()
+        try:
+            return solve(*args)
+        finally:
+            self.forward_seconds += time.perf_counter() - start
 
     # -- evaluations --------------------------------------------------------------------
     def equilibrium(self, natural_turning: np.ndarray) -> Equilibrium:
         """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""
         natural = np.asarray(natural_turning, dtype=float)
         self._charge(1, self.problem.n_nodes)
-        eq = self._solve(natural, self.problem.dl_over_lgb, self.problem.theta0)
+        eq = self._forward(self._solve, natural, self.problem.dl_over_lgb, self.problem.theta0)
         self._record(np.array([self._value(eq)]), natural[None, :])
         return eq
 
@@ -141,19 +208,26 @@ class Objective:
         return self._value(self.equilibrium(natural_turning))
 
     def batch(self, natural_turning: np.ndarray) -> np.ndarray:
-        """Values of P candidates, shape (P,), solved in one parallel batch (counts P)."""
+        """Values of P candidates, shape (P,), solved in one parallel batch (counts P).
+
+        When fewer than P solves are left in the budget, the candidates that fit are solved
+        and recorded, then :class:`BudgetExhausted` is raised.
+        """
         naturals = np.atleast_2d(np.asarray(natural_turning, dtype=float))
-        self._charge(naturals.shape[0], self.problem.n_nodes)
-        eqs = self._solve_batch(naturals, self.problem.dl_over_lgb, self.problem.theta0)
+        fits = self._charge(naturals.shape[0], self.problem.n_nodes)
+        solved = naturals[:fits]
+        eqs = self._forward(
+            self._solve_batch, solved, self.problem.dl_over_lgb, self.problem.theta0
+        )
         values = np.array([self._value(eq) for eq in eqs])
-        self._record(values, naturals)
+        self._record(values, solved)
+        if fits < naturals.shape[0]:
+            raise BudgetExhausted(self._spent_message())
         return values
 
     def residuals(self, natural_turning: np.ndarray) -> np.ndarray:
         """Node residuals ``(X_i - Xhat_i) / L`` flattened, shape (2N,) (counts one)."""
-        eq = self.equilibrium(natural_turning)
-        target = self.problem.target
-        return ((eq.xy + target[0] - target) / (target.shape[0] - 1)).ravel()
+        return node_residuals(self.equilibrium(natural_turning).xy, self.problem.target)
 
     def subrod(self, natural_tail: np.ndarray, first_edge: int) -> float:
         """Eq. (7) error of a sub-rod from edge ``first_edge`` to the free end (counts one).
@@ -162,7 +236,8 @@ class Objective:
         (paper Fig. 4C) and only it is simulated: ``natural_tail`` holds its N - 2 -
         ``first_edge`` natural turning angles. Its deformed shape is compared with the
         target's nodes from ``first_edge`` on. A sub-rod that is not converged and stable
-        gets the penalty. Sub-rod calls do not update ``best_natural``.
+        gets the penalty. Sub-rod calls do not update ``best_natural``. Its work is
+        ``(N - first_edge) / N`` of a full solve.
         """
         target = self.problem.target
         tail = target[first_edge:]
@@ -171,7 +246,7 @@ class Objective:
             raise ValueError(f"sub-rod from edge {first_edge} needs {tail.shape[0] - 2} angles")
         self._charge(1, tail.shape[0])
         d = tail[1] - tail[0]
-        eq = self._solve(natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
+        eq = self._forward(self._solve, natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
         error = error_eq7(eq.xy + tail[0], tail)
         return error if eq.ok else error + PENALTY
 

@@ -1,7 +1,8 @@
 """The solver plug-in contract, its registry, and running one solver on one problem.
 
 A solver is a small class with a ``name``, a ``family`` of method, the optional packages it
-``requires``, and ``parameters`` (hyperparameters with defaults). Its :meth:`Solver.solve`
+``requires``, ``parameters`` (hyperparameters with defaults) and the ``search_space`` of those
+a tuner may change (:mod:`rodbench.benchmark.search_space`). Its :meth:`Solver.solve`
 receives the problem, the counted :class:`~rodbench.benchmark.objective.Objective` and a seeded
 ``numpy.random.Generator``, and returns natural turning angles. Solvers register with the
 :func:`register` decorator (a duplicate name is an error) or, from other installed packages,
@@ -21,6 +22,7 @@ import numpy as np
 from rodbench.benchmark.objective import BudgetExhausted, Objective, TracePoint
 from rodbench.benchmark.problem import Problem, Score
 from rodbench.benchmark.registry import Registry
+from rodbench.benchmark.search_space import Choice, Range
 
 ENTRY_POINT_GROUP = "rodbench.solvers"
 
@@ -38,7 +40,13 @@ class Solver:
     requires : tuple of str
         Importable modules the solver needs; missing ones make it unavailable.
     parameters : dict
-        Hyperparameters and their defaults; a run overrides them by name.
+        Hyperparameters and their defaults; a run overrides them by name. A parameter that
+        bounds a run's length (iterations, generations, trials) defaults to ``None``: "from
+        the budget", the solver runs (restarting where it converges or stalls) until the
+        objective's budget is spent.
+    search_space : dict
+        Parameter name -> :class:`~rodbench.benchmark.search_space.Range` or
+        :class:`~rodbench.benchmark.search_space.Choice`: what ``rodbench tune`` may change.
 
     Attributes
     ----------
@@ -51,6 +59,7 @@ class Solver:
     family: ClassVar[str] = ""
     requires: ClassVar[tuple[str, ...]] = ()
     parameters: ClassVar[dict[str, Any]] = {}
+    search_space: ClassVar[dict[str, Range | Choice]] = {}
 
     def __init__(self, **params: Any) -> None:
         unknown = sorted(set(params) - set(self.parameters))
@@ -90,6 +99,13 @@ class SolveResult:
     wall_time_s: float
     trace: list[TracePoint] = field(default_factory=list)
     message: str = ""
+    work: float = 0.0
+    forward_time_s: float = 0.0
+
+    @property
+    def solver_time_s(self) -> float:
+        """Wall time spent outside forward solves: the solver's (or sampler's) own work."""
+        return max(self.wall_time_s - self.forward_time_s, 0.0)
 
 
 def run_solver(
@@ -100,16 +116,21 @@ def run_solver(
     seed: int = 0,
     budget_evals: int | None = None,
     time_limit: float | None = None,
+    budget_work: float | None = None,
 ) -> SolveResult:
     """Run one registered solver on one problem and score its answer.
 
     ``status`` is ``"done"`` when the solver returned, ``"budget"`` when it ran out of budget
-    (the best full-rod candidate it evaluated is then the answer). Exceptions other than
-    :class:`~rodbench.benchmark.objective.BudgetExhausted` propagate to the caller.
+    (the best full-rod candidate it evaluated is then the answer). With no budget at all the
+    objective allows :data:`~rodbench.benchmark.objective.DEFAULT_BUDGET_WORK` full-rod solves.
+    Exceptions other than :class:`~rodbench.benchmark.objective.BudgetExhausted` propagate
+    to the caller.
     """
     cls = registry[name]
     solver = cls(**dict(params or {}))
-    objective = Objective(problem, budget_evals=budget_evals, time_limit=time_limit)
+    objective = Objective(
+        problem, budget_evals=budget_evals, time_limit=time_limit, budget_work=budget_work
+    )
     rng = np.random.default_rng(seed)
     start = time.perf_counter()
     status, message = "done", ""
@@ -139,4 +160,6 @@ def run_solver(
         wall_time_s=wall,
         trace=list(objective.trace),
         message=message,
+        work=objective.work,
+        forward_time_s=objective.forward_seconds,
     )

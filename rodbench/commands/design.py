@@ -47,6 +47,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--solver", metavar="NAME", default=DEFAULT_SOLVER,
                    help=f"solver (default {DEFAULT_SOLVER}; see: rodbench list solvers)")
     p.add_argument("--budget-evals", type=int, metavar="N", help="largest number of forward solves")
+    p.add_argument("--budget-work", type=float, metavar="W",
+                   help="largest work in full-rod solves (an n-node sub-rod solve counts n/N)")
     p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget, seconds")
     p.add_argument("--seed", type=int, default=0, help="seed of randomised solvers (default 0)")
     p.add_argument("--plot", metavar="FILE.png",
@@ -60,6 +62,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _check_arguments(args: argparse.Namespace) -> None:
     if args.budget_evals is not None and args.budget_evals < 1:
         raise InputError(f"--budget-evals must be at least 1, got {args.budget_evals}")
+    if args.budget_work is not None and not (math.isfinite(args.budget_work)
+                                             and args.budget_work >= 1):
+        raise InputError(f"--budget-work must be at least 1 and finite, got {args.budget_work:g}")
     if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
         raise InputError(f"--time-limit must be positive and finite, got {args.time_limit:g}")
     try:
@@ -132,6 +137,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         budget_evals=args.budget_evals,
         time_limit=args.time_limit,
+        budget_work=args.budget_work,
     )
     natural_xy = shape.to_frame(turning_to_xy(result.natural, shape.theta0))
     write_shape_csv(args.output, natural_xy)

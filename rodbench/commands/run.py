@@ -22,7 +22,9 @@ DEFAULT_SUITE = "smoke"
 DEFAULT_SOLVERS = ("statics", "gauss-newton", "least-squares", "bottom-up", "pso")
 """The fast solvers of the main job."""
 DEFAULT_SEEDS = 3
-DEFAULT_BUDGET_EVALS = 100_000
+DEFAULT_BUDGET_WORK = 100_000.0
+"""Work budget of a task when neither ``--budget-evals`` nor ``--budget-work`` is given: work
+charges each solve what it costs, so a method built on sub-rod solves is not penalised."""
 DEFAULT_TIME_LIMIT_S = 60.0
 DEFAULT_OUT = Path("results")
 """Run folders go to ``results/SUITE`` unless ``--out`` says otherwise."""
@@ -48,7 +50,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", type=int, metavar="K",
                    help=f"seeded repeats per problem and solver (default {DEFAULT_SEEDS})")
     p.add_argument("--budget-evals", type=int, metavar="N",
-                   help=f"forward solves per task (default {DEFAULT_BUDGET_EVALS})")
+                   help="forward solves per task, each counting one (default: none)")
+    p.add_argument("--budget-work", type=float, metavar="W",
+                   help="work per task in full-rod solves: a solve of an n-node (sub-)rod "
+                   f"counts n/N (default {DEFAULT_BUDGET_WORK:g} when no budget is given)")
     p.add_argument("--time-limit", type=float, metavar="S",
                    help=f"seconds per task (default {DEFAULT_TIME_LIMIT_S:g}); a task still "
                    "running a few seconds past it is killed and recorded as timeout")
@@ -151,12 +156,16 @@ def run(args: argparse.Namespace) -> int:
     settings = parse_settings(args.settings or [], solvers)
     suite = args.suite or DEFAULT_SUITE
     out = Path(args.out) if args.out else DEFAULT_OUT / suite
+    budget_work = args.budget_work
+    if budget_work is None and args.budget_evals is None:
+        budget_work = DEFAULT_BUDGET_WORK
     tasks = make_tasks(
         load_suite(suite),
         solvers,
         params=settings,
         seeds=DEFAULT_SEEDS if args.seeds is None else args.seeds,
-        budget_evals=DEFAULT_BUDGET_EVALS if args.budget_evals is None else args.budget_evals,
+        budget_evals=args.budget_evals,
+        budget_work=budget_work,
         time_limit=DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit,
         suite=suite,
     )

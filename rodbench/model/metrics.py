@@ -32,6 +32,19 @@ def error_eq7(deformed: np.ndarray, target: np.ndarray) -> float:
     return float(np.hypot(*(deformed - target).T).sum() / (n * rod_length(target)))
 
 
+def node_residuals(deformed: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Node residuals ``(X_i - Xhat_i) / L`` flattened, shape (2N,): the distances of eq. (7).
+
+    Parameters
+    ----------
+    deformed : ndarray, shape (N, 2)
+        Deformed nodes with node 0 at the origin (units of ``dl``, as a forward solve gives).
+    target : ndarray, shape (N, 2)
+        Target nodes in units of ``dl``; node 0 is the clamp, ``L = N - 1``.
+    """
+    return ((deformed + target[0] - target) / (target.shape[0] - 1)).ravel()
+
+
 def max_deviation(deformed: np.ndarray, target: np.ndarray) -> float:
     """Largest node distance between the two shapes over the target's length ``L``."""
     deformed, target = _pair(deformed, target)

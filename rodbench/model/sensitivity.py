@@ -62,6 +62,19 @@ def node_jacobian(
     return out
 
 
+def residual_jacobian(
+    eq: Equilibrium, natural_turning: np.ndarray, dl_over_lgb: float
+) -> np.ndarray:
+    """Jacobian of the node residuals ``(X_i - Xhat_i) / L``, shape (2N, N-2).
+
+    The derivative of :func:`rodbench.model.metrics.node_residuals` with respect to the
+    natural turning angles: :func:`node_jacobian` flattened and divided by ``L = N - 1``.
+    """
+    jac = node_jacobian(eq, natural_turning, dl_over_lgb)
+    n = jac.shape[0]
+    return jac.reshape(2 * n, n - 2) / (n - 1)
+
+
 def node_jacobian_t(
     eq: Equilibrium, natural_turning: np.ndarray, dl_over_lgb: float, weights: np.ndarray
 ) -> np.ndarray:

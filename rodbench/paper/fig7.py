@@ -64,9 +64,13 @@ class Design:
         return float(np.hypot(*(natural - p.target).T).max() / (p.n_nodes - 1))
 
 
+PAPER_PARAMS = {"bottom-up": {"sweeps": 1}}
+"""The paper's method is one sweep from the free end."""
+
+
 def design(problem: Problem, solvers=SOLVERS, params=None) -> Design:
-    """Run each solver (seed 0, ``params[solver]`` overrides) on ``problem``."""
-    params = params or {}
+    """Run each solver (seed 0, ``params[solver]`` overrides, default :data:`PAPER_PARAMS`)."""
+    params = PAPER_PARAMS if params is None else params
     results = {s: run_solver(s, problem, params=params.get(s)) for s in solvers}
     deformed = {
         s: solve_static(r.natural, problem.dl_over_lgb, problem.theta0).xy + problem.target[0]

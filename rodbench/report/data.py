@@ -76,12 +76,20 @@ def load_results(directory: str | os.PathLike) -> pd.DataFrame:
     )
 
 
+TRACE_EVALS, TRACE_SECONDS, TRACE_ERROR, TRACE_WORK = range(4)
+"""Columns of a trace array: evaluations, seconds, best error, work (full-rod solves)."""
+
+
 def traces(frame: pd.DataFrame) -> list[np.ndarray]:
-    """Anytime trace of each row as an array of shape (k, 3): n_evals, seconds, best error."""
+    """Anytime trace of each row as an array of shape (k, 4): n_evals, seconds, best error,
+    work. Rows written before work was recorded (three numbers a point) get NaN work."""
     out = []
     for text in frame["trace"]:
         points = json.loads(text) if isinstance(text, str) else None
-        out.append(np.asarray(points or np.empty((0, 3)), dtype=float).reshape(-1, 3))
+        trace = np.full((len(points or ()), 4), np.nan)
+        for i, point in enumerate(points or ()):
+            trace[i, : len(point)] = point
+        out.append(trace)
     return out
 
 

@@ -58,7 +58,9 @@ SCHEMA: tuple[Column, ...] = (
     Column("solver_params", "json", "the solver's hyperparameters, defaults included"),
     Column("repeat", "int", "repeat index, 0 to --seeds minus 1"),
     Column("seed", "int", "task seed: sha256 of (problem, solver, params, repeat)"),
-    Column("budget_evals", "int", "evaluation budget (null: none)"),
+    Column("budget_evals", "int", "evaluation budget: forward solves (null: none)"),
+    Column("budget_work", "float", "work budget: full-rod solves, an n-node solve counting n/N "
+           "(null: none)"),
     Column("time_limit_s", "float", "time limit of the task, seconds"),
     Column("n_nodes", "int", "number of rod nodes N"),
     Column("dl_over_lgb", "float", "edge length over the gravito-bending length"),
@@ -73,9 +75,14 @@ SCHEMA: tuple[Column, ...] = (
     Column("design_stable", "bool", "the design's forward solve is a stable equilibrium"),
     Column("n_evals", "int", "forward solves the solver used"),
     Column("n_node_evals", "int", "forward solves weighted by their number of nodes"),
+    Column("work", "float", "work the solver used: n_node_evals / N, in full-rod solves"),
     Column("wall_time_s", "float", "wall time of the solve (until the kill for a timeout)"),
-    Column("trace", "json", "anytime trace [[n_evals, seconds, best_error], ...], ending at the "
-           "returned design; best_error is eq. (7) plus 1 for an unstable or unconverged shape"),
+    Column("forward_time_s", "float", "wall time inside forward solves"),
+    Column("solver_time_s", "float", "wall time outside forward solves: the solver's (or "
+           "sampler's) own work"),
+    Column("trace", "json", "anytime trace [[n_evals, seconds, best_error, work], ...], ending "
+           "at the returned design; best_error is eq. (7) plus 1 for an unstable or unconverged "
+           "shape"),
     Column("natural", "json", "the design: natural turning angles, radians"),
     Column("started_at", "str", "UTC time the task started, ISO 8601"),
     Column("rodbench_version", "str", "rodbench version of the worker"),

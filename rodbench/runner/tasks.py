@@ -40,11 +40,13 @@ class Task:
     repeat : int
         Repeat index; the task seed is derived from it.
     budget_evals : int or None
-        Evaluation budget.
+        Evaluation budget: forward solves, each counting one.
     time_limit : float
         Time limit in seconds, enforced by the objective and, past a grace period, by a kill.
     suite : str
         Suite the task was run under (recorded, not part of the key).
+    budget_work : float or None
+        Work budget in full-rod solves: a solve of an n-node rod counts n / N.
     """
 
     problem: Problem
@@ -54,6 +56,7 @@ class Task:
     budget_evals: int | None
     time_limit: float
     suite: str = "custom"
+    budget_work: float | None = None
 
     @property
     def coordinates(self) -> dict[str, Any]:
@@ -74,6 +77,8 @@ class Task:
     def key(self) -> str:
         """Hash of the coordinates and the budgets: the task's identity in a run folder."""
         budgets = {"budget_evals": self.budget_evals, "time_limit_s": self.time_limit}
+        if self.budget_work is not None:
+            budgets["budget_work"] = self.budget_work
         return _digest({**self.coordinates, **budgets})[:20]
 
     def fields(self) -> dict[str, Any]:
@@ -91,6 +96,7 @@ class Task:
             "repeat": self.repeat,
             "seed": self.seed,
             "budget_evals": self.budget_evals,
+            "budget_work": self.budget_work,
             "time_limit_s": self.time_limit,
             "n_nodes": p.n_nodes,
             "dl_over_lgb": p.dl_over_lgb,
@@ -106,6 +112,7 @@ class Task:
             "params": dict(self.params),
             "seed": self.seed,
             "budget_evals": self.budget_evals,
+            "budget_work": self.budget_work,
             "time_limit": self.time_limit,
         }
 
@@ -148,6 +155,7 @@ def make_tasks(
     budget_evals: int | None = None,
     time_limit: float | None = None,
     suite: str = "custom",
+    budget_work: float | None = None,
 ) -> list[Task]:
     """Every (problem, solver, repeat) task, problem by problem.
 
@@ -166,11 +174,15 @@ def make_tasks(
         Time limit of each task in seconds (default :data:`DEFAULT_TIME_LIMIT_S`).
     suite : str
         Suite name recorded with the rows.
+    budget_work : float, optional
+        Work budget of each task, in full-rod solves.
     """
     if seeds < 1:
         raise InputError(f"--seeds must be at least 1, got {seeds}")
     if budget_evals is not None and budget_evals < 1:
         raise InputError(f"--budget-evals must be at least 1, got {budget_evals}")
+    if budget_work is not None and not 1 <= budget_work < float("inf"):
+        raise InputError(f"--budget-work must be at least 1 and finite, got {budget_work}")
     limit = DEFAULT_TIME_LIMIT_S if time_limit is None else float(time_limit)
     if not 0 < limit < float("inf"):
         raise InputError(f"--time-limit must be positive and finite, got {time_limit}")
@@ -180,7 +192,7 @@ def make_tasks(
         raise InputError(f"parameters are set for {', '.join(stray)}, which is not run")
     resolved = {name: resolve_params(name, params.get(name)) for name in solvers}
     return [
-        Task(problem, name, resolved[name], repeat, budget_evals, limit, suite)
+        Task(problem, name, resolved[name], repeat, budget_evals, limit, suite, budget_work)
         for problem in problems
         for name in dict.fromkeys(solvers)
         for repeat in range(seeds)

@@ -131,16 +131,17 @@ def _solve(payload: Mapping[str, Any]) -> dict[str, Any]:
             seed=payload["seed"],
             budget_evals=payload["budget_evals"],
             time_limit=payload["time_limit"],
+            budget_work=payload.get("budget_work"),
         )
     except Exception as exc:
         traceback.print_exc()
         message = " ".join(f"{type(exc).__name__}: {exc}".split())
         return {"status": "error", "message": message, "wall_time_s": time.perf_counter() - start}
     score = res.score
-    trace = [[p.n_evals, p.seconds, p.best_error] for p in res.trace]
+    trace = [[p.n_evals, p.seconds, p.best_error, p.work] for p in res.trace]
     final = score.error + (0.0 if score.converged and score.stable else PENALTY)
     if not trace or trace[-1][2] > final:
-        trace.append([res.n_evals, res.wall_time_s, final])
+        trace.append([res.n_evals, res.wall_time_s, final, res.work])
     return {
         "status": res.status,
         "message": res.message,
@@ -152,7 +153,10 @@ def _solve(payload: Mapping[str, Any]) -> dict[str, Any]:
         "design_stable": score.stable,
         "n_evals": res.n_evals,
         "n_node_evals": res.n_node_evals,
+        "work": res.work,
         "wall_time_s": res.wall_time_s,
+        "forward_time_s": res.forward_time_s,
+        "solver_time_s": res.solver_time_s,
         "trace": dumps(trace),
         "natural": dumps(res.natural),
     }

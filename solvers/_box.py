@@ -1,0 +1,23 @@
+"""The box of natural turning angles searched by the box solvers, declared once.
+
+``bottom-up``, ``sa``, ``ga``, ``pso``, ``cma-es`` and the Optuna samplers search every natural
+turning angle in ``[dth_min, dth_max]``; they take :data:`BOX` into their parameters and read
+it through :func:`box_bounds`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+BOX: dict[str, float] = {"dth_min": -math.pi / 2, "dth_max": math.pi / 2}
+"""Bounds of every natural turning angle, radians: ``dth_min`` and ``dth_max``."""
+
+
+def box_bounds(params: Mapping[str, Any]) -> tuple[float, float]:
+    """``(dth_min, dth_max)`` of a solver's parameters, checked to lie in ``(-pi, pi)``."""
+    low, high = float(params["dth_min"]), float(params["dth_max"])
+    if not -math.pi < low < high < math.pi:
+        raise ValueError(f"need -pi < dth_min < dth_max < pi, got [{low:g}, {high:g}]")
+    return low, high
