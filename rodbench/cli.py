@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 from rodbench.errors import InputError, SolveError
 
-COMMANDS = ("run", "report", "design", "forward", "list", "show", "paper", "bench")
+COMMANDS = ("run", "report", "design", "forward", "list", "show", "paper", "bench", "tune")
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
 
 

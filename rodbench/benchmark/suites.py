@@ -67,6 +67,17 @@ _REFERENCE = (
     ("infeasible", "upright-3", 0),
 )
 
+_TRAIN = (
+    *(("random-smooth", f"{i:02d}", 1) for i in range(4)),
+    ("noisy", "smooth-1e-3", 1),
+    ("hard", "soft-1", 1),
+)
+"""Training instances for ``rodbench tune``: the generators of the test suites with seed 1,
+where every test suite uses seed 0, so no instance is shared."""
+
+TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "full")
+"""The suites results are reported on; ``train`` shares no instance with them."""
+
 SUITES: dict[str, Suite] = {
     suite.name: suite
     for suite in (
@@ -80,6 +91,8 @@ SUITES: dict[str, Suite] = {
               "of hard, noisy and infeasible instances", _REFERENCE),
         Suite("full", 1, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
+        Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
+              "soft rods drawn with seed 1, disjoint from the test suites", _TRAIN),
     )
 }
 

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rodbench.benchmark.presets import split_label
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, registry, run_solver
 from rodbench.commands._common import (
@@ -23,6 +24,7 @@ from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy, write_shape_csv
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target
+from rodbench.runner.tasks import resolve_preset
 
 DEFAULT_SOLVER = "gauss-newton"
 """Levenberg-Marquardt with the exact Jacobian from the closed-form start: round-off accuracy
@@ -45,7 +47,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="where to write the natural shape")
     add_material_arguments(p)
     p.add_argument("--solver", metavar="NAME", default=DEFAULT_SOLVER,
-                   help=f"solver (default {DEFAULT_SOLVER}; see: rodbench list solvers)")
+                   help=f"solver (default {DEFAULT_SOLVER}; see: rodbench list solvers); "
+                   "SOLVER:PRESET uses a preset written by rodbench tune (e.g. ga:tuned)")
     p.add_argument("--budget-evals", type=int, metavar="N", help="largest number of forward solves")
     p.add_argument("--budget-work", type=float, metavar="W",
                    help="largest work in full-rod solves (an n-node sub-rod solve counts n/N)")
@@ -68,7 +71,7 @@ def _check_arguments(args: argparse.Namespace) -> None:
     if args.time_limit is not None and not (math.isfinite(args.time_limit) and args.time_limit > 0):
         raise InputError(f"--time-limit must be positive and finite, got {args.time_limit:g}")
     try:
-        cls = registry[args.solver]
+        cls = registry[split_label(args.solver)[0]]
     except KeyError as exc:
         raise InputError(exc.args[0]) from None
     if not cls.available():
@@ -106,9 +109,9 @@ def _plot(
         raise InputError(f"--plot {path}: cannot write the plot ({exc})") from None
 
 
-def _summary(result: SolveResult, stable_target: bool) -> dict:
+def _summary(result: SolveResult, label: str, stable_target: bool) -> dict:
     return {
-        "solver": result.solver,
+        "solver": label,
         "error": result.score.error,
         "max_deviation": result.score.max_deviation,
         "stable_target": stable_target,
@@ -129,11 +132,13 @@ def run(args: argparse.Namespace) -> int:
         dl_over_lgb=material.dl_over_lgb,
     )
     stable_target = natural_from_target(problem.target, problem.dl_over_lgb).stable
-    measured = args.resample is not None and "noise" in registry[args.solver].parameters
+    solver, preset = resolve_preset(args.solver)
+    measured = args.resample is not None and "noise" in registry[solver].parameters
+    params = {**(preset["params"] if preset else {}), **({"noise": "auto"} if measured else {})}
     result = run_solver(
-        args.solver,
+        solver,
         problem,
-        params={"noise": "auto"} if measured else None,
+        params=params,
         seed=args.seed,
         budget_evals=args.budget_evals,
         time_limit=args.time_limit,
@@ -144,13 +149,13 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         deformed = solve_static(result.natural, problem.dl_over_lgb, shape.theta0)
         _plot(args.plot, shape, result.natural, natural_xy, deformed)
-    summary = _summary(result, stable_target)
+    summary = _summary(result, args.solver, stable_target)
     if args.json:
         print(json.dumps(summary))
     else:
         print(
             f"wrote {args.output}: {shape.xy.shape[0]} nodes, dl/L_gb = "
-            f"{material.dl_over_lgb:.4g}, solver {result.solver}, error {result.score.error:.3g} "
+            f"{material.dl_over_lgb:.4g}, solver {args.solver}, error {result.score.error:.3g} "
             f"(eq. 7), max deviation {result.score.max_deviation:.3g} L, "
             f"{result.n_evals} forward solves, {result.wall_time_s:.3g} s"
         )

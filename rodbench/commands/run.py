@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from rodbench.benchmark.presets import split_label
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
@@ -46,7 +47,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--suite", metavar="NAME", help=f"problem suite (default {DEFAULT_SUITE})")
     p.add_argument("--solvers", metavar="A,B,...",
-                   help=f"solvers to run (default {','.join(DEFAULT_SOLVERS)})")
+                   help=f"solvers to run (default {','.join(DEFAULT_SOLVERS)}); SOLVER:NAME "
+                   "runs a solver with the preset NAME written by rodbench tune (e.g. ga:tuned)")
     p.add_argument("--seeds", type=int, metavar="K",
                    help=f"seeded repeats per problem and solver (default {DEFAULT_SEEDS})")
     p.add_argument("--budget-evals", type=int, metavar="N",
@@ -115,7 +117,7 @@ def parse_settings(items: Sequence[str], solvers: Sequence[str]) -> dict[str, di
             raise InputError(f"--set {item!r} is not of the form SOLVER.PARAM=VALUE")
         if solver not in solvers:
             raise InputError(f"--set {item}: solver {solver!r} is not among the solvers run")
-        parameters = registry[solver].parameters
+        parameters = registry[split_label(solver)[0]].parameters
         if param not in parameters:
             known = ", ".join(sorted(parameters)) or "none"
             raise InputError(f"--set {item}: {solver} has no parameter {param!r} (it has {known})")
@@ -129,7 +131,7 @@ def _solver_names(text: str | None) -> list[str]:
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
         raise InputError("--solvers names no solver")
-    unknown = [n for n in names if n not in registry]
+    unknown = [n for n in names if split_label(n)[0] not in registry]
     if unknown:
         raise InputError(
             f"no solver named {', '.join(unknown)}; known solvers: {', '.join(registry)}"

@@ -9,6 +9,8 @@ SVG under ``OUT/figures/`` and every table as CSV under ``OUT/tables/``:
   test against the best solver (:mod:`~rodbench.report.tables`);
 - speed against error, COCO-style ECDFs and anytime traces, overall and per family
   (:mod:`~rodbench.report.figures`);
+- the budgets, what each solver spent of them and where its time went, with the tuning
+  budget of tuned presets (:mod:`~rodbench.report.cost`);
 - the stability table and galleries in the manner of paper Figs. 7 and 8
   (:mod:`~rodbench.report.gallery`).
 """
@@ -22,6 +24,7 @@ from pathlib import Path
 import pandas as pd
 
 from rodbench.errors import InputError
+from rodbench.report.cost import cost_table, tuning_notes
 from rodbench.report.data import TARGETS, load_results
 from rodbench.report.document import (
     FIGURES_DIR,
@@ -95,6 +98,12 @@ def _tables(frame: pd.DataFrame) -> Section:
     return section
 
 
+def _cost(frame: pd.DataFrame) -> Section:
+    section = Section("Budgets and cost", [cost_table(frame, "cost-all", "Budget and cost")])
+    section.blocks += tuning_notes(frame)
+    return section
+
+
 def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path) -> list[Section]:
     kinds = (
         ("speed-error", "Speed against error", speed_vs_error,
@@ -153,6 +162,7 @@ def build_report(directory: str | os.PathLike, out: str | os.PathLike | None = N
     sections = [
         _overview(frame, directory),
         _tables(frame),
+        _cost(frame),
         *_figure_sections(frame, palette, figures),
         Section("Stability", [stability_table(frame)]),
         _galleries(frame, palette, directory, figures),

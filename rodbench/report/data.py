@@ -93,15 +93,18 @@ def traces(frame: pd.DataFrame) -> list[np.ndarray]:
     return out
 
 
-def run_lengths(trace: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Evaluations and seconds at which a trace first reached each target (inf: never)."""
+def run_lengths(
+    trace: np.ndarray, targets: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Evaluations, seconds and work at which a trace first reached each target (inf: never)."""
     evals = np.full(len(targets), np.inf)
     seconds = np.full(len(targets), np.inf)
+    work = np.full(len(targets), np.inf)
     for i, target in enumerate(targets):
-        hit = np.flatnonzero(trace[:, 2] <= target)
+        hit = np.flatnonzero(trace[:, TRACE_ERROR] <= target)
         if hit.size:
-            evals[i], seconds[i] = trace[hit[0], 0], trace[hit[0], 1]
-    return evals, seconds
+            evals[i], seconds[i], work[i] = trace[hit[0], [TRACE_EVALS, TRACE_SECONDS, TRACE_WORK]]
+    return evals, seconds, work
 
 
 def order(frame: pd.DataFrame) -> list[str]:

@@ -20,6 +20,9 @@ from rodbench.report.data import (
     ECDF_TARGETS,
     ERROR_FLOOR,
     TARGETS,
+    TRACE_EVALS,
+    TRACE_SECONDS,
+    TRACE_WORK,
     order,
     run_lengths,
     traces,
@@ -27,6 +30,8 @@ from rodbench.report.data import (
 
 TIME_FLOOR = 1e-6
 """Times below this (seconds) are drawn at it on log axes."""
+WORK_FLOOR = 1e-3
+"""Work below this (full-rod solves) is drawn at it on log axes."""
 
 
 def colors(labels: Sequence[str]) -> dict[str, tuple]:
@@ -92,7 +97,7 @@ def _ecdf_steps(lengths: np.ndarray, total: int, x_max: float) -> tuple[np.ndarr
 
 
 def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
-    """Fraction of (task, target) pairs reached against evaluations and against seconds.
+    """Fraction of (task, target) pairs reached against evaluations, work and seconds.
 
     Targets are :data:`~rodbench.report.data.ECDF_TARGETS`; a run length is where a task's
     anytime trace first reaches a target. "best of all" takes, per (problem, target), the
@@ -102,10 +107,12 @@ def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
     runs = [run_lengths(t, targets) for t in traces(frame)]
     evals = np.array([r[0] for r in runs]).reshape(-1, targets.size)
     secs = np.array([r[1] for r in runs]).reshape(-1, targets.size)
-    fig = Figure(figsize=(11, 4.2), layout="constrained")
-    axes = fig.subplots(1, 2, sharey=True)
+    work = np.array([r[2] for r in runs]).reshape(-1, targets.size)
+    fig = Figure(figsize=(15, 4.2), layout="constrained")
+    axes = fig.subplots(1, 3, sharey=True)
     for ax, lengths, floor, xlabel in ((axes[0], evals, 1.0, "evaluations"),
-                                       (axes[1], secs, TIME_FLOOR, "seconds")):
+                                       (axes[1], work, WORK_FLOOR, "work (full-rod solves)"),
+                                       (axes[2], secs, TIME_FLOOR, "seconds")):
         lengths = np.maximum(lengths, floor)
         finite = lengths[np.isfinite(lengths)]
         x_max = 2 * finite.max() if finite.size else 10 * floor
@@ -120,7 +127,7 @@ def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
         ax.set(xscale="log", xlabel=xlabel, ylim=(0, 1.02))
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("fraction of (task, target) pairs")
-    axes[1].legend(fontsize=8, loc="lower right")
+    axes[2].legend(fontsize=8, loc="lower right")
     fig.suptitle(f"{title}: targets 1e-1 to 1e-9")
     return fig
 
@@ -136,13 +143,15 @@ def _on_grid(trace: np.ndarray, column: int, grid: np.ndarray) -> np.ndarray:
 
 def anytime(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
     """Median (line) and interquartile spread (band) of the best error so far, per solver,
-    against evaluations and against seconds, where at least half the tasks have started."""
+    against evaluations, work and seconds, where at least half the tasks have started."""
     all_traces = traces(frame)
-    fig = Figure(figsize=(11, 4.2), layout="constrained")
-    axes = fig.subplots(1, 2, sharey=True)
-    for ax, column, floor, xlabel in ((axes[0], 0, 1.0, "evaluations"),
-                                      (axes[1], 1, TIME_FLOOR, "seconds")):
+    fig = Figure(figsize=(15, 4.2), layout="constrained")
+    axes = fig.subplots(1, 3, sharey=True)
+    for ax, column, floor, xlabel in ((axes[0], TRACE_EVALS, 1.0, "evaluations"),
+                                      (axes[1], TRACE_WORK, WORK_FLOOR, "work (full-rod solves)"),
+                                      (axes[2], TRACE_SECONDS, TIME_FLOOR, "seconds")):
         xs = np.concatenate([t[:, column] for t in all_traces if t.size] or [np.ones(1)])
+        xs = xs[np.isfinite(xs)] if np.isfinite(xs).any() else np.ones(1)
         grid = np.geomspace(max(xs.min(), floor), max(xs.max(), floor) * 1.01, 80)
         for label in order(frame):
             mine = [t for t, lb in zip(all_traces, frame["label"], strict=True) if lb == label]
@@ -158,6 +167,6 @@ def anytime(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figur
         ax.set(xscale="log", yscale="log", xlabel=xlabel)
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("best error so far")
-    axes[1].legend(fontsize=8, loc="best")
+    axes[2].legend(fontsize=8, loc="best")
     fig.suptitle(f"{title}: median and interquartile range")
     return fig

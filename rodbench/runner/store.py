@@ -56,6 +56,8 @@ SCHEMA: tuple[Column, ...] = (
     Column("problem_seed", "int", "seed the instance was generated from"),
     Column("solver", "str", "registered solver name"),
     Column("solver_params", "json", "the solver's hyperparameters, defaults included"),
+    Column("preset", "json", "the tuned preset (`SOLVER:NAME`) the parameters came from, with "
+           "its tuning suite, trials and budget (null: the defaults)"),
     Column("repeat", "int", "repeat index, 0 to --seeds minus 1"),
     Column("seed", "int", "task seed: sha256 of (problem, solver, params, repeat)"),
     Column("budget_evals", "int", "evaluation budget: forward solves (null: none)"),

@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from rodbench.benchmark.presets import load_preset, split_label
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
@@ -34,7 +35,8 @@ class Task:
     ----------
     problem : Problem
     solver : str
-        Registered solver name.
+        Registered solver name, or ``SOLVER:PRESET`` for a solver with a named preset
+        (:mod:`rodbench.benchmark.presets`); the rows carry it as their ``solver``.
     params : dict
         The solver's hyperparameters, defaults included.
     repeat : int
@@ -47,6 +49,8 @@ class Task:
         Suite the task was run under (recorded, not part of the key).
     budget_work : float or None
         Work budget in full-rod solves: a solve of an n-node rod counts n / N.
+    preset : dict or None
+        The preset record the parameters came from.
     """
 
     problem: Problem
@@ -57,6 +61,7 @@ class Task:
     time_limit: float
     suite: str = "custom"
     budget_work: float | None = None
+    preset: Mapping[str, Any] | None = None
 
     @property
     def coordinates(self) -> dict[str, Any]:
@@ -101,14 +106,15 @@ class Task:
             "n_nodes": p.n_nodes,
             "dl_over_lgb": p.dl_over_lgb,
             "stable_target": p.feasible,
+            "preset": None if self.preset is None else dumps(self.preset),
         }
 
     def payload(self) -> dict[str, Any]:
         """What a worker needs to run the task."""
         return {
             "problem": self.problem,
-            "solver": self.solver,
-            "solver_module": registry[self.solver].__module__,
+            "solver": split_label(self.solver)[0],
+            "solver_module": registry[split_label(self.solver)[0]].__module__,
             "params": dict(self.params),
             "seed": self.seed,
             "budget_evals": self.budget_evals,
@@ -117,15 +123,26 @@ class Task:
         }
 
 
+def resolve_preset(label: str) -> tuple[str, dict[str, Any] | None]:
+    """The solver name of ``SOLVER`` or ``SOLVER:PRESET`` and the preset record (or None)."""
+    solver, name = split_label(label)
+    return solver, (None if name is None else load_preset(solver, name))
+
+
 def resolve_params(solver: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """A solver's hyperparameters with ``overrides`` applied, checked against the registry.
+
+    ``solver`` may be ``SOLVER:PRESET``: the preset's parameters come between the defaults
+    and ``overrides``.
 
     Raises
     ------
     InputError
-        For an unknown solver, one defined in ``__main__``, one whose requirements are
-        missing, or an unknown parameter.
+        For an unknown solver or preset, one defined in ``__main__``, one whose requirements
+        are missing, or an unknown parameter.
     """
+    solver, preset = resolve_preset(solver)
+    overrides = {**(preset["params"] if preset else {}), **(overrides or {})}
     try:
         cls = registry[solver]
     except KeyError as exc:
@@ -191,8 +208,10 @@ def make_tasks(
     if stray:
         raise InputError(f"parameters are set for {', '.join(stray)}, which is not run")
     resolved = {name: resolve_params(name, params.get(name)) for name in solvers}
+    presets = {name: resolve_preset(name)[1] for name in solvers}
     return [
-        Task(problem, name, resolved[name], repeat, budget_evals, limit, suite, budget_work)
+        Task(problem, name, resolved[name], repeat, budget_evals, limit, suite, budget_work,
+             presets[name])
         for problem in problems
         for name in dict.fromkeys(solvers)
         for repeat in range(seeds)

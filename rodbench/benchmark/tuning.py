@@ -1,0 +1,103 @@
+"""Hyperparameter tuning of a solver on training problems, with Optuna.
+
+The score of a parameter set is the mean over the training problems of ``log10`` of the
+design's eq. (7) error (plus :data:`~rodbench.benchmark.objective.PENALTY` when the design is
+not a converged, stable equilibrium), each run under the same budget as a benchmark task: a
+log-error mean weighs a gain from 1e-3 to 1e-4 like one from 1e-8 to 1e-9. The first trial is
+the solver's defaults, so the tuned preset scores at least as well on the training problems.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from rodbench.benchmark.objective import PENALTY
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.search_space import Range
+from rodbench.benchmark.solver import registry, run_solver
+from rodbench.errors import InputError
+
+ERROR_FLOOR = 1e-17
+"""Errors below this count as this in the log-error score (round-off)."""
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """The best parameters found, their score, the defaults' score, and the cost."""
+
+    params: dict[str, Any]
+    score: float
+    default_score: float
+    trials: int
+    seconds: float
+
+
+def score_params(
+    solver: str, params: Mapping[str, Any], problems: Sequence[Problem], seed: int,
+    budgets: Mapping[str, Any],
+) -> float:
+    """Mean ``log10`` error (penalised where the design is not stable) over ``problems``."""
+    logs = []
+    for k, problem in enumerate(problems):
+        result = run_solver(solver, problem, params=params, seed=seed + k, **budgets)
+        score = result.score
+        error = score.error + (0.0 if score.converged and score.stable else PENALTY)
+        logs.append(math.log10(max(error, ERROR_FLOOR)) if math.isfinite(error) else 1.0)
+    return sum(logs) / len(logs)
+
+
+def _default(value: Any, space: Any) -> bool:
+    """The default lies in the search range, so it can be the first trial."""
+    if isinstance(space, Range):
+        return isinstance(value, int | float) and space.low <= value <= space.high
+    return value in space.options
+
+
+def tune(
+    solver: str,
+    problems: Sequence[Problem],
+    *,
+    trials: int,
+    seed: int = 0,
+    budget_evals: int | None = None,
+    budget_work: float | None = None,
+    time_limit: float | None = None,
+) -> TuneResult:
+    """Tune ``solver``'s ``search_space`` by TPE for ``trials`` trials on ``problems``.
+
+    Raises
+    ------
+    InputError
+        When the solver declares no search space or ``trials`` is below 1.
+    """
+    from rodbench.solvers._optuna import quiet_optuna
+
+    cls = registry[solver]
+    if not cls.search_space:
+        raise InputError(f"solver {solver!r} declares no search space to tune")
+    if trials < 1:
+        raise InputError(f"the number of trials must be at least 1, got {trials}")
+    budgets = {"budget_evals": budget_evals, "budget_work": budget_work,
+               "time_limit": time_limit}
+    start = time.perf_counter()
+    with quiet_optuna() as optuna:
+        space = {name: r.distribution(optuna) for name, r in cls.search_space.items()}
+        study = optuna.create_study(direction="minimize",
+                                    sampler=optuna.samplers.TPESampler(seed=seed))
+        defaults = {k: cls.parameters[k] for k, r in cls.search_space.items()
+                    if _default(cls.parameters[k], r)}
+        study.enqueue_trial(defaults, skip_if_exists=False)
+        default_score = math.nan
+        for _ in range(trials):
+            trial = study.ask(space)
+            value = score_params(solver, trial.params, problems, seed, budgets)
+            if trial.number == 0:
+                default_score = value
+            study.tell(trial, value)
+        best = study.best_trial
+    return TuneResult(dict(best.params), float(best.value), default_score, trials,
+                      time.perf_counter() - start)

@@ -1,0 +1,87 @@
+"""``rodbench tune``: tune a solver's hyperparameters on the training suite into a preset."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from rodbench.benchmark.presets import save_preset
+from rodbench.benchmark.solver import registry
+from rodbench.benchmark.tuning import tune
+from rodbench.commands.run import load_suite
+from rodbench.errors import InputError
+
+DEFAULT_SUITE = "train"
+DEFAULT_TRIALS = 30
+DEFAULT_BUDGET_WORK = 5000.0
+DEFAULT_TIME_LIMIT_S = 10.0
+DEFAULT_NAME = "tuned"
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "tune",
+        help="tune a solver's hyperparameters into a named preset",
+        description="Tune the hyperparameters a solver declares in its search space with "
+        "Optuna (TPE; the first trial is the defaults) on a training suite, scoring each "
+        "parameter set by the mean log10 eq. (7) error over its problems under the given "
+        "budget, and save the best as the preset SOLVER:NAME, which run --solvers and design "
+        f"--solver accept. The default suite, {DEFAULT_SUITE}, shares no instance with the "
+        "test suites.",
+    )
+    p.add_argument("solver", metavar="SOLVER", help="registered solver name")
+    p.add_argument("--suite", metavar="NAME", default=DEFAULT_SUITE,
+                   help=f"training suite (default {DEFAULT_SUITE})")
+    p.add_argument("--trials", type=int, default=DEFAULT_TRIALS, metavar="K",
+                   help=f"Optuna trials (default {DEFAULT_TRIALS})")
+    p.add_argument("--budget-evals", type=int, metavar="N", help="forward solves per solve")
+    p.add_argument("--budget-work", type=float, metavar="W",
+                   help=f"work per solve in full-rod solves (default {DEFAULT_BUDGET_WORK:g} "
+                   "when no budget is given)")
+    p.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT_S, metavar="S",
+                   help=f"seconds per solve (default {DEFAULT_TIME_LIMIT_S:g})")
+    p.add_argument("--name", default=DEFAULT_NAME, help=f"preset name (default {DEFAULT_NAME})")
+    p.add_argument("--presets", metavar="DIR",
+                   help="preset folder (default $RODBENCH_PRESETS, else ./presets)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sampler and the solves")
+    p.set_defaults(func=run)
+
+
+def _budget_text(evals: int | None, work: float | None, limit: float) -> str:
+    parts = [f"{evals} evals" if evals is not None else "", f"{work:g} work" if work else ""]
+    return ", ".join([*(x for x in parts if x), f"{limit:g} s"])
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.solver not in registry:
+        raise InputError(f"no solver named {args.solver!r}; known solvers: {', '.join(registry)}")
+    if args.budget_evals is not None and args.budget_evals < 1:
+        raise InputError(f"--budget-evals must be at least 1, got {args.budget_evals}")
+    if not (math.isfinite(args.time_limit) and args.time_limit > 0):
+        raise InputError(f"--time-limit must be positive and finite, got {args.time_limit:g}")
+    if not args.name.isidentifier():
+        raise InputError(f"--name {args.name!r}: a preset name is letters, digits and _")
+    work = args.budget_work
+    if work is None and args.budget_evals is None:
+        work = DEFAULT_BUDGET_WORK
+    problems = load_suite(args.suite)
+    result = tune(args.solver, problems, trials=args.trials, seed=args.seed,
+                  budget_evals=args.budget_evals, budget_work=work, time_limit=args.time_limit)
+    budget = _budget_text(args.budget_evals, work, args.time_limit)
+    path = save_preset(args.solver, args.name, result.params, {
+        "suite": args.suite,
+        "n_problems": len(problems),
+        "trials": result.trials,
+        "budget": budget,
+        "seconds": result.seconds,
+        "score": result.score,
+        "default_score": result.default_score,
+        "seed": args.seed,
+    }, args.presets)
+    print(
+        f"tuned {args.solver} on suite {args.suite} ({len(problems)} problems): "
+        f"{result.trials} trials of {budget} per solve in {result.seconds:.0f} s; mean log10 "
+        f"error {result.score:.3f} (defaults {result.default_score:.3f}).\n"
+        f"preset: {path} (use it as {args.solver}:{args.name})"
+    )
+    return 0
