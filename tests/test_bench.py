@@ -173,3 +173,16 @@ def test_independent_check_refutes_an_unstable_equilibrium():
     check = stability.independent_check(up, np.zeros(n - 2), rodbench.turning_to_xy(
         np.zeros(n - 2), math.pi / 2))
     assert check["residual"] < 1e-12 and check["eig_min_rel"] < 0 and check["refuted"]
+
+
+def test_objective_bench_reports_its_ratios(tmp_path):
+    from rodbench.bench.objective import NODES, run_objective
+
+    data = run_objective(1, quick=True, out=str(tmp_path))
+    assert [r["n_nodes"] for r in data["rows"]] == list(NODES)
+    for r in data["rows"]:
+        assert r["call_ratio"] == pytest.approx(r["objective_call_s"] / r["solve_static_s"])
+        assert r["batch_speedup"] == pytest.approx(r["one_by_one_s"] / r["objective_batch_s"])
+        assert all(r[k] > 0 for k in r if k.endswith("_s"))
+    assert "call overhead" in (tmp_path / "objective.md").read_text()
+    assert json.loads((tmp_path / "objective.json").read_text())["rows"][0]["n_nodes"] == 64

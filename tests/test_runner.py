@@ -240,6 +240,7 @@ def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
     folder = Path("results") / run_command.DEFAULT_SUITE
     assert str(folder / "results.parquet") in printed
     assert f"report: {folder / 'report' / 'index.html'}" in printed
+    assert f"{run_command.MAIN_JOB_BUDGET_WORK:g} full-rod solves of work" in printed
     assert (folder / "report" / "index.html").exists()
 
 

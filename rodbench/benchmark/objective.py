@@ -115,6 +115,7 @@ class Objective:
         self.n_node_evals = 0
         self.forward_seconds = 0.0
         self._norm = problem.n_nodes * rod_length(problem.target)
+        self._offset_target = problem.target - problem.target[0]
         self.best_error = math.inf
         self.best_natural: np.ndarray | None = None
         self.trace: list[TracePoint] = []
@@ -170,10 +171,13 @@ class Objective:
 
     def _record(self, values: np.ndarray, naturals: np.ndarray) -> None:
         i = int(np.argmin(values))
-        improved = values[i] < self.best_error
+        self._record_one(float(values[i]), naturals[i])
+
+    def _record_one(self, value: float, natural: np.ndarray) -> None:
+        improved = value < self.best_error
         if improved:
-            self.best_error = float(values[i])
-            self.best_natural = np.array(naturals[i], dtype=float)
+            self.best_error = value
+            self.best_natural = np.array(natural, dtype=float)
         if improved or self.n_evals >= self._next_log:
             self.trace.append(TracePoint(self.n_evals, self.elapsed, self.best_error, self.work))
             while self._next_log <= self.n_evals:
@@ -181,8 +185,7 @@ class Objective:
 
     def _value(self, eq: Equilibrium) -> float:
         """Eq. (7) against the target (``_norm`` is ``N L``), plus the penalty."""
-        target = self.problem.target
-        d = eq.xy + target[0] - target
+        d = eq.xy - self._offset_target
         error = float(np.hypot(d[:, 0], d[:, 1]).sum() / self._norm)
         return error if eq.ok else error + PENALTY
 
@@ -195,17 +198,21 @@ class Objective:
             self.forward_seconds += time.perf_counter() - start
 
     # -- evaluations --------------------------------------------------------------------
-    def equilibrium(self, natural_turning: np.ndarray) -> Equilibrium:
-        """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""
+    def _evaluate(self, natural_turning: np.ndarray) -> tuple[Equilibrium, float]:
         natural = np.asarray(natural_turning, dtype=float)
         self._charge(1, self.problem.n_nodes)
         eq = self._forward(self._solve, natural, self.problem.dl_over_lgb, self.problem.theta0)
-        self._record(np.array([self._value(eq)]), natural[None, :])
-        return eq
+        value = self._value(eq)
+        self._record_one(value, natural)
+        return eq, value
+
+    def equilibrium(self, natural_turning: np.ndarray) -> Equilibrium:
+        """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""
+        return self._evaluate(natural_turning)[0]
 
     def __call__(self, natural_turning: np.ndarray) -> float:
         """Value (eq. 7 error, plus the penalty if not converged and stable) of one candidate."""
-        return self._value(self.equilibrium(natural_turning))
+        return self._evaluate(natural_turning)[1]
 
     def batch(self, natural_turning: np.ndarray) -> np.ndarray:
         """Values of P candidates, shape (P,), solved in one parallel batch (counts P).

@@ -1,4 +1,5 @@
-"""``rodbench bench``: speed (``forward``, ``solvers``) and robustness (``stability``)."""
+"""``rodbench bench``: speed (``forward``, ``solvers``, ``objective``) and robustness
+(``stability``)."""
 
 from __future__ import annotations
 
@@ -56,6 +57,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(v)
     v.set_defaults(func=_run_solvers)
 
+    o = benches.add_parser(
+        "objective",
+        help="the counted objective's overhead over the bare forward solve",
+        description="Time objective(x) against solve_static and objective.batch (one "
+        "generation of 40 candidates) against the same candidates one by one, at N = 64 "
+        "and 101.",
+    )
+    o.add_argument("--repeats", type=int, default=7, metavar="R",
+                   help="repeats per timing; the median is reported (default 7)")
+    _common(o)
+    o.set_defaults(func=_run_objective)
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
@@ -97,4 +110,12 @@ def _run_solvers(args: argparse.Namespace) -> int:
     from rodbench.bench.solvers import run_solvers
 
     data = run_solvers(_positive_int("--repeats", args.repeats), quick=args.quick, out=args.out)
+    return _report(data)
+
+
+def _run_objective(args: argparse.Namespace) -> int:
+    from rodbench.bench.objective import run_objective
+
+    data = run_objective(_positive_int("--repeats", args.repeats), quick=args.quick,
+                         out=args.out)
     return _report(data)

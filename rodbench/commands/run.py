@@ -1,7 +1,8 @@
 """``rodbench run``: run solvers on a problem suite into a results folder.
 
-With no arguments it runs the main job (:data:`DEFAULT_SUITE` with :data:`DEFAULT_SOLVERS`,
-minutes on two cores) and then writes its report.
+With no arguments it runs the main job (:data:`DEFAULT_SUITE` with :data:`DEFAULT_SOLVERS`
+under :data:`MAIN_JOB_BUDGET_WORK` and :data:`MAIN_JOB_TIME_LIMIT_S`, minutes on two cores),
+prints its budget and then writes its report.
 """
 
 from __future__ import annotations
@@ -20,13 +21,20 @@ from rodbench.errors import InputError
 from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, run_tasks
 
 DEFAULT_SUITE = "smoke"
-DEFAULT_SOLVERS = ("statics", "gauss-newton", "least-squares", "bottom-up", "pso")
-"""The fast solvers of the main job."""
+DEFAULT_SOLVERS = (
+    "statics", "gauss-newton", "least-squares", "bottom-up", "sa", "ga", "pso", "cma-es",
+)
+"""The comparison the project exists for: the paper's bottom-up beside whole-vector SA, GA,
+PSO, CMA-ES and least squares, with the closed form and Gauss-Newton."""
 DEFAULT_SEEDS = 3
 DEFAULT_BUDGET_WORK = 100_000.0
 """Work budget of a task when neither ``--budget-evals`` nor ``--budget-work`` is given: work
 charges each solve what it costs, so a method built on sub-rod solves is not penalised."""
 DEFAULT_TIME_LIMIT_S = 60.0
+MAIN_JOB_BUDGET_WORK = 15_000.0
+"""Work budget of the main job's tasks: enough for one bottom-up sweep of a 101-node rod."""
+MAIN_JOB_TIME_LIMIT_S = 5.0
+"""Time limit of the main job's tasks, so that it ends within minutes on two cores."""
 DEFAULT_OUT = Path("results")
 """Run folders go to ``results/SUITE`` unless ``--out`` says otherwise."""
 _TRUE = {"true", "1", "yes", "on"}
@@ -42,8 +50,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(also written as results.parquet and results.csv). Rerunning skips the tasks already "
         "there. Plug-in solvers come from installed packages (entry-point group "
         "rodbench.solvers) or from the modules named in RODBENCH_PLUGINS. With no arguments, "
-        f"runs the main job (suite {DEFAULT_SUITE}, solvers {','.join(DEFAULT_SOLVERS)}) and "
-        "writes its report.",
+        f"runs the main job (suite {DEFAULT_SUITE}, solvers {','.join(DEFAULT_SOLVERS)}, "
+        f"{MAIN_JOB_BUDGET_WORK:g} work and {MAIN_JOB_TIME_LIMIT_S:g} s per task) and writes its "
+        "report.",
     )
     p.add_argument("--suite", metavar="NAME", help=f"problem suite (default {DEFAULT_SUITE})")
     p.add_argument("--solvers", metavar="A,B,...",
@@ -160,7 +169,12 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else DEFAULT_OUT / suite
     budget_work = args.budget_work
     if budget_work is None and args.budget_evals is None:
-        budget_work = DEFAULT_BUDGET_WORK
+        budget_work = MAIN_JOB_BUDGET_WORK if main_job else DEFAULT_BUDGET_WORK
+    time_limit = DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit
+    if main_job:
+        time_limit = MAIN_JOB_TIME_LIMIT_S
+        print(f"main job: suite {suite}, solvers {','.join(solvers)}, {DEFAULT_SEEDS} seeds, "
+              f"budget {budget_work:g} full-rod solves of work and {time_limit:g} s per task")
     tasks = make_tasks(
         load_suite(suite),
         solvers,
@@ -168,7 +182,7 @@ def run(args: argparse.Namespace) -> int:
         seeds=DEFAULT_SEEDS if args.seeds is None else args.seeds,
         budget_evals=args.budget_evals,
         budget_work=budget_work,
-        time_limit=DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit,
+        time_limit=time_limit,
         suite=suite,
     )
     summary = run_tasks(
