@@ -174,3 +174,17 @@ def load_results_of(frame: pd.DataFrame) -> pd.DataFrame:
 
     with mock.patch("rodbench.report.data.load_frame", return_value=frame):
         return load_results("edited")
+
+
+def test_labels_tell_budget_kinds_and_presets_apart():
+    import pandas as pd
+
+    from rodbench.report.data import solver_labels
+
+    frame = pd.DataFrame({
+        "solver": ["bottom-up", "bottom-up", "ga", "ga:tuned"],
+        "solver_params": ["{}", "{}", "{}", '{"cxpb":0.5}'],
+        "budget_evals": [1000, None, None, None],
+        "budget_work": [None, 1000.0, 1000.0, 1000.0],
+    })
+    assert list(solver_labels(frame)) == ["bottom-up@evals", "bottom-up@work", "ga", "ga:tuned"]

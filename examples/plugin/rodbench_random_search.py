@@ -13,21 +13,23 @@ from rodbench.benchmark.solver import Solver, register
 
 @register
 class RandomSearch(Solver):
-    """Best of ``n_samples`` natural shapes drawn uniformly from ``[-bound, bound]^(N-2)``."""
+    """Best of natural shapes drawn uniformly from ``[-bound, bound]^(N-2)``, ``batch`` at a
+    time, until the budget is spent (or ``n_samples`` are drawn, when it is set)."""
 
     name = "random-search"
     family = "heuristic"
-    parameters: ClassVar[dict[str, Any]] = {"n_samples": 1000, "batch": 100, "bound": 0.5}
+    parameters: ClassVar[dict[str, Any]] = {"n_samples": None, "batch": 100, "bound": 0.5}
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         p = self.params
-        best, best_value = np.zeros(problem.n_nodes - 2), np.inf
-        for done in range(0, p["n_samples"], p["batch"]):
-            size = min(p["batch"], p["n_samples"] - done)
+        best, best_value, done = np.zeros(problem.n_nodes - 2), np.inf, 0
+        while p["n_samples"] is None or done < p["n_samples"]:
+            size = p["batch"] if p["n_samples"] is None else min(p["batch"], p["n_samples"] - done)
             candidates = rng.uniform(-p["bound"], p["bound"], (size, problem.n_nodes - 2))
             values = objective.batch(candidates)
             if values.min() < best_value:
                 best, best_value = candidates[np.argmin(values)], values.min()
+            done += size
         return best

@@ -31,8 +31,8 @@ DEFAULT_BUDGET_WORK = 100_000.0
 """Work budget of a task when neither ``--budget-evals`` nor ``--budget-work`` is given: work
 charges each solve what it costs, so a method built on sub-rod solves is not penalised."""
 DEFAULT_TIME_LIMIT_S = 60.0
-MAIN_JOB_BUDGET_WORK = 15_000.0
-"""Work budget of the main job's tasks: enough for one bottom-up sweep of a 101-node rod."""
+MAIN_JOB_BUDGET_WORK = 30_000.0
+"""Work budget of the main job's tasks: one bottom-up sweep of a 101-node rod takes 26 000."""
 MAIN_JOB_TIME_LIMIT_S = 5.0
 """Time limit of the main job's tasks, so that it ends within minutes on two cores."""
 DEFAULT_OUT = Path("results")

@@ -24,10 +24,21 @@ ERROR_FLOOR = 1e-17
 """Errors below this are drawn at it on log axes."""
 
 
+def _budget_kind(evals: object, work: object) -> str:
+    """``"evals"``, ``"work"`` or ``"time"``: which budget a row ran under besides its time."""
+    if pd.notna(evals):
+        return "evals"
+    return "work" if pd.notna(work) else "time"
+
+
 def solver_labels(frame: pd.DataFrame) -> pd.Series:
     """Display name per row: the solver, plus the parameters that differ when it ran with
-    several parameter sets."""
+    several parameter sets, plus the kind of budget (``@evals``, ``@work``) when it ran under
+    several kinds."""
     labels = frame["solver"].astype(object).copy()
+    kinds = pd.Series([_budget_kind(e, w) for e, w in zip(frame["budget_evals"],
+                                                           frame["budget_work"], strict=True)],
+                      index=frame.index)
     for solver, rows in frame.groupby("solver"):
         variants = rows["solver_params"].unique()
         if len(variants) < 2:
@@ -38,6 +49,9 @@ def solver_labels(frame: pd.DataFrame) -> pd.Series:
         for variant, p in params.items():
             text = ",".join(f"{k}={p.get(k)}" for k in varying)
             labels[rows.index[rows["solver_params"] == variant]] = f"{solver}[{text}]"
+    for _, rows in frame.groupby("solver"):
+        if kinds[rows.index].nunique() > 1:
+            labels[rows.index] = labels[rows.index] + "@" + kinds[rows.index]
     return labels.astype(str)
 
 
