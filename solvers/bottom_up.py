@@ -103,8 +103,9 @@ class BottomUp(Solver):
         rng: np.random.Generator,
         n_seed: int,
         e_tol: float,
-    ) -> np.ndarray:
-        """One sweep from the free end (the paper's method) with a grid and a tolerance."""
+    ) -> None:
+        """One sweep from the free end (the paper's method) with a grid and a tolerance; its
+        last step evaluates the whole rod, which the objective keeps if it is the best."""
         m = problem.n_nodes - 2
         natural = np.zeros(m)
         for first_edge in range(m - 1, -1, -1):
@@ -119,7 +120,6 @@ class BottomUp(Solver):
                 return np.array([objective.subrod(c, first_edge) for c in candidates])
 
             natural[first_edge] = self._search(errors, rng, n_seed, e_tol)
-        return natural
 
     def _search(
         self,

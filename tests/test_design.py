@@ -64,10 +64,12 @@ def test_infeasible_target_says_so_and_still_writes(tmp_path, capsys):
     path = tmp_path / "curl.csv"
     write_shape_csv(path, DL * turning_to_xy(np.full(6, 0.25)))
     out_csv = tmp_path / "natural.csv"
-    status, out, err = design(capsys, path, "-o", out_csv, "--dl-over-lgb", 0.6, "--json")
+    status, out, err = design(capsys, path, "-o", out_csv, "--dl-over-lgb", 0.6, "--json",
+                              "--budget-evals", 1000)
     assert status == 0
     summary = json.loads(out)
     assert summary["stable_target"] is False and 0 < summary["error"] < 0.3
+    assert summary["n_evals"] == 1000  # further starts spend the budget
     assert err.count("\n") == 1 and err.strip().endswith(".") and "no rod can hold" in err
     assert read_shape_csv(out_csv).shape == (8, 2)
 

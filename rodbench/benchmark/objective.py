@@ -32,7 +32,7 @@ sensible candidates are well below 1."""
 SOLVED = 1e-12
 """Eq. (7) error at which a run counts as solved: a solver may stop there with budget left;
 elsewhere it spends its budget (restarting) or stops at a stationary point and says so."""
-DEFAULT_BUDGET_WORK = 20_000.0
+DEFAULT_BUDGET_WORK = 100_000.0
 """Work budget (full-rod solves) of a solver run given no budget at all (no evaluations, work
 or time): solvers size their runs from the budget, so a run always has one."""
 

@@ -26,6 +26,9 @@ from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target
 from rodbench.runner.tasks import resolve_preset
 
+DEFAULT_TIME_LIMIT_S = 10.0
+"""Time budget of a design given no budget: a solver that cannot reach the target (no rod
+holds it, or a heuristic) spends it searching for a closer design."""
 DEFAULT_SOLVER = "gauss-newton"
 """Levenberg-Marquardt with the exact Jacobian from the closed-form start: round-off accuracy
 on targets a rod can hold, the closest stable design on the others."""
@@ -52,7 +55,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--budget-evals", type=int, metavar="N", help="largest number of forward solves")
     p.add_argument("--budget-work", type=float, metavar="W",
                    help="largest work in full-rod solves (an n-node sub-rod solve counts n/N)")
-    p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget, seconds")
+    p.add_argument("--time-limit", type=float, metavar="S",
+                   help=f"wall-time budget, seconds (default {DEFAULT_TIME_LIMIT_S:g} when no "
+                   "budget is given; solvers spend what they are given unless they reach the "
+                   "target or a stationary point first)")
     p.add_argument("--seed", type=int, default=0, help="seed of randomised solvers (default 0)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the target, the deformed design, the natural shape and the "
@@ -120,6 +126,13 @@ def _summary(result: SolveResult, label: str, stable_target: bool) -> dict:
     }
 
 
+def _time_limit(args: argparse.Namespace) -> float | None:
+    """``--time-limit``, else :data:`DEFAULT_TIME_LIMIT_S` when no other budget is given."""
+    if args.time_limit is None and args.budget_evals is None and args.budget_work is None:
+        return DEFAULT_TIME_LIMIT_S
+    return args.time_limit
+
+
 def run(args: argparse.Namespace) -> int:
     shape = read_shape(args.target, args.resample)
     material = resolve_material(args, shape.dl)
@@ -141,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
         params=params,
         seed=args.seed,
         budget_evals=args.budget_evals,
-        time_limit=args.time_limit,
+        time_limit=_time_limit(args),
         budget_work=args.budget_work,
     )
     natural_xy = shape.to_frame(turning_to_xy(result.natural, shape.theta0))
