@@ -174,7 +174,7 @@ def test_example_plugin_is_found_through_its_entry_point(installed_plugin):
         assert f"{cls.__module__}:{cls.__qualname__}" == target
         assert Path(sys.modules[cls.__module__].__file__).parent == PLUGIN
         check_conformance(name)
-        assert run_solver(name, tiny_problem(), seed=1).score.error < 0.1
+        assert run_solver(name, tiny_problem(), seed=1, budget_evals=2000).score.error < 0.1
 
 
 def test_readme_section_shows_the_installed_example():

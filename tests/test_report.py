@@ -71,10 +71,13 @@ def test_every_linked_figure_and_table_exists(report):
 
 def test_the_report_has_every_section(report):
     html = (report / "index.html").read_text()
-    for title in ("Overview", "Error and time per suite and family", "Speed against error",
-                  "ECDFs of run lengths", "Anytime traces", "Stability", "Galleries"):
+    for title in ("Overview", "Error and time per suite and family", "Budgets and cost",
+                  "Speed against error", "ECDFs of run lengths", "Anytime traces", "Stability",
+                  "Galleries"):
         assert f">{title}</h2>" in html
-    assert html.count("<table>") == 4
+    assert html.count("<table>") == 5
+    cost = pd.read_csv(report / "tables" / "cost-all.csv")
+    assert {"Median work", "Median solver time (s)", "Budget"} <= set(cost.columns)
     stability = pd.read_csv(report / "tables" / "stability.csv")
     hang = stability[stability["Solver"] == "test-hang"]
     assert hang["Timeout"].sum() == 1
@@ -108,9 +111,10 @@ def test_pareto_front_and_run_lengths():
     times = np.array([1.0, 2.0, 0.5, 3.0])
     errors = np.array([1e-3, 1e-6, 1e-2, 1e-6])
     assert list(pareto_front(times, errors)) == [2, 0, 1]
-    trace = np.array([[1, 0.1, 1e-1], [10, 0.2, 1e-4], [100, 0.3, 1e-8]])
-    evals, seconds = run_lengths(trace, np.array([1e-2, 1e-4, 1e-9]))
+    trace = np.array([[1, 0.1, 1e-1, 0.5], [10, 0.2, 1e-4, 5.0], [100, 0.3, 1e-8, 50.0]])
+    evals, seconds, work = run_lengths(trace, np.array([1e-2, 1e-4, 1e-9]))
     assert list(evals) == [10, 10, np.inf] and list(seconds) == [0.2, 0.2, np.inf]
+    assert list(work) == [5.0, 5.0, np.inf]
 
 
 def test_load_results_scores_failures_as_infinite(run_folder):
