@@ -20,6 +20,7 @@ import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver
 from rodbench.solvers._box import BOX, box_bounds
 
@@ -55,6 +56,9 @@ class OptunaSampler(Solver):
         **BOX,
         "n_trials": None,
         "stall": 1000,
+    }
+    search_space: ClassVar[dict[str, Range | Choice]] = {
+        "stall": Range(50, 5000, log=True, integer=True),
     }
 
     def sampler(self, optuna: Any, seed: int) -> Any:

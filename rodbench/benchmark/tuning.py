@@ -5,6 +5,7 @@ design's eq. (7) error (plus :data:`~rodbench.benchmark.objective.PENALTY` when 
 not a converged, stable equilibrium), each run under the same budget as a benchmark task: a
 log-error mean weighs a gain from 1e-3 to 1e-4 like one from 1e-8 to 1e-9. The first trial is
 the solver's defaults, so the tuned preset scores at least as well on the training problems.
+The solves run in this process on one numba thread, as the runner's workers run them.
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
+
+import numba
 
 from rodbench.benchmark.objective import PENALTY
 from rodbench.benchmark.problem import Problem
@@ -74,8 +77,6 @@ def tune(
     InputError
         When the solver declares no search space or ``trials`` is below 1.
     """
-    from rodbench.solvers._optuna import quiet_optuna
-
     cls = registry[solver]
     if not cls.search_space:
         raise InputError(f"solver {solver!r} declares no search space to tune")
@@ -84,6 +85,23 @@ def tune(
     budgets = {"budget_evals": budget_evals, "budget_work": budget_work,
                "time_limit": time_limit}
     start = time.perf_counter()
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        best, default_score = _study(cls, solver, problems, trials, seed, budgets)
+    finally:
+        numba.set_num_threads(threads)
+    return TuneResult(dict(best.params), float(best.value), default_score, trials,
+                      time.perf_counter() - start)
+
+
+def _study(
+    cls: Any, solver: str, problems: Sequence[Problem], trials: int, seed: int,
+    budgets: Mapping[str, Any],
+) -> tuple[Any, float]:
+    """Run the study; returns its best trial and the score of the defaults (trial 0)."""
+    from rodbench.solvers._optuna import quiet_optuna
+
     with quiet_optuna() as optuna:
         space = {name: r.distribution(optuna) for name, r in cls.search_space.items()}
         study = optuna.create_study(direction="minimize",
@@ -98,6 +116,4 @@ def tune(
             if trial.number == 0:
                 default_score = value
             study.tell(trial, value)
-        best = study.best_trial
-    return TuneResult(dict(best.params), float(best.value), default_score, trials,
-                      time.perf_counter() - start)
+        return study.best_trial, default_score
