@@ -197,3 +197,21 @@ def test_a_work_budget_lets_bottom_up_finish_a_long_rod():
     assert by_evals.status == "budget" and "straight rod" in by_evals.message
     assert by_evals.n_evals == 15_000 and by_evals.work < 15_000
     assert by_evals.score.error > 1e3 * by_work.score.error
+
+
+def test_objective_values_are_eq7_plus_the_penalty_and_budgets_cut_batches():
+    from rodbench.benchmark.objective import PENALTY, BudgetExhausted
+    from rodbench.model.metrics import error_eq7
+
+    problem = CLEAN[1]
+    rng = np.random.default_rng(4)
+    shapes = rng.normal(0.0, 0.3, (6, problem.n_nodes - 2))
+    objective = Objective(problem, budget_work=4.5)
+    with pytest.raises(BudgetExhausted, match="work budget of 4.5"):
+        objective.batch(shapes)
+    assert objective.n_evals == 4 and objective.work == 4.0
+    for x in shapes[:4]:
+        eq = solve_static(x, problem.dl_over_lgb, problem.theta0)
+        value = error_eq7(eq.xy + problem.target[0], problem.target) + (0 if eq.ok else PENALTY)
+        assert Objective(problem)(x) == pytest.approx(value, rel=1e-12)
+    assert objective.best_error == pytest.approx(min(Objective(problem)(x) for x in shapes[:4]))

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
+from rodbench.model._metrics_kernels import distance_sum
 from rodbench.model.der import STABLE_TOL as DER_STABLE_TOL
 from rodbench.model.der import simulate_der
 from rodbench.model.equilibrium import Equilibrium
@@ -115,7 +116,7 @@ class Objective:
         self.n_node_evals = 0
         self.forward_seconds = 0.0
         self._norm = problem.n_nodes * rod_length(problem.target)
-        self._offset_target = problem.target - problem.target[0]
+        self._offset_target = np.ascontiguousarray(problem.target - problem.target[0], dtype=float)
         self.best_error = math.inf
         self.best_natural: np.ndarray | None = None
         self.trace: list[TracePoint] = []
@@ -184,9 +185,12 @@ class Objective:
                 self._next_log = max(self._next_log + 1, int(self._next_log * 1.25))
 
     def _value(self, eq: Equilibrium) -> float:
-        """Eq. (7) against the target (``_norm`` is ``N L``), plus the penalty."""
-        d = eq.xy - self._offset_target
-        error = float(np.hypot(d[:, 0], d[:, 1]).sum() / self._norm)
+        """Eq. (7) against the target (``_norm`` is ``N L``), plus the penalty.
+
+        ``eq.xy`` comes from the forward model with the target's shape, node 0 at the origin;
+        the target is held shifted the same way, so the kernel needs no checks.
+        """
+        error = distance_sum(eq.xy, self._offset_target) / self._norm
         return error if eq.ok else error + PENALTY
 
     def _forward(self, solve: Callable[..., Any], *args: Any) -> Any:
