@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 from rodbench.benchmark.presets import save_preset
 from rodbench.benchmark.solver import registry
+from rodbench.benchmark.suites import TEST_SUITES
 from rodbench.benchmark.tuning import tune
 from rodbench.commands.run import load_suite
 from rodbench.errors import InputError
@@ -65,6 +67,9 @@ def run(args: argparse.Namespace) -> int:
     if work is None and args.budget_evals is None:
         work = DEFAULT_BUDGET_WORK
     problems = load_suite(args.suite)
+    if args.suite in TEST_SUITES:
+        print(f"rodbench tune: suite {args.suite} is a test suite; a preset tuned on it is not "
+              "a fair test there.", file=sys.stderr)
     result = tune(args.solver, problems, trials=args.trials, seed=args.seed,
                   budget_evals=args.budget_evals, budget_work=work, time_limit=args.time_limit)
     budget = _budget_text(args.budget_evals, work, args.time_limit)
