@@ -207,7 +207,7 @@ def test_objective_values_are_eq7_plus_the_penalty_and_budgets_cut_batches():
     rng = np.random.default_rng(4)
     shapes = rng.normal(0.0, 0.3, (6, problem.n_nodes - 2))
     objective = Objective(problem, budget_work=4.5)
-    with pytest.raises(BudgetExhausted, match="work budget of 4.5"):
+    with pytest.raises(BudgetExhausted, match=r"work budget of 4\.5"):
         objective.batch(shapes)
     assert objective.n_evals == 4 and objective.work == 4.0
     for x in shapes[:4]:
