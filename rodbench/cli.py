@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 from rodbench.errors import InputError, SolveError, WorkerError
 
-COMMANDS = ("run", "report", "design", "forward", "list", "show", "paper", "bench")
+COMMANDS = ("run", "report", "design", "forward", "list", "show", "paper", "bench", "tune")
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
 
 

@@ -193,3 +193,15 @@ def test_bench_branch_rejects_a_baseline_that_is_no_checkout(tmp_path):
     with pytest.raises(rodbench.InputError, match="not a rodbench checkout"):
         _main(["bench", "branch", "--quick", "--samples", "1", "--baseline", str(tmp_path),
                "--out", str(tmp_path)])
+
+def test_objective_bench_reports_its_ratios(tmp_path):
+    from rodbench.bench.objective import NODES, run_objective
+
+    data = run_objective(1, quick=True, out=str(tmp_path))
+    assert [r["n_nodes"] for r in data["rows"]] == list(NODES)
+    for r in data["rows"]:
+        assert r["call_ratio"] == pytest.approx(r["objective_call_s"] / r["solve_static_s"])
+        assert r["batch_speedup"] == pytest.approx(r["one_by_one_s"] / r["objective_batch_s"])
+        assert all(r[k] > 0 for k in r if k.endswith("_s"))
+    assert "call overhead" in (tmp_path / "objective.md").read_text()
+    assert json.loads((tmp_path / "objective.json").read_text())["rows"][0]["n_nodes"] == 64

@@ -71,10 +71,13 @@ def test_every_linked_figure_and_table_exists(report):
 
 def test_the_report_has_every_section(report):
     html = (report / "index.html").read_text()
-    for title in ("Overview", "Error and time per suite and family", "Speed against error",
-                  "ECDFs of run lengths", "Anytime traces", "Stability", "Galleries"):
+    for title in ("Overview", "Error and time per suite and family", "Budgets and cost",
+                  "Speed against error", "ECDFs of run lengths", "Anytime traces", "Stability",
+                  "Galleries"):
         assert f">{title}</h2>" in html
-    assert html.count("<table>") == 4
+    assert html.count("<table>") == 5
+    cost = pd.read_csv(report / "tables" / "cost-all.csv")
+    assert {"Median work", "Median solver time (s)", "Budget"} <= set(cost.columns)
     stability = pd.read_csv(report / "tables" / "stability.csv")
     hang = stability[stability["Solver"] == "test-hang"]
     assert hang["Timeout"].sum() == 1
@@ -110,12 +113,12 @@ def test_summary_table_on_known_scores():
 
 def test_anytime_medians_never_rise_when_tasks_start_late():
     """A task whose first point comes late counts as infinitely bad until then."""
-    early = [[[1, 1e-3, 1e-1], [50, 5e-2, 1e-3]]] * 2
-    late = [[[40, 4e-2, 5e-1], [80, 8e-2, 1e-2]]] * 3
+    early = [[[1, 1e-3, 1e-1, 1.0], [50, 5e-2, 1e-3, 50.0]]] * 2
+    late = [[[40, 4e-2, 5e-1, 40.0], [80, 8e-2, 1e-2, 80.0]]] * 3
     frame = pd.DataFrame({"label": "s", "score": 1e-3, "problem": "p",
                           "trace": [json.dumps(t) for t in early + late]})
     fig = anytime(frame, {"s": (0, 0, 1, 1)}, "t")
-    for ax in fig.axes[:2]:
+    for ax in fig.axes[:3]:
         (line,) = ax.get_lines()
         y = line.get_ydata()
         assert y.size and np.all(np.diff(y) <= 0)
@@ -126,9 +129,10 @@ def test_pareto_front_and_run_lengths():
     times = np.array([1.0, 2.0, 0.5, 3.0])
     errors = np.array([1e-3, 1e-6, 1e-2, 1e-6])
     assert list(pareto_front(times, errors)) == [2, 0, 1]
-    trace = np.array([[1, 0.1, 1e-1], [10, 0.2, 1e-4], [100, 0.3, 1e-8]])
-    evals, seconds = run_lengths(trace, np.array([1e-2, 1e-4, 1e-9]))
+    trace = np.array([[1, 0.1, 1e-1, 0.5], [10, 0.2, 1e-4, 5.0], [100, 0.3, 1e-8, 50.0]])
+    evals, seconds, work = run_lengths(trace, np.array([1e-2, 1e-4, 1e-9]))
     assert list(evals) == [10, 10, np.inf] and list(seconds) == [0.2, 0.2, np.inf]
+    assert list(work) == [5.0, 5.0, np.inf]
 
 
 def test_load_results_scores_failures_as_infinite(run_folder):
@@ -192,3 +196,17 @@ def load_results_of(frame: pd.DataFrame) -> pd.DataFrame:
 
     with mock.patch("rodbench.report.data.merge_frames", return_value=frame):
         return load_results("edited")
+
+
+def test_labels_tell_budget_kinds_and_presets_apart():
+    import pandas as pd
+
+    from rodbench.report.data import solver_labels
+
+    frame = pd.DataFrame({
+        "solver": ["bottom-up", "bottom-up", "ga", "ga:tuned"],
+        "solver_params": ["{}", "{}", "{}", '{"cxpb":0.5}'],
+        "budget_evals": [1000, None, None, None],
+        "budget_work": [None, 1000.0, 1000.0, 1000.0],
+    })
+    assert list(solver_labels(frame)) == ["bottom-up@evals", "bottom-up@work", "ga", "ga:tuned"]

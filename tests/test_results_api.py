@@ -49,10 +49,13 @@ def test_load_results_round_trips_the_schema(folders):
     rows = load_rows(a)
     assert frame["task_key"].tolist() == [row["task_key"] for row in rows]
     decoded = rodbench.load_results(a, decode_json=True)
-    for name in ("solver_params", "trace", "natural", "versions"):
-        assert decoded[name].tolist() == [json.loads(row[name]) for row in rows]
-    assert decoded.drop(columns=["solver_params", "trace", "natural", "versions"]).equals(
-        frame.drop(columns=["solver_params", "trace", "natural", "versions"]))
+    json_columns = [c.name for c in SCHEMA if c.kind == "json"]
+    assert {"solver_params", "trace", "natural", "versions"} <= set(json_columns)
+    for name in json_columns:
+        assert decoded[name].tolist() == [
+            None if row[name] is None else json.loads(row[name]) for row in rows
+        ], name
+    assert decoded.drop(columns=json_columns).equals(frame.drop(columns=json_columns))
 
 
 def test_a_merged_report_lists_both_runs(folders, tmp_path, capsys):

@@ -226,7 +226,8 @@ def test_the_files_have_the_documented_schema(local_run):
             "seed", "n_nodes", "dl_over_lgb", "status", "message", "error", "max_deviation",
             "natural_error", "clean_error", "stable_target", "design_converged",
             "design_stable", "n_evals", "wall_time_s", "trace", "rodbench_version",
-            "versions", "machine"} <= set(COLUMNS)
+            "versions", "machine", "budget_work", "work", "forward_time_s",
+            "solver_time_s"} <= set(COLUMNS)
     for line in _lines(local_run):
         assert tuple(json.loads(line)) == COLUMNS
     assert tuple(pd.read_parquet(local_run / "results.parquet").columns) == COLUMNS
@@ -234,8 +235,10 @@ def test_the_files_have_the_documented_schema(local_run):
     assert all(f"`{name}`" in schema_markdown() for name in COLUMNS)
     row = load_rows(local_run)[0]
     trace = json.loads(row["trace"])
-    assert trace and all(len(point) == 3 for point in trace)
+    assert trace and all(len(point) == 4 for point in trace)
     assert trace[-1][2] == pytest.approx(row["error"])
+    assert trace[-1][3] == pytest.approx(row["work"]) and row["work"] <= row["n_evals"]
+    assert row["forward_time_s"] + row["solver_time_s"] == pytest.approx(row["wall_time_s"])
     assert len(json.loads(row["natural"])) == row["n_nodes"] - 2
     assert "numpy" in json.loads(row["versions"])
 
@@ -269,6 +272,7 @@ def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
     folder = Path("results") / run_command.DEFAULT_SUITE
     assert str(folder / "results.parquet") in printed
     assert f"report: {folder / 'report' / 'index.html'}" in printed
+    assert f"{run_command.MAIN_JOB_BUDGET_WORK:g} full-rod solves of work" in printed
     assert (folder / "report" / "index.html").exists()
 
 

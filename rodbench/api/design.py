@@ -26,6 +26,8 @@ from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target
 from rodbench.model.metrics import error_eq7
+from rodbench.runner.tasks import resolve_preset
+from rodbench.validation import check_count, check_real
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -35,6 +37,9 @@ AUTO_SOLVER = "gauss-newton"
 """What ``solver="auto"`` runs: Levenberg-Marquardt with the exact Jacobian from the
 closed-form start; round-off accuracy on targets a rod can hold, the closest stable design it
 reaches on the others."""
+DEFAULT_TIME_LIMIT_S = 10.0
+"""Time budget of a design given no budget: a solver that cannot reach the target (no rod
+holds it, or a heuristic) spends it searching for a closer design."""
 DEFAULT_MARGIN = 0.0
 """Relative change of Young's modulus, both ways, under which the design must still hold."""
 
@@ -44,9 +49,12 @@ class DesignOptions:
     """The checked options of one design run (see :func:`design` for their meaning)."""
 
     solver: str
+    label: str
+    preset: dict[str, Any]
     noise: float | str | None
     margin: float
     budget_evals: int | None
+    budget_work: float | None
     time_limit: float | None
     seed: int
 
@@ -180,20 +188,27 @@ def _is_number(value: Any) -> bool:
 
 def _options(
     solver: str, noise: float | str | None, margin: float, budget_evals: int | None,
-    time_limit: float | None, seed: int,
+    budget_work: float | None, time_limit: float | None, seed: int,
 ) -> DesignOptions:
-    """Check the options; an unknown or unavailable solver is an :class:`InputError`."""
-    if budget_evals is not None and not (_is_number(budget_evals) and budget_evals >= 1
-                                         and int(budget_evals) == budget_evals):
-        raise InputError(f"budget_evals must be an integer of at least 1, got {budget_evals}")
-    if time_limit is not None and not (_is_number(time_limit) and math.isfinite(time_limit)
-                                       and time_limit > 0):
-        raise InputError(f"time_limit must be positive and finite, got {time_limit}")
-    if not (_is_number(seed) and seed >= 0 and int(seed) == seed):
-        raise InputError(f"seed must be an integer of at least 0, got {seed}")
+    """Check the options; an unknown or unavailable solver or preset is an :class:`InputError`.
+
+    With no budget at all the design gets :data:`DEFAULT_TIME_LIMIT_S` seconds.
+    """
+    if budget_evals is not None:
+        budget_evals = check_count("budget_evals", budget_evals)
+    if budget_work is not None:
+        budget_work = check_real("budget_work", budget_work, "positive")
+        if budget_work < 1.0:
+            raise InputError(f"budget_work must be at least 1 full-rod solve, got {budget_work!r}")
+    if time_limit is not None:
+        time_limit = check_real("time_limit", time_limit, "positive")
+    elif budget_evals is None and budget_work is None:
+        time_limit = DEFAULT_TIME_LIMIT_S
+    seed = check_count("seed", seed, 0)
     if not (_is_number(margin) and 0.0 <= margin < 1.0):
         raise InputError(f"margin must be a number from 0 up to (not including) 1, got {margin}")
-    name = AUTO_SOLVER if solver == "auto" else solver
+    label = AUTO_SOLVER if solver == "auto" else solver
+    name, preset = resolve_preset(label)
     try:
         cls = registry[name]
     except KeyError as exc:
@@ -207,9 +222,8 @@ def _options(
         if noise != "auto" and not (_is_number(noise) and math.isfinite(noise) and noise >= 0):
             raise InputError(f"noise must be 'auto' or a standard deviation of at least 0, "
                              f"got {noise!r}")
-    return DesignOptions(name, noise, float(margin),
-                         None if budget_evals is None else int(budget_evals), time_limit,
-                         int(seed))
+    return DesignOptions(name, label, dict(preset["params"]) if preset else {}, noise,
+                         float(margin), budget_evals, budget_work, time_limit, seed)
 
 
 def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict[str, Any]:
@@ -218,13 +232,14 @@ def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict
     Without a stated ``noise``, a resampled target counts as measured and a solver that takes a
     noise level estimates it (``"auto"``); a clean target is fitted without regularisation.
     """
+    params = dict(options.preset)
     if "noise" not in registry[options.solver].parameters:
-        return {}
+        return params
     if options.noise is None:
-        return {"noise": "auto"} if measured else {}
+        return {**params, "noise": "auto"} if measured else params
     if options.noise == "auto":
-        return {"noise": "auto"}
-    return {"noise": float(options.noise) / (shape.dl * (shape.n_nodes - 1))}
+        return {**params, "noise": "auto"}
+    return {**params, "noise": float(options.noise) / (shape.dl * (shape.n_nodes - 1))}
 
 
 def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool, float]:
@@ -265,7 +280,7 @@ def _measure(
         margin_error=margin_error,
         n_evals=solved.n_evals,
         wall_time_s=solved.wall_time_s,
-        solver=solved.solver,
+        solver=options.label,
         status=solved.status,
         message=solved.message,
     )
@@ -280,6 +295,7 @@ def design(
     noise: float | str | None = None,
     margin: float = DEFAULT_MARGIN,
     budget_evals: int | None = None,
+    budget_work: float | None = None,
     time_limit: float | None = None,
     seed: int = 0,
     resample: int | None = None,
@@ -297,7 +313,8 @@ def design(
         The rod's material instead of ``dl_over_lgb`` (a :class:`~rodbench.Rod` or a mapping
         of its fields); the edge length is read from the target, in metres.
     solver : str, default "auto"
-        A registered solver (``rodbench list solvers``); ``"auto"`` is ``gauss-newton``.
+        A registered solver (``rodbench list solvers``), or ``SOLVER:PRESET`` for a preset
+        written by ``rodbench tune``; ``"auto"`` is ``gauss-newton``.
     noise : "auto" or float, optional
         Standard deviation of the measurement noise on each coordinate, in the target's units,
         or ``"auto"`` to estimate it; the solver then smooths the design to that level
@@ -310,8 +327,10 @@ def design(
         for a design that keeps a margin; this checks the one they found.
     budget_evals : int, optional
         Largest number of forward solves.
+    budget_work : float, optional
+        Largest work in full-rod solves (a solve of an n-node sub-rod counts n/N).
     time_limit : float, optional
-        Wall-time budget in seconds.
+        Wall-time budget in seconds; :data:`DEFAULT_TIME_LIMIT_S` when no budget is given.
     seed : int, default 0
         Seed of randomised solvers.
     resample : int, optional
@@ -344,7 +363,7 @@ def design(
     """
     shape = load_shape(target, resample)
     ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
-    options = _options(solver, noise, margin, budget_evals, time_limit, seed)
+    options = _options(solver, noise, margin, budget_evals, budget_work, time_limit, seed)
     problem = Problem(family="design", instance=shape.name, seed=options.seed,
                       target=shape.in_dl, dl_over_lgb=ratio)
     stable_target = natural_from_target(problem.target, ratio).stable
@@ -354,6 +373,7 @@ def design(
         params=_solver_params(options, shape, measured=resample is not None),
         seed=options.seed,
         budget_evals=options.budget_evals,
+        budget_work=options.budget_work,
         time_limit=options.time_limit,
     )
     return _measure(shape, problem, solved, options, stable_target)

@@ -1,11 +1,11 @@
-"""``rodbench bench``: speed (``forward``, ``solvers``) and robustness (``stability``,
-``branch``)."""
+"""``rodbench bench``: speed (``forward``, ``solvers``, ``objective``) and robustness
+(``stability``, ``branch``)."""
 
 from __future__ import annotations
 
 import argparse
 
-from rodbench.errors import InputError
+from rodbench.validation import argument_type
 
 DEFAULT_OUT = "reports/bench"
 
@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Time the forward models on the paper's cantilever (E = 1e9 Pa, L = 0.6 m, "
         "r = 1 mm, rho = 1000 kg/m^3) and on random smooth natural shapes of the same rod.",
     )
-    f.add_argument("--repeats", type=int, default=7, metavar="R",
+    f.add_argument("--repeats", type=argument_type(1), default=7, metavar="R",
                    help="repeats per timing; the median is reported (default 7)")
     f.add_argument("--peers", action="store_true",
                    help="also relax the cantilever in PyElastica (pip install -e \".[peers]\")")
@@ -40,7 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "and count converged-stable, flagged, and silent failures (reported ok but refuted "
         "by a plain-NumPy gradient and Hessian check).",
     )
-    s.add_argument("--samples", type=int, default=10000, metavar="S",
+    s.add_argument("--samples", type=argument_type(1), default=10000, metavar="S",
                    help="random cases (default 10000)")
     s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     _common(s)
@@ -52,7 +52,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Wall time and error of the fast solvers on the tendril of paper Fig. 9 "
         "(N = 101, dl/L_gb = 0.0418), clean and with noise of 1e-3 L, on one thread.",
     )
-    v.add_argument("--repeats", type=int, default=3, metavar="R",
+    v.add_argument("--repeats", type=argument_type(1), default=3, metavar="R",
                    help="repeats of bottom-up (the fast solvers get 11); median reported")
     _common(v)
     v.set_defaults(func=_run_solvers)
@@ -65,7 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "disagreements and folds, and time solve_static on stiff and soft rods, beside "
         "another checkout's with --baseline.",
     )
-    b.add_argument("--samples", type=int, default=1000, metavar="S",
+    b.add_argument("--samples", type=argument_type(1), default=1000, metavar="S",
                    help="random rods (default 1000)")
     b.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     b.add_argument("--baseline", metavar="DIR",
@@ -73,18 +73,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(b)
     b.set_defaults(func=_run_branch)
 
+    o = benches.add_parser(
+        "objective",
+        help="the counted objective's overhead over the bare forward solve",
+        description="Time objective(x) against solve_static and objective.batch (one "
+        "generation of 40 candidates) against the same candidates one by one, at N = 64 "
+        "and 101.",
+    )
+    o.add_argument("--repeats", type=argument_type(1), default=7, metavar="R",
+                   help="repeats per timing; the median is reported (default 7)")
+    _common(o)
+    o.set_defaults(func=_run_objective)
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
                    help="a tiny configuration that runs in seconds (a smoke test, not numbers)")
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
                    help=f"report folder (default {DEFAULT_OUT})")
-
-
-def _positive_int(name: str, value: int) -> int:
-    if value < 1:
-        raise InputError(f"{name} must be at least 1, got {value}")
-    return value
 
 
 def _report(data: dict) -> int:
@@ -97,7 +103,7 @@ def _report(data: dict) -> int:
 def _run_forward(args: argparse.Namespace) -> int:
     from rodbench.bench.forward import run_forward
 
-    data = run_forward(_positive_int("--repeats", args.repeats), quick=args.quick,
+    data = run_forward(args.repeats, quick=args.quick,
                        peers=args.peers, out=args.out)
     return _report(data)
 
@@ -105,7 +111,7 @@ def _run_forward(args: argparse.Namespace) -> int:
 def _run_stability(args: argparse.Namespace) -> int:
     from rodbench.bench.stability import run_stability
 
-    data = run_stability(_positive_int("--samples", args.samples), seed=args.seed,
+    data = run_stability(args.samples, seed=args.seed,
                          quick=args.quick, out=args.out)
     return _report(data)
 
@@ -113,13 +119,21 @@ def _run_stability(args: argparse.Namespace) -> int:
 def _run_solvers(args: argparse.Namespace) -> int:
     from rodbench.bench.solvers import run_solvers
 
-    data = run_solvers(_positive_int("--repeats", args.repeats), quick=args.quick, out=args.out)
+    data = run_solvers(args.repeats, quick=args.quick, out=args.out)
     return _report(data)
 
 
 def _run_branch(args: argparse.Namespace) -> int:
     from rodbench.bench.branch import run_branch
 
-    data = run_branch(_positive_int("--samples", args.samples), seed=args.seed,
+    data = run_branch(args.samples, seed=args.seed,
                       baseline=args.baseline, quick=args.quick, out=args.out)
+    return _report(data)
+
+
+def _run_objective(args: argparse.Namespace) -> int:
+    from rodbench.bench.objective import run_objective
+
+    data = run_objective(args.repeats, quick=args.quick,
+                         out=args.out)
     return _report(data)

@@ -11,7 +11,7 @@ import argparse
 import json
 import sys
 
-from rodbench.api.design import AUTO_SOLVER, design
+from rodbench.api.design import AUTO_SOLVER, DEFAULT_TIME_LIMIT_S, design
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
@@ -33,9 +33,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="where to write the natural shape")
     add_material_arguments(p)
     p.add_argument("--solver", metavar="NAME", default="auto",
-                   help=f"solver (default auto: {AUTO_SOLVER}; see: rodbench list solvers)")
+                   help=f"solver (default auto: {AUTO_SOLVER}; see: rodbench list solvers); "
+                   "SOLVER:PRESET uses a preset written by rodbench tune (e.g. ga:tuned)")
     p.add_argument("--budget-evals", type=int, metavar="N", help="largest number of forward solves")
-    p.add_argument("--time-limit", type=float, metavar="S", help="wall-time budget, seconds")
+    p.add_argument("--budget-work", type=float, metavar="W",
+                   help="largest work in full-rod solves (an n-node sub-rod solve counts n/N)")
+    p.add_argument("--time-limit", type=float, metavar="S",
+                   help=f"wall-time budget, seconds (default {DEFAULT_TIME_LIMIT_S:g} when no "
+                   "budget is given; solvers spend what they are given unless they reach the "
+                   "target or a stationary point first)")
     p.add_argument("--seed", type=int, default=0, help="seed of randomised solvers (default 0)")
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the target, the deformed design, the natural shape and the "
@@ -53,6 +59,7 @@ def run(args: argparse.Namespace) -> int:
         **material_keywords(args),
         solver=args.solver,
         budget_evals=args.budget_evals,
+        budget_work=args.budget_work,
         time_limit=args.time_limit,
         seed=args.seed,
         resample=args.resample,

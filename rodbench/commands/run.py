@@ -1,7 +1,8 @@
 """``rodbench run``: run solvers on a problem suite into a results folder.
 
-With no arguments it runs the main job (:data:`DEFAULT_SUITE` with :data:`DEFAULT_SOLVERS`,
-minutes on two cores) and then writes its report.
+With no arguments it runs the main job (:data:`DEFAULT_SUITE` with :data:`DEFAULT_SOLVERS`
+under :data:`MAIN_JOB_BUDGET_WORK` and :data:`MAIN_JOB_TIME_LIMIT_S`, minutes on two cores),
+prints its budget and then writes its report.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from rodbench.benchmark.presets import split_label
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
@@ -20,11 +22,20 @@ from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, r
 from rodbench.validation import argument_type
 
 DEFAULT_SUITE = "smoke"
-DEFAULT_SOLVERS = ("statics", "gauss-newton", "least-squares", "bottom-up", "pso")
-"""The fast solvers of the main job."""
+DEFAULT_SOLVERS = (
+    "statics", "gauss-newton", "least-squares", "bottom-up", "sa", "ga", "pso", "cma-es",
+)
+"""The comparison the project exists for: the paper's bottom-up beside whole-vector SA, GA,
+PSO, CMA-ES and least squares, with the closed form and Gauss-Newton."""
 DEFAULT_SEEDS = 3
-DEFAULT_BUDGET_EVALS = 100_000
+DEFAULT_BUDGET_WORK = 100_000.0
+"""Work budget of a task when neither ``--budget-evals`` nor ``--budget-work`` is given: work
+charges each solve what it costs, so a method built on sub-rod solves is not penalised."""
 DEFAULT_TIME_LIMIT_S = 60.0
+MAIN_JOB_BUDGET_WORK = 30_000.0
+"""Work budget of the main job's tasks: one bottom-up sweep of a 101-node rod takes 26 000."""
+MAIN_JOB_TIME_LIMIT_S = 5.0
+"""Time limit of the main job's tasks, so that it ends within minutes on two cores."""
 DEFAULT_OUT = Path("results")
 """Run folders go to ``results/SUITE`` unless ``--out`` says otherwise."""
 _TRUE = {"true", "1", "yes", "on"}
@@ -40,16 +51,21 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(also written as results.parquet and results.csv). Rerunning skips the tasks already "
         "there. Plug-in solvers come from installed packages (entry-point group "
         "rodbench.solvers) or from the modules named in RODBENCH_PLUGINS. With no arguments, "
-        f"runs the main job (suite {DEFAULT_SUITE}, solvers {','.join(DEFAULT_SOLVERS)}) and "
-        "writes its report.",
+        f"runs the main job (suite {DEFAULT_SUITE}, solvers {','.join(DEFAULT_SOLVERS)}, "
+        f"{MAIN_JOB_BUDGET_WORK:g} work and {MAIN_JOB_TIME_LIMIT_S:g} s per task) and writes its "
+        "report.",
     )
     p.add_argument("--suite", metavar="NAME", help=f"problem suite (default {DEFAULT_SUITE})")
     p.add_argument("--solvers", metavar="A,B,...",
-                   help=f"solvers to run (default {','.join(DEFAULT_SOLVERS)})")
+                   help=f"solvers to run (default {','.join(DEFAULT_SOLVERS)}); SOLVER:NAME "
+                   "runs a solver with the preset NAME written by rodbench tune (e.g. ga:tuned)")
     p.add_argument("--seeds", type=argument_type(1), metavar="K",
                    help=f"seeded repeats per problem and solver (default {DEFAULT_SEEDS})")
     p.add_argument("--budget-evals", type=argument_type(1), metavar="N",
-                   help=f"forward solves per task (default {DEFAULT_BUDGET_EVALS})")
+                   help="forward solves per task, each counting one (default: none)")
+    p.add_argument("--budget-work", type=argument_type("positive"), metavar="W",
+                   help="work per task in full-rod solves: a solve of an n-node (sub-)rod "
+                   f"counts n/N (default {DEFAULT_BUDGET_WORK:g} when no budget is given)")
     p.add_argument("--time-limit", type=argument_type("positive"), metavar="S",
                    help=f"seconds per task (default {DEFAULT_TIME_LIMIT_S:g}); a task still "
                    "running a few seconds past it is killed and recorded as timeout")
@@ -118,7 +134,7 @@ def parse_settings(items: Sequence[str], solvers: Sequence[str]) -> dict[str, di
             raise InputError(f"--set {item!r} is not of the form SOLVER.PARAM=VALUE")
         if solver not in solvers:
             raise InputError(f"--set {item}: solver {solver!r} is not among the solvers run")
-        parameters = registry[solver].parameters
+        parameters = registry[split_label(solver)[0]].parameters
         if param not in parameters:
             known = ", ".join(sorted(parameters)) or "none"
             raise InputError(f"--set {item}: {solver} has no parameter {param!r} (it has {known})")
@@ -132,7 +148,7 @@ def _solver_names(text: str | None) -> list[str]:
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
         raise InputError("--solvers names no solver")
-    unknown = [n for n in names if n not in registry]
+    unknown = [n for n in names if split_label(n)[0] not in registry]
     if unknown:
         raise InputError(
             f"no solver named {', '.join(unknown)}; known solvers: {', '.join(registry)}"
@@ -161,13 +177,22 @@ def run(args: argparse.Namespace) -> int:
     settings = parse_settings(args.settings or [], solvers)
     suite = args.suite or DEFAULT_SUITE
     out = Path(args.out) if args.out else DEFAULT_OUT / suite
+    budget_work = args.budget_work
+    if budget_work is None and args.budget_evals is None:
+        budget_work = MAIN_JOB_BUDGET_WORK if main_job else DEFAULT_BUDGET_WORK
+    time_limit = DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit
+    if main_job:
+        time_limit = MAIN_JOB_TIME_LIMIT_S
+        print(f"main job: suite {suite}, solvers {','.join(solvers)}, {DEFAULT_SEEDS} seeds, "
+              f"budget {budget_work:g} full-rod solves of work and {time_limit:g} s per task")
     tasks = make_tasks(
         load_suite(suite),
         solvers,
         params=settings,
         seeds=DEFAULT_SEEDS if args.seeds is None else args.seeds,
-        budget_evals=DEFAULT_BUDGET_EVALS if args.budget_evals is None else args.budget_evals,
-        time_limit=DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit,
+        budget_evals=args.budget_evals,
+        budget_work=budget_work,
+        time_limit=time_limit,
         suite=suite_label(suite),
     )
     summary = run_tasks(

@@ -22,10 +22,21 @@ ERROR_FLOOR = 1e-17
 """Errors below this are drawn at it on log axes."""
 
 
+def _budget_kind(evals: object, work: object) -> str:
+    """``"evals"``, ``"work"`` or ``"time"``: which budget a row ran under besides its time."""
+    if pd.notna(evals):
+        return "evals"
+    return "work" if pd.notna(work) else "time"
+
+
 def solver_labels(frame: pd.DataFrame) -> pd.Series:
     """Display name per row: the solver, plus the parameters that differ when it ran with
-    several parameter sets."""
+    several parameter sets, plus the kind of budget (``@evals``, ``@work``) when it ran under
+    several kinds."""
     labels = frame["solver"].astype(object).copy()
+    kinds = pd.Series([_budget_kind(e, w) for e, w in zip(frame["budget_evals"],
+                                                           frame["budget_work"], strict=True)],
+                      index=frame.index)
     for solver, rows in frame.groupby("solver"):
         variants = rows["solver_params"].unique()
         if len(variants) < 2:
@@ -36,6 +47,9 @@ def solver_labels(frame: pd.DataFrame) -> pd.Series:
         for variant, p in params.items():
             text = ",".join(f"{k}={p.get(k)}" for k in varying)
             labels[rows.index[rows["solver_params"] == variant]] = f"{solver}[{text}]"
+    for _, rows in frame.groupby("solver"):
+        if kinds[rows.index].nunique() > 1:
+            labels[rows.index] = labels[rows.index] + "@" + kinds[rows.index]
     return labels.astype(str)
 
 
@@ -72,24 +86,35 @@ def load_results(directories: RunFolders) -> pd.DataFrame:
     )
 
 
+TRACE_EVALS, TRACE_SECONDS, TRACE_ERROR, TRACE_WORK = range(4)
+"""Columns of a trace array: evaluations, seconds, best error, work (full-rod solves)."""
+
+
 def traces(frame: pd.DataFrame) -> list[np.ndarray]:
-    """Anytime trace of each row as an array of shape (k, 3): n_evals, seconds, best error."""
+    """Anytime trace of each row as an array of shape (k, 4): n_evals, seconds, best error,
+    work. Rows written before work was recorded (three numbers a point) get NaN work."""
     out = []
     for text in frame["trace"]:
         points = json.loads(text) if isinstance(text, str) else None
-        out.append(np.asarray(points or np.empty((0, 3)), dtype=float).reshape(-1, 3))
+        trace = np.full((len(points or ()), 4), np.nan)
+        for i, point in enumerate(points or ()):
+            trace[i, : len(point)] = point
+        out.append(trace)
     return out
 
 
-def run_lengths(trace: np.ndarray, targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Evaluations and seconds at which a trace first reached each target (inf: never)."""
+def run_lengths(
+    trace: np.ndarray, targets: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Evaluations, seconds and work at which a trace first reached each target (inf: never)."""
     evals = np.full(len(targets), np.inf)
     seconds = np.full(len(targets), np.inf)
+    work = np.full(len(targets), np.inf)
     for i, target in enumerate(targets):
-        hit = np.flatnonzero(trace[:, 2] <= target)
+        hit = np.flatnonzero(trace[:, TRACE_ERROR] <= target)
         if hit.size:
-            evals[i], seconds[i] = trace[hit[0], 0], trace[hit[0], 1]
-    return evals, seconds
+            evals[i], seconds[i], work[i] = trace[hit[0], [TRACE_EVALS, TRACE_SECONDS, TRACE_WORK]]
+    return evals, seconds, work
 
 
 def order(frame: pd.DataFrame) -> list[str]:

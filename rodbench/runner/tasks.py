@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from rodbench.benchmark.presets import load_preset, split_label
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
@@ -35,17 +36,22 @@ class Task:
     ----------
     problem : Problem
     solver : str
-        Registered solver name.
+        Registered solver name, or ``SOLVER:PRESET`` for a solver with a named preset
+        (:mod:`rodbench.benchmark.presets`); the rows carry it as their ``solver``.
     params : dict
         The solver's hyperparameters, defaults included.
     repeat : int
         Repeat index; the task seed is derived from it.
     budget_evals : int or None
-        Evaluation budget.
+        Evaluation budget: forward solves, each counting one.
     time_limit : float
         Time limit in seconds, enforced by the objective and, past a grace period, by a kill.
     suite : str
         Suite the task was run under (recorded, not part of the key).
+    budget_work : float or None
+        Work budget in full-rod solves: a solve of an n-node rod counts n / N.
+    preset : dict or None
+        The preset record the parameters came from.
     """
 
     problem: Problem
@@ -55,6 +61,8 @@ class Task:
     budget_evals: int | None
     time_limit: float
     suite: str = "custom"
+    budget_work: float | None = None
+    preset: Mapping[str, Any] | None = None
 
     @property
     def coordinates(self) -> dict[str, Any]:
@@ -75,6 +83,8 @@ class Task:
     def key(self) -> str:
         """Hash of the coordinates and the budgets: the task's identity in a run folder."""
         budgets = {"budget_evals": self.budget_evals, "time_limit_s": self.time_limit}
+        if self.budget_work is not None:
+            budgets["budget_work"] = self.budget_work
         return _digest({**self.coordinates, **budgets})[:20]
 
     def fields(self) -> dict[str, Any]:
@@ -92,34 +102,48 @@ class Task:
             "repeat": self.repeat,
             "seed": self.seed,
             "budget_evals": self.budget_evals,
+            "budget_work": self.budget_work,
             "time_limit_s": self.time_limit,
             "n_nodes": p.n_nodes,
             "dl_over_lgb": p.dl_over_lgb,
             "stable_target": p.feasible,
+            "preset": None if self.preset is None else dumps(self.preset),
         }
 
     def payload(self) -> dict[str, Any]:
         """What a worker needs to run the task."""
         return {
             "problem": self.problem,
-            "solver": self.solver,
-            "solver_module": registry[self.solver].__module__,
+            "solver": split_label(self.solver)[0],
+            "solver_module": registry[split_label(self.solver)[0]].__module__,
             "params": dict(self.params),
             "seed": self.seed,
             "budget_evals": self.budget_evals,
+            "budget_work": self.budget_work,
             "time_limit": self.time_limit,
         }
+
+
+def resolve_preset(label: str) -> tuple[str, dict[str, Any] | None]:
+    """The solver name of ``SOLVER`` or ``SOLVER:PRESET`` and the preset record (or None)."""
+    solver, name = split_label(label)
+    return solver, (None if name is None else load_preset(solver, name))
 
 
 def resolve_params(solver: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """A solver's hyperparameters with ``overrides`` applied, checked against the registry.
 
+    ``solver`` may be ``SOLVER:PRESET``: the preset's parameters come between the defaults
+    and ``overrides``.
+
     Raises
     ------
     InputError
-        For an unknown solver, one defined in ``__main__``, one whose requirements are
-        missing, or an unknown parameter.
+        For an unknown solver or preset, one defined in ``__main__``, one whose requirements
+        are missing, or an unknown parameter.
     """
+    solver, preset = resolve_preset(solver)
+    overrides = {**(preset["params"] if preset else {}), **(overrides or {})}
     try:
         cls = registry[solver]
     except KeyError as exc:
@@ -149,6 +173,7 @@ def make_tasks(
     budget_evals: int | None = None,
     time_limit: float | None = None,
     suite: str = "custom",
+    budget_work: float | None = None,
 ) -> list[Task]:
     """Every (problem, solver, repeat) task, problem by problem.
 
@@ -167,10 +192,16 @@ def make_tasks(
         Time limit of each task in seconds (default :data:`DEFAULT_TIME_LIMIT_S`).
     suite : str
         Suite name recorded with the rows.
+    budget_work : float, optional
+        Work budget of each task, in full-rod solves.
     """
     seeds = check_count("seeds", seeds)
     if budget_evals is not None:
         budget_evals = check_count("budget_evals", budget_evals)
+    if budget_work is not None:
+        budget_work = check_real("budget_work", budget_work, "positive")
+        if budget_work < 1.0:
+            raise InputError(f"budget_work must be at least 1 full-rod solve, got {budget_work!r}")
     limit = DEFAULT_TIME_LIMIT_S if time_limit is None else check_real(
         "time_limit", time_limit, "positive"
     )
@@ -179,8 +210,10 @@ def make_tasks(
     if stray:
         raise InputError(f"parameters are set for {', '.join(stray)}, which is not run")
     resolved = {name: resolve_params(name, params.get(name)) for name in solvers}
+    presets = {name: resolve_preset(name)[1] for name in solvers}
     return [
-        Task(problem, name, resolved[name], repeat, budget_evals, limit, suite)
+        Task(problem, name, resolved[name], repeat, budget_evals, limit, suite, budget_work,
+             presets[name])
         for problem in problems
         for name in dict.fromkeys(solvers)
         for repeat in range(seeds)
