@@ -6,6 +6,10 @@ target's edge at its first node (paper Fig. 4C), with the ``s - 1`` angles found
 fixed (eq. 13). Only that sub-rod is simulated. Each one-angle search is Algorithm 1. A sub-rod
 solve of n nodes costs n / N of a full solve in a work budget (``--budget-work``).
 
+So that the anytime trace shows a sweep's progress, ``checkpoints`` times a sweep the partial
+design (the angles found so far, zero for the rest) is evaluated as a whole rod, which costs
+that many full solves a sweep (0.4% of a 101-node sweep at the default 10).
+
 The paper runs one sweep. Here a sweep whose whole rod misses ``e_tol`` is followed, while
 budget is left, by another with ten times less asked of each sub-rod and twice the grid
 points (a restart that can only refine), and the best whole rod of all sweeps is the answer.
@@ -47,6 +51,9 @@ class BottomUp(Solver):
         Also rank the random guess, by its ``e(0)``, with each grid (see Notes).
     sweeps : int or None
         Sweeps from the free end; ``None``: as many as the budget allows (see above).
+    checkpoints : int
+        Whole-rod evaluations of the partial design per sweep, for the anytime trace (0: none,
+        the paper's sweep exactly).
 
     Notes
     -----
@@ -75,6 +82,7 @@ class BottomUp(Solver):
         "iter_lim": 30,
         "rank_guess": False,
         "sweeps": None,
+        "checkpoints": 10,
     }
     search_space: ClassVar[dict[str, Range | Choice]] = {
         "n_seed": Range(5, 60, integer=True),
@@ -108,7 +116,11 @@ class BottomUp(Solver):
         last step evaluates the whole rod, which the objective keeps if it is the best."""
         m = problem.n_nodes - 2
         natural = np.zeros(m)
+        count = int(self.params["checkpoints"])
+        marks = set(np.linspace(m - 1, 0, count + 1, endpoint=False).astype(int)[1:])
         for first_edge in range(m - 1, -1, -1):
+            if first_edge in marks and first_edge > 0:
+                objective(natural)
             tail = natural[first_edge + 1 :]
 
             def errors(angles: np.ndarray, tail=tail, first_edge=first_edge) -> np.ndarray:

@@ -37,7 +37,7 @@ def test_objective_der_model_runs_the_paper_forward_model_and_static_stays_the_d
 def test_bottom_up_with_the_der_model_in_its_objective():
     problem = get_problem("paper-special/parabola")
     variant = fig9.Variant("der-2", "bottom-up, DER", "bottom-up", {"e_tol": 1e-6, "iter_lim": 2,
-                                                            "sweeps": 1}, "der")
+                                                            "sweeps": 1, "checkpoints": 0}, "der")
     run = fig9.run_variant(problem, variant)
     assert run.n_evals == (problem.n_nodes - 2) * 61
     assert 1e-5 < run.der_error < 1e-3 and 1e-5 < run.static_error < 1e-3

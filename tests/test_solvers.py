@@ -111,6 +111,16 @@ def test_bottom_up_is_far_below_the_papers_error(seed):
     assert result.trace and result.trace[-1].best_error == pytest.approx(result.score.error)
 
 
+def test_bottom_up_trace_shows_the_sweep_progress_without_changing_the_answer():
+    problem = CLEAN[1]
+    shown = run_solver("bottom-up", problem, params={"sweeps": 1}, seed=0)
+    plain = run_solver("bottom-up", problem, params={"sweeps": 1, "checkpoints": 0}, seed=0)
+    np.testing.assert_array_equal(shown.natural, plain.natural)
+    first_full = plain.trace[0].n_evals  # without checkpoints: the last step's batch
+    assert sum(p.n_evals < first_full for p in shown.trace) >= 5
+    assert shown.n_evals - plain.n_evals <= 10
+
+
 def test_bottom_up_ranking_the_guess_can_lose_the_minimum():
     """The other reading of Algorithm 1 (see BottomUp's notes) ends near the paper's error."""
     variant = run_solver("bottom-up", CLEAN[2], params={"rank_guess": True, "sweeps": 1}, seed=1)
@@ -124,7 +134,7 @@ def test_bottom_up_simulates_only_sub_rods():
     objective = Objective(problem)
     from rodbench.solvers.bottom_up import BottomUp
 
-    BottomUp(sweeps=1).solve(problem, objective, np.random.default_rng(0))
+    BottomUp(sweeps=1, checkpoints=0).solve(problem, objective, np.random.default_rng(0))
     n_full = objective.trace[-1].n_evals - objective.trace[0].n_evals
     assert objective.n_node_evals < objective.n_evals * problem.n_nodes
     assert 0 < n_full <= objective.n_evals // (problem.n_nodes - 2) + 31 * 30
@@ -185,7 +195,7 @@ def test_ga_and_optuna_restore_global_state():
 
 def test_a_work_budget_lets_bottom_up_finish_a_long_rod():
     """Sub-rod solves cost n/N of a full solve: 15 000 full-rod solves of work finish the
-    301-node rod, where 15 000 evaluations end before the first full-rod solve."""
+    301-node rod, where 15 000 evaluations end midway (the answer is a partial design)."""
     from rodbench.benchmark.suites import get_problem
 
     problem = get_problem("hard/long-301")
@@ -194,7 +204,7 @@ def test_a_work_budget_lets_bottom_up_finish_a_long_rod():
     assert by_work.status == "done" and by_work.score.error < 1e-6
     assert by_work.n_evals > 15_000 >= by_work.work
     by_evals = run_solver("bottom-up", problem, params=params, budget_evals=15_000)
-    assert by_evals.status == "budget" and "straight rod" in by_evals.message
+    assert by_evals.status == "budget" and "budget" in by_evals.message
     assert by_evals.n_evals == 15_000 and by_evals.work < 15_000
     assert by_evals.score.error > 1e3 * by_work.score.error
 

@@ -28,9 +28,9 @@ from rodbench.bench import (
     spline_turning,
     write_report,
 )
-from rodbench.machine import describe_machine, machine_markdown
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.machine import describe_machine, machine_markdown
 from rodbench.model.inextensible import solve_static, solve_static_batch
 
 NODES = (64, 101)

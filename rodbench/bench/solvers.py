@@ -19,7 +19,7 @@ from rodbench.machine import describe_machine, machine_markdown
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")
-PAPER_PARAMS = {"bottom-up": {"sweeps": 1}}
+PAPER_PARAMS = {"bottom-up": {"sweeps": 1, "checkpoints": 0}}
 """Bottom-up as the paper runs it: one sweep from the free end."""
 FAST_REPEATS = 11
 """Repeats of the solvers that take milliseconds; bottom-up (seconds) gets ``repeats``."""

@@ -64,7 +64,7 @@ class Design:
         return float(np.hypot(*(natural - p.target).T).max() / (p.n_nodes - 1))
 
 
-PAPER_PARAMS = {"bottom-up": {"sweeps": 1}}
+PAPER_PARAMS = {"bottom-up": {"sweeps": 1, "checkpoints": 0}}
 """The paper's method is one sweep from the free end."""
 
 

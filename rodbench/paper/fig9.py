@@ -57,19 +57,19 @@ class Variant:
     model: str
 
 
-FINE = Variant("bottom-up", "bottom-up, static model", "bottom-up", {"sweeps": 1}, "static")
+FINE = Variant("bottom-up", "bottom-up, static model", "bottom-up", {"sweeps": 1, "checkpoints": 0}, "static")
 STATICS = Variant("statics", "statics (closed form)", "statics", {}, "static")
 VARIANTS = (
     FINE,
     STATICS,
     Variant("static-5", "bottom-up, static model, e_tol 1e-6, iter_lim 5", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 5, "sweeps": 1}, "static"),
+            {"e_tol": 1e-6, "iter_lim": 5, "sweeps": 1, "checkpoints": 0}, "static"),
     Variant("static-3", "bottom-up, static model, e_tol 1e-6, iter_lim 3", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 3, "sweeps": 1}, "static"),
+            {"e_tol": 1e-6, "iter_lim": 3, "sweeps": 1, "checkpoints": 0}, "static"),
     Variant("der-5", "bottom-up, DER model, e_tol 1e-6, iter_lim 5", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 5, "sweeps": 1}, "der"),
+            {"e_tol": 1e-6, "iter_lim": 5, "sweeps": 1, "checkpoints": 0}, "der"),
     Variant("der-3", "bottom-up, DER model, e_tol 1e-6, iter_lim 3", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 3, "sweeps": 1}, "der"),
+            {"e_tol": 1e-6, "iter_lim": 3, "sweeps": 1, "checkpoints": 0}, "der"),
 )
 """Everything run on each rod; ``der`` variants only on :data:`DER_CASES`."""
 
