@@ -32,7 +32,8 @@ def load_results(directories: RunFolders, *, decode_json: bool = False) -> pd.Da
         the same version in all of them.
     decode_json : bool, default False
         Decode the JSON columns (``solver_params``, ``preset``, ``trace``, ``natural``,
-        ``versions``) into Python objects; otherwise they stay JSON strings, as in ``results.parquet``.
+        ``versions``) into Python objects; otherwise they stay JSON strings, as in
+        ``results.parquet``.
 
     Returns
     -------

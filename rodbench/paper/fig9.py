@@ -57,19 +57,21 @@ class Variant:
     model: str
 
 
-FINE = Variant("bottom-up", "bottom-up, static model", "bottom-up", {"sweeps": 1, "checkpoints": 0}, "static")
+PAPER_SWEEP = {"sweeps": 1, "checkpoints": 0}
+"""Bottom-up as the paper runs it: one sweep, no whole-rod checkpoints."""
+FINE = Variant("bottom-up", "bottom-up, static model", "bottom-up", PAPER_SWEEP, "static")
 STATICS = Variant("statics", "statics (closed form)", "statics", {}, "static")
 VARIANTS = (
     FINE,
     STATICS,
     Variant("static-5", "bottom-up, static model, e_tol 1e-6, iter_lim 5", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 5, "sweeps": 1, "checkpoints": 0}, "static"),
+            {"e_tol": 1e-6, "iter_lim": 5, **PAPER_SWEEP}, "static"),
     Variant("static-3", "bottom-up, static model, e_tol 1e-6, iter_lim 3", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 3, "sweeps": 1, "checkpoints": 0}, "static"),
+            {"e_tol": 1e-6, "iter_lim": 3, **PAPER_SWEEP}, "static"),
     Variant("der-5", "bottom-up, DER model, e_tol 1e-6, iter_lim 5", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 5, "sweeps": 1, "checkpoints": 0}, "der"),
+            {"e_tol": 1e-6, "iter_lim": 5, **PAPER_SWEEP}, "der"),
     Variant("der-3", "bottom-up, DER model, e_tol 1e-6, iter_lim 3", "bottom-up",
-            {"e_tol": 1e-6, "iter_lim": 3, "sweeps": 1, "checkpoints": 0}, "der"),
+            {"e_tol": 1e-6, "iter_lim": 3, **PAPER_SWEEP}, "der"),
 )
 """Everything run on each rod; ``der`` variants only on :data:`DER_CASES`."""
 
