@@ -20,6 +20,7 @@ REQUIREMENTS = {
     "finite": ("finite", lambda v: True),
     "positive": ("positive and finite", lambda v: v > 0.0),
     "nonnegative": ("zero or positive, and finite", lambda v: v >= 0.0),
+    "at least 1": ("at least 1 and finite", lambda v: v >= 1.0),
 }
 """Kinds of real number a check accepts: kind -> (what the message says, test)."""
 

@@ -197,9 +197,7 @@ def _options(
     if budget_evals is not None:
         budget_evals = check_count("budget_evals", budget_evals)
     if budget_work is not None:
-        budget_work = check_real("budget_work", budget_work, "positive")
-        if budget_work < 1.0:
-            raise InputError(f"budget_work must be at least 1 full-rod solve, got {budget_work!r}")
+        budget_work = check_real("budget_work", budget_work, "at least 1")
     if time_limit is not None:
         time_limit = check_real("time_limit", time_limit, "positive")
     elif budget_evals is None and budget_work is None:

@@ -460,6 +460,21 @@ N_STATS = 8
 
 
 @njit(cache=True)
+def natural_state(natural, theta0):
+    """``(W, kappabar, theta)``: the weights beyond each edge, the natural curvatures
+    ``2 tan(dthbar / 2)`` (paper eq. 12) and the natural shape's edge angles, the start of
+    every solve."""
+    w = weights_beyond(natural.size + 1)
+    kappabar = np.empty(natural.size)
+    theta = np.empty(natural.size + 1)
+    theta[0] = theta0
+    for i in range(natural.size):
+        kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
+        theta[i + 1] = theta[i] + natural[i]
+    return w, kappabar, theta
+
+
+@njit(cache=True)
 def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
     """Static equilibrium of one rod, written into ``turning`` (N-2) and ``xy`` (N, 2).
 
@@ -473,13 +488,7 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
     """
     n_edges = natural.size + 1
-    w = weights_beyond(n_edges)
-    kappabar = np.empty(natural.size)
-    theta = np.empty(n_edges)
-    theta[0] = theta0
-    for i in range(natural.size):
-        kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
-        theta[i + 1] = theta[i] + natural[i]
+    w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
     scratch = np.empty((9, n_edges))
     cos_n, sin_n = scratch[7, : natural.size], scratch[8, : natural.size]
@@ -543,13 +552,7 @@ def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turn
     Returns ``(reached_full_load, last_stable_load)``.
     """
     n_edges = natural.size + 1
-    w = weights_beyond(n_edges)
-    kappabar = np.empty(natural.size)
-    theta = np.empty(n_edges)
-    theta[0] = theta0
-    for i in range(natural.size):
-        kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
-        theta[i + 1] = theta[i] + natural[i]
+    w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
     reached, _, load = fixed_step_continuation(
         theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work

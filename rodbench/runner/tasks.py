@@ -199,9 +199,7 @@ def make_tasks(
     if budget_evals is not None:
         budget_evals = check_count("budget_evals", budget_evals)
     if budget_work is not None:
-        budget_work = check_real("budget_work", budget_work, "positive")
-        if budget_work < 1.0:
-            raise InputError(f"budget_work must be at least 1 full-rod solve, got {budget_work!r}")
+        budget_work = check_real("budget_work", budget_work, "at least 1")
     limit = DEFAULT_TIME_LIMIT_S if time_limit is None else check_real(
         "time_limit", time_limit, "positive"
     )
