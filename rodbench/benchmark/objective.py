@@ -136,6 +136,16 @@ class Objective:
         self._record(np.array([self._value(eq)]), natural[None, :])
         return eq
 
+    def equilibrium_at(self, natural_turning: np.ndarray, dl_over_lgb: float) -> Equilibrium:
+        """Forward-solve one candidate at another ``dl_over_lgb`` (counts one evaluation).
+
+        For tests of a design's stiffness margin (:mod:`rodbench.model.margin`); the result is
+        not compared with the target and does not update ``best_natural``.
+        """
+        natural = np.asarray(natural_turning, dtype=float)
+        self._charge(1, self.problem.n_nodes)
+        return self._solve(natural, float(dl_over_lgb), self.problem.theta0)
+
     def __call__(self, natural_turning: np.ndarray) -> float:
         """Value (eq. 7 error, plus the penalty if not converged and stable) of one candidate."""
         return self._value(self.equilibrium(natural_turning))

@@ -1,0 +1,103 @@
+"""The deformed shape closest to a target among those a rod holds with a stability floor.
+
+A deformed shape fixes its natural shape by the closed form (physics notes section 4), and is
+held by a rod exactly when the Hessian there is positive definite
+(:mod:`rodbench.model.stable_set`). So the closest stable design is a problem in the deformed
+turning angles ``phi`` alone, with no forward solve:
+
+    min_phi  e(phi) = 1 / (N L) sum_k |X_k(phi) - Xhat_k|          (paper eq. 7)
+    s.t.     lambda_min(H(phi)) >= floor,
+
+``X_k(phi) = sum_{j<k} (cos theta_j, sin theta_j)``, ``theta_j = theta0 + sum_{i<=j} phi_i``.
+The node distances are smoothed as ``sqrt(d^2 + eps^2)`` so the objective is differentiable;
+both gradients are exact (:func:`~rodbench.model.stable_set.smallest_eigenvalue`), and SLSQP
+solves it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import minimize
+
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.stable_set import smallest_eigenvalue
+
+SMOOTHING = 1e-9
+"""``eps`` of the smoothed node distance, units of ``dl``."""
+BOUND = 1.0
+"""Largest deformed turning angle searched, radians: a sharper kink makes the natural shape
+fold back on itself (curvature 2 tan(phi / 2) grows without bound)."""
+
+
+def eq7_and_gradient(
+    turning: np.ndarray, target: np.ndarray, theta0: float
+) -> tuple[float, np.ndarray]:
+    """Smoothed eq. (7) error of the shape ``turning`` against ``target`` and its gradient.
+
+    ``target`` is in units of ``dl`` with node 0 at the origin. With ``u_k`` the unit vector
+    from the target node to the shape's node, ``de/dtheta_j = t_j^perp . sum_{k>j} u_k`` and
+    ``de/dphi_i = sum_{j>=i} de/dtheta_j``.
+    """
+    n = target.shape[0]
+    xy = turning_to_xy(turning, theta0)
+    d = xy - target
+    dist = np.sqrt(np.sum(d**2, axis=1) + SMOOTHING**2)
+    scale = 1.0 / (n * (n - 1))
+    u = d / dist[:, None]
+    tail = np.cumsum(u[::-1], axis=0)[::-1]
+    theta = theta0 + np.concatenate(([0.0], np.cumsum(turning)))
+    d_theta = -np.sin(theta) * tail[1:, 0] + np.cos(theta) * tail[1:, 1]
+    d_phi = np.cumsum(d_theta[::-1])[::-1][1:]
+    return float(scale * dist.sum()), scale * d_phi
+
+
+def closest_held_shape(
+    target: np.ndarray, dl_over_lgb: float, theta0: float, start: np.ndarray, floor: float
+) -> np.ndarray:
+    """Deformed turning angles near ``start`` closest to ``target`` with the stability floor.
+
+    Parameters
+    ----------
+    target : ndarray, shape (N, 2)
+        Target in units of ``dl``, node 0 at the origin.
+    dl_over_lgb : float
+        Edge length over the gravito-bending length.
+    theta0 : float
+        Clamp angle.
+    start : ndarray, shape (N-2,)
+        Deformed turning angles to start from (best a shape a rod holds).
+    floor : float
+        Smallest Hessian eigenvalue allowed, units of ``EI / dl`` (the Hessian's entries are
+        about 2 on a gently bent rod).
+
+    Returns
+    -------
+    ndarray, shape (N-2,)
+        The local optimum SLSQP reaches; it satisfies the floor only to SLSQP's tolerance, so
+        the caller confirms it by a forward solve.
+    """
+    start = np.clip(np.asarray(start, dtype=float), -BOUND, BOUND)
+    memo: dict[bytes, tuple[float, np.ndarray]] = {}
+
+    def eigenvalue(phi: np.ndarray) -> tuple[float, np.ndarray]:
+        key = phi.tobytes()
+        if key not in memo:
+            memo.clear()
+            memo[key] = smallest_eigenvalue(phi, dl_over_lgb, theta0)
+        return memo[key]
+
+    result = minimize(
+        eq7_and_gradient,
+        start,
+        args=(target, theta0),
+        jac=True,
+        method="SLSQP",
+        bounds=[(-BOUND, BOUND)] * start.size,
+        constraints=[{
+            "type": "ineq",
+            "fun": lambda phi: eigenvalue(phi)[0] - floor,
+            "jac": lambda phi: eigenvalue(phi)[1],
+        }],
+        options={"maxiter": 200, "ftol": 1e-12},
+    )
+    return np.asarray(result.x, dtype=float)

@@ -1,0 +1,246 @@
+"""``closest-stable``: the stable design closest to a target no rod holds, with a margin.
+
+When the closed-form natural shape holds the target (physics notes section 4) it is the
+answer. Otherwise the search runs in deformed coordinates, where stability is explicit
+(:mod:`rodbench.model.closest`): from several shapes a rod holds, SLSQP finds the deformed
+shape closest to the target (eq. 7) whose smallest Hessian eigenvalue stays above a floor,
+and the closed form turns it into a design. The floor is raised until the design holds with
+the stiffness margin (:mod:`rodbench.model.margin`): converged, stable and close to the same
+shape with Young's modulus 1% lower and 1% higher (``dl/L_gb`` 0.34% higher and 0.33%
+lower). Where the forward model does not reach the designed shape (a soft rod loaded from zero
+gravity ends on another branch), the design follows the straight path in deformed coordinates
+from the start it came from toward it, as far as the forward model still reaches. The best
+design is polished by Levenberg-Marquardt on the node residuals, then by CMA-ES (the ``cmaes``
+package) on the natural turning angles around it, whose best candidate of each generation is
+kept when it is closer and holds with the margin.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from rodbench.benchmark.objective import BudgetExhausted, Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import Solver, register
+from rodbench.model.closest import closest_held_shape
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.inverse import natural_from_turning
+from rodbench.model.margin import DEFAULT_MARGIN, MarginCheck, check_margin
+from rodbench.model.metrics import error_eq7
+from rodbench.solvers.gauss_newton import BOUND, LevenbergMarquardt
+
+REACH_TOL = 1e-6
+"""Largest node distance (units of dl) at which a forward solve reaches the designed shape."""
+PATH_STEPS = 12
+"""Bisection steps along the path from a start toward an unreached designed shape."""
+
+
+@dataclass(frozen=True)
+class Design:
+    """A natural shape that holds with the margin, and its eq. (7) error."""
+
+    natural: np.ndarray
+    error: float
+
+
+@register
+class ClosestStable(Solver):
+    """Closest stable design with a stiffness margin, searched in deformed coordinates.
+
+    Parameters
+    ----------
+    margin : float
+        Relative error of Young's modulus the design must tolerate (default 0.01): the answer
+        is converged, stable and within ``margin.SHAPE_TOL`` L of the same shape at
+        ``(1 - margin) E`` and ``(1 + margin) E``. 0 asks only for a stable design.
+    floors : tuple of float
+        Stability floors (smallest Hessian eigenvalue, units of EI/dl) tried in turn, lowest
+        first, until a design holds with the margin.
+    n_random : int
+        Random smooth natural shapes whose equilibria are starts, beside the closed form, the
+        target's turning angles, the straight rod and constant curvatures of either sign.
+    refine_iter : int
+        Levenberg-Marquardt iterations of the polish.
+    cma_evals : int
+        Forward solves of the CMA-ES polish (0: none).
+    cma_sigma : float
+        Initial step of the CMA-ES polish, radians.
+
+    Notes
+    -----
+    Each start costs about one forward solve, each floor tried three (the margin test), a
+    path bisection up to :data:`PATH_STEPS`; the deformed-coordinate search itself runs no
+    forward solve. When the budget runs out the best design that held so far is the answer
+    (the best evaluated candidate need not hold with the margin).
+    """
+
+    name = "closest-stable"
+    family = "gradient"
+    requires: ClassVar[tuple[str, ...]] = ("cmaes",)
+    parameters: ClassVar[dict[str, Any]] = {
+        "margin": DEFAULT_MARGIN,
+        "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
+        "n_random": 4,
+        "refine_iter": 20,
+        "cma_evals": 20000,
+        "cma_sigma": 0.05,
+    }
+
+    def solve(
+        self, problem: Problem, objective: Objective, rng: np.random.Generator
+    ) -> np.ndarray:
+        self._problem, self._objective = problem, objective
+        inverse = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
+        best: Design | None = None
+        try:
+            if inverse.stable:
+                best = self._holding(inverse.natural)
+                if best is not None:
+                    return best.natural
+            for start in self._starts(inverse.natural, rng):
+                best = min(filter(None, (best, self._design_from(start))), key=_error,
+                           default=None)
+            if best is not None:
+                best = min(best, self._polish(best), key=_error)
+                best = self._cma(best, rng)
+        except BudgetExhausted:
+            if best is None:
+                raise
+        if best is None:
+            self.message = "no start reached a design that holds with the margin"
+            return np.zeros(problem.n_nodes - 2)
+        return best.natural
+
+    # -- steps ----------------------------------------------------------------------------
+    def _check(self, natural: np.ndarray) -> MarginCheck:
+        return check_margin(natural, self._problem.dl_over_lgb, float(self.params["margin"]),
+                            self._solve)
+
+    def _solve(self, natural: np.ndarray, dl_over_lgb: float):
+        if dl_over_lgb == self._problem.dl_over_lgb:
+            return self._objective.equilibrium(natural)
+        return self._objective.equilibrium_at(natural, dl_over_lgb)
+
+    def _holding(self, natural: np.ndarray) -> Design | None:
+        """``natural`` as a design if it holds with the margin."""
+        check = self._check(natural)
+        if not check.holds:
+            return None
+        target = self._problem.target
+        return Design(np.asarray(natural, dtype=float), error_eq7(check.nominal.xy + target[0],
+                                                                  target))
+
+    def _starts(self, closed_form: np.ndarray, rng: np.random.Generator) -> list[np.ndarray]:
+        """Deformed turning angles of stable equilibria of a few natural shapes."""
+        problem = self._problem
+        m = problem.n_nodes - 2
+        curvature = 2.0 / problem.n_nodes
+        naturals = [closed_form, problem.target_turning, np.zeros(m),
+                    np.full(m, curvature), np.full(m, -curvature)]
+        for _ in range(int(self.params["n_random"])):
+            naturals.append(np.cumsum(rng.normal(0.0, 0.3 / m, m)) + rng.normal(0.0, curvature))
+        starts = []
+        for natural in naturals:
+            eq = self._objective.equilibrium(np.clip(natural, -BOUND, BOUND))
+            if eq.ok:
+                starts.append(eq.turning)
+        return starts
+
+    def _design_from(self, start: np.ndarray) -> Design | None:
+        """The design from ``start`` at the lowest floor that the forward model reaches and holds.
+
+        Floors are tried from the middle of ``floors``: down while the design holds, up until
+        it does. When no floor's shape is reached and held, the best design along the paths
+        from ``start`` toward them.
+        """
+        problem = self._problem
+        floors = sorted(float(f) for f in self.params["floors"])
+        middle = len(floors) // 2
+        shapes, found = [], None
+        for index in [*range(middle, len(floors)), *range(middle - 1, -1, -1)]:
+            if found is not None and index > middle:
+                continue
+            shape = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+                                       start, floors[index])
+            design = self._held(shape)
+            if design is None:
+                shapes.append(shape)
+                if found is not None:
+                    break
+            else:
+                found = design if found is None or design.error < found.error else found
+                if index >= middle:
+                    middle = index
+        if found is not None:
+            return found
+        return min(filter(None, (self._along(start, shape) for shape in shapes)), key=_error,
+                   default=None)
+
+    def _held(self, turning: np.ndarray) -> Design | None:
+        """The closed-form design of ``turning`` if the forward model reaches it and it holds."""
+        problem = self._problem
+        natural = natural_from_turning(turning, problem.dl_over_lgb, problem.theta0).natural
+        eq = self._objective.equilibrium(natural)
+        shape = turning_to_xy(turning, eq.theta0)
+        if not (eq.ok and np.max(np.abs(eq.xy - shape)) <= REACH_TOL):
+            return None
+        return self._holding(natural)
+
+    def _along(self, start: np.ndarray, shape: np.ndarray) -> Design | None:
+        """Design of the furthest point from ``start`` toward ``shape`` that holds.
+
+        Bisection on the straight path ``(1 - t) start + t shape`` in deformed coordinates.
+        """
+        design, low, high = None, 0.0, 1.0
+        for _ in range(PATH_STEPS):
+            mid = 0.5 * (low + high)
+            trial = self._held((1.0 - mid) * start + mid * shape)
+            if trial is None:
+                high = mid
+            else:
+                low, design = mid, trial
+        return design
+
+    def _polish(self, design: Design) -> Design:
+        """Levenberg-Marquardt from ``design``; kept only if it holds and is closer."""
+        lm = LevenbergMarquardt(self._problem, self._objective, int(self.params["refine_iter"]))
+        fit = lm.run(lm.evaluate(design.natural, 0.0), 0.0)
+        if not math.isfinite(fit.cost):
+            return design
+        polished = self._holding(fit.natural)
+        return design if polished is None else min(design, polished, key=_error)
+
+
+    def _cma(self, design: Design, rng: np.random.Generator) -> Design:
+        """CMA-ES on the natural turning angles from ``design``; each generation's best
+        candidate replaces the design when it is closer and holds with the margin."""
+        import cmaes
+
+        m = design.natural.size
+        evals = int(self.params["cma_evals"])
+        if evals <= 0 or m < 2:
+            return design
+        optimizer = cmaes.CMA(
+            mean=design.natural.copy(), sigma=float(self.params["cma_sigma"]),
+            bounds=np.tile([-BOUND, BOUND], (m, 1)), seed=int(rng.integers(2**31)),
+        )
+        done = 0
+        while done + optimizer.population_size <= evals and not optimizer.should_stop():
+            candidates = np.array([optimizer.ask() for _ in range(optimizer.population_size)])
+            values = self._objective.batch(candidates)
+            done += candidates.shape[0]
+            optimizer.tell(list(zip(candidates, values, strict=True)))
+            i = int(np.argmin(values))
+            if values[i] < design.error:
+                held = self._holding(candidates[i])
+                design = design if held is None else min(design, held, key=_error)
+        return design
+
+
+def _error(design: Design) -> float:
+    return design.error
+
