@@ -8,9 +8,10 @@ The observations are the measured points ``Y_i``, each matched to a place ``s_i`
 
 - points about one edge apart, as many as the rod has nodes, are matched node to node,
   ``s_i = i``, without resampling;
-- a dense or irregular polyline is matched to the rod's deformed curve: ``s_i`` is the foot of
-  the perpendicular from ``Y_i`` to the polyline of the nodes (first and last point pinned to
-  the clamp and the free end), so the residual is the distance of each point to the curve.
+- a dense or irregular polyline is matched to the rod's deformed curve: each ``s_i`` is fitted
+  with the rod (orthogonal distance regression; first and last point pinned to the clamp and
+  the free end), so at the optimum ``X(s_i)`` is the foot of the perpendicular from ``Y_i`` to
+  the polyline of the nodes and the residual is the distance of each point to the curve.
 
 The fit is Tikhonov-regularised least squares (after Tong, Hao, Li, Huang, IJNME 2025):
 
@@ -44,8 +45,8 @@ SPACING_SPREAD = 0.8
 one edge apart (node to node); beyond it they are a polyline fitted to the curve. Noise of
 ``sigma`` per coordinate gives about ``1.9 sigma / dl`` (0.34 at the benchmark's largest
 noise, 3e-3 L on 60 nodes); points at uniformly random places give ``log(3) / log(2) = 1.58``."""
-GN_ITER = 30
-"""Gauss-Newton iterations of one fit at a fixed ``alpha``."""
+GN_ITER = 100
+"""Levenberg-Marquardt iterations of one fit at a fixed ``alpha``."""
 
 
 @dataclass(frozen=True)
@@ -147,71 +148,85 @@ def _node_jacobian(theta0: float, dl: float, turning: np.ndarray) -> np.ndarray:
     return jac
 
 
-def _project(points: np.ndarray, nodes: np.ndarray) -> np.ndarray:
-    """Arc place ``s_i`` (edges from node 0) of the foot of each point on the node polyline;
-    the first point is pinned to node 0 and the last to the free end."""
-    a, d = nodes[:-1], np.diff(nodes, axis=0)
-    t = np.einsum("pej,ej->pe", points[:, None, :] - a[None], d) / np.sum(d**2, axis=1)
-    t = np.clip(t, 0.0, 1.0)
-    foot = a[None] + t[..., None] * d[None]
-    edge = np.argmin(np.sum((foot - points[:, None, :]) ** 2, axis=2), axis=1)
-    s = edge + t[np.arange(points.shape[0]), edge]
-    s[0], s[-1] = 0.0, nodes.shape[0] - 1.0
-    return s
-
-
 class _Fit:
-    """Gauss-Newton on the regularised residuals with the free parameters in ``free``."""
+    """Gauss-Newton on the regularised residuals over the rod's free parameters and, on a
+    curve, the places ``s_i`` of the interior points (orthogonal distance regression).
+
+    The state is ``v = (p0x, p0y, theta0, dl, phi_1..phi_{N-2}, s_0..s_{M-1})``; ``free``
+    masks the rod's stated parameters, and ``s`` is fixed node to node (``s_i = i``) and at
+    the two end points on a curve.
+    """
 
     def __init__(self, points: np.ndarray, n_nodes: int, free: np.ndarray, node_to_node: bool):
-        self.points, self.n_nodes, self.free = points, n_nodes, free
-        self.node_to_node = node_to_node
+        self.points, self.n_nodes = points, n_nodes
+        m_points = points.shape[0]
+        places_free = np.zeros(m_points, dtype=bool)
+        if not node_to_node:
+            places_free[1:-1] = True
+        self.free = np.concatenate((free, places_free))
         m = n_nodes - 2
-        self.reg = np.zeros((max(m - 2, 0), n_nodes + 2))
+        reg = np.zeros((max(m - 2, 0), n_nodes + 2 + m_points))
         for i in range(m - 2):
-            self.reg[i, 4 + i : 7 + i] = (1.0, -2.0, 1.0)
-        self.reg = self.reg[:, free]
+            reg[i, 4 + i : 7 + i] = (1.0, -2.0, 1.0)
+        self.reg = reg[:, self.free]
 
-    def residuals(self, u: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        p0, theta0, dl, turning = u[:2], u[2], u[3], u[4:]
+    def state(self, u: np.ndarray) -> np.ndarray:
+        """Start state from rod parameters ``u``: places by chord length along the points."""
+        chord = np.concatenate(([0.0], np.cumsum(edge_lengths(self.points))))
+        s = np.arange(self.points.shape[0], dtype=float)
+        if self.free[u.size + 1 :].any():
+            s = chord / chord[-1] * (self.n_nodes - 1)
+        return np.concatenate((u, s))
+
+    def residuals(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n_nodes
+        p0, theta0, dl, turning, s = v[:2], v[2], v[3], v[4 : n + 2], v[n + 2 :]
         nodes = _nodes(p0, theta0, dl, turning)
         jac = _node_jacobian(theta0, dl, turning)
-        a = np.minimum(np.floor(s).astype(int), self.n_nodes - 2)
+        a = np.clip(np.floor(s).astype(int), 0, n - 2)
         f = (s - a)[:, None]
         r = (1.0 - f) * nodes[a] + f * nodes[a + 1] - self.points
-        j = (1.0 - f[..., None]) * jac[a] + f[..., None] * jac[a + 1]
-        return r.ravel(), j.reshape(-1, jac.shape[2])[:, self.free]
+        j_rod = (1.0 - f[..., None]) * jac[a] + f[..., None] * jac[a + 1]
+        m_points = s.size
+        j_places = np.zeros((m_points, 2, m_points))
+        j_places[np.arange(m_points), :, np.arange(m_points)] = nodes[a + 1] - nodes[a]
+        j = np.concatenate((j_rod, j_places), axis=2).reshape(2 * m_points, -1)
+        return r.ravel(), j[:, self.free]
 
-    def places(self, u: np.ndarray) -> np.ndarray:
-        if self.node_to_node:
-            return np.arange(self.points.shape[0], dtype=float)
-        return _project(self.points, _nodes(u[:2], u[2], u[3], u[4:]))
+    def cost(self, v: np.ndarray, alpha: float) -> tuple[float, float]:
+        r, _ = self.residuals(v)
+        return float(r @ r), float(r @ r + alpha * np.sum((self.reg @ v[self.free]) ** 2))
 
-    def run(self, u: np.ndarray, alpha: float) -> tuple[np.ndarray, float]:
-        """Fit at weight ``alpha`` from ``u``; returns the parameters and ``sum |r|^2``."""
-        u = u.copy()
+    def run(self, v: np.ndarray, alpha: float) -> tuple[np.ndarray, float]:
+        """Fit at weight ``alpha`` from state ``v`` by Levenberg-Marquardt (damping scaled to
+        the normal matrix's diagonal); returns the state and ``sum |r|^2``."""
+        v = v.copy()
+        top = self.n_nodes - 1.0
+        cost = self.cost(v, alpha)[1]
+        mu = 1e-6
         for _ in range(GN_ITER):
-            s = self.places(u)
-            r, j = self.residuals(u, s)
-            x = u[self.free]
+            r, j = self.residuals(v)
+            x = v[self.free]
             g = j.T @ r + alpha * self.reg.T @ (self.reg @ x)
             h = j.T @ j + alpha * self.reg.T @ self.reg
-            step = np.linalg.lstsq(h, -g, rcond=None)[0]
-            cost = r @ r + alpha * np.sum((self.reg @ x) ** 2)
+            scale = np.diag(h) + 1e-12 * np.max(np.diag(h))
             for _ in range(30):
-                trial = u.copy()
+                step = np.linalg.solve(h + mu * np.diag(scale), -g)
+                trial = v.copy()
                 trial[self.free] = x + step
-                rt, _ = self.residuals(trial, s if self.node_to_node else self.places(trial))
-                if rt @ rt + alpha * np.sum((self.reg @ trial[self.free]) ** 2) <= cost:
+                trial[self.n_nodes + 2 :] = np.clip(trial[self.n_nodes + 2 :], 0.0, top)
+                trial_cost = self.cost(trial, alpha)[1]
+                if trial_cost <= cost:
+                    mu = max(mu / 10.0, 1e-12)
                     break
-                step *= 0.5
+                mu *= 10.0
             else:
                 break
-            u = trial
-            if np.max(np.abs(step)) < 1e-12 * (1.0 + np.max(np.abs(x))):
+            v, done = trial, cost - trial_cost <= 1e-15 * cost
+            cost = trial_cost
+            if done:
                 break
-        r, _ = self.residuals(u, self.places(u))
-        return u, float(r @ r)
+        return v, self.cost(v, alpha)[0]
 
 
 def fit_measured(
@@ -232,7 +247,9 @@ def fit_measured(
     n_nodes : int, optional
         Nodes of the rod; default ``M``.
     length : float, optional
-        Rod length ``(N - 1) dl``; fitted when not given.
+        Rod length ``(N - 1) dl``. When not given it is fitted node to node, and on a curve
+        taken from a smoothing spline through the points (a curve fit leaves the length
+        nearly free: wiggles of the rod absorb it).
     clamp_point : (float, float), optional
         Clamp (node 0); fitted when not given (never read off the first point).
     clamp_angle : float, optional
@@ -275,13 +292,14 @@ def fit_measured(
     free = np.ones(n + 2, dtype=bool)
     free[:2] = clamp_point is None
     free[2] = clamp_angle is None
-    free[3] = length is None
+    free[3] = length is None and node_to_node
     fit = _Fit(points, n, free, node_to_node)
-    u, cost = fit.run(u, 0.0)
+    v, cost = fit.run(fit.state(u), 0.0)
     alpha = 0.0
     level = (2.0 if node_to_node else 1.0) * points.shape[0] * sigma**2
     if sigma > 0.0 and cost < level and n > 4:
-        u, cost, alpha = _discrepancy(fit, u, level)
+        v, cost, alpha = _discrepancy(fit, v, level)
+    u = v[: n + 2]
     return MeasuredFit(
         turning=u[4:], clamp_point=u[:2].copy(), clamp_angle=float(u[2]), dl=float(u[3]),
         noise=sigma, noise_estimated=sigma_estimated, clamp_point_fitted=clamp_point is None,
@@ -297,18 +315,22 @@ def _start(
     clamp_point: tuple[float, float] | None,
     clamp_angle: float | None,
 ) -> np.ndarray:
-    """Start: the polyline's length, the clamp stated or at the first point, and the turning
-    angles of the polyline resampled at ``n`` places by arc length."""
+    """Start: the clamp stated or at the first point, and the turning angles and length of a
+    smoothing spline through the points (smoothing by generalised cross-validation, scipy's
+    ``make_smoothing_spline``), sampled at ``n`` places by chord length."""
     from scipy.interpolate import make_smoothing_spline
 
     s = np.concatenate(([0.0], np.cumsum(edge_lengths(points))))
-    total = s[-1] if length is None else float(length)
     if points.shape[0] >= 5:
         curve = [make_smoothing_spline(s, points[:, c]) for c in range(2)]
+        fine = np.column_stack([c(np.linspace(0.0, s[-1], 20 * n)) for c in curve])
         nodes = np.column_stack([c(np.linspace(0.0, s[-1], n)) for c in curve])
+        smoothed = float(edge_lengths(fine).sum())
     else:
         nodes = np.column_stack([np.interp(np.linspace(0.0, s[-1], n), s, points[:, c])
                                  for c in range(2)])
+        smoothed = s[-1]
+    total = smoothed if length is None else float(length)
     theta = np.unwrap(np.arctan2(*np.diff(nodes, axis=0).T[::-1]))
     u = np.empty(n + 2)
     u[:2] = nodes[0] if clamp_point is None else clamp_point
@@ -321,10 +343,10 @@ def _start(
     return u
 
 
-def _discrepancy(fit: _Fit, u: np.ndarray, level: float) -> tuple[np.ndarray, float, float]:
+def _discrepancy(fit: _Fit, v: np.ndarray, level: float) -> tuple[np.ndarray, float, float]:
     """Largest ``alpha`` whose residual ``sum |r|^2`` is at most ``level`` (bisection on
     ``log alpha``, warm-started from the last fit within it, to 2%)."""
-    within, within_cost, best_alpha = u, 0.0, 0.0
+    within, within_cost, best_alpha = v, 0.0, 0.0
     low, high = -12.0, 8.0
     while high - low > 0.02:
         mid = 0.5 * (low + high)

@@ -1,0 +1,58 @@
+"""The closest stable design: the stable set in deformed coordinates, the margin, the solver."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rodbench.benchmark.family import get_family
+from rodbench.benchmark.solver import run_solver
+from rodbench.model.inextensible import solve_static
+from rodbench.model.inverse import natural_from_turning
+from rodbench.model.margin import check_margin, perturbed_dl_over_lgb
+from rodbench.model.stable_set import smallest_eigenvalue, stability_margin
+
+
+def test_stability_margin_has_the_certificate_sign():
+    rng = np.random.default_rng(0)
+    for _ in range(100):
+        m = int(rng.integers(1, 40))
+        turning = rng.normal(0.0, 0.15, m)
+        ratio, theta0 = 10.0 ** rng.uniform(-2, 0), rng.uniform(-1.5, 1.5)
+        certificate = natural_from_turning(turning, ratio, theta0)
+        if abs(certificate.smallest_pivot) < 1e-8:
+            continue
+        assert (stability_margin(turning, ratio, theta0) > 0) == certificate.stable
+
+
+def test_smallest_eigenvalue_gradient_matches_finite_differences():
+    rng = np.random.default_rng(1)
+    turning, ratio, theta0 = rng.normal(0.0, 0.2, 12), 0.2, 0.7
+    _, gradient = smallest_eigenvalue(turning, ratio, theta0)
+    step = 1e-6
+    for i in range(turning.size):
+        e = np.zeros_like(turning)
+        e[i] = step
+        fd = (smallest_eigenvalue(turning + e, ratio, theta0)[0]
+              - smallest_eigenvalue(turning - e, ratio, theta0)[0]) / (2 * step)
+        assert fd == pytest.approx(gradient[i], abs=1e-8)
+
+
+def test_margin_scales_dl_over_lgb_as_e_to_the_minus_third():
+    softer, stiffer = perturbed_dl_over_lgb(0.1, 0.01)
+    assert softer == pytest.approx(0.1 * 0.99 ** (-1 / 3)) and softer > 0.1
+    assert stiffer == pytest.approx(0.1 * 1.01 ** (-1 / 3)) and stiffer < 0.1
+
+
+@pytest.mark.parametrize("instance", ["upright-3", "upright-4"])
+def test_closest_stable_beats_ga_at_equal_budget(instance):
+    problem = get_family("infeasible").make(instance, 0)
+    budget = 3000
+    ga = run_solver("ga", problem, budget_evals=budget, seed=0)
+    closest = run_solver("closest-stable", problem, params={"n_random": 0}, budget_evals=budget,
+                         seed=0)
+    assert closest.n_evals <= budget
+    assert closest.score.error < ga.score.error
+    check = check_margin(closest.natural, problem.dl_over_lgb, 0.01,
+                         lambda x, d: solve_static(x, d, problem.theta0))
+    assert check.holds

@@ -1,0 +1,83 @@
+"""A measured shape fitted as it was measured (:mod:`rodbench.model.measured`)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from rodbench import cli
+from rodbench.model.geometry import read_shape_csv, turning_to_xy, write_shape_csv
+from rodbench.model.inextensible import solve_static
+from rodbench.model.inverse import natural_from_turning
+from rodbench.model.measured import estimate_noise, fit_measured
+from rodbench.model.metrics import error_eq7
+from rodbench.problems import tendril_sweep
+
+
+@pytest.fixture(scope="module")
+def tendril():
+    return tendril_sweep.TendrilSweep().make("E5", 0)
+
+
+def _design_shape(fit, dl_over_lgb):
+    """Deformed shape, in the points' units, of the closed-form design of a fit."""
+    natural = natural_from_turning(fit.turning, dl_over_lgb, fit.clamp_angle).natural
+    eq = solve_static(natural, dl_over_lgb, fit.clamp_angle)
+    assert eq.ok
+    return fit.clamp_point + fit.dl * eq.xy
+
+
+@pytest.mark.parametrize("level", [1e-3, 3e-3])
+def test_noisy_design_is_within_half_the_noise_of_the_clean_shape(tendril, level):
+    clean = tendril.target
+    length = clean.shape[0] - 1
+    noisy = clean + np.random.default_rng(0).normal(0.0, level * length, clean.shape)
+    fit = fit_measured(noisy)  # noise on every point, the clamp included: clamp fitted
+    assert fit.node_to_node and fit.clamp_point_fitted and fit.noise_estimated
+    assert fit.noise == pytest.approx(level * length, rel=0.3)
+    design = _design_shape(fit, tendril.dl_over_lgb)
+    assert error_eq7(design, clean) < 0.5 * error_eq7(noisy, clean)
+
+
+def test_clean_rod_is_fitted_to_round_off(tendril):
+    clean = 0.01 * tendril.target + np.array([0.3, -0.2])
+    fit = fit_measured(clean)
+    assert fit.noise == 0.0 and fit.alpha == 0.0
+    assert np.max(np.abs(fit.xy - clean)) < 1e-12
+    design = _design_shape(fit, tendril.dl_over_lgb)
+    assert error_eq7(design, clean) < 1e-12
+
+
+def test_stated_clamp_is_used_as_given(tendril):
+    clean = tendril.target
+    noisy = clean + np.random.default_rng(1).normal(0.0, 0.1, clean.shape)
+    fit = fit_measured(noisy, clamp_point=(0.0, 0.0), clamp_angle=tendril.theta0, noise=0.1)
+    assert not fit.clamp_point_fitted and not fit.noise_estimated
+    assert np.array_equal(fit.clamp_point, [0.0, 0.0]) and fit.clamp_angle == tendril.theta0
+    assert fit.noise == 0.1
+
+
+def test_noise_estimate_reads_white_noise():
+    xy = turning_to_xy(np.full(200, 0.01))
+    noisy = xy + np.random.default_rng(2).normal(0.0, 0.05, xy.shape)
+    assert estimate_noise(noisy, equally_spaced=True) == pytest.approx(0.05, rel=0.15)
+
+
+def test_design_cli_fits_noisy_points_and_reports_the_clamp(tmp_path, tendril, capsys):
+    clean = tendril.target
+    noisy = clean + np.random.default_rng(3).normal(0.0, 1e-3 * 100, clean.shape)
+    path = tmp_path / "measured.csv"
+    write_shape_csv(path, noisy)
+    out_csv = tmp_path / "natural.csv"
+    status = cli.main(["design", str(path), "-o", str(out_csv), "--dl-over-lgb",
+                       str(tendril.dl_over_lgb), "--json"])
+    out, err = capsys.readouterr()
+    assert status == 0, err
+    summary = json.loads(out)
+    assert summary["clamp_fitted"] is True and summary["noise_estimated"] is True
+    assert summary["noise"] == pytest.approx(0.1, rel=0.3) and summary["margin_held"] is True
+    natural_xy = read_shape_csv(out_csv)
+    assert natural_xy.shape == clean.shape
+    assert np.allclose(natural_xy[0], summary["clamp_point"])
