@@ -66,7 +66,8 @@ class ClosestStable(Solver):
     refine_iter : int
         Levenberg-Marquardt iterations of the polish.
     cma_evals : int
-        Forward solves of the CMA-ES polish (0: none).
+        Forward solves of the CMA-ES polish (0: none); on a 3-node rod, of a scan of its one
+        natural angle instead.
     cma_sigma : float
         Initial step of the CMA-ES polish, radians.
 
@@ -222,8 +223,10 @@ class ClosestStable(Solver):
 
         m = design.natural.size
         evals = int(self.params["cma_evals"])
-        if evals <= 0 or m < 2:
+        if evals <= 0:
             return design
+        if m == 1:
+            return self._scan(design, evals)
         optimizer = cmaes.CMA(
             mean=design.natural.copy(), sigma=float(self.params["cma_sigma"]),
             bounds=np.tile([-BOUND, BOUND], (m, 1)), seed=int(rng.integers(2**31)),
@@ -238,6 +241,19 @@ class ClosestStable(Solver):
             if values[i] < design.error:
                 held = self._holding(candidates[i])
                 design = design if held is None else min(design, held, key=_error)
+        return design
+
+    def _scan(self, design: Design, evals: int) -> Design:
+        """A 3-node rod has one natural angle: evaluate ``evals`` of them, equally spaced in
+        ``[-BOUND, BOUND]``, and keep the closest that holds with the margin."""
+        grid = np.linspace(-BOUND, BOUND, evals)[:, None]
+        values = self._objective.batch(grid)
+        for i in np.argsort(values):
+            if values[i] >= design.error:
+                break
+            held = self._holding(grid[i])
+            if held is not None:
+                return min(design, held, key=_error)
         return design
 
 

@@ -27,10 +27,14 @@ class ProblemFamily:
         Registry name, e.g. ``"random-smooth"``; problem ids read ``name/instance@seed``.
     description : str
         One line on what the family holds.
+    best_known : dict
+        Instance -> ``(error, how it was found)``: the lowest eq. (7) error known for
+        instances without an exact answer; the report shows each solver's gap to it.
     """
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
+    best_known: ClassVar[dict[str, tuple[float, str]]] = {}
 
     def instances(self) -> list[str]:
         """Instance ids, in a fixed order."""

@@ -76,6 +76,8 @@ SUITES: dict[str, Suite] = {
         Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
               _all("hard")),
         Suite("noisy", 1, "noisy and resampled measured targets", _all("noisy")),
+        Suite("infeasible", 1, "targets no rod holds: the closest design that holds with a "
+              "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
         Suite("full", 1, "every instance of every family, seed 0",

@@ -9,6 +9,7 @@ SVG under ``OUT/figures/`` and every table as CSV under ``OUT/tables/``:
   test against the best solver (:mod:`~rodbench.report.tables`);
 - speed against error, COCO-style ECDFs and anytime traces, overall and per family
   (:mod:`~rodbench.report.figures`);
+- per problem with a best-known error (a family's ``best_known``), each solver's gap to it;
 - the stability table and galleries in the manner of paper Figs. 7 and 8
   (:mod:`~rodbench.report.gallery`).
 """
@@ -21,6 +22,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from rodbench.benchmark.family import family_registry
 from rodbench.errors import InputError
 from rodbench.report.data import TARGETS, load_results
 from rodbench.report.document import (
@@ -35,7 +37,7 @@ from rodbench.report.document import (
 )
 from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
 from rodbench.report.gallery import gallery, gallery_problems
-from rodbench.report.tables import stability_table, summary_table
+from rodbench.report.tables import best_known_table, stability_table, summary_table
 from rodbench.runner.store import load_problems
 
 __all__ = ["build_report"]
@@ -92,6 +94,13 @@ def _tables(frame: pd.DataFrame) -> Section:
                     scope.assign(score=scope["clean_score"]), f"{name}-clean",
                     f"Suite {suite}, {title}, against the clean target",
                 ))
+    best_known = {
+        f"{family}/{instance}": known
+        for family in frame["family"].unique() if family in family_registry
+        for instance, known in family_registry[family].best_known.items()
+    }
+    if best_known:
+        section.blocks.append(best_known_table(frame, best_known))
     return section
 
 

@@ -182,3 +182,26 @@ def stability_table(frame: pd.DataFrame) -> Table:
     note = ("Counts of tasks; non-zero counts are in bold. Budget spent is not a failure: the "
             "best design found within the budget is scored.")
     return Table("stability", "Stability", STABILITY_HEADER, tuple(rows), note)
+
+
+BEST_KNOWN_HEADER = ("Problem", "Best known", "Found by", "Solver", "Error", "Gap")
+
+
+def best_known_table(frame: pd.DataFrame, best_known: dict[str, tuple[float, str]]) -> Table:
+    """Per problem with a best-known error (``"family/instance" -> (error, found by)``) and
+    per solver: the median score and its gap to the best known, ``error / best - 1``."""
+    rows = []
+    key = frame["family"].astype(str) + "/" + frame["instance"].astype(str)
+    for problem, rows_of in frame[key.isin(best_known)].groupby(key, sort=True):
+        best, found_by = best_known[str(problem)]
+        for label in order(rows_of):
+            error = float(np.median(rows_of[rows_of["label"] == label]["score"]))
+            gap = error / best - 1.0 if math.isfinite(error) else math.inf
+            rows.append((Cell(str(problem)), Cell(_sci(best)), Cell(found_by),
+                         Cell(label), Cell(_sci(error)),
+                         Cell(f"{100 * gap:+.0f}%" if math.isfinite(gap) else "—", gap <= 0)))
+    note = ("Best-known errors are the lowest eq. (7) errors found by long runs whose design "
+            "holds with a 1% stiffness margin (problems/infeasible.py). Gaps at or below zero "
+            "are in bold; the gap does not test a solver's own design for the margin.")
+    return Table("best-known", "Gap to the best-known design", BEST_KNOWN_HEADER,
+                 tuple(rows), note)
