@@ -39,6 +39,28 @@ SHAPES: dict[str, tuple[int, float, float, float, str]] = {
 }
 """Instance -> (N, dl/L_gb, clamp angle, turning angle at every node, description)."""
 
+RUNS = {
+    "closest-stable, 1e5 evaluations": "python -m rodbench run --suite infeasible --solvers "
+    "closest-stable,ga,sa --seeds 1 --budget-evals 100000 --time-limit 120 --workers 1",
+    "closest-stable, 2e5 evaluations": "python -m rodbench run --suite infeasible --solvers "
+    "closest-stable --seeds 1 --budget-evals 200000 --time-limit 300 "
+    "--set closest-stable.cma_evals=150000 --workers 1",
+}
+"""The runs behind :data:`BEST_KNOWN`: label -> command."""
+_RUN_100K, _RUN_LONG = RUNS
+BEST_KNOWN: dict[str, tuple[float, str]] = {
+    "fig6-3node": (0.08538, _RUN_100K),
+    "upright-3": (0.05011, _RUN_LONG),
+    "upright-4": (0.13737, _RUN_LONG),
+    "upright-5": (0.26151, _RUN_LONG),
+    "tilted-34": (0.14104, _RUN_100K),
+    "tilted-57": (0.40704, _RUN_100K),
+    "raised-arc": (0.22990, _RUN_100K),
+}
+"""Instance -> (lowest eq. (7) error of a design that holds with a 1% stiffness margin
+(:mod:`rodbench.model.margin`), the run of :data:`RUNS` that found it). ``ga`` and ``sa`` with
+100 000 evaluations did no better: their designs were further or failed the margin."""
+
 
 @register_family
 class Infeasible(ProblemFamily):
@@ -46,6 +68,7 @@ class Infeasible(ProblemFamily):
 
     name = FAMILY
     description = 'targets that no natural shape holds as a stable equilibrium.'
+    best_known = BEST_KNOWN
 
     def instances(self) -> list[str]:
         return list(SHAPES)
@@ -56,4 +79,5 @@ class Infeasible(ProblemFamily):
         target = turning_to_xy(np.full(n_nodes - 2, turning), theta0)
         return certified_problem(FAMILY, instance, seed, target, dl_over_lgb,
                                  description=description,
-                                 tags={"best_answer": "the closest shape a rod can hold"})
+                                 tags={"best_answer": "the closest shape a rod can hold",
+                                       "best_known": BEST_KNOWN[instance][0]})
