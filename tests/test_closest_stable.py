@@ -56,3 +56,23 @@ def test_closest_stable_beats_ga_at_equal_budget(instance):
     check = check_margin(closest.natural, problem.dl_over_lgb, 0.01,
                          lambda x, d: solve_static(x, d, problem.theta0))
     assert check.holds
+
+
+def test_report_shows_the_gap_to_the_best_known_error():
+    import math
+
+    import pandas as pd
+
+    from rodbench.problems.infeasible import BEST_KNOWN
+    from rodbench.report.tables import best_known_table
+
+    best = BEST_KNOWN["upright-3"][0]
+    frame = pd.DataFrame({
+        "family": ["infeasible", "infeasible", "infeasible", "noisy"],
+        "instance": ["upright-3", "upright-3", "upright-3", "smooth-1e-3"],
+        "label": ["a", "b", "c", "a"],
+        "score": [best, 1.5 * best, math.inf, 1e-3],
+    })
+    table = best_known_table(frame, {"infeasible/upright-3": BEST_KNOWN["upright-3"]})
+    gaps = {row[3].text: (row[5].text, row[5].bold) for row in table.rows}
+    assert gaps == {"a": ("+0%", True), "b": ("+50%", False), "c": ("—", False)}
