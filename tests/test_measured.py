@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from rodbench import cli
-from rodbench.model.geometry import read_shape_csv, turning_to_xy, write_shape_csv
+from rodbench.model.geometry import read_shape_csv, write_shape_csv
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_turning
-from rodbench.model.measured import estimate_noise, fit_measured
+from rodbench.model.measured import fit_measured
 from rodbench.model.metrics import error_eq7
 from rodbench.problems import tendril_sweep
 
@@ -57,12 +57,6 @@ def test_stated_clamp_is_used_as_given(tendril):
     assert not fit.clamp_point_fitted and not fit.noise_estimated
     assert np.array_equal(fit.clamp_point, [0.0, 0.0]) and fit.clamp_angle == tendril.theta0
     assert fit.noise == 0.1
-
-
-def test_noise_estimate_reads_white_noise():
-    xy = turning_to_xy(np.full(200, 0.01))
-    noisy = xy + np.random.default_rng(2).normal(0.0, 0.05, xy.shape)
-    assert estimate_noise(noisy, equally_spaced=True) == pytest.approx(0.05, rel=0.15)
 
 
 def test_design_cli_fits_noisy_points_and_reports_the_clamp(tmp_path, tendril, capsys):

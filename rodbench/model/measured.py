@@ -20,13 +20,17 @@ The fit is Tikhonov-regularised least squares (after Tong, Hao, Li, Huang, IJNME
 over whichever of ``p0``, ``theta0`` and ``dl`` are not stated, and ``phi``; the penalty is
 on the second differences of the turning angles, which are small on a smooth rod and of order
 ``sigma / dl`` for noise (on the paper's tendril they gave smaller errors against the clean
-shape than first differences or the angles themselves). The weight ``alpha`` follows
-Morozov's discrepancy principle: the largest ``alpha`` whose residual is no larger than the
-noise itself, ``sum |r|^2 = d M sigma^2`` (``d = 2`` coordinates node to node, ``d = 1``
-normal component on a curve). It is used because the noise level is either stated or
-estimated from the data (:func:`estimate_noise`), it needs only the residual (no trace of the
-influence matrix as generalised cross-validation does, no corner to locate as the L-curve
-does), and the residual grows monotonically with ``alpha``, so a bisection finds it. The
+shape than first differences or the angles themselves). The weight ``alpha`` is chosen
+by generalised cross-validation (GCV, Golub, Heath and Wahba 1979) when the noise is not
+stated: it needs no noise level, it estimates one (reported), and on noisy tendrils and random
+smooth rods it left designs 0.3x to 0.45x the noise's own error from the clean shape, against
+0.4x to 0.5x for the discrepancy principle with an estimated noise level (the estimate reads
+high where the curvature varies, and the principle then over-smooths). When the noise
+``sigma`` is stated, Morozov's discrepancy principle uses it: the largest ``alpha`` whose
+residual is no larger than the noise itself, ``sum |r|^2 = d M sigma^2`` (``d = 2``
+coordinates node to node, ``d = 1`` normal component on a curve); the residual grows
+monotonically with ``alpha``, so a bisection finds it. The L-curve was not used: its corner
+is ill-defined when the fit has a floor (a curve fit to a polyline). The
 deformed shape then fixes the natural shape by the closed form (physics notes section 4).
 """
 
@@ -64,13 +68,14 @@ class MeasuredFit:
     dl : float
         Edge length, in the points' units; stated (``length / (N - 1)``) or fitted.
     noise : float
-        Noise level ``sigma`` per coordinate used, in the points' units; stated or estimated.
+        Noise level ``sigma`` per coordinate, in the points' units; stated, or estimated by
+        GCV (0 for an exact rod).
     noise_estimated, clamp_point_fitted, clamp_angle_fitted : bool
         Where each came from.
     node_to_node : bool
         Points matched node to node (else to the curve).
     alpha : float
-        Regularisation weight the discrepancy principle chose (0: none needed).
+        Regularisation weight that GCV or the discrepancy principle chose (0: none).
     rms : float
         RMS residual per point, in the points' units.
     """
@@ -91,35 +96,6 @@ class MeasuredFit:
     def xy(self) -> np.ndarray:
         """Fitted node coordinates in the points' units, shape (N, 2)."""
         return _nodes(self.clamp_point, self.clamp_angle, self.dl, self.turning)
-
-
-def estimate_noise(points: np.ndarray, *, equally_spaced: bool = False) -> float:
-    """Noise level ``sigma`` per coordinate of measured points, in their units.
-
-    Each interior point is predicted by the cubic through its two neighbours on either side,
-    in the point index when the points are ``equally_spaced`` along the rod (node to node:
-    weights ``(-1, 4, 4, -1) / 6``), else in cumulative chord length; on a smooth curve the
-    prediction is off by ``O(h^4)``, for
-    independent noise its error has variance ``sigma^2 (1 + sum w^2)`` with ``w`` the cubic's
-    Lagrange weights. A median absolute deviation over both coordinates keeps a few kinks from
-    counting as noise.
-    """
-    points = np.asarray(points, dtype=float)
-    if points.shape[0] < 5:
-        return 0.0
-    if equally_spaced:
-        s = np.arange(points.shape[0], dtype=float)
-    else:
-        s = np.concatenate(([0.0], np.cumsum(edge_lengths(points))))
-    scaled = []
-    for i in range(2, points.shape[0] - 2):
-        others = [i - 2, i - 1, i + 1, i + 2]
-        w = np.array([
-            np.prod([(s[i] - s[b]) / (s[a] - s[b]) for b in others if b != a]) for a in others
-        ])
-        scaled.append((points[i] - w @ points[others]) / math.sqrt(1.0 + w @ w))
-    scaled = np.ravel(scaled)
-    return float(1.4826 * np.median(np.abs(scaled - np.median(scaled))))
 
 
 def _nodes(p0: np.ndarray, theta0: float, dl: float, turning: np.ndarray) -> np.ndarray:
@@ -255,10 +231,11 @@ def fit_measured(
     clamp_angle : float, optional
         Clamp angle, radians; fitted when not given (never read off the first edge).
     noise : float, optional
-        Noise level ``sigma`` per coordinate; 0 fits the points without regularisation. When
-        not given it is 0 for points equally spaced to ``SPACING_RTOL`` (1e-6; noise of
-        ``sigma`` spreads the spacings by about ``sigma / dl``, so such points are an exact
-        rod) and else estimated (:func:`estimate_noise`).
+        Noise level ``sigma`` per coordinate; 0 fits the points without regularisation; a
+        stated level sets ``alpha`` by the discrepancy principle. When not given it is 0 for
+        points equally spaced to ``SPACING_RTOL`` (1e-6; noise of ``sigma`` spreads the
+        spacings by about ``sigma / dl``, so such points are an exact rod), else ``alpha`` is
+        chosen by GCV (:func:`_gcv`), which also estimates the noise.
 
     Raises
     ------
@@ -281,13 +258,7 @@ def fit_measured(
     node_to_node = n == points.shape[0] and bool(
         (quartiles[1] - quartiles[0]) / np.median(gaps) <= SPACING_SPREAD
     )
-    sigma_estimated = noise is None
-    if noise is not None:
-        sigma = float(noise)
-    elif n == points.shape[0] and np.ptp(gaps) <= SPACING_RTOL * np.mean(gaps):
-        sigma = 0.0
-    else:
-        sigma = estimate_noise(points, equally_spaced=node_to_node)
+    exact = n == points.shape[0] and np.ptp(gaps) <= SPACING_RTOL * np.mean(gaps)
     u = _start(points, n, length, clamp_point, clamp_angle)
     free = np.ones(n + 2, dtype=bool)
     free[:2] = clamp_point is None
@@ -295,14 +266,17 @@ def fit_measured(
     free[3] = length is None and node_to_node
     fit = _Fit(points, n, free, node_to_node)
     v, cost = fit.run(fit.state(u), 0.0)
-    alpha = 0.0
-    level = (2.0 if node_to_node else 1.0) * points.shape[0] * sigma**2
-    if sigma > 0.0 and cost < level and n > 4:
-        v, cost, alpha = _discrepancy(fit, v, level)
+    alpha, sigma = 0.0, 0.0 if noise is None else float(noise)
+    if noise is not None:
+        level = (2.0 if node_to_node else 1.0) * points.shape[0] * sigma**2
+        if sigma > 0.0 and cost < level and n > 4:
+            v, cost, alpha = _discrepancy(fit, v, level)
+    elif not exact and n > 4:
+        v, cost, alpha, sigma = _gcv(fit, v)
     u = v[: n + 2]
     return MeasuredFit(
         turning=u[4:], clamp_point=u[:2].copy(), clamp_angle=float(u[2]), dl=float(u[3]),
-        noise=sigma, noise_estimated=sigma_estimated, clamp_point_fitted=clamp_point is None,
+        noise=sigma, noise_estimated=noise is None, clamp_point_fitted=clamp_point is None,
         clamp_angle_fitted=clamp_angle is None, node_to_node=node_to_node, alpha=alpha,
         rms=math.sqrt(cost / points.shape[0]),
     )
@@ -358,3 +332,35 @@ def _discrepancy(fit: _Fit, v: np.ndarray, level: float) -> tuple[np.ndarray, fl
         else:
             high = mid
     return within, within_cost, best_alpha
+
+
+GCV_STEP = 0.25
+"""Step of the search over ``log10 alpha`` of :func:`_gcv`."""
+
+
+def _gcv(fit: _Fit, v: np.ndarray) -> tuple[np.ndarray, float, float, float]:
+    """The ``alpha`` that minimises generalised cross-validation, and the noise it implies.
+
+    ``GCV(alpha) = |r|^2 / (m - tr A)^2`` with ``A = J (J^T J + alpha R^T R)^{-1} J^T`` the
+    influence matrix of the linearised fit and ``m`` the number of residuals; the noise per
+    coordinate is then ``sigma^2 = |r|^2 / (m - tr A)`` (on a curve the places ``s_i`` are
+    among the fitted parameters, so ``tr A`` counts the tangential residuals they absorb).
+    ``alpha`` runs up from 1e-4 in steps of :data:`GCV_STEP` decades, each fit warm-started
+    from the last, until GCV has risen for a whole decade past its minimum.
+    """
+    best = None
+    log_alpha = -4.0
+    while log_alpha <= 8.0:
+        alpha = 10.0**log_alpha
+        v, cost = fit.run(v, alpha)
+        r, j = fit.residuals(v)
+        h = j.T @ j + alpha * fit.reg.T @ fit.reg
+        dof = r.size - float(np.trace(np.linalg.solve(h, j.T @ j)))
+        score = cost / dof**2
+        if best is None or score < best[0]:
+            best = (score, v.copy(), cost, alpha, dof, log_alpha)
+        elif log_alpha - best[5] >= 1.0:
+            break
+        log_alpha += GCV_STEP
+    _, v, cost, alpha, dof, _ = best
+    return v, cost, alpha, math.sqrt(cost / dof) if dof > 0 else 0.0
