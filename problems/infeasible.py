@@ -54,7 +54,7 @@ BEST_KNOWN: dict[str, tuple[float, str]] = {
     "upright-4": (0.13737, _RUN_LONG),
     "upright-5": (0.26151, _RUN_LONG),
     "tilted-34": (0.14104, _RUN_100K),
-    "tilted-57": (0.40704, _RUN_100K),
+    "tilted-57": (0.36334, _RUN_LONG),
     "raised-arc": (0.22990, _RUN_100K),
 }
 """Instance -> (lowest eq. (7) error of a design that holds with a 1% stiffness margin
