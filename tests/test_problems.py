@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.family import get_family
+from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.suites import (
     BUILTIN_FAMILIES,
     SUITES,
