@@ -41,7 +41,8 @@ SHAPES: dict[str, tuple[int, float, float, float, str]] = {
 
 RUNS = {
     "closest-stable, 1e5 evaluations": "python -m rodbench run --suite infeasible --solvers "
-    "closest-stable,ga,sa --seeds 1 --budget-evals 100000 --time-limit 120 --workers 1",
+    "closest-stable,ga,sa --seeds 1 --budget-evals 100000 --time-limit 120 "
+    "--set closest-stable.cma_evals=20000 --workers 1",
     "closest-stable, 2e5 evaluations": "python -m rodbench run --suite infeasible --solvers "
     "closest-stable --seeds 1 --budget-evals 200000 --time-limit 300 "
     "--set closest-stable.cma_evals=150000 --workers 1",

@@ -87,7 +87,7 @@ class ClosestStable(Solver):
         "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
         "n_random": 4,
         "refine_iter": 20,
-        "cma_evals": 20000,
+        "cma_evals": 10000,
         "cma_sigma": 0.05,
     }
 
