@@ -46,12 +46,14 @@ RUNS = {
     "closest-stable, 2e5 evaluations": "python -m rodbench run --suite infeasible --solvers "
     "closest-stable --seeds 1 --budget-evals 200000 --time-limit 300 "
     "--set closest-stable.cma_evals=150000 --workers 1",
+    "closest-stable, defaults": "python -m rodbench run --suite infeasible --solvers "
+    "closest-stable,ga,sa --seeds 1 --budget-evals 100000 --time-limit 120 --workers 1",
 }
 """The runs behind :data:`BEST_KNOWN`: label -> command."""
-_RUN_100K, _RUN_LONG = RUNS
+_RUN_100K, _RUN_LONG, _RUN_DEFAULT = RUNS
 BEST_KNOWN: dict[str, tuple[float, str]] = {
     "fig6-3node": (0.08538, _RUN_100K),
-    "upright-3": (0.05011, _RUN_LONG),
+    "upright-3": (0.04862, _RUN_DEFAULT),
     "upright-4": (0.13737, _RUN_LONG),
     "upright-5": (0.26151, _RUN_LONG),
     "tilted-34": (0.14104, _RUN_100K),
