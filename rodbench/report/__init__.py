@@ -12,6 +12,7 @@ folders it merges their rows into one report (:mod:`rodbench.runner.merge`):
   (:mod:`~rodbench.report.figures`);
 - the budgets, what each solver spent of them and where its time went, with the tuning
   budget of tuned presets (:mod:`~rodbench.report.cost`);
+- per problem with a best-known error (a family's ``best_known``), each solver's gap to it;
 - the stability table and galleries in the manner of paper Figs. 7 and 8
   (:mod:`~rodbench.report.gallery`).
 """
@@ -24,6 +25,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from rodbench.benchmark.family import family_registry
 from rodbench.errors import InputError
 from rodbench.report.cost import cost_table, tuning_notes
 from rodbench.report.data import TARGETS, load_results
@@ -39,7 +41,7 @@ from rodbench.report.document import (
 )
 from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
 from rodbench.report.gallery import gallery, gallery_problems
-from rodbench.report.tables import stability_table, summary_table
+from rodbench.report.tables import best_known_table, stability_table, summary_table
 from rodbench.runner.merge import RunFolders, folders, merge_problems
 
 __all__ = ["build_report"]
@@ -97,6 +99,13 @@ def _tables(frame: pd.DataFrame) -> Section:
                     scope.assign(score=scope["clean_score"]), f"{name}-clean",
                     f"Suite {suite}, {title}, against the clean target",
                 ))
+    best_known = {
+        f"{family}/{instance}": known
+        for family in frame["family"].unique() if family in family_registry
+        for instance, known in family_registry[family].best_known.items()
+    }
+    if best_known:
+        section.blocks.append(best_known_table(frame, best_known))
     return section
 
 

@@ -1,0 +1,366 @@
+"""A measured shape fitted as it was measured: points as noisy observations of a rod.
+
+The rod is its clamp point ``p0``, clamp angle ``theta0``, edge length ``dl`` and deformed
+turning angles ``phi`` (paper eq. 11); its nodes are
+``X_k = p0 + dl sum_{j<k} (cos theta_j, sin theta_j)``, ``theta_j = theta0 + sum_{i<=j} phi_i``.
+The observations are the measured points ``Y_i``, each matched to a place ``s_i`` on the rod
+(in edges from the clamp):
+
+- points about one edge apart, as many as the rod has nodes, are matched node to node,
+  ``s_i = i``, without resampling;
+- a dense or irregular polyline is matched to the rod's deformed curve: each ``s_i`` is fitted
+  with the rod (orthogonal distance regression; first and last point pinned to the clamp and
+  the free end), so at the optimum ``X(s_i)`` is the foot of the perpendicular from ``Y_i`` to
+  the polyline of the nodes and the residual is the distance of each point to the curve.
+
+The fit is Tikhonov-regularised least squares (after Tong, Hao, Li, Huang, IJNME 2025):
+
+    min  sum_i |X(s_i) - Y_i|^2 + alpha sum_i (phi_{i+2} - 2 phi_{i+1} + phi_i)^2,
+
+over whichever of ``p0``, ``theta0`` and ``dl`` are not stated, and ``phi``; the penalty is
+on the second differences of the turning angles, which are small on a smooth rod and of order
+``sigma / dl`` for noise (on the paper's tendril they gave smaller errors against the clean
+shape than first differences or the angles themselves). The weight ``alpha`` is chosen
+by generalised cross-validation (GCV, Golub, Heath and Wahba 1979) when the noise is not
+stated: it needs no noise level, it estimates one (reported), and on noisy tendrils and random
+smooth rods it left designs 0.3x to 0.45x the noise's own error from the clean shape, against
+0.4x to 0.5x for the discrepancy principle with an estimated noise level (the estimate reads
+high where the curvature varies, and the principle then over-smooths). When the noise
+``sigma`` is stated, Morozov's discrepancy principle uses it: the largest ``alpha`` whose
+residual is no larger than the noise itself, ``sum |r|^2 = d M sigma^2`` (``d = 2``
+coordinates node to node, ``d = 1`` normal component on a curve); the residual grows
+monotonically with ``alpha``, so a bisection finds it. The L-curve was not used: its corner
+is ill-defined when the fit has a floor (a curve fit to a polyline). The
+deformed shape then fixes the natural shape by the closed form (physics notes section 4).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rodbench.errors import InputError
+from rodbench.model.geometry import SPACING_RTOL, edge_lengths
+
+SPACING_SPREAD = 0.8
+"""Largest interquartile range of the point spacings over their median for points to count as
+one edge apart (node to node); beyond it they are a polyline fitted to the curve. Noise of
+``sigma`` per coordinate gives about ``1.9 sigma / dl`` (0.34 at the benchmark's largest
+noise, 3e-3 L on 60 nodes); points at uniformly random places give ``log(3) / log(2) = 1.58``."""
+GN_ITER = 100
+"""Levenberg-Marquardt iterations of one fit at a fixed ``alpha``."""
+
+
+@dataclass(frozen=True)
+class MeasuredFit:
+    """A rod fitted to measured points.
+
+    Attributes
+    ----------
+    turning : ndarray, shape (N-2,)
+        Fitted deformed turning angles.
+    clamp_point : ndarray, shape (2,)
+        Clamp (node 0), in the points' units; stated or fitted.
+    clamp_angle : float
+        Clamp angle, radians; stated or fitted.
+    dl : float
+        Edge length, in the points' units; stated (``length / (N - 1)``) or fitted.
+    noise : float
+        Noise level ``sigma`` per coordinate, in the points' units; stated, or estimated by
+        GCV (0 for an exact rod).
+    noise_estimated, clamp_point_fitted, clamp_angle_fitted : bool
+        Where each came from.
+    node_to_node : bool
+        Points matched node to node (else to the curve).
+    alpha : float
+        Regularisation weight that GCV or the discrepancy principle chose (0: none).
+    rms : float
+        RMS residual per point, in the points' units.
+    """
+
+    turning: np.ndarray
+    clamp_point: np.ndarray
+    clamp_angle: float
+    dl: float
+    noise: float
+    noise_estimated: bool
+    clamp_point_fitted: bool
+    clamp_angle_fitted: bool
+    node_to_node: bool
+    alpha: float
+    rms: float
+
+    @property
+    def xy(self) -> np.ndarray:
+        """Fitted node coordinates in the points' units, shape (N, 2)."""
+        return _nodes(self.clamp_point, self.clamp_angle, self.dl, self.turning)
+
+
+def _nodes(p0: np.ndarray, theta0: float, dl: float, turning: np.ndarray) -> np.ndarray:
+    theta = theta0 + np.concatenate(([0.0], np.cumsum(turning)))
+    xy = np.empty((theta.size + 1, 2))
+    xy[0] = p0
+    xy[1:] = p0 + dl * np.cumsum(np.column_stack((np.cos(theta), np.sin(theta))), axis=0)
+    return xy
+
+
+def _node_jacobian(theta0: float, dl: float, turning: np.ndarray) -> np.ndarray:
+    """``dX_k / d(p0x, p0y, theta0, dl, phi_1..phi_{N-2})``, shape (N, 2, N + 2)."""
+    theta = theta0 + np.concatenate(([0.0], np.cumsum(turning)))
+    n = theta.size + 1
+    jac = np.zeros((n, 2, n + 2))
+    jac[:, 0, 0] = jac[:, 1, 1] = 1.0
+    tangent = np.column_stack((np.cos(theta), np.sin(theta)))
+    normal = dl * np.column_stack((-np.sin(theta), np.cos(theta)))
+    jac[1:, :, 3] = np.cumsum(tangent, axis=0)
+    # dX_k / dtheta_j = normal_j for j < k; theta0 moves every edge, phi_i the edges j >= i.
+    lower = np.tril(np.ones((n - 1, n - 1)))  # [k-1, j]: edge j lies before node k
+    for c in range(2):
+        per_edge = lower * normal[:, c][None, :]
+        jac[1:, c, 2] = per_edge.sum(axis=1)
+        jac[1:, c, 4:] = np.cumsum(per_edge[:, ::-1], axis=1)[:, ::-1][:, 1:]
+    return jac
+
+
+class _Fit:
+    """Gauss-Newton on the regularised residuals over the rod's free parameters and, on a
+    curve, the places ``s_i`` of the interior points (orthogonal distance regression).
+
+    The state is ``v = (p0x, p0y, theta0, dl, phi_1..phi_{N-2}, s_0..s_{M-1})``; ``free``
+    masks the rod's stated parameters, and ``s`` is fixed node to node (``s_i = i``) and at
+    the two end points on a curve.
+    """
+
+    def __init__(self, points: np.ndarray, n_nodes: int, free: np.ndarray, node_to_node: bool):
+        self.points, self.n_nodes = points, n_nodes
+        m_points = points.shape[0]
+        places_free = np.zeros(m_points, dtype=bool)
+        if not node_to_node:
+            places_free[1:-1] = True
+        self.free = np.concatenate((free, places_free))
+        m = n_nodes - 2
+        reg = np.zeros((max(m - 2, 0), n_nodes + 2 + m_points))
+        for i in range(m - 2):
+            reg[i, 4 + i : 7 + i] = (1.0, -2.0, 1.0)
+        self.reg = reg[:, self.free]
+
+    def state(self, u: np.ndarray) -> np.ndarray:
+        """Start state from rod parameters ``u``: places by chord length along the points."""
+        chord = np.concatenate(([0.0], np.cumsum(edge_lengths(self.points))))
+        s = np.arange(self.points.shape[0], dtype=float)
+        if self.free[u.size + 1 :].any():
+            s = chord / chord[-1] * (self.n_nodes - 1)
+        return np.concatenate((u, s))
+
+    def residuals(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        n = self.n_nodes
+        p0, theta0, dl, turning, s = v[:2], v[2], v[3], v[4 : n + 2], v[n + 2 :]
+        nodes = _nodes(p0, theta0, dl, turning)
+        jac = _node_jacobian(theta0, dl, turning)
+        a = np.clip(np.floor(s).astype(int), 0, n - 2)
+        f = (s - a)[:, None]
+        r = (1.0 - f) * nodes[a] + f * nodes[a + 1] - self.points
+        j_rod = (1.0 - f[..., None]) * jac[a] + f[..., None] * jac[a + 1]
+        m_points = s.size
+        j_places = np.zeros((m_points, 2, m_points))
+        j_places[np.arange(m_points), :, np.arange(m_points)] = nodes[a + 1] - nodes[a]
+        j = np.concatenate((j_rod, j_places), axis=2).reshape(2 * m_points, -1)
+        return r.ravel(), j[:, self.free]
+
+    def cost(self, v: np.ndarray, alpha: float) -> tuple[float, float]:
+        r, _ = self.residuals(v)
+        return float(r @ r), float(r @ r + alpha * np.sum((self.reg @ v[self.free]) ** 2))
+
+    def run(self, v: np.ndarray, alpha: float) -> tuple[np.ndarray, float]:
+        """Fit at weight ``alpha`` from state ``v`` by Levenberg-Marquardt (damping scaled to
+        the normal matrix's diagonal); returns the state and ``sum |r|^2``."""
+        v = v.copy()
+        top = self.n_nodes - 1.0
+        cost = self.cost(v, alpha)[1]
+        mu = 1e-6
+        for _ in range(GN_ITER):
+            r, j = self.residuals(v)
+            x = v[self.free]
+            g = j.T @ r + alpha * self.reg.T @ (self.reg @ x)
+            h = j.T @ j + alpha * self.reg.T @ self.reg
+            scale = np.diag(h) + 1e-12 * np.max(np.diag(h))
+            for _ in range(30):
+                step = np.linalg.solve(h + mu * np.diag(scale), -g)
+                trial = v.copy()
+                trial[self.free] = x + step
+                trial[self.n_nodes + 2 :] = np.clip(trial[self.n_nodes + 2 :], 0.0, top)
+                trial_cost = self.cost(trial, alpha)[1]
+                if trial_cost <= cost:
+                    mu = max(mu / 10.0, 1e-12)
+                    break
+                mu *= 10.0
+            else:
+                break
+            v, done = trial, cost - trial_cost <= 1e-15 * cost
+            cost = trial_cost
+            if done:
+                break
+        return v, self.cost(v, alpha)[0]
+
+
+def fit_measured(
+    points: np.ndarray,
+    *,
+    n_nodes: int | None = None,
+    length: float | None = None,
+    clamp_point: tuple[float, float] | None = None,
+    clamp_angle: float | None = None,
+    noise: float | None = None,
+) -> MeasuredFit:
+    """Fit a rod to measured points, in the points' units.
+
+    Parameters
+    ----------
+    points : array_like, shape (M, 2)
+        Measured points from the clamp to the free end.
+    n_nodes : int, optional
+        Nodes of the rod; default ``M``.
+    length : float, optional
+        Rod length ``(N - 1) dl``. When not given it is fitted node to node, and on a curve
+        taken from a smoothing spline through the points (a curve fit leaves the length
+        nearly free: wiggles of the rod absorb it).
+    clamp_point : (float, float), optional
+        Clamp (node 0); fitted when not given (never read off the first point).
+    clamp_angle : float, optional
+        Clamp angle, radians; fitted when not given (never read off the first edge).
+    noise : float, optional
+        Noise level ``sigma`` per coordinate; 0 fits the points without regularisation; a
+        stated level sets ``alpha`` by the discrepancy principle. When not given it is 0 for
+        points equally spaced to ``SPACING_RTOL`` (1e-6; noise of ``sigma`` spreads the
+        spacings by about ``sigma / dl``, so such points are an exact rod), else ``alpha`` is
+        chosen by GCV (:func:`_gcv`), which also estimates the noise.
+
+    Raises
+    ------
+    InputError
+        For fewer than 3 points or nodes, or a non-positive length or noise.
+    """
+    points = np.asarray(points, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 3:
+        raise InputError("a measured shape needs at least 3 points (x, y)")
+    n = points.shape[0] if n_nodes is None else int(n_nodes)
+    if n < 3:
+        raise InputError(f"--n-nodes must be at least 3, got {n}")
+    for name, value in (("--length", length), ("--noise", noise)):
+        if value is not None and not (math.isfinite(value) and value >= 0.0):
+            raise InputError(f"{name} must be non-negative and finite, got {value:g}")
+    if length is not None and length == 0.0:
+        raise InputError("--length must be positive")
+    gaps = edge_lengths(points)
+    quartiles = np.percentile(gaps, [25.0, 75.0])
+    node_to_node = n == points.shape[0] and bool(
+        (quartiles[1] - quartiles[0]) / np.median(gaps) <= SPACING_SPREAD
+    )
+    exact = n == points.shape[0] and np.ptp(gaps) <= SPACING_RTOL * np.mean(gaps)
+    u = _start(points, n, length, clamp_point, clamp_angle)
+    free = np.ones(n + 2, dtype=bool)
+    free[:2] = clamp_point is None
+    free[2] = clamp_angle is None
+    free[3] = length is None and node_to_node
+    fit = _Fit(points, n, free, node_to_node)
+    v, cost = fit.run(fit.state(u), 0.0)
+    alpha, sigma = 0.0, 0.0 if noise is None else float(noise)
+    if noise is not None:
+        level = (2.0 if node_to_node else 1.0) * points.shape[0] * sigma**2
+        if sigma > 0.0 and cost < level and n > 4:
+            v, cost, alpha = _discrepancy(fit, v, level)
+    elif not exact and n > 4:
+        v, cost, alpha, sigma = _gcv(fit, v)
+    u = v[: n + 2]
+    return MeasuredFit(
+        turning=u[4:], clamp_point=u[:2].copy(), clamp_angle=float(u[2]), dl=float(u[3]),
+        noise=sigma, noise_estimated=noise is None, clamp_point_fitted=clamp_point is None,
+        clamp_angle_fitted=clamp_angle is None, node_to_node=node_to_node, alpha=alpha,
+        rms=math.sqrt(cost / points.shape[0]),
+    )
+
+
+def _start(
+    points: np.ndarray,
+    n: int,
+    length: float | None,
+    clamp_point: tuple[float, float] | None,
+    clamp_angle: float | None,
+) -> np.ndarray:
+    """Start: the clamp stated or at the first point, and the turning angles and length of a
+    smoothing spline through the points (smoothing by generalised cross-validation, scipy's
+    ``make_smoothing_spline``), sampled at ``n`` places by chord length."""
+    from scipy.interpolate import make_smoothing_spline
+
+    s = np.concatenate(([0.0], np.cumsum(edge_lengths(points))))
+    if points.shape[0] >= 5:
+        curve = [make_smoothing_spline(s, points[:, c]) for c in range(2)]
+        fine = np.column_stack([c(np.linspace(0.0, s[-1], 20 * n)) for c in curve])
+        nodes = np.column_stack([c(np.linspace(0.0, s[-1], n)) for c in curve])
+        smoothed = float(edge_lengths(fine).sum())
+    else:
+        nodes = np.column_stack([np.interp(np.linspace(0.0, s[-1], n), s, points[:, c])
+                                 for c in range(2)])
+        smoothed = s[-1]
+    total = smoothed if length is None else float(length)
+    theta = np.unwrap(np.arctan2(*np.diff(nodes, axis=0).T[::-1]))
+    u = np.empty(n + 2)
+    u[:2] = nodes[0] if clamp_point is None else clamp_point
+    u[2] = theta[0] if clamp_angle is None else clamp_angle
+    u[3] = total / (n - 1)
+    turning = np.diff(theta)
+    if clamp_angle is not None:
+        turning[0] += theta[0] - clamp_angle
+    u[4:] = turning
+    return u
+
+
+def _discrepancy(fit: _Fit, v: np.ndarray, level: float) -> tuple[np.ndarray, float, float]:
+    """Largest ``alpha`` whose residual ``sum |r|^2`` is at most ``level`` (bisection on
+    ``log alpha``, warm-started from the last fit within it, to 2%)."""
+    within, within_cost, best_alpha = v, 0.0, 0.0
+    low, high = -12.0, 8.0
+    while high - low > 0.02:
+        mid = 0.5 * (low + high)
+        trial, cost = fit.run(within, 10.0**mid)
+        if cost <= level:
+            within, within_cost, best_alpha, low = trial, cost, 10.0**mid, mid
+            if cost >= 0.98 * level:
+                break
+        else:
+            high = mid
+    return within, within_cost, best_alpha
+
+
+GCV_STEP = 0.25
+"""Step of the search over ``log10 alpha`` of :func:`_gcv`."""
+
+
+def _gcv(fit: _Fit, v: np.ndarray) -> tuple[np.ndarray, float, float, float]:
+    """The ``alpha`` that minimises generalised cross-validation, and the noise it implies.
+
+    ``GCV(alpha) = |r|^2 / (m - tr A)^2`` with ``A = J (J^T J + alpha R^T R)^{-1} J^T`` the
+    influence matrix of the linearised fit and ``m`` the number of residuals; the noise per
+    coordinate is then ``sigma^2 = |r|^2 / (m - tr A)`` (on a curve the places ``s_i`` are
+    among the fitted parameters, so ``tr A`` counts the tangential residuals they absorb).
+    ``alpha`` runs up from 1e-4 in steps of :data:`GCV_STEP` decades, each fit warm-started
+    from the last, until GCV has risen for a whole decade past its minimum.
+    """
+    best = None
+    log_alpha = -4.0
+    while log_alpha <= 8.0:
+        alpha = 10.0**log_alpha
+        v, cost = fit.run(v, alpha)
+        r, j = fit.residuals(v)
+        h = j.T @ j + alpha * fit.reg.T @ fit.reg
+        dof = r.size - float(np.trace(np.linalg.solve(h, j.T @ j)))
+        score = cost / dof**2
+        if best is None or score < best[0]:
+            best = (score, v.copy(), cost, alpha, dof, log_alpha)
+        elif log_alpha - best[5] >= 1.0:
+            break
+        log_alpha += GCV_STEP
+    _, v, cost, alpha, dof, _ = best
+    return v, cost, alpha, math.sqrt(cost / dof) if dof > 0 else 0.0
