@@ -16,11 +16,11 @@ Where the stable branch ends in a fold before full load, the result says so (``f
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 from functools import cache
-from itertools import pairwise
 
 import numba
 import numpy as np
@@ -59,6 +59,10 @@ def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.n
             "branch_certificate": float(stats[kernels.CERTIFICATE]),
         },
     )
+
+
+BLOCKS_PER_THREAD = 8
+"""Blocks of rows a batch is cut into per thread, for load balance."""
 
 
 @cache
@@ -149,9 +153,10 @@ def solve_static_batch(
     -------
     list of Equilibrium
         Identical to ``[solve_static(row, ...) for row in natural_turning]``, bit for bit:
-        both run the one compiled row-range kernel ``solve_rows``, here on contiguous blocks of
-        rows, one block per thread (``numba.get_num_threads()`` threads; the kernel releases
-        the GIL).
+        both run the one compiled row-range kernel ``solve_rows``, here on small blocks of
+        rows that ``numba.get_num_threads()`` threads (the caller and a pool; the kernel
+        releases the GIL) take in turn, so that rows that need a continuation do not leave a
+        thread idle. A row's result does not depend on its block.
     """
     natural = check_turning(natural_turning, 2)
     n_rows = natural.shape[0]
@@ -168,15 +173,19 @@ def solve_static_batch(
     stats = np.empty((n_rows, kernels.N_STATS))
     threads = min(numba.get_num_threads(), n_rows)
     args = (natural, clamp, gamma, tol, max_iter, STABLE_TOL)
-    if threads <= 1:
-        kernels.solve_rows(*args, 0, n_rows, turning, xy, stats)
-    else:
-        bounds = np.linspace(0, n_rows, threads + 1).astype(int)
-        pool = _pool(threads, os.getpid())
-        jobs = [pool.submit(kernels.solve_rows, *args, int(a), int(b), turning, xy, stats)
-                for a, b in pairwise(bounds)]
-        for job in jobs:
-            job.result()
+    chunk = max(1, n_rows // (BLOCKS_PER_THREAD * threads))
+    starts = itertools.count(0, chunk)  # shared by the threads; next() is atomic under the GIL
+
+    def work() -> None:
+        for start in starts:
+            if start >= n_rows:
+                return
+            kernels.solve_rows(*args, start, min(start + chunk, n_rows), turning, xy, stats)
+
+    jobs = [_pool(threads - 1, os.getpid()).submit(work) for _ in range(threads - 1)]
+    work()
+    for job in jobs:
+        job.result()
     return [_equilibrium(turning[p], xy[p], float(clamp[p]), stats[p]) for p in range(n_rows)]
 
 
