@@ -90,7 +90,7 @@ def test_design_bad_options_give_the_same_sentence(options, target, tmp_path, ca
 
 @pytest.mark.parametrize(
     "content", [None, "a,b\n1,2\n", "x,y\n0,0\n1,0\n", "x,y\n0,0\n1,0\nfoo,1\n",
-                "x,y\n0,0\n1,0\n3,0\n"],
+                "x,y\n0,0\n1,0\n1,0\n"],
 )
 def test_design_bad_targets_give_the_same_sentence(content, tmp_path, capsys):
     path = tmp_path / "target.csv"
@@ -166,15 +166,17 @@ def test_noise_and_margin_options(tmp_path):
         lo, hi = (lo, mid) if bent else (mid, hi)
     critical = lo
     below = critical * (1 - 2e-3)
-    held = rodbench.design(upright, dl_over_lgb=below, solver="statics")
+    held = rodbench.design(upright, dl_over_lgb=below, solver="statics", margin=0.0)
     assert held.stable_target and held.margin_held and held.margin == 0.0
     assert held.margin_error == held.error < 1e-15
     lost = rodbench.design(upright, dl_over_lgb=below, solver="statics", margin=0.05)
     assert lost.error == held.error and lost.margin_error > 0.1  # 5% softer: it buckles
+    assert not lost.margin_held
     kept = rodbench.design(upright, dl_over_lgb=0.5 * critical, solver="statics", margin=0.05)
     assert kept.margin_held and kept.margin_error < 1e-12  # the straight column stays up
-    with pytest.raises(InputError, match="takes no noise level"):
-        rodbench.design(upright, dl_over_lgb=0.1, solver="statics", noise=0.01)
+    assert rodbench.design(upright, dl_over_lgb=0.5 * critical).margin == 0.01  # the default
+    with pytest.raises(InputError, match="noise must be"):
+        rodbench.design(upright, dl_over_lgb=0.1, noise=-0.01)
     with pytest.raises(InputError, match="margin must be"):
         rodbench.design(upright, dl_over_lgb=0.1, margin=1.5)
     rng = np.random.default_rng(1)
@@ -182,7 +184,9 @@ def test_noise_and_margin_options(tmp_path):
     noisy = rodbench.turning_to_xy(clean.equilibrium.turning + rng.normal(0.0, 0.02, 39))
     exact = rodbench.design(noisy, dl_over_lgb=0.1, noise=0.0)
     smooth = rodbench.design(noisy, dl_over_lgb=0.1, noise=0.05)
-    assert exact.error < 1e-10 < smooth.error  # no noise stated: the noise is fitted
+    assert exact.error < 1e-10 and smooth.error < 1e-10  # each designs the rod it fitted
+    assert np.abs(exact.target - noisy).max() < 1e-12 < 1e-3 < np.abs(smooth.target - noisy).max()
+    assert smooth.measurement["alpha"] > 0 == exact.measurement["alpha"]
     roughness = [np.abs(np.diff(r.natural_turning, 2)).mean() for r in (exact, smooth)]
     assert roughness[1] < 0.2 * roughness[0]
 

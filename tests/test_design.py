@@ -41,10 +41,15 @@ def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
     summary = json.loads(out)
     assert set(summary) == {"solver", "status", "n_nodes", "dl_over_lgb", "error",
                             "max_deviation", "stable_target", "margin", "margin_held",
-                            "margin_error", "n_evals", "wall_time_s", "message"}
+                            "margin_error", "n_evals", "wall_time_s", "message", "noise",
+                            "noise_estimated", "clamp_point", "clamp_angle", "clamp_fitted",
+                            "node_to_node", "alpha"}
     assert summary["margin_held"] is True and summary["n_nodes"] == NATURAL.size + 2
     assert summary["solver"] == "gauss-newton"
     assert summary["stable_target"] is True
+    assert summary["noise"] == 0.0 and summary["node_to_node"] is True
+    assert np.allclose(summary["clamp_point"], ORIGIN, rtol=0, atol=1e-13)
+    assert abs(summary["clamp_angle"] - THETA0) < 1e-13
     assert summary["error"] < 1e-13 and summary["max_deviation"] < 1e-12
     expected = turning_to_xy(NATURAL, THETA0, DL, ORIGIN)
     assert np.allclose(read_shape_csv(out_csv), expected, rtol=0, atol=1e-12)
@@ -88,8 +93,11 @@ def test_resample_and_plot(tmp_path, target, capsys):
     assert status == 0, err
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert read_shape_csv(tmp_path / "n.csv").shape == (15, 2)
-    status, _, err = design(capsys, path, "-o", tmp_path / "m.csv", "--dl-over-lgb", RATIO)
-    assert status == 2 and "--resample" in err
+    status, out, err = design(capsys, path, "-o", tmp_path / "m.csv", "--dl-over-lgb", RATIO,
+                              "--n-nodes", 19, "--json")
+    assert status == 0, err
+    assert json.loads(out)["node_to_node"] is False
+    assert read_shape_csv(tmp_path / "m.csv").shape == (19, 2)
 
 
 @pytest.mark.parametrize(
@@ -102,6 +110,10 @@ def test_resample_and_plot(tmp_path, target, capsys):
         (["--dl-over-lgb", "0.1", "--budget-evals", "0"], "budget_evals"),
         (["--dl-over-lgb", "0.1", "--time-limit", "nan"], "time_limit"),
         (["--dl-over-lgb", "0.1", "--plot", "no/such/folder/p.png"], "folder does not exist"),
+        (["--dl-over-lgb", "0.1", "--margin", "1.5"], "margin must be"),
+        (["--dl-over-lgb", "0.1", "--clamp-point", "1"], "clamp_point must be two numbers"),
+        (["--dl-over-lgb", "0.1", "--noise", "-1"], "noise must be"),
+        (["--dl-over-lgb", "0.1", "--n-nodes", "2"], "n_nodes must be"),
     ],
 )
 def test_bad_options(tmp_path, target, capsys, options, message):

@@ -10,21 +10,22 @@ design (:func:`_measure`).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from rodbench.api.material import RodLike, resolve_dl_over_lgb
-from rodbench.api.shapes import Shape, ShapeSource, load_shape
+from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, shape_from_fit
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, registry, run_solver
 from rodbench.errors import InputError
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target
+from rodbench.model.margin import DEFAULT_MARGIN, check_margin, perturbed_dl_over_lgb
+from rodbench.model.measured import MeasuredFit, fit_measured
 from rodbench.model.metrics import error_eq7
 from rodbench.runner.tasks import resolve_preset
 from rodbench.validation import check_count, check_real
@@ -34,21 +35,23 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 AUTO_SOLVER = "gauss-newton"
-"""What ``solver="auto"`` runs: Levenberg-Marquardt with the exact Jacobian from the
-closed-form start; round-off accuracy on targets a rod can hold, the closest stable design it
-reaches on the others."""
+"""What ``solver="auto"`` runs where a rod holds the (fitted) target: Levenberg-Marquardt with
+the exact Jacobian from the closed-form start, round-off accuracy in a few forward solves (on
+a resampled polyline it also smooths to the noise level it estimates). Where no rod holds the
+target, ``auto`` runs :data:`INFEASIBLE_SOLVER`."""
+INFEASIBLE_SOLVER = "closest-stable"
+"""What ``solver="auto"`` runs where no rod holds the target: the closest design that still
+holds with the stiffness margin."""
 DEFAULT_TIME_LIMIT_S = 10.0
 """Time budget of a design given no budget: a solver that cannot reach the target (no rod
 holds it, or a heuristic) spends it searching for a closer design."""
-DEFAULT_MARGIN = 0.0
-"""Relative change of Young's modulus, both ways, under which the design must still hold."""
 
 
 @dataclass(frozen=True)
 class DesignOptions:
     """The checked options of one design run (see :func:`design` for their meaning)."""
 
-    solver: str
+    solver: str | None
     label: str
     preset: dict[str, Any]
     noise: float | str | None
@@ -97,6 +100,12 @@ class DesignResult:
     margin_error : float
         The largest eq. (7) error against the target over those moduli: near ``error`` when
         the design stays on its branch, far above it when the rod snaps to another shape.
+    measurement : dict
+        How the target's points were fitted as measurements
+        (:func:`rodbench.model.measured.fit_measured`): ``noise`` (per coordinate, the
+        target's units) and ``noise_estimated``, ``clamp_point``, ``clamp_angle`` and
+        ``clamp_fitted``, ``node_to_node`` and the regularisation weight ``alpha``; empty for a
+        resampled target.
     n_evals : int
         Forward solves the solver used.
     wall_time_s : float
@@ -128,6 +137,7 @@ class DesignResult:
     solver: str
     status: str
     message: str
+    measurement: dict[str, Any] = field(default_factory=dict)
 
     @property
     def n_nodes(self) -> int:
@@ -149,6 +159,7 @@ class DesignResult:
             "n_evals": self.n_evals,
             "wall_time_s": self.wall_time_s,
             "message": self.message,
+            **self.measurement,
         }
 
     def __repr__(self) -> str:
@@ -205,59 +216,69 @@ def _options(
     seed = check_count("seed", seed, 0)
     if not (_is_number(margin) and 0.0 <= margin < 1.0):
         raise InputError(f"margin must be a number from 0 up to (not including) 1, got {margin}")
-    label = AUTO_SOLVER if solver == "auto" else solver
-    name, preset = resolve_preset(label)
+    if noise is not None and noise != "auto":
+        noise = check_real("noise", noise, "nonnegative")
+    if solver == "auto":
+        return DesignOptions(None, "auto", {}, noise, float(margin), budget_evals, budget_work,
+                             time_limit, seed)
+    name, preset = resolve_preset(solver)
+    _check_solver(name)
+    return DesignOptions(name, solver, dict(preset["params"]) if preset else {}, noise,
+                         float(margin), budget_evals, budget_work, time_limit, seed)
+
+
+def _check_solver(name: str) -> None:
     try:
         cls = registry[name]
     except KeyError as exc:
         raise InputError(exc.args[0]) from None
     if not cls.available():
         raise InputError(f"solver {name!r} needs {', '.join(cls.requires)}, which is not installed")
-    if noise is not None:
-        if "noise" not in cls.parameters:
-            raise InputError(f"solver {name!r} takes no noise level; leave noise out or use "
-                             f"{AUTO_SOLVER}")
-        if noise != "auto" and not (_is_number(noise) and math.isfinite(noise) and noise >= 0):
-            raise InputError(f"noise must be 'auto' or a standard deviation of at least 0, "
-                             f"got {noise!r}")
-    return DesignOptions(name, label, dict(preset["params"]) if preset else {}, noise,
-                         float(margin), budget_evals, budget_work, time_limit, seed)
+
+
+def _resolve_solver(options: DesignOptions, stable_target: bool) -> DesignOptions:
+    """``auto`` made concrete: :data:`AUTO_SOLVER` or :data:`INFEASIBLE_SOLVER`."""
+    if options.solver is not None:
+        return options
+    name = AUTO_SOLVER if stable_target else INFEASIBLE_SOLVER
+    _check_solver(name)
+    return replace(options, solver=name, label=name)
 
 
 def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict[str, Any]:
-    """Hyperparameters for the solver: the noise level of a measured target, over ``L``.
-
-    Without a stated ``noise``, a resampled target counts as measured and a solver that takes a
-    noise level estimates it (``"auto"``); a clean target is fitted without regularisation.
-    """
+    """Hyperparameters for the solver: a preset's, the margin, and for a resampled polyline
+    (``measured``) the noise level over ``L`` (``"auto"``: the solver estimates it). A fitted
+    target is already smooth: its noise went into the fit."""
+    parameters = registry[options.solver].parameters
     params = dict(options.preset)
-    if "noise" not in registry[options.solver].parameters:
+    if "margin" in parameters:
+        params["margin"] = options.margin
+    if "noise" not in parameters or not measured:
         return params
-    if options.noise is None:
-        return {**params, "noise": "auto"} if measured else params
-    if options.noise == "auto":
+    if options.noise is None or options.noise == "auto":
         return {**params, "noise": "auto"}
     return {**params, "noise": float(options.noise) / (shape.dl * (shape.n_nodes - 1))}
 
 
 def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool, float]:
-    """Whether the design holds at ``E`` and ``E (1 -+ margin)``, and its largest error there.
+    """Whether the design holds with the stiffness margin
+    (:func:`rodbench.model.margin.check_margin`), and its largest eq. (7) error against the
+    target at ``E`` and ``E (1 -+ margin)``."""
 
-    ``dl / L_gb`` scales as ``E^(-1/3)`` (paper eq. 5).
-    """
-    factors = (1.0,) if margin == 0.0 else (1.0, (1.0 - margin) ** (-1 / 3),
-                                            (1.0 + margin) ** (-1 / 3))
-    held, error = True, 0.0
-    for factor in factors:
-        eq = solve_static(natural, problem.dl_over_lgb * factor, problem.theta0)
-        held = held and eq.ok
-        error = max(error, error_eq7(eq.xy + problem.target[0], problem.target))
-    return held, error
+    def solve(natural: np.ndarray, dl_over_lgb: float):
+        return solve_static(natural, dl_over_lgb, problem.theta0)
+
+    check = check_margin(natural, problem.dl_over_lgb, margin, solve)
+    ratios = (problem.dl_over_lgb, *(perturbed_dl_over_lgb(problem.dl_over_lgb, margin)
+                                     if margin > 0.0 else ()))
+    error = max(error_eq7(solve(natural, r).xy + problem.target[0], problem.target)
+                for r in ratios)
+    return check.holds, error
 
 
 def _measure(
     shape: Shape, problem: Problem, solved: SolveResult, options: DesignOptions,
-    stable_target: bool,
+    stable_target: bool, fit: MeasuredFit | None,
 ) -> DesignResult:
     """The design in the target's frame, its deformed shape and the summary numbers."""
     deformed = solve_static(solved.natural, problem.dl_over_lgb, problem.theta0)
@@ -281,7 +302,20 @@ def _measure(
         solver=options.label,
         status=solved.status,
         message=solved.message,
+        measurement={} if fit is None else _measurement(fit),
     )
+
+
+def _measurement(fit: MeasuredFit) -> dict[str, Any]:
+    return {
+        "noise": float(fit.noise),
+        "noise_estimated": bool(fit.noise_estimated),
+        "clamp_point": [float(v) for v in fit.clamp_point],
+        "clamp_angle": float(fit.clamp_angle),
+        "clamp_fitted": bool(fit.clamp_point_fitted or fit.clamp_angle_fitted),
+        "node_to_node": bool(fit.node_to_node),
+        "alpha": float(fit.alpha),
+    }
 
 
 def design(
@@ -297,14 +331,26 @@ def design(
     time_limit: float | None = None,
     seed: int = 0,
     resample: int | None = None,
+    n_nodes: int | None = None,
+    length: float | None = None,
+    clamp_point: tuple[float, float] | None = None,
+    clamp_angle: float | None = None,
 ) -> DesignResult:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
+    The target's points are observations of the rod (:func:`rodbench.model.measured.
+    fit_measured`): points about one edge apart are matched node to node, a dense or irregular
+    polyline by each point's distance to the rod's curve, with the clamp, the length and the
+    noise fitted or estimated unless given (an exactly equally spaced target is used as it
+    is). Where a rod holds the fitted shape, Gauss-Newton from the closed form designs it to
+    round-off; where none does, ``closest-stable`` finds the closest design that still holds
+    with the stiffness ``margin``.
+
     Parameters
     ----------
-    target : path or array_like, shape (N, 2)
-        Target deformed shape: a CSV file with header ``x,y`` or node coordinates, node 0 and
-        the first edge clamped, equally spaced unless ``resample`` is given.
+    target : path or array_like, shape (M, 2)
+        Target deformed shape: a CSV file with header ``x,y`` or point coordinates from the
+        clamped end to the free end.
     dl_over_lgb : float, optional
         Edge length over the gravito-bending length (paper eq. 5).
     rod : Rod or mapping, optional
@@ -312,17 +358,18 @@ def design(
         of its fields); the edge length is read from the target, in metres.
     solver : str, default "auto"
         A registered solver (``rodbench list solvers``), or ``SOLVER:PRESET`` for a preset
-        written by ``rodbench tune``; ``"auto"`` is ``gauss-newton``.
-    noise : "auto" or float, optional
-        Standard deviation of the measurement noise on each coordinate, in the target's units,
-        or ``"auto"`` to estimate it; the solver then smooths the design to that level
-        (discrepancy principle). Without it, a resampled target counts as measured
-        (``"auto"``) and any other as exact. Only solvers with a ``noise`` parameter take it.
-    margin : float, default 0
-        Relative change of Young's modulus, both ways, under which the design should still
-        hold: ``margin_held`` says whether its forward solve stays converged and stable there,
-        ``margin_error`` how far it then is from the target. Today's solvers do not search
-        for a design that keeps a margin; this checks the one they found.
+        written by ``rodbench tune``; ``"auto"``: :data:`AUTO_SOLVER` where a rod holds the
+        target, :data:`INFEASIBLE_SOLVER` where none does.
+    noise : float or "auto", optional
+        Standard deviation of the measurement noise on each coordinate, in the target's units.
+        Stated, the fit's regularisation weight follows the discrepancy principle; not stated
+        (or ``"auto"``), generalised cross-validation chooses it and estimates the noise. With
+        ``resample`` it goes to a solver with a ``noise`` parameter instead.
+    margin : float, default 0.01
+        Relative change of Young's modulus, both ways, under which the design must still hold
+        (converged, stable and within 0.02 L of its nominal shape): ``closest-stable`` searches
+        for such a design; ``margin_held`` says whether the answer holds, ``margin_error``
+        how far from the target it gets there.
     budget_evals : int, optional
         Largest number of forward solves.
     budget_work : float, optional
@@ -332,7 +379,17 @@ def design(
     seed : int, default 0
         Seed of randomised solvers.
     resample : int, optional
-        First resample the polyline to this many equally spaced nodes.
+        Resample the polyline to this many equally spaced nodes instead of fitting it (node 0
+        and the first edge are then the clamp).
+    n_nodes : int, optional
+        Nodes of the rod; default one per point.
+    length : float, optional
+        Rod length, the target's units; fitted when not given.
+    clamp_point : (float, float), optional
+        Clamp position, the target's units; fitted when not given (never read off the first
+        noisy point).
+    clamp_angle : float, optional
+        Clamp angle in radians; fitted when not given.
 
     Returns
     -------
@@ -359,12 +416,20 @@ def design(
     >>> bool(np.abs(result.natural - natural).max() < 1e-12)
     True
     """
-    shape = load_shape(target, resample)
-    ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
     options = _options(solver, noise, margin, budget_evals, budget_work, time_limit, seed)
+    fit = None
+    if resample is None:
+        fit = fit_measured(load_points(target), n_nodes=n_nodes, length=length,
+                           clamp_point=clamp_point, clamp_angle=clamp_angle,
+                           noise=None if options.noise == "auto" else options.noise)
+        shape = shape_from_fit(fit, target)
+    else:
+        shape = load_shape(target, resample)
+    ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
     problem = Problem(family="design", instance=shape.name, seed=options.seed,
                       target=shape.in_dl, dl_over_lgb=ratio)
     stable_target = natural_from_target(problem.target, ratio).stable
+    options = _resolve_solver(options, stable_target)
     solved = run_solver(
         options.solver,
         problem,
@@ -374,4 +439,4 @@ def design(
         budget_work=options.budget_work,
         time_limit=options.time_limit,
     )
-    return _measure(shape, problem, solved, options, stable_target)
+    return _measure(shape, problem, solved, options, stable_target, fit)

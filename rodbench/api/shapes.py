@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 
 from rodbench.errors import InputError
 from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
+from rodbench.model.measured import MeasuredFit
 
 ShapeSource = Union[str, os.PathLike, ArrayLike]  # noqa: UP007 (ArrayLike is not a class)
 """A shape: a CSV path (header ``x,y``, node 0 first) or an (N, 2) array of node coordinates."""
@@ -95,18 +96,10 @@ def load_shape(source: ShapeSource, resample: int | None = None) -> Shape:
     >>> shape.in_dl.tolist()
     [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
     """
-    is_path = isinstance(source, str | os.PathLike)
-    where = f"{os.fspath(source)}: " if is_path else ""
-    if is_path:
-        xy = read_shape_csv(source)
-    else:
-        try:
-            xy = np.asarray(source, dtype=float)
-        except (TypeError, ValueError):
-            raise InputError("a shape must be a CSV path or an (N, 2) array of node "
-                             "coordinates") from None
+    xy = load_points(source)
     if resample is not None:
         xy = resample_polyline(xy, resample)
+    where = _where(source)
     try:
         xy = check_shape(xy)
     except InputError as exc:
@@ -115,5 +108,46 @@ def load_shape(source: ShapeSource, resample: int | None = None) -> Shape:
     if np.any(np.abs(turning) >= math.pi - 1e-9):
         i = int(np.argmax(np.abs(turning))) + 1
         raise InputError(f"{where}the rod folds back on itself at node {i} (turning angle pi)")
-    name = os.path.splitext(os.path.basename(os.fspath(source)))[0] if is_path else "shape"
-    return Shape(xy=xy, origin=xy[0].copy(), theta0=theta0, turning=turning, dl=dl, name=name)
+    return Shape(xy=xy, origin=xy[0].copy(), theta0=theta0, turning=turning, dl=dl,
+                 name=_name(source))
+
+
+def _where(source: ShapeSource) -> str:
+    return f"{os.fspath(source)}: " if isinstance(source, str | os.PathLike) else ""
+
+
+def _name(source: ShapeSource) -> str:
+    if isinstance(source, str | os.PathLike):
+        return os.path.splitext(os.path.basename(os.fspath(source)))[0]
+    return "shape"
+
+
+def load_points(source: ShapeSource) -> np.ndarray:
+    """The points of a CSV path or an array, checked as a polyline (any spacing).
+
+    Raises
+    ------
+    InputError
+        One sentence, prefixed with the file name for a file: unreadable file, bad values,
+        fewer than 3 points or repeated points.
+    """
+    if isinstance(source, str | os.PathLike):
+        xy = read_shape_csv(source)
+    else:
+        try:
+            xy = np.asarray(source, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError("a shape must be a CSV path or an (N, 2) array of node "
+                             "coordinates") from None
+    try:
+        return check_shape(xy, require_equal_spacing=False)
+    except InputError as exc:
+        raise InputError(f"{_where(source)}{exc}") from None
+
+
+def shape_from_fit(fit: MeasuredFit, source: ShapeSource) -> Shape:
+    """The rod fitted to measured points (:func:`rodbench.model.measured.fit_measured`) as a
+    :class:`Shape`: its nodes, clamp and turning angles in the points' units and frame."""
+    return Shape(xy=fit.xy, origin=np.asarray(fit.clamp_point, dtype=float),
+                 theta0=float(fit.clamp_angle), turning=fit.turning, dl=float(fit.dl),
+                 name=_name(source))

@@ -11,30 +11,50 @@ import argparse
 import json
 import sys
 
-from rodbench.api.design import AUTO_SOLVER, DEFAULT_TIME_LIMIT_S, design
+from rodbench.api.design import AUTO_SOLVER, DEFAULT_TIME_LIMIT_S, INFEASIBLE_SOLVER, design
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
+from rodbench.model.margin import DEFAULT_MARGIN
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "design",
         help="find the natural shape that deforms into a target under gravity",
-        description="Read a target deformed shape as CSV (header x,y, node 0 clamped, first "
-        "edge clamped, equal spacing unless --resample) and write the natural (undeformed) "
+        description="Read a target deformed shape as CSV (header x,y, from the clamped end to "
+        "the free end) and write the natural (undeformed) "
         "shape whose static equilibrium under gravity matches it, in the same units and "
-        "frame. When no rod can hold the target, says so on stderr and still writes the "
-        "closest design found. With --resample the target counts as measured: the default "
-        "solver then smooths the design to the noise level it estimates from the target.",
+        "frame. The points are fitted as measurements (clamp, length and noise fitted unless "
+        "given). When no rod can hold the target, says so on stderr and writes the closest "
+        "design that holds with the stiffness margin. With --resample the polyline is "
+        "resampled instead, and the default solver smooths to the noise it estimates.",
     )
     p.add_argument("target", metavar="TARGET.csv", help="target deformed shape")
     p.add_argument("-o", "--output", metavar="NATURAL.csv", required=True,
                    help="where to write the natural shape")
     add_material_arguments(p)
     p.add_argument("--solver", metavar="NAME", default="auto",
-                   help=f"solver (default auto: {AUTO_SOLVER}; see: rodbench list solvers); "
+                   help=f"solver (default auto: {AUTO_SOLVER} where a rod holds the target, "
+                   f"else {INFEASIBLE_SOLVER}; see: rodbench list solvers); "
                    "SOLVER:PRESET uses a preset written by rodbench tune (e.g. ga:tuned)")
+    measured = p.add_argument_group(
+        "measurement", "without --resample the points are observations of the rod, fitted "
+        "node to node when about one edge apart, else by their distance to the rod's curve")
+    measured.add_argument("--n-nodes", type=int, metavar="N",
+                          help="nodes of the rod (default: one per point)")
+    measured.add_argument("--length", type=float, metavar="L",
+                          help="rod length, the target's units (default: fitted)")
+    measured.add_argument("--clamp-point", metavar="X,Y",
+                          help="clamp position, the target's units (default: fitted)")
+    measured.add_argument("--clamp-angle", type=float, metavar="RAD",
+                          help="clamp angle, radians (default: fitted)")
+    measured.add_argument("--noise", type=float, metavar="SIGMA",
+                          help="noise per coordinate, the target's units (default: estimated "
+                          "by generalised cross-validation)")
+    p.add_argument("--margin", type=float, default=DEFAULT_MARGIN, metavar="M",
+                   help="relative error of Young's modulus the design must tolerate "
+                   f"(default {DEFAULT_MARGIN:g})")
     p.add_argument("--budget-evals", type=int, metavar="N", help="largest number of forward solves")
     p.add_argument("--budget-work", type=float, metavar="W",
                    help="largest work in full-rod solves (an n-node sub-rod solve counts n/N)")
@@ -63,6 +83,12 @@ def run(args: argparse.Namespace) -> int:
         time_limit=args.time_limit,
         seed=args.seed,
         resample=args.resample,
+        noise=args.noise,
+        margin=args.margin,
+        n_nodes=args.n_nodes,
+        length=args.length,
+        clamp_point=None if args.clamp_point is None else args.clamp_point.split(","),
+        clamp_angle=args.clamp_angle,
     )
     write_shape_csv(args.output, result.natural)
     if args.plot is not None:

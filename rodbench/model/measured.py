@@ -42,7 +42,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.errors import InputError
-from rodbench.model.geometry import SPACING_RTOL, edge_lengths
+from rodbench.model.geometry import SPACING_RTOL, edge_lengths, xy_to_turning
+from rodbench.validation import check_count, check_real
 
 SPACING_SPREAD = 0.8
 """Largest interquartile range of the point spacings over their median for points to count as
@@ -51,6 +52,17 @@ one edge apart (node to node); beyond it they are a polyline fitted to the curve
 noise, 3e-3 L on 60 nodes); points at uniformly random places give ``log(3) / log(2) = 1.58``."""
 GN_ITER = 100
 """Levenberg-Marquardt iterations of one fit at a fixed ``alpha``."""
+
+
+def _clamp_point(value: object) -> tuple[float, float]:
+    """``(x, y)`` of a stated clamp point, else :class:`InputError`."""
+    try:
+        x, y = (float(v) for v in value)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise InputError(f"clamp_point must be two numbers (x, y), got {value!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise InputError(f"clamp_point must be finite, got {value!r}")
+    return x, y
 
 
 @dataclass(frozen=True)
@@ -245,20 +257,24 @@ def fit_measured(
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 3:
         raise InputError("a measured shape needs at least 3 points (x, y)")
-    n = points.shape[0] if n_nodes is None else int(n_nodes)
-    if n < 3:
-        raise InputError(f"--n-nodes must be at least 3, got {n}")
-    for name, value in (("--length", length), ("--noise", noise)):
-        if value is not None and not (math.isfinite(value) and value >= 0.0):
-            raise InputError(f"{name} must be non-negative and finite, got {value:g}")
-    if length is not None and length == 0.0:
-        raise InputError("--length must be positive")
+    n = points.shape[0] if n_nodes is None else check_count("n_nodes", n_nodes, 3)
+    if length is not None:
+        length = check_real("length", length, "positive")
+    if noise is not None:
+        noise = check_real("noise", noise, "nonnegative")
+    if clamp_point is not None:
+        clamp_point = _clamp_point(clamp_point)
+    if clamp_angle is not None:
+        clamp_angle = check_real("clamp_angle", clamp_angle)
     gaps = edge_lengths(points)
     quartiles = np.percentile(gaps, [25.0, 75.0])
     node_to_node = n == points.shape[0] and bool(
         (quartiles[1] - quartiles[0]) / np.median(gaps) <= SPACING_SPREAD
     )
     exact = n == points.shape[0] and np.ptp(gaps) <= SPACING_RTOL * np.mean(gaps)
+    stated = clamp_point is not None or clamp_angle is not None or length is not None
+    if exact and not stated and not noise:
+        return _as_measured(points)
     u = _start(points, n, length, clamp_point, clamp_angle)
     free = np.ones(n + 2, dtype=bool)
     free[:2] = clamp_point is None
@@ -279,6 +295,17 @@ def fit_measured(
         noise=sigma, noise_estimated=noise is None, clamp_point_fitted=clamp_point is None,
         clamp_angle_fitted=clamp_angle is None, node_to_node=node_to_node, alpha=alpha,
         rms=math.sqrt(cost / points.shape[0]),
+    )
+
+
+def _as_measured(points: np.ndarray) -> MeasuredFit:
+    """Equally spaced points with no noise stated: an exact rod, taken as it is (its clamp is
+    the first point and edge; the unregularised fit's residual would be zero there)."""
+    theta0, turning, dl = xy_to_turning(points)
+    return MeasuredFit(
+        turning=turning, clamp_point=points[0].copy(), clamp_angle=float(theta0), dl=float(dl),
+        noise=0.0, noise_estimated=True, clamp_point_fitted=False, clamp_angle_fitted=False,
+        node_to_node=True, alpha=0.0, rms=0.0,
     )
 
 
