@@ -130,7 +130,8 @@ def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Figure:
         ax.step(*_ecdf_steps(best.ravel(), best.size, x_max), where="post", color="0.4",
                 linewidth=3, alpha=0.4, label="best of all")
         x_min = finite.min() / 1.5 if finite.size else floor
-        ax.set(xscale="log", xlabel=xlabel, xlim=(x_min, x_max), ylim=(0, 1.02))
+        ax.set_xlim(x_min, x_max)  # before the log scale: a family no one reached has one x
+        ax.set(xscale="log", xlabel=xlabel, ylim=(0, 1.02))
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("fraction of (task, target) pairs")
     handles, labels = axes[1].get_legend_handles_labels()
