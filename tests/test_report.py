@@ -89,6 +89,10 @@ def test_summary_tables_mark_the_best_and_test_against_it(report):
     assert table["Solver"].iloc[0] == "test-exact"
     assert table["Rank-sum p vs best"].iloc[0] == "best"
     assert table.set_index("Solver").loc["test-raise", "Median error"] == "—"
+    # every task's design is tested for the 1% stiffness margin: exact designs of these stiff
+    # smooth rods hold it, failed tasks have none
+    assert table.set_index("Solver").loc["test-exact", "Holds 1% margin"] == "100%"
+    assert table.set_index("Solver").loc["test-raise", "Holds 1% margin"] == "0%"
     markdown = (report / "report.md").read_text()
     assert "| test-exact | 8 | **" in markdown
 
@@ -210,3 +214,22 @@ def test_labels_tell_budget_kinds_and_presets_apart():
         "budget_work": [None, 1000.0, 1000.0, 1000.0],
     })
     assert list(solver_labels(frame)) == ["bottom-up@evals", "bottom-up@work", "ga", "ga:tuned"]
+
+
+def test_the_margin_column_tells_a_column_near_buckling_from_a_stiff_one():
+    from rodbench.benchmark.problem import Problem
+    from rodbench.model.geometry import turning_to_xy
+    from rodbench.model.inextensible import solve_static
+    from rodbench.report.data import with_margin
+
+    lo, hi = 0.05, 1.0  # the ratio at which an upright 12-node column buckles, by bisection
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        bent = np.abs(solve_static(np.zeros(10), mid, np.pi / 2).turning).max() > 1e-9
+        lo, hi = (lo, mid) if bent else (mid, hi)
+    upright = turning_to_xy(np.zeros(10), np.pi / 2)
+    problems = {f"c/{name}@0": Problem("c", name, 0, upright, ratio)
+                for name, ratio in (("near", 0.998 * lo), ("stiff", 0.5 * lo))}
+    frame = pd.DataFrame({"problem": list(problems), "solved": True,
+                          "natural": json.dumps([0.0] * 10)})
+    assert with_margin(frame, problems)["holds_margin"].tolist() == [False, True]

@@ -28,7 +28,7 @@ import pandas as pd
 from rodbench.benchmark.family import family_registry
 from rodbench.errors import InputError
 from rodbench.report.cost import cost_table, tuning_notes
-from rodbench.report.data import TARGETS, load_results
+from rodbench.report.data import TARGETS, load_results, with_margin
 from rodbench.report.document import (
     FIGURES_DIR,
     TABLES_DIR,
@@ -168,7 +168,7 @@ def build_report(directories: RunFolders, out: str | os.PathLike | None = None) 
         raise InputError("the report of several run folders needs an output folder (out=OUT, "
                          "on the command line -o OUT)")
     out = paths[0] / "report" if out is None else Path(out)
-    frame = load_results(paths)
+    frame = with_margin(load_results(paths), merge_problems(paths))
     try:
         for sub in (FIGURES_DIR, TABLES_DIR):
             (out / sub).mkdir(parents=True, exist_ok=True)

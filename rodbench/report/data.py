@@ -8,10 +8,12 @@ infinity otherwise, so that failed tasks and designs no rod can hold rank last.
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
+from rodbench.benchmark.problem import Problem
 from rodbench.runner.merge import RunFolders, merge_frames
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
@@ -121,3 +123,27 @@ def order(frame: pd.DataFrame) -> list[str]:
     """Labels in a stable order: by median score, then name."""
     medians = frame.groupby("label")["score"].median()
     return sorted(medians.index, key=lambda label: (medians[label], label))
+
+
+REPORT_MARGIN = 0.01
+"""Stiffness margin the report tests every design for (as ``closest-stable`` keeps it)."""
+
+
+def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.DataFrame:
+    """``frame`` with ``holds_margin``: the row's design holds when E is
+    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.model.margin.check_margin`), for
+    rows with a solved design whose problem is recorded; false for the others."""
+    from rodbench.model.inextensible import solve_static
+    from rodbench.model.margin import check_margin
+
+    holds = np.zeros(len(frame), dtype=bool)
+    for i, (pid, solved, text) in enumerate(zip(frame["problem"], frame["solved"],
+                                                 frame["natural"], strict=True)):
+        problem = problems.get(pid)
+        if not solved or problem is None or not isinstance(text, str):
+            continue
+        theta0 = problem.theta0
+        check = check_margin(np.asarray(json.loads(text), dtype=float), problem.dl_over_lgb,
+                             REPORT_MARGIN, lambda x, r, t=theta0: solve_static(x, r, t))
+        holds[i] = check.holds
+    return frame.assign(holds_margin=holds)

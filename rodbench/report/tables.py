@@ -102,7 +102,7 @@ MIN_RANK_SUM_TASKS = 5
 """Fewest tasks per solver for which the rank-sum test is shown (below it, "—")."""
 SUMMARY_HEADER = (
     "Solver", "Tasks", "Median error", "IQR error", "Median time (s)", "IQR time (s)",
-    *(f"Error ≤ {t:.0e}" for t in TARGETS), "Rank-sum p vs best",
+    *(f"Error ≤ {t:.0e}" for t in TARGETS), "Holds 1% margin", "Rank-sum p vs best",
 )
 
 
@@ -152,10 +152,14 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
             Cell(_seconds(stats["median_time"][i]), bold["median_time"][i]),
             Cell(_seconds(_iqr(times[label]))),
             *(Cell(_percent(stats[t][i]), bold[t][i]) for t in TARGETS),
+            Cell(_percent(float(np.mean(groups[label]["holds_margin"])))
+                 if "holds_margin" in frame else "—"),
             Cell(p_text),
         ))
     note = ("Failed tasks and designs that are not a converged, stable equilibrium count as an "
-            "infinite error (shown as —).")
+            "infinite error (shown as —). Holds 1% margin: the share of tasks whose design is "
+            "still a converged, stable equilibrium within 0.02 L of its shape when E is 1% "
+            "lower and 1% higher.")
     return Table(name, title, SUMMARY_HEADER, tuple(rows), note)
 
 
