@@ -13,7 +13,7 @@ DEFAULT_OUT = "reports/bench"
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "bench",
-        help="benchmark the forward models",
+        help="benchmark the forward models, solvers, objective and loading branch",
         description="Benchmarks of the forward models. Each writes NAME.md and NAME.json "
         "under --out and prints the tables.",
     )
