@@ -1,18 +1,19 @@
 """``closest-stable``: the stable design closest to a target no rod holds, with a margin.
 
-When the closed-form natural shape holds the target (physics notes section 4) it is the
-answer. Otherwise the search runs in deformed coordinates, where stability is explicit
-(:mod:`rodbench.model.closest`): from several shapes a rod holds, SLSQP finds the deformed
-shape closest to the target (eq. 7) whose smallest Hessian eigenvalue stays above a floor,
-and the closed form turns it into a design. The floor is raised until the design holds with
-the stiffness margin (:mod:`rodbench.model.margin`): converged, stable and close to the same
-shape with Young's modulus 1% lower and 1% higher (``dl/L_gb`` 0.34% higher and 0.33%
-lower). Where the forward model does not reach the designed shape (a soft rod loaded from zero
-gravity ends on another branch), the design follows the straight path in deformed coordinates
-from the start it came from toward it, as far as the forward model still reaches. The best
-design is polished by Levenberg-Marquardt on the node residuals, then by CMA-ES (the ``cmaes``
-package) on the natural turning angles around it, whose best candidate of each generation is
-kept when it is closer and holds with the margin.
+When the closed-form natural shape holds the target (physics notes section 4) and the loaded rod
+reaches it (eq. 7 error at most :data:`EXACT_ERROR`), it is the answer. Otherwise (no rod holds the
+target, or the rod loaded from zero gravity reaches another branch) the search runs in deformed
+coordinates, where stability is explicit (:mod:`rodbench.model.closest`): from several shapes a rod
+holds, SLSQP finds the deformed shape closest to the target (eq. 7) whose smallest Hessian
+eigenvalue stays above a floor, and the closed form turns it into a design. The floor is raised
+until the design holds with the stiffness margin (:mod:`rodbench.model.margin`): converged, stable
+and close to the same shape with Young's modulus 1% lower and 1% higher (``dl/L_gb`` 0.34% higher
+and 0.33% lower). Where the forward model does not reach the designed shape (a soft rod loaded from
+zero gravity ends on another branch), the design follows the straight path in deformed coordinates
+from the start it came from toward it, as far as the forward model still reaches. The best design is
+polished by Levenberg-Marquardt on the node residuals, then by CMA-ES (the ``cmaes`` package) on the
+natural turning angles around it, whose best candidate of each generation is kept when it is closer
+and holds with the margin.
 """
 
 from __future__ import annotations
@@ -33,6 +34,10 @@ from rodbench.model.margin import DEFAULT_MARGIN, MarginCheck, check_margin
 from rodbench.model.metrics import error_eq7
 from rodbench.solvers.gauss_newton import BOUND, LevenbergMarquardt
 
+EXACT_ERROR = 1e-9
+"""Eq. (7) error at which the closed form's design counts as holding the target itself: a
+target that is a stable equilibrium but not the one the loaded rod reaches (another branch)
+is searched like one no rod holds, with the closed form as a candidate."""
 REACH_TOL = 1e-6
 """Largest node distance (units of dl) at which a forward solve reaches the designed shape."""
 PATH_STEPS = 12
@@ -100,7 +105,7 @@ class ClosestStable(Solver):
         try:
             if inverse.stable:
                 best = self._holding(inverse.natural)
-                if best is not None:
+                if best is not None and best.error <= EXACT_ERROR:
                     return best.natural
             for start in self._starts(inverse.natural, rng):
                 best = min(filter(None, (best, self._design_from(start))), key=_error,

@@ -76,3 +76,17 @@ def test_report_shows_the_gap_to_the_best_known_error():
     table = best_known_table(frame, {"infeasible/upright-3": BEST_KNOWN["upright-3"]})
     gaps = {row[3].text: (row[5].text, row[5].bold) for row in table.rows}
     assert gaps == {"a": ("+0%", True), "b": ("+50%", False), "c": ("—", False)}
+
+
+def test_a_stable_target_the_loaded_rod_misses_is_searched_not_answered_by_the_closed_form():
+    """``hard/branch-semicircles`` is a stable equilibrium of its closed-form natural shape, but
+    the rod loaded from zero gravity lands on another branch: the closed form is no answer."""
+    from rodbench.benchmark.solver import run_solver
+    from rodbench.benchmark.suites import get_problem
+
+    problem = get_problem("hard/branch-semicircles")
+    closed_form = run_solver("statics", problem)
+    assert problem.feasible and closed_form.score.error > 0.1
+    searched = run_solver("closest-stable", problem, budget_work=30_000, time_limit=2)
+    assert searched.score.converged and searched.score.stable
+    assert searched.score.error < 0.95 * closed_form.score.error
