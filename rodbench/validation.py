@@ -76,6 +76,19 @@ def check_count(name: str, value: Any, minimum: int = 1) -> int:
     return number
 
 
+def check_budgets(
+    budget_evals: Any, budget_work: Any, time_limit: Any
+) -> tuple[int | None, float | None, float | None]:
+    """The three budgets of a solve, each optional: forward solves (a whole number of at
+    least 1), work in full-rod solves (at least 1) and seconds (positive); else
+    :class:`InputError`."""
+    return (
+        None if budget_evals is None else check_count("budget_evals", budget_evals),
+        None if budget_work is None else check_real("budget_work", budget_work, "at least 1"),
+        None if time_limit is None else check_real("time_limit", time_limit, "positive"),
+    )
+
+
 def argument_type(kind: str | int) -> Callable[[str], float | int]:
     """An argparse ``type=`` that applies the same check as the library to a flag's text.
 

@@ -28,7 +28,7 @@ from rodbench.model.margin import DEFAULT_MARGIN, check_margin, perturbed_dl_ove
 from rodbench.model.measured import MeasuredFit, fit_measured
 from rodbench.model.metrics import error_eq7
 from rodbench.runner.tasks import resolve_preset
-from rodbench.validation import check_count, check_real
+from rodbench.validation import check_budgets, check_count, check_real
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -205,13 +205,8 @@ def _options(
 
     With no budget at all the design gets :data:`DEFAULT_TIME_LIMIT_S` seconds.
     """
-    if budget_evals is not None:
-        budget_evals = check_count("budget_evals", budget_evals)
-    if budget_work is not None:
-        budget_work = check_real("budget_work", budget_work, "at least 1")
-    if time_limit is not None:
-        time_limit = check_real("time_limit", time_limit, "positive")
-    elif budget_evals is None and budget_work is None:
+    budget_evals, budget_work, time_limit = check_budgets(budget_evals, budget_work, time_limit)
+    if (budget_evals, budget_work, time_limit) == (None, None, None):
         time_limit = DEFAULT_TIME_LIMIT_S
     seed = check_count("seed", seed, 0)
     if not (_is_number(margin) and 0.0 <= margin < 1.0):
@@ -269,10 +264,12 @@ def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool,
         return solve_static(natural, dl_over_lgb, problem.theta0)
 
     check = check_margin(natural, problem.dl_over_lgb, margin, solve)
-    ratios = (problem.dl_over_lgb, *(perturbed_dl_over_lgb(problem.dl_over_lgb, margin)
-                                     if margin > 0.0 else ()))
-    error = max(error_eq7(solve(natural, r).xy + problem.target[0], problem.target)
-                for r in ratios)
+    perturbed = check.perturbed
+    if not perturbed and margin > 0.0:  # the nominal solve failed: the check stopped there
+        perturbed = tuple(solve(natural, r)
+                          for r in perturbed_dl_over_lgb(problem.dl_over_lgb, margin))
+    error = max(error_eq7(eq.xy + problem.target[0], problem.target)
+                for eq in (check.nominal, *perturbed))
     return check.holds, error
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 
 from rodbench.benchmark.presets import save_preset
@@ -12,6 +11,7 @@ from rodbench.benchmark.suites import TEST_SUITES
 from rodbench.benchmark.tuning import tune
 from rodbench.commands.run import load_suite
 from rodbench.errors import InputError
+from rodbench.validation import check_budgets
 
 DEFAULT_SUITE = "train"
 DEFAULT_TRIALS = 30
@@ -57,10 +57,7 @@ def _budget_text(evals: int | None, work: float | None, limit: float) -> str:
 def run(args: argparse.Namespace) -> int:
     if args.solver not in registry:
         raise InputError(f"no solver named {args.solver!r}; known solvers: {', '.join(registry)}")
-    if args.budget_evals is not None and args.budget_evals < 1:
-        raise InputError(f"--budget-evals must be at least 1, got {args.budget_evals}")
-    if not (math.isfinite(args.time_limit) and args.time_limit > 0):
-        raise InputError(f"--time-limit must be positive and finite, got {args.time_limit:g}")
+    check_budgets(args.budget_evals, args.budget_work, args.time_limit)
     if not args.name.isidentifier():
         raise InputError(f"--name {args.name!r}: a preset name is letters, digits and _")
     work = args.budget_work

@@ -53,12 +53,16 @@ class MarginCheck:
         solve failed).
     nominal : Equilibrium
         The design's equilibrium at the nominal stiffness.
+    perturbed : tuple of Equilibrium
+        Its equilibria at ``(1 - margin) E`` and ``(1 + margin) E`` (empty when the margin is 0
+        or the nominal solve failed).
     """
 
     holds: bool
     margin: float
     deviation: float
     nominal: Equilibrium
+    perturbed: tuple[Equilibrium, ...] = ()
 
 
 def check_margin(
@@ -84,8 +88,7 @@ def check_margin(
         return MarginCheck(False, margin, np.inf, nominal)
     if margin == 0.0:
         return MarginCheck(True, margin, 0.0, nominal)
-    deviation = 0.0
-    for perturbed in perturbed_dl_over_lgb(dl_over_lgb, margin):
-        eq = solve(natural, perturbed)
-        deviation = max(deviation, max_deviation(eq.xy, nominal.xy) if eq.ok else np.inf)
-    return MarginCheck(bool(deviation <= SHAPE_TOL), margin, float(deviation), nominal)
+    perturbed = tuple(solve(natural, r) for r in perturbed_dl_over_lgb(dl_over_lgb, margin))
+    deviation = max(max_deviation(eq.xy, nominal.xy) if eq.ok else np.inf for eq in perturbed)
+    return MarginCheck(bool(deviation <= SHAPE_TOL), margin, float(deviation), nominal,
+                       perturbed)

@@ -18,7 +18,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.errors import InputError
 from rodbench.runner.store import dumps, problem_id
-from rodbench.validation import check_count, check_real
+from rodbench.validation import check_budgets, check_count
 
 DEFAULT_TIME_LIMIT_S = 600.0
 """Time limit of a task when none is given."""
@@ -196,13 +196,8 @@ def make_tasks(
         Work budget of each task, in full-rod solves.
     """
     seeds = check_count("seeds", seeds)
-    if budget_evals is not None:
-        budget_evals = check_count("budget_evals", budget_evals)
-    if budget_work is not None:
-        budget_work = check_real("budget_work", budget_work, "at least 1")
-    limit = DEFAULT_TIME_LIMIT_S if time_limit is None else check_real(
-        "time_limit", time_limit, "positive"
-    )
+    budget_evals, budget_work, limit = check_budgets(budget_evals, budget_work, time_limit)
+    limit = DEFAULT_TIME_LIMIT_S if limit is None else limit
     params = params or {}
     stray = sorted(set(params) - set(solvers))
     if stray:
