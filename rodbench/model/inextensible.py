@@ -166,8 +166,12 @@ def solve_static_batch(
         raise InputError("dl_over_lgb must be positive and finite")
     if not np.all(np.isfinite(clamp)):
         raise InputError("theta0 must be finite")
-    # gravity_weight per row, as in solve_static: NumPy's vectorised power may round differently
-    gamma = np.array([gravity_weight(float(r)) for r in ratio])
+    # gravity_weight per value, as in solve_static: NumPy's vectorised power may round
+    # differently; a shared dl_over_lgb (the usual case) is one call
+    if np.ndim(dl_over_lgb) == 0:
+        gamma = np.full(n_rows, gravity_weight(float(dl_over_lgb)))
+    else:
+        gamma = np.array([gravity_weight(float(r)) for r in ratio])
     turning = np.empty_like(natural)
     xy = np.empty((n_rows, natural.shape[1] + 2, 2))
     stats = np.empty((n_rows, kernels.N_STATS))
