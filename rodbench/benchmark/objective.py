@@ -222,7 +222,7 @@ class Objective:
         """
         natural = np.asarray(natural_turning, dtype=float)
         self._charge(1, self.problem.n_nodes)
-        return self._solve(natural, float(dl_over_lgb), self.problem.theta0)
+        return self._forward(self._solve, natural, float(dl_over_lgb), self.problem.theta0)
 
     def __call__(self, natural_turning: np.ndarray) -> float:
         """Value (eq. 7 error, plus the penalty if not converged and stable) of one candidate."""
