@@ -87,6 +87,6 @@ def test_a_stable_target_the_loaded_rod_misses_is_searched_not_answered_by_the_c
     problem = get_problem("hard/branch-semicircles")
     closed_form = run_solver("statics", problem)
     assert problem.feasible and closed_form.score.error > 0.1
-    searched = run_solver("closest-stable", problem, budget_work=30_000, time_limit=2)
+    searched = run_solver("closest-stable", problem, budget_evals=1000)  # no clock: reproducible
     assert searched.score.converged and searched.score.stable
     assert searched.score.error < 0.95 * closed_form.score.error
