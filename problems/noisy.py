@@ -10,6 +10,10 @@ only against the noisy points (``Score.natural_error``, ``Score.clean_error``).
 - ``<shape>-1e-4``, ``<shape>-1e-3``, ``<shape>-3e-3``: Gaussian noise of standard deviation
   1e-4, 1e-3 and 3e-3 of the rod length L = N - 1 on each coordinate of nodes 2..N-1 (the range
   of Tong et al., IJNME 2025, physics notes 4.2).
+- ``<shape>-all-1e-4``, ``<shape>-all-1e-3``, ``<shape>-all-3e-3``: the same noise on every
+  point, the clamp included, as a real measurement has it. The target is the noisy points
+  resampled to equal spacing with node 0 (the first noisy point) at the origin; its clamp is
+  not known (``Problem.clamp_known`` false), so a solver may answer the clamp it fits.
 - ``smooth-dense``: 4 points per edge on a cubic spline through the clean nodes, between them.
 - ``smooth-sparse``: every second clean node (resampling cuts the corners).
 - ``smooth-irregular``: 2N points at random arc lengths on that spline.
@@ -17,7 +21,8 @@ only against the noisy points (``Score.natural_error``, ``Score.clean_error``).
 The resampled target's edges all have one length, which noise makes slightly more than dl (a
 noisy polyline is longer than the rod: about 1 + (sigma / dl)^2 per edge); it is kept in
 ``tags["spacing"]`` rather than scaled away, which would shrink the whole shape. The measured
-polyline is in ``tags["polyline"]``, the noise in ``tags["noise"]`` (fraction of L).
+polyline is in ``tags["polyline"]``, in the target's frame, the noise in ``tags["noise"]``
+(fraction of L).
 """
 
 from __future__ import annotations
@@ -29,7 +34,7 @@ from scipy.interpolate import CubicSpline
 
 from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
-from rodbench.model.geometry import edge_lengths
+from rodbench.model.geometry import edge_lengths, resample_polyline
 from rodbench.problems import tendril_sweep
 from rodbench.problems._common import certified_problem, clamp_resample, forward_target, rng_for
 from rodbench.problems.random_smooth import random_natural
@@ -51,10 +56,12 @@ def _tendril(seed: int) -> tuple[np.ndarray, np.ndarray, float, dict]:
     return problem.natural, problem.target, problem.dl_over_lgb, problem.physical
 
 
-def _noise(level: str) -> Callable[[np.ndarray, np.random.Generator], np.ndarray]:
+def _noise(level: str, first: int = 2) -> Callable[[np.ndarray, np.random.Generator], np.ndarray]:
+    """Gaussian noise of ``level`` L on each coordinate of nodes ``first..N-1``."""
     def measure(clean: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         points = clean.copy()
-        points[2:] += rng.normal(0.0, float(level) * (len(clean) - 1), (len(clean) - 2, 2))
+        sigma = float(level) * (len(clean) - 1)
+        points[first:] += rng.normal(0.0, sigma, (len(clean) - first, 2))
         return points
 
     return measure
@@ -84,6 +91,9 @@ SHAPES = {"smooth": _smooth, "tendril": _tendril}
 MEASUREMENTS: dict[str, tuple[str, Callable, float, str]] = {
     **{f"{shape}-{level}": (shape, _noise(level), float(level), f"Gaussian noise of {level} L")
        for shape in SHAPES for level in NOISE_LEVELS},
+    **{f"{shape}-all-{level}": (shape, _noise(level, 0), float(level),
+                                f"Gaussian noise of {level} L on every point, the clamp included")
+       for shape in SHAPES for level in NOISE_LEVELS},
     "smooth-dense": ("smooth", _dense, 0.0, "dense polyline, 4 points per edge"),
     "smooth-sparse": ("smooth", _sparse, 0.0, "sparse polyline, every second node"),
     "smooth-irregular": ("smooth", _irregular, 0.0, "polyline at random arc lengths"),
@@ -106,11 +116,18 @@ class Noisy(ProblemFamily):
         shape, measure, level, description = MEASUREMENTS[instance]
         natural, clean, dl_over_lgb, params = SHAPES[shape](seed)
         polyline = measure(clean, rng_for(FAMILY, instance, seed))
-        target = clamp_resample(polyline, len(clean))
+        clamp_known = "-all-" not in instance
+        if clamp_known:
+            target = clamp_resample(polyline, len(clean))
+            polyline = polyline + (target[1] - polyline[1])  # clamp_resample keeps point 1
+        else:
+            target = resample_polyline(polyline, len(clean)) - polyline[0]
+            clean, polyline = clean - polyline[0], polyline - polyline[0]
         return certified_problem(
             FAMILY, instance, seed, target, dl_over_lgb,
             natural=natural, clean_target=clean, physical=params,
             description=f"{shape} rod measured as a {description}",
             tags={"noise": level, "polyline": polyline,
                   "spacing": float(edge_lengths(target).mean())},
+            clamp_known=clamp_known,
         )

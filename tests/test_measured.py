@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 
 from rodbench import cli
+from rodbench.benchmark.solver import run_solver
+from rodbench.benchmark.suites import make_problem
 from rodbench.model.geometry import read_shape_csv, write_shape_csv
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_turning
@@ -75,3 +77,28 @@ def test_design_cli_fits_noisy_points_and_reports_the_clamp(tmp_path, tendril, c
     natural_xy = read_shape_csv(out_csv)
     assert natural_xy.shape == clean.shape
     assert np.allclose(natural_xy[0], summary["clamp_point"])
+
+
+def test_measured_clamp_instance_is_noisy_everywhere_and_scores_a_fitted_clamp():
+    problem = make_problem("noisy", "tendril-all-1e-3", 0)
+    assert not problem.clamp_known
+    polyline = problem.tags["polyline"]
+    # noise on every point: the clamp point and the first edge are measured too
+    assert not np.allclose(polyline[:2], problem.clean_target[:2], atol=1e-3)
+    natural = problem.natural
+    clean_angle = float(np.arctan2(*(problem.clean_target[1] - problem.clean_target[0])[::-1]))
+    at_truth = problem.score(natural, (problem.clean_target[0], clean_angle))
+    assert at_truth.clean_error < 1e-9
+    assert problem.score(natural).clean_error > 1e-3  # clamped at the noisy first edge
+    with pytest.raises(ValueError, match="clamp is known"):
+        make_problem("noisy", "tendril-1e-3", 0).score(natural, (np.zeros(2), 0.0))
+
+
+@pytest.mark.parametrize("instance", ["tendril-all-1e-3", "tendril-all-3e-3", "smooth-all-1e-3"])
+def test_measured_solver_fits_the_clamp_and_halves_the_noise(instance):
+    problem = make_problem("noisy", instance, 0)
+    noise_error = error_eq7(problem.tags["polyline"], problem.clean_target)
+    result = run_solver("measured", problem, budget_work=1000)
+    assert result.clamp is not None and result.score.stable
+    assert result.score.clean_error < 0.5 * noise_error
+    assert result.score.clean_error < 0.5 * run_solver("statics", problem).score.clean_error

@@ -214,15 +214,19 @@ class Objective:
         """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""
         return self._evaluate(natural_turning)[0]
 
-    def equilibrium_at(self, natural_turning: np.ndarray, dl_over_lgb: float) -> Equilibrium:
-        """Forward-solve one candidate at another ``dl_over_lgb`` (counts one evaluation).
+    def equilibrium_at(self, natural_turning: np.ndarray, dl_over_lgb: float,
+                       theta0: float | None = None) -> Equilibrium:
+        """Forward-solve one candidate at another ``dl_over_lgb`` or clamp angle ``theta0``
+        (default the problem's; counts one evaluation).
 
-        For tests of a design's stiffness margin (:mod:`rodbench.model.margin`); the result is
-        not compared with the target and does not update ``best_natural``.
+        For tests of a design's stiffness margin (:mod:`rodbench.model.margin`) and of a
+        design with its own clamp (:class:`~rodbench.benchmark.problem.ClampedDesign`); the
+        result is not compared with the target and does not update ``best_natural``.
         """
         natural = np.asarray(natural_turning, dtype=float)
         self._charge(1, self.problem.n_nodes)
-        return self._forward(self._solve, natural, float(dl_over_lgb), self.problem.theta0)
+        angle = self.problem.theta0 if theta0 is None else float(theta0)
+        return self._forward(self._solve, natural, float(dl_over_lgb), angle)
 
     def __call__(self, natural_turning: np.ndarray) -> float:
         """Value (eq. 7 error, plus the penalty if not converged and stable) of one candidate."""

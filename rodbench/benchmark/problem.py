@@ -2,7 +2,10 @@
 
 A :class:`Problem` holds the target in units of the edge length ``dl`` with node 0 at the
 origin and the first edge clamped at ``theta0``. The problem, not the solver, computes the
-reported error of a candidate natural shape (paper eq. 7 and physics notes section 6).
+reported error of a candidate natural shape (paper eq. 7 and physics notes section 6). Where
+the clamp was measured with the rest of the target (``clamp_known`` false), node 0 and the
+first edge are noisy too, and a solver may answer a :class:`ClampedDesign`: the natural shape
+and the clamp it fitted, which the score then uses.
 """
 
 from __future__ import annotations
@@ -45,6 +48,25 @@ class Score:
     stable: bool
 
 
+@dataclass(frozen=True)
+class ClampedDesign:
+    """A design with its own clamp, for a problem whose clamp was measured.
+
+    Attributes
+    ----------
+    natural : ndarray, shape (N-2,)
+        Natural turning angles.
+    clamp_point : ndarray, shape (2,)
+        Clamp (node 0) in the target's frame, units of ``dl``.
+    clamp_angle : float
+        Clamp angle (first edge), radians.
+    """
+
+    natural: np.ndarray
+    clamp_point: np.ndarray
+    clamp_angle: float
+
+
 @dataclass(frozen=True, eq=False)
 class Problem:
     """One inverse-design instance.
@@ -71,6 +93,10 @@ class Problem:
         One line on what the instance is.
     tags : dict
         Family-specific facts (noise level, paper figure, ...).
+    clamp_known : bool
+        Whether node 0 and the first edge of the target are the rod's clamp exactly (default).
+        False where they were measured with noise like every other point: a solver may then
+        answer a :class:`ClampedDesign`.
     """
 
     family: str
@@ -84,6 +110,7 @@ class Problem:
     physical: dict[str, float] = field(default_factory=dict)
     description: str = ""
     tags: dict[str, Any] = field(default_factory=dict)
+    clamp_known: bool = True
 
     def __post_init__(self) -> None:
         target = check_shape(self.target)
@@ -113,10 +140,21 @@ class Problem:
         """Turning angles of the target, shape (N-2,)."""
         return xy_to_turning(self.target)[1]
 
-    def score(self, natural_turning: np.ndarray) -> Score:
-        """Forward-solve a candidate natural shape and measure it against the target."""
-        eq = solve_static(natural_turning, self.dl_over_lgb, self.theta0)
-        xy = eq.xy + self.target[0]
+    def score(self, natural_turning: np.ndarray,
+              clamp: tuple[np.ndarray, float] | None = None) -> Score:
+        """Forward-solve a candidate natural shape and measure it against the target.
+
+        ``clamp`` is ``(clamp_point, clamp_angle)`` of a :class:`ClampedDesign`, allowed only
+        where the clamp was measured (``clamp_known`` false); by default the rod is clamped
+        at node 0 of the target along its first edge.
+        """
+        point, angle = self.target[0], self.theta0
+        if clamp is not None:
+            if self.clamp_known:
+                raise ValueError(f"{self.name}: its clamp is known; a design cannot move it")
+            point, angle = np.asarray(clamp[0], dtype=float), float(clamp[1])
+        eq = solve_static(natural_turning, self.dl_over_lgb, angle)
+        xy = eq.xy + point
         return Score(
             error=error_eq7(xy, self.target),
             max_deviation=max_deviation(xy, self.target),

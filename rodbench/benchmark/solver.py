@@ -20,7 +20,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from rodbench.benchmark.objective import BudgetExhausted, Objective, TracePoint
-from rodbench.benchmark.problem import Problem, Score
+from rodbench.benchmark.problem import ClampedDesign, Problem, Score
 from rodbench.benchmark.registry import Registry
 from rodbench.benchmark.search_space import Choice, Range
 
@@ -70,8 +70,12 @@ class Solver:
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
-    ) -> np.ndarray:
-        """Return natural turning angles, shape (N-2,). Run the model only via ``objective``."""
+    ) -> np.ndarray | ClampedDesign:
+        """Return natural turning angles, shape (N-2,). Run the model only via ``objective``.
+
+        Where the problem's clamp was measured (``problem.clamp_known`` false), a
+        :class:`~rodbench.benchmark.problem.ClampedDesign` may answer the clamp as well.
+        """
         raise NotImplementedError
 
     @classmethod
@@ -101,6 +105,9 @@ class SolveResult:
     message: str = ""
     work: float = 0.0
     forward_time_s: float = 0.0
+    clamp: tuple[np.ndarray, float] | None = None
+    """``(clamp_point, clamp_angle)`` the solver answered, where the problem's clamp was
+    measured (else None: the target's own)."""
 
     @property
     def solver_time_s(self) -> float:
@@ -134,8 +141,16 @@ def run_solver(
     rng = np.random.default_rng(seed)
     start = time.perf_counter()
     status, message = "done", ""
+    clamp = None
     try:
-        natural = np.asarray(solver.solve(problem, objective, rng), dtype=float)
+        answer = solver.solve(problem, objective, rng)
+        if isinstance(answer, ClampedDesign):
+            if problem.clamp_known:
+                raise ValueError(f"solver {name!r} answered a clamp of its own, but the clamp "
+                                 f"of {problem.name} is known")
+            clamp = (np.asarray(answer.clamp_point, dtype=float), float(answer.clamp_angle))
+            answer = answer.natural
+        natural = np.asarray(answer, dtype=float)
     except BudgetExhausted as exc:
         status, message = "budget", str(exc)
         if objective.best_natural is None:
@@ -153,7 +168,8 @@ def run_solver(
         solver=name,
         params=solver.params,
         natural=natural,
-        score=problem.score(natural),
+        score=problem.score(natural, clamp),
+        clamp=clamp,
         status=status,
         n_evals=objective.n_evals,
         n_node_evals=objective.n_node_evals,

@@ -86,12 +86,12 @@ SUITES: dict[str, Suite] = {
               "curves (Fig. 8) and the tendril sweep (Fig. 9)", _PAPER),
         Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
               _all("hard")),
-        Suite("noisy", 1, "noisy and resampled measured targets", _all("noisy")),
+        Suite("noisy", 2, "noisy and resampled measured targets", _all("noisy")),
         Suite("infeasible", 1, "targets no rod holds: the closest design that holds with a "
               "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
-        Suite("full", 1, "every instance of every family, seed 0",
+        Suite("full", 2, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
         Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
               "soft rods drawn with seed 1, disjoint from the test suites", _TRAIN),

@@ -52,6 +52,10 @@ one edge apart (node to node); beyond it they are a polyline fitted to the curve
 noise, 3e-3 L on 60 nodes); points at uniformly random places give ``log(3) / log(2) = 1.58``."""
 GN_ITER = 100
 """Levenberg-Marquardt iterations of one fit at a fixed ``alpha``."""
+LM_RTOL = 1e-9
+"""A fit at fixed ``alpha`` stops when a step lowers its cost by less than this fraction: the
+cost is a sum of squared residuals at the noise level, so the shape is then converged to about
+``sqrt(LM_RTOL)`` of the noise, far below what changes a design."""
 
 
 def _clamp_point(value: object) -> tuple[float, float]:
@@ -210,7 +214,7 @@ class _Fit:
                 mu *= 10.0
             else:
                 break
-            v, done = trial, cost - trial_cost <= 1e-15 * cost
+            v, done = trial, cost - trial_cost <= LM_RTOL * cost
             cost = trial_cost
             if done:
                 break

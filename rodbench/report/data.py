@@ -125,6 +125,15 @@ def order(frame: pd.DataFrame) -> list[str]:
     return sorted(medians.index, key=lambda label: (medians[label], label))
 
 
+def design_clamp(problem: Problem, clamp: object) -> tuple[np.ndarray, float]:
+    """Clamp point and angle of a row's design: its own (the ``clamp`` column, JSON
+    ``[x, y, angle]``) where it answered one, else the target's node 0 and first edge."""
+    if isinstance(clamp, str):
+        x, y, angle = json.loads(clamp)
+        return np.array([x, y]), float(angle)
+    return problem.target[0], problem.theta0
+
+
 REPORT_MARGIN = 0.01
 """Stiffness margin the report tests every design for (as ``closest-stable`` keeps it)."""
 
@@ -137,12 +146,12 @@ def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.Data
     from rodbench.model.margin import check_margin
 
     holds = np.zeros(len(frame), dtype=bool)
-    for i, (pid, solved, text) in enumerate(zip(frame["problem"], frame["solved"],
-                                                 frame["natural"], strict=True)):
+    for i, (pid, solved, text, clamp) in enumerate(zip(
+            frame["problem"], frame["solved"], frame["natural"], frame["clamp"], strict=True)):
         problem = problems.get(pid)
         if not solved or problem is None or not isinstance(text, str):
             continue
-        theta0 = problem.theta0
+        theta0 = design_clamp(problem, clamp)[1]
         check = check_margin(np.asarray(json.loads(text), dtype=float), problem.dl_over_lgb,
                              REPORT_MARGIN, lambda x, r, t=theta0: solve_static(x, r, t))
         holds[i] = check.holds

@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from rodbench.benchmark.problem import Problem
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
-from rodbench.report.data import order
+from rodbench.report.data import design_clamp, order
 
 GALLERY_SIZE = 4
 """Instances drawn."""
@@ -69,10 +69,11 @@ def gallery(problem: Problem, rows: pd.DataFrame, palette: dict[str, tuple]) -> 
         ax_turn.plot(nodes, problem.natural, "k--", linewidth=1.5, label="true natural")
     for label, row in representative(rows).items():
         natural = np.asarray(json.loads(row["natural"]), dtype=float)
-        deformed = solve_static(natural, problem.dl_over_lgb, theta0).xy + problem.target[0]
+        point, angle = design_clamp(problem, row.get("clamp"))
+        deformed = solve_static(natural, problem.dl_over_lgb, angle).xy + point
         style = {"color": palette[label], "linewidth": 1.2}
         ax_def.plot(*deformed.T, **style, label=f"{label} ({row['error']:.1e})")
-        ax_nat.plot(*turning_to_xy(natural, theta0, 1.0, origin).T, **style, label=label)
+        ax_nat.plot(*turning_to_xy(natural, angle, 1.0, tuple(point)).T, **style, label=label)
         ax_turn.plot(nodes, natural, **style, marker=".", markersize=3, label=label)
     for ax, title in ((ax_def, "deformed: target and designs"), (ax_nat, "natural shapes")):
         ax.set_aspect("equal", adjustable="datalim")

@@ -86,6 +86,8 @@ SCHEMA: tuple[Column, ...] = (
            "at the returned design; best_error is eq. (7) plus 1 for an unstable or unconverged "
            "shape"),
     Column("natural", "json", "the design: natural turning angles, radians"),
+    Column("clamp", "json", "the design's own clamp [x, y, angle] in the target's frame, where "
+           "the problem's clamp was measured (null: the target's node 0 and first edge)"),
     Column("started_at", "str", "UTC time the task started, ISO 8601"),
     Column("rodbench_version", "str", "rodbench version of the worker"),
     Column("versions", "json", "Python and dependency versions of the worker"),
@@ -194,6 +196,7 @@ def load_problems(directory: str | os.PathLike) -> dict[str, Problem]:
             else np.asarray(rec["clean_target"], dtype=float),
             feasible=rec["feasible"],
             description=rec["description"],
+            clamp_known=rec.get("clamp_known", True),
         )
     return problems
 
@@ -299,5 +302,6 @@ def _problem_record(problem: Problem) -> dict[str, Any]:
         "clean_target": array(problem.clean_target),
         "feasible": problem.feasible,
         "description": problem.description,
+        "clamp_known": problem.clamp_known,
     }
 

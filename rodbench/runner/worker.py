@@ -135,6 +135,7 @@ def _solve(payload: Mapping[str, Any]) -> dict[str, Any]:
         "solver_time_s": res.solver_time_s,
         "trace": dumps(trace),
         "natural": dumps(res.natural),
+        "clamp": None if res.clamp is None else dumps([*res.clamp[0].tolist(), res.clamp[1]]),
     }
 
 
