@@ -106,7 +106,7 @@ def certified_problem(
     if fields.get("natural") is not None:
         reference = fields.get("clean_target")
         reference = target if reference is None else reference
-        theta0 = float(np.arctan2(target[1, 1] - target[0, 1], target[1, 0] - target[0, 0]))
+        theta0 = float(np.arctan2(*(reference[1] - reference[0])[::-1]))  # the true clamp
         eq = solve_static(fields["natural"], dl_over_lgb, theta0)
         deviation = float(np.hypot(*(eq.xy + reference[0] - reference).T).max())
         tags["truth_deviation"] = deviation

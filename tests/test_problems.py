@@ -77,9 +77,11 @@ def test_every_suite_instance_is_well_formed(problems):
         lengths = edge_lengths(p.target)
         assert np.ptp(lengths) <= 1e-6 * lengths.mean(), name
         if p.family == "noisy":
-            # noise lengthens a measured polyline; the clamp stays the clean one
+            # noise lengthens a measured polyline; the clamp stays the clean one unless it
+            # was measured too
             assert 0.95 < lengths.mean() < 1.07, name
-            assert p.theta0 == pytest.approx(_clamp_angle(p.clean_target), abs=1e-12), name
+            clean_clamp = p.theta0 == pytest.approx(_clamp_angle(p.clean_target), abs=1e-12)
+            assert clean_clamp == p.clamp_known, name
         else:
             assert lengths.mean() == pytest.approx(1.0, abs=1e-9), name
         if p.natural is not None:
@@ -91,8 +93,8 @@ def test_the_truth_reproduces_the_target_under_the_forward_model(problems):
         if p.natural is None:
             continue
         reference = p.target if p.clean_target is None else p.clean_target
-        eq = solve_static(p.natural, p.dl_over_lgb, p.theta0)
-        deviation = np.abs(eq.xy - reference).max()
+        eq = solve_static(p.natural, p.dl_over_lgb, _clamp_angle(reference))
+        deviation = np.abs(eq.xy + reference[0] - reference).max()
         assert p.tags["reachable"] == (deviation <= 1e-6), name
         if name in UNREACHABLE or p.family == "mismatch":
             assert deviation > 1e-4, name
@@ -103,18 +105,20 @@ def test_the_truth_reproduces_the_target_under_the_forward_model(problems):
 
 def test_noisy_targets_differ_from_the_clean_one_by_about_the_stated_noise(problems):
     noisy = {n: p for n, p in problems.items() if p.family == "noisy"}
-    assert sum(p.tags["noise"] > 0 for p in noisy.values()) == 6
+    assert sum(p.tags["noise"] > 0 for p in noisy.values()) == 12
     for name, p in noisy.items():
         length = p.n_nodes - 1
         deviation = np.sqrt(np.mean((p.target - p.clean_target) ** 2)) / length
         if p.tags["noise"] > 0:
-            measured = p.tags["polyline"][2:] - p.clean_target[2:]
+            first = 2 if p.clamp_known else 0  # the clamp's two points are exact, or noisy too
+            measured = p.tags["polyline"][first:] - p.clean_target[first:]
             assert np.std(measured) / length == pytest.approx(p.tags["noise"], rel=0.25), name
             assert 0.5 < deviation / p.tags["noise"] < 3.0, (name, deviation)
         else:
             assert 1e-6 < deviation < 5e-3, (name, deviation)
-    base = [p.clean_target for n, p in noisy.items() if n.startswith("smooth-")]
-    assert all(np.array_equal(base[0], b) for b in base)
+    base = [p.clean_target - p.clean_target[0] for n, p in noisy.items()
+            if n.startswith("smooth-")]
+    assert all(np.allclose(base[0], b, rtol=0, atol=1e-12) for b in base)
 
 
 def test_feasibility_is_the_stability_certificate(problems):
