@@ -12,7 +12,9 @@ import numpy as np
 import pytest
 
 import rodbench
+from rodbench.bench import CANTILEVER, TOTAL_TURNING, random_knots, spline_turning
 from rodbench.bench.branch import node_distance
+from rodbench.model._branch_kernels import trig_bounds
 from rodbench.model.inextensible import follow_load
 
 # A soft rod (N = 40, L/L_gb = 14.67, dl/L_gb = 0.376) on which the strict full-load Newton of
@@ -63,6 +65,39 @@ def test_certified_rods_match_the_continuation():
             ref = follow_load(natural, ratio, theta0, steps=400)
             assert node_distance(eq.xy, ref.xy) < 1e-9
     assert certified >= 10
+
+
+def test_trig_bounds_hold_on_every_interval():
+    # One-sided intervals (a load interval away from zero) and intervals past +-pi included:
+    # cos(t + d) over d in [0, 4] at cos t = -0.1, sin t < 0 reaches -0.69, which
+    # ``|sin d| <= |d|, same sign`` alone (true only on [-pi, pi]) would bound by -0.1.
+    rng = np.random.default_rng(3)
+    for _ in range(20000):
+        t = rng.uniform(-4.0, 4.0)
+        d_lo, d_hi = np.sort(rng.uniform(-1.0, 1.0, 2) * rng.choice([0.3, 1.0, 2.0, 4.0, 8.0]))
+        if rng.random() < 0.3:
+            d_lo, d_hi = min(d_lo, 0.0), max(d_hi, 0.0)
+        d = np.concatenate(([d_lo, d_hi], rng.uniform(d_lo, d_hi, 40)))
+        cos_lo, cos_hi, sin_hi = trig_bounds(math.cos(t), math.sin(t), d_lo, d_hi)
+        assert cos_lo - 1e-12 <= np.cos(t + d).min()
+        assert np.cos(t + d).max() <= cos_hi + 1e-12
+        assert np.sin(t + d).max() <= sin_hi + 1e-12
+    t = math.atan2(-0.995, -0.1)
+    assert trig_bounds(math.cos(t), math.sin(t), 0.0, 4.0)[0] <= math.cos(t + 2.33)
+
+
+def test_stiff_random_shapes_are_certified():
+    # the stiff timing set of bench branch: the benchmark cantilever's random smooth natural
+    # shapes; a split load interval certifies the ones [0, 1] whole does not
+    rng = np.random.default_rng(0)
+    ratio = CANTILEVER.dl_over_lgb(101)
+    for _ in range(10):
+        natural = spline_turning(random_knots(rng), 101, TOTAL_TURNING)
+        eq = rodbench.solve_static(natural, ratio)
+        assert eq.ok and eq.info["branch_certificate"] > 0.0
+        assert eq.info["continuation_steps"] == 0
+        ref = follow_load(natural, ratio, steps=400)
+        assert node_distance(eq.xy, ref.xy) < 1e-7  # both converged to TOL, one branch
 
 
 @pytest.mark.parametrize(("n_nodes", "error"), [(41, 0.03), (101, 0.012)])

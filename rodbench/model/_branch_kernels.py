@@ -3,32 +3,48 @@
 The certificate proves, for one natural shape and load, that the energy of physics notes
 section 3 has one equilibrium at every load fraction ``lam`` in ``[0, 1]`` and that it is a
 strict minimum there. The full-load equilibrium is then the end of the slowly-loaded branch,
-whichever way a solver finds it, and the branch has no fold. The argument, by interval bounds:
+whichever way a solver finds it, and the branch has no fold. The argument, by interval bounds,
+for the load fractions of an interval ``[a, b]``:
 
-1. Every equilibrium at load ``lam`` satisfies ``tau_i = -lam gamma sum_{l >= i} W_l
-   cos(theta_l)`` (physics notes section 4) and ``kappa_i - kappabar_i = tau_i / s_i`` with
-   ``s_i = 1 + kappa_i^2 / 4 >= 1``, so ``kappa_i - kappabar_i`` lies between 0 and ``tau_i``,
-   and the turning angle moves from its natural value by at most as much, with the same
-   sign. Starting from ``cos in [-1, 1]``, this bounds every curvature and (summed from the
-   clamp) every edge angle's deviation from the natural shape, hence every ``cos(theta_l)``
-   (:func:`trig_bounds`); :data:`PASSES` passes tighten the bounds. The set ``K`` of edge
+1. Every equilibrium at load ``lam`` satisfies ``tau_i = lam M_i``, ``M_i = -gamma
+   sum_{l >= i} W_l cos(theta_l)`` (physics notes section 4), and ``kappa_i - kappabar_i =
+   tau_i / s_i`` with ``s_i = 1 + kappa_i^2 / 4 >= 1``. So ``kappa_i - kappabar_i`` lies
+   between ``lam M_i / s_max`` and ``lam M_i`` (``s_max`` the largest ``s_i`` over the
+   curvature interval), with ``lam`` in ``[a, b]``; the turning angle ``2 atan(kappa / 2)``
+   moves by the curvature change times a factor in ``[1 / s_max, 1]`` (its derivative,
+   ``s_max`` here also over ``kappabar_i``). Starting from ``cos in [-1, 1]``, this bounds
+   every curvature and (summed from the clamp) every edge angle's deviation from the natural
+   shape, hence every ``cos(theta_l)`` (:func:`trig_bounds`); each pass
+   (:func:`tighten_box`) intersects the bounds with the new ones. The set ``K`` of edge
    angles within them (a box in the curvatures, i.e. in the turning angles, intersected with
-   a box in the edge angles) holds every equilibrium at every ``lam <= 1``, and it is convex
-   in the edge angles, the turning angles being linear in them.
+   a box in the edge angles) holds every equilibrium at every ``lam in [a, b]``, and it is
+   convex in the edge angles, the turning angles being linear in them. A box for ``[0, 1]``
+   holds them for every sub-interval too, so it is a valid start of a sub-interval's passes.
 2. The Hessian is ``J^T diag(c) J + diag(-lam gamma W_j sin(theta_j))`` with ``J`` the
    difference operator and ``c_i = s_i (s_i + (kappa_i - kappabar_i) kappa_i / 2)``. Over ``K``,
    ``c_i >= c_lo_i`` (bounds of the two factors of ``c_i``, a quadratic and ``s_i``, over the
-   curvature interval) and ``-lam gamma W_j sin(theta_j) >= -gamma W_j max(0, max_K sin)``.
-   If the tridiagonal ``A = J^T diag(c_lo) J - diag(gamma W max(0, max_K sin))`` is positive
-   definite (one LDL^T), every Hessian on ``K`` at every ``lam`` is: the energy is strictly
-   convex on ``K``, so it has at most one equilibrium there, hence at most one at all. The
-   branch from the natural shape (the equilibrium at ``lam = 0``) continues while the Hessian
-   is positive definite (implicit function theorem), cannot leave ``K``, and so reaches
-   ``lam = 1`` without a fold; any equilibrium found at full load is its end.
+   curvature interval) and ``-lam gamma W_j sin(theta_j) >= -gamma W_j g_j`` with ``g_j = b
+   sin_hi_j`` where ``sin_hi_j = max_K sin(theta_j) > 0``, else ``a sin_hi_j``. If the
+   tridiagonal ``A = J^T diag(c_lo) J - diag(gamma W g)`` is positive definite (one LDL^T,
+   :func:`box_pivot`), every Hessian on ``K`` at every ``lam in [a, b]`` is: the energy is
+   strictly convex on ``K``, so it has at most one equilibrium there, hence at most one at
+   all, and that one is a strict minimum.
+3. Where steps 1-2 hold on intervals covering ``[0, 1]``, the equilibrium is unique and a
+   strict minimum at every load. The branch from the natural shape (the equilibrium at
+   ``lam = 0``) continues while the Hessian is positive definite (implicit function theorem),
+   so it reaches ``lam = 1`` without a fold, and any equilibrium found at full load is its end.
 
-The certificate is sufficient, not necessary: it holds for stiff rods (a straight horizontal
-cantilever up to L/L_gb = 2.8 at N = 31 to 1001, not at 3.0) and fails for soft ones, whose
-branch is then followed by continuation. It costs less than one Newton iteration.
+:func:`branch_certificate` takes ``[0, 1]`` whole after :data:`PASSES` passes; where that
+fails it splits the load at :data:`SPLIT` and tightens the high-load box further (that box
+excludes the natural shape, so a rod that droops away from an upward natural shape is bounded
+by its drooped box there, and its destabilising sines are smaller). Every bound holds for
+any interval, one-sided or wider than ``pi`` (:func:`trig_bounds`); floating-point rounding is
+not bounded (the certificates that hold on stiff rods are relative pivots of 1e-5 and more,
+far above it). The certificate is sufficient,
+not necessary: it holds for stiff rods (a straight horizontal cantilever up to L/L_gb = 2.9 at
+N = 31 to 1001, not at 3.0; every random smooth shape of the benchmark cantilever in ``bench
+branch``) and fails for soft ones, whose branch is then followed by continuation. Where the
+first check holds it costs less than one Newton iteration.
 """
 
 from __future__ import annotations
@@ -38,58 +54,146 @@ import math
 from numba import njit
 
 PASSES = 2
-"""Passes of the box tightening of step 1."""
+"""Passes of the box tightening of step 1 before the first check on ``[0, 1]``."""
+SPLIT = 0.8
+"""Load fraction at which a failed ``[0, 1]`` certificate is split in two intervals."""
+SPLIT_PASSES = (2, 4, 4)
+"""Groups of further passes on ``[SPLIT, 1]``, each followed by a check."""
+HOPELESS = 2.0 * math.pi
+"""Width, radians, of the free end's edge-angle bound beyond which no check is tried: the
+box then leaves every cosine free there."""
+BOX_ROWS = 7
+"""Rows of a box: curvature change bounds, edge-angle deviation bounds, cosine bounds and the
+upper sine bound, each ``N - 2`` entries."""
+
+
+@njit(cache=True, inline="always")
+def sine_bounds(d_lo, d_hi):
+    """Bounds of ``sin(d)`` for ``d in [d_lo, d_hi]``, with no trigonometric call.
+
+    On ``[-pi, pi]`` the sine has the sign of ``d`` and ``|sin d| <= min(|d|, 1)``; on
+    ``[0, pi/2]`` it is increasing with ``sin d >= d - d^3 / 6`` (odd: the mirror image
+    below 0). Beyond ``[-pi, pi]``: ``[-1, 1]``.
+    """
+    if d_lo < -math.pi or d_hi > math.pi:
+        return -1.0, 1.0
+    if d_lo <= 0.0:
+        lo = max(d_lo, -1.0)
+    elif d_hi <= 0.5 * math.pi:
+        lo = d_lo - d_lo * d_lo * d_lo / 6.0
+    else:
+        lo = 0.0
+    if d_hi >= 0.0:
+        hi = min(d_hi, 1.0)
+    elif d_lo >= -0.5 * math.pi:
+        hi = d_hi - d_hi * d_hi * d_hi / 6.0
+    else:
+        hi = 0.0
+    return lo, hi
+
+
+@njit(cache=True, inline="always")
+def versine_bounds(d_lo, d_hi):
+    """Bounds of ``1 - cos(d)`` for ``d in [d_lo, d_hi]``, with no trigonometric call.
+
+    ``x^2 / 2 - x^4 / 24 <= 1 - cos x <= min(x^2 / 2, 2)``, increasing in ``|x|`` on
+    ``[0, pi]``: the lower bound is 0 where the interval holds 0 or leaves ``[-pi, pi]``.
+    """
+    hi = min(0.5 * max(d_lo * d_lo, d_hi * d_hi), 2.0)
+    if d_lo <= 0.0 <= d_hi or d_lo < -math.pi or d_hi > math.pi:
+        return 0.0, hi
+    x2 = min(d_lo * d_lo, d_hi * d_hi)
+    return max(0.5 * x2 - x2 * x2 / 24.0, 0.0), hi
 
 
 @njit(cache=True, inline="always")
 def trig_bounds(c, s, d_lo, d_hi):
     """Bounds of ``cos(t + d)`` and the upper bound of ``sin(t + d)`` for ``d in [d_lo, d_hi]``.
 
-    ``c, s = cos(t), sin(t)``. From ``cos(t + d) = c - s sin(d) - c (1 - cos d)``,
-    ``sin(t + d) = s + c sin(d) - s (1 - cos d)``, ``sin(d)`` between ``d_lo`` and ``d_hi``
-    (``|sin d| <= |d|``, same sign) and ``0 <= 1 - cos d <= d^2 / 2``: no trigonometric call.
+    ``c, s = cos(t), sin(t)``. From ``cos(t + d) = c - s sin(d) - c (1 - cos d)`` and
+    ``sin(t + d) = s + c sin(d) - s (1 - cos d)``, each term bounded over its interval
+    (:func:`sine_bounds`, :func:`versine_bounds`): no trigonometric call.
     Returns ``(cos_lo, cos_hi, sin_hi)``, clipped to ``[-1, 1]``.
     """
-    half_sq = 0.5 * max(d_lo * d_lo, d_hi * d_hi)
-    cos_lo = c - max(s * d_lo, s * d_hi) - max(c, 0.0) * half_sq
-    cos_hi = c - min(s * d_lo, s * d_hi) - min(c, 0.0) * half_sq
-    sin_hi = s + max(c * d_lo, c * d_hi) - min(s, 0.0) * half_sq
+    if -math.pi <= d_lo <= 0.0 <= d_hi <= math.pi:  # the common case, in fewer operations
+        sn_lo = max(d_lo, -1.0)
+        sn_hi = min(d_hi, 1.0)
+        vs_hi = min(0.5 * max(d_lo * d_lo, d_hi * d_hi), 2.0)
+        cos_lo = c - max(s * sn_lo, s * sn_hi) - max(c, 0.0) * vs_hi
+        cos_hi = c - min(s * sn_lo, s * sn_hi) - min(c, 0.0) * vs_hi
+        sin_hi = s + max(c * sn_lo, c * sn_hi) - min(s, 0.0) * vs_hi
+    else:
+        sn_lo, sn_hi = sine_bounds(d_lo, d_hi)
+        vs_lo, vs_hi = versine_bounds(d_lo, d_hi)
+        cos_lo = c - max(s * sn_lo, s * sn_hi) - max(c * vs_lo, c * vs_hi)
+        cos_hi = c - min(s * sn_lo, s * sn_hi) - min(c * vs_lo, c * vs_hi)
+        sin_hi = s + max(c * sn_lo, c * sn_hi) - min(s * vs_lo, s * vs_hi)
     return max(cos_lo, -1.0), min(cos_hi, 1.0), min(sin_hi, 1.0)
 
 
 @njit(cache=True)
-def equilibrium_box(cos_n, sin_n, gamma, w, dk_lo, dk_hi, d_lo, d_hi, cos_lo, cos_hi):
-    """Step 1: the box holding every equilibrium at every load fraction ``lam <= 1``.
+def reset_box(box):
+    """The box of no knowledge: every bound infinite, every cosine in ``[-1, 1]``."""
+    box[0:4:2] = -math.inf
+    box[1:4:2] = math.inf
+    box[4] = -1.0
+    box[5] = 1.0
+    box[6] = 1.0
+
+
+@njit(cache=True, inline="always")
+def slope_floor(kbar, k_lo, k_hi):
+    """A lower bound of ``1 / s_max``, ``s_max = 1 + k^2 / 4`` largest over ``kbar``, ``k_lo``
+    and ``k_hi``: ``1 / (1 + x) >= 1 - x``, floored at 0 (no division)."""
+    k2 = max(kbar * kbar, k_lo * k_lo, k_hi * k_hi)
+    return max(0.0, 1.0 - 0.25 * k2)
+
+
+@njit(cache=True)
+def tighten_box(cos_n, sin_n, kappabar, gamma, w, lam_lo, lam_hi, box):
+    """One pass of step 1 on ``lam in [lam_lo, lam_hi]``: intersects ``box`` with new bounds.
 
     ``cos_n``, ``sin_n`` are the cosines and sines of the natural shape's free edge angles,
     ``w`` is ``W_j`` per edge (:func:`rodbench.model._inextensible_kernels.weights_beyond`).
-    Writes the bounds of the curvature change ``kappa_i - kappabar_i`` per turning angle
-    (``dk_lo``, ``dk_hi``) and of ``theta_j - thetabar_j`` per free edge (``d_lo``, ``d_hi``);
-    ``cos_lo``, ``cos_hi`` are work arrays.
-    A turning angle changes by at most its curvature change, with the same sign
-    (``2 atan(k / 2)`` is increasing and 1-Lipschitz).
+    ``box`` rows (:data:`BOX_ROWS`): bounds of the curvature change ``kappa_i - kappabar_i``
+    per turning angle, of ``theta_j - thetabar_j`` per free edge, of ``cos(theta_j)`` and
+    the upper bound of ``sin(theta_j)``; they must hold every equilibrium at these loads
+    (:func:`reset_box`, or a box of a wider load interval). The factors ``1 / s_max`` are
+    needed only where a bound excludes 0, which ``lam_lo = 0`` never does.
     """
     m = cos_n.size
-    cos_lo[:] = -1.0
-    cos_hi[:] = 1.0
-    d_lo[:] = -math.inf
-    d_hi[:] = math.inf
-    for _ in range(PASSES):
-        sum_lo = 0.0
-        sum_hi = 0.0
-        for i in range(m - 1, -1, -1):
-            sum_lo += w[i + 1] * cos_lo[i]
-            sum_hi += w[i + 1] * cos_hi[i]
-            dk_lo[i] = min(0.0, -gamma * sum_hi)
-            dk_hi[i] = max(0.0, -gamma * sum_lo)
-        lo = 0.0
-        hi = 0.0
-        for i in range(m):
+    dk_lo, dk_hi, d_lo, d_hi = box[0], box[1], box[2], box[3]
+    cos_lo, cos_hi, sin_hi = box[4], box[5], box[6]
+    sum_lo = 0.0
+    sum_hi = 0.0
+    for i in range(m - 1, -1, -1):
+        sum_lo += w[i + 1] * cos_lo[i]
+        sum_hi += w[i + 1] * cos_hi[i]
+        m_lo = -gamma * sum_hi
+        m_hi = -gamma * sum_lo
+        low = 0.0
+        high = 0.0
+        if lam_lo > 0.0:
+            kbar = kappabar[i]
+            floor = lam_lo * slope_floor(kbar, kbar + dk_lo[i], kbar + dk_hi[i])
+            low = m_lo * floor
+            high = m_hi * floor
+        dk_lo[i] = max(dk_lo[i], min(lam_hi * m_lo, low))
+        dk_hi[i] = min(dk_hi[i], max(lam_hi * m_hi, high))
+    lo = 0.0
+    hi = 0.0
+    for i in range(m):
+        if dk_lo[i] > 0.0 or dk_hi[i] < 0.0:
+            kbar = kappabar[i]
+            floor = slope_floor(kbar, kbar + dk_lo[i], kbar + dk_hi[i])
+            lo += min(dk_lo[i], dk_lo[i] * floor)
+            hi += max(dk_hi[i], dk_hi[i] * floor)
+        else:
             lo += dk_lo[i]
             hi += dk_hi[i]
-            d_lo[i] = max(d_lo[i], lo)
-            d_hi[i] = min(d_hi[i], hi)
-            cos_lo[i], cos_hi[i], _ = trig_bounds(cos_n[i], sin_n[i], d_lo[i], d_hi[i])
+        d_lo[i] = max(d_lo[i], lo)
+        d_hi[i] = min(d_hi[i], hi)
+        cos_lo[i], cos_hi[i], sin_hi[i] = trig_bounds(cos_n[i], sin_n[i], d_lo[i], d_hi[i])
 
 
 @njit(cache=True, inline="always")
@@ -110,35 +214,89 @@ def bending_stiffness_bound(kbar, k_lo, k_hi):
 
 
 @njit(cache=True)
-def branch_certificate(kappabar, cos_n, sin_n, gamma, w, scratch):
-    """Smallest LDL^T pivot of the bound matrix ``A`` of step 2, over its largest diagonal.
+def box_pivot(kappabar, gamma, w, lam_lo, lam_hi, box):
+    """Step 2: smallest LDL^T pivot of the bound matrix ``A`` over its largest diagonal.
 
-    ``cos_n``, ``sin_n``: cosines and sines of the natural shape's free edge angles;
-    ``scratch``: a work array of at least 7 rows of ``N - 1`` entries. Positive:
-    the equilibrium is unique at every load fraction in ``[0, 1]`` and the slowly-loaded
-    branch has no fold (module docstring). Not positive: nothing is proved.
+    ``box`` as left by :func:`tighten_box` on ``[lam_lo, lam_hi]``. Positive: the energy is
+    strictly convex on the box at every load fraction of the interval.
     """
     m = kappabar.size
-    dk_lo, dk_hi, d_lo, d_hi = scratch[0, :m], scratch[1, :m], scratch[2, :m], scratch[3, :m]
-    equilibrium_box(cos_n, sin_n, gamma, w, dk_lo, dk_hi, d_lo, d_hi, scratch[4, :m],
-                    scratch[5, :m])
-    c_lo = scratch[6, : m + 1]
-    c_lo[m] = 0.0
-    for i in range(m):
-        c_lo[i] = bending_stiffness_bound(
-            kappabar[i], kappabar[i] + dk_lo[i], kappabar[i] + dk_hi[i]
-        )
+    dk_lo, dk_hi, sin_hi = box[0], box[1], box[6]
     smallest = math.inf
     dmax = 1e-300
     prev = 1.0
+    c_next = bending_stiffness_bound(kappabar[0], kappabar[0] + dk_lo[0], kappabar[0] + dk_hi[0])
     for j in range(m):
-        _, _, sin_hi = trig_bounds(cos_n[j], sin_n[j], d_lo[j], d_hi[j])
-        p = c_lo[j] + c_lo[j + 1] - gamma * w[j + 1] * max(0.0, sin_hi)
+        c_j = c_next
+        c_next = 0.0
+        if j + 1 < m:
+            kbar = kappabar[j + 1]
+            c_next = bending_stiffness_bound(kbar, kbar + dk_lo[j + 1], kbar + dk_hi[j + 1])
+        g = sin_hi[j] * (lam_hi if sin_hi[j] > 0.0 else lam_lo)
+        p = c_j + c_next - gamma * w[j + 1] * g
         dmax = max(dmax, abs(p))
         if j > 0:
-            p -= c_lo[j] * c_lo[j] / prev
+            p -= c_j * c_j / prev
         smallest = min(smallest, p)
         if p <= 0.0:
             break
         prev = p
     return smallest / dmax
+
+
+@njit(cache=True)
+def interval_certificate(cos_n, sin_n, kappabar, gamma, w, lam_lo, lam_hi, passes, box):
+    """:func:`box_pivot` after ``passes`` passes of :func:`tighten_box` on ``[lam_lo, lam_hi]``.
+
+    ``box`` holds every equilibrium at these loads on entry. Returns ``-inf`` without the
+    check where the free end's bound is wider than :data:`HOPELESS`.
+    """
+    for _ in range(passes):
+        tighten_box(cos_n, sin_n, kappabar, gamma, w, lam_lo, lam_hi, box)
+    m = kappabar.size
+    if box[3, m - 1] - box[2, m - 1] > HOPELESS:
+        return -math.inf
+    return box_pivot(kappabar, gamma, w, lam_lo, lam_hi, box)
+
+
+@njit(cache=True)
+def load_certificate(kappabar, cos_n, sin_n, gamma, w, lam_hi, box):
+    """The certificate of steps 1-2 on ``[0, lam_hi]`` after :data:`PASSES` passes.
+
+    ``cos_n``, ``sin_n``: cosines and sines of the natural shape's free edge angles; ``box``:
+    :data:`BOX_ROWS` rows of ``N - 2`` entries, left holding the box. Positive: the
+    equilibrium is unique at every load fraction in ``[0, lam_hi]`` and the slowly-loaded
+    branch has no fold there (module docstring). Not positive: nothing is proved.
+    """
+    reset_box(box)
+    return interval_certificate(cos_n, sin_n, kappabar, gamma, w, 0.0, lam_hi, PASSES, box)
+
+
+@njit(cache=True)
+def branch_certificate(kappabar, cos_n, sin_n, gamma, w, scratch):
+    """The certificate of steps 1-3 on ``[0, 1]``: positive where it holds.
+
+    ``scratch``: a work array of at least ``2 BOX_ROWS`` rows of ``N - 2`` entries. First
+    :func:`load_certificate` on ``[0, 1]``; where that is not positive (and the box is not
+    hopeless), the smaller of the certificates on ``[SPLIT, 1]``, checked after each group of
+    :data:`SPLIT_PASSES` further passes from the ``[0, 1]`` box until one holds, and on
+    ``[0, SPLIT]``, checked on the ``[0, 1]`` box itself, then after :data:`PASSES` passes.
+    Positive: the equilibrium is unique at every load fraction in ``[0, 1]`` and the
+    slowly-loaded branch has no fold (module docstring). Not positive: nothing is proved.
+    """
+    m = kappabar.size
+    box, high = scratch[:BOX_ROWS, :m], scratch[BOX_ROWS : 2 * BOX_ROWS, :m]
+    value = load_certificate(kappabar, cos_n, sin_n, gamma, w, 1.0, box)
+    if value > 0.0 or value == -math.inf:
+        return value
+    high[:] = box
+    for passes in SPLIT_PASSES:
+        value = interval_certificate(cos_n, sin_n, kappabar, gamma, w, SPLIT, 1.0, passes, high)
+        if value > 0.0 or value == -math.inf:
+            break
+    if value <= 0.0:
+        return value
+    lower = interval_certificate(cos_n, sin_n, kappabar, gamma, w, 0.0, SPLIT, 0, box)
+    if lower <= 0.0:
+        lower = interval_certificate(cos_n, sin_n, kappabar, gamma, w, 0.0, SPLIT, PASSES, box)
+    return min(lower, value)

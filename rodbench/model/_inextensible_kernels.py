@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._branch_kernels import branch_certificate
+from rodbench.model._branch_kernels import BOX_ROWS, branch_certificate, load_certificate
 
 
 @njit(cache=True)
@@ -56,16 +56,21 @@ def work_views(work, m):
 
 
 @njit(cache=True)
-def energy(theta, kappabar, gamma, w, sin_t, cos_t):
-    """Total energy at ``theta``; fills ``sin_t``, ``cos_t`` with its sines and cosines.
-
-    ``kappa_i = 2 tan(dth_i / 2) = 2 sin(dth_i) / (1 + cos(dth_i))`` is formed from the edge
-    sines and cosines, so one evaluation costs one sine and one cosine per edge. Returns
-    ``inf`` once a turning angle reaches +-pi (infinite curvature).
-    """
+def edge_trig(theta, sin_t, cos_t):
+    """Fill ``sin_t``, ``cos_t`` with the sines and cosines of the edge angles ``theta``."""
     for j in range(theta.size):
         sin_t[j] = math.sin(theta[j])
         cos_t[j] = math.cos(theta[j])
+
+
+@njit(cache=True)
+def energy_from_trig(theta, kappabar, gamma, w, sin_t, cos_t):
+    """Total energy at ``theta`` from its sines and cosines ``sin_t``, ``cos_t``.
+
+    ``kappa_i = 2 tan(dth_i / 2) = 2 sin(dth_i) / (1 + cos(dth_i))`` is formed from the edge
+    sines and cosines. Returns ``inf`` once a turning angle reaches +-pi (infinite
+    curvature).
+    """
     e = 0.0
     for j in range(theta.size):
         e += gamma * w[j] * sin_t[j]
@@ -76,6 +81,16 @@ def energy(theta, kappabar, gamma, w, sin_t, cos_t):
         d = k - kappabar[i - 1]
         e += 0.5 * d * d
     return e
+
+
+@njit(cache=True)
+def energy(theta, kappabar, gamma, w, sin_t, cos_t):
+    """Total energy at ``theta``; fills ``sin_t``, ``cos_t`` with its sines and cosines.
+
+    One evaluation costs one sine and one cosine per edge (:func:`energy_from_trig`).
+    """
+    edge_trig(theta, sin_t, cos_t)
+    return energy_from_trig(theta, kappabar, gamma, w, sin_t, cos_t)
 
 
 @njit(cache=True, inline="always")
@@ -185,7 +200,17 @@ def escape_saddle(theta, kappabar, gamma, w, e0, work):
 
 @njit(cache=True)
 def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
+    """Minimise the energy from ``theta`` (updated in place): :func:`newton_from_trig`
+    after the sines and cosines of ``theta`` are put in the work array."""
+    edge_trig(theta, work[6], work[7])
+    return newton_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work)
+
+
+@njit(cache=True)
+def newton_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     """Minimise the energy from ``theta`` (updated in place) by damped Newton.
+
+    Rows 6 and 7 of ``work`` must hold the sines and cosines of ``theta`` on entry.
 
     Each step solves ``(H + shift I) p = -g`` with the smallest shift (doubled from
     1e-6 of the largest diagonal) that makes the matrix positive definite: zero near a
@@ -211,7 +236,7 @@ def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     m = theta.size - 1
     grad, diag, off, piv, step = work_views(work, m)
     trial, sin_t, cos_t, sin_n, cos_n = work[5], work[6], work[7], work[8], work[9]
-    e0 = energy(theta, kappabar, gamma, w, sin_t, cos_t)
+    e0 = energy_from_trig(theta, kappabar, gamma, w, sin_t, cos_t)
     slack = 1e-13 * (1.0 + abs(e0) + gamma * w[0] * theta.size)
     residual = math.inf
     escapes = 0
@@ -424,15 +449,19 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
 
 
 @njit(cache=True)
-def shape_from_angles(theta, turning, xy):
-    """Deformed turning angles and node coordinates (units of ``dl``) from edge angles."""
+def shape_from_trig(theta, sin_t, cos_t, turning, xy):
+    """Deformed turning angles and node coordinates (units of ``dl``) from edge angles.
+
+    ``sin_t``, ``cos_t`` are the sines and cosines of ``theta`` (as :func:`newton` leaves
+    them in rows 6 and 7 of its work array).
+    """
     xy[0, 0] = 0.0
     xy[0, 1] = 0.0
     for j in range(theta.size):
         if j > 0:
             turning[j - 1] = theta[j] - theta[j - 1]
-        xy[j + 1, 0] = xy[j, 0] + math.cos(theta[j])
-        xy[j + 1, 1] = xy[j, 1] + math.sin(theta[j])
+        xy[j + 1, 0] = xy[j, 0] + cos_t[j]
+        xy[j + 1, 1] = xy[j, 1] + sin_t[j]
 
 
 START_LOADS = (0.85, 0.7, 0.5, 0.25)
@@ -474,7 +503,7 @@ def natural_state(natural, theta0):
     return w, kappabar, theta
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
     """Static equilibrium of one rod, written into ``turning`` (N-2) and ``xy`` (N, 2).
 
@@ -490,24 +519,28 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     n_edges = natural.size + 1
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
-    scratch = np.empty((9, n_edges))
-    cos_n, sin_n = scratch[7, : natural.size], scratch[8, : natural.size]
-    for i in range(natural.size):
-        cos_n[i] = math.cos(theta[i + 1])
-        sin_n[i] = math.sin(theta[i + 1])
-    certificate = branch_certificate(kappabar, cos_n, sin_n, gamma, w, scratch)
+    scratch = np.empty((2 * BOX_ROWS, natural.size))
+    # the natural shape's sines and cosines serve the certificate and the first Newton step
+    sin_t, cos_t = work[6], work[7]
+    edge_trig(theta, sin_t, cos_t)
+    certificate = branch_certificate(kappabar, cos_t[1:], sin_t[1:], gamma, w, scratch)
     start = theta.copy()
     ok, its, residual, pivot = False, 0, math.inf, -math.inf
     if certificate > 0.0:
-        ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, True, work)
+        ok, its, residual, pivot = newton_from_trig(
+            theta, kappabar, gamma, w, tol, max_iter, True, work
+        )
     steps = 0
     fold_load = math.nan
     if not (ok and pivot > stable_tol):
-        theta[:] = start
+        if certificate > 0.0:
+            theta[:] = start
+            edge_trig(theta, sin_t, cos_t)
         lam0 = 0.0
         for fraction in START_LOADS:
-            if branch_certificate(kappabar, cos_n, sin_n, gamma * fraction, w, scratch) > 0.0:
-                ok, its0, _, pivot = newton(
+            if load_certificate(kappabar, cos_t[1:], sin_t[1:], gamma, w, fraction,
+                                scratch[:BOX_ROWS]) > 0.0:
+                ok, its0, _, pivot = newton_from_trig(
                     theta, kappabar, gamma * fraction, w, tol, max_iter, True, work
                 )
                 its += its0
@@ -521,7 +554,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
         )
         ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
         its += its2 + its3
-    shape_from_angles(theta, turning, xy)
+    # every path ends in a Newton solve, which leaves the final angles' sines and cosines
+    shape_from_trig(theta, sin_t, cos_t, turning, xy)
     stats[CONVERGED] = 1.0 if ok else 0.0
     stats[STABLE] = 1.0 if (ok and pivot > stable_tol) else 0.0
     stats[ITERATIONS] = its
@@ -536,8 +570,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
 def solve_rows(natural, theta0, gamma, tol, max_iter, stable_tol, start, stop, turning, xy, stats):
     """:func:`solve_one` for rows ``start:stop`` of ``natural``, without the GIL.
 
-    The single solve and the batch both run this one compiled kernel (the batch splits its
-    rows over threads), so their results are identical by construction.
+    The batch runs this (split over threads), the single solve :func:`solve_one` itself:
+    the same kernel, compiled without fast-math, so their results are identical bit for bit.
     """
     for p in range(start, stop):
         solve_one(
@@ -557,7 +591,8 @@ def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turn
     reached, _, load = fixed_step_continuation(
         theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work
     )
-    shape_from_angles(theta, turning, xy)
+    edge_trig(theta, work[6], work[7])
+    shape_from_trig(theta, work[6], work[7], turning, xy)
     return reached, load
 
 
