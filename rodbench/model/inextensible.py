@@ -40,23 +40,24 @@ STABLE_TOL = kernels.STABLE_PIVOT
 
 
 def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.ndarray):
-    converged = bool(stats[kernels.CONVERGED])
-    fold_load = float(stats[kernels.FOLD_LOAD])
+    values = stats.tolist()  # Python floats in one call
+    converged = values[kernels.CONVERGED] != 0.0
+    fold_load = values[kernels.FOLD_LOAD]
     fold = not math.isnan(fold_load)
     return Equilibrium(
         turning=turning,
         xy=xy,
         converged=converged,
-        stable=converged and bool(stats[kernels.STABLE]),
-        iterations=int(stats[kernels.ITERATIONS]),
-        residual=float(stats[kernels.RESIDUAL]),
+        stable=converged and values[kernels.STABLE] != 0.0,
+        iterations=int(values[kernels.ITERATIONS]),
+        residual=values[kernels.RESIDUAL],
         theta0=theta0,
         fold=fold,
         fold_load=fold_load if fold else None,
         info={
-            "continuation_steps": int(stats[kernels.CONTINUATION_STEPS]),
-            "smallest_pivot": float(stats[kernels.SMALLEST_PIVOT]),
-            "branch_certificate": float(stats[kernels.CERTIFICATE]),
+            "continuation_steps": int(values[kernels.CONTINUATION_STEPS]),
+            "smallest_pivot": values[kernels.SMALLEST_PIVOT],
+            "branch_certificate": values[kernels.CERTIFICATE],
         },
     )
 
@@ -122,14 +123,13 @@ def solve_static(
     Proof and bounds: :mod:`rodbench.model._branch_kernels`.
     """
     natural = check_turning(natural_turning, 1)
-    gamma = gravity_weight(check_scalar("dl_over_lgb", dl_over_lgb, True))
+    gamma = gravity_weight(dl_over_lgb)  # checks that dl_over_lgb is positive and finite
     theta0 = check_scalar("theta0", theta0, False)
-    turning = np.empty((1, natural.size))
-    xy = np.empty((1, natural.size + 2, 2))
-    stats = np.empty((1, kernels.N_STATS))
-    kernels.solve_rows(natural.reshape(1, -1), np.array([theta0]), np.array([gamma]), tol,
-                       max_iter, STABLE_TOL, 0, 1, turning, xy, stats)
-    return _equilibrium(turning[0], xy[0], theta0, stats[0])
+    turning = np.empty(natural.size)
+    xy = np.empty((natural.size + 2, 2))
+    stats = np.empty(kernels.N_STATS)
+    kernels.solve_one(natural, theta0, gamma, tol, max_iter, STABLE_TOL, turning, xy, stats)
+    return _equilibrium(turning, xy, theta0, stats)
 
 
 def solve_static_batch(
@@ -153,7 +153,8 @@ def solve_static_batch(
     -------
     list of Equilibrium
         Identical to ``[solve_static(row, ...) for row in natural_turning]``, bit for bit:
-        both run the one compiled row-range kernel ``solve_rows``, here on small blocks of
+        both run the one row kernel ``solve_one`` (no fast-math, so its compiled arithmetic
+        is the same wherever it is called), here through ``solve_rows`` on small blocks of
         rows that ``numba.get_num_threads()`` threads (the caller and a pool; the kernel
         releases the GIL) take in turn, so that rows that need a continuation do not leave a
         thread idle. A row's result does not depend on its block.
