@@ -44,22 +44,15 @@ def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.n
     converged = values[kernels.CONVERGED] != 0.0
     fold_load = values[kernels.FOLD_LOAD]
     fold = not math.isnan(fold_load)
-    return Equilibrium(
-        turning=turning,
-        xy=xy,
-        converged=converged,
-        stable=converged and values[kernels.STABLE] != 0.0,
-        iterations=int(values[kernels.ITERATIONS]),
-        residual=values[kernels.RESIDUAL],
-        theta0=theta0,
-        fold=fold,
-        fold_load=fold_load if fold else None,
-        info={
-            "continuation_steps": int(values[kernels.CONTINUATION_STEPS]),
-            "smallest_pivot": values[kernels.SMALLEST_PIVOT],
-            "branch_certificate": values[kernels.CERTIFICATE],
-        },
-    )
+    info = {
+        "continuation_steps": int(values[kernels.CONTINUATION_STEPS]),
+        "smallest_pivot": values[kernels.SMALLEST_PIVOT],
+        "branch_certificate": values[kernels.CERTIFICATE],
+    }
+    # positional, in the field order of Equilibrium: cheaper than keywords on every solve
+    return Equilibrium(turning, xy, converged, converged and values[kernels.STABLE] != 0.0,
+                       int(values[kernels.ITERATIONS]), values[kernels.RESIDUAL], theta0, fold,
+                       fold_load if fold else None, info)
 
 
 BLOCKS_PER_THREAD = 8
