@@ -8,7 +8,7 @@ quasi-static load path from the natural shape reaches (gravity raised slowly fro
 fine continuation finds it. A full-load Newton from the natural shape is used only where the
 branch certificate (:mod:`rodbench.model._branch_kernels`) proves the equilibrium unique at
 every load up to the full one, which makes any equilibrium found the end of that path; this
-holds for stiff rods, at one O(N) pass. Elsewhere the load is followed by a step-controlled
+holds for stiff rods, at a few O(N) passes. Elsewhere the load is followed by a step-controlled
 continuation, from zero or from the largest load fraction at which the certificate holds.
 Where the stable branch ends in a fold before full load, the result says so (``fold``,
 ``fold_load``): the rod snaps there, and where it lands is a question of dynamics.
@@ -105,12 +105,14 @@ def solve_static(
 
     Notes
     -----
-    The branch certificate, in one O(N) pass before any Newton step: every equilibrium at
-    every load fraction ``lam <= 1`` lies in a box ``K`` of curvatures and edge angles
-    (the moment of the downstream weight, physics notes section 4, bounds each curvature
-    change); if a tridiagonal lower bound of the Hessian over ``K`` and all ``lam`` has
-    positive LDL^T pivots, the energy is strictly convex on the convex ``K`` at every load, so
-    the equilibrium is unique and the slowly-loaded branch reaches full load without a fold.
+    The branch certificate, in a few O(N) passes before any Newton step: every equilibrium
+    at every load fraction ``lam`` of an interval lies in a box ``K`` of curvatures and edge
+    angles (the moment of the downstream weight, physics notes section 4, bounds each
+    curvature change); if a tridiagonal lower bound of the Hessian over ``K`` and those
+    ``lam`` has positive LDL^T pivots, the energy is strictly convex on the convex ``K`` at
+    each of those loads. Where that holds on ``[0, 1]``, or on ``[0, 0.8]`` and ``[0.8, 1]``,
+    the equilibrium is unique at every load and the slowly-loaded branch reaches full load
+    without a fold.
     Then the full-load Newton's answer is that branch's end. The certificate is sufficient,
     not necessary: where it fails nothing is assumed, and the branch is followed instead.
     Proof and bounds: :mod:`rodbench.model._branch_kernels`.
