@@ -8,7 +8,7 @@ quasi-static load path from the natural shape reaches (gravity raised slowly fro
 fine continuation finds it. A full-load Newton from the natural shape is used only where the
 branch certificate (:mod:`rodbench.model._branch_kernels`) proves the equilibrium unique at
 every load up to the full one, which makes any equilibrium found the end of that path; this
-holds for stiff rods, at one O(N) pass. Elsewhere the load is followed by a step-controlled
+holds for stiff rods, at a few O(N) passes. Elsewhere the load is followed by a step-controlled
 continuation, from zero or from the largest load fraction at which the certificate holds.
 Where the stable branch ends in a fold before full load, the result says so (``fold``,
 ``fold_load``): the rod snaps there, and where it lands is a question of dynamics.
@@ -40,25 +40,19 @@ STABLE_TOL = kernels.STABLE_PIVOT
 
 
 def _equilibrium(turning: np.ndarray, xy: np.ndarray, theta0: float, stats: np.ndarray):
-    converged = bool(stats[kernels.CONVERGED])
-    fold_load = float(stats[kernels.FOLD_LOAD])
+    values = stats.tolist()  # Python floats in one call
+    converged = values[kernels.CONVERGED] != 0.0
+    fold_load = values[kernels.FOLD_LOAD]
     fold = not math.isnan(fold_load)
-    return Equilibrium(
-        turning=turning,
-        xy=xy,
-        converged=converged,
-        stable=converged and bool(stats[kernels.STABLE]),
-        iterations=int(stats[kernels.ITERATIONS]),
-        residual=float(stats[kernels.RESIDUAL]),
-        theta0=theta0,
-        fold=fold,
-        fold_load=fold_load if fold else None,
-        info={
-            "continuation_steps": int(stats[kernels.CONTINUATION_STEPS]),
-            "smallest_pivot": float(stats[kernels.SMALLEST_PIVOT]),
-            "branch_certificate": float(stats[kernels.CERTIFICATE]),
-        },
-    )
+    info = {
+        "continuation_steps": int(values[kernels.CONTINUATION_STEPS]),
+        "smallest_pivot": values[kernels.SMALLEST_PIVOT],
+        "branch_certificate": values[kernels.CERTIFICATE],
+    }
+    # positional, in the field order of Equilibrium: cheaper than keywords on every solve
+    return Equilibrium(turning, xy, converged, converged and values[kernels.STABLE] != 0.0,
+                       int(values[kernels.ITERATIONS]), values[kernels.RESIDUAL], theta0, fold,
+                       fold_load if fold else None, info)
 
 
 BLOCKS_PER_THREAD = 8
@@ -111,25 +105,26 @@ def solve_static(
 
     Notes
     -----
-    The branch certificate, in one O(N) pass before any Newton step: every equilibrium at
-    every load fraction ``lam <= 1`` lies in a box ``K`` of curvatures and edge angles
-    (the moment of the downstream weight, physics notes section 4, bounds each curvature
-    change); if a tridiagonal lower bound of the Hessian over ``K`` and all ``lam`` has
-    positive LDL^T pivots, the energy is strictly convex on the convex ``K`` at every load, so
-    the equilibrium is unique and the slowly-loaded branch reaches full load without a fold.
+    The branch certificate, in a few O(N) passes before any Newton step: every equilibrium
+    at every load fraction ``lam`` of an interval lies in a box ``K`` of curvatures and edge
+    angles (the moment of the downstream weight, physics notes section 4, bounds each
+    curvature change); if a tridiagonal lower bound of the Hessian over ``K`` and those
+    ``lam`` has positive LDL^T pivots, the energy is strictly convex on the convex ``K`` at
+    each of those loads. Where that holds on ``[0, 1]``, or on ``[0, 0.8]`` and ``[0.8, 1]``,
+    the equilibrium is unique at every load and the slowly-loaded branch reaches full load
+    without a fold.
     Then the full-load Newton's answer is that branch's end. The certificate is sufficient,
     not necessary: where it fails nothing is assumed, and the branch is followed instead.
     Proof and bounds: :mod:`rodbench.model._branch_kernels`.
     """
     natural = check_turning(natural_turning, 1)
-    gamma = gravity_weight(check_scalar("dl_over_lgb", dl_over_lgb, True))
+    gamma = gravity_weight(dl_over_lgb)  # checks that dl_over_lgb is positive and finite
     theta0 = check_scalar("theta0", theta0, False)
-    turning = np.empty((1, natural.size))
-    xy = np.empty((1, natural.size + 2, 2))
-    stats = np.empty((1, kernels.N_STATS))
-    kernels.solve_rows(natural.reshape(1, -1), np.array([theta0]), np.array([gamma]), tol,
-                       max_iter, STABLE_TOL, 0, 1, turning, xy, stats)
-    return _equilibrium(turning[0], xy[0], theta0, stats[0])
+    turning = np.empty(natural.size)
+    xy = np.empty((natural.size + 2, 2))
+    stats = np.empty(kernels.N_STATS)
+    kernels.solve_one(natural, theta0, gamma, tol, max_iter, STABLE_TOL, turning, xy, stats)
+    return _equilibrium(turning, xy, theta0, stats)
 
 
 def solve_static_batch(
@@ -153,7 +148,8 @@ def solve_static_batch(
     -------
     list of Equilibrium
         Identical to ``[solve_static(row, ...) for row in natural_turning]``, bit for bit:
-        both run the one compiled row-range kernel ``solve_rows``, here on small blocks of
+        both run the one row kernel ``solve_one`` (no fast-math, so its compiled arithmetic
+        is the same wherever it is called), here through ``solve_rows`` on small blocks of
         rows that ``numba.get_num_threads()`` threads (the caller and a pool; the kernel
         releases the GIL) take in turn, so that rows that need a continuation do not leave a
         thread idle. A row's result does not depend on its block.
