@@ -50,8 +50,9 @@ def check_family(name: str) -> None:
             assert problem.feasible is certificate.stable, f"{name}/{instance}: feasibility"
         if problem.natural is not None:
             reference = target if problem.clean_target is None else problem.clean_target
-            eq = solve_static(problem.natural, problem.dl_over_lgb, problem.theta0)
-            reached = bool(eq.ok and np.abs(eq.xy - reference).max() <= REACH_TOL)
+            clamp = float(np.arctan2(*(reference[1] - reference[0])[::-1]))  # the true clamp
+            eq = solve_static(problem.natural, problem.dl_over_lgb, clamp)
+            reached = bool(eq.ok and np.abs(eq.xy + reference[0] - reference).max() <= REACH_TOL)
             claimed = problem.tags.get("reachable", True)
             assert claimed == reached, f"{name}/{instance}: the truth's stated reachability"
 
