@@ -102,3 +102,21 @@ def test_measured_solver_fits_the_clamp_and_halves_the_noise(instance):
     assert result.clamp is not None and result.score.stable
     assert result.score.clean_error < 0.5 * noise_error
     assert result.score.clean_error < 0.5 * run_solver("statics", problem).score.clean_error
+
+
+def test_irregular_noisy_polyline_is_fitted_to_the_curve(tendril):
+    """2N points at random places on the clean curve (a cubic through the nodes), noise of
+    1e-3 L on each coordinate of every point, fitted with the rod's length and clamp given."""
+    from scipy.interpolate import CubicSpline
+
+    clean = tendril.target
+    n = clean.shape[0]
+    rng = np.random.default_rng(0)
+    places = np.r_[0.0, np.sort(rng.uniform(0.0, n - 1.0, 2 * n)), n - 1.0]
+    on_curve = CubicSpline(np.arange(n), clean)(places)
+    points = on_curve + rng.normal(0.0, 1e-3 * (n - 1), on_curve.shape)
+    noise_error = np.hypot(*(points - on_curve).T).mean() / (n - 1)  # eq. (7)'s measure
+    fit = fit_measured(points, n_nodes=n, length=n - 1.0, clamp_point=(0.0, 0.0),
+                       clamp_angle=tendril.theta0)
+    assert not fit.node_to_node and fit.dl == 1.0
+    assert error_eq7(_design_shape(fit, tendril.dl_over_lgb), clean) < 0.5 * noise_error

@@ -8,10 +8,14 @@ The observations are the measured points ``Y_i``, each matched to a place ``s_i`
 
 - points about one edge apart, as many as the rod has nodes, are matched node to node,
   ``s_i = i``, without resampling;
-- a dense or irregular polyline is matched to the rod's deformed curve: each ``s_i`` is fitted
+- a dense or irregular polyline is matched to the rod's deformed curve, the uniform
+  Catmull-Rom cubic through the nodes (:func:`_catmull_rom`; the rod between two nodes is a
+  smooth piece of the continuum, and chords would cut its corners): each ``s_i`` is fitted
   with the rod (orthogonal distance regression; first and last point pinned to the clamp and
   the free end), so at the optimum ``X(s_i)`` is the foot of the perpendicular from ``Y_i`` to
-  the polyline of the nodes and the residual is the distance of each point to the curve.
+  that curve and the residual is the distance of each point to it. Without a stated length
+  the curve fit starts from a smoothing spline's length and frees it only where the points
+  are quiet (:data:`FREE_LENGTH_NOISE`).
 
 The fit is Tikhonov-regularised least squares (after Tong, Hao, Li, Huang, IJNME 2025):
 
@@ -50,6 +54,11 @@ SPACING_SPREAD = 0.8
 one edge apart (node to node); beyond it they are a polyline fitted to the curve. Noise of
 ``sigma`` per coordinate gives about ``1.9 sigma / dl`` (0.34 at the benchmark's largest
 noise, 3e-3 L on 60 nodes); points at uniformly random places give ``log(3) / log(2) = 1.58``."""
+FREE_LENGTH_NOISE = 0.02
+"""Noise (over ``dl``) below which a curve fit with no stated length frees the length after
+choosing ``alpha``: the spline's length (:func:`_start`) reads long by up to 0.5% even on
+exact irregular points, where the fit itself pins it; with more noise the fit would lengthen
+the rod to zigzag through the points, and the spline's estimate is kept."""
 GN_ITER = 100
 """Levenberg-Marquardt iterations of one fit at a fixed ``alpha``."""
 LM_RTOL = 1e-9
@@ -140,6 +149,31 @@ def _node_jacobian(theta0: float, dl: float, turning: np.ndarray) -> np.ndarray:
     return jac
 
 
+def _ghosted(x: np.ndarray) -> np.ndarray:
+    """Nodes (or their Jacobian, node first) with a ghost node at each end, on the parabola
+    through the three end nodes (``X_{-1} = 3 X_0 - 3 X_1 + X_2``, and likewise past the free
+    end): row ``k + 1`` is node ``k``. A straight extrapolation would bulge the end edge
+    wherever the rod curls, as the tendril's tip does."""
+    return np.concatenate((3 * x[:1] - 3 * x[1:2] + x[2:3], x,
+                           3 * x[-1:] - 3 * x[-2:-1] + x[-3:-2]))
+
+
+def _catmull_rom(f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Weights of the ghosted rows ``a .. a + 3`` (nodes ``a - 1 .. a + 2``) of the uniform
+    Catmull-Rom cubic at ``s = a + f``, and their derivatives in ``f``, shape (M, 4) each.
+
+    The rod between two nodes is a smooth piece of the continuum, so points on a curve are
+    matched to this C1 cubic through the nodes, not to their polyline, whose chords cut the
+    corners by about ``kappa dl^2 / 8``. Node to node (``f = 0``) it is the node itself.
+    """
+    f2, f3 = f * f, f * f * f
+    w = 0.5 * np.column_stack((-f + 2 * f2 - f3, 2 - 5 * f2 + 3 * f3,
+                               f + 4 * f2 - 3 * f3, -f2 + f3))
+    dw = 0.5 * np.column_stack((-1 + 4 * f - 3 * f2, -10 * f + 9 * f2,
+                                1 + 8 * f - 9 * f2, -2 * f + 3 * f2))
+    return w, dw
+
+
 class _Fit:
     """Gauss-Newton on the regularised residuals over the rod's free parameters and, on a
     curve, the places ``s_i`` of the interior points (orthogonal distance regression).
@@ -173,15 +207,17 @@ class _Fit:
     def residuals(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n = self.n_nodes
         p0, theta0, dl, turning, s = v[:2], v[2], v[3], v[4 : n + 2], v[n + 2 :]
-        nodes = _nodes(p0, theta0, dl, turning)
-        jac = _node_jacobian(theta0, dl, turning)
+        nodes = _ghosted(_nodes(p0, theta0, dl, turning))
+        jac = _ghosted(_node_jacobian(theta0, dl, turning))
         a = np.clip(np.floor(s).astype(int), 0, n - 2)
-        f = (s - a)[:, None]
-        r = (1.0 - f) * nodes[a] + f * nodes[a + 1] - self.points
-        j_rod = (1.0 - f[..., None]) * jac[a] + f[..., None] * jac[a + 1]
+        w, dw = _catmull_rom(s - a)
+        index = a[:, None] + np.arange(4)
+        r = np.einsum("ik,ikc->ic", w, nodes[index]) - self.points
+        j_rod = np.einsum("ik,ikcp->icp", w, jac[index])
         m_points = s.size
         j_places = np.zeros((m_points, 2, m_points))
-        j_places[np.arange(m_points), :, np.arange(m_points)] = nodes[a + 1] - nodes[a]
+        j_places[np.arange(m_points), :, np.arange(m_points)] = np.einsum(
+            "ik,ikc->ic", dw, nodes[index])
         j = np.concatenate((j_rod, j_places), axis=2).reshape(2 * m_points, -1)
         return r.ravel(), j[:, self.free]
 
@@ -293,6 +329,10 @@ def fit_measured(
             v, cost, alpha = _discrepancy(fit, v, level)
     elif not exact and n > 4:
         v, cost, alpha, sigma = _gcv(fit, v)
+    if length is None and not node_to_node and sigma < FREE_LENGTH_NOISE * v[3]:
+        free[3] = True  # quiet points fix the length better than the spline through them
+        fit = _Fit(points, n, free, node_to_node)
+        v, cost = fit.run(v, alpha)
     u = v[: n + 2]
     return MeasuredFit(
         turning=u[4:], clamp_point=u[:2].copy(), clamp_angle=float(u[2]), dl=float(u[3]),
