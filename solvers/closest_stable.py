@@ -19,6 +19,7 @@ and holds with the margin.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -34,6 +35,8 @@ from rodbench.model.margin import DEFAULT_MARGIN, MarginCheck, check_margin
 from rodbench.model.metrics import error_eq7
 from rodbench.solvers.gauss_newton import BOUND, LevenbergMarquardt
 
+GLOBAL_BOX = math.pi / 2
+"""Largest natural turning angle of the global search, radians (the box of ``cma-es``)."""
 EXACT_ERROR = 1e-9
 """Eq. (7) error at which the closed form's design counts as holding the target itself: a
 target that is a stable equilibrium but not the one the loaded rod reaches (another branch)
@@ -46,10 +49,48 @@ PATH_STEPS = 12
 
 @dataclass(frozen=True)
 class Design:
-    """A natural shape that holds with the margin, and its eq. (7) error."""
+    """A natural shape that holds with the margin, its deformed turning angles and its eq. (7)
+    error."""
 
     natural: np.ndarray
+    turning: np.ndarray
     error: float
+
+
+@dataclass(frozen=True)
+class Stage:
+    """Where a stage of the search ends: a wall time and a count of forward solves.
+
+    Attributes
+    ----------
+    seconds : float
+        Objective's elapsed time at which the stage ends (inf: no time limit).
+    evals : float
+        Objective's evaluation count at which the stage ends (inf: no evaluation budget).
+    """
+
+    seconds: float
+    evals: float
+
+    @classmethod
+    def share(cls, objective: Objective, share: float) -> Stage:
+        """The stage that spends ``share`` of the time and of the solves still left."""
+        seconds = evals = math.inf
+        if objective.time_limit is not None:
+            seconds = objective.elapsed + share * max(objective.time_limit - objective.elapsed,
+                                                      0.0)
+        left = objective.evals_left()
+        if left is not None:
+            evals = objective.n_evals + share * left
+        return cls(seconds, evals)
+
+    def over(self, objective: Objective) -> bool:
+        """The stage's time or solves are spent."""
+        return objective.elapsed >= self.seconds or objective.n_evals >= self.evals
+
+    def deadline(self, objective: Objective) -> float:
+        """The stage's end as a ``time.perf_counter()`` value."""
+        return time.perf_counter() + (self.seconds - objective.elapsed)
 
 
 @register
@@ -90,6 +131,10 @@ class ClosestStable(Solver):
     parameters: ClassVar[dict[str, Any]] = {
         "margin": DEFAULT_MARGIN,
         "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
+        "global_share": 0.8,
+        "global_sigma": 0.54,
+        "global_population": 20,
+        "local_share": 0.3,
         "n_random": 4,
         "refine_iter": 20,
         "cma_evals": 10000,
@@ -100,26 +145,31 @@ class ClosestStable(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         self._problem, self._objective = problem, objective
+        self._best: Design | None = None
         inverse = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
-        best: Design | None = None
         try:
             if inverse.stable:
-                best = self._holding(inverse.natural)
-                if best is not None and best.error <= EXACT_ERROR:
-                    return best.natural
-            for start in self._starts(inverse.natural, rng):
-                best = min(filter(None, (best, self._design_from(start))), key=_error,
-                           default=None)
-            if best is not None:
-                best = min(best, self._polish(best), key=_error)
-                best = self._cma(best, rng)
+                self._keep(self._holding(inverse.natural))
+                if self._best is not None and self._best.error <= EXACT_ERROR:
+                    return self._best.natural
+            self._global(Stage.share(objective, float(self.params["global_share"])), rng)
+            self._local(Stage.share(objective, float(self.params["local_share"])),
+                        inverse.natural, rng)
+            if self._best is not None:
+                self._polish(self._best)
+                self._cma(self._best, rng)
         except BudgetExhausted:
-            if best is None:
+            if self._best is None:
                 raise
-        if best is None:
+        if self._best is None:
             self.message = "no start reached a design that holds with the margin"
             return np.zeros(problem.n_nodes - 2)
-        return best.natural
+        return self._best.natural
+
+    def _keep(self, design: Design | None) -> None:
+        """Make ``design`` the answer when it is closer than the answer so far."""
+        if design is not None and (self._best is None or design.error < self._best.error):
+            self._best = design
 
     # -- steps ----------------------------------------------------------------------------
     def _check(self, natural: np.ndarray) -> MarginCheck:
@@ -137,16 +187,61 @@ class ClosestStable(Solver):
         if not check.holds:
             return None
         target = self._problem.target
-        return Design(np.asarray(natural, dtype=float), error_eq7(check.nominal.xy + target[0],
-                                                                  target))
+        return Design(np.asarray(natural, dtype=float), check.nominal.turning,
+                      error_eq7(check.nominal.xy + target[0], target))
+
+    def _global(self, stage: Stage, rng: np.random.Generator) -> None:
+        """IPOP-CMA-ES over the natural turning angles in ``[-GLOBAL_BOX, GLOBAL_BOX]``.
+
+        The first run starts at the straight rod, each restart (after the package's stopping
+        tests) at a random point of the box with twice the population. Candidates are clipped
+        to the box and told clipped; each generation's best candidate becomes the answer when
+        it is closer and holds with the margin. A 3-node rod is left to :meth:`_scan`.
+        """
+        import cmaes
+
+        m = self._problem.n_nodes - 2
+        population = int(self.params["global_population"])
+        mean = np.zeros(m)
+        while m > 1 and not stage.over(self._objective):
+            optimizer = cmaes.CMA(mean=mean, sigma=float(self.params["global_sigma"]),
+                                  population_size=population, seed=int(rng.integers(2**31)))
+            while not (optimizer.should_stop() or stage.over(self._objective)):
+                candidates = np.clip([optimizer.ask() for _ in range(population)],
+                                     -GLOBAL_BOX, GLOBAL_BOX)
+                self._generation(optimizer, candidates)
+            population *= 2
+            mean = rng.uniform(-GLOBAL_BOX, GLOBAL_BOX, m)
+
+    def _generation(self, optimizer: Any, candidates: np.ndarray) -> None:
+        """Evaluate and tell one generation; its best becomes the answer if closer and held."""
+        values = self._objective.batch(candidates)
+        optimizer.tell(list(zip(candidates, values, strict=True)))
+        i = int(np.argmin(values))
+        if self._best is None or values[i] < self._best.error:
+            self._keep(self._holding(candidates[i]))
+
+    def _local(self, stage: Stage, closed_form: np.ndarray, rng: np.random.Generator) -> None:
+        """The path from the answer's deformed shape toward the target, then the
+        deformed-coordinate search from each start in turn until ``stage`` ends."""
+        if self._best is not None:
+            self._keep(self._along(self._best.turning, self._problem.target_turning))
+        for start in self._starts(closed_form, rng):
+            if stage.over(self._objective):
+                return
+            self._keep(self._design_from(start, stage))
 
     def _starts(self, closed_form: np.ndarray, rng: np.random.Generator) -> list[np.ndarray]:
-        """Deformed turning angles of stable equilibria of a few natural shapes."""
+        """Deformed turning angles of stable equilibria of a few natural shapes: the answer
+        so far first, then the closed form, the target's turning angles, the straight rod,
+        constant curvatures of either sign and ``n_random`` random smooth shapes."""
         problem = self._problem
         m = problem.n_nodes - 2
         curvature = 2.0 / problem.n_nodes
         naturals = [closed_form, problem.target_turning, np.zeros(m),
                     np.full(m, curvature), np.full(m, -curvature)]
+        if self._best is not None:
+            naturals.insert(0, self._best.natural)
         for _ in range(int(self.params["n_random"])):
             naturals.append(np.cumsum(rng.normal(0.0, 0.3 / m, m)) + rng.normal(0.0, curvature))
         starts = []
@@ -156,22 +251,25 @@ class ClosestStable(Solver):
                 starts.append(eq.turning)
         return starts
 
-    def _design_from(self, start: np.ndarray) -> Design | None:
+    def _design_from(self, start: np.ndarray, stage: Stage) -> Design | None:
         """The design from ``start`` at the lowest floor that the forward model reaches and holds.
 
         Floors are tried from the middle of ``floors``: down while the design holds, up until
         it does. When no floor's shape is reached and held, the best design along the paths
-        from ``start`` toward them.
+        from ``start`` toward them. The search stops trying floors when ``stage`` ends, and
+        its SLSQP runs stop at the stage's deadline.
         """
         problem = self._problem
         floors = sorted(float(f) for f in self.params["floors"])
         middle = len(floors) // 2
         shapes, found = [], None
         for index in [*range(middle, len(floors)), *range(middle - 1, -1, -1)]:
+            if stage.over(self._objective):
+                break
             if found is not None and index > middle:
                 continue
             shape = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
-                                       start, floors[index])
+                                       start, floors[index], stage.deadline(self._objective))
             design = self._held(shape)
             if design is None:
                 shapes.append(shape)
@@ -211,27 +309,26 @@ class ClosestStable(Solver):
                 low, design = mid, trial
         return design
 
-    def _polish(self, design: Design) -> Design:
-        """Levenberg-Marquardt from ``design``; kept only if it holds and is closer."""
+    def _polish(self, design: Design) -> None:
+        """Levenberg-Marquardt from ``design``; the fit becomes the answer if it holds and is
+        closer."""
         lm = LevenbergMarquardt(self._problem, self._objective, int(self.params["refine_iter"]))
         fit = lm.run(lm.evaluate(design.natural, 0.0), 0.0)
-        if not math.isfinite(fit.cost):
-            return design
-        polished = self._holding(fit.natural)
-        return design if polished is None else min(design, polished, key=_error)
+        if math.isfinite(fit.cost):
+            self._keep(self._holding(fit.natural))
 
-
-    def _cma(self, design: Design, rng: np.random.Generator) -> Design:
-        """CMA-ES on the natural turning angles from ``design``; each generation's best
-        candidate replaces the design when it is closer and holds with the margin."""
+    def _cma(self, design: Design, rng: np.random.Generator) -> None:
+        """CMA-ES on the natural turning angles from ``design``, ``cma_evals`` solves at most;
+        each generation's best candidate becomes the answer if closer and held."""
         import cmaes
 
         m = design.natural.size
         evals = int(self.params["cma_evals"])
         if evals <= 0:
-            return design
+            return
         if m == 1:
-            return self._scan(design, evals)
+            self._scan(evals)
+            return
         optimizer = cmaes.CMA(
             mean=design.natural.copy(), sigma=float(self.params["cma_sigma"]),
             bounds=np.tile([-BOUND, BOUND], (m, 1)), seed=int(rng.integers(2**31)),
@@ -239,27 +336,22 @@ class ClosestStable(Solver):
         done = 0
         while done + optimizer.population_size <= evals and not optimizer.should_stop():
             candidates = np.array([optimizer.ask() for _ in range(optimizer.population_size)])
-            values = self._objective.batch(candidates)
+            self._generation(optimizer, candidates)
             done += candidates.shape[0]
-            optimizer.tell(list(zip(candidates, values, strict=True)))
-            i = int(np.argmin(values))
-            if values[i] < design.error:
-                held = self._holding(candidates[i])
-                design = design if held is None else min(design, held, key=_error)
-        return design
 
-    def _scan(self, design: Design, evals: int) -> Design:
+    def _scan(self, evals: int) -> None:
         """A 3-node rod has one natural angle: evaluate ``evals`` of them, equally spaced in
-        ``[-BOUND, BOUND]``, and keep the closest that holds with the margin."""
+        ``[-BOUND, BOUND]``; the closest that holds with the margin becomes the answer if it
+        is closer."""
         grid = np.linspace(-BOUND, BOUND, evals)[:, None]
         values = self._objective.batch(grid)
         for i in np.argsort(values):
-            if values[i] >= design.error:
-                break
+            if self._best is not None and values[i] >= self._best.error:
+                return
             held = self._holding(grid[i])
             if held is not None:
-                return min(design, held, key=_error)
-        return design
+                self._keep(held)
+                return
 
 
 def _error(design: Design) -> float:

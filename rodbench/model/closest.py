@@ -11,10 +11,14 @@ turning angles ``phi`` alone, with no forward solve:
 ``X_k(phi) = sum_{j<k} (cos theta_j, sin theta_j)``, ``theta_j = theta0 + sum_{i<=j} phi_i``.
 The node distances are smoothed as ``sqrt(d^2 + eps^2)`` so the objective is differentiable;
 both gradients are exact (:func:`~rodbench.model.stable_set.smallest_eigenvalue`), and SLSQP
-solves it.
+solves it, stopping at a wall-clock deadline when one is given (the search runs no forward
+solve, so no evaluation budget bounds it).
 """
 
 from __future__ import annotations
+
+import math
+import time
 
 import numpy as np
 from scipy.optimize import minimize
@@ -51,8 +55,17 @@ def eq7_and_gradient(
     return float(scale * dist.sum()), scale * d_phi
 
 
+class _Deadline(Exception):
+    """Raised inside SLSQP's objective once the deadline has passed."""
+
+
 def closest_held_shape(
-    target: np.ndarray, dl_over_lgb: float, theta0: float, start: np.ndarray, floor: float
+    target: np.ndarray,
+    dl_over_lgb: float,
+    theta0: float,
+    start: np.ndarray,
+    floor: float,
+    deadline: float = math.inf,
 ) -> np.ndarray:
     """Deformed turning angles near ``start`` closest to ``target`` with the stability floor.
 
@@ -69,12 +82,14 @@ def closest_held_shape(
     floor : float
         Smallest Hessian eigenvalue allowed, units of ``EI / dl`` (the Hessian's entries are
         about 2 on a gently bent rod).
+    deadline : float
+        ``time.perf_counter()`` value at which SLSQP stops (default: none).
 
     Returns
     -------
     ndarray, shape (N-2,)
-        The local optimum SLSQP reaches; it satisfies the floor only to SLSQP's tolerance, so
-        the caller confirms it by a forward solve.
+        The local optimum SLSQP reaches, or its last iterate at the deadline; it satisfies the
+        floor only to SLSQP's tolerance, so the caller confirms it by a forward solve.
     """
     start = np.clip(np.asarray(start, dtype=float), -BOUND, BOUND)
     memo: dict[bytes, tuple[float, np.ndarray]] = {}
@@ -86,18 +101,28 @@ def closest_held_shape(
             memo[key] = smallest_eigenvalue(phi, dl_over_lgb, theta0)
         return memo[key]
 
-    result = minimize(
-        eq7_and_gradient,
-        start,
-        args=(target, theta0),
-        jac=True,
-        method="SLSQP",
-        bounds=[(-BOUND, BOUND)] * start.size,
-        constraints=[{
-            "type": "ineq",
-            "fun": lambda phi: eigenvalue(phi)[0] - floor,
-            "jac": lambda phi: eigenvalue(phi)[1],
-        }],
-        options={"maxiter": 200, "ftol": 1e-12},
-    )
+    last = [start]
+
+    def error(phi: np.ndarray) -> tuple[float, np.ndarray]:
+        if time.perf_counter() > deadline:
+            raise _Deadline
+        last[0] = np.array(phi, dtype=float)
+        return eq7_and_gradient(phi, target, theta0)
+
+    try:
+        result = minimize(
+            error,
+            start,
+            jac=True,
+            method="SLSQP",
+            bounds=[(-BOUND, BOUND)] * start.size,
+            constraints=[{
+                "type": "ineq",
+                "fun": lambda phi: eigenvalue(phi)[0] - floor,
+                "jac": lambda phi: eigenvalue(phi)[1],
+            }],
+            options={"maxiter": 200, "ftol": 1e-12},
+        )
+    except _Deadline:
+        return last[0]
     return np.asarray(result.x, dtype=float)
