@@ -2,18 +2,27 @@
 
 When the closed-form natural shape holds the target (physics notes section 4) and the loaded rod
 reaches it (eq. 7 error at most :data:`EXACT_ERROR`), it is the answer. Otherwise (no rod holds the
-target, or the rod loaded from zero gravity reaches another branch) the search runs in deformed
-coordinates, where stability is explicit (:mod:`rodbench.model.closest`): from several shapes a rod
-holds, SLSQP finds the deformed shape closest to the target (eq. 7) whose smallest Hessian
-eigenvalue stays above a floor, and the closed form turns it into a design. The floor is raised
-until the design holds with the stiffness margin (:mod:`rodbench.model.margin`): converged, stable
+target, or the rod loaded from zero gravity reaches another branch) the search runs in three
+stages, each ending at a share of the time and of the forward solves still left (:class:`Stage`):
+
+1. Global: IPOP-CMA-ES (the ``cmaes`` package) over the natural turning angles, from the straight
+   rod with a wide step, restarting at random points of the box with twice the population. It
+   searches what the forward model reaches, so it finds designs far from the target that a search
+   from starts near the target misses (on the soft tendrils of ``tendril-sweep``).
+2. Local, in deformed coordinates, where stability is explicit (:mod:`rodbench.model.closest`):
+   first the straight path from the best design's deformed shape toward the target, as far as the
+   forward model still reaches and holds it; then, from several shapes a rod holds (the best
+   design's first), SLSQP finds the deformed shape closest to the target (eq. 7) whose smallest
+   Hessian eigenvalue stays above a floor, and the closed form turns it into a design. The floor
+   is raised until the design holds with the margin; where the forward model does not reach the
+   designed shape, the design follows the straight path from the start toward it, as far as the
+   forward model still reaches. SLSQP runs no forward solve, so it stops at the stage's deadline.
+3. Polish: Levenberg-Marquardt on the node residuals, then CMA-ES with a small step on the
+   natural turning angles around the best design.
+
+Every design kept holds with the stiffness margin (:mod:`rodbench.model.margin`): converged, stable
 and close to the same shape with Young's modulus 1% lower and 1% higher (``dl/L_gb`` 0.34% higher
-and 0.33% lower). Where the forward model does not reach the designed shape (a soft rod loaded from
-zero gravity ends on another branch), the design follows the straight path in deformed coordinates
-from the start it came from toward it, as far as the forward model still reaches. The best design is
-polished by Levenberg-Marquardt on the node residuals, then by CMA-ES (the ``cmaes`` package) on the
-natural turning angles around it, whose best candidate of each generation is kept when it is closer
-and holds with the margin.
+and 0.33% lower); a candidate of a CMA-ES generation is tested when it is the closest so far.
 """
 
 from __future__ import annotations
@@ -95,7 +104,8 @@ class Stage:
 
 @register
 class ClosestStable(Solver):
-    """Closest stable design with a stiffness margin, searched in deformed coordinates.
+    """Closest stable design with a stiffness margin: a global search over the natural shape,
+    a local one in deformed coordinates.
 
     Parameters
     ----------
@@ -103,6 +113,16 @@ class ClosestStable(Solver):
         Relative error of Young's modulus the design must tolerate (default 0.01): the answer
         is converged, stable and within ``margin.SHAPE_TOL`` L of the same shape at
         ``(1 - margin) E`` and ``(1 + margin) E``. 0 asks only for a stable design.
+    global_share : float
+        Share of the time and of the forward solves left that the global stage spends.
+    global_sigma : float
+        Initial step of the global CMA-ES, radians (0.17 of the box ``[-pi/2, pi/2]``, the
+        step of the ``cma-es`` preset tuned for ``reports/reference``).
+    global_population : int
+        Population of the global CMA-ES's first run.
+    local_share : float
+        Share of the time and of the solves left after the global stage that the
+        deformed-coordinate search spends; the polish has the rest.
     floors : tuple of float
         Stability floors (smallest Hessian eigenvalue, units of EI/dl) tried in turn, lowest
         first, until a design holds with the margin.
@@ -119,10 +139,12 @@ class ClosestStable(Solver):
 
     Notes
     -----
-    Each start costs about one forward solve, each floor tried three (the margin test), a
-    path bisection up to :data:`PATH_STEPS`; the deformed-coordinate search itself runs no
-    forward solve. When the budget runs out the best design that held so far is the answer
-    (the best evaluated candidate need not hold with the margin).
+    The solver spends its whole budget (evaluations, work or time), stage by stage. Each
+    start costs about one forward solve, each floor tried three (the margin test), a path
+    bisection up to :data:`PATH_STEPS`; the deformed-coordinate search itself runs no forward
+    solve and stops at its stage's deadline, so the time limit holds. When the budget runs out
+    the best design that held so far is the answer (the best evaluated candidate need not
+    hold with the margin).
     """
 
     name = "closest-stable"

@@ -90,3 +90,26 @@ def test_a_stable_target_the_loaded_rod_misses_is_searched_not_answered_by_the_c
     searched = run_solver("closest-stable", problem, budget_evals=1000)  # no clock: reproducible
     assert searched.score.converged and searched.score.stable
     assert searched.score.error < 0.95 * closed_form.score.error
+
+
+def test_closest_stable_searches_globally_where_the_local_search_stalls():
+    """On the tendril of ``E2`` no rod holds the target and the deformed-coordinate search from
+    starts near it ends at designs 0.45 away; the global stage finds a much closer one."""
+    problem = get_family("tendril-sweep").make("E2", 0)
+    result = run_solver("closest-stable", problem, params={"local_share": 0.0},
+                        budget_evals=3000, seed=0)  # no clock: reproducible
+    assert result.n_evals <= 3000
+    assert result.score.error < 0.2
+    check = check_margin(result.natural, problem.dl_over_lgb, 0.01,
+                         lambda x, d: solve_static(x, d, problem.theta0))
+    assert check.holds
+
+
+def test_closest_stable_keeps_to_its_time_limit():
+    """The deformed-coordinate search runs no forward solve, so no solve's budget check stops
+    it: it must stop at its own deadline (on the tendril of ``E4``, N = 101, one SLSQP run
+    takes seconds)."""
+    problem = get_family("tendril-sweep").make("E4", 0)
+    result = run_solver("closest-stable", problem, time_limit=1.0, seed=0)
+    assert result.wall_time_s < 1.5
+    assert result.score.converged and result.score.stable
