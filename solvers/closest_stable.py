@@ -3,7 +3,8 @@
 When the closed-form natural shape holds the target (physics notes section 4) and the loaded rod
 reaches it (eq. 7 error at most :data:`EXACT_ERROR`), it is the answer. Otherwise (no rod holds the
 target, or the rod loaded from zero gravity reaches another branch) the search runs in three
-stages, each ending at a share of the time and of the forward solves still left (:class:`Stage`):
+stages, each ending at a share of the time and of the forward solves still left (:class:`Stage`);
+the global stage takes less of the solves than of the time, so that the later ones keep enough:
 
 1. Global: IPOP-CMA-ES (the ``cmaes`` package) over the natural turning angles, from the straight
    rod with a wide step, restarting at random points of the box with twice the population. It
@@ -11,12 +12,13 @@ stages, each ending at a share of the time and of the forward solves still left 
    from starts near the target misses (on the soft tendrils of ``tendril-sweep``).
 2. Local, in deformed coordinates, where stability is explicit (:mod:`rodbench.model.closest`):
    first the straight path from the best design's deformed shape toward the target, as far as the
-   forward model still reaches and holds it; then, from several shapes a rod holds (the best
-   design's first), SLSQP finds the deformed shape closest to the target (eq. 7) whose smallest
-   Hessian eigenvalue stays above a floor, and the closed form turns it into a design. The floor
-   is raised until the design holds with the margin; where the forward model does not reach the
-   designed shape, the design follows the straight path from the start toward it, as far as the
-   forward model still reaches. SLSQP runs no forward solve, so it stops at the stage's deadline.
+   forward model still reaches and holds it; then, from several shapes a rod holds, SLSQP finds
+   the deformed shape closest to the target (eq. 7) whose smallest Hessian eigenvalue stays above
+   a floor, and the closed form turns it into a design. The floor is raised until the design
+   holds with the margin; where the forward model does not reach the designed shape, the design
+   follows the straight path from the start toward it, as far as the forward model still
+   reaches. SLSQP runs no forward solve, so it stops at the stage's deadline. On short rods,
+   where the solves rather than the time bind, this stage finds the closest designs.
 3. Polish: Levenberg-Marquardt on the node residuals, then CMA-ES with a small step on the
    natural turning angles around the best design.
 
@@ -82,15 +84,16 @@ class Stage:
     evals: float
 
     @classmethod
-    def share(cls, objective: Objective, share: float) -> Stage:
-        """The stage that spends ``share`` of the time and of the solves still left."""
+    def share(cls, objective: Objective, time_share: float, evals_share: float) -> Stage:
+        """The stage that spends ``time_share`` of the time and ``evals_share`` of the solves
+        still left."""
         seconds = evals = math.inf
         if objective.time_limit is not None:
-            seconds = objective.elapsed + share * max(objective.time_limit - objective.elapsed,
-                                                      0.0)
+            time_left = max(objective.time_limit - objective.elapsed, 0.0)
+            seconds = objective.elapsed + time_share * time_left
         left = objective.evals_left()
         if left is not None:
-            evals = objective.n_evals + share * left
+            evals = objective.n_evals + evals_share * left
         return cls(seconds, evals)
 
     def over(self, objective: Objective) -> bool:
@@ -113,8 +116,9 @@ class ClosestStable(Solver):
         Relative error of Young's modulus the design must tolerate (default 0.01): the answer
         is converged, stable and within ``margin.SHAPE_TOL`` L of the same shape at
         ``(1 - margin) E`` and ``(1 + margin) E``. 0 asks only for a stable design.
-    global_share : float
-        Share of the time and of the forward solves left that the global stage spends.
+    global_share : tuple of float
+        Shares of the time and of the forward solves left that the global stage spends (less
+        of the solves: where they bind, on short rods, the local stage needs them more).
     global_sigma : float
         Initial step of the global CMA-ES, radians (0.17 of the box ``[-pi/2, pi/2]``, the
         step of the ``cma-es`` preset tuned for ``reports/reference``).
@@ -153,10 +157,10 @@ class ClosestStable(Solver):
     parameters: ClassVar[dict[str, Any]] = {
         "margin": DEFAULT_MARGIN,
         "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
-        "global_share": 0.8,
+        "global_share": (0.8, 0.5),
         "global_sigma": 0.54,
         "global_population": 20,
-        "local_share": 0.3,
+        "local_share": 0.5,
         "n_random": 4,
         "refine_iter": 20,
         "cma_evals": 10000,
@@ -174,9 +178,10 @@ class ClosestStable(Solver):
                 self._keep(self._holding(inverse.natural))
                 if self._best is not None and self._best.error <= EXACT_ERROR:
                     return self._best.natural
-            self._global(Stage.share(objective, float(self.params["global_share"])), rng)
-            self._local(Stage.share(objective, float(self.params["local_share"])),
-                        inverse.natural, rng)
+            time_share, evals_share = (float(x) for x in self.params["global_share"])
+            self._global(Stage.share(objective, time_share, evals_share), rng)
+            local_share = float(self.params["local_share"])
+            self._local(Stage.share(objective, local_share, local_share), inverse.natural, rng)
             if self._best is not None:
                 self._polish(self._best)
                 self._cma(self._best, rng)
@@ -254,16 +259,12 @@ class ClosestStable(Solver):
             self._keep(self._design_from(start, stage))
 
     def _starts(self, closed_form: np.ndarray, rng: np.random.Generator) -> list[np.ndarray]:
-        """Deformed turning angles of stable equilibria of a few natural shapes: the answer
-        so far first, then the closed form, the target's turning angles, the straight rod,
-        constant curvatures of either sign and ``n_random`` random smooth shapes."""
+        """Deformed turning angles of stable equilibria of a few natural shapes."""
         problem = self._problem
         m = problem.n_nodes - 2
         curvature = 2.0 / problem.n_nodes
         naturals = [closed_form, problem.target_turning, np.zeros(m),
                     np.full(m, curvature), np.full(m, -curvature)]
-        if self._best is not None:
-            naturals.insert(0, self._best.natural)
         for _ in range(int(self.params["n_random"])):
             naturals.append(np.cumsum(rng.normal(0.0, 0.3 / m, m)) + rng.normal(0.0, curvature))
         starts = []
