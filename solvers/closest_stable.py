@@ -20,7 +20,8 @@ the global stage takes less of the solves than of the time, so that the later on
    reaches. SLSQP runs no forward solve, so it stops at the stage's deadline. On short rods,
    where the solves rather than the time bind, this stage finds the closest designs.
 3. Polish: Levenberg-Marquardt on the node residuals, then CMA-ES with a small step on the
-   natural turning angles around the best design.
+   natural turning angles around the best design, restarted from the best design until the
+   budget is spent.
 
 Every design kept holds with the stiffness margin (:mod:`rodbench.model.margin`): converged, stable
 and close to the same shape with Young's modulus 1% lower and 1% higher (``dl/L_gb`` 0.34% higher
@@ -136,8 +137,8 @@ class ClosestStable(Solver):
     refine_iter : int
         Levenberg-Marquardt iterations of the polish.
     cma_evals : int
-        Forward solves of the CMA-ES polish (0: none); on a 3-node rod, of a scan of its one
-        natural angle instead.
+        Forward solves of each CMA-ES polish run (0: none), restarted from the answer until the
+        budget is spent; on a 3-node rod, of one scan of its one natural angle instead.
     cma_sigma : float
         Initial step of the CMA-ES polish, radians.
 
@@ -184,7 +185,8 @@ class ClosestStable(Solver):
             self._local(Stage.share(objective, local_share, local_share), inverse.natural, rng)
             if self._best is not None:
                 self._polish(self._best)
-                self._cma(self._best, rng)
+                while self._cma(self._best, rng):
+                    pass
         except BudgetExhausted:
             if self._best is None:
                 raise
@@ -340,18 +342,20 @@ class ClosestStable(Solver):
         if math.isfinite(fit.cost):
             self._keep(self._holding(fit.natural))
 
-    def _cma(self, design: Design, rng: np.random.Generator) -> None:
+    def _cma(self, design: Design, rng: np.random.Generator) -> bool:
         """CMA-ES on the natural turning angles from ``design``, ``cma_evals`` solves at most;
-        each generation's best candidate becomes the answer if closer and held."""
+        each generation's best candidate becomes the answer if closer and held. Returns
+        whether a generation ran (the polish restarts from the answer until the budget is
+        spent)."""
         import cmaes
 
         m = design.natural.size
         evals = int(self.params["cma_evals"])
         if evals <= 0:
-            return
+            return False
         if m == 1:
             self._scan(evals)
-            return
+            return False
         optimizer = cmaes.CMA(
             mean=design.natural.copy(), sigma=float(self.params["cma_sigma"]),
             bounds=np.tile([-BOUND, BOUND], (m, 1)), seed=int(rng.integers(2**31)),
@@ -361,6 +365,7 @@ class ClosestStable(Solver):
             candidates = np.array([optimizer.ask() for _ in range(optimizer.population_size)])
             self._generation(optimizer, candidates)
             done += candidates.shape[0]
+        return done > 0
 
     def _scan(self, evals: int) -> None:
         """A 3-node rod has one natural angle: evaluate ``evals`` of them, equally spaced in
