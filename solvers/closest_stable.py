@@ -119,7 +119,9 @@ class ClosestStable(Solver):
         ``(1 - margin) E`` and ``(1 + margin) E``. 0 asks only for a stable design.
     global_share : tuple of float
         Shares of the time and of the forward solves left that the global stage spends (less
-        of the solves: where they bind, on short rods, the local stage needs them more).
+        of the solves: where they bind, on short rods, the local stage needs them more). It
+        draws from a child of the solver's generator, so the later stages draw their random
+        starts and seeds as they would without it.
     global_sigma : float
         Initial step of the global CMA-ES, radians (0.17 of the box ``[-pi/2, pi/2]``, the
         step of the ``cma-es`` preset tuned for ``reports/reference``).
@@ -158,7 +160,7 @@ class ClosestStable(Solver):
     parameters: ClassVar[dict[str, Any]] = {
         "margin": DEFAULT_MARGIN,
         "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
-        "global_share": (0.8, 0.5),
+        "global_share": (0.8, 0.4),
         "global_sigma": 0.54,
         "global_population": 20,
         "local_share": 0.5,
@@ -180,7 +182,7 @@ class ClosestStable(Solver):
                 if self._best is not None and self._best.error <= EXACT_ERROR:
                     return self._best.natural
             time_share, evals_share = (float(x) for x in self.params["global_share"])
-            self._global(Stage.share(objective, time_share, evals_share), rng)
+            self._global(Stage.share(objective, time_share, evals_share), rng.spawn(1)[0])
             local_share = float(self.params["local_share"])
             self._local(Stage.share(objective, local_share, local_share), inverse.natural, rng)
             if self._best is not None:
