@@ -163,7 +163,7 @@ class ClosestStable(Solver):
         "global_share": (0.8, 0.4),
         "global_sigma": 0.54,
         "global_population": 20,
-        "local_share": 0.5,
+        "local_share": 0.7,
         "n_random": 4,
         "refine_iter": 20,
         "cma_evals": 10000,
