@@ -72,10 +72,15 @@ def test_report_shows_the_gap_to_the_best_known_error():
         "instance": ["upright-3", "upright-3", "upright-3", "smooth-1e-3"],
         "label": ["a", "b", "c", "a"],
         "score": [best, 1.5 * best, math.inf, 1e-3],
+        "holds_margin": [True, True, False, True],
     })
     table = best_known_table(frame, {"infeasible/upright-3": BEST_KNOWN["upright-3"]})
-    gaps = {row[3].text: (row[5].text, row[5].bold) for row in table.rows}
-    assert gaps == {"a": ("+0%", True), "b": ("+50%", False), "c": ("—", False)}
+    gaps = {row[3].text: (row[5].text, row[5].bold, row[6].text) for row in table.rows}
+    assert gaps == {"a": ("+0%", True, "100%"), "b": ("+50%", False, "100%"),
+                    "c": ("—", False, "0%")}
+    closer_but_unheld = frame.assign(score=0.5 * best, holds_margin=False)
+    table = best_known_table(closer_but_unheld, {"infeasible/upright-3": BEST_KNOWN["upright-3"]})
+    assert not any(row[5].bold for row in table.rows)  # a closer design that does not hold
 
 
 def test_a_stable_target_the_loaded_rod_misses_is_searched_not_answered_by_the_closed_form():

@@ -194,24 +194,31 @@ def stability_table(frame: pd.DataFrame) -> Table:
                  tuple(rows), note)
 
 
-BEST_KNOWN_HEADER = ("Problem", "Best known", "Found by", "Solver", "Error", "Gap")
+BEST_KNOWN_HEADER = ("Problem", "Best known", "Found by", "Solver", "Error", "Gap",
+                     "Holds 1% margin")
 
 
 def best_known_table(frame: pd.DataFrame, best_known: dict[str, tuple[float, str]]) -> Table:
     """Per problem with a best-known error (``"family/instance" -> (error, found by)``) and
-    per solver: the median score and its gap to the best known, ``error / best - 1``."""
+    per solver: the median score, its gap to the best known, ``error / best - 1``, and the
+    share of the solver's designs that hold with the margin (``holds_margin``)."""
     rows = []
     key = frame["family"].astype(str) + "/" + frame["instance"].astype(str)
     for problem, rows_of in frame[key.isin(best_known)].groupby(key, sort=True):
         best, found_by = best_known[str(problem)]
         for label in order(rows_of):
-            error = float(np.median(rows_of[rows_of["label"] == label]["score"]))
+            mine = rows_of[rows_of["label"] == label]
+            error = float(np.median(mine["score"]))
             gap = error / best - 1.0 if math.isfinite(error) else math.inf
+            holds = float(mine["holds_margin"].mean())
             rows.append((Cell(str(problem)), Cell(_sci(best)), Cell(found_by),
                          Cell(label), Cell(_sci(error)),
-                         Cell(f"{100 * gap:+.0f}%" if math.isfinite(gap) else "—", gap <= 0)))
+                         Cell(f"{100 * gap:+.0f}%" if math.isfinite(gap) else "—",
+                              gap <= 0 and holds == 1.0),
+                         Cell(_percent(holds))))
     note = ("Best-known errors are the lowest eq. (7) errors found by long runs whose design "
-            "holds with a 1% stiffness margin (problems/infeasible.py). Gaps at or below zero "
-            "are in bold; the gap does not test a solver's own design for the margin.")
+            "holds with a 1% stiffness margin (problems/infeasible.py). A gap is in bold where "
+            "it is at or below zero and every design of the solver holds with that margin: a "
+            "closer design that does not hold is no better answer.")
     return Table("best-known", "Gap to the best-known design", BEST_KNOWN_HEADER,
                  tuple(rows), note)
