@@ -216,20 +216,41 @@ def test_labels_tell_budget_kinds_and_presets_apart():
     assert list(solver_labels(frame)) == ["bottom-up@evals", "bottom-up@work", "ga", "ga:tuned"]
 
 
-def test_the_margin_column_tells_a_column_near_buckling_from_a_stiff_one():
-    from rodbench.benchmark.problem import Problem
-    from rodbench.model.geometry import turning_to_xy
+def _buckling_ratio() -> float:
+    """``dl_over_lgb`` at which an upright 12-node column buckles, by bisection."""
     from rodbench.model.inextensible import solve_static
-    from rodbench.report.data import with_margin
 
-    lo, hi = 0.05, 1.0  # the ratio at which an upright 12-node column buckles, by bisection
+    lo, hi = 0.05, 1.0
     for _ in range(30):
         mid = 0.5 * (lo + hi)
         bent = np.abs(solve_static(np.zeros(10), mid, np.pi / 2).turning).max() > 1e-9
         lo, hi = (lo, mid) if bent else (mid, hi)
+    return lo
+
+
+def test_the_margin_column_tells_a_column_near_buckling_from_a_stiff_one():
+    from rodbench.benchmark.problem import Problem
+    from rodbench.model.geometry import turning_to_xy
+    from rodbench.report.data import with_margin
+
+    lo = _buckling_ratio()
     upright = turning_to_xy(np.zeros(10), np.pi / 2)
     problems = {f"c/{name}@0": Problem("c", name, 0, upright, ratio)
                 for name, ratio in (("near", 0.998 * lo), ("stiff", 0.5 * lo))}
     frame = pd.DataFrame({"problem": list(problems), "solved": True,
                           "natural": json.dumps([0.0] * 10)})
     assert with_margin(frame, problems)["holds_margin"].tolist() == [False, True]
+
+
+def test_the_margin_column_checks_a_design_at_the_clamp_it_answered():
+    from rodbench.benchmark.problem import Problem
+    from rodbench.model.geometry import turning_to_xy
+    from rodbench.report.data import with_margin
+
+    upright = turning_to_xy(np.zeros(10), np.pi / 2)
+    # upright, the column is about to buckle; clamped horizontally it is a stiff cantilever
+    problem = Problem("c", "measured", 0, upright, 0.998 * _buckling_ratio(), clamp_known=False)
+    frame = pd.DataFrame({"problem": ["c/measured@0"] * 2, "solved": True,
+                          "natural": json.dumps([0.0] * 10),
+                          "clamp": [None, json.dumps([0.0, 0.0, 0.0])]})
+    assert with_margin(frame, {"c/measured@0": problem})["holds_margin"].tolist() == [False, True]

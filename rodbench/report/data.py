@@ -146,8 +146,9 @@ def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.Data
     from rodbench.model.margin import check_margin
 
     holds = np.zeros(len(frame), dtype=bool)
+    clamps = frame["clamp"] if "clamp" in frame else [None] * len(frame)
     for i, (pid, solved, text, clamp) in enumerate(zip(
-            frame["problem"], frame["solved"], frame["natural"], frame["clamp"], strict=True)):
+            frame["problem"], frame["solved"], frame["natural"], clamps, strict=True)):
         problem = problems.get(pid)
         if not solved or problem is None or not isinstance(text, str):
             continue
