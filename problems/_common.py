@@ -9,7 +9,7 @@ import numpy as np
 
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
-from rodbench.model.geometry import edge_lengths, resample_polyline
+from rodbench.model.geometry import clamp_angle, edge_lengths, resample_polyline
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target
 from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
@@ -106,8 +106,7 @@ def certified_problem(
     if fields.get("natural") is not None:
         reference = fields.get("clean_target")
         reference = target if reference is None else reference
-        theta0 = float(np.arctan2(*(reference[1] - reference[0])[::-1]))  # the true clamp
-        eq = solve_static(fields["natural"], dl_over_lgb, theta0)
+        eq = solve_static(fields["natural"], dl_over_lgb, clamp_angle(reference))  # true clamp
         deviation = float(np.hypot(*(eq.xy + reference[0] - reference).T).max())
         tags["truth_deviation"] = deviation
         tags["reachable"] = bool(eq.ok and deviation <= REACH_TOL)

@@ -14,7 +14,7 @@ from plugin_install import installed_example
 from rodbench.benchmark.family import ProblemFamily, family_registry, get_family
 from rodbench.benchmark.suites import get_problem
 from rodbench.errors import InputError
-from rodbench.model.geometry import edge_lengths
+from rodbench.model.geometry import clamp_angle, edge_lengths
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target
 
@@ -50,8 +50,7 @@ def check_family(name: str) -> None:
             assert problem.feasible is certificate.stable, f"{name}/{instance}: feasibility"
         if problem.natural is not None:
             reference = target if problem.clean_target is None else problem.clean_target
-            clamp = float(np.arctan2(*(reference[1] - reference[0])[::-1]))  # the true clamp
-            eq = solve_static(problem.natural, problem.dl_over_lgb, clamp)
+            eq = solve_static(problem.natural, problem.dl_over_lgb, clamp_angle(reference))
             reached = bool(eq.ok and np.abs(eq.xy + reference[0] - reference).max() <= REACH_TOL)
             claimed = problem.tags.get("reachable", True)
             assert claimed == reached, f"{name}/{instance}: the truth's stated reachability"

@@ -10,7 +10,7 @@ import pytest
 from rodbench import cli
 from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.suites import make_problem
-from rodbench.model.geometry import read_shape_csv, write_shape_csv
+from rodbench.model.geometry import clamp_angle, read_shape_csv, write_shape_csv
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_turning
 from rodbench.model.measured import fit_measured
@@ -86,8 +86,7 @@ def test_measured_clamp_instance_is_noisy_everywhere_and_scores_a_fitted_clamp()
     # noise on every point: the clamp point and the first edge are measured too
     assert not np.allclose(polyline[:2], problem.clean_target[:2], atol=1e-3)
     natural = problem.natural
-    clean_angle = float(np.arctan2(*(problem.clean_target[1] - problem.clean_target[0])[::-1]))
-    at_truth = problem.score(natural, (problem.clean_target[0], clean_angle))
+    at_truth = problem.score(natural, (problem.clean_target[0], clamp_angle(problem.clean_target)))
     assert at_truth.clean_error < 1e-9
     assert problem.score(natural).clean_error > 1e-3  # clamped at the noisy first edge
     with pytest.raises(ValueError, match="clamp is known"):

@@ -21,7 +21,7 @@ from rodbench.cli import _Parser
 from rodbench.commands import list as list_command
 from rodbench.commands import show as show_command
 from rodbench.errors import InputError
-from rodbench.model.geometry import edge_lengths
+from rodbench.model.geometry import clamp_angle, edge_lengths
 from rodbench.model.inextensible import solve_static
 from rodbench.model.inverse import natural_from_target, natural_from_turning
 from rodbench.problems import paper_special, random_smooth
@@ -34,10 +34,6 @@ UNREACHABLE = {"hard/branch-semicircles", "hard/branch-conical", "tendril-sweep/
 @pytest.fixture(scope="module")
 def problems() -> dict[str, Problem]:
     return {p.name: p for p in suite("full")}
-
-
-def _clamp_angle(xy: np.ndarray) -> float:
-    return math.atan2(xy[1, 1] - xy[0, 1], xy[1, 0] - xy[0, 0])
 
 
 def _arrays(p: Problem) -> list[np.ndarray]:
@@ -80,7 +76,7 @@ def test_every_suite_instance_is_well_formed(problems):
             # noise lengthens a measured polyline; the clamp stays the clean one unless it
             # was measured too
             assert 0.95 < lengths.mean() < 1.07, name
-            clean_clamp = p.theta0 == pytest.approx(_clamp_angle(p.clean_target), abs=1e-12)
+            clean_clamp = p.theta0 == pytest.approx(clamp_angle(p.clean_target), abs=1e-12)
             assert clean_clamp == p.clamp_known, name
         else:
             assert lengths.mean() == pytest.approx(1.0, abs=1e-9), name
@@ -93,7 +89,7 @@ def test_the_truth_reproduces_the_target_under_the_forward_model(problems):
         if p.natural is None:
             continue
         reference = p.target if p.clean_target is None else p.clean_target
-        eq = solve_static(p.natural, p.dl_over_lgb, _clamp_angle(reference))
+        eq = solve_static(p.natural, p.dl_over_lgb, clamp_angle(reference))
         deviation = np.abs(eq.xy + reference[0] - reference).max()
         assert p.tags["reachable"] == (deviation <= 1e-6), name
         if name in UNREACHABLE or p.family == "mismatch":

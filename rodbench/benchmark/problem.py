@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from rodbench.model.geometry import check_shape, xy_to_turning
+from rodbench.model.geometry import check_shape, clamp_angle, xy_to_turning
 from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
 
@@ -133,7 +133,7 @@ class Problem:
     @cached_property
     def theta0(self) -> float:
         """Orientation of the clamped first edge."""
-        return float(np.arctan2(*(self.target[1] - self.target[0])[::-1]))
+        return clamp_angle(self.target)
 
     @cached_property
     def target_turning(self) -> np.ndarray:

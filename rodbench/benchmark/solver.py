@@ -144,10 +144,7 @@ def run_solver(
     clamp = None
     try:
         answer = solver.solve(problem, objective, rng)
-        if isinstance(answer, ClampedDesign):
-            if problem.clamp_known:
-                raise ValueError(f"solver {name!r} answered a clamp of its own, but the clamp "
-                                 f"of {problem.name} is known")
+        if isinstance(answer, ClampedDesign):  # problem.score refuses it where the clamp is known
             clamp = (np.asarray(answer.clamp_point, dtype=float), float(answer.clamp_angle))
             answer = answer.natural
         natural = np.asarray(answer, dtype=float)

@@ -63,6 +63,12 @@ def edge_lengths(xy: np.ndarray) -> np.ndarray:
     return np.hypot(*np.diff(np.asarray(xy, dtype=float), axis=0).T)
 
 
+def clamp_angle(xy: np.ndarray) -> float:
+    """Angle of the first edge of a polyline (the clamp angle ``theta0`` of a rod shape)."""
+    xy = np.asarray(xy, dtype=float)
+    return float(np.arctan2(xy[1, 1] - xy[0, 1], xy[1, 0] - xy[0, 0]))
+
+
 def xy_to_turning(xy: np.ndarray) -> tuple[float, np.ndarray, float]:
     """Clamp angle, turning angles and mean edge length of a polyline.
 
