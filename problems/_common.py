@@ -9,9 +9,9 @@ import numpy as np
 
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
+from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.geometry import clamp_angle, edge_lengths, resample_polyline
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_target
 from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
 
 PAPER_RADIUS = 1e-3

@@ -33,8 +33,8 @@ from scipy.optimize import minimize
 from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
+from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.geometry import edge_angles, xy_to_turning
-from rodbench.model.inverse import natural_from_turning
 from rodbench.model.parameters import gravity_weight
 from rodbench.problems._common import (
     PAPER_YOUNGS_MODULUS,

@@ -61,7 +61,7 @@ BEST_KNOWN: dict[str, tuple[float, str]] = {
     "raised-arc": (0.22990, _RUN_100K),
 }
 """Instance -> (lowest eq. (7) error of a design that holds with a 1% stiffness margin
-(:mod:`rodbench.model.margin`), the run of :data:`RUNS` that found it). ``ga`` and ``sa`` with
+(:mod:`rodbench.inverse.margin`), the run of :data:`RUNS` that found it). ``ga`` and ``sa`` with
 100 000 evaluations did no better: their designs were further or failed the margin."""
 
 

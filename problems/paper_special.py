@@ -63,8 +63,8 @@ from scipy.optimize import brentq
 
 from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
+from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.geometry import edge_lengths, resample_polyline
-from rodbench.model.inverse import natural_from_target
 from rodbench.problems._common import (
     PAPER_DL,
     PAPER_YOUNGS_MODULUS,

@@ -10,7 +10,7 @@ the global stage takes less of the solves than of the time, so that the later on
    rod with a wide step, restarting at random points of the box with twice the population. It
    searches what the forward model reaches, so it finds designs far from the target that a search
    from starts near the target misses (on the soft tendrils of ``tendril-sweep``).
-2. Local, in deformed coordinates, where stability is explicit (:mod:`rodbench.model.closest`):
+2. Local, in deformed coordinates, where stability is explicit (:mod:`rodbench.inverse.closest`):
    first the straight path from the best design's deformed shape toward the target, as far as the
    forward model still reaches and holds it; then, from several shapes a rod holds, SLSQP finds
    the deformed shape closest to the target (eq. 7) whose smallest Hessian eigenvalue stays above
@@ -23,9 +23,10 @@ the global stage takes less of the solves than of the time, so that the later on
    natural turning angles around the best design, restarted from the best design until the
    budget is spent.
 
-Every design kept holds with the stiffness margin (:mod:`rodbench.model.margin`): converged, stable
-and close to the same shape with Young's modulus 1% lower and 1% higher (``dl/L_gb`` 0.34% higher
-and 0.33% lower); a candidate of a CMA-ES generation is tested when it is the closest so far.
+Every design kept holds with the stiffness margin (:mod:`rodbench.inverse.margin`): converged,
+stable and close to the same shape with Young's modulus 1% lower and 1% higher (``dl/L_gb``
+0.34% higher and 0.33% lower); a candidate of a CMA-ES generation is tested when it is the
+closest so far.
 """
 
 from __future__ import annotations
@@ -40,12 +41,17 @@ import numpy as np
 from rodbench.benchmark.objective import BudgetExhausted, Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register
-from rodbench.model.closest import closest_held_shape
+from rodbench.defaults import MARGIN
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.closest import closest_held_shape
+from rodbench.inverse.levenberg_marquardt import (
+    MAX_NATURAL_TURNING,
+    LevenbergMarquardt,
+    clip_natural,
+)
+from rodbench.inverse.margin import MarginCheck, check_margin
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.inverse import natural_from_turning
-from rodbench.model.margin import DEFAULT_MARGIN, MarginCheck, check_margin
 from rodbench.model.metrics import error_eq7
-from rodbench.solvers.gauss_newton import BOUND, LevenbergMarquardt
 
 GLOBAL_BOX = math.pi / 2
 """Largest natural turning angle of the global search, radians (the box of ``cma-es``)."""
@@ -158,7 +164,7 @@ class ClosestStable(Solver):
     family = "gradient"
     requires: ClassVar[tuple[str, ...]] = ("cmaes",)
     parameters: ClassVar[dict[str, Any]] = {
-        "margin": DEFAULT_MARGIN,
+        "margin": MARGIN,
         "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
         "global_share": (0.8, 0.4),
         "global_sigma": 0.54,
@@ -273,7 +279,7 @@ class ClosestStable(Solver):
             naturals.append(np.cumsum(rng.normal(0.0, 0.3 / m, m)) + rng.normal(0.0, curvature))
         starts = []
         for natural in naturals:
-            eq = self._objective.equilibrium(np.clip(natural, -BOUND, BOUND))
+            eq = self._objective.equilibrium(clip_natural(natural))
             if eq.ok:
                 starts.append(eq.turning)
         return starts
@@ -360,7 +366,8 @@ class ClosestStable(Solver):
             return False
         optimizer = cmaes.CMA(
             mean=design.natural.copy(), sigma=float(self.params["cma_sigma"]),
-            bounds=np.tile([-BOUND, BOUND], (m, 1)), seed=int(rng.integers(2**31)),
+            bounds=np.tile([-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING], (m, 1)),
+            seed=int(rng.integers(2**31)),
         )
         done = 0
         while done + optimizer.population_size <= evals and not optimizer.should_stop():
@@ -371,9 +378,10 @@ class ClosestStable(Solver):
 
     def _scan(self, evals: int) -> None:
         """A 3-node rod has one natural angle: evaluate ``evals`` of them, equally spaced in
-        ``[-BOUND, BOUND]``; the closest that holds with the margin becomes the answer if it
+        ``[-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING]``; the closest that holds with the margin
+        becomes the answer if it
         is closer."""
-        grid = np.linspace(-BOUND, BOUND, evals)[:, None]
+        grid = np.linspace(-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING, evals)[:, None]
         values = self._objective.batch(grid)
         for i in np.argsort(values):
             if self._best is not None and values[i] >= self._best.error:

@@ -1,7 +1,7 @@
 """``measured``: the target's points fitted as the measurement they are, then the closed form.
 
 Where the family keeps the measured points (``problem.tags["polyline"]``, in the target's
-frame), they are fitted as observations of the rod (:func:`rodbench.model.measured.
+frame), they are fitted as observations of the rod (:func:`rodbench.inverse.measured.
 fit_measured`): with the rod's own length (``N - 1`` edges of ``dl``), matched node to node
 when they are about one edge apart and to the rod's curve otherwise, smoothed by second-difference
 Tikhonov with the weight from generalised cross-validation (or, with ``noise="stated"``, from
@@ -24,8 +24,8 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import ClampedDesign, Problem
 from rodbench.benchmark.search_space import Choice
 from rodbench.benchmark.solver import Solver, register
-from rodbench.model.inverse import natural_from_turning
-from rodbench.model.measured import fit_measured
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.measured import fit_measured
 from rodbench.solvers.statics import Statics
 
 

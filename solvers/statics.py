@@ -14,7 +14,7 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register
-from rodbench.model.inverse import natural_from_turning
+from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.solvers.gauss_newton import GaussNewton
 
 

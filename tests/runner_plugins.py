@@ -16,7 +16,7 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register
-from rodbench.model.inverse import natural_from_target
+from rodbench.inverse.closed_form import natural_from_target
 
 
 @register

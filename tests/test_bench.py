@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 import rodbench
-from rodbench.bench import CANTILEVER, markdown_table, spline_turning, stability
-from rodbench.bench import peers as bench_peers
 from rodbench.cli import _Parser
 from rodbench.commands import bench
 from rodbench.machine import describe_machine
+from rodbench.studies import CANTILEVER, markdown_table, spline_turning, stability
+from rodbench.studies import peers as bench_peers
 
 
 def _main(argv: list[str]) -> int:
@@ -95,7 +95,7 @@ def test_bench_forward_quick_writes_the_report(tmp_path, monkeypatch, capsys):
 
 @pytest.mark.skipif(bench_peers.load_pyelastica() is None, reason="PyElastica not installed")
 def test_pyelastica_peer_runs_a_few_steps():
-    from rodbench.bench.forward import _peers
+    from rodbench.studies.forward import _peers
 
     tip = rodbench.cantilever_elastica(CANTILEVER.q).tip
     peer = _peers(CANTILEVER, 1, 0.001, tip, quick=True)
@@ -195,7 +195,7 @@ def test_bench_branch_rejects_a_baseline_that_is_no_checkout(tmp_path):
                "--out", str(tmp_path)])
 
 def test_objective_bench_reports_its_ratios(tmp_path):
-    from rodbench.bench.objective import NODES, run_objective
+    from rodbench.studies.objective import NODES, run_objective
 
     data = run_objective(1, quick=True, out=str(tmp_path))
     assert [r["n_nodes"] for r in data["rows"]] == list(NODES)

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 import rodbench
-from rodbench.bench import CANTILEVER, TOTAL_TURNING, random_knots, spline_turning
-from rodbench.bench.branch import node_distance
 from rodbench.model._branch_kernels import trig_bounds
 from rodbench.model.inextensible import follow_load
+from rodbench.studies import CANTILEVER, TOTAL_TURNING, random_knots, spline_turning
+from rodbench.studies.branch import node_distance
 
 # A soft rod (N = 40, L/L_gb = 14.67, dl/L_gb = 0.376) on which the strict full-load Newton of
 # rodbench 0.1 (commit a8b4b2d) ends 0.118 L away from the slowly-loaded branch, on another

@@ -7,10 +7,10 @@ import pytest
 
 from rodbench.benchmark.family import get_family
 from rodbench.benchmark.solver import run_solver
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
+from rodbench.inverse.stable_set import smallest_eigenvalue, stability_margin
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_turning
-from rodbench.model.margin import check_margin, perturbed_dl_over_lgb
-from rodbench.model.stable_set import smallest_eigenvalue, stability_margin
 
 
 def test_stability_margin_has_the_certificate_sign():

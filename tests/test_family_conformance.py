@@ -14,9 +14,9 @@ from plugin_install import installed_example
 from rodbench.benchmark.family import ProblemFamily, family_registry, get_family
 from rodbench.benchmark.suites import get_problem
 from rodbench.errors import InputError
+from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.geometry import clamp_angle, edge_lengths
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_target
 
 REACH_TOL = 1e-6
 """Largest node distance (units of dl) at which the truth counts as reproducing the target."""

@@ -44,7 +44,7 @@ def test_physical_inputs_give_the_same_shape_as_their_ratio(natural_csv, tmp_pat
 
 
 def test_forward_round_trips_through_the_closed_form_inverse(tmp_path):
-    from rodbench.model.inverse import natural_from_target
+    from rodbench.inverse.closed_form import natural_from_target
 
     target = rodbench.solve_static(np.full(30, 0.05), 0.15).xy
     natural = rodbench.turning_to_xy(natural_from_target(target, 0.15).natural)

@@ -1,4 +1,4 @@
-"""A measured shape fitted as it was measured (:mod:`rodbench.model.measured`)."""
+"""A measured shape fitted as it was measured (:mod:`rodbench.inverse.measured`)."""
 
 from __future__ import annotations
 
@@ -10,10 +10,10 @@ import pytest
 from rodbench import cli
 from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.suites import make_problem
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.measured import fit_measured
 from rodbench.model.geometry import clamp_angle, read_shape_csv, write_shape_csv
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_turning
-from rodbench.model.measured import fit_measured
 from rodbench.model.metrics import error_eq7
 from rodbench.problems import tendril_sweep
 

@@ -21,9 +21,9 @@ from rodbench.cli import _Parser
 from rodbench.commands import list as list_command
 from rodbench.commands import show as show_command
 from rodbench.errors import InputError
+from rodbench.inverse.closed_form import natural_from_target, natural_from_turning
 from rodbench.model.geometry import clamp_angle, edge_lengths
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_target, natural_from_turning
 from rodbench.problems import paper_special, random_smooth
 from rodbench.problems._common import rng_for
 

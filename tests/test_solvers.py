@@ -12,9 +12,9 @@ import pytest
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import run_solver
+from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.geometry import resample_polyline, turning_to_xy
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_target
 
 
 def clean_problem(n_nodes: int, ratio: float, seed: int, theta0: float = 0.0,

@@ -87,7 +87,7 @@ def test_never_reports_an_unconverged_result_as_converged():
 def test_unstable_target_is_not_returned_as_stable():
     # A soft rod held straight up is an equilibrium of its closed-form natural shape but an
     # unstable one: the forward solve must find a different, stable shape.
-    from rodbench.model.inverse import natural_from_turning
+    from rodbench.inverse.closed_form import natural_from_turning
 
     inverse = natural_from_turning(np.zeros(20), 0.4, theta0=1.3)
     assert not inverse.stable

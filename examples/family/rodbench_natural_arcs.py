@@ -9,8 +9,8 @@ import numpy as np
 
 from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
+from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_target
 
 
 @register_family

@@ -20,12 +20,13 @@ from rodbench.api.material import RodLike, resolve_dl_over_lgb
 from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, shape_from_fit
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, registry, run_solver
+from rodbench.defaults import MARGIN
 from rodbench.errors import InputError
+from rodbench.inverse.closed_form import natural_from_target
+from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
+from rodbench.inverse.measured import MeasuredFit, fit_measured
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
-from rodbench.model.inverse import natural_from_target
-from rodbench.model.margin import DEFAULT_MARGIN, check_margin, perturbed_dl_over_lgb
-from rodbench.model.measured import MeasuredFit, fit_measured
 from rodbench.model.metrics import error_eq7
 from rodbench.runner.tasks import resolve_preset
 from rodbench.validation import check_budgets, check_count, check_real
@@ -102,7 +103,7 @@ class DesignResult:
         the design stays on its branch, far above it when the rod snaps to another shape.
     measurement : dict
         How the target's points were fitted as measurements
-        (:func:`rodbench.model.measured.fit_measured`): ``noise`` (per coordinate, the
+        (:func:`rodbench.inverse.measured.fit_measured`): ``noise`` (per coordinate, the
         target's units) and ``noise_estimated``, ``clamp_point``, ``clamp_angle`` and
         ``clamp_fitted``, ``node_to_node`` and the regularisation weight ``alpha``; empty for a
         resampled target.
@@ -257,7 +258,7 @@ def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict
 
 def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool, float]:
     """Whether the design holds with the stiffness margin
-    (:func:`rodbench.model.margin.check_margin`), and its largest eq. (7) error against the
+    (:func:`rodbench.inverse.margin.check_margin`), and its largest eq. (7) error against the
     target at ``E`` and ``E (1 -+ margin)``."""
 
     def solve(natural: np.ndarray, dl_over_lgb: float):
@@ -322,7 +323,7 @@ def design(
     rod: RodLike | None = None,
     solver: str = "auto",
     noise: float | str | None = None,
-    margin: float = DEFAULT_MARGIN,
+    margin: float = MARGIN,
     budget_evals: int | None = None,
     budget_work: float | None = None,
     time_limit: float | None = None,
@@ -335,7 +336,7 @@ def design(
 ) -> DesignResult:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
-    The target's points are observations of the rod (:func:`rodbench.model.measured.
+    The target's points are observations of the rod (:func:`rodbench.inverse.measured.
     fit_measured`): points about one edge apart are matched node to node, a dense or irregular
     polyline by each point's distance to the rod's curve, with the clamp, the length and the
     noise fitted or estimated unless given (an exactly equally spaced target is used as it

@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from rodbench.errors import InputError
+from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
-from rodbench.model.measured import MeasuredFit
 
 ShapeSource = Union[str, os.PathLike, ArrayLike]  # noqa: UP007 (ArrayLike is not a class)
 """A shape: a CSV path (header ``x,y``, node 0 first) or an (N, 2) array of node coordinates."""
@@ -146,7 +146,7 @@ def load_points(source: ShapeSource) -> np.ndarray:
 
 
 def shape_from_fit(fit: MeasuredFit, source: ShapeSource) -> Shape:
-    """The rod fitted to measured points (:func:`rodbench.model.measured.fit_measured`) as a
+    """The rod fitted to measured points (:func:`rodbench.inverse.measured.fit_measured`) as a
     :class:`Shape`: its nodes, clamp and turning angles in the points' units and frame."""
     return Shape(xy=fit.xy, origin=np.asarray(fit.clamp_point, dtype=float),
                  theta0=float(fit.clamp_angle), turning=fit.turning, dl=float(fit.dl),

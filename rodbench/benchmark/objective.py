@@ -219,7 +219,7 @@ class Objective:
         """Forward-solve one candidate at another ``dl_over_lgb`` or clamp angle ``theta0``
         (default the problem's; counts one evaluation).
 
-        For tests of a design's stiffness margin (:mod:`rodbench.model.margin`) and of a
+        For tests of a design's stiffness margin (:mod:`rodbench.inverse.margin`) and of a
         design with its own clamp (:class:`~rodbench.benchmark.problem.ClampedDesign`); the
         result is not compared with the target and does not update ``best_natural``.
         """

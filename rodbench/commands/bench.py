@@ -101,7 +101,7 @@ def _report(data: dict) -> int:
 
 
 def _run_forward(args: argparse.Namespace) -> int:
-    from rodbench.bench.forward import run_forward
+    from rodbench.studies.forward import run_forward
 
     data = run_forward(args.repeats, quick=args.quick,
                        peers=args.peers, out=args.out)
@@ -109,7 +109,7 @@ def _run_forward(args: argparse.Namespace) -> int:
 
 
 def _run_stability(args: argparse.Namespace) -> int:
-    from rodbench.bench.stability import run_stability
+    from rodbench.studies.stability import run_stability
 
     data = run_stability(args.samples, seed=args.seed,
                          quick=args.quick, out=args.out)
@@ -117,14 +117,14 @@ def _run_stability(args: argparse.Namespace) -> int:
 
 
 def _run_solvers(args: argparse.Namespace) -> int:
-    from rodbench.bench.solvers import run_solvers
+    from rodbench.studies.solvers import run_solvers
 
     data = run_solvers(args.repeats, quick=args.quick, out=args.out)
     return _report(data)
 
 
 def _run_branch(args: argparse.Namespace) -> int:
-    from rodbench.bench.branch import run_branch
+    from rodbench.studies.branch import run_branch
 
     data = run_branch(args.samples, seed=args.seed,
                       baseline=args.baseline, quick=args.quick, out=args.out)
@@ -132,7 +132,7 @@ def _run_branch(args: argparse.Namespace) -> int:
 
 
 def _run_objective(args: argparse.Namespace) -> int:
-    from rodbench.bench.objective import run_objective
+    from rodbench.studies.objective import run_objective
 
     data = run_objective(args.repeats, quick=args.quick,
                          out=args.out)

@@ -13,9 +13,9 @@ import sys
 
 from rodbench.api.design import AUTO_SOLVER, DEFAULT_TIME_LIMIT_S, INFEASIBLE_SOLVER, design
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
+from rodbench.defaults import MARGIN
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
-from rodbench.model.margin import DEFAULT_MARGIN
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -52,9 +52,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     measured.add_argument("--noise", type=float, metavar="SIGMA",
                           help="noise per coordinate, the target's units (default: estimated "
                           "by generalised cross-validation)")
-    p.add_argument("--margin", type=float, default=DEFAULT_MARGIN, metavar="M",
+    p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help="relative error of Young's modulus the design must tolerate "
-                   f"(default {DEFAULT_MARGIN:g})")
+                   f"(default {MARGIN:g})")
     p.add_argument("--budget-evals", type=int, metavar="N", help="largest number of forward solves")
     p.add_argument("--budget-work", type=float, metavar="W",
                    help="largest work in full-rod solves (an n-node sub-rod solve counts n/N)")

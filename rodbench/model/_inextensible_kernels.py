@@ -615,28 +615,3 @@ def equilibrium_check(theta, kappabar, gamma):
         gmax = max(gmax, abs(grad[i]))
         dmax = max(dmax, abs(diag[i]))
     return gmax / (1.0 + tau_max + gamma * w[0]), ldlt_factor(diag, off, 0.0, piv) / dmax
-
-
-@njit(cache=True)
-def closed_form_inverse(turning, theta0, gamma, natural):
-    """Natural turning angles that hold the deformed ``turning`` in equilibrium.
-
-    Physics notes section 4, summed from the free end:
-    ``tau_j = -gamma sum_{l >= j} W_l cos(theta_l)``,
-    ``kappabar_j = kappa_j - tau_j / (1 + kappa_j^2 / 4)``, ``natural_j = 2 atan(kappabar_j / 2)``.
-    Returns ``(relative residual, smallest relative pivot)`` of :func:`equilibrium_check` at
-    the target.
-    """
-    m = turning.size
-    theta = np.empty(m + 1)
-    theta[0] = theta0
-    for i in range(m):
-        theta[i + 1] = theta[i] + turning[i]
-    kappabar = np.empty(m)
-    moment = 0.0
-    for j in range(m, 0, -1):
-        moment -= gamma * ((m - j) + 0.5) * math.cos(theta[j])
-        kappa = 2.0 * math.tan(0.5 * turning[j - 1])
-        kappabar[j - 1] = kappa - moment / (1.0 + 0.25 * kappa * kappa)
-        natural[j - 1] = 2.0 * math.atan(0.5 * kappabar[j - 1])
-    return equilibrium_check(theta, kappabar, gamma)

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from rodbench.model.inverse import natural_from_turning
+from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.parameters import gravity_weight
 from rodbench.paper._plot import FigureResult, save
 
@@ -50,7 +50,7 @@ class AngleMap:
     deformed: np.ndarray
     natural: np.ndarray
     stable: np.ndarray
-    """The LDL^T certificate of :func:`rodbench.model.inverse.natural_from_turning`."""
+    """The LDL^T certificate of :func:`rodbench.inverse.closed_form.natural_from_turning`."""
     curvature_test: np.ndarray
     """``d2E/dtheta2 > 0`` from the formula above (agrees with ``stable``)."""
 

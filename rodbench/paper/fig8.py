@@ -15,7 +15,7 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from rodbench.model.inverse import natural_from_target
+from rodbench.inverse.closed_form import natural_from_target
 from rodbench.paper._plot import FigureResult, save
 from rodbench.paper.fig7 import Design, design, machine_line, plot_designs, table_header
 from rodbench.problems.paper_special import CURVES

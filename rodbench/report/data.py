@@ -140,10 +140,10 @@ REPORT_MARGIN = 0.01
 
 def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.DataFrame:
     """``frame`` with ``holds_margin``: the row's design holds when E is
-    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.model.margin.check_margin`), for
+    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.inverse.margin.check_margin`), for
     rows with a solved design whose problem is recorded; false for the others."""
+    from rodbench.inverse.margin import check_margin
     from rodbench.model.inextensible import solve_static
-    from rodbench.model.margin import check_margin
 
     holds = np.zeros(len(frame), dtype=bool)
     clamps = frame["clamp"] if "clamp" in frame else [None] * len(frame)

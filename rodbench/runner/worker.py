@@ -80,8 +80,8 @@ def _warm_up() -> None:
     """Load (or compile) the forward model's kernels before the first timed task."""
     import numpy as np
 
+    from rodbench.inverse.closed_form import natural_from_turning
     from rodbench.model.inextensible import solve_static, solve_static_batch
-    from rodbench.model.inverse import natural_from_turning
 
     solve_static(np.zeros(3), 0.1)
     solve_static_batch(np.zeros((2, 3)), 0.1)

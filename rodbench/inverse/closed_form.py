@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rodbench.model import _inextensible_kernels as kernels
+from rodbench.inverse import _closed_form_kernels as kernels
 from rodbench.model.geometry import check_shape, xy_to_turning
 from rodbench.model.inextensible import STABLE_TOL
 from rodbench.model.parameters import gravity_weight

@@ -18,7 +18,11 @@ import time
 import numba
 import numpy as np
 
-from rodbench.bench import (
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.machine import describe_machine, machine_markdown
+from rodbench.model.inextensible import solve_static, solve_static_batch
+from rodbench.studies import (
     CANTILEVER,
     TOTAL_TURNING,
     fmt_time,
@@ -28,10 +32,6 @@ from rodbench.bench import (
     spline_turning,
     write_report,
 )
-from rodbench.benchmark.objective import Objective
-from rodbench.benchmark.problem import Problem
-from rodbench.machine import describe_machine, machine_markdown
-from rodbench.model.inextensible import solve_static, solve_static_batch
 
 NODES = (64, 101)
 GENERATION = 40

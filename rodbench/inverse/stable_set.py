@@ -63,7 +63,7 @@ def stability_margin(turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.
 
     Positive exactly when some natural shape (the closed-form one) holds ``turning`` as a
     stable equilibrium; the same sign as the certificate of
-    :func:`rodbench.model.inverse.natural_from_turning`, but smooth in ``turning``.
+    :func:`rodbench.inverse.closed_form.natural_from_turning`, but smooth in ``turning``.
     """
     diag, off = hessian_at(turning, dl_over_lgb, theta0)
     if diag.size == 1:

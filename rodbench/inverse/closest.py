@@ -2,7 +2,7 @@
 
 A deformed shape fixes its natural shape by the closed form (physics notes section 4), and is
 held by a rod exactly when the Hessian there is positive definite
-(:mod:`rodbench.model.stable_set`). So the closest stable design is a problem in the deformed
+(:mod:`rodbench.inverse.stable_set`). So the closest stable design is a problem in the deformed
 turning angles ``phi`` alone, with no forward solve:
 
     min_phi  e(phi) = 1 / (N L) sum_k |X_k(phi) - Xhat_k|          (paper eq. 7)
@@ -10,7 +10,7 @@ turning angles ``phi`` alone, with no forward solve:
 
 ``X_k(phi) = sum_{j<k} (cos theta_j, sin theta_j)``, ``theta_j = theta0 + sum_{i<=j} phi_i``.
 The node distances are smoothed as ``sqrt(d^2 + eps^2)`` so the objective is differentiable;
-both gradients are exact (:func:`~rodbench.model.stable_set.smallest_eigenvalue`), and SLSQP
+both gradients are exact (:func:`~rodbench.inverse.stable_set.smallest_eigenvalue`), and SLSQP
 solves it, stopping at a wall-clock deadline when one is given (the search runs no forward
 solve, so no evaluation budget bounds it).
 """
@@ -23,8 +23,8 @@ import time
 import numpy as np
 from scipy.optimize import minimize
 
+from rodbench.inverse.stable_set import smallest_eigenvalue
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.stable_set import smallest_eigenvalue
 
 SMOOTHING = 1e-9
 """``eps`` of the smoothed node distance, units of ``dl``."""

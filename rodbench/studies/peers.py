@@ -14,7 +14,7 @@ from types import ModuleType
 
 import numpy as np
 
-from rodbench.bench import Rod
+from rodbench.studies import Rod
 
 INSTALL_HINT = 'PyElastica is not installed; for the peer comparison: pip install -e ".[peers]"'
 

@@ -12,10 +12,10 @@ import statistics
 
 import numba
 
-from rodbench.bench import fmt_time, markdown_table, write_report
 from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.suites import get_problem
 from rodbench.machine import describe_machine, machine_markdown
+from rodbench.studies import fmt_time, markdown_table, write_report
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")

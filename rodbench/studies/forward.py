@@ -1,6 +1,6 @@
 """``bench forward``: speed of the forward models on the benchmark cantilever and random shapes.
 
-Rows, all for the rod of :data:`rodbench.bench.CANTILEVER` (the same physical rod at every N,
+Rows, all for the rod of :data:`rodbench.studies.CANTILEVER` (the same physical rod at every N,
 so ``dl / L_gb = (L / L_gb) / (N - 1)``):
 
 - :func:`rodbench.solve_static` per solve at N = 31, 101, 301, 1001 on the straight cantilever
@@ -9,7 +9,7 @@ so ``dl / L_gb = (L / L_gb) / (N - 1)``):
   continuum elastica;
 - the batch throughput of :func:`rodbench.solve_static_batch` with all Numba threads and with one;
 - :func:`rodbench.model.der.simulate_der` (the paper's dynamic model) on the cantilever, if present;
-- with ``peers``: PyElastica relaxing the same cantilever (:mod:`rodbench.bench.peers`).
+- with ``peers``: PyElastica relaxing the same cantilever (:mod:`rodbench.studies.peers`).
 """
 
 from __future__ import annotations
@@ -20,7 +20,10 @@ from collections.abc import Callable
 import numba
 import numpy as np
 
-from rodbench.bench import (
+from rodbench.machine import describe_machine, machine_markdown, package_version
+from rodbench.model.elastica import cantilever_elastica
+from rodbench.model.inextensible import solve_static, solve_static_batch
+from rodbench.studies import (
     CANTILEVER,
     TOTAL_TURNING,
     Rod,
@@ -31,9 +34,6 @@ from rodbench.bench import (
     spline_turning,
     write_report,
 )
-from rodbench.machine import describe_machine, machine_markdown, package_version
-from rodbench.model.elastica import cantilever_elastica
-from rodbench.model.inextensible import solve_static, solve_static_batch
 
 NODES = (31, 101, 301, 1001)
 """Node counts of the per-solve timings."""
@@ -145,7 +145,7 @@ def _der(rod: Rod, nodes, repeats: int, tip) -> dict:
 
 
 def _peers(rod: Rod, repeats: int, min_time: float, tip, quick: bool) -> dict:
-    from rodbench.bench import peers
+    from rodbench.studies import peers
 
     if peers.load_pyelastica() is None:
         return {"requested": True, "available": False, "note": peers.INSTALL_HINT}

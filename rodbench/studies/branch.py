@@ -11,7 +11,7 @@ are counted, from :func:`solve_static`'s flag and from the continuations.
 The time per solve is measured on stiff rods (the benchmark cantilever and random smooth
 shapes of the same rod, as in ``bench forward``) and on a sample of the soft rods, and, with
 ``baseline``, the same for the ``solve_static`` of another rodbench checkout (today's code),
-each timing in its own process, the two alternating (:mod:`rodbench.bench.branch_timing`).
+each timing in its own process, the two alternating (:mod:`rodbench.studies.branch_timing`).
 """
 
 from __future__ import annotations
@@ -28,7 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from rodbench.bench import (
+from rodbench.errors import InputError
+from rodbench.machine import describe_machine, machine_markdown
+from rodbench.model.inextensible import follow_load, solve_static
+from rodbench.studies import (
     CANTILEVER,
     TOTAL_TURNING,
     fmt_time,
@@ -37,9 +40,6 @@ from rodbench.bench import (
     spline_turning,
     write_report,
 )
-from rodbench.errors import InputError
-from rodbench.machine import describe_machine, machine_markdown
-from rodbench.model.inextensible import follow_load, solve_static
 
 LENGTH_RANGE = (1.0, 50.0)
 """Range of L/L_gb of the sampled rods (log-uniform)."""
@@ -148,7 +148,7 @@ def _save_sets(path: Path, sets: dict[str, list[Rod]]) -> None:
 
 
 def _time_in_process(source: Path | None, rods_file: Path, repeats: int) -> dict[str, float]:
-    """Per-solve times from :mod:`rodbench.bench.branch_timing` run in a fresh process whose
+    """Per-solve times from :mod:`rodbench.studies.branch_timing` run in a fresh process whose
     ``rodbench`` is imported from ``source`` (None: this one)."""
     script = Path(__file__).with_name("branch_timing.py")
     env = dict(os.environ)

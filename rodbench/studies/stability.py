@@ -34,9 +34,9 @@ from pathlib import Path
 import numpy as np
 from scipy.linalg import eigvalsh_tridiagonal
 
-from rodbench.bench import fmt_time, markdown_table, spline_turning, write_report
 from rodbench.machine import describe_machine, machine_markdown
 from rodbench.model.inextensible import solve_static_batch
+from rodbench.studies import fmt_time, markdown_table, spline_turning, write_report
 
 RESIDUAL_TOL = 1e-8
 """Largest independent gradient, relative to the moment scale, accepted as an equilibrium

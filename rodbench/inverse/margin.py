@@ -18,8 +18,6 @@ import numpy as np
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import max_deviation
 
-DEFAULT_MARGIN = 0.01
-"""Relative error of Young's modulus a design must tolerate: 1%."""
 SHAPE_TOL = 0.02
 """Largest node distance, over ``L``, between the nominal and a perturbed shape that counts as
 "close to the same shape". A 1% change of E moves a design away from a fold by well under
