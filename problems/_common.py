@@ -91,7 +91,7 @@ def certified_problem(
 ) -> Problem:
     """A :class:`Problem` whose ``feasible`` flag is the closed-form stability certificate.
 
-    The closed-form natural shape of the target (physics notes section 4) holds it as an
+    The closed-form natural shape of the target (docs/physics.md, section 4) holds it as an
     equilibrium; the target is feasible exactly when that equilibrium is stable. The
     smallest LDL^T pivot of the certificate is kept in ``tags["closed_form_pivot"]``.
 

@@ -54,7 +54,7 @@ BISTABLE_BIAS = -0.01
 
 
 def _energy(turning: np.ndarray, kappabar: np.ndarray, gamma: float, theta0: float):
-    """Energy (physics notes 2) and its gradient with respect to the turning angles."""
+    """Energy (docs/physics.md, section 2) and its gradient with respect to the turning angles."""
     theta = edge_angles(turning, theta0)
     weight_beyond = (theta.size - 1 - np.arange(theta.size)) + 0.5
     kappa = 2.0 * np.tan(0.5 * turning)

@@ -1,13 +1,13 @@
 """``infeasible``: targets that no natural shape holds as a stable equilibrium.
 
-The closed-form inverse (physics notes section 4) gives the one natural shape for which a
+The closed-form inverse (docs/physics.md, section 4) gives the one natural shape for which a
 target is an equilibrium; here that equilibrium is unstable (``feasible`` is false and
 ``tags["closed_form_pivot"]``, the smallest LDL^T pivot, is negative). The forward model
 relaxes any design elsewhere, so the best answer is the closest shape a rod can hold and no
 exact answer exists. The paper's Fig. 6 region, generalised to longer rods:
 
 - ``fig6-3node``: the 3-node rod at dl/L_gb = 2 held at a deformed angle of 0.8 rad, inside the
-  band (0.370..1.261 rad, physics notes 4.1) where paper Fig. 6 has no natural angle.
+  band (0.370..1.261 rad, docs/physics.md, section 4.1) where paper Fig. 6 has no natural angle.
 - ``upright-3``, ``upright-4``, ``upright-5``: straight rods pointing straight up, 3, 4 and
   5 L_gb long: longer than the 2.50 L_gb at which an upright column buckles under its own
   weight (Greenhill; the certificate switches between 2.4 and 3 L_gb).

@@ -8,7 +8,8 @@ Solvers design with the inextensible static model
   paper's r/dl = 0.1 (dl/L_gb = 0.1, N = 41); ``der-soft`` dl/L_gb = 0.3; ``der-thick`` r/dl = 0.5,
   so stretching matters more.
 - ``elastica-*``: the continuum elastica of a straight cantilever (:mod:`rodbench.model.elastica`,
-  physics notes 5) at load q = 1, 25 and 39.24, solved on a fine mesh and resampled to N nodes.
+  docs/physics.md, section 5) at load q = 1, 25 and 39.24, solved on a fine mesh and resampled
+  to N nodes.
   The discrete model converges to it at first order in dl, so its design differs from straight.
 
 The DER rod's edges stretch a little and the elastica is a smooth curve, so each is resampled

@@ -9,7 +9,7 @@ only against the noisy points (``Score.natural_error``, ``Score.clean_error``).
 
 - ``<shape>-1e-4``, ``<shape>-1e-3``, ``<shape>-3e-3``: Gaussian noise of standard deviation
   1e-4, 1e-3 and 3e-3 of the rod length L = N - 1 on each coordinate of nodes 2..N-1 (the range
-  of Tong et al., IJNME 2025, physics notes 4.2).
+  of Tong et al., IJNME 2025, docs/physics.md, section 4.2).
 - ``<shape>-all-1e-4``, ``<shape>-all-1e-3``, ``<shape>-all-3e-3``: the same noise on every
   point, the clamp included, as a real measurement has it. The target is the noisy points
   resampled to equal spacing with node 0 (the first noisy point) at the origin; its clamp is

@@ -5,7 +5,7 @@ Each curve is given in metres with the parameters of the paper's Table 1, inscri
 arc-length samples per edge) from the clamp at the origin to the curve's end, and scaled so
 that the chord is the edge length ``dl`` = 1 cm exactly; the scale (chord / 1 cm, within 1 %
 of 1) is kept in ``tags["scale"]``. The true natural shape is the closed-form inverse
-(physics notes section 4), recorded where the certificate says a rod holds the curve.
+(docs/physics.md, section 4), recorded where the certificate says a rod holds the curve.
 
 The material: the paper's Fig. 8 does not state its dl/L_gb values in the text. For each curve
 we take the softest of the paper's rods (E = 1.78e7 Pa, dl/L_gb = 0.1639, and the seven E of

@@ -8,4 +8,4 @@ from __future__ import annotations
 
 MARGIN = 0.01
 """Relative error of Young's modulus a design must tolerate: 1%, the spread of a datasheet
-value for one batch of a common polymer or wire (docs/physics.md, "The stiffness margin")."""
+value for one batch of a common polymer or wire (docs/physics.md, section 9)."""

@@ -1,6 +1,6 @@
 """``closest-stable``: the stable design closest to a target no rod holds, with a margin.
 
-When the closed-form natural shape holds the target (physics notes section 4) and the loaded rod
+When the closed-form natural shape holds the target (docs/physics.md, section 4) and the loaded rod
 reaches it (eq. 7 error at most :data:`EXACT_ERROR`), it is the answer. Otherwise (no rod holds the
 target, or the rod loaded from zero gravity reaches another branch) the search runs in three
 stages, each ending at a share of the time and of the forward solves still left (:class:`Stage`);

@@ -3,7 +3,7 @@
 The Jacobian of the equilibrium nodes with respect to the natural turning angles comes from the
 implicit function theorem (:mod:`rodbench.model.sensitivity`), so one iteration costs one forward
 solve and O(N^2) for the Jacobian. On noisy targets the closed form fits the noise with a
-zigzag natural shape (physics notes section 4, after Tong, Hao, Li, Huang, IJNME 2025); there
+zigzag natural shape (docs/physics.md, section 4, after Tong, Hao, Li, Huang, IJNME 2025); there
 the residual is augmented by a smoothness penalty on the natural turning angles whose weight
 follows the discrepancy principle. A fit without noise that ends at a stationary point short
 of the target (no rod holds it) is followed, while budget is left, by further runs from the best
@@ -43,7 +43,7 @@ class GaussNewton(Solver):
     Parameters
     ----------
     start : {"statics", "straight"}
-        Start from the closed-form natural shape of the target (physics notes section 4) or
+        Start from the closed-form natural shape of the target (docs/physics.md, section 4) or
         from a straight rod. When the closed form does not reproduce the target (no rod holds
         it, or the forward model reaches another equilibrium from it), a second run starts
         from the target's own turning angles and the better fit wins.

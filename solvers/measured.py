@@ -8,7 +8,7 @@ Tikhonov with the weight from generalised cross-validation (or, with ``noise="st
 the discrepancy principle at the family's stated noise). Where the problem's clamp is known it
 is used as given; where it was measured with the rest (``problem.clamp_known`` false) it is
 fitted too, and the answer is a :class:`~rodbench.benchmark.problem.ClampedDesign` with that
-clamp. The fitted shape's closed-form natural shape (physics notes section 4) is the design
+clamp. The fitted shape's closed-form natural shape (docs/physics.md, section 4) is the design
 when the rod holds it; a problem without measured points, or a fitted shape no rod holds, goes
 to ``statics``. The target's own closed form is evaluated first, so a fit cut short by the
 time limit still answers a design.

@@ -1,7 +1,7 @@
 """``statics``: the closed-form natural shape of the target and its stability certificate.
 
 Summing the equilibrium equations from the free end gives the natural shape for which the
-target is an equilibrium in O(N) (physics notes section 4); the LDL^T pivots of the Hessian at
+target is an equilibrium in O(N) (docs/physics.md, section 4); the LDL^T pivots of the Hessian at
 the target certify whether that equilibrium is stable (section 3). No forward solve is needed.
 """
 

@@ -6,7 +6,7 @@ import numpy as np
 
 
 def energy(theta_free: np.ndarray, natural: np.ndarray, dl_over_lgb: float, theta0: float):
-    """``sum 1/2 (kappa - kappabar)^2 + gamma sum_k w_k y_k`` (physics notes section 2)."""
+    """``sum 1/2 (kappa - kappabar)^2 + gamma sum_k w_k y_k`` (docs/physics.md, section 2)."""
     theta = np.concatenate(([theta0], theta_free))
     kappa = 2.0 * np.tan(0.5 * np.diff(theta))
     kappabar = 2.0 * np.tan(0.5 * np.asarray(natural))

@@ -63,7 +63,7 @@ def test_check_shape_names_the_problem(xy, message):
 
 
 def test_gravito_bending_length_matches_the_paper():
-    # Paper Fig. 2 (0.11, 0.23, 0.50 m); physics notes section 2 prints 0.5035 for the last,
+    # Paper Fig. 2 (0.11, 0.23, 0.50 m); docs/physics.md, section 2 prints 0.5035 for the last,
     # but (r^2 E / (8 rho g))^(1/3) = 0.50338 m.
     for youngs, lgb in ((1e8, 0.1085), (1e9, 0.2337), (1e10, 0.5034)):
         assert rodbench.gravito_bending_length(youngs, 1e-3, 1000) == pytest.approx(lgb, abs=1e-4)

@@ -153,7 +153,7 @@ def test_paper_fig2_tip_deviation_of_n31_below_six_percent():
 @pytest.mark.parametrize("natural", [-1.0, -0.2, 0.0, 0.3, 1.2])
 @pytest.mark.parametrize("dl_over_lgb", [0.1, 1.0, 1.5])
 def test_three_node_rod_solves_paper_eq16(natural, dl_over_lgb):
-    # Eq. (16) with the corrected K1 = (dl/L_gb)^3 / 8 (physics notes section 2).
+    # Eq. (16) with the corrected K1 = (dl/L_gb)^3 / 8 (docs/physics.md, section 2).
     k1, k2 = dl_over_lgb**3 / 8, np.tan(natural / 2)
     roots = np.roots([1, -k2, 2, -(k1 + 2 * k2), 1, -(k2 - k1)])
     eq = rodbench.solve_static([natural], dl_over_lgb)

@@ -90,7 +90,7 @@ class DesignResult:
         Largest node distance between them, over the rod length.
     stable_target : bool
         Some natural shape holds the target as a stable equilibrium (the closed form's
-        certificate, physics notes section 4). When false the design is the closest one found.
+        certificate, docs/physics.md, section 4). When false the design is the closest one found.
     margin : float
         The relative change of Young's modulus asked for (``dl_over_lgb`` scales as
         ``E^(-1/3)``).

@@ -65,7 +65,7 @@ class ForwardResult:
 
     @property
     def stable(self) -> bool:
-        """Converged to a stable equilibrium (LDL^T pivots positive, physics notes section 3)."""
+        """Converged to a stable equilibrium (LDL^T pivots positive, docs/physics.md, section 3)."""
         return self.equilibrium.stable
 
     @property

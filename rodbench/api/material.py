@@ -1,7 +1,7 @@
 """The governing number ``dl_over_lgb`` of a shape, given directly or by the rod's material.
 
 Every user-facing function takes either ``dl_over_lgb`` or ``rod=Rod(...)``; with a rod, the
-edge length ``dl`` is read from the shape, in metres (paper eq. 5, physics notes section 2).
+edge length ``dl`` is read from the shape, in metres (paper eq. 5, docs/physics.md, section 2).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 A :class:`Problem` holds the target in units of the edge length ``dl`` with node 0 at the
 origin and the first edge clamped at ``theta0``. The problem, not the solver, computes the
-reported error of a candidate natural shape (paper eq. 7 and physics notes section 6). Where
+reported error of a candidate natural shape (paper eq. 7 and docs/physics.md, section 6). Where
 the clamp was measured with the rest of the target (``clamp_known`` false), node 0 and the
 first edge are noisy too, and a solver may answer a :class:`ClampedDesign`: the natural shape
 and the clamp it fitted, which the score then uses.

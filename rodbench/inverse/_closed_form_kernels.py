@@ -12,7 +12,7 @@ from rodbench.model._inextensible_kernels import equilibrium_check
 def closed_form_inverse(turning, theta0, gamma, natural):
     """Natural turning angles that hold the deformed ``turning`` in equilibrium.
 
-    Physics notes section 4, summed from the free end:
+    docs/physics.md, section 4, summed from the free end:
     ``tau_j = -gamma sum_{l >= j} W_l cos(theta_l)``,
     ``kappabar_j = kappa_j - tau_j / (1 + kappa_j^2 / 4)``, ``natural_j = 2 atan(kappabar_j / 2)``.
     Returns ``(relative residual, smallest relative pivot)`` of :func:`equilibrium_check` at

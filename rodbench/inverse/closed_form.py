@@ -1,6 +1,6 @@
 """The closed-form inverse: the natural shape that holds a target as an equilibrium.
 
-Summing the equilibrium equations from the free end (physics notes section 4):
+Summing the equilibrium equations from the free end (docs/physics.md, section 4):
 
     tau_j = -gamma sum_{l >= j} W_l cos(theta_l),
     kappabar_j = kappa_j - tau_j / (1 + kappa_j^2 / 4),  dthbar_j = 2 atan(kappabar_j / 2),
@@ -47,7 +47,7 @@ class InverseResult:
 def natural_from_turning(
     turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.0
 ) -> InverseResult:
-    """Closed-form natural turning angles for deformed turning angles (physics notes 4).
+    """Closed-form natural turning angles for deformed turning angles (docs/physics.md, section 4).
 
     Parameters
     ----------

@@ -1,6 +1,6 @@
 """The deformed shape closest to a target among those a rod holds with a stability floor.
 
-A deformed shape fixes its natural shape by the closed form (physics notes section 4), and is
+A deformed shape fixes its natural shape by the closed form (docs/physics.md, section 4), and is
 held by a rod exactly when the Hessian there is positive definite
 (:mod:`rodbench.inverse.stable_set`). So the closest stable design is a problem in the deformed
 turning angles ``phi`` alone, with no forward solve:

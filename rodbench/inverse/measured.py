@@ -35,7 +35,7 @@ residual is no larger than the noise itself, ``sum |r|^2 = d M sigma^2`` (``d = 
 coordinates node to node, ``d = 1`` normal component on a curve); the residual grows
 monotonically with ``alpha``, so a bisection finds it. The L-curve was not used: its corner
 is ill-defined when the fit has a floor (a curve fit to a polyline). The
-deformed shape then fixes the natural shape by the closed form (physics notes section 4).
+deformed shape then fixes the natural shape by the closed form (docs/physics.md, section 4).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The stable set in deformed coordinates: the Hessian a target would have as an equilibrium.
 
-For deformed edge angles ``theta`` the closed form (physics notes section 4) fixes the natural
+For deformed edge angles ``theta`` the closed form (docs/physics.md, section 4) fixes the natural
 shape, and with it the bending moments ``tau_j = -gamma sum_{l >= j} W_l cos(theta_l)``. The
 energy's tridiagonal Hessian at that equilibrium (section 3) is then a function of the deformed
 shape alone:

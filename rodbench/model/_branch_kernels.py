@@ -1,13 +1,13 @@
 """Numba kernel of the loading-branch certificate of the inextensible static solver.
 
-The certificate proves, for one natural shape and load, that the energy of physics notes
-section 3 has one equilibrium at every load fraction ``lam`` in ``[0, 1]`` and that it is a
+The certificate proves, for one natural shape and load, that the energy of docs/physics.md,
+section 3, has one equilibrium at every load fraction ``lam`` in ``[0, 1]`` and that it is a
 strict minimum there. The full-load equilibrium is then the end of the slowly-loaded branch,
 whichever way a solver finds it, and the branch has no fold. The argument, by interval bounds,
 for the load fractions of an interval ``[a, b]``:
 
 1. Every equilibrium at load ``lam`` satisfies ``tau_i = lam M_i``, ``M_i = -gamma
-   sum_{l >= i} W_l cos(theta_l)`` (physics notes section 4), and ``kappa_i - kappabar_i =
+   sum_{l >= i} W_l cos(theta_l)`` (docs/physics.md, section 4), and ``kappa_i - kappabar_i =
    tau_i / s_i`` with ``s_i = 1 + kappa_i^2 / 4 >= 1``. So ``kappa_i - kappabar_i`` lies
    between ``lam M_i / s_max`` and ``lam M_i`` (``s_max`` the largest ``s_i`` over the
    curvature interval), with ``lam`` in ``[a, b]``; the turning angle ``2 atan(kappa / 2)``

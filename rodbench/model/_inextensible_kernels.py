@@ -1,4 +1,4 @@
-"""Numba kernels of the inextensible static solver (physics notes section 3).
+"""Numba kernels of the inextensible static solver (docs/physics.md, section 3).
 
 Unknowns are the edge orientations ``theta_1..theta_{N-2}`` (``theta_0`` is clamped). In units
 of ``dl`` and ``EI / dl`` the energy is

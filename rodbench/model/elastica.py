@@ -1,6 +1,6 @@
 """The continuum elastica of a straight clamped-free rod under its own weight.
 
-The reference the discrete models converge to (physics notes section 5). With lengths in
+The reference the discrete models converge to (docs/physics.md, section 5). With lengths in
 units of the rod length ``L`` and ``q = rho A g L^3 / EI = (L / L_gb)^3 / 2``:
 
     theta'' = q (1 - s) cos(theta),  theta(0) = theta0,  theta'(1) = 0,
@@ -40,7 +40,7 @@ class Elastica:
 
 
 def q_from_length(length_over_lgb: float) -> float:
-    """``q = (L / L_gb)^3 / 2`` (physics notes section 5)."""
+    """``q = (L / L_gb)^3 / 2`` (docs/physics.md, section 5)."""
     return 0.5 * float(length_over_lgb) ** 3
 
 

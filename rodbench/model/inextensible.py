@@ -1,7 +1,7 @@
 """Inextensible static solver: the default forward model of rodbench.
 
 Newton on the edge angles with the tridiagonal Hessian, a backtracking line search, load
-continuation from zero gravity, and the LDL^T stability certificate (physics notes section 3).
+continuation from zero gravity, and the LDL^T stability certificate (docs/physics.md, section 3).
 
 Which equilibrium: soft rods can have several. The one returned is the stable equilibrium a
 quasi-static load path from the natural shape reaches (gravity raised slowly from zero), as a
@@ -77,7 +77,7 @@ def solve_static(
     """Static equilibrium of an inextensible clamped-free rod under gravity.
 
     Minimises ``sum 1/2 (kappa - kappabar)^2 + gamma sum w_k y_k`` over the edge angles
-    (physics notes sections 2-3; bending energy of paper eq. 2 with ``kappa = 2 tan(dth/2)``,
+    (docs/physics.md, sections 2-3; bending energy of paper eq. 2 with ``kappa = 2 tan(dth/2)``,
     gravity on lumped node masses, ``gamma = (dl/L_gb)^3 / 2``).
 
     Parameters
@@ -107,7 +107,7 @@ def solve_static(
     -----
     The branch certificate, in a few O(N) passes before any Newton step: every equilibrium
     at every load fraction ``lam`` of an interval lies in a box ``K`` of curvatures and edge
-    angles (the moment of the downstream weight, physics notes section 4, bounds each
+    angles (the moment of the downstream weight, docs/physics.md, section 4, bounds each
     curvature change); if a tridiagonal lower bound of the Hessian over ``K`` and those
     ``lam`` has positive LDL^T pivots, the energy is strictly convex on the convex ``K`` at
     each of those loads. Where that holds on ``[0, 1]``, or on ``[0, 0.8]`` and ``[0.8, 1]``,

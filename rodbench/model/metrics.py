@@ -1,4 +1,4 @@
-"""Error measures between shapes (paper eq. 7 and physics notes section 6)."""
+"""Error measures between shapes (paper eq. 7 and docs/physics.md, section 6)."""
 
 from __future__ import annotations
 

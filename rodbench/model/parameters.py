@@ -2,7 +2,7 @@
 
 With lengths in units of the edge length ``dl`` and energies in units of ``EI / dl``, the
 static shape of an inextensible rod depends only on its natural shape and on
-``dl_over_lgb = dl / L_gb`` (paper section 2.2, physics notes section 2).
+``dl_over_lgb = dl / L_gb`` (paper section 2.2, docs/physics.md, section 2).
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ def dl_over_lgb_from_physical(
 def gravity_weight(dl_over_lgb: float) -> float:
     """Weight per interior node in units of ``EI / dl^2``.
 
-    ``gamma = (dl / L_gb)^3 / 2`` (physics notes section 2): the energy is
+    ``gamma = (dl / L_gb)^3 / 2`` (docs/physics.md, section 2): the energy is
     ``sum 1/2 (kappa - kappabar)^2 + gamma * sum w_k y_k`` with ``y`` in units of ``dl``.
     It equals ``K1 * 4`` with the corrected ``K1 = (dl/L_gb)^3 / 8`` of paper eq. (16).
     """
@@ -150,5 +150,5 @@ class Rod:
         return check_real("the edge length", dl, "positive") / self.gravito_bending_length
 
     def radius_over_dl(self, dl: float) -> float:
-        """``r / dl``, the extra number of the extensible DER model (physics notes section 2)."""
+        """``r / dl``, the extra number of the extensible DER model (docs/physics.md, section 2)."""
         return self.radius / check_real("the edge length", dl, "positive")

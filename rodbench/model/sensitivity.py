@@ -1,6 +1,6 @@
 """Exact Jacobian of the equilibrium nodes with respect to the natural turning angles.
 
-At a stable equilibrium ``g(theta, kappabar) = 0`` (physics notes section 3) the implicit
+At a stable equilibrium ``g(theta, kappabar) = 0`` (docs/physics.md, section 3) the implicit
 function theorem gives
 
     dtheta / dkappabar = -H^{-1} dg/dkappabar,

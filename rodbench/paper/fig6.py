@@ -1,12 +1,12 @@
 """Paper Fig. 6: natural vs deformed angle of the 3-node rod, and where no natural angle exists.
 
 The 3-node rod (first edge clamped horizontally, half an edge's mass at the free node) has one
-turning angle. For each deformed angle theta the closed form (physics notes 4) gives the one
-natural angle theta0 that holds it; it holds it stably where
+turning angle. For each deformed angle theta the closed form (docs/physics.md, section 4) gives
+the one natural angle theta0 that holds it; it holds it stably where
 
     d2E/dtheta2 = sec^4(theta/2) - gamma W (cos(theta) tan(theta/2) + sin(theta)) > 0,
 
-``gamma = (dl/L_gb)^3 / 2``, ``W = 1/2`` (physics notes 4.1), which is the corrected
+``gamma = (dl/L_gb)^3 / 2``, ``W = 1/2`` (docs/physics.md, section 4.1), which is the corrected
 ``K1 = (dl/L_gb)^3 / 8`` of eq. (16) (the paper prints ``8 (dl/L_gb)^3``). Deformed angles
 with d2E < 0 have no natural angle: the rod is too soft to hold them. The map is drawn at
 dl/L_gb = 1 and 2, the values of the paper's text (its caption says 0.1 and 10).
@@ -31,7 +31,7 @@ PAPER_K1_FACTOR = 64.0
 
 
 def second_derivative(theta: np.ndarray, gamma: float) -> np.ndarray:
-    """``d2E/dtheta2`` of the 3-node rod at an equilibrium (physics notes 4.1)."""
+    """``d2E/dtheta2`` of the 3-node rod at an equilibrium (docs/physics.md, section 4.1)."""
     return (1.0 / np.cos(0.5 * theta) ** 4
             - gamma * FREE_END_WEIGHT * (np.cos(theta) * np.tan(0.5 * theta) + np.sin(theta)))
 
@@ -148,7 +148,7 @@ def summary(maps: list[AngleMap]) -> str:
 ![fig6](fig6.png)
 
 Natural angle from the closed form for each deformed angle, stability from the LDL^T
-certificate and from the second derivative of physics notes 4.1, with the corrected
+certificate and from the second derivative of docs/physics.md, section 4.1, with the corrected
 K1 = (dl/L_gb)^3 / 8 of eq. 16:
 
 {chr(10).join(lines)}

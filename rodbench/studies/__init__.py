@@ -41,7 +41,7 @@ class Rod:
 
     @property
     def q(self) -> float:
-        """Continuum load parameter ``q = (L / L_gb)^3 / 2`` (physics notes section 5)."""
+        """Continuum load parameter ``q = (L / L_gb)^3 / 2`` (docs/physics.md, section 5)."""
         return 0.5 * self.length_over_lgb**3
 
     def dl_over_lgb(self, n_nodes: int) -> float:

@@ -16,7 +16,7 @@ reported deformed turning angles, the gradient of
     E = sum 1/2 (kappa - kappabar)^2 + gamma sum_k w_k y_k,
     kappa = 2 tan(dth / 2),  gamma = (dl / L_gb)^3 / 2,
 
-(physics notes sections 2-3) and requires ``max |dE/dtheta| <= RESIDUAL_TOL (1 + max |tau| +
+(docs/physics.md, sections 2-3) and requires ``max |dE/dtheta| <= RESIDUAL_TOL (1 + max |tau| +
 gamma W_0)``, the residual relative to the moment scale. Its Hessian comes from complex-step
 differentiation of that gradient (exact to round-off, no step-size trade-off): dense, with
 :func:`numpy.linalg.eigvalsh`, for ``N <= DENSE_MAX_NODES``; above that, from three
