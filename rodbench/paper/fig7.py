@@ -5,9 +5,9 @@ shapes and designs the natural shape back from the deformed one with its bottom-
 1), for curves of different N and dl/L_gb. Here the four drawn instances of the paper suite
 (``random-smooth/00``..``03``, N = 30..100, dl/L_gb = 0.02..0.2) are designed by ``bottom-up`` (the
 paper's method, default search) and by ``statics`` (the closed form of docs/physics.md, section 4),
-each through :func:`rodbench.benchmark.solver.run_solver` and scored by the problem: eq. (7) error of the
-static forward solve of the design against the target, and the RMS error of the natural turning
-angles against the true ones.
+each through :func:`rodbench.benchmark.solver.run_solver` and scored by the problem: eq. (7) error
+of the static forward solve of the design against the target, and the RMS error of the natural
+turning angles against the true ones.
 
 The helpers :class:`Design`, :func:`design`, :func:`plot_design` and :func:`machine_line` are
 shared with Figs. 8 and 9.

@@ -1,9 +1,9 @@
 """Paper Fig. 8: the four special curves designed by the bottom-up method, ``statics`` beside.
 
-The targets are the curves of eqs. (17)-(20) with Table 1 (instances ``paper-special/*``; how
-each equation is read, and why each curve is put on the rod it is, is in the docstring of
-:mod:`problems.paper_special`): I conical sine wave, II two joined semicircles, III parabola,
-IV tendril. There is no true natural shape in the paper; the closed form (docs/physics.md, section 4)
+The targets are the curves of eqs. (17)-(20) with Table 1 (instances ``paper-special/*``; how each
+equation is read, and why each curve is put on the rod it is, is in the docstring of
+:mod:`problems.paper_special`): I conical sine wave, II two joined semicircles, III parabola, IV
+tendril. There is no true natural shape in the paper; the closed form (docs/physics.md, section 4)
 is the unique natural shape that holds each target, so it is drawn as the true natural shape where
 the stability certificate holds. The panels are those of Fig. 7 (:func:`fig7.plot_design`).
 The certificate is also given at the paper's default rod, dl/L_gb = 0.1639 (E = 1.78e7 Pa).
