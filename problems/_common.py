@@ -1,11 +1,14 @@
-"""Helpers shared by the problem families: seeding, forward targets, certified problems."""
+"""Helpers shared by the problem families: seeding, random natural shapes, forward targets,
+certified problems and the paper's special curves as problems."""
 
 from __future__ import annotations
 
+import math
 import zlib
 from typing import Any
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
@@ -13,31 +16,47 @@ from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.geometry import clamp_angle, edge_lengths, resample_polyline
 from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
+from rodbench.paper.curves import CURVES, curve_target
+from rodbench.paper.rods import PAPER_DENSITY, PAPER_DL, PAPER_RADIUS
 
-PAPER_RADIUS = 1e-3
-"""Rod radius of the paper's rods, m (paper section 2.1)."""
-PAPER_DENSITY = 1000.0
-"""Density of the paper's rods, kg/m^3."""
-PAPER_DL = 0.01
-"""Edge length of the paper's rods, m."""
-PAPER_YOUNGS_MODULUS = 1.78e7
-"""Young's modulus of the paper's default rod, Pa (dl/L_gb = 0.1639)."""
+MAX_TURNING = math.pi / 5
+"""Bound of the natural turning angles (paper section 3.1 and 4.1)."""
+KNOTS = (4, 8)
+"""Smallest and largest number of spline knots."""
 REACH_TOL = 1e-6
 """Largest node distance (units of dl) at which the forward solve of the true natural shape
 counts as reproducing the target; the static solver's tolerance gives 1e-14 to 1e-7."""
-
-
-def eq21_youngs_moduli(
-    n_values: int = 7, e_min: float = 5e7, e_max: float = 5e9
-) -> np.ndarray:
-    """Paper eq. (21): ``n_values`` Young's moduli uniform in log space, Pa (Fig. 9)."""
-    return 10.0 ** np.linspace(np.log10(e_min), np.log10(e_max), n_values)
 
 
 def rng_for(family: str, instance: str, seed: int) -> np.random.Generator:
     """Generator seeded from ``(family, instance, seed)`` by CRC-32: stable across runs."""
     key = [zlib.crc32(family.encode()), zlib.crc32(instance.encode()), int(seed)]
     return np.random.default_rng(key)
+
+
+def random_natural(
+    rng: np.random.Generator,
+    n_nodes: int,
+    max_turning: float = MAX_TURNING,
+    n_knots: int | None = None,
+) -> np.ndarray:
+    """Smooth random natural turning angles, shape (N-2,) (paper section 4.1).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+    n_nodes : int
+        Number of nodes N.
+    max_turning : float
+        Knot values are uniform in ``[-max_turning, max_turning]``; the spline is clipped to it.
+    n_knots : int, optional
+        Number of knots; drawn from :data:`KNOTS` when not given.
+    """
+    if n_knots is None:
+        n_knots = int(rng.integers(KNOTS[0], KNOTS[1] + 1))
+    knots = rng.uniform(-max_turning, max_turning, n_knots)
+    spline = CubicSpline(np.linspace(0.0, 1.0, n_knots), knots)
+    return np.clip(spline(np.linspace(0.0, 1.0, n_nodes - 2)), -max_turning, max_turning)
 
 
 def physical(youngs_modulus: float, dl: float = PAPER_DL) -> dict[str, float]:
@@ -119,4 +138,30 @@ def certified_problem(
         feasible=certificate.stable,
         tags=tags,
         **fields,
+    )
+
+
+def special_problem(
+    family: str, instance: str, seed: int, name: str, youngs_modulus: float, paper: str
+) -> Problem:
+    """The special curve ``name`` on a paper rod of Young's modulus ``youngs_modulus``.
+
+    The true natural shape is the closed-form one where the certificate says it holds the
+    curve; ``paper`` names the paper's figure the instance comes from.
+    """
+    curve = CURVES[name]
+    target, scale = curve_target(name)
+    params = physical(youngs_modulus)
+    certificate = natural_from_target(target, params["dl_over_lgb"])
+    return certified_problem(
+        family,
+        instance,
+        seed,
+        target,
+        params["dl_over_lgb"],
+        natural=certificate.natural if certificate.stable else None,
+        physical=params,
+        description=f"paper curve {curve.title}, {curve.length:.3g} m, E = {youngs_modulus:.3g} Pa",
+        tags={"paper": paper, "curve": name, "length_m": curve.length,
+              "scale": scale},
     )

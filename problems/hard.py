@@ -36,14 +36,14 @@ from rodbench.errors import SolveError
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.geometry import edge_angles, xy_to_turning
 from rodbench.model.parameters import gravity_weight
+from rodbench.paper.rods import PAPER_YOUNGS_MODULUS
 from rodbench.problems._common import (
-    PAPER_YOUNGS_MODULUS,
     certified_problem,
     forward_target,
+    random_natural,
     rng_for,
+    special_problem,
 )
-from rodbench.problems.paper_special import special_problem
-from rodbench.problems.random_smooth import random_natural
 
 FAMILY = "hard"
 

@@ -29,8 +29,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
 from rodbench.model.elastica import cantilever_elastica
 from rodbench.model.geometry import edge_lengths, resample_polyline
-from rodbench.problems._common import certified_problem, clamp_resample, rng_for
-from rodbench.problems.random_smooth import random_natural
+from rodbench.problems._common import certified_problem, clamp_resample, random_natural, rng_for
 
 FAMILY = "mismatch"
 ELASTICA_SAMPLES = 16

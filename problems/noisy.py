@@ -35,15 +35,23 @@ from scipy.interpolate import CubicSpline
 from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
 from rodbench.model.geometry import edge_lengths, resample_polyline
-from rodbench.problems import tendril_sweep
-from rodbench.problems._common import certified_problem, clamp_resample, forward_target, rng_for
-from rodbench.problems.random_smooth import random_natural
+from rodbench.paper.rods import eq21_youngs_moduli
+from rodbench.problems._common import (
+    certified_problem,
+    clamp_resample,
+    forward_target,
+    random_natural,
+    rng_for,
+    special_problem,
+)
 
 FAMILY = "noisy"
 NOISE_LEVELS = ("1e-4", "1e-3", "3e-3")
 SMOOTH_NODES, SMOOTH_DL_OVER_LGB = 60, 0.1
 TENDRIL = "E5"
 """The tendril-sweep instance measured by ``tendril-*`` (dl/L_gb = 0.0418)."""
+TENDRIL_YOUNGS_MODULUS = float(eq21_youngs_moduli()[int(TENDRIL[1:]) - 1])
+"""Young's modulus of that instance, eq. 21's fifth value, Pa."""
 
 
 def _smooth(seed: int) -> tuple[np.ndarray, np.ndarray, float, dict]:
@@ -52,7 +60,8 @@ def _smooth(seed: int) -> tuple[np.ndarray, np.ndarray, float, dict]:
 
 
 def _tendril(seed: int) -> tuple[np.ndarray, np.ndarray, float, dict]:
-    problem = tendril_sweep.TendrilSweep().make(TENDRIL, seed)
+    problem = special_problem("tendril-sweep", TENDRIL, seed, "tendril", TENDRIL_YOUNGS_MODULUS,
+                              "Fig. 9, eq. 21")
     return problem.natural, problem.target, problem.dl_over_lgb, problem.physical
 
 

@@ -14,50 +14,18 @@ paper's Fig. 3 (0.1639, 0.1427, 0.0799); their shapes are our own random draws.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
-from rodbench.problems._common import certified_problem, forward_target, rng_for
+from rodbench.problems._common import certified_problem, forward_target, random_natural, rng_for
 
 FAMILY = "random-smooth"
-MAX_TURNING = math.pi / 5
-"""Bound of the natural turning angles (paper section 3.1 and 4.1)."""
-KNOTS = (4, 8)
-"""Smallest and largest number of spline knots."""
 N_RANGE = (30, 100)
 DL_OVER_LGB_RANGE = (2e-2, 2e-1)
 N_DRAWN = 12
 FIG3 = {"fig3-n33": (33, 0.1639), "fig3-n62": (62, 0.1427), "fig3-n94": (94, 0.0799)}
 """Nodes and dl/L_gb of the sample curves of paper Fig. 3."""
-
-
-def random_natural(
-    rng: np.random.Generator,
-    n_nodes: int,
-    max_turning: float = MAX_TURNING,
-    n_knots: int | None = None,
-) -> np.ndarray:
-    """Smooth random natural turning angles, shape (N-2,) (paper section 4.1).
-
-    Parameters
-    ----------
-    rng : numpy.random.Generator
-    n_nodes : int
-        Number of nodes N.
-    max_turning : float
-        Knot values are uniform in ``[-max_turning, max_turning]``; the spline is clipped to it.
-    n_knots : int, optional
-        Number of knots; drawn from :data:`KNOTS` when not given.
-    """
-    if n_knots is None:
-        n_knots = int(rng.integers(KNOTS[0], KNOTS[1] + 1))
-    knots = rng.uniform(-max_turning, max_turning, n_knots)
-    spline = CubicSpline(np.linspace(0.0, 1.0, n_knots), knots)
-    return np.clip(spline(np.linspace(0.0, 1.0, n_nodes - 2)), -max_turning, max_turning)
 
 
 @register_family

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
-from rodbench.problems._common import eq21_youngs_moduli
-from rodbench.problems.paper_special import special_problem
+from rodbench.paper.rods import eq21_youngs_moduli
+from rodbench.problems._common import special_problem
 
 FAMILY = "tendril-sweep"
 YOUNGS_MODULI = eq21_youngs_moduli()

@@ -30,8 +30,7 @@ from rodbench.model.geometry import (
 from rodbench.model.inextensible import solve_static, solve_static_batch
 from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
 from rodbench.model.parameters import Rod, dl_over_lgb_from_physical, gravito_bending_length
-
-__version__ = "0.1.0"
+from rodbench.version import __version__
 
 __all__ = [
     "DesignResult",

@@ -12,8 +12,6 @@ tens of microseconds.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from contextlib import contextmanager
 from typing import Any, ClassVar
 
 import numpy as np
@@ -22,20 +20,8 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver
+from rodbench.benchmark.tuning import quiet_optuna
 from rodbench.solvers._box import BOX, box_bounds
-
-
-@contextmanager
-def quiet_optuna() -> Iterator[Any]:
-    """Import optuna with its logging at WARNING; restore the former verbosity after."""
-    import optuna
-
-    verbosity = optuna.logging.get_verbosity()
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    try:
-        yield optuna
-    finally:
-        optuna.logging.set_verbosity(verbosity)
 
 
 class OptunaSampler(Solver):

@@ -10,7 +10,8 @@ import pytest
 from rodbench.cli import _Parser
 from rodbench.commands import paper as paper_command
 from rodbench.errors import InputError
-from rodbench.paper import FIGURES, fig2, fig3, fig6
+from rodbench.paper import fig2, fig3, fig6
+from rodbench.paper.figures import FIGURES
 
 
 def test_fig2_deviation_of_31_nodes_is_just_under_the_papers_bound():

@@ -7,8 +7,9 @@ import pytest
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.suites import get_problem
-from rodbench.paper import FIGURES, fig7, fig8, fig9
+from rodbench.paper import fig7, fig8, fig9
 from rodbench.paper._plot import save
+from rodbench.paper.figures import FIGURES
 
 
 def _written(tmp_path, stem):

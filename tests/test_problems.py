@@ -24,8 +24,10 @@ from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target, natural_from_turning
 from rodbench.model.geometry import clamp_angle, edge_lengths
 from rodbench.model.inextensible import solve_static
-from rodbench.problems import paper_special, random_smooth
-from rodbench.problems._common import rng_for
+from rodbench.paper import curves
+from rodbench.paper.rods import PAPER_YOUNGS_MODULUS
+from rodbench.problems import random_smooth
+from rodbench.problems._common import rng_for, special_problem
 
 UNREACHABLE = {"hard/branch-semicircles", "hard/branch-conical", "tendril-sweep/E4"}
 """Stable targets that loading their natural shape does not reach (besides ``mismatch``)."""
@@ -51,7 +53,7 @@ def test_full_suite_holds_every_instance_of_every_family_once(problems):
 
 
 def test_every_family_is_deterministic(problems):
-    paper_special._curve_target.cache_clear()
+    curves._curve_target.cache_clear()
     for name, p in problems.items():
         again = make_problem(p.family, p.instance, p.seed)
         for a, b in zip(_arrays(p), _arrays(again), strict=True):
@@ -165,24 +167,24 @@ def test_special_curves_have_the_lengths_the_paper_implies(problems, name, n_nod
     elif name == "parabola":
         np.testing.assert_allclose(y, 16 * x**2 - 3 * x, atol=2e-5)
     elif name == "conical-sine":
-        t = -y / paper_special.LAMBDA
+        t = -y / curves.LAMBDA
         np.testing.assert_allclose(x, 0.015 * np.exp(t / 3) * np.sin(3 * t), atol=5e-4)
     else:
         arc = metres[:36]
         np.testing.assert_allclose(np.hypot(arc[:, 0] + 0.249, arc[:, 1] + 0.016),
                                    math.hypot(0.249, 0.016), atol=1e-5)
-        _, _, centre = paper_special.tendril_spiral_start()
-        assert np.hypot(*(metres[-1] - centre)) == pytest.approx(paper_special.H1, abs=2e-4)
+        _, _, centre = curves.tendril_spiral_start()
+        assert np.hypot(*(metres[-1] - centre)) == pytest.approx(curves.H1, abs=2e-4)
 
 
 def test_special_curves_use_the_softest_paper_rod_that_reaches_them():
-    moduli = [paper_special.PAPER_YOUNGS_MODULUS, *paper_special.EQ21]
-    for name, curve in paper_special.CURVES.items():
+    moduli = [PAPER_YOUNGS_MODULUS, *curves.EQ21]
+    for name, curve in curves.CURVES.items():
         chosen = moduli.index(curve.youngs_modulus)
-        p = paper_special.special_problem("t", name, 0, name, curve.youngs_modulus, "")
+        p = special_problem("t", name, 0, name, curve.youngs_modulus, "")
         assert p.tags["reachable"], name
         if chosen > 0:
-            softer = paper_special.special_problem("t", name, 0, name, moduli[chosen - 1], "")
+            softer = special_problem("t", name, 0, name, moduli[chosen - 1], "")
             assert not softer.tags.get("reachable", False), name
 
 

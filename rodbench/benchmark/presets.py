@@ -82,3 +82,9 @@ def load_preset(
     if record.get("solver") != solver or not isinstance(record.get("params"), dict):
         raise InputError(f"{path} is not a preset of {solver}")
     return record
+
+
+def resolve_preset(label: str) -> tuple[str, dict[str, Any] | None]:
+    """The solver name of ``SOLVER`` or ``SOLVER:PRESET`` and the preset record (or None)."""
+    solver, name = split_label(label)
+    return solver, (None if name is None else load_preset(solver, name))

@@ -23,6 +23,7 @@ from rodbench.benchmark.objective import BudgetExhausted, Objective, TracePoint
 from rodbench.benchmark.problem import ClampedDesign, Problem, Score
 from rodbench.benchmark.registry import Registry
 from rodbench.benchmark.search_space import Choice, Range
+from rodbench.errors import InputError
 
 ENTRY_POINT_GROUP = "rodbench.solvers"
 
@@ -87,6 +88,28 @@ class Solver:
 registry: Registry[type[Solver]] = Registry("solver", "rodbench.solvers", ENTRY_POINT_GROUP)
 """The solvers: the public modules of :mod:`rodbench.solvers` and the entry-point group."""
 register = registry.register
+
+
+def available_solver(name: str) -> type[Solver]:
+    """The registered solver class ``name``, checked to be usable here.
+
+    The one check of a solver name, shared by :func:`rodbench.design` and the runner's tasks.
+
+    Raises
+    ------
+    InputError
+        For a name no solver is registered under (listing the registered ones), or a solver
+        whose ``requires`` are not all importable.
+    """
+    try:
+        cls = registry[name]
+    except KeyError as exc:
+        raise InputError(exc.args[0]) from None
+    if not cls.available():
+        raise InputError(
+            f"solver {name!r} needs {', '.join(cls.requires)}, not all of which are installed"
+        )
+    return cls
 
 
 @dataclass(frozen=True)

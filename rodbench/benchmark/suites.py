@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from rodbench.benchmark.family import family_registry, get_family
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
-from rodbench.problems import random_smooth
 
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
@@ -53,7 +52,7 @@ _SMOKE = (
 )
 _PAPER = (
     *(("random-smooth", f"{i:02d}", 0) for i in range(4)),
-    *(("random-smooth", name, 0) for name in random_smooth.FIG3),
+    *(("random-smooth", name, 0) for name in ("fig3-n33", "fig3-n62", "fig3-n94")),
     *_all("paper-special"),
     *_all("tendril-sweep"),
 )

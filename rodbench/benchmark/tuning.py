@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,6 +24,24 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Range
 from rodbench.benchmark.solver import registry, run_solver
 from rodbench.errors import InputError
+
+
+@contextmanager
+def quiet_optuna() -> Iterator[Any]:
+    """Import optuna with its logging at WARNING; restore the former verbosity after.
+
+    Shared by the tuning study here and the Optuna solvers, whose trials would otherwise each
+    log a line.
+    """
+    import optuna
+
+    verbosity = optuna.logging.get_verbosity()
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    try:
+        yield optuna
+    finally:
+        optuna.logging.set_verbosity(verbosity)
+
 
 ERROR_FLOOR = 1e-17
 """Errors below this count as this in the log-error score (round-off)."""
@@ -100,8 +119,6 @@ def _study(
     budgets: Mapping[str, Any],
 ) -> tuple[Any, float]:
     """Run the study; returns its best trial and the score of the defaults (trial 0)."""
-    from rodbench.solvers._optuna import quiet_optuna
-
     with quiet_optuna() as optuna:
         space = {name: r.distribution(optuna) for name, r in cls.search_space.items()}
         study = optuna.create_study(direction="minimize",

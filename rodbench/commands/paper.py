@@ -23,10 +23,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rodbench.paper import write_report
+    from rodbench.paper.figures import make_figures
 
     try:
-        results = write_report(args.out, args.figures)
+        results = make_figures(args.out, args.figures)
     except OSError as exc:
         raise InputError(f"{args.out}: cannot write the report ({exc.strerror})") from None
     for result in results:

@@ -2,7 +2,7 @@
 
 The targets are the curves of eqs. (17)-(20) with Table 1 (instances ``paper-special/*``; how each
 equation is read, and why each curve is put on the rod it is, is in the docstring of
-:mod:`problems.paper_special`): I conical sine wave, II two joined semicircles, III parabola, IV
+:mod:`rodbench.paper.curves`): I conical sine wave, II two joined semicircles, III parabola, IV
 tendril. There is no true natural shape in the paper; the closed form (docs/physics.md, section 4)
 is the unique natural shape that holds each target, so it is drawn as the true natural shape where
 the stability certificate holds. The panels are those of Fig. 7 (:func:`fig7.plot_design`).
@@ -17,8 +17,8 @@ from matplotlib.figure import Figure
 
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.paper._plot import FigureResult, save
+from rodbench.paper.curves import CURVES
 from rodbench.paper.fig7 import Design, design, machine_line, plot_designs, table_header
-from rodbench.problems.paper_special import CURVES
 
 CASES = ("paper-special/conical-sine", "paper-special/semicircles", "paper-special/parabola",
          "paper-special/tendril")
@@ -75,7 +75,7 @@ def summary(designs: list[Design]) -> str:
 ![fig8](fig8.png)
 
 The curves of eqs. (17)-(20) with Table 1 (`paper-special/*`, read as explained in
-`problems/paper_special.py`), each on the softest of the paper's rods at which the loaded rod
+`rodbench/paper/curves.py`), each on the softest of the paper's rods at which the loaded rod
 reaches it; designed by `bottom-up` (Algorithm 1, N_seed = 30, k_r = 0.5, e_tol = 1e-12,
 iter_lim = 30, seed 0) and `statics` (closed form). "Held": the stability certificate of the
 closed-form natural shape (smallest LDL^T pivot in brackets), at the instance's dl/L_gb and at
@@ -98,7 +98,7 @@ eq. (7) errors from {min(bu_errors):.0e} to {max(bu_errors):.0e} for `bottom-up`
 {min(st_errors):.0e} to {max(st_errors):.0e} for `statics` (the static solver's tolerance),
 because each curve sits on a rod that holds it and the forward model is the exact static one.
 The paper's deviation for curve I may come from its much longer reading of the curve (71 L_gb,
-which no rod of its material holds: see `problems/paper_special.py`) or from its search
+which no rod of its material holds: see `rodbench/paper/curves.py`) or from its search
 tolerance (Fig. 9).
 """
 

@@ -13,9 +13,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from rodbench.benchmark.presets import load_preset, split_label
+from rodbench.benchmark.presets import resolve_preset, split_label
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import registry
+from rodbench.benchmark.solver import available_solver, registry
 from rodbench.errors import InputError
 from rodbench.runner.store import dumps, problem_id
 from rodbench.validation import check_budgets, check_count
@@ -124,12 +124,6 @@ class Task:
         }
 
 
-def resolve_preset(label: str) -> tuple[str, dict[str, Any] | None]:
-    """The solver name of ``SOLVER`` or ``SOLVER:PRESET`` and the preset record (or None)."""
-    solver, name = split_label(label)
-    return solver, (None if name is None else load_preset(solver, name))
-
-
 def resolve_params(solver: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """A solver's hyperparameters with ``overrides`` applied, checked against the registry.
 
@@ -144,17 +138,12 @@ def resolve_params(solver: str, overrides: Mapping[str, Any] | None = None) -> d
     """
     solver, preset = resolve_preset(solver)
     overrides = {**(preset["params"] if preset else {}), **(overrides or {})}
-    try:
-        cls = registry[solver]
-    except KeyError as exc:
-        raise InputError(exc.args[0]) from None
+    cls = available_solver(solver)
     if cls.__module__ == "__main__":
         raise InputError(
             f"solver {solver!r} is defined in __main__, which worker processes cannot import; "
             "define it in a module"
         )
-    if not cls.available():
-        raise InputError(f"solver {solver!r} needs {', '.join(cls.requires)}, not all installed")
     unknown = sorted(set(overrides or {}) - set(cls.parameters))
     if unknown:
         known = ", ".join(sorted(cls.parameters)) or "none"

@@ -37,13 +37,13 @@ from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
 
-import rodbench
 from rodbench.benchmark.objective import PENALTY
 from rodbench.benchmark.solver import registry, run_solver
 from rodbench.errors import WorkerError
 from rodbench.machine import machine_line, package_versions
 from rodbench.runner.plugins import import_plugins
 from rodbench.runner.store import dumps
+from rodbench.version import __version__
 
 THREAD_ENV = {
     name: "1"
@@ -147,7 +147,7 @@ def _serve(fd: int) -> None:
     import_plugins()
     _warm_up()
     conn.send({
-        "rodbench_version": rodbench.__version__,
+        "rodbench_version": __version__,
         "versions": dumps(_versions()),
         "machine": machine_line(),
     })

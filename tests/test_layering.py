@@ -1,0 +1,169 @@
+"""The import layering of the package: the library, its plug-ins, and no cycles.
+
+Three rules, checked on the source by reading every ``import`` statement (module-level and
+inside functions alike) of ``rodbench/``, ``solvers/`` and ``problems/``:
+
+1. A library module (``rodbench.*`` outside the plug-in packages) imports no plug-in: the
+   registry finds the plug-ins at run time, so deleting one never breaks the library.
+2. A plug-in (a module of ``rodbench.solvers`` or ``rodbench.problems``) imports the library
+   and the private ``_`` helpers of its own folder only, so deleting one plug-in never breaks
+   another.
+3. No two modules import each other, directly or through others.
+
+Only imports named in the source count: ``import a.b.c`` and ``from a.b import c`` (``c`` a
+module) are edges to ``a.b.c``; ``from a.b import name`` is an edge to ``a.b``. The package
+``__init__`` that Python runs on the way to a submodule is not an edge, since every module
+would then import the top-level package.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+FOLDERS = {"rodbench": "rodbench", "solvers": "rodbench.solvers", "problems": "rodbench.problems"}
+"""Source folder -> the package it installs as (``pyproject.toml``, ``package-dir``)."""
+PLUGIN_PACKAGES = ("rodbench.solvers", "rodbench.problems")
+
+
+def _module_name(path: Path) -> str:
+    folder, *parts = path.relative_to(ROOT).with_suffix("").parts
+    parts = parts[:-1] if parts[-1] == "__init__" else parts
+    return ".".join([FOLDERS[folder], *parts])
+
+
+def _sources() -> dict[str, Path]:
+    """Module name -> file, for every module of the library and its plug-ins."""
+    return {_module_name(path): path
+            for folder in FOLDERS for path in sorted((ROOT / folder).rglob("*.py"))}
+
+
+def _is_package(path: Path) -> bool:
+    return path.name == "__init__.py"
+
+
+def _imported(name: str, path: Path, modules: set[str]) -> set[str]:
+    """The modules of ``modules`` that the file ``path`` of module ``name`` imports."""
+    package = name if _is_package(path) else name.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.rsplit(".", node.level - 1)[0] if node.level > 1 else package
+                base = f"{anchor}.{base}" if base else anchor
+            for alias in node.names:
+                sub = f"{base}.{alias.name}"
+                found.add(sub if sub in modules else base)
+    return {module for module in found if module in modules and module != name}
+
+
+def _graph() -> dict[str, set[str]]:
+    sources = _sources()
+    return {name: _imported(name, path, set(sources)) for name, path in sources.items()}
+
+
+GRAPH = _graph()
+
+
+def _plugin_folder(module: str) -> str | None:
+    """The plug-in package ``module`` belongs to (itself included), or None for the library."""
+    for package in PLUGIN_PACKAGES:
+        if module == package or module.startswith(f"{package}."):
+            return package
+    return None
+
+
+def _is_private_helper(module: str) -> bool:
+    return module.rpartition(".")[2].startswith("_")
+
+
+def _strongly_connected(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Tarjan's strongly connected components of ``graph`` with more than one module."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    components: list[list[str]] = []
+
+    def visit(node: str) -> None:
+        index[node] = low[node] = len(index)
+        stack.append(node)
+        on_stack.add(node)
+        for child in sorted(graph[node]):
+            if child not in index:
+                visit(child)
+                low[node] = min(low[node], low[child])
+            elif child in on_stack:
+                low[node] = min(low[node], index[child])
+        if low[node] == index[node]:
+            component = []
+            while True:
+                member = stack.pop()
+                on_stack.discard(member)
+                component.append(member)
+                if member == node:
+                    break
+            if len(component) > 1:
+                components.append(sorted(component))
+
+    for node in sorted(graph):
+        if node not in index:
+            visit(node)
+    return components
+
+
+def _cycle_through(component: list[str]) -> list[str]:
+    """One import cycle inside a strongly connected ``component``, as a closed path."""
+    members = set(component)
+    start = component[0]
+    path, seen = [start], {start}
+    while True:
+        step = sorted(GRAPH[path[-1]] & members)
+        nxt = next((module for module in step if module == start), None)
+        if nxt is None:
+            nxt = next((module for module in step if module not in seen), step[0])
+        if nxt in seen:
+            return [*path[path.index(nxt):], nxt]
+        path.append(nxt)
+        seen.add(nxt)
+
+
+def test_the_scan_sees_the_package():
+    assert {"rodbench", "rodbench.api.design", "rodbench.benchmark.registry",
+            "rodbench.solvers.cma_es", "rodbench.problems.random_smooth"} <= set(GRAPH)
+    assert "rodbench.benchmark.problem" in GRAPH["rodbench.problems.random_smooth"]
+
+
+def test_the_cycle_finder_finds_a_cycle():
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
+    assert _strongly_connected(graph) == [["a", "b", "c"]]
+
+
+@pytest.mark.parametrize("module", sorted(m for m in GRAPH if _plugin_folder(m) is None))
+def test_the_library_imports_no_plugin(module):
+    plugins = sorted(m for m in GRAPH[module] if _plugin_folder(m) is not None)
+    assert not plugins, (f"library module {module} imports plug-in module(s) {plugins}; "
+                         "find plug-ins through the registry, and move what the library "
+                         "needs into the library")
+
+
+@pytest.mark.parametrize("module", sorted(m for m in GRAPH if _plugin_folder(m) is not None))
+def test_a_plugin_imports_no_other_plugin(module):
+    own = _plugin_folder(module)
+    foreign = sorted(m for m in GRAPH[module] if _plugin_folder(m) is not None
+                     and not (_plugin_folder(m) == own and _is_private_helper(m)))
+    assert not foreign, (f"plug-in module {module} imports plug-in module(s) {foreign}; a "
+                         "plug-in imports the library and the private helpers of its own "
+                         "folder only")
+
+
+def test_no_import_cycles():
+    cycles = [" -> ".join(_cycle_through(component))
+              for component in _strongly_connected(GRAPH)]
+    assert not cycles, "modules import each other:\n" + "\n".join(cycles)
