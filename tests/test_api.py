@@ -107,18 +107,18 @@ def test_design_gives_what_the_command_writes(target, tmp_path, capsys):
     assert cli.main(["design", str(target), "-o", str(out), *options, "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     result = rodbench.design(target, rod=Rod(1e9, 1e-3, 1000.0))
-    np.testing.assert_array_equal(rodbench.read_shape_csv(out), result.natural)
+    np.testing.assert_array_equal(rodbench.read_shape_csv(out), result.natural_xy)
     expected = {k: v for k, v in result.to_dict().items() if k != "wall_time_s"}
     assert {k: v for k, v in summary.items() if k != "wall_time_s"} == expected
     from_array = rodbench.design(rodbench.read_shape_csv(target), rod=Rod(1e9, 1e-3, 1000.0))
-    np.testing.assert_array_equal(from_array.natural, result.natural)
+    np.testing.assert_array_equal(from_array.natural_xy, result.natural_xy)
     truth = rodbench.turning_to_xy(NATURAL, THETA0, 0.01, ORIGIN)
     ratio = dl_over_lgb_from_physical(1e9, 1e-3, 1000.0, 0.01)
     assert result.dl_over_lgb == pytest.approx(ratio, rel=1e-9)
     assert np.abs(result.deformed - result.target).max() < 1e-12
     assert result.stable_target and result.margin_held
     exact = rodbench.design(target, dl_over_lgb=RATIO)
-    assert np.abs(exact.natural - truth).max() < 1e-12
+    assert np.abs(exact.natural_xy - truth).max() < 1e-12
 
 
 def test_forward_gives_what_the_command_writes(tmp_path, capsys):
@@ -199,7 +199,7 @@ def test_design_plot_draws_both_panels(target):
     assert isinstance(fig, Figure) and len(fig.axes) == 2
     lines = fig.axes[0].get_lines()
     np.testing.assert_array_equal(lines[0].get_xydata(), result.target)
-    np.testing.assert_array_equal(lines[2].get_xydata(), result.natural)
+    np.testing.assert_array_equal(lines[2].get_xydata(), result.natural_xy)
     ax = Figure().subplots()
     assert result.plot(ax) is ax.figure and len(ax.get_lines()) == 3
 

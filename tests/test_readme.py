@@ -91,4 +91,4 @@ def test_it_gives_the_numbers_of_the_command_line(python_api, tmp_path, capsys, 
         assert summary[key] == (pytest.approx(value, rel=0, abs=1e-15)
                                 if isinstance(value, float) else value), key
     natural = rodbench.read_shape_csv(design_argv[3])
-    np.testing.assert_allclose(natural, python_api["result"].natural, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(natural, python_api["result"].natural_xy, rtol=0, atol=1e-15)

@@ -26,7 +26,7 @@ def main(out_dir: Path) -> rodbench.DesignResult:
     print(f"{len(points)} traced points -> {result}")
     print(f"stable target: {result.stable_target}; margin held: {result.margin_held}")
     result.plot().savefig(out_dir / "traced_design.png", dpi=120)
-    np.savetxt(out_dir / "traced_natural.csv", 1000.0 * result.natural, fmt="%.6f",
+    np.savetxt(out_dir / "traced_natural.csv", 1000.0 * result.natural_xy, fmt="%.6f",
                delimiter=",", header="x,y", comments="")
     print(f"wrote {out_dir / 'traced_design.png'} and {out_dir / 'traced_natural.csv'}")
     return result

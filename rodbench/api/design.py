@@ -18,8 +18,9 @@ import numpy as np
 
 from rodbench.api.material import RodLike, resolve_dl_over_lgb
 from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, shape_from_fit
+from rodbench.benchmark.presets import resolve_preset
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import SolveResult, registry, run_solver
+from rodbench.benchmark.solver import SolveResult, available_solver, registry, run_solver
 from rodbench.defaults import MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
@@ -28,7 +29,6 @@ from rodbench.inverse.measured import MeasuredFit, fit_measured
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7
-from rodbench.runner.tasks import resolve_preset
 from rodbench.validation import check_budgets, check_count, check_real
 
 if TYPE_CHECKING:
@@ -69,7 +69,7 @@ class DesignResult:
 
     Attributes
     ----------
-    natural : ndarray, shape (N, 2)
+    natural_xy : ndarray, shape (N, 2)
         The design: the natural (undeformed) shape, same node 0 and clamped first edge as the
         target.
     deformed : ndarray, shape (N, 2)
@@ -120,7 +120,7 @@ class DesignResult:
         The solver's notes (e.g. that no rod holds the target); empty when none.
     """
 
-    natural: np.ndarray
+    natural_xy: np.ndarray
     deformed: np.ndarray
     target: np.ndarray
     natural_turning: np.ndarray
@@ -218,18 +218,9 @@ def _options(
         return DesignOptions(None, "auto", {}, noise, float(margin), budget_evals, budget_work,
                              time_limit, seed)
     name, preset = resolve_preset(solver)
-    _check_solver(name)
+    available_solver(name)
     return DesignOptions(name, solver, dict(preset["params"]) if preset else {}, noise,
                          float(margin), budget_evals, budget_work, time_limit, seed)
-
-
-def _check_solver(name: str) -> None:
-    try:
-        cls = registry[name]
-    except KeyError as exc:
-        raise InputError(exc.args[0]) from None
-    if not cls.available():
-        raise InputError(f"solver {name!r} needs {', '.join(cls.requires)}, which is not installed")
 
 
 def _resolve_solver(options: DesignOptions, stable_target: bool) -> DesignOptions:
@@ -237,7 +228,7 @@ def _resolve_solver(options: DesignOptions, stable_target: bool) -> DesignOption
     if options.solver is not None:
         return options
     name = AUTO_SOLVER if stable_target else INFEASIBLE_SOLVER
-    _check_solver(name)
+    available_solver(name)
     return replace(options, solver=name, label=name)
 
 
@@ -282,7 +273,7 @@ def _measure(
     deformed = solve_static(solved.natural, problem.dl_over_lgb, problem.theta0)
     margin_held, margin_error = _margin(solved.natural, problem, options.margin)
     return DesignResult(
-        natural=shape.to_frame(turning_to_xy(solved.natural, shape.theta0)),
+        natural_xy=shape.to_frame(turning_to_xy(solved.natural, shape.theta0)),
         deformed=shape.to_frame(deformed.xy),
         target=shape.xy,
         natural_turning=solved.natural,
@@ -411,7 +402,7 @@ def design(
     >>> result = design(target, dl_over_lgb=0.15)
     >>> result.solver, result.stable_target, bool(result.error < 1e-12)
     ('gauss-newton', True, True)
-    >>> bool(np.abs(result.natural - natural).max() < 1e-12)
+    >>> bool(np.abs(result.natural_xy - natural).max() < 1e-12)
     True
     """
     options = _options(solver, noise, margin, budget_evals, budget_work, time_limit, seed)

@@ -7,7 +7,7 @@ In the manner of paper Figs. 7 and 8, for one design (``rodbench design --plot``
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -15,19 +15,43 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from rodbench.api.design import DesignResult
+
+class DrawnDesign(Protocol):
+    """What the figure draws of a design (a :class:`rodbench.DesignResult` has it all): the
+    node count, the three shapes (N, 2) and their turning angles (N-2,), read-only."""
+
+    @property
+    def n_nodes(self) -> int: ...
+
+    @property
+    def target(self) -> np.ndarray: ...
+
+    @property
+    def deformed(self) -> np.ndarray: ...
+
+    @property
+    def natural_xy(self) -> np.ndarray: ...
+
+    @property
+    def target_turning(self) -> np.ndarray: ...
+
+    @property
+    def deformed_turning(self) -> np.ndarray: ...
+
+    @property
+    def natural_turning(self) -> np.ndarray: ...
 
 
-def _draw_shapes(ax: Axes, result: DesignResult) -> None:
+def _draw_shapes(ax: Axes, result: DrawnDesign) -> None:
     ax.plot(*result.target.T, "o", ms=3, color="black", label="target")
     ax.plot(*result.deformed.T, "-", color="tab:red", label="design, deformed")
-    ax.plot(*result.natural.T, "--", color="tab:blue", label="design, natural")
+    ax.plot(*result.natural_xy.T, "--", color="tab:blue", label="design, natural")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set(xlabel="x", ylabel="y", title="shapes")
     ax.legend()
 
 
-def _draw_angles(ax: Axes, result: DesignResult) -> None:
+def _draw_angles(ax: Axes, result: DrawnDesign) -> None:
     nodes = np.arange(1, result.n_nodes - 1)
     ax.plot(nodes, result.target_turning, "o", ms=3, color="black", label="target")
     ax.plot(nodes, result.deformed_turning, "-", color="tab:red", label="design, deformed")
@@ -36,12 +60,13 @@ def _draw_angles(ax: Axes, result: DesignResult) -> None:
     ax.legend()
 
 
-def design_figure(result: DesignResult, ax: Axes | Sequence[Axes] | None = None) -> Figure:
+def design_figure(result: DrawnDesign, ax: Axes | Sequence[Axes] | None = None) -> Figure:
     """Draw a design; returns the figure drawn on.
 
     Parameters
     ----------
     result : DesignResult
+        The design, or anything with its shapes and turning angles (:class:`DrawnDesign`).
     ax : Axes or pair of Axes, optional
         One Axes gets the shapes, a pair the shapes and the turning angles; without one, a new
         two-panel figure (not registered with pyplot).

@@ -36,7 +36,7 @@ class ForwardResult:
     xy : ndarray, shape (N, 2)
         Deformed node coordinates, in the natural shape's units and frame (same node 0 and
         clamped first edge).
-    natural : Shape
+    natural_shape : Shape
         The natural shape as solved (after resampling).
     equilibrium : Equilibrium
         The model's result, in units of ``dl`` with node 0 at the origin.
@@ -47,14 +47,15 @@ class ForwardResult:
     """
 
     xy: np.ndarray
-    natural: Shape
+    natural_shape: Shape
     equilibrium: Equilibrium
     dl_over_lgb: float
     model: str
 
     def __repr__(self) -> str:
         eq = self.equilibrium
-        return (f"ForwardResult({self.natural.n_nodes} nodes, dl/L_gb = {self.dl_over_lgb:.4g}, "
+        return (f"ForwardResult({self.natural_shape.n_nodes} nodes, "
+                f"dl/L_gb = {self.dl_over_lgb:.4g}, "
                 f"model {self.model}, converged {eq.converged}, stable {eq.stable}, "
                 f"{eq.iterations} iterations, tip moved {self.tip_displacement:.4g})")
 
@@ -76,7 +77,7 @@ class ForwardResult:
     @property
     def tip_displacement(self) -> float:
         """Distance the free end moved under gravity, in the shape's units."""
-        return float(np.hypot(*(self.xy[-1] - self.natural.xy[-1])))
+        return float(np.hypot(*(self.xy[-1] - self.natural_shape.xy[-1])))
 
     @property
     def message(self) -> str:

@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
         clamp_point=None if args.clamp_point is None else args.clamp_point.split(","),
         clamp_angle=args.clamp_angle,
     )
-    write_shape_csv(args.output, result.natural)
+    write_shape_csv(args.output, result.natural_xy)
     if args.plot is not None:
         try:
             result.plot().savefig(args.plot, dpi=120)

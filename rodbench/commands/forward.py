@@ -38,9 +38,9 @@ def run(args: argparse.Namespace) -> int:
                      radius_over_dl=args.radius_over_dl, resample=args.resample)
     write_shape_csv(args.output, result.xy)
     print(
-        f"wrote {args.output}: {result.natural.n_nodes} nodes, dl/L_gb = "
+        f"wrote {args.output}: {result.natural_shape.n_nodes} nodes, dl/L_gb = "
         f"{result.dl_over_lgb:.4g}, model {args.model}, {result.equilibrium.iterations} "
         f"iterations, tip moved {result.tip_displacement:.4g} (the CSV's units; "
-        f"{result.tip_displacement / result.natural.length:.3g} of the rod length)"
+        f"{result.tip_displacement / result.natural_shape.length:.3g} of the rod length)"
     )
     return 0
