@@ -9,3 +9,58 @@ from __future__ import annotations
 MARGIN = 0.01
 """Relative error of Young's modulus a design must tolerate: 1%, the spread of a datasheet
 value for one batch of a common polymer or wire (docs/physics.md, section 9)."""
+
+BUDGET_WORK = 100_000.0
+"""Work budget (full-rod solves) of a solver run given no budget at all (no evaluations, work
+or time), and of a ``rodbench run`` task given neither ``--budget-evals`` nor
+``--budget-work``: solvers size their runs from the budget, so a run always has one, and work
+charges each solve what it costs, so a method built on sub-rod solves is not penalised."""
+
+DESIGN_TIME_LIMIT_S = 10.0
+"""Time budget of :func:`rodbench.design` (and ``rodbench design``) given no budget: a solver
+that cannot reach the target (no rod holds it, or a heuristic) spends it searching for a
+closer design, and a person waits for the answer."""
+
+TASK_TIME_LIMIT_S = 600.0
+"""Time limit of a runner task made without one (:func:`rodbench.runner.make_tasks`): long
+enough for any solver on the largest instance, so the work budget, not the clock, ends it."""
+
+RUN_SUITE = "smoke"
+"""Suite of ``rodbench run`` (and of its main job): every family, seconds in all."""
+RUN_SOLVERS = (
+    "statics", "gauss-newton", "least-squares", "bottom-up", "sa", "ga", "pso", "cma-es",
+)
+"""Solvers of ``rodbench run``: the comparison the project exists for, the paper's bottom-up
+beside whole-vector SA, GA, PSO, CMA-ES and least squares, with the closed form and
+Gauss-Newton."""
+RUN_SEEDS = 3
+"""Seeded repeats per problem and solver of ``rodbench run``: enough to see a randomised
+solver's spread."""
+RUN_TIME_LIMIT_S = 60.0
+"""Seconds per task of ``rodbench run``: a task still running then is stopped and keeps its
+best design."""
+RUN_OUT = "results"
+"""Run folders of ``rodbench run`` go to ``results/SUITE`` unless ``--out`` says otherwise."""
+MAIN_JOB_BUDGET_WORK = 30_000.0
+"""Work budget of the main job's tasks (``rodbench run`` with no arguments): one bottom-up
+sweep of a 101-node rod takes 26 000."""
+MAIN_JOB_TIME_LIMIT_S = 5.0
+"""Time limit of the main job's tasks, so that it ends within minutes on two cores."""
+
+TUNE_SUITE = "train"
+"""Training suite of ``rodbench tune``: seed 1 of the test suites' generators, so a tuned
+preset is scored on instances it never saw."""
+TUNE_TRIALS = 30
+"""Optuna trials of ``rodbench tune``: the first is the solver's defaults, and 30 is where
+TPE's gains on the training suite level off while a tuning run stays within minutes."""
+TUNE_BUDGET_WORK = 5000.0
+"""Work per solve of ``rodbench tune`` (full-rod solves): every trial solves every training
+problem, so a tuning solve gets a twentieth of a benchmark task's budget."""
+TUNE_TIME_LIMIT_S = 10.0
+"""Seconds per solve of ``rodbench tune``, so one slow trial cannot hold up the study."""
+TUNE_PRESET_NAME = "tuned"
+"""Name of the preset ``rodbench tune`` writes: ``SOLVER:tuned``."""
+
+DER_RADIUS_OVER_DL = 0.1
+"""``r / dl`` of the DER model when the rod's material is not given: the paper's rods,
+r = 1 mm with dl = 1 cm."""

@@ -18,10 +18,14 @@ import numpy as np
 import pytest
 from plugin_install import installed_example
 
+import rodbench
 from rodbench.benchmark.objective import SOLVED
 from rodbench.benchmark.registry import Registry
 from rodbench.benchmark.solver import ENTRY_POINT_GROUP, Solver, registry, run_solver
+from rodbench.errors import InputError
+from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
+from rodbench.runner.tasks import resolve_params
 
 ROOT = Path(__file__).resolve().parents[1]
 PLUGIN = ROOT / "examples" / "plugin"
@@ -128,6 +132,31 @@ def test_registry_rejects_duplicates_and_flags_missing_dependencies():
     with pytest.raises(ValueError, match="already registered"):
         local.register(Impostor)
     assert not Needy.available()
+
+
+def test_design_and_the_runner_refuse_an_unknown_or_unavailable_solver_alike():
+    class Needy(Solver):
+        name = "needy-conformance"
+        family = "heuristic"
+        requires = ("rodbench_no_such_module",)
+
+    target = turning_to_xy(np.full(8, 0.1))
+    messages = {}
+    registry.register(Needy)
+    try:
+        for name in (Needy.name, "no-such-solver"):
+            with pytest.raises(InputError) as from_design:
+                rodbench.design(target, dl_over_lgb=0.1, solver=name)
+            with pytest.raises(InputError) as from_runner:
+                resolve_params(name)
+            assert str(from_design.value) == str(from_runner.value), name
+            messages[name] = str(from_runner.value)
+    finally:
+        registry.unregister(Needy.name)
+    assert messages[Needy.name] == (
+        "solver 'needy-conformance' needs rodbench_no_such_module, not all of which are installed"
+    )
+    assert messages["no-such-solver"].startswith("no solver named 'no-such-solver'; known: ")
 
 
 def test_budget_exhaustion_is_not_caught_by_solvers():

@@ -264,12 +264,12 @@ def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
     from rodbench.commands import run as run_command
 
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(run_command, "DEFAULT_SOLVERS", ("test-exact",))
-    monkeypatch.setattr(run_command, "DEFAULT_SEEDS", 1)
+    monkeypatch.setattr(run_command, "RUN_SOLVERS", ("test-exact",))
+    monkeypatch.setattr(run_command, "RUN_SEEDS", 1)
     monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(1))
     assert rodbench_cli(["run"]) == 0
     printed = capsys.readouterr().out
-    folder = Path("results") / run_command.DEFAULT_SUITE
+    folder = Path("results") / run_command.RUN_SUITE
     assert str(folder / "results.parquet") in printed
     assert f"report: {folder / 'report' / 'index.html'}" in printed
     assert f"{run_command.MAIN_JOB_BUDGET_WORK:g} full-rod solves of work" in printed

@@ -21,7 +21,7 @@ from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, sha
 from rodbench.benchmark.presets import resolve_preset
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, available_solver, registry, run_solver
-from rodbench.defaults import MARGIN
+from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
@@ -43,9 +43,6 @@ target, ``auto`` runs :data:`INFEASIBLE_SOLVER`."""
 INFEASIBLE_SOLVER = "closest-stable"
 """What ``solver="auto"`` runs where no rod holds the target: the closest design that still
 holds with the stiffness margin."""
-DEFAULT_TIME_LIMIT_S = 10.0
-"""Time budget of a design given no budget: a solver that cannot reach the target (no rod
-holds it, or a heuristic) spends it searching for a closer design."""
 
 
 @dataclass(frozen=True)
@@ -204,11 +201,11 @@ def _options(
 ) -> DesignOptions:
     """Check the options; an unknown or unavailable solver or preset is an :class:`InputError`.
 
-    With no budget at all the design gets :data:`DEFAULT_TIME_LIMIT_S` seconds.
+    With no budget at all the design gets :data:`~rodbench.defaults.DESIGN_TIME_LIMIT_S` seconds.
     """
     budget_evals, budget_work, time_limit = check_budgets(budget_evals, budget_work, time_limit)
     if (budget_evals, budget_work, time_limit) == (None, None, None):
-        time_limit = DEFAULT_TIME_LIMIT_S
+        time_limit = DESIGN_TIME_LIMIT_S
     seed = check_count("seed", seed, 0)
     if not (_is_number(margin) and 0.0 <= margin < 1.0):
         raise InputError(f"margin must be a number from 0 up to (not including) 1, got {margin}")
@@ -364,7 +361,8 @@ def design(
     budget_work : float, optional
         Largest work in full-rod solves (a solve of an n-node sub-rod counts n/N).
     time_limit : float, optional
-        Wall-time budget in seconds; :data:`DEFAULT_TIME_LIMIT_S` when no budget is given.
+        Wall-time budget in seconds; :data:`~rodbench.defaults.DESIGN_TIME_LIMIT_S` when no
+        budget is given.
     seed : int, default 0
         Seed of randomised solvers.
     resample : int, optional

@@ -14,6 +14,7 @@ import numpy as np
 
 from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
 from rodbench.api.shapes import Shape, ShapeSource, load_shape
+from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
 from rodbench.model.equilibrium import Equilibrium
@@ -23,8 +24,6 @@ from rodbench.validation import check_real
 
 MODELS = ("static", "der")
 """The forward models: inextensible statics (exact, the default) and the paper's DER model."""
-DEFAULT_RADIUS_OVER_DL = 0.1
-"""``r / dl`` of the DER model without a rod: the paper's r = 1 mm, dl = 1 cm."""
 
 
 @dataclass(frozen=True, repr=False)
@@ -101,7 +100,7 @@ def _radius_over_dl(rod: Rod | None, radius_over_dl: float | None, dl: float) ->
                              "material is given; leave it out")
         return rod.radius_over_dl(dl)
     if radius_over_dl is None:
-        return DEFAULT_RADIUS_OVER_DL
+        return DER_RADIUS_OVER_DL
     return check_real("radius_over_dl", radius_over_dl, "positive")
 
 

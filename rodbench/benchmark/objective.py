@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
+from rodbench.defaults import BUDGET_WORK as DEFAULT_BUDGET_WORK
 from rodbench.model._metrics_kernels import distance_sum
 from rodbench.model.der import STABLE_TOL as DER_STABLE_TOL
 from rodbench.model.der import simulate_der
@@ -33,9 +34,6 @@ sensible candidates are well below 1."""
 SOLVED = 1e-12
 """Eq. (7) error at which a run counts as solved: a solver may stop there with budget left;
 elsewhere it spends its budget (restarting) or stops at a stationary point and says so."""
-DEFAULT_BUDGET_WORK = 100_000.0
-"""Work budget (full-rod solves) of a solver run given no budget at all (no evaluations, work
-or time): solvers size their runs from the budget, so a run always has one."""
 
 
 class BudgetExhausted(Exception):

@@ -152,7 +152,7 @@ def run_solver(
 
     ``status`` is ``"done"`` when the solver returned, ``"budget"`` when it ran out of budget
     (the best full-rod candidate it evaluated is then the answer). With no budget at all the
-    objective allows :data:`~rodbench.benchmark.objective.DEFAULT_BUDGET_WORK` full-rod solves.
+    objective allows :data:`~rodbench.defaults.BUDGET_WORK` full-rod solves.
     Exceptions other than :class:`~rodbench.benchmark.objective.BudgetExhausted` propagate
     to the caller.
     """

@@ -11,9 +11,9 @@ import argparse
 import json
 import sys
 
-from rodbench.api.design import AUTO_SOLVER, DEFAULT_TIME_LIMIT_S, INFEASIBLE_SOLVER, design
+from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
-from rodbench.defaults import MARGIN
+from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
 
@@ -59,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--budget-work", type=float, metavar="W",
                    help="largest work in full-rod solves (an n-node sub-rod solve counts n/N)")
     p.add_argument("--time-limit", type=float, metavar="S",
-                   help=f"wall-time budget, seconds (default {DEFAULT_TIME_LIMIT_S:g} when no "
+                   help=f"wall-time budget, seconds (default {DESIGN_TIME_LIMIT_S:g} when no "
                    "budget is given; solvers spend what they are given unless they reach the "
                    "target or a stationary point first)")
     p.add_argument("--seed", type=int, default=0, help="seed of randomised solvers (default 0)")

@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import argparse
 
-from rodbench.api.forward import DEFAULT_RADIUS_OVER_DL, MODELS, forward
+from rodbench.api.forward import MODELS, forward
 from rodbench.commands._common import add_material_arguments, material_keywords
+from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.model.geometry import write_shape_csv
 
 
@@ -29,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="inextensible statics (default) or the paper's dynamic DER model")
     p.add_argument("--radius-over-dl", type=float, metavar="R",
                    help="DER only, nondimensional inputs: rod radius over edge length "
-                   f"(default {DEFAULT_RADIUS_OVER_DL}); with physical inputs it is r / dl")
+                   f"(default {DER_RADIUS_OVER_DL}); with physical inputs it is r / dl")
     p.set_defaults(func=run)
 
 

@@ -1,7 +1,8 @@
 """``rodbench run``: run solvers on a problem suite into a results folder.
 
-With no arguments it runs the main job (:data:`DEFAULT_SUITE` with :data:`DEFAULT_SOLVERS`
-under :data:`MAIN_JOB_BUDGET_WORK` and :data:`MAIN_JOB_TIME_LIMIT_S`, minutes on two cores),
+With no arguments it runs the main job (:data:`~rodbench.defaults.RUN_SUITE` with
+:data:`~rodbench.defaults.RUN_SOLVERS` under :data:`~rodbench.defaults.MAIN_JOB_BUDGET_WORK`
+and :data:`~rodbench.defaults.MAIN_JOB_TIME_LIMIT_S`, minutes on two cores),
 prints its budget and then writes its report.
 """
 
@@ -17,27 +18,20 @@ from typing import Any
 from rodbench.benchmark.presets import split_label
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
+from rodbench.defaults import (
+    BUDGET_WORK,
+    MAIN_JOB_BUDGET_WORK,
+    MAIN_JOB_TIME_LIMIT_S,
+    RUN_OUT,
+    RUN_SEEDS,
+    RUN_SOLVERS,
+    RUN_SUITE,
+    RUN_TIME_LIMIT_S,
+)
 from rodbench.errors import InputError
 from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, run_tasks
 from rodbench.validation import argument_type
 
-DEFAULT_SUITE = "smoke"
-DEFAULT_SOLVERS = (
-    "statics", "gauss-newton", "least-squares", "bottom-up", "sa", "ga", "pso", "cma-es",
-)
-"""The comparison the project exists for: the paper's bottom-up beside whole-vector SA, GA,
-PSO, CMA-ES and least squares, with the closed form and Gauss-Newton."""
-DEFAULT_SEEDS = 3
-DEFAULT_BUDGET_WORK = 100_000.0
-"""Work budget of a task when neither ``--budget-evals`` nor ``--budget-work`` is given: work
-charges each solve what it costs, so a method built on sub-rod solves is not penalised."""
-DEFAULT_TIME_LIMIT_S = 60.0
-MAIN_JOB_BUDGET_WORK = 30_000.0
-"""Work budget of the main job's tasks: one bottom-up sweep of a 101-node rod takes 26 000."""
-MAIN_JOB_TIME_LIMIT_S = 5.0
-"""Time limit of the main job's tasks, so that it ends within minutes on two cores."""
-DEFAULT_OUT = Path("results")
-"""Run folders go to ``results/SUITE`` unless ``--out`` says otherwise."""
 _TRUE = {"true", "1", "yes", "on"}
 _FALSE = {"false", "0", "no", "off"}
 
@@ -51,23 +45,23 @@ def register(sub: argparse._SubParsersAction) -> None:
         "(also written as results.parquet and results.csv). Rerunning skips the tasks already "
         "there. Plug-in solvers come from installed packages (entry-point group "
         "rodbench.solvers) or from the modules named in RODBENCH_PLUGINS. With no arguments, "
-        f"runs the main job (suite {DEFAULT_SUITE}, solvers {','.join(DEFAULT_SOLVERS)}, "
+        f"runs the main job (suite {RUN_SUITE}, solvers {','.join(RUN_SOLVERS)}, "
         f"{MAIN_JOB_BUDGET_WORK:g} work and {MAIN_JOB_TIME_LIMIT_S:g} s per task) and writes its "
         "report.",
     )
-    p.add_argument("--suite", metavar="NAME", help=f"problem suite (default {DEFAULT_SUITE})")
+    p.add_argument("--suite", metavar="NAME", help=f"problem suite (default {RUN_SUITE})")
     p.add_argument("--solvers", metavar="A,B,...",
-                   help=f"solvers to run (default {','.join(DEFAULT_SOLVERS)}); SOLVER:NAME "
+                   help=f"solvers to run (default {','.join(RUN_SOLVERS)}); SOLVER:NAME "
                    "runs a solver with the preset NAME written by rodbench tune (e.g. ga:tuned)")
     p.add_argument("--seeds", type=argument_type(1), metavar="K",
-                   help=f"seeded repeats per problem and solver (default {DEFAULT_SEEDS})")
+                   help=f"seeded repeats per problem and solver (default {RUN_SEEDS})")
     p.add_argument("--budget-evals", type=argument_type(1), metavar="N",
                    help="forward solves per task, each counting one (default: none)")
     p.add_argument("--budget-work", type=argument_type("positive"), metavar="W",
                    help="work per task in full-rod solves: a solve of an n-node (sub-)rod "
-                   f"counts n/N (default {DEFAULT_BUDGET_WORK:g} when no budget is given)")
+                   f"counts n/N (default {BUDGET_WORK:g} when no budget is given)")
     p.add_argument("--time-limit", type=argument_type("positive"), metavar="S",
-                   help=f"seconds per task (default {DEFAULT_TIME_LIMIT_S:g}); a task still "
+                   help=f"seconds per task (default {RUN_TIME_LIMIT_S:g}); a task still "
                    "running a few seconds past it is killed and recorded as timeout")
     p.add_argument("--set", action="append", dest="settings", metavar="SOLVER.PARAM=VALUE",
                    help="override a solver hyperparameter (repeatable)")
@@ -77,7 +71,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="local worker processes (default) or a Dask distributed cluster")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="Dask scheduler address (default: start a LocalCluster)")
-    p.add_argument("--out", metavar="DIR", help=f"run folder (default {DEFAULT_OUT}/SUITE)")
+    p.add_argument("--out", metavar="DIR", help=f"run folder (default {RUN_OUT}/SUITE)")
     p.add_argument("--force", action="store_true",
                    help="rerun tasks already in DIR (their old rows are dropped first)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
@@ -144,7 +138,7 @@ def parse_settings(items: Sequence[str], solvers: Sequence[str]) -> dict[str, di
 
 def _solver_names(text: str | None) -> list[str]:
     if text is None:
-        return list(DEFAULT_SOLVERS)
+        return list(RUN_SOLVERS)
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
         raise InputError("--solvers names no solver")
@@ -175,21 +169,21 @@ def run(args: argparse.Namespace) -> int:
     import_plugins()
     solvers = _solver_names(args.solvers)
     settings = parse_settings(args.settings or [], solvers)
-    suite = args.suite or DEFAULT_SUITE
-    out = Path(args.out) if args.out else DEFAULT_OUT / suite
+    suite = args.suite or RUN_SUITE
+    out = Path(args.out) if args.out else Path(RUN_OUT) / suite
     budget_work = args.budget_work
     if budget_work is None and args.budget_evals is None:
-        budget_work = MAIN_JOB_BUDGET_WORK if main_job else DEFAULT_BUDGET_WORK
-    time_limit = DEFAULT_TIME_LIMIT_S if args.time_limit is None else args.time_limit
+        budget_work = MAIN_JOB_BUDGET_WORK if main_job else BUDGET_WORK
+    time_limit = RUN_TIME_LIMIT_S if args.time_limit is None else args.time_limit
     if main_job:
         time_limit = MAIN_JOB_TIME_LIMIT_S
-        print(f"main job: suite {suite}, solvers {','.join(solvers)}, {DEFAULT_SEEDS} seeds, "
+        print(f"main job: suite {suite}, solvers {','.join(solvers)}, {RUN_SEEDS} seeds, "
               f"budget {budget_work:g} full-rod solves of work and {time_limit:g} s per task")
     tasks = make_tasks(
         load_suite(suite),
         solvers,
         params=settings,
-        seeds=DEFAULT_SEEDS if args.seeds is None else args.seeds,
+        seeds=RUN_SEEDS if args.seeds is None else args.seeds,
         budget_evals=args.budget_evals,
         budget_work=budget_work,
         time_limit=time_limit,

@@ -6,18 +6,19 @@ import argparse
 import sys
 
 from rodbench.benchmark.presets import save_preset
-from rodbench.benchmark.solver import registry
+from rodbench.benchmark.solver import available_solver
 from rodbench.benchmark.suites import TEST_SUITES
 from rodbench.benchmark.tuning import tune
 from rodbench.commands.run import load_suite
+from rodbench.defaults import (
+    TUNE_BUDGET_WORK,
+    TUNE_PRESET_NAME,
+    TUNE_SUITE,
+    TUNE_TIME_LIMIT_S,
+    TUNE_TRIALS,
+)
 from rodbench.errors import InputError
 from rodbench.validation import check_budgets
-
-DEFAULT_SUITE = "train"
-DEFAULT_TRIALS = 30
-DEFAULT_BUDGET_WORK = 5000.0
-DEFAULT_TIME_LIMIT_S = 10.0
-DEFAULT_NAME = "tuned"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -28,21 +29,22 @@ def register(sub: argparse._SubParsersAction) -> None:
         "Optuna (TPE; the first trial is the defaults) on a training suite, scoring each "
         "parameter set by the mean log10 eq. (7) error over its problems under the given "
         "budget, and save the best as the preset SOLVER:NAME, which run --solvers and design "
-        f"--solver accept. The default suite, {DEFAULT_SUITE}, shares no instance with the "
+        f"--solver accept. The default suite, {TUNE_SUITE}, shares no instance with the "
         "test suites.",
     )
     p.add_argument("solver", metavar="SOLVER", help="registered solver name")
-    p.add_argument("--suite", metavar="NAME", default=DEFAULT_SUITE,
-                   help=f"training suite (default {DEFAULT_SUITE})")
-    p.add_argument("--trials", type=int, default=DEFAULT_TRIALS, metavar="K",
-                   help=f"Optuna trials (default {DEFAULT_TRIALS})")
+    p.add_argument("--suite", metavar="NAME", default=TUNE_SUITE,
+                   help=f"training suite (default {TUNE_SUITE})")
+    p.add_argument("--trials", type=int, default=TUNE_TRIALS, metavar="K",
+                   help=f"Optuna trials (default {TUNE_TRIALS})")
     p.add_argument("--budget-evals", type=int, metavar="N", help="forward solves per solve")
     p.add_argument("--budget-work", type=float, metavar="W",
-                   help=f"work per solve in full-rod solves (default {DEFAULT_BUDGET_WORK:g} "
+                   help=f"work per solve in full-rod solves (default {TUNE_BUDGET_WORK:g} "
                    "when no budget is given)")
-    p.add_argument("--time-limit", type=float, default=DEFAULT_TIME_LIMIT_S, metavar="S",
-                   help=f"seconds per solve (default {DEFAULT_TIME_LIMIT_S:g})")
-    p.add_argument("--name", default=DEFAULT_NAME, help=f"preset name (default {DEFAULT_NAME})")
+    p.add_argument("--time-limit", type=float, default=TUNE_TIME_LIMIT_S, metavar="S",
+                   help=f"seconds per solve (default {TUNE_TIME_LIMIT_S:g})")
+    p.add_argument("--name", default=TUNE_PRESET_NAME,
+                   help=f"preset name (default {TUNE_PRESET_NAME})")
     p.add_argument("--presets", metavar="DIR",
                    help="preset folder (default $RODBENCH_PRESETS, else ./presets)")
     p.add_argument("--seed", type=int, default=0, help="seed of the sampler and the solves")
@@ -55,14 +57,13 @@ def _budget_text(evals: int | None, work: float | None, limit: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.solver not in registry:
-        raise InputError(f"no solver named {args.solver!r}; known solvers: {', '.join(registry)}")
+    available_solver(args.solver)
     check_budgets(args.budget_evals, args.budget_work, args.time_limit)
     if not args.name.isidentifier():
         raise InputError(f"--name {args.name!r}: a preset name is letters, digits and _")
     work = args.budget_work
     if work is None and args.budget_evals is None:
-        work = DEFAULT_BUDGET_WORK
+        work = TUNE_BUDGET_WORK
     problems = load_suite(args.suite)
     if args.suite in TEST_SUITES:
         print(f"rodbench tune: suite {args.suite} is a test suite; a preset tuned on it is not "

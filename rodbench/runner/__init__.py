@@ -3,10 +3,9 @@ resumable result store and plug-in loading. :func:`run_tasks` is the entry point
 
 from rodbench.runner.plugins import PLUGINS_ENV, import_plugins
 from rodbench.runner.run import EXECUTORS, KILL_GRACE_S, RunSummary, new_run_id, run_tasks
-from rodbench.runner.tasks import DEFAULT_TIME_LIMIT_S, Task, make_tasks
+from rodbench.runner.tasks import Task, make_tasks
 
 __all__ = [
-    "DEFAULT_TIME_LIMIT_S",
     "EXECUTORS",
     "KILL_GRACE_S",
     "PLUGINS_ENV",

@@ -16,12 +16,10 @@ from typing import Any
 from rodbench.benchmark.presets import resolve_preset, split_label
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import available_solver, registry
+from rodbench.defaults import TASK_TIME_LIMIT_S
 from rodbench.errors import InputError
 from rodbench.runner.store import dumps, problem_id
 from rodbench.validation import check_budgets, check_count
-
-DEFAULT_TIME_LIMIT_S = 600.0
-"""Time limit of a task when none is given."""
 
 
 def _digest(value: Any) -> str:
@@ -178,7 +176,7 @@ def make_tasks(
     budget_evals : int, optional
         Evaluation budget of each task.
     time_limit : float, optional
-        Time limit of each task in seconds (default :data:`DEFAULT_TIME_LIMIT_S`).
+        Time limit of each task in seconds (default :data:`TASK_TIME_LIMIT_S`).
     suite : str
         Suite name recorded with the rows.
     budget_work : float, optional
@@ -186,7 +184,7 @@ def make_tasks(
     """
     seeds = check_count("seeds", seeds)
     budget_evals, budget_work, limit = check_budgets(budget_evals, budget_work, time_limit)
-    limit = DEFAULT_TIME_LIMIT_S if limit is None else limit
+    limit = TASK_TIME_LIMIT_S if limit is None else limit
     params = params or {}
     stray = sorted(set(params) - set(solvers))
     if stray:
