@@ -24,8 +24,12 @@ from rodbench.model.parameters import STANDARD_GRAVITY, gravito_bending_length
 
 
 @dataclass(frozen=True)
-class Rod:
-    """A physical rod with a circular cross-section (SI units)."""
+class Cantilever:
+    """A clamped rod of given length with a circular cross-section (SI units).
+
+    Unlike :class:`rodbench.Rod` (the material alone) it has a length, so that one rod can be
+    cut into any number of edges: ``dl / L_gb = (L / L_gb) / (N - 1)``.
+    """
 
     youngs_modulus: float
     length: float
@@ -53,7 +57,7 @@ class Rod:
         return self.radius * (n_nodes - 1) / self.length
 
 
-CANTILEVER = Rod(youngs_modulus=1e9, length=0.6, radius=1e-3, density=1000.0)
+CANTILEVER = Cantilever(youngs_modulus=1e9, length=0.6, radius=1e-3, density=1000.0)
 """The benchmark rod: paper Fig. 2 at E = 1e9 Pa (L / L_gb = 2.568, q = 8.47)."""
 
 TOTAL_TURNING = 3.0
@@ -145,7 +149,7 @@ def fmt_time(seconds: float | None) -> str:
     return f"{seconds / 1e-9:.4g} ns"
 
 
-def write_report(out: str | os.PathLike[str], name: str, data: dict, markdown: str) -> list[Path]:
+def write_study(out: str | os.PathLike[str], name: str, data: dict, markdown: str) -> list[Path]:
     """Write ``name.json`` (``data``, non-finite floats as null) and ``name.md``.
 
     Returns the two paths.

@@ -38,7 +38,7 @@ from rodbench.studies import (
     markdown_table,
     random_knots,
     spline_turning,
-    write_report,
+    write_study,
 )
 
 LENGTH_RANGE = (1.0, 50.0)
@@ -66,7 +66,7 @@ ROUNDS = 7
 
 
 @dataclass(frozen=True)
-class Rod:
+class SampledRod:
     """One sampled rod: natural turning angles, dl/L_gb and clamp angle."""
 
     natural: np.ndarray
@@ -82,7 +82,7 @@ class Rod:
         return self.dl_over_lgb * (self.n_nodes - 1)
 
 
-def sample_rods(count: int, seed: int) -> list[Rod]:
+def sample_rods(count: int, seed: int) -> list[SampledRod]:
     """``count`` random soft rods, smooth and rough in turn.
 
     Smooth: :func:`spline_turning` (6 knots) with total turning uniform in
@@ -100,7 +100,7 @@ def sample_rods(count: int, seed: int) -> list[Rod]:
         else:
             natural = np.clip(rng.normal(0.0, rng.uniform(*ROUGH_SCALE), n - 2), -3.0, 3.0)
         theta0 = float(CLAMP_ANGLES[rng.integers(len(CLAMP_ANGLES))])
-        rods.append(Rod(natural, length / (n - 1), theta0))
+        rods.append(SampledRod(natural, length / (n - 1), theta0))
     return rods
 
 
@@ -109,7 +109,7 @@ def node_distance(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.hypot(*(a - b).T).max() / (a.shape[0] - 1))
 
 
-def compare(rod: Rod) -> dict:
+def compare(rod: SampledRod) -> dict:
     """:func:`solve_static` against the two reference continuations of :data:`STEPS`."""
     eq = solve_static(rod.natural, rod.dl_over_lgb, rod.theta0)
     refs = [follow_load(rod.natural, rod.dl_over_lgb, rod.theta0, steps=s) for s in STEPS]
@@ -130,15 +130,16 @@ def compare(rod: Rod) -> dict:
     }
 
 
-def _stiff_rods() -> list[Rod]:
+def _stiff_rods() -> list[SampledRod]:
     rng = np.random.default_rng(0)
     ratio = CANTILEVER.dl_over_lgb(STIFF_NODES)
     shapes = [spline_turning(random_knots(rng), STIFF_NODES, TOTAL_TURNING)
               for _ in range(STIFF_SHAPES)]
-    return [Rod(np.zeros(STIFF_NODES - 2), ratio, 0.0)] + [Rod(s, ratio, 0.0) for s in shapes]
+    return [SampledRod(np.zeros(STIFF_NODES - 2), ratio, 0.0),
+            *(SampledRod(s, ratio, 0.0) for s in shapes)]
 
 
-def _save_sets(path: Path, sets: dict[str, list[Rod]]) -> None:
+def _save_sets(path: Path, sets: dict[str, list[SampledRod]]) -> None:
     arrays = {}
     for name, rods in sets.items():
         for k, rod in enumerate(rods):
@@ -162,7 +163,7 @@ def _time_in_process(source: Path | None, rods_file: Path, repeats: int) -> dict
     return json.loads(done.stdout)
 
 
-def _timings(rods: list[Rod], baseline: Path | None, rounds: int) -> dict:
+def _timings(rods: list[SampledRod], baseline: Path | None, rounds: int) -> dict:
     sets = {"stiff cantilever": _stiff_rods()[:1], "stiff random smooth": _stiff_rods()[1:],
             "soft": rods[:SOFT_TIMED]}
     with tempfile.TemporaryDirectory() as tmp:
@@ -228,7 +229,7 @@ def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quic
         "machine": describe_machine(),
     }
     markdown = branch_markdown(data)
-    files = write_report(out, "branch", data, markdown)
+    files = write_study(out, "branch", data, markdown)
     return {"markdown": markdown, "files": [str(p) for p in files], "records": records, **data}
 
 

@@ -26,13 +26,13 @@ from rodbench.model.inextensible import solve_static, solve_static_batch
 from rodbench.studies import (
     CANTILEVER,
     TOTAL_TURNING,
-    Rod,
+    Cantilever,
     fmt_time,
     markdown_table,
     per_call_time,
     random_knots,
     spline_turning,
-    write_report,
+    write_study,
 )
 
 NODES = (31, 101, 301, 1001)
@@ -52,7 +52,7 @@ def _tip_error(xy: np.ndarray, tip: np.ndarray) -> float:
     return float(np.hypot(*(xy[-1] / n_edges - tip)))
 
 
-def _static_rows(rod: Rod, nodes, repeats, min_time, n_random, tip) -> tuple[list, list]:
+def _static_rows(rod: Cantilever, nodes, repeats, min_time, n_random, tip) -> tuple[list, list]:
     rng = np.random.default_rng(SEED)
     knots = [random_knots(rng) for _ in range(n_random)]
     cantilever, random = [], []
@@ -90,7 +90,7 @@ def _ratio(rows: list, big: int, small: int) -> float | None:
     return None
 
 
-def _batch(rod: Rod, n_shapes: int, repeats: int, min_time: float) -> dict:
+def _batch(rod: Cantilever, n_shapes: int, repeats: int, min_time: float) -> dict:
     rng = np.random.default_rng(SEED + 1)
     natural = np.array([spline_turning(random_knots(rng), BATCH_NODES, TOTAL_TURNING)
                         for _ in range(n_shapes)])
@@ -124,7 +124,7 @@ def _load_der() -> tuple[Callable | None, str]:
     return simulate_der, ""
 
 
-def _der(rod: Rod, nodes, repeats: int, tip) -> dict:
+def _der(rod: Cantilever, nodes, repeats: int, tip) -> dict:
     simulate_der, note = _load_der()
     if simulate_der is None:
         return {"available": False, "note": note, "rows": []}
@@ -144,7 +144,7 @@ def _der(rod: Rod, nodes, repeats: int, tip) -> dict:
     return {"available": True, "note": "", "rows": rows}
 
 
-def _peers(rod: Rod, repeats: int, min_time: float, tip, quick: bool) -> dict:
+def _peers(rod: Cantilever, repeats: int, min_time: float, tip, quick: bool) -> dict:
     from rodbench.studies import peers
 
     if peers.load_pyelastica() is None:
@@ -233,7 +233,7 @@ def run_forward(
     data["markdown"] = forward_markdown(data)
     if out is not None:
         report = {k: v for k, v in data.items() if k != "markdown"}
-        data["files"] = [str(p) for p in write_report(out, "forward", report, data["markdown"])]
+        data["files"] = [str(p) for p in write_study(out, "forward", report, data["markdown"])]
     return data
 
 

@@ -30,7 +30,7 @@ from rodbench.studies import (
     per_call_time,
     random_knots,
     spline_turning,
-    write_report,
+    write_study,
 )
 
 NODES = (64, 101)
@@ -101,7 +101,7 @@ def run_objective(repeats: int = 7, *, quick: bool = False, out: str | None = No
     data["markdown"] = objective_markdown(data)
     if out is not None:
         report = {k: v for k, v in data.items() if k != "markdown"}
-        data["files"] = [str(p) for p in write_report(out, "objective", report, data["markdown"])]
+        data["files"] = [str(p) for p in write_study(out, "objective", report, data["markdown"])]
     return data
 
 

@@ -14,7 +14,7 @@ from types import ModuleType
 
 import numpy as np
 
-from rodbench.studies import Rod
+from rodbench.studies import Cantilever
 
 INSTALL_HINT = 'PyElastica is not installed; for the peer comparison: pip install -e ".[peers]"'
 
@@ -36,7 +36,7 @@ def load_pyelastica() -> ModuleType | None:
     return module if hasattr(module, "CosseratRod") else None
 
 
-def time_step(rod: Rod, n_elements: int) -> float:
+def time_step(rod: Cantilever, n_elements: int) -> float:
     """Explicit time step for ``rod`` cut into ``n_elements`` elements, in s.
 
     The stiffest modes are the shear-rotation mode of one element, ``omega = 2 c_G / r``, and
@@ -49,7 +49,7 @@ def time_step(rod: Rod, n_elements: int) -> float:
     return DT_SAFETY * min(rod.radius / c_shear, dl / c_axial)
 
 
-def critical_damping(rod: Rod) -> float:
+def critical_damping(rod: Cantilever) -> float:
     """Uniform damping constant (1/s) critically damping the first bending mode: ``2 omega_1``."""
     area = math.pi * rod.radius**2
     inertia = math.pi * rod.radius**4 / 4.0
@@ -59,7 +59,7 @@ def critical_damping(rod: Rod) -> float:
     return 2.0 * omega_1
 
 
-def _build(ea: ModuleType, rod: Rod, n_elements: int, dt: float, damping: float):
+def _build(ea: ModuleType, rod: Cantilever, n_elements: int, dt: float, damping: float):
     class Simulator(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Damping):
         pass
 
@@ -90,7 +90,7 @@ def _build(ea: ModuleType, rod: Rod, n_elements: int, dt: float, damping: float)
 
 
 def relax_cantilever(
-    rod: Rod,
+    rod: Cantilever,
     n_elements: int = 60,
     *,
     tip_speed_tol: float = 1e-5,
@@ -107,7 +107,7 @@ def relax_cantilever(
 
     Parameters
     ----------
-    rod : Rod
+    rod : Cantilever
         The physical rod.
     n_elements : int
         Number of elements (``n_elements + 1`` nodes).
@@ -165,7 +165,7 @@ def relax_cantilever(
     }
 
 
-def warm_up(rod: Rod, n_elements: int = 60, steps: int = 10) -> float:
+def warm_up(rod: Cantilever, n_elements: int = 60, steps: int = 10) -> float:
     """Run a few steps so that PyElastica's Numba kernels are compiled; returns the wall time."""
     start = time.perf_counter()
     relax_cantilever(rod, n_elements, max_steps=steps, check_every=steps)

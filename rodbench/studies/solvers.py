@@ -15,7 +15,7 @@ import numba
 from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.suites import get_problem
 from rodbench.machine import describe_machine, machine_markdown
-from rodbench.studies import fmt_time, markdown_table, write_report
+from rodbench.studies import fmt_time, markdown_table, write_study
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")
@@ -78,5 +78,5 @@ def run_solvers(repeats: int, *, quick: bool = False, out: str = "reports/bench"
                         "repeats"], rows),
         "## Machine\n\n" + machine_markdown(machine),
     ])
-    files = write_report(out, "solvers", {"results": records, "machine": machine}, markdown)
+    files = write_study(out, "solvers", {"results": records, "machine": machine}, markdown)
     return {"markdown": markdown, "files": [str(p) for p in files], "results": records}

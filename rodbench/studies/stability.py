@@ -36,7 +36,7 @@ from scipy.linalg import eigvalsh_tridiagonal
 
 from rodbench.machine import describe_machine, machine_markdown
 from rodbench.model.inextensible import solve_static_batch
-from rodbench.studies import fmt_time, markdown_table, spline_turning, write_report
+from rodbench.studies import fmt_time, markdown_table, spline_turning, write_study
 
 RESIDUAL_TOL = 1e-8
 """Largest independent gradient, relative to the moment scale, accepted as an equilibrium
@@ -300,7 +300,7 @@ def run_stability(
                 np.save(path, cases[r["index"]].natural)
                 r["natural_file"] = str(path)
         report = {k: v for k, v in data.items() if k != "markdown"}
-        data["files"] = [str(p) for p in write_report(out, "stability", report, data["markdown"])]
+        data["files"] = [str(p) for p in write_study(out, "stability", report, data["markdown"])]
     return data
 
 

@@ -1,4 +1,7 @@
-"""The inextensible static solver against independent references."""
+"""The forward solver ``solve_static`` (inextensible statics) against independent references.
+
+Not the ``statics`` solver plug-in (the closed-form inverse): ``tests/test_solvers.py`` checks that.
+"""
 
 from __future__ import annotations
 
