@@ -140,6 +140,22 @@ def test_the_scan_sees_the_package():
     assert "rodbench.benchmark.problem" in GRAPH["rodbench.problems.random_smooth"]
 
 
+def test_every_kind_of_import_is_an_edge(tmp_path):
+    source = tmp_path / "mod.py"
+    source.write_text(
+        "import rodbench.solvers.cma_es\n"
+        "from rodbench.problems import random_smooth\n"
+        "from . import registry\n"
+        "def late():\n"
+        "    from rodbench.benchmark.problem import Problem\n"
+        "    from rodbench import design\n"
+    )
+    assert _imported("rodbench.benchmark.mod", source, set(GRAPH)) == {
+        "rodbench.solvers.cma_es", "rodbench.problems.random_smooth",
+        "rodbench.benchmark.registry", "rodbench.benchmark.problem", "rodbench",
+    }
+
+
 def test_the_cycle_finder_finds_a_cycle():
     graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}
     assert _strongly_connected(graph) == [["a", "b", "c"]]
