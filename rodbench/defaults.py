@@ -22,8 +22,9 @@ that cannot reach the target (no rod holds it, or a heuristic) spends it searchi
 closer design, and a person waits for the answer."""
 
 TASK_TIME_LIMIT_S = 600.0
-"""Time limit of a runner task made without one (:func:`rodbench.runner.make_tasks`): long
-enough for any solver on the largest instance, so the work budget, not the clock, ends it."""
+"""Time limit of a runner task made without one (:func:`rodbench.runner.make_tasks`): a
+backstop against a task that hangs; ``rodbench run`` passes its own, shorter
+:data:`RUN_TIME_LIMIT_S`."""
 
 RUN_SUITE = "smoke"
 """Suite of ``rodbench run`` (and of its main job): every family, seconds in all."""
@@ -34,13 +35,18 @@ RUN_SOLVERS = (
 beside whole-vector SA, GA, PSO, CMA-ES and least squares, with the closed form and
 Gauss-Newton."""
 RUN_SEEDS = 3
-"""Seeded repeats per problem and solver of ``rodbench run``: enough to see a randomised
-solver's spread."""
+"""Seeded repeats per problem and solver of ``rodbench run``: three show the spread of a
+randomised solver's results at three times the cost of one run."""
 RUN_TIME_LIMIT_S = 60.0
-"""Seconds per task of ``rodbench run``: a task still running then is stopped and keeps its
-best design."""
+"""Seconds per task of ``rodbench run``: a task still running a few seconds past it is killed
+and recorded as ``timeout``. The work budget is what ends a task as designed; the limit
+catches one that does not."""
 RUN_OUT = "results"
 """Run folders of ``rodbench run`` go to ``results/SUITE`` unless ``--out`` says otherwise."""
+BENCH_OUT = "reports/bench"
+"""Report folder of ``rodbench bench``: the committed timing and robustness reports."""
+PAPER_OUT = "reports/paper"
+"""Output folder of ``rodbench paper``: the committed reproduction of the paper's figures."""
 MAIN_JOB_BUDGET_WORK = 30_000.0
 """Work budget of the main job's tasks (``rodbench run`` with no arguments): one bottom-up
 sweep of a 101-node rod takes 26 000."""
@@ -48,11 +54,11 @@ MAIN_JOB_TIME_LIMIT_S = 5.0
 """Time limit of the main job's tasks, so that it ends within minutes on two cores."""
 
 TUNE_SUITE = "train"
-"""Training suite of ``rodbench tune``: seed 1 of the test suites' generators, so a tuned
-preset is scored on instances it never saw."""
+"""Training suite of ``rodbench tune``: the test suites' generators with seed 1, so no
+instance a preset is tuned on is in a suite that results are reported on."""
 TUNE_TRIALS = 30
-"""Optuna trials of ``rodbench tune``: the first is the solver's defaults, and 30 is where
-TPE's gains on the training suite level off while a tuning run stays within minutes."""
+"""Optuna trials of ``rodbench tune``: a small study, whose first trial is the solver's
+defaults, so the tuned preset scores at least as well on the training problems."""
 TUNE_BUDGET_WORK = 5000.0
 """Work per solve of ``rodbench tune`` (full-rod solves): every trial solves every training
 problem, so a tuning solve gets a twentieth of a benchmark task's budget."""

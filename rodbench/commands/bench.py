@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import argparse
 
+from rodbench.defaults import BENCH_OUT
 from rodbench.validation import argument_type
-
-DEFAULT_OUT = "reports/bench"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -89,8 +88,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
                    help="a tiny configuration that runs in seconds (a smoke test, not numbers)")
-    p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
-                   help=f"report folder (default {DEFAULT_OUT})")
+    p.add_argument("--out", default=BENCH_OUT, metavar="DIR",
+                   help=f"report folder (default {BENCH_OUT})")
 
 
 def _report(data: dict) -> int:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from rodbench.defaults import PAPER_OUT
 from rodbench.errors import InputError
 
 
@@ -14,8 +15,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Write the paper's figures (PNG and SVG) and a README.md comparing each "
         "with the paper's figure into the output folder.",
     )
-    p.add_argument("--out", default="reports/paper", metavar="DIR",
-                   help="output folder (default: reports/paper)")
+    p.add_argument("--out", default=PAPER_OUT, metavar="DIR",
+                   help=f"output folder (default: {PAPER_OUT})")
     p.add_argument("--figures", nargs="+", metavar="NAME",
                    help="only these figures (fig2, fig3, fig6, ...; default all); the README "
                    "keeps the sections of figures made earlier")
