@@ -20,16 +20,9 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
-from rodbench.inverse.closed_form import natural_from_turning
-from rodbench.inverse.levenberg_marquardt import (
-    Fit,
-    LevenbergMarquardt,
-    clip_natural,
-    estimate_noise,
-)
-
-EXACT_RMS = 1e-9
-"""RMS node residual over ``L`` above which the closed-form start did not reproduce the target."""
+from rodbench.inverse.levenberg_marquardt import LM_ITERATIONS, LevenbergMarquardt
+from rodbench.inverse.refinement import RESTART_SPREAD, fit_from_closed_form, restart
+from rodbench.inverse.regularisation import estimate_noise
 
 
 @register
@@ -86,9 +79,9 @@ class GaussNewton(Solver):
         "start": "statics",
         "noise": "stated",
         "discrepancy": 0.7,
-        "max_iter": 100,
+        "max_iter": LM_ITERATIONS,
         "starts": None,
-        "spread": 0.1,
+        "spread": RESTART_SPREAD,
     }
     search_space: ClassVar[dict[str, Range | Choice]] = {
         "discrepancy": Range(0.3, 1.5),
@@ -105,12 +98,7 @@ class GaussNewton(Solver):
         if p["start"] == "straight":
             fit = lm.run(lm.evaluate(np.zeros(problem.n_nodes - 2), 0.0), 0.0)
         else:
-            turning = problem.target_turning
-            closed_form = natural_from_turning(turning, problem.dl_over_lgb, problem.theta0).natural
-            fit = lm.run(lm.evaluate(clip_natural(closed_form), 0.0), 0.0)
-            if fit.rms > EXACT_RMS:
-                other = lm.run(lm.evaluate(clip_natural(turning), 0.0), 0.0)
-                fit = min(fit, other, key=lambda f: f.cost)
+            fit = fit_from_closed_form(lm)
         level = p["discrepancy"] * self._noise(problem)
         if problem.n_nodes >= 5 and fit.rms < level:
             self.message = (
@@ -118,24 +106,12 @@ class GaussNewton(Solver):
                 "(discrepancy principle)"
             )
             return lm.discrepancy(fit, level).natural
-        return self._restart(lm, fit, rng)
-
-    def _restart(
-        self, lm: LevenbergMarquardt, fit: Fit, rng: np.random.Generator
-    ) -> np.ndarray:
-        """Further runs from the best fit, perturbed, until the target is met or ``starts``."""
-        p = self.params
-        runs = 0
-        while not lm.objective.solved:
-            if p["starts"] is not None and runs >= p["starts"]:
-                self.message = (
-                    f"stopped at a stationary point of the node residuals after {runs + 1} "
-                    "Levenberg-Marquardt runs"
-                )
-                break
-            start = clip_natural(fit.natural + rng.normal(0.0, p["spread"], fit.natural.size))
-            fit = min(fit, lm.run(lm.evaluate(start, 0.0), 0.0), key=lambda f: f.cost)
-            runs += 1
+        fit, runs = restart(lm, fit, rng, p["spread"], p["starts"])
+        if not objective.solved:
+            self.message = (
+                f"stopped at a stationary point of the node residuals after {runs + 1} "
+                "Levenberg-Marquardt runs"
+            )
         return fit.natural
 
     def _noise(self, problem: Problem) -> float:

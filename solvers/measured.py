@@ -24,9 +24,9 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import ClampedDesign, Problem
 from rodbench.benchmark.search_space import Choice
 from rodbench.benchmark.solver import Solver, register
-from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.closed_form import InverseResult, natural_from_turning
 from rodbench.inverse.measured import fit_measured
-from rodbench.solvers.statics import Statics
+from rodbench.inverse.refinement import closed_form, refine
 
 
 @register
@@ -50,10 +50,10 @@ class Measured(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray | ClampedDesign:
         points = problem.tags.get("polyline")
+        target = closed_form(problem)
         if points is None:
-            return Statics().solve(problem, objective, rng)
-        objective(natural_from_turning(problem.target_turning, problem.dl_over_lgb,
-                                       problem.theta0).natural)  # the answer if time runs out
+            return _statics_design(problem, objective, rng, target)
+        objective(target.natural)  # the answer if time runs out
         n = problem.n_nodes
         noise = None
         if self.params["noise"] == "stated":
@@ -78,4 +78,12 @@ class Measured(Solver):
                     return inverse.natural
                 return ClampedDesign(inverse.natural, fit.clamp_point, fit.clamp_angle)
         self.message = "no rod holds the fitted shape; answered statics' design"
-        return Statics().solve(problem, objective, rng)
+        return _statics_design(problem, objective, rng, target)
+
+
+def _statics_design(
+    problem: Problem, objective: Objective, rng: np.random.Generator, target: InverseResult
+) -> np.ndarray:
+    """What ``statics`` answers: the target's closed form ``target`` where a rod holds it,
+    else its refinement (:func:`rodbench.inverse.refinement.refine`)."""
+    return target.natural if target.stable else refine(problem, objective, rng)

@@ -14,8 +14,8 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register
-from rodbench.inverse.closed_form import natural_from_turning
-from rodbench.solvers.gauss_newton import GaussNewton
+from rodbench.inverse.levenberg_marquardt import LM_ITERATIONS
+from rodbench.inverse.refinement import closed_form, refine, unheld_message
 
 
 @register
@@ -26,26 +26,22 @@ class Statics(Solver):
     -----
     When the certificate holds, the closed form is the answer and no forward solve runs.
     When it fails, no natural shape holds the target as a stable equilibrium: the solver says
-    so in :attr:`message` and hands over to :class:`~solvers.gauss_newton.GaussNewton`
-    (unregularised, from the closed form and from the target's own turning angles), whose
-    Levenberg-Marquardt iterations accept only stable forward solves and so end at the
-    closest stable design they reach.
+    so in :attr:`message` and hands over to the refinement that ``gauss-newton`` also runs
+    (:func:`rodbench.inverse.refinement.refine`: unregularised Levenberg-Marquardt from the
+    closed form and from the target's own turning angles, restarted while budget is left),
+    whose iterations accept only stable forward solves and so end at the closest stable
+    design they reach.
     """
 
     name = "statics"
     family = "exact"
-    parameters: ClassVar[dict[str, Any]] = {"max_iter": 100}
+    parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS}
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
-        inverse = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
+        inverse = closed_form(problem)
         if inverse.stable:
             return inverse.natural
-        self.message = (
-            "no rod holds the target: it is not a stable equilibrium of its closed-form natural "
-            f"shape (smallest pivot {inverse.smallest_pivot:.3g}); answered the closest stable "
-            "design found by refinement"
-        )
-        refinement = GaussNewton(start="statics", noise=None, max_iter=self.params["max_iter"])
-        return refinement.solve(problem, objective, rng)
+        self.message = unheld_message(inverse)
+        return refine(problem, objective, rng, int(self.params["max_iter"]))

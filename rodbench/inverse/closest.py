@@ -24,11 +24,11 @@ import numpy as np
 from scipy.optimize import minimize
 
 from rodbench.inverse.stable_set import smallest_eigenvalue
-from rodbench.model.geometry import turning_to_xy
+from rodbench.model.geometry import edge_angles, turning_to_xy
 
 SMOOTHING = 1e-9
 """``eps`` of the smoothed node distance, units of ``dl``."""
-BOUND = 1.0
+MAX_DEFORMED_TURNING = 1.0
 """Largest deformed turning angle searched, radians: a sharper kink makes the natural shape
 fold back on itself (curvature 2 tan(phi / 2) grows without bound)."""
 
@@ -49,7 +49,7 @@ def eq7_and_gradient(
     scale = 1.0 / (n * (n - 1))
     u = d / dist[:, None]
     tail = np.cumsum(u[::-1], axis=0)[::-1]
-    theta = theta0 + np.concatenate(([0.0], np.cumsum(turning)))
+    theta = edge_angles(turning, theta0)
     d_theta = -np.sin(theta) * tail[1:, 0] + np.cos(theta) * tail[1:, 1]
     d_phi = np.cumsum(d_theta[::-1])[::-1][1:]
     return float(scale * dist.sum()), scale * d_phi
@@ -91,7 +91,7 @@ def closest_held_shape(
         The local optimum SLSQP reaches, or its last iterate at the deadline; it satisfies the
         floor only to SLSQP's tolerance, so the caller confirms it by a forward solve.
     """
-    start = np.clip(np.asarray(start, dtype=float), -BOUND, BOUND)
+    start = np.clip(np.asarray(start, dtype=float), -MAX_DEFORMED_TURNING, MAX_DEFORMED_TURNING)
     memo: dict[bytes, tuple[float, np.ndarray]] = {}
 
     def eigenvalue(phi: np.ndarray) -> tuple[float, np.ndarray]:
@@ -115,7 +115,7 @@ def closest_held_shape(
             start,
             jac=True,
             method="SLSQP",
-            bounds=[(-BOUND, BOUND)] * start.size,
+            bounds=[(-MAX_DEFORMED_TURNING, MAX_DEFORMED_TURNING)] * start.size,
             constraints=[{
                 "type": "ineq",
                 "fun": lambda phi: eigenvalue(phi)[0] - floor,

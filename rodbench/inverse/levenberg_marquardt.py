@@ -1,21 +1,34 @@
-"""Levenberg-Marquardt on the regularised least-squares fit of a target's nodes.
+"""Levenberg-Marquardt on a regularised least-squares fit, and the fit of a target's nodes.
 
-``Phi(x) = ||r(x)||^2 + alpha ||D2 x||^2`` over the natural turning angles ``x``, with
-``r = (X(x) - Xhat) / L`` the node residuals of the forward model and ``D2`` second differences
-along the rod; the Jacobian comes from the implicit-function theorem at each equilibrium
-(:mod:`rodbench.model.sensitivity`), so an iteration costs one forward solve. ``alpha`` is
-chosen by the discrepancy principle where a noise level is known (docs/physics.md, section 4).
+One iteration serves every fit in :mod:`rodbench.inverse`: it minimises
+
+    Phi(x) = ||r(x)||^2 + alpha ||R x||^2
+
+over unknowns ``x`` by damped Gauss-Newton steps ``(J^T J + alpha R^T R + mu D) h = -g``,
+``g = J^T r + alpha R^T R x``, with Nielsen's update of the damping ``mu``
+(:func:`levenberg_marquardt`); the problem (:class:`LeastSquares`) supplies ``r``, ``J``,
+``R``, the damping scale ``D`` and the set of admissible ``x``.
+
+:class:`LevenbergMarquardt` is the problem of a target's nodes: ``x`` the natural turning
+angles, ``r = (X(x) - Xhat) / L`` the node residuals of the forward model and ``R = D2`` the
+second differences along the rod; the Jacobian comes from the implicit-function theorem at
+each equilibrium (:mod:`rodbench.model.sensitivity`), so an iteration costs one forward solve.
+``alpha`` is chosen by the discrepancy principle where a noise level is known
+(:func:`~rodbench.inverse.regularisation.discrepancy_principle`, docs/physics.md, section 4.2).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Protocol, TypeVar
 
 import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
+from rodbench.inverse.regularisation import discrepancy_principle, second_differences
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
 from rodbench.model.sensitivity import residual_jacobian
@@ -24,6 +37,17 @@ MAX_NATURAL_TURNING = math.pi - 1e-3
 """Largest natural turning angle an iterate may take (the forward model needs ``< pi``)."""
 MACHINE_RMS = 1e-15
 """RMS node residual over ``L`` at which iterations stop: the fit is exact."""
+LM_ITERATIONS = 100
+"""Iterations of one Levenberg-Marquardt run (each one evaluation of the residuals)."""
+INITIAL_DAMPING = 1e-6
+"""First ``mu`` over the largest diagonal entry of ``J^T J + alpha R^T R`` (scaled by ``D``)."""
+SMALL_STEP = 1e-14
+"""A step no larger than this fraction of ``1 + max |x|`` no longer changes the fit."""
+NATURAL_GAIN_RTOL = 1e-15
+"""Relative decrease of ``Phi`` below which a fit of a target's nodes stops: round-off."""
+NATURAL_LOG_ALPHA = (-16.0, 4.0)
+"""Bracket of ``log10 alpha`` that the discrepancy principle searches for a target's nodes
+(residuals over ``L``, turning angles in radians)."""
 
 
 def clip_natural(natural: np.ndarray) -> np.ndarray:
@@ -31,123 +55,198 @@ def clip_natural(natural: np.ndarray) -> np.ndarray:
     return np.clip(natural, -MAX_NATURAL_TURNING, MAX_NATURAL_TURNING)
 
 
-@dataclass
-class Fit:
-    """An iterate of the regularised least-squares problem."""
+@dataclass(frozen=True)
+class LMIterate:
+    """An iterate ``x`` of ``Phi(x) = ||r(x)||^2 + alpha ||R x||^2``.
 
-    natural: np.ndarray
-    eq: Equilibrium
+    Attributes
+    ----------
+    x : ndarray
+        The unknowns.
+    residuals : ndarray
+        ``r(x)``.
+    penalty : float
+        ``||R x||^2``.
+    alpha : float
+        The weight ``Phi`` is taken at.
+    admissible : bool
+        ``r(x)`` is defined at ``x`` (for a target's nodes: the forward solve converged to a
+        stable equilibrium); ``Phi`` is infinite where it is not.
+    """
+
+    x: np.ndarray
     residuals: np.ndarray
-    cost: float
+    penalty: float
+    alpha: float
+    admissible: bool
+
+    @property
+    def misfit(self) -> float:
+        """``||r||^2``."""
+        return float(self.residuals @ self.residuals)
+
+    @property
+    def cost(self) -> float:
+        """``Phi = ||r||^2 + alpha ||R x||^2``, infinite where ``x`` is not admissible."""
+        return self.misfit + self.alpha * self.penalty if self.admissible else math.inf
 
     @property
     def rms(self) -> float:
-        """RMS node distance to the target over ``L``."""
+        """RMS point distance ``sqrt(||r||^2 / M)`` of ``M`` points with residuals in 2D."""
         return float(np.sqrt(2.0 * np.mean(self.residuals**2)))
 
-
-def second_differences(m: int) -> np.ndarray:
-    """``D2``, shape (m-2, m): ``(D2 x)_i = x_i - 2 x_{i+1} + x_{i+2}``."""
-    d = np.zeros((max(m - 2, 0), m))
-    for i in range(m - 2):
-        d[i, i : i + 3] = (1.0, -2.0, 1.0)
-    return d
+    def at(self, alpha: float) -> LMIterate:
+        """The same iterate with ``Phi`` taken at another ``alpha`` (no new residuals)."""
+        return dataclasses.replace(self, alpha=alpha)
 
 
-def estimate_noise(target: np.ndarray) -> float:
-    """Noise level ``sigma`` over ``L`` estimated from the roughness of the target.
+Iterate = TypeVar("Iterate", bound=LMIterate)
 
-    Independent normal offsets of size ``sigma`` per node turn the turning angles into second
-    differences of the offsets (over ``dl``), and their second differences into fourth
-    differences, the filter ``[1, -4, 6, -4, 1]`` of squared norm ``C(8, 4) = 70``; a curve
-    that is smooth on the scale of ``dl`` contributes little to them. A median absolute
-    deviation keeps isolated kinks of a clean target (joined arcs) from counting as noise.
-    The estimate assumes that smoothness: a clean target whose curvature changes from node
-    to node reads as noisy.
+
+class LeastSquares(Protocol[Iterate]):
+    """A least-squares problem as :func:`levenberg_marquardt` iterates it.
+
+    Attributes
+    ----------
+    reg : ndarray
+        ``R`` of the penalty ``alpha ||R x||^2``.
+    gain_rtol : float
+        Relative decrease of ``Phi`` by an accepted step below which iterations stop.
+    exact_rms : float
+        RMS residual (:attr:`LMIterate.rms`) at which an unregularised fit is exact.
     """
-    d = np.diff(target, axis=0)
-    turning = np.diff(np.unwrap(np.arctan2(d[:, 1], d[:, 0])))
-    if turning.size < 5:
-        return 0.0
-    rough = np.diff(turning, 2)
-    sigma = 1.4826 * np.median(np.abs(rough - np.median(rough))) / math.sqrt(70.0)
-    return float(sigma / (target.shape[0] - 1))
+
+    reg: np.ndarray
+    gain_rtol: float
+    exact_rms: float
+
+    def evaluate(self, x: np.ndarray, alpha: float) -> Iterate:
+        """The residuals at ``x``, ``Phi`` taken at ``alpha``."""
+        ...
+
+    def jacobian(self, iterate: Iterate) -> np.ndarray:
+        """``dr/dx`` at ``iterate``."""
+        ...
+
+    def project(self, x: np.ndarray) -> np.ndarray:
+        """The admissible ``x`` nearest a step's end (bounds on the unknowns)."""
+        ...
+
+    def damping(self, normal: np.ndarray) -> np.ndarray:
+        """Diagonal ``D`` of the damping term ``mu D`` for the normal matrix ``normal``."""
+        ...
+
+
+def levenberg_marquardt(problem: LeastSquares[Iterate], fit: Iterate, max_iter: int) -> Iterate:
+    """Levenberg-Marquardt from ``fit`` on ``Phi`` at ``fit.alpha`` until converged.
+
+    A step solves ``(A + mu D) h = -g`` with ``A = J^T J + alpha R^T R`` and
+    ``g = J^T r + alpha R^T R x``, from ``mu = INITIAL_DAMPING max(diag(A) / D)``. Its end
+    (projected) is accepted where it lowers ``Phi``; then ``mu`` is scaled by
+    ``max(1/3, 1 - (2 rho - 1)^3)``, ``rho`` the decrease over the predicted one
+    ``h^T A h + 2 mu h^T D h``, else ``mu`` grows by ``nu = 2, 4, 8, ...`` (Nielsen 1999).
+    Iterations stop after ``max_iter`` trial steps, at an exact unregularised fit
+    (:attr:`LeastSquares.exact_rms`), when an accepted step lowers ``Phi`` by less than
+    :attr:`LeastSquares.gain_rtol` of it, or when a step no longer changes ``x``
+    (:data:`SMALL_STEP`).
+    """
+    if not math.isfinite(fit.cost):
+        return fit
+    alpha = fit.alpha
+    reg_normal = problem.reg.T @ problem.reg
+    mu, nu = -1.0, 2.0
+    for _ in range(max_iter):
+        if fit.rms <= problem.exact_rms and alpha == 0.0:
+            break
+        jac = problem.jacobian(fit)
+        normal = jac.T @ jac + alpha * reg_normal
+        grad = jac.T @ fit.residuals + alpha * (reg_normal @ fit.x)
+        scale = problem.damping(normal)
+        if mu < 0.0:
+            mu = INITIAL_DAMPING * float(np.max(np.diag(normal) / scale))
+        step = np.linalg.solve(normal + mu * np.diag(scale), -grad)
+        trial = problem.evaluate(problem.project(fit.x + step), alpha)
+        predicted = float(step @ (normal @ step) + 2.0 * mu * (step @ (scale * step)))
+        small = np.max(np.abs(step)) <= SMALL_STEP * (1.0 + np.max(np.abs(fit.x)))
+        if trial.cost < fit.cost:
+            ratio = (fit.cost - trial.cost) / predicted if predicted > 0 else 1.0
+            mu *= max(1.0 / 3.0, 1.0 - (2.0 * ratio - 1.0) ** 3)
+            nu = 2.0
+            gain = fit.cost - trial.cost
+            fit = trial
+            if small or gain <= problem.gain_rtol * fit.cost:
+                break
+        else:
+            if small:
+                break
+            mu *= nu
+            nu *= 2.0
+    return fit
+
+
+@dataclass(frozen=True)
+class NaturalFit(LMIterate):
+    """An iterate of the fit of a target's nodes: ``x`` the natural turning angles.
+
+    Attributes
+    ----------
+    eq : Equilibrium
+        The forward solve of ``x`` (one counted evaluation).
+    """
+
+    eq: Equilibrium
+
+    @property
+    def natural(self) -> np.ndarray:
+        """The natural turning angles, shape (N-2,)."""
+        return self.x
 
 
 class LevenbergMarquardt:
-    """Damped Gauss-Newton on ``Phi = ||r||^2 + alpha ||D2 x||^2`` (Nielsen's damping update)."""
+    """The fit of a target's nodes, ``Phi = ||r||^2 + alpha ||D2 x||^2`` over the natural
+    turning angles ``x`` (:class:`LeastSquares`), each evaluation a counted forward solve.
+
+    The damping is ``mu I``: all unknowns are angles. An evaluation whose forward solve is not
+    converged and stable is not admissible, so iterates stay on stable equilibria.
+    """
+
+    gain_rtol = NATURAL_GAIN_RTOL
+    exact_rms = MACHINE_RMS
 
     def __init__(self, problem: Problem, objective: Objective, max_iter: int) -> None:
         self.problem = problem
         self.objective = objective
         self.max_iter = max_iter
         self.reg = second_differences(problem.n_nodes - 2)
-        self.reg_normal = self.reg.T @ self.reg
 
-    def evaluate(self, natural: np.ndarray, alpha: float) -> Fit:
+    def evaluate(self, natural: np.ndarray, alpha: float) -> NaturalFit:
         """Forward-solve ``natural`` (one counted evaluation) and form its residuals."""
         eq = self.objective.equilibrium(natural)
         residuals = node_residuals(eq.xy, self.problem.target)
-        return self.reweigh(Fit(natural, eq, residuals, math.inf), alpha)
+        penalty = float(np.sum((self.reg @ natural) ** 2))
+        return NaturalFit(natural, residuals, penalty, alpha, eq.ok, eq)
 
-    def reweigh(self, fit: Fit, alpha: float) -> Fit:
+    def reweigh(self, fit: NaturalFit, alpha: float) -> NaturalFit:
         """``fit`` with its cost at another ``alpha`` (no forward solve)."""
-        cost = fit.residuals @ fit.residuals + alpha * float(np.sum((self.reg @ fit.natural) ** 2))
-        return Fit(fit.natural, fit.eq, fit.residuals, cost if fit.eq.ok else math.inf)
+        return fit.at(alpha)
 
-    def jacobian(self, fit: Fit) -> np.ndarray:
+    def jacobian(self, fit: NaturalFit) -> np.ndarray:
         """``dr/dx`` from the equilibrium of ``fit``: no further forward solve."""
         return residual_jacobian(fit.eq, fit.natural, self.problem.dl_over_lgb)
 
-    def run(self, fit: Fit, alpha: float) -> Fit:
-        """Iterate from ``fit`` (already evaluated at ``alpha``) until converged."""
-        if not math.isfinite(fit.cost):
-            return fit
-        mu, nu = -1.0, 2.0
-        for _ in range(self.max_iter):
-            if fit.rms <= MACHINE_RMS and alpha == 0.0:
-                break
-            jac = self.jacobian(fit)
-            normal = jac.T @ jac + alpha * self.reg_normal
-            grad = jac.T @ fit.residuals + alpha * (self.reg_normal @ fit.natural)
-            if mu < 0.0:
-                mu = 1e-6 * float(np.max(np.diag(normal)))
-            step = np.linalg.solve(normal + mu * np.eye(normal.shape[0]), -grad)
-            trial = self.evaluate(clip_natural(fit.natural + step), alpha)
-            predicted = float(step @ (normal @ step) + 2.0 * mu * (step @ step))
-            small = np.max(np.abs(step)) <= 1e-14 * (1.0 + np.max(np.abs(fit.natural)))
-            if trial.cost < fit.cost:
-                ratio = (fit.cost - trial.cost) / predicted if predicted > 0 else 1.0
-                mu *= max(1.0 / 3.0, 1.0 - (2.0 * ratio - 1.0) ** 3)
-                nu = 2.0
-                gain = fit.cost - trial.cost
-                fit = trial
-                if small or gain <= 1e-15 * fit.cost:
-                    break
-            else:
-                if small:
-                    break
-                mu *= nu
-                nu *= 2.0
-        return fit
+    def project(self, natural: np.ndarray) -> np.ndarray:
+        """:func:`clip_natural`: the forward model needs turning angles below ``pi``."""
+        return clip_natural(natural)
 
-    def discrepancy(self, fit: Fit, level: float) -> Fit:
-        """The fit of the largest ``alpha`` whose RMS residual is at most ``level``.
+    def damping(self, normal: np.ndarray) -> np.ndarray:
+        """``D = I``."""
+        return np.ones(normal.shape[0])
 
-        Bisection on ``log alpha``, each run warm-started from the last fit within the level
-        (the RMS residual grows with ``alpha``), until the residual is within 2% of ``level``.
-        """
-        within, low, high = fit, -16.0, 4.0
-        for _ in range(40):
-            mid = 0.5 * (low + high)
-            alpha = 10.0**mid
-            trial = self.run(self.reweigh(within, alpha), alpha)
-            if trial.rms <= level:
-                within, low = trial, mid
-                if trial.rms >= 0.98 * level:
-                    break
-            else:
-                high = mid
-            if high - low < 0.01:
-                break
-        return within
+    def run(self, fit: NaturalFit, alpha: float) -> NaturalFit:
+        """:func:`levenberg_marquardt` from ``fit`` at ``alpha``, ``max_iter`` iterations."""
+        return levenberg_marquardt(self, self.reweigh(fit, alpha), self.max_iter)
+
+    def discrepancy(self, fit: NaturalFit, level: float) -> NaturalFit:
+        """The fit of the largest ``alpha`` whose RMS residual over ``L`` is at most ``level``
+        (:func:`~rodbench.inverse.regularisation.discrepancy_principle` from ``fit``)."""
+        return discrepancy_principle(self.run, fit, level, NATURAL_LOG_ALPHA)[0]

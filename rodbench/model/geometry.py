@@ -58,6 +58,34 @@ def turning_to_xy(
     return xy
 
 
+def turning_to_xy_jacobian(turning: np.ndarray, theta0: float = 0.0, dl: float = 1.0) -> np.ndarray:
+    """Jacobian of :func:`turning_to_xy` in the origin, ``theta0``, ``dl`` and the turning angles.
+
+    With ``X_k = X_0 + dl sum_{j<k} t_j``, ``t_j = (cos theta_j, sin theta_j)``:
+    ``dX_k/dX_0 = I``, ``dX_k/d(dl) = sum_{j<k} t_j``, ``dX_k/dtheta0 = dl sum_{j<k} t_j^perp``
+    and ``dX_k/d(dth_i) = dl sum_{i<=j<k} t_j^perp``, with ``t^perp = (-sin theta, cos theta)``.
+
+    Returns
+    -------
+    ndarray, shape (N, 2, N + 2)
+        ``[k, c, p]``: coordinate ``c`` of node ``k`` over parameter ``p`` of
+        ``(x_0, y_0, theta0, dl, dth_1..dth_{N-2})``.
+    """
+    theta = edge_angles(turning, theta0)
+    n = theta.size + 1
+    jac = np.zeros((n, 2, n + 2))
+    jac[:, 0, 0] = jac[:, 1, 1] = 1.0
+    tangent = np.column_stack((np.cos(theta), np.sin(theta)))
+    normal = dl * np.column_stack((-np.sin(theta), np.cos(theta)))
+    jac[1:, :, 3] = np.cumsum(tangent, axis=0)
+    lower = np.tril(np.ones((n - 1, n - 1)))  # [k-1, j]: edge j lies before node k
+    for c in range(2):
+        per_edge = lower * normal[:, c][None, :]
+        jac[1:, c, 2] = per_edge.sum(axis=1)
+        jac[1:, c, 4:] = np.cumsum(per_edge[:, ::-1], axis=1)[:, ::-1][:, 1:]
+    return jac
+
+
 def edge_lengths(xy: np.ndarray) -> np.ndarray:
     """Lengths of the N-1 edges of a polyline, shape (N-1,)."""
     return np.hypot(*np.diff(np.asarray(xy, dtype=float), axis=0).T)
