@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import rodbench
-from rodbench.model.geometry import check_shape, edge_lengths
+from rodbench.model.geometry import check_shape, edge_lengths, turning_to_xy_jacobian
 
 
 def test_turning_xy_round_trip():
@@ -69,3 +69,21 @@ def test_gravito_bending_length_matches_the_paper():
         assert rodbench.gravito_bending_length(youngs, 1e-3, 1000) == pytest.approx(lgb, abs=1e-4)
     ratio = rodbench.dl_over_lgb_from_physical(1.78e7, 1e-3, 1000, 0.01)
     assert ratio == pytest.approx(0.1639, abs=1e-4)
+
+
+def test_turning_to_xy_jacobian_matches_finite_differences():
+    rng = np.random.default_rng(2)
+    turning, theta0, dl, origin = rng.uniform(-1.0, 1.0, 9), 0.7, 0.3, (1.0, -2.0)
+    params = np.concatenate((origin, [theta0, dl], turning))
+
+    def nodes(p):
+        return rodbench.turning_to_xy(p[4:], p[2], p[3], (p[0], p[1]))
+
+    jac = turning_to_xy_jacobian(turning, theta0, dl)
+    assert jac.shape == (11, 2, 13)
+    h = 1e-6
+    for i in range(params.size):
+        step = np.zeros(params.size)
+        step[i] = h
+        column = (nodes(params + step) - nodes(params - step)) / (2 * h)
+        np.testing.assert_allclose(jac[:, :, i], column, atol=1e-9)

@@ -46,7 +46,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.errors import InputError
-from rodbench.model.geometry import SPACING_RTOL, edge_lengths, xy_to_turning
+from rodbench.inverse.levenberg_marquardt import (
+    LM_ITERATIONS,
+    MACHINE_RMS,
+    LMIterate,
+    levenberg_marquardt,
+)
+from rodbench.inverse.regularisation import discrepancy_principle, second_differences
+from rodbench.model.geometry import (
+    SPACING_RTOL,
+    edge_lengths,
+    turning_to_xy,
+    turning_to_xy_jacobian,
+    xy_to_turning,
+)
 from rodbench.validation import check_count, check_real
 
 SPACING_SPREAD = 0.8
@@ -59,8 +72,6 @@ FREE_LENGTH_NOISE = 0.02
 choosing ``alpha``: the spline's length (:func:`_start`) reads long by up to 0.5% even on
 exact irregular points, where the fit itself pins it; with more noise the fit would lengthen
 the rod to zigzag through the points, and the spline's estimate is kept."""
-GN_ITER = 100
-"""Levenberg-Marquardt iterations of one fit at a fixed ``alpha``."""
 LM_RTOL = 1e-9
 """A fit at fixed ``alpha`` stops when a step lowers its cost by less than this fraction: the
 cost is a sum of squared residuals at the noise level, so the shape is then converged to about
@@ -120,33 +131,13 @@ class MeasuredFit:
     @property
     def xy(self) -> np.ndarray:
         """Fitted node coordinates in the points' units, shape (N, 2)."""
-        return _nodes(self.clamp_point, self.clamp_angle, self.dl, self.turning)
+        return _nodes(np.concatenate((self.clamp_point, [self.clamp_angle, self.dl],
+                                      self.turning)))
 
 
-def _nodes(p0: np.ndarray, theta0: float, dl: float, turning: np.ndarray) -> np.ndarray:
-    theta = theta0 + np.concatenate(([0.0], np.cumsum(turning)))
-    xy = np.empty((theta.size + 1, 2))
-    xy[0] = p0
-    xy[1:] = p0 + dl * np.cumsum(np.column_stack((np.cos(theta), np.sin(theta))), axis=0)
-    return xy
-
-
-def _node_jacobian(theta0: float, dl: float, turning: np.ndarray) -> np.ndarray:
-    """``dX_k / d(p0x, p0y, theta0, dl, phi_1..phi_{N-2})``, shape (N, 2, N + 2)."""
-    theta = theta0 + np.concatenate(([0.0], np.cumsum(turning)))
-    n = theta.size + 1
-    jac = np.zeros((n, 2, n + 2))
-    jac[:, 0, 0] = jac[:, 1, 1] = 1.0
-    tangent = np.column_stack((np.cos(theta), np.sin(theta)))
-    normal = dl * np.column_stack((-np.sin(theta), np.cos(theta)))
-    jac[1:, :, 3] = np.cumsum(tangent, axis=0)
-    # dX_k / dtheta_j = normal_j for j < k; theta0 moves every edge, phi_i the edges j >= i.
-    lower = np.tril(np.ones((n - 1, n - 1)))  # [k-1, j]: edge j lies before node k
-    for c in range(2):
-        per_edge = lower * normal[:, c][None, :]
-        jac[1:, c, 2] = per_edge.sum(axis=1)
-        jac[1:, c, 4:] = np.cumsum(per_edge[:, ::-1], axis=1)[:, ::-1][:, 1:]
-    return jac
+def _nodes(u: np.ndarray) -> np.ndarray:
+    """Nodes of the rod ``u = (p0x, p0y, theta0, dl, phi_1..phi_{N-2})``, shape (N, 2)."""
+    return turning_to_xy(u[4:], u[2], u[3], (u[0], u[1]))
 
 
 def _ghosted(x: np.ndarray) -> np.ndarray:
@@ -174,87 +165,99 @@ def _catmull_rom(f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return w, dw
 
 
-class _Fit:
-    """Gauss-Newton on the regularised residuals over the rod's free parameters and, on a
-    curve, the places ``s_i`` of the interior points (orthogonal distance regression).
+class _MeasuredLeastSquares:
+    """The fit of a rod to measured points as a :class:`~rodbench.inverse.levenberg_marquardt.
+    LeastSquares` problem: over the rod's free parameters and, on a curve, the places ``s_i``
+    of the interior points (orthogonal distance regression).
 
-    The state is ``v = (p0x, p0y, theta0, dl, phi_1..phi_{N-2}, s_0..s_{M-1})``; ``free``
-    masks the rod's stated parameters, and ``s`` is fixed node to node (``s_i = i``) and at
-    the two end points on a curve.
+    The state is ``v = (p0x, p0y, theta0, dl, phi_1..phi_{N-2}, s_0..s_{M-1})``; the unknowns
+    ``x = v[free]``, the rest held at ``state``: ``free`` masks the rod's stated parameters,
+    and ``s`` is fixed node to node (``s_i = i``) and at the two end points on a curve. The
+    unknowns mix lengths, angles and places, so the damping is Marquardt's, scaled to the
+    normal matrix's diagonal; places are kept on the rod, ``0 <= s_i <= N - 1``.
     """
 
-    def __init__(self, points: np.ndarray, n_nodes: int, free: np.ndarray, node_to_node: bool):
-        self.points, self.n_nodes = points, n_nodes
-        m_points = points.shape[0]
-        places_free = np.zeros(m_points, dtype=bool)
+    gain_rtol = LM_RTOL
+
+    def __init__(self, points: np.ndarray, state: np.ndarray, free: np.ndarray,
+                 node_to_node: bool):
+        self.points, self.state = points, state
+        self.n_nodes = n = state.size - points.shape[0] - 2
+        places_free = np.zeros(points.shape[0], dtype=bool)
         if not node_to_node:
             places_free[1:-1] = True
         self.free = np.concatenate((free, places_free))
-        m = n_nodes - 2
-        reg = np.zeros((max(m - 2, 0), n_nodes + 2 + m_points))
-        for i in range(m - 2):
-            reg[i, 4 + i : 7 + i] = (1.0, -2.0, 1.0)
+        reg = np.zeros((max(n - 4, 0), state.size))
+        reg[:, 4 : n + 2] = second_differences(n - 2)
         self.reg = reg[:, self.free]
+        self.exact_rms = MACHINE_RMS * (n - 1) * state[3]
 
-    def state(self, u: np.ndarray) -> np.ndarray:
-        """Start state from rod parameters ``u``: places by chord length along the points."""
-        chord = np.concatenate(([0.0], np.cumsum(edge_lengths(self.points))))
-        s = np.arange(self.points.shape[0], dtype=float)
-        if self.free[u.size + 1 :].any():
-            s = chord / chord[-1] * (self.n_nodes - 1)
-        return np.concatenate((u, s))
+    def full(self, x: np.ndarray) -> np.ndarray:
+        """The state ``v`` with unknowns ``x``."""
+        v = self.state.copy()
+        v[self.free] = x
+        return v
 
-    def residuals(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        n = self.n_nodes
-        p0, theta0, dl, turning, s = v[:2], v[2], v[3], v[4 : n + 2], v[n + 2 :]
-        nodes = _ghosted(_nodes(p0, theta0, dl, turning))
-        jac = _ghosted(_node_jacobian(theta0, dl, turning))
-        a = np.clip(np.floor(s).astype(int), 0, n - 2)
+    def start(self, alpha: float) -> LMIterate:
+        """The iterate at :attr:`state`, ``Phi`` taken at ``alpha``."""
+        return self.evaluate(self.state[self.free], alpha)
+
+    def _curve(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Rows of the ghosted nodes around each place ``s_i`` (:func:`_ghosted`), shape
+        (M, 4), and their Catmull-Rom weights and derivatives (:func:`_catmull_rom`)."""
+        s = v[self.n_nodes + 2 :]
+        a = np.clip(np.floor(s).astype(int), 0, self.n_nodes - 2)
         w, dw = _catmull_rom(s - a)
-        index = a[:, None] + np.arange(4)
+        return a[:, None] + np.arange(4), w, dw
+
+    def evaluate(self, x: np.ndarray, alpha: float) -> LMIterate:
+        """Residuals ``X(s_i) - Y_i``, flattened (x, y per point)."""
+        v = self.full(x)
+        index, w, _ = self._curve(v)
+        nodes = _ghosted(_nodes(v[: self.n_nodes + 2]))
         r = np.einsum("ik,ikc->ic", w, nodes[index]) - self.points
+        return LMIterate(x, r.ravel(), float(np.sum((self.reg @ x) ** 2)), alpha, True)
+
+    def jacobian(self, iterate: LMIterate) -> np.ndarray:
+        """``dr/dx``: through the nodes (:func:`~rodbench.model.geometry.
+        turning_to_xy_jacobian`) and, on a curve, along it at each free place."""
+        v = self.full(iterate.x)
+        n = self.n_nodes
+        index, w, dw = self._curve(v)
+        nodes = _ghosted(_nodes(v[: n + 2]))
+        jac = _ghosted(turning_to_xy_jacobian(v[4 : n + 2], v[2], v[3]))
         j_rod = np.einsum("ik,ikcp->icp", w, jac[index])
-        m_points = s.size
+        m_points = self.points.shape[0]
         j_places = np.zeros((m_points, 2, m_points))
         j_places[np.arange(m_points), :, np.arange(m_points)] = np.einsum(
             "ik,ikc->ic", dw, nodes[index])
         j = np.concatenate((j_rod, j_places), axis=2).reshape(2 * m_points, -1)
-        return r.ravel(), j[:, self.free]
+        return j[:, self.free]
 
-    def cost(self, v: np.ndarray, alpha: float) -> tuple[float, float]:
-        r, _ = self.residuals(v)
-        return float(r @ r), float(r @ r + alpha * np.sum((self.reg @ v[self.free]) ** 2))
+    def project(self, x: np.ndarray) -> np.ndarray:
+        """``x`` with its places clipped to the rod, ``[0, N - 1]``."""
+        v = self.full(x)
+        v[self.n_nodes + 2 :] = np.clip(v[self.n_nodes + 2 :], 0.0, self.n_nodes - 1.0)
+        return v[self.free]
 
-    def run(self, v: np.ndarray, alpha: float) -> tuple[np.ndarray, float]:
-        """Fit at weight ``alpha`` from state ``v`` by Levenberg-Marquardt (damping scaled to
-        the normal matrix's diagonal); returns the state and ``sum |r|^2``."""
-        v = v.copy()
-        top = self.n_nodes - 1.0
-        cost = self.cost(v, alpha)[1]
-        mu = 1e-6
-        for _ in range(GN_ITER):
-            r, j = self.residuals(v)
-            x = v[self.free]
-            g = j.T @ r + alpha * self.reg.T @ (self.reg @ x)
-            h = j.T @ j + alpha * self.reg.T @ self.reg
-            scale = np.diag(h) + 1e-12 * np.max(np.diag(h))
-            for _ in range(30):
-                step = np.linalg.solve(h + mu * np.diag(scale), -g)
-                trial = v.copy()
-                trial[self.free] = x + step
-                trial[self.n_nodes + 2 :] = np.clip(trial[self.n_nodes + 2 :], 0.0, top)
-                trial_cost = self.cost(trial, alpha)[1]
-                if trial_cost <= cost:
-                    mu = max(mu / 10.0, 1e-12)
-                    break
-                mu *= 10.0
-            else:
-                break
-            v, done = trial, cost - trial_cost <= LM_RTOL * cost
-            cost = trial_cost
-            if done:
-                break
-        return v, self.cost(v, alpha)[0]
+    def damping(self, normal: np.ndarray) -> np.ndarray:
+        """Marquardt's ``D = diag(A)``, floored at ``1e-12 max diag(A)``."""
+        return np.diag(normal) + 1e-12 * np.max(np.diag(normal))
+
+    def fit_at(self, iterate: LMIterate, alpha: float) -> LMIterate:
+        """The fit at weight ``alpha`` from ``iterate`` (:func:`levenberg_marquardt`)."""
+        return levenberg_marquardt(self, iterate.at(alpha), LM_ITERATIONS)
+
+
+def _start_state(points: np.ndarray, u: np.ndarray, node_to_node: bool) -> np.ndarray:
+    """Start state from rod parameters ``u``: places ``s_i = i`` node to node, else by chord
+    length along the points."""
+    n_nodes = u.size - 2
+    s = np.arange(points.shape[0], dtype=float)
+    if not node_to_node:
+        chord = np.concatenate(([0.0], np.cumsum(edge_lengths(points))))
+        s = chord / chord[-1] * (n_nodes - 1)
+    return np.concatenate((u, s))
 
 
 def fit_measured(
@@ -320,25 +323,27 @@ def fit_measured(
     free[:2] = clamp_point is None
     free[2] = clamp_angle is None
     free[3] = length is None and node_to_node
-    fit = _Fit(points, n, free, node_to_node)
-    v, cost = fit.run(fit.state(u), 0.0)
-    alpha, sigma = 0.0, 0.0 if noise is None else float(noise)
+    problem = _MeasuredLeastSquares(points, _start_state(points, u, node_to_node), free,
+                                    node_to_node)
+    fit = problem.fit_at(problem.start(0.0), 0.0)
+    sigma = 0.0 if noise is None else float(noise)
     if noise is not None:
-        level = (2.0 if node_to_node else 1.0) * points.shape[0] * sigma**2
-        if sigma > 0.0 and cost < level and n > 4:
-            v, cost, alpha = _discrepancy(fit, v, level)
+        level = math.sqrt(2.0 if node_to_node else 1.0) * sigma
+        if sigma > 0.0 and fit.rms < level and n > 4:
+            fit = discrepancy_principle(problem.fit_at, fit, level, LOG_ALPHA)[0]
     elif not exact and n > 4:
-        v, cost, alpha, sigma = _gcv(fit, v)
+        fit, sigma = _gcv(problem, fit)
+    v = problem.full(fit.x)
     if length is None and not node_to_node and sigma < FREE_LENGTH_NOISE * v[3]:
         free[3] = True  # quiet points fix the length better than the spline through them
-        fit = _Fit(points, n, free, node_to_node)
-        v, cost = fit.run(v, alpha)
-    u = v[: n + 2]
+        problem = _MeasuredLeastSquares(points, v, free, node_to_node)
+        fit = problem.fit_at(problem.start(fit.alpha), fit.alpha)
+        v = problem.full(fit.x)
     return MeasuredFit(
-        turning=u[4:], clamp_point=u[:2].copy(), clamp_angle=float(u[2]), dl=float(u[3]),
-        noise=sigma, noise_estimated=noise is None, clamp_point_fitted=clamp_point is None,
-        clamp_angle_fitted=clamp_angle is None, node_to_node=node_to_node, alpha=alpha,
-        rms=math.sqrt(cost / points.shape[0]),
+        turning=v[4 : n + 2], clamp_point=v[:2].copy(), clamp_angle=float(v[2]),
+        dl=float(v[3]), noise=sigma, noise_estimated=noise is None,
+        clamp_point_fitted=clamp_point is None, clamp_angle_fitted=clamp_angle is None,
+        node_to_node=node_to_node, alpha=fit.alpha, rms=fit.rms,
     )
 
 
@@ -388,29 +393,15 @@ def _start(
     return u
 
 
-def _discrepancy(fit: _Fit, v: np.ndarray, level: float) -> tuple[np.ndarray, float, float]:
-    """Largest ``alpha`` whose residual ``sum |r|^2`` is at most ``level`` (bisection on
-    ``log alpha``, warm-started from the last fit within it, to 2%)."""
-    within, within_cost, best_alpha = v, 0.0, 0.0
-    low, high = -12.0, 8.0
-    while high - low > 0.02:
-        mid = 0.5 * (low + high)
-        trial, cost = fit.run(within, 10.0**mid)
-        if cost <= level:
-            within, within_cost, best_alpha, low = trial, cost, 10.0**mid, mid
-            if cost >= 0.98 * level:
-                break
-        else:
-            high = mid
-    return within, within_cost, best_alpha
-
-
 GCV_STEP = 0.25
 """Step of the search over ``log10 alpha`` of :func:`_gcv`."""
+LOG_ALPHA = (-12.0, 8.0)
+"""Bracket of ``log10 alpha`` that the discrepancy principle searches (residuals in the
+points' units, turning angles in radians)."""
 
 
-def _gcv(fit: _Fit, v: np.ndarray) -> tuple[np.ndarray, float, float, float]:
-    """The ``alpha`` that minimises generalised cross-validation, and the noise it implies.
+def _gcv(problem: _MeasuredLeastSquares, fit: LMIterate) -> tuple[LMIterate, float]:
+    """The fit whose ``alpha`` minimises generalised cross-validation, and the noise it implies.
 
     ``GCV(alpha) = |r|^2 / (m - tr A)^2`` with ``A = J (J^T J + alpha R^T R)^{-1} J^T`` the
     influence matrix of the linearised fit and ``m`` the number of residuals; the noise per
@@ -421,17 +412,19 @@ def _gcv(fit: _Fit, v: np.ndarray) -> tuple[np.ndarray, float, float, float]:
     """
     best = None
     log_alpha = -4.0
+    reg_normal = problem.reg.T @ problem.reg
     while log_alpha <= 8.0:
         alpha = 10.0**log_alpha
-        v, cost = fit.run(v, alpha)
-        r, j = fit.residuals(v)
-        h = j.T @ j + alpha * fit.reg.T @ fit.reg
-        dof = r.size - float(np.trace(np.linalg.solve(h, j.T @ j)))
-        score = cost / dof**2
+        fit = problem.fit_at(fit, alpha)
+        j = problem.jacobian(fit)
+        normal = j.T @ j
+        dof = fit.residuals.size - float(np.trace(np.linalg.solve(normal + alpha * reg_normal,
+                                                                   normal)))
+        score = fit.misfit / dof**2
         if best is None or score < best[0]:
-            best = (score, v.copy(), cost, alpha, dof, log_alpha)
-        elif log_alpha - best[5] >= 1.0:
+            best = (score, fit, dof, log_alpha)
+        elif log_alpha - best[3] >= 1.0:
             break
         log_alpha += GCV_STEP
-    _, v, cost, alpha, dof, _ = best
-    return v, cost, alpha, math.sqrt(cost / dof) if dof > 0 else 0.0
+    _, fit, dof, _ = best
+    return fit, math.sqrt(fit.misfit / dof) if dof > 0 else 0.0
