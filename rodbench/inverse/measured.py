@@ -166,9 +166,10 @@ def _catmull_rom(f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class _MeasuredLeastSquares:
-    """The fit of a rod to measured points as a :class:`~rodbench.inverse.levenberg_marquardt.
-    LeastSquares` problem: over the rod's free parameters and, on a curve, the places ``s_i``
-    of the interior points (orthogonal distance regression).
+    """The fit of a rod to measured points as a least-squares problem
+    (:class:`~rodbench.inverse.levenberg_marquardt.LeastSquares`): over the rod's free
+    parameters and, on a curve, the places ``s_i`` of the interior points (orthogonal
+    distance regression).
 
     The state is ``v = (p0x, p0y, theta0, dl, phi_1..phi_{N-2}, s_0..s_{M-1})``; the unknowns
     ``x = v[free]``, the rest held at ``state``: ``free`` masks the rod's stated parameters,
@@ -180,7 +181,7 @@ class _MeasuredLeastSquares:
     gain_rtol = LM_RTOL
 
     def __init__(self, points: np.ndarray, state: np.ndarray, free: np.ndarray,
-                 node_to_node: bool):
+                 node_to_node: bool) -> None:
         self.points, self.state = points, state
         self.n_nodes = n = state.size - points.shape[0] - 2
         places_free = np.zeros(points.shape[0], dtype=bool)
@@ -219,8 +220,9 @@ class _MeasuredLeastSquares:
         return LMIterate(x, r.ravel(), float(np.sum((self.reg @ x) ** 2)), alpha, True)
 
     def jacobian(self, iterate: LMIterate) -> np.ndarray:
-        """``dr/dx``: through the nodes (:func:`~rodbench.model.geometry.
-        turning_to_xy_jacobian`) and, on a curve, along it at each free place."""
+        """``dr/dx``: through the nodes
+        (:func:`~rodbench.model.geometry.turning_to_xy_jacobian`) and, on a curve, along it at
+        each free place."""
         v = self.full(iterate.x)
         n = self.n_nodes
         index, w, dw = self._curve(v)
