@@ -160,7 +160,7 @@ def test_example_plugin_is_found_through_its_entry_point(installed_plugin):
 
 def test_readme_section_shows_the_installed_example():
     """The "Adding a solver" example is the plug-in the test above installs."""
-    readme = ROOT / "README.md"
+    readme = ROOT / "docs" / "guide" / "extending.md"
     text = readme.read_text() if readme.exists() else ""
     if "## Adding a solver" not in text:
         text = (PLUGIN / "README_SECTION.md").read_text()

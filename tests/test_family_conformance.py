@@ -96,7 +96,7 @@ def test_readme_section_shows_the_example_family():
 
     from plugin_install import EXAMPLES
 
-    readme = EXAMPLES.parent / "README.md"
+    readme = EXAMPLES.parent / "docs" / "guide" / "extending.md"
     if not readme.exists():
         pytest.skip("README.md is not beside the tests (installed copy)")
     text = readme.read_text().split("## Adding a problem family", 1)[1].split("\n## ", 1)[0]
