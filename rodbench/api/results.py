@@ -1,7 +1,7 @@
 """Run folders from Python: their results as a DataFrame, and their report.
 
 ``rodbench run`` writes one row per task to ``DIR/results.jsonl`` with the columns of
-:data:`rodbench.runner.store.SCHEMA` (the README's "Results schema"); ``rodbench report``
+:data:`rodbench.runner.store.SCHEMA` (docs/guide/results-schema.md); ``rodbench report``
 writes the report. These functions do the same from Python, for one run folder or several.
 """
 

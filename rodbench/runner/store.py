@@ -101,7 +101,7 @@ _DTYPES = {"str": "str", "json": "str", "int": "Int64", "float": "float64", "boo
 
 
 def schema_markdown() -> str:
-    """:data:`SCHEMA` as a Markdown table (column, kind, meaning), as the README shows it."""
+    """:data:`SCHEMA` as a Markdown table (column, kind, meaning): docs/guide/results-schema.md."""
     lines = ["| Column | Kind | Meaning |", "|---|---|---|"]
     lines += [f"| `{c.name}` | {c.kind} | {c.description} |" for c in SCHEMA]
     return "\n".join(lines)
