@@ -198,3 +198,17 @@ def test_the_results_schema_page_is_the_schema():
 def test_every_page_is_in_the_nav():
     nav = (ROOT / "mkdocs.yml").read_text()
     assert {_name(p) for p in PAGES} <= set(re.findall(r"([\w/-]+\.md)$", nav, flags=re.M))
+
+
+def test_every_reference_to_the_physics_names_a_section_of_it():
+    """Each "docs/physics.md, section N" (or "sections N-M") of the code and docs exists."""
+    headings = set(re.findall(r"^##+ (\d+(?:\.\d+)?) ", (DOCS / "physics.md").read_text(),
+                              flags=re.M))
+    sources = [p for d in ("rodbench", "solvers", "problems", "tests", "docs")
+               for p in (ROOT / d).rglob("*") if p.suffix in {".py", ".md"}]
+    cited = set()
+    for path in sources:
+        for first, last in re.findall(r"docs/physics\.md,\s+sections?\s+(\d+(?:\.\d+)?)"
+                                      r"(?:-(\d+))?", path.read_text()):
+            cited |= {first, last} - {""}
+    assert cited and cited <= headings
