@@ -39,6 +39,9 @@ nav:
   - Physics: physics.md
   - API reference: api.md
 
+extra_css:
+  - stylesheets/extra.css
+
 hooks:
   - docs/hooks.py
 
