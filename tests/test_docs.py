@@ -145,7 +145,7 @@ def test_the_tutorial_commands_design_what_its_python_does(doctested, tmp_path, 
     summary = json.loads(capsys.readouterr().out.splitlines()[-1])
     assert summary["solver"] == namespace["result"].to_dict()["solver"]
     np.testing.assert_allclose(rodbench.read_shape_csv(design_argv[3]),
-                               namespace["result"].natural, rtol=0, atol=1e-15)
+                               namespace["result"].natural_xy, rtol=0, atol=1e-15)
 
 
 @pytest.fixture(scope="module")
@@ -183,7 +183,7 @@ def test_it_gives_the_numbers_of_the_command_line(python_api, tmp_path, capsys, 
         assert summary[key] == (pytest.approx(value, rel=0, abs=1e-15)
                                 if isinstance(value, float) else value), key
     natural = rodbench.read_shape_csv(design_argv[3])
-    np.testing.assert_allclose(natural, python_api["result"].natural, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(natural, python_api["result"].natural_xy, rtol=0, atol=1e-15)
 
 
 def test_the_api_reference_names_every_public_name():
