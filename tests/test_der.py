@@ -9,7 +9,7 @@ import pytest
 
 from rodbench.errors import InputError
 from rodbench.model import _der_kernels as kernels
-from rodbench.model.der import simulate_der
+from rodbench.model.der import paper_equilibrium, simulate_der
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 
@@ -134,6 +134,22 @@ def test_a_rest_that_is_no_equilibrium_is_not_converged():
     assert early.residual > 1e-3
     cut = simulate_der(natural, 0.0428, max_steps=3)
     assert cut.iterations == 3 and not cut.converged and not cut.stable
+
+
+def test_the_paper_rule_counts_a_rest_without_the_force_check():
+    """The paper's rule (assumption 4) asks only that the free end came to rest: a relaxation
+    stopped by a loose tip-speed threshold counts as converged though its forces are not in
+    balance; one cut short before rest does not, and stability still needs a positive
+    Hessian."""
+    natural = np.zeros(59)
+    early = simulate_der(natural, 0.0428, tip_speed_tol=1e3)
+    judged = paper_equilibrium(early)
+    assert not early.converged and judged.converged and judged.stable
+    assert np.array_equal(judged.xy, early.xy) and judged.residual == early.residual
+    cut = paper_equilibrium(simulate_der(natural, 0.0428, max_steps=3))
+    assert not cut.converged and not cut.stable
+    soft = paper_equilibrium(simulate_der(np.zeros(39), 0.2, math.pi / 2))
+    assert soft.converged and not soft.stable
 
 
 def test_upright_rod_beyond_buckling_is_an_unstable_equilibrium():

@@ -31,6 +31,7 @@ With critical damping the slowest mode decays like ``exp(-omega t)``: a rod rela
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -196,4 +197,36 @@ def simulate_der(
             "smallest_pivot": pivot,
             "step_failed": bool(stats[kernels.STEP_FAILED]),
         },
+    )
+
+
+def paper_equilibrium(eq: Equilibrium) -> Equilibrium:
+    """A :func:`simulate_der` result judged by the paper's stopping rule alone.
+
+    Converged when no time step failed and the free end came to rest (paper assumption 4)::
+
+        converged = not step_failed and tip_speed < tip_speed_tol
+        stable    = converged and smallest_pivot > STABLE_TOL
+
+    The static force check of :func:`simulate_der` (``residual`` at most
+    :data:`RESIDUAL_TOL` of the rod's weight) is dropped: short sub-rods of stiff rods come
+    to rest at the right shape (within about 1e-7 dl) without meeting it, and penalising them
+    steers searches to wrong angles. This is what the counted objective's DER model counts as
+    a converged, stable run.
+
+    Parameters
+    ----------
+    eq : Equilibrium
+        A result of :func:`simulate_der` (its ``info`` holds ``step_failed``, ``tip_speed``,
+        ``tip_speed_tol`` and ``smallest_pivot``).
+
+    Returns
+    -------
+    Equilibrium
+        ``eq`` with ``converged`` and ``stable`` by the rule above; the rest unchanged.
+    """
+    info = eq.info
+    converged = not info["step_failed"] and info["tip_speed"] < info["tip_speed_tol"]
+    return dataclasses.replace(
+        eq, converged=converged, stable=converged and info["smallest_pivot"] > STABLE_TOL
     )
