@@ -3,23 +3,25 @@
 It counts forward solves (a batch of P shapes counts P, a sub-rod solve counts one) and their
 work (a solve of an n-node rod costs n / N of a full solve), enforces the evaluation, work and
 wall-time budgets, times the forward solves apart from the solver's own work, and records an
-anytime trace of the best error so far.
+anytime trace of the best error so far. A solver that runs in stages hands each a share of
+what is left (:meth:`Objective.share`): a counted view that ends earlier.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from types import TracebackType
 from typing import Any
 
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
 from rodbench.model._metrics_kernels import distance_sum
-from rodbench.model.der import STABLE_TOL as DER_STABLE_TOL
-from rodbench.model.der import simulate_der
+from rodbench.model.der import paper_equilibrium, simulate_der
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inextensible import solve_static, solve_static_batch
 from rodbench.model.metrics import error_eq7, node_residuals, rod_length
@@ -42,6 +44,21 @@ class BudgetExhausted(Exception):
     """Raised by the objective once the evaluation, work or time budget is spent."""
 
 
+class ShareSpent(BudgetExhausted):
+    """Raised by a share (:meth:`Objective.share`) once its own part is spent while its
+    parent still has budget; the ``with`` block of the share ends there.
+
+    Attributes
+    ----------
+    share : Objective
+        The share whose part is spent.
+    """
+
+    def __init__(self, message: str, share: Objective) -> None:
+        super().__init__(message)
+        self.share = share
+
+
 @dataclass(frozen=True)
 class TracePoint:
     """Best error after ``n_evals`` forward solves, ``work`` full-rod equivalents and
@@ -51,6 +68,20 @@ class TracePoint:
     seconds: float
     best_error: float
     work: float
+
+
+@dataclass
+class _Totals:
+    """What a run has spent and found so far, shared by an objective and its shares."""
+
+    start: float
+    n_evals: int = 0
+    n_node_evals: int = 0
+    forward_seconds: float = 0.0
+    best_error: float = math.inf
+    best_natural: np.ndarray | None = None
+    trace: list[TracePoint] = field(default_factory=list)
+    next_log: int = 1
 
 
 class Objective:
@@ -78,12 +109,8 @@ class Objective:
     der_options : dict, optional
         Keyword arguments of :func:`~rodbench.model.der.simulate_der` for the DER model
         (``radius_over_dl``, default 0.1, the paper's 1 mm / 1 cm; ``tip_speed_tol``...);
-        unused by the static model. With the DER model a relaxation counts as converged when
-        it stopped by the paper's rule (the free end slower than the threshold, its assumption
-        4) and as stable when the potential's Hessian is positive definite there; the extra
-        static force check of ``simulate_der`` (residual at most 1e-3 of the rod's weight) is
-        not applied: short sub-rods of stiff rods come to rest at the right shape (within
-        about 1e-7 dl) without meeting it, and penalising them steers searches to wrong angles.
+        unused by the static model. With the DER model a relaxation counts as converged and
+        stable by the paper's rule alone (:func:`~rodbench.model.der.paper_equilibrium`).
 
     Notes
     -----
@@ -92,6 +119,11 @@ class Objective:
     value over full-rod evaluations) is kept in ``best_natural``; the trace records
     ``(n_evals, seconds, best_error, work)`` on every improvement and at log-spaced counts.
     ``forward_seconds`` is the wall time spent inside forward solves.
+
+    Budgets and totals are those of the whole run: ``budget_evals``, ``budget_work`` and
+    ``time_limit`` are the ``n_evals``, ``work`` and ``elapsed`` at which calls stop. A share
+    (:meth:`share`) reads the same totals as its parent, so its budgets are where those totals
+    end for it.
     """
 
     def __init__(
@@ -112,21 +144,54 @@ class Objective:
         self.budget_evals = budget_evals
         self.time_limit = time_limit
         self.budget_work = budget_work
-        self.n_evals = 0
-        self.n_node_evals = 0
-        self.forward_seconds = 0.0
         self._norm = problem.n_nodes * rod_length(problem.target)
         self._offset_target = np.ascontiguousarray(problem.target - problem.target[0], dtype=float)
-        self.best_error = math.inf
-        self.best_natural: np.ndarray | None = None
-        self.trace: list[TracePoint] = []
-        self._next_log = 1
-        self._start = time.perf_counter()
+        self._parent: Objective | None = None
+        self._totals = _Totals(start=time.perf_counter())
+
+    # -- totals of the run --------------------------------------------------------------
+    @property
+    def n_evals(self) -> int:
+        """Forward solves so far (a batch of P counts P)."""
+        return self._totals.n_evals
+
+    @property
+    def n_node_evals(self) -> int:
+        """Nodes of the forward solves so far (a solve of an n-node rod counts n)."""
+        return self._totals.n_node_evals
+
+    @property
+    def forward_seconds(self) -> float:
+        """Wall time spent inside forward solves."""
+        return self._totals.forward_seconds
+
+    @property
+    def best_error(self) -> float:
+        """Lowest value of a full-rod candidate so far (inf before the first)."""
+        return self._totals.best_error
+
+    @property
+    def best_natural(self) -> np.ndarray | None:
+        """The candidate of :attr:`best_error` (None before the first)."""
+        return self._totals.best_natural
+
+    @property
+    def trace(self) -> list[TracePoint]:
+        """Anytime trace of the best error, see the class notes."""
+        return self._totals.trace
 
     # -- budget -------------------------------------------------------------------------
     @property
     def elapsed(self) -> float:
-        return time.perf_counter() - self._start
+        return time.perf_counter() - self._totals.start
+
+    @property
+    def deadline(self) -> float:
+        """End of the time budget as a ``time.perf_counter()`` value (inf without one), for
+        work that runs no forward solve and so must stop on its own."""
+        if self.time_limit is None:
+            return math.inf
+        return time.perf_counter() + (self.time_limit - self.elapsed)
 
     @property
     def work(self) -> float:
@@ -146,24 +211,95 @@ class Objective:
         return max(min(left), 0) if left else None
 
     @property
+    def spent(self) -> bool:
+        """The next full-rod solve would raise :class:`BudgetExhausted`: the time is over or
+        no solve is left."""
+        return self._time_over() or self.evals_left() == 0
+
+    @property
     def solved(self) -> bool:
         """The best full-rod candidate so far has an eq. (7) error of at most :data:`SOLVED`."""
         return self.best_error <= SOLVED
+
+    def share(self, fraction: float, time_fraction: float | None = None) -> Objective:
+        """A counted view that may spend ``fraction`` of what is left of this objective.
+
+        Every call through the share is a call of this objective: it counts on the same totals
+        (``n_evals``, ``work``, ``elapsed``, ``best_natural``, the trace) and runs the same
+        forward model. Its budgets end earlier: of the evaluations, work and time left now,
+        it may spend ``fraction`` (of the time ``time_fraction``, default ``fraction``)::
+
+            budget_evals = n_evals + floor(fraction (budget_evals - n_evals))
+            budget_work  = work + fraction (budget_work - work)
+            time_limit   = elapsed + time_fraction (time_limit - elapsed)
+
+        each only where this objective has that budget, so a share never exceeds its parent.
+        Once its part is spent a call raises :class:`ShareSpent` (or :class:`BudgetExhausted`
+        when the parent is spent too). A share is a context manager whose block ends, without
+        an error, when its own part is spent::
+
+            with objective.share(0.4) as part:
+                search(part)  # stops at 40% of what was left; objective goes on
+
+        Parameters
+        ----------
+        fraction : float
+            Share of the evaluations and work left, in ``[0, 1]``.
+        time_fraction : float, optional
+            Share of the time left, in ``[0, 1]``; default ``fraction``.
+        """
+        time_fraction = fraction if time_fraction is None else time_fraction
+        for name, value in (("fraction", fraction), ("time_fraction", time_fraction)):
+            if not 0.0 <= value <= 1.0:
+                raise ValueError(f"{name} must be in [0, 1], got {value:g}")
+        part = copy.copy(self)  # shallow: the share holds the same totals and forward model
+        part._parent = self
+        if self.budget_evals is not None:
+            left = max(self.budget_evals - self.n_evals, 0)
+            part.budget_evals = self.n_evals + math.floor(fraction * left + 1e-9)
+        if self.budget_work is not None:
+            part.budget_work = self.work + fraction * max(self.budget_work - self.work, 0.0)
+        if self.time_limit is not None:
+            elapsed = self.elapsed
+            part.time_limit = elapsed + time_fraction * max(self.time_limit - elapsed, 0.0)
+        return part
+
+    def __enter__(self) -> Objective:
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
+                 traceback: TracebackType | None) -> bool:
+        """End the block quietly when this share's own part is spent."""
+        return isinstance(error, ShareSpent) and error.share is self
+
+    def _time_over(self) -> bool:
+        return self.time_limit is not None and self.elapsed > self.time_limit
 
     def _charge(self, count: int, nodes: int) -> int:
         """Charge up to ``count`` solves of ``nodes`` nodes; returns how many fit (at least 1).
 
         Raises :class:`BudgetExhausted` when none fits or the time is spent.
         """
-        if self.time_limit is not None and self.elapsed > self.time_limit:
-            raise BudgetExhausted(f"time limit of {self.time_limit:g} s spent")
+        if self._time_over():
+            raise self._exhausted(f"time limit of {self.time_limit:g} s spent", nodes)
         left = self.evals_left(nodes)
         fits = count if left is None else min(count, left)
         if fits < 1:
-            raise BudgetExhausted(self._spent_message())
-        self.n_evals += fits
-        self.n_node_evals += fits * nodes
+            raise self._exhausted(self._spent_message(), nodes)
+        self._totals.n_evals += fits
+        self._totals.n_node_evals += fits * nodes
         return fits
+
+    def _exhausted(self, message: str, nodes: int) -> BudgetExhausted:
+        """The error of a spent budget: :class:`ShareSpent` when only this share is spent."""
+        parent = self._parent
+        if parent is None:
+            return BudgetExhausted(message)
+        if parent._time_over():
+            return parent._exhausted(f"time limit of {parent.time_limit:g} s spent", nodes)
+        if parent.evals_left(nodes) == 0:
+            return parent._exhausted(parent._spent_message(), nodes)
+        return ShareSpent(f"share spent: {message}", self)
 
     def _spent_message(self) -> str:
         if self.budget_evals is not None and self.n_evals >= self.budget_evals:
@@ -175,14 +311,16 @@ class Objective:
         self._record_one(float(values[i]), naturals[i])
 
     def _record_one(self, value: float, natural: np.ndarray) -> None:
-        improved = value < self.best_error
+        totals = self._totals
+        improved = value < totals.best_error
         if improved:
-            self.best_error = value
-            self.best_natural = np.array(natural, dtype=float)
-        if improved or self.n_evals >= self._next_log:
-            self.trace.append(TracePoint(self.n_evals, self.elapsed, self.best_error, self.work))
-            while self._next_log <= self.n_evals:
-                self._next_log = max(self._next_log + 1, int(self._next_log * 1.25))
+            totals.best_error = value
+            totals.best_natural = np.array(natural, dtype=float)
+        if improved or totals.n_evals >= totals.next_log:
+            totals.trace.append(TracePoint(totals.n_evals, self.elapsed, totals.best_error,
+                                           self.work))
+            while totals.next_log <= totals.n_evals:
+                totals.next_log = max(totals.next_log + 1, int(totals.next_log * 1.25))
 
     def _value(self, eq: Equilibrium) -> float:
         """Eq. (7) against the target (``_norm`` is ``N L``), plus the penalty.
@@ -199,7 +337,7 @@ class Objective:
         try:
             return solve(*args)
         finally:
-            self.forward_seconds += time.perf_counter() - start
+            self._totals.forward_seconds += time.perf_counter() - start
 
     # -- evaluations --------------------------------------------------------------------
     def _evaluate(self, natural_turning: np.ndarray) -> tuple[Equilibrium, float]:
@@ -247,7 +385,7 @@ class Objective:
         values = np.array([self._value(eq) for eq in eqs])
         self._record(values, solved)
         if fits < naturals.shape[0]:
-            raise BudgetExhausted(self._spent_message())
+            raise self._exhausted(self._spent_message(), self.problem.n_nodes)
         return values
 
     def residuals(self, natural_turning: np.ndarray) -> np.ndarray:
@@ -290,11 +428,7 @@ def _forward_model(model: str, der_options: dict[str, Any]) -> tuple[Forward, Fo
     if model == "der":
 
         def der(natural: np.ndarray, dl_over_lgb: float, theta0: float) -> Equilibrium:
-            eq = simulate_der(natural, dl_over_lgb, theta0, **der_options)
-            info = eq.info
-            eq.converged = not info["step_failed"] and info["tip_speed"] < info["tip_speed_tol"]
-            eq.stable = eq.converged and info["smallest_pivot"] > DER_STABLE_TOL
-            return eq
+            return paper_equilibrium(simulate_der(natural, dl_over_lgb, theta0, **der_options))
 
         def der_batch(naturals: np.ndarray, dl_over_lgb: float, theta0: float) -> list:
             return [der(natural, dl_over_lgb, theta0) for natural in naturals]

@@ -1,0 +1,102 @@
+"""Shares of the counted objective: a view that spends part of what is left."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from rodbench.benchmark.objective import BudgetExhausted, Objective, ShareSpent
+from rodbench.benchmark.problem import Problem
+from rodbench.model.inextensible import solve_static
+
+
+def small_problem() -> Problem:
+    natural = np.array([0.3, -0.2, 0.25, 0.1])
+    eq = solve_static(natural, 0.3, 0.2)
+    return Problem("objective", "share", 0, eq.xy, 0.3, natural=natural)
+
+
+def shapes(count: int) -> np.ndarray:
+    return np.random.default_rng(0).normal(0.0, 0.2, (count, 4))
+
+
+def test_a_share_counts_on_its_parent_and_improves_its_best():
+    problem = small_problem()
+    objective = Objective(problem, budget_evals=100)
+    objective.batch(shapes(10))
+    part = objective.share(0.5)
+    part.batch(shapes(5))
+    part.equilibrium(problem.natural)
+    assert objective.n_evals == part.n_evals == 16
+    assert objective.work == pytest.approx(16.0)
+    assert objective.best_error == part.best_error < 1e-12  # the truth, met through the share
+    assert objective.trace is part.trace and objective.trace[-1].n_evals == 16
+
+
+def test_a_share_stops_at_its_part_of_what_is_left():
+    objective = Objective(small_problem(), budget_evals=100)
+    objective.batch(shapes(20))
+    part = objective.share(0.25)  # a quarter of the 80 left
+    assert part.budget_evals == 40 and part.evals_left() == 20
+    with pytest.raises(ShareSpent):
+        part.batch(shapes(30))  # the 20 that fit are solved, then the share is spent
+    assert objective.n_evals == 40 and part.spent and not objective.spent
+    with pytest.raises(ShareSpent):
+        part(shapes(1)[0])
+    objective.batch(shapes(60))  # the parent still has its 60
+    assert objective.n_evals == 100
+
+
+def test_the_block_of_a_share_ends_quietly_and_the_parent_goes_on():
+    objective = Objective(small_problem(), budget_evals=50)
+    with objective.share(0.2) as part:
+        while True:
+            part.batch(shapes(3))
+    assert objective.n_evals == 10
+    assert objective.batch(shapes(3)).shape == (3,)
+
+
+def test_the_parents_limits_still_bind():
+    objective = Objective(small_problem(), budget_evals=30, budget_work=20.0)
+    part = objective.share(1.0)
+    assert part.budget_evals == 30 and part.budget_work == pytest.approx(20.0)
+    with pytest.raises(BudgetExhausted) as raised, part:  # the parent's: the block re-raises
+        part.batch(shapes(25))
+    assert not isinstance(raised.value, ShareSpent)
+    assert objective.n_evals == 20 and objective.spent
+    nested = objective.share(1.0).share(1.0)
+    with pytest.raises(BudgetExhausted) as raised:
+        nested.equilibrium(np.zeros(4))
+    assert not isinstance(raised.value, ShareSpent)
+
+
+def test_a_share_of_a_share_ends_inside_it():
+    objective = Objective(small_problem(), budget_evals=100)
+    with objective.share(0.5) as outer:
+        with outer.share(0.2) as inner:  # a fifth of the 50 of the outer share
+            while True:
+                inner.batch(shapes(4))
+        assert objective.n_evals == 10 and not outer.spent
+        while True:
+            outer.batch(shapes(7))
+    assert objective.n_evals == 50
+
+
+def test_a_share_of_the_time_ends_at_its_part_of_the_time_left():
+    objective = Objective(small_problem(), time_limit=10.0)
+    part = objective.share(0.5, time_fraction=0.01)
+    assert part.budget_evals is None and part.budget_work is None
+    assert part.time_limit == pytest.approx(objective.elapsed + 0.1, abs=0.05)
+    assert part.deadline == pytest.approx(time.perf_counter() + 0.1, abs=0.05)
+    time.sleep(0.15)
+    assert part.spent and not objective.spent
+    with pytest.raises(ShareSpent, match="time limit"):
+        part.batch(shapes(2))
+
+
+@pytest.mark.parametrize(("fraction", "time_fraction"), [(-0.1, None), (1.5, None), (0.5, 2.0)])
+def test_a_share_is_a_fraction(fraction, time_fraction):
+    with pytest.raises(ValueError, match="in \\[0, 1\\]"):
+        Objective(small_problem()).share(fraction, time_fraction)
