@@ -2,10 +2,11 @@
 
 Hansen's CMA-ES over the N - 2 natural turning angles, through the package's ask/tell
 interface: each generation is sampled whole and evaluated as one batch of forward solves. The
-step size is a fraction of the box width, and the run lasts until the budget is spent: when a
-run converges or stalls (the package's stopping tests) it restarts from a random point in the
-box with twice the population (IPOP-CMA-ES, Auger and Hansen 2005), and the best shape ever
-evaluated is the answer.
+step size is a fraction of the box width, and the run lasts until the budget is spent or the
+target is solved: when a run converges or stalls (the package's stopping tests) it restarts
+from a random point in the box with a larger population (IPOP-CMA-ES, Auger and Hansen 2005;
+the driver and its restart rule are :mod:`rodbench.inverse.ipop_cmaes`), and the best shape
+ever evaluated is the answer.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
+from rodbench.inverse.ipop_cmaes import ipop_cmaes
 from rodbench.solvers._box import BOX, box_bounds
 
 
@@ -60,31 +62,20 @@ class CMAES(Solver):
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
-        from cmaes import CMA
-
         p = self.params
         if p["start"] not in ("straight", "random"):
             raise ValueError(f"start must be 'straight' or 'random', got {p['start']!r}")
         low, high = box_bounds(p)
         m = problem.n_nodes - 2
-        bounds = np.tile([low, high], (m, 1))
         if p["start"] == "straight":
             mean = np.clip(np.zeros(m), low, high)
         else:
             mean = rng.uniform(low, high, m)
         population = None if p["population"] is None else int(p["population"])
-        while not objective.solved:
-            cma = CMA(
-                mean=mean,
-                sigma=float(p["sigma"]) * (high - low),
-                bounds=bounds,
-                seed=int(rng.integers(2**31)),
-                population_size=population,
-            )
-            while not (cma.should_stop() or objective.solved):
-                candidates = np.array([cma.ask() for _ in range(cma.population_size)])
-                values = objective.batch(candidates)
-                cma.tell(list(zip(candidates, values, strict=True)))
-            population = max(round(cma.population_size * p["inc_popsize"]), 2)
-            mean = rng.uniform(low, high, m)
+        generations = ipop_cmaes(objective.batch, mean, float(p["sigma"]) * (high - low), rng,
+                                 (low, high), population=population,
+                                 inc_popsize=float(p["inc_popsize"]))
+        for _ in generations:
+            if objective.solved:
+                break
         return objective.best_natural
