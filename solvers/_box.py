@@ -2,7 +2,7 @@
 
 ``bottom-up``, ``sa``, ``ga``, ``pso``, ``cma-es`` and the Optuna samplers search every natural
 turning angle in ``[dth_min, dth_max]``; they take :data:`BOX` into their parameters and read
-it through :func:`box_bounds`.
+it through :func:`box_bounds`. The global stage of ``closest-stable`` searches the same box.
 """
 
 from __future__ import annotations

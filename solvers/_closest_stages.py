@@ -1,0 +1,288 @@
+"""The stages of ``closest-stable`` (see :mod:`rodbench.solvers.closest_stable`).
+
+Each stage is a function of the problem, an objective (the share of the budget it may spend),
+a random generator, the closest design so far and the solver's settings; it yields designs
+that hold with the margin, each closer than the one before and than the design it was given.
+It stops when its objective raises :class:`~rodbench.benchmark.objective.BudgetExhausted`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass
+from operator import attrgetter
+from typing import Any
+
+import numpy as np
+
+from rodbench.benchmark.objective import Objective
+from rodbench.benchmark.problem import Problem
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.closest import closest_held_shape
+from rodbench.inverse.ipop_cmaes import Generation, ipop_cmaes
+from rodbench.inverse.levenberg_marquardt import (
+    MAX_NATURAL_TURNING,
+    LevenbergMarquardt,
+    clip_natural,
+)
+from rodbench.inverse.margin import check_margin
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.metrics import error_eq7
+from rodbench.solvers._box import BOX, box_bounds
+
+REACH_TOL = 1e-6
+"""Largest node distance (units of dl) at which a forward solve reaches the designed shape."""
+PATH_STEPS = 12
+"""Bisection steps along the path from a start toward an unreached designed shape."""
+
+
+@dataclass(frozen=True)
+class Design:
+    """A natural shape that holds with the margin, its deformed turning angles and its eq. (7)
+    error."""
+
+    natural: np.ndarray
+    turning: np.ndarray
+    error: float
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The solver's parameters that the stages read (see ``ClosestStable``)."""
+
+    margin: float
+    floors: tuple[float, ...]
+    global_sigma: float
+    global_population: int
+    n_random: int
+    refine_iter: int
+    cma_evals: int
+    cma_sigma: float
+
+    @classmethod
+    def of(cls, params: Mapping[str, Any]) -> Settings:
+        """The settings of a solver's parameters; ``floors`` sorted, lowest first."""
+        return cls(
+            margin=float(params["margin"]),
+            floors=tuple(sorted(float(f) for f in params["floors"])),
+            global_sigma=float(params["global_sigma"]),
+            global_population=int(params["global_population"]),
+            n_random=int(params["n_random"]),
+            refine_iter=int(params["refine_iter"]),
+            cma_evals=int(params["cma_evals"]),
+            cma_sigma=float(params["cma_sigma"]),
+        )
+
+
+def closer(design: Design | None, best: Design | None) -> bool:
+    """``design`` exists and is closer to the target than ``best`` (or there is no best)."""
+    return design is not None and (best is None or design.error < best.error)
+
+
+@dataclass(frozen=True)
+class DesignCheck:
+    """Turns candidates into designs that hold with the margin, through one objective."""
+
+    problem: Problem
+    objective: Objective
+    margin: float
+
+    def _solve(self, natural: np.ndarray, dl_over_lgb: float) -> Equilibrium:
+        if dl_over_lgb == self.problem.dl_over_lgb:
+            return self.objective.equilibrium(natural)
+        return self.objective.equilibrium_at(natural, dl_over_lgb)
+
+    def if_holds(self, natural: np.ndarray) -> Design | None:
+        """``natural`` as a design if it holds with the margin (three solves)."""
+        check = check_margin(natural, self.problem.dl_over_lgb, self.margin, self._solve)
+        if not check.holds:
+            return None
+        target = self.problem.target
+        return Design(np.asarray(natural, dtype=float), check.nominal.turning,
+                      error_eq7(check.nominal.xy + target[0], target))
+
+    def if_reached(self, turning: np.ndarray) -> Design | None:
+        """The closed-form design of the deformed ``turning`` if the forward model reaches it
+        (within :data:`REACH_TOL`) and it holds with the margin."""
+        problem = self.problem
+        natural = natural_from_turning(turning, problem.dl_over_lgb, problem.theta0).natural
+        eq = self.objective.equilibrium(natural)
+        shape = turning_to_xy(turning, eq.theta0)
+        if not (eq.ok and np.max(np.abs(eq.xy - shape)) <= REACH_TOL):
+            return None
+        return self.if_holds(natural)
+
+    def furthest_along(self, start: np.ndarray, shape: np.ndarray) -> Design | None:
+        """Design of the furthest point from ``start`` toward ``shape`` that is reached and
+        holds: :data:`PATH_STEPS` bisection steps on the straight path
+        ``(1 - t) start + t shape`` in deformed coordinates."""
+        design, low, high = None, 0.0, 1.0
+        for _ in range(PATH_STEPS):
+            mid = 0.5 * (low + high)
+            trial = self.if_reached((1.0 - mid) * start + mid * shape)
+            if trial is None:
+                high = mid
+            else:
+                low, design = mid, trial
+        return design
+
+
+def _closer_generations(generations: Iterable[Generation], check: DesignCheck,
+                        best: Design | None) -> Iterator[Design]:
+    """Each generation's best candidate, as a design, when it is closer than the closest so
+    far and holds with the margin (only then is the margin tested)."""
+    for generation in generations:
+        i = int(np.argmin(generation.values))
+        if best is None or generation.values[i] < best.error:
+            design = check.if_holds(generation.candidates[i])
+            if closer(design, best):
+                best = design
+                yield design
+
+
+def global_search(problem: Problem, objective: Objective, rng: np.random.Generator,
+                  best: Design | None, settings: Settings) -> Iterator[Design]:
+    """Stage 1: IPOP-CMA-ES over the natural turning angles in the box :data:`BOX`.
+
+    The first run starts at the straight rod with ``global_population``, each restart at a
+    random point of the box with twice the population; candidates are clipped to the box and
+    told clipped. A 3-node rod is left to the polish's scan.
+    """
+    m = problem.n_nodes - 2
+    if m < 2:
+        return
+    generations = ipop_cmaes(objective.batch, np.zeros(m), settings.global_sigma, rng,
+                             box_bounds(BOX), sample_in_box=False,
+                             population=settings.global_population)
+    yield from _closer_generations(generations, DesignCheck(problem, objective, settings.margin),
+                                   best)
+
+
+def local_search(problem: Problem, objective: Objective, rng: np.random.Generator,
+                 best: Design | None, settings: Settings,
+                 closed_form: np.ndarray) -> Iterator[Design]:
+    """Stage 2: the path from the best design's deformed shape toward the target, then the
+    deformed-coordinate search from each start in turn until ``objective`` is spent.
+
+    The random starts are drawn first, so the generator's later draws do not depend on where
+    the stage ends.
+    """
+    check = DesignCheck(problem, objective, settings.margin)
+    naturals = _start_naturals(problem, closed_form, settings.n_random, rng)
+    if best is not None:
+        design = check.furthest_along(best.turning, problem.target_turning)
+        if closer(design, best):
+            best = design
+            yield design
+    for start in _starts(objective, naturals):
+        if objective.spent:
+            return
+        design = _design_from(check, start, settings.floors)
+        if closer(design, best):
+            best = design
+            yield design
+
+
+def _start_naturals(problem: Problem, closed_form: np.ndarray, n_random: int,
+                    rng: np.random.Generator) -> list[np.ndarray]:
+    """Natural shapes whose equilibria start the local search: the closed form, the target's
+    turning angles, the straight rod, constant curvatures ``+-2/N`` and ``n_random`` random
+    smooth shapes."""
+    m = problem.n_nodes - 2
+    curvature = 2.0 / problem.n_nodes
+    naturals = [closed_form, problem.target_turning, np.zeros(m),
+                np.full(m, curvature), np.full(m, -curvature)]
+    for _ in range(n_random):
+        naturals.append(np.cumsum(rng.normal(0.0, 0.3 / m, m)) + rng.normal(0.0, curvature))
+    return naturals
+
+
+def _starts(objective: Objective, naturals: list[np.ndarray]) -> list[np.ndarray]:
+    """Deformed turning angles of the stable equilibria of ``naturals`` (clipped)."""
+    starts = []
+    for natural in naturals:
+        eq = objective.equilibrium(clip_natural(natural))
+        if eq.ok:
+            starts.append(eq.turning)
+    return starts
+
+
+def _design_from(check: DesignCheck, start: np.ndarray,
+                 floors: tuple[float, ...]) -> Design | None:
+    """The design from ``start`` at the lowest floor that the forward model reaches and holds.
+
+    Floors are tried from the middle of ``floors``: down while the design holds, up until
+    it does. When no floor's shape is reached and held, the best design along the paths
+    from ``start`` toward them. The search stops trying floors when the objective is spent,
+    and its SLSQP runs stop at the objective's deadline.
+    """
+    problem, objective = check.problem, check.objective
+    middle = len(floors) // 2
+    shapes, found = [], None
+    for index in [*range(middle, len(floors)), *range(middle - 1, -1, -1)]:
+        if objective.spent:
+            break
+        if found is not None and index > middle:
+            continue
+        shape = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+                                   start, floors[index], objective.deadline)
+        design = check.if_reached(shape)
+        if design is None:
+            shapes.append(shape)
+            if found is not None:
+                break
+        else:
+            found = design if found is None or design.error < found.error else found
+            if index >= middle:
+                middle = index
+    if found is not None:
+        return found
+    return min(filter(None, (check.furthest_along(start, shape) for shape in shapes)),
+               key=attrgetter("error"), default=None)
+
+
+def polish(problem: Problem, objective: Objective, rng: np.random.Generator,
+           best: Design, settings: Settings) -> Iterator[Design]:
+    """Stage 3: Levenberg-Marquardt on the node residuals from ``best``, then CMA-ES with the
+    step ``cma_sigma`` around the closest design, ``cma_evals`` solves a run, restarted from
+    the closest design with the same population until the budget is spent (on a 3-node rod
+    one scan of its natural angle instead)."""
+    check = DesignCheck(problem, objective, settings.margin)
+    lm = LevenbergMarquardt(problem, objective, settings.refine_iter)
+    fit = lm.run(lm.evaluate(best.natural, 0.0), 0.0)
+    if math.isfinite(fit.cost):
+        design = check.if_holds(fit.natural)
+        if closer(design, best):
+            best = design
+            yield design
+    if settings.cma_evals <= 0:
+        return
+    if best.natural.size == 1:
+        design = _scan(check, settings.cma_evals, best)
+        if closer(design, best):
+            yield design
+        return
+    generations = ipop_cmaes(objective.batch, best.natural.copy(), settings.cma_sigma, rng,
+                             (-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING), inc_popsize=1.0,
+                             restart_mean=lambda: best.natural.copy(),
+                             run_evals=settings.cma_evals)
+    for design in _closer_generations(generations, check, best):
+        best = design  # the next restart starts here
+        yield design
+
+
+def _scan(check: DesignCheck, evals: int, best: Design) -> Design | None:
+    """A 3-node rod has one natural angle: ``evals`` of them equally spaced in
+    ``[-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING]``, evaluated in one batch; the closest that
+    holds with the margin, if it is closer than ``best``."""
+    grid = np.linspace(-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING, evals)[:, None]
+    values = check.objective.batch(grid)
+    for i in np.argsort(values):
+        if values[i] >= best.error:
+            return None
+        design = check.if_holds(grid[i])
+        if design is not None:
+            return design
+    return None
