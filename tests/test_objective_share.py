@@ -72,6 +72,18 @@ def test_the_parents_limits_still_bind():
     assert not isinstance(raised.value, ShareSpent)
 
 
+def test_a_share_of_the_work_counts_sub_rods_by_their_nodes():
+    problem = small_problem()  # 6 nodes
+    objective = Objective(problem, budget_work=4.0)
+    part = objective.share(0.5)  # two full-rod solves of work
+    tail = problem.natural[2:]  # the sub-rod from edge 2 has 4 nodes: 2/3 of a full solve
+    for _ in range(3):
+        part.subrod(tail, 2)
+    with pytest.raises(ShareSpent):
+        part.subrod(tail, 2)
+    assert objective.work == pytest.approx(2.0) and objective.n_evals == 3
+
+
 def test_a_share_of_a_share_ends_inside_it():
     objective = Objective(small_problem(), budget_evals=100)
     with objective.share(0.5) as outer:
