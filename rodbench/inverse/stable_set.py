@@ -17,13 +17,14 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import eigh_tridiagonal, eigvalsh_tridiagonal
 
+from rodbench.model.geometry import edge_angles
 from rodbench.model.parameters import gravity_weight
 
 
 def _moments(turning: np.ndarray, theta0: float, gamma: float) -> tuple[np.ndarray, ...]:
     """Edge angles ``theta_1..theta_m``, weights ``W``, curvatures and moments ``tau``."""
     m = turning.size
-    theta = theta0 + np.cumsum(turning)
+    theta = edge_angles(turning, theta0)[1:]
     weights = (m - 1 - np.arange(m)) + 0.5
     tau = -gamma * np.cumsum((weights * np.cos(theta))[::-1])[::-1]
     kappa = 2.0 * np.tan(0.5 * turning)

@@ -57,6 +57,23 @@ class Cantilever:
         return self.radius * (n_nodes - 1) / self.length
 
 
+@dataclass(frozen=True)
+class SampledRod:
+    """A sampled rod of the studies: natural turning angles, dl/L_gb and clamp angle."""
+
+    natural: np.ndarray
+    dl_over_lgb: float
+    theta0: float
+
+    @property
+    def n_nodes(self) -> int:
+        return self.natural.size + 2
+
+    @property
+    def length_over_lgb(self) -> float:
+        return self.dl_over_lgb * (self.n_nodes - 1)
+
+
 CANTILEVER = Cantilever(youngs_modulus=1e9, length=0.6, radius=1e-3, density=1000.0)
 """The benchmark rod: paper Fig. 2 at E = 1e9 Pa (L / L_gb = 2.568, q = 8.47)."""
 

@@ -23,7 +23,6 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +33,7 @@ from rodbench.model.inextensible import follow_load, solve_static
 from rodbench.studies import (
     CANTILEVER,
     TOTAL_TURNING,
+    SampledRod,
     fmt_time,
     markdown_table,
     random_knots,
@@ -63,23 +63,6 @@ SOFT_TIMED = 100
 """Soft rods of the sample that are timed."""
 ROUNDS = 7
 """Timing rounds (fresh processes) per code version."""
-
-
-@dataclass(frozen=True)
-class SampledRod:
-    """One sampled rod: natural turning angles, dl/L_gb and clamp angle."""
-
-    natural: np.ndarray
-    dl_over_lgb: float
-    theta0: float
-
-    @property
-    def n_nodes(self) -> int:
-        return self.natural.size + 2
-
-    @property
-    def length_over_lgb(self) -> float:
-        return self.dl_over_lgb * (self.n_nodes - 1)
 
 
 def sample_rods(count: int, seed: int) -> list[SampledRod]:

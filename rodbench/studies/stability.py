@@ -35,8 +35,10 @@ import numpy as np
 from scipy.linalg import eigvalsh_tridiagonal
 
 from rodbench.machine import describe_machine, machine_markdown
+from rodbench.model.geometry import edge_angles
 from rodbench.model.inextensible import solve_static_batch
-from rodbench.studies import fmt_time, markdown_table, spline_turning, write_study
+from rodbench.model.parameters import gravity_weight
+from rodbench.studies import SampledRod, fmt_time, markdown_table, spline_turning, write_study
 
 RESIDUAL_TOL = 1e-8
 """Largest independent gradient, relative to the moment scale, accepted as an equilibrium
@@ -61,18 +63,11 @@ EXTREME_TURN = 3.0
 
 
 @dataclass(frozen=True)
-class Case:
-    """One random test case."""
+class Case(SampledRod):
+    """One random test case: a sampled rod with its index and kind."""
 
     index: int
     kind: str
-    natural: np.ndarray
-    dl_over_lgb: float
-    theta0: float
-
-    @property
-    def n_nodes(self) -> int:
-        return self.natural.size + 2
 
 
 def draw_case(rng: np.random.Generator, index: int, max_nodes: int = MAX_NODES) -> Case:
@@ -95,7 +90,7 @@ def draw_case(rng: np.random.Generator, index: int, max_nodes: int = MAX_NODES) 
         turning = rng.uniform(-amplitude, amplitude, n - 2)
     else:
         turning = rng.uniform(-EXTREME_TURN, EXTREME_TURN, n - 2)
-    return Case(index, kind, turning, ratio, theta0)
+    return Case(turning, ratio, theta0, index=index, kind=kind)
 
 
 def weights_beyond(n_nodes: int) -> np.ndarray:
@@ -181,9 +176,9 @@ def independent_check(case: Case, turning: np.ndarray, xy: np.ndarray) -> dict:
     """
     n = case.n_nodes
     turning = np.asarray(turning, dtype=float)
-    theta = case.theta0 + np.concatenate(([0.0], np.cumsum(turning)))
+    theta = edge_angles(turning, case.theta0)
     kappabar = 2.0 * np.tan(0.5 * case.natural)
-    gamma = 0.5 * case.dl_over_lgb**3
+    gamma = gravity_weight(case.dl_over_lgb)
     turning_ok = bool(np.all(np.isfinite(turning)) and np.all(np.abs(turning) < math.pi))
     reasons = []
     if not turning_ok:
