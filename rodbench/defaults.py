@@ -64,6 +64,9 @@ TUNE_BUDGET_WORK = 5000.0
 problem, so a tuning solve gets a twentieth of a benchmark task's budget."""
 TUNE_TIME_LIMIT_S = 10.0
 """Seconds per solve of ``rodbench tune``, so one slow trial cannot hold up the study."""
+PRESETS_DIR = "presets"
+"""Folder ``rodbench tune`` writes presets to and ``SOLVER:NAME`` reads them from, unless
+``$RODBENCH_PRESETS`` or ``--presets`` says otherwise: in the current folder."""
 TUNE_PRESET_NAME = "tuned"
 """Name of the preset ``rodbench tune`` writes: ``SOLVER:tuned``."""
 

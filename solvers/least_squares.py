@@ -11,7 +11,6 @@ best of all is the answer.
 
 from __future__ import annotations
 
-import math
 from typing import Any, ClassVar
 
 import numpy as np
@@ -21,12 +20,10 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
+from rodbench.inverse.levenberg_marquardt import MAX_NATURAL_TURNING
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
 from rodbench.model.sensitivity import residual_jacobian
-
-BOUND = math.pi - 1e-3
-"""Bound of the natural turning angles (the forward model needs ``|dthbar| < pi``)."""
 
 
 @register
@@ -77,7 +74,7 @@ class LeastSquares(Solver):
             raise ValueError(f"start must be 'target' or 'straight', got {p['start']!r}")
         m = problem.n_nodes - 2
         x0 = problem.target_turning if p["start"] == "target" else np.zeros(m)
-        x0 = np.clip(x0, -0.999 * BOUND, 0.999 * BOUND)
+        x0 = np.clip(x0, -0.999 * MAX_NATURAL_TURNING, 0.999 * MAX_NATURAL_TURNING)
         if p["jac"] == "2-point":
             fun, jac = objective.residuals, "2-point"
         else:
@@ -87,7 +84,7 @@ class LeastSquares(Solver):
         fits = 0
         while True:
             result = least_squares(
-                fun, x0, jac=jac, bounds=(-BOUND, BOUND), method="trf",
+                fun, x0, jac=jac, bounds=(-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING), method="trf",
                 ftol=p["tol"], xtol=p["tol"], gtol=p["tol"], max_nfev=max_nfev,
             )
             fits += 1
@@ -100,7 +97,7 @@ class LeastSquares(Solver):
                 )
                 return objective.best_natural
             x0 = np.clip(objective.best_natural + rng.normal(0.0, p["spread"], m),
-                         -0.999 * BOUND, 0.999 * BOUND)
+                         -0.999 * MAX_NATURAL_TURNING, 0.999 * MAX_NATURAL_TURNING)
 
 
 class ExactResiduals:

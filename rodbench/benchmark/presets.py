@@ -15,17 +15,17 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from rodbench.defaults import PRESETS_DIR
 from rodbench.errors import InputError
 
 PRESETS_ENV = "RODBENCH_PRESETS"
-DEFAULT_DIR = Path("presets")
 
 
 def presets_dir(directory: str | os.PathLike | None = None) -> Path:
     """``directory``, else ``$RODBENCH_PRESETS``, else ``presets`` in the current folder."""
     if directory is not None:
         return Path(directory)
-    return Path(os.environ.get(PRESETS_ENV) or DEFAULT_DIR)
+    return Path(os.environ.get(PRESETS_ENV) or PRESETS_DIR)
 
 
 def split_label(label: str) -> tuple[str, str | None]:
