@@ -256,7 +256,9 @@ def test_run_command_writes_results_and_says_where(tmp_path, rodbench_cli, capsy
     assert {json.loads(r["solver_params"])["iterations"] for r in rows
             if r["solver"] == "test-search"} == {3}
     assert rodbench_cli([*argv, "--quiet"]) == 0
-    assert capsys.readouterr().out == "" and len(_lines(out)) == 4
+    printed = capsys.readouterr().out.splitlines()
+    assert len(printed) == 1 and printed[0].startswith("run: suite ") and len(_lines(out)) == 4
+    assert "20 s per task" in printed[0]
 
 
 def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
@@ -274,6 +276,25 @@ def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
     assert f"report: {folder / 'report' / 'index.html'}" in printed
     assert f"{run_command.MAIN_JOB_BUDGET_WORK:g} full-rod solves of work" in printed
     assert (folder / "report" / "index.html").exists()
+
+
+def test_where_to_write_how_loud_and_how_many_workers_keep_the_main_job(
+        tmp_path, rodbench_cli, monkeypatch, capsys):
+    from rodbench.commands import run as run_command
+
+    monkeypatch.setattr(run_command, "RUN_SOLVERS", ("test-exact",))
+    monkeypatch.setattr(run_command, "RUN_SEEDS", 1)
+    monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(1))
+    out = tmp_path / "elsewhere"
+    assert rodbench_cli(["run", "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith("main job: ")
+    assert (f"{run_command.MAIN_JOB_BUDGET_WORK:g} full-rod solves of work and "
+            f"{run_command.MAIN_JOB_TIME_LIMIT_S:g} s per task") in printed
+    (row,) = load_rows(out)
+    assert row["budget_work"] == run_command.MAIN_JOB_BUDGET_WORK
+    assert row["time_limit_s"] == run_command.MAIN_JOB_TIME_LIMIT_S
+    assert (out / "report" / "index.html").exists()
 
 
 @pytest.fixture(scope="module")

@@ -32,6 +32,11 @@ from rodbench.errors import InputError
 from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, run_tasks
 from rodbench.validation import argument_type
 
+WHAT_TO_RUN = ("suite", "solvers", "seeds", "budget_evals", "budget_work", "time_limit",
+               "settings")
+"""Options that change what runs; with none of them ``run`` is the main job. Where to write
+(``--out``, ``--force``), how loud to be and how to run (``--quiet``, ``--workers``,
+``--executor``, ``--scheduler``) keep the main job's budgets."""
 _TRUE = {"true", "1", "yes", "on"}
 _FALSE = {"false", "0", "no", "off"}
 
@@ -150,6 +155,16 @@ def _solver_names(text: str | None) -> list[str]:
     return names
 
 
+def _budget_line(main_job: bool, suite: str, solvers: Sequence[str], seeds: int,
+                 budget_evals: int | None, budget_work: float | None, time_limit: float) -> str:
+    """What the run spends per task, said before it starts."""
+    spend = [f"{budget_evals} forward solves"] if budget_evals is not None else []
+    if budget_work is not None:
+        spend.append(f"{budget_work:g} full-rod solves of work")
+    return (f"{'main job' if main_job else 'run'}: suite {suite}, solvers {','.join(solvers)}, "
+            f"{seeds} seeds, budget {' and '.join(spend)} and {time_limit:g} s per task")
+
+
 def _summary(summary: RunSummary) -> str:
     counts = ", ".join(f"{n} {status}" for status, n in sorted(summary.counts.items()))
     where = summary.directory / "results.parquet"
@@ -162,8 +177,7 @@ def _summary(summary: RunSummary) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Build the tasks, run the missing ones, say where the results went (and the report)."""
-    options = {k: v for k, v in vars(args).items() if k not in ("func", "command")}
-    main_job = not any(options.values())
+    main_job = not any(getattr(args, name) for name in WHAT_TO_RUN)
     if args.scheduler is not None and args.executor != "dask":
         raise InputError("--scheduler needs --executor dask")
     import_plugins()
@@ -177,13 +191,14 @@ def run(args: argparse.Namespace) -> int:
     time_limit = RUN_TIME_LIMIT_S if args.time_limit is None else args.time_limit
     if main_job:
         time_limit = MAIN_JOB_TIME_LIMIT_S
-        print(f"main job: suite {suite}, solvers {','.join(solvers)}, {RUN_SEEDS} seeds, "
-              f"budget {budget_work:g} full-rod solves of work and {time_limit:g} s per task")
+    seeds = RUN_SEEDS if args.seeds is None else args.seeds
+    print(_budget_line(main_job, suite, solvers, seeds, args.budget_evals, budget_work,
+                       time_limit))
     tasks = make_tasks(
         load_suite(suite),
         solvers,
         params=settings,
-        seeds=RUN_SEEDS if args.seeds is None else args.seeds,
+        seeds=seeds,
         budget_evals=args.budget_evals,
         budget_work=budget_work,
         time_limit=time_limit,
@@ -205,5 +220,5 @@ def run(args: argparse.Namespace) -> int:
 
         print(f"report: {build_report(out)}")
     elif not args.quiet:
-        print(f"report: python -m rodbench report {os.fspath(out)}")
+        print(f"report: rodbench report {os.fspath(out)}")
     return 0
