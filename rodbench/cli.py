@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 
@@ -17,6 +18,23 @@ from rodbench.errors import InputError, SolveError, WorkerError
 
 COMMANDS = ("run", "report", "design", "forward", "list", "show", "paper", "bench", "tune")
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
+
+
+_NUMBER = re.compile(r"-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|-inf|-nan", re.IGNORECASE)
+"""A negative number as a token, the scientific notation included (argparse's own test takes
+``-2`` and ``-2.5`` but reads ``-2e-3`` as an option)."""
+
+
+def attach_negative_numbers(argv: Sequence[str]) -> list[str]:
+    """``--opt -2e-3`` as ``--opt=-2e-3``, so that a negative value reaches its validator."""
+    out: list[str] = []
+    for token in argv:
+        if (out and _NUMBER.fullmatch(token) and out[-1].startswith("--")
+                and "=" not in out[-1]):
+            out[-1] = f"{out[-1]}={token}"
+        else:
+            out.append(token)
+    return out
 
 
 class _Parser(argparse.ArgumentParser):
@@ -43,7 +61,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser().parse_args(attach_negative_numbers(argv))
     try:
         return int(args.func(args) or 0)
     except InputError as exc:

@@ -94,6 +94,12 @@ BAD = {
     "negative modulus": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"),
                          ["--youngs-modulus", "-1", "--radius", "1e-3", "--density", "1000"],
                          "positive and finite"),
+    "negative radius in scientific notation": (
+        lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"),
+        ["--youngs-modulus", "1e9", "--radius", "-2e-3", "--density", "1000"],
+        "radius must be positive and finite, got -0.002"),
+    "negative ratio": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), ["--dl-over-lgb", "-.1"],
+                       "dl_over_lgb must be positive and finite"),
     "partial physical": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"),
                          ["--youngs-modulus", "1e9"], "as well"),
     "no material": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), [], "give dl_over_lgb"),
