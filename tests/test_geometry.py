@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
+import os
+import stat
+
 import numpy as np
 import pytest
 
 import rodbench
-from rodbench.model.geometry import check_shape, edge_lengths, turning_to_xy_jacobian
+from rodbench.model.geometry import (
+    check_shape,
+    edge_lengths,
+    turning_to_xy_jacobian,
+    write_shape_csv,
+)
 
 
 def test_turning_xy_round_trip():
@@ -87,3 +95,12 @@ def test_turning_to_xy_jacobian_matches_finite_differences():
         step[i] = h
         column = (nodes(params + step) - nodes(params - step)) / (2 * h)
         np.testing.assert_allclose(jac[:, :, i], column, atol=1e-9)
+
+
+def test_a_written_shape_follows_the_umask(tmp_path):
+    old = os.umask(0o022)
+    try:
+        write_shape_csv(tmp_path / "shape.csv", np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]))
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "shape.csv").stat().st_mode) == 0o644

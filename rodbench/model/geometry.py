@@ -259,6 +259,13 @@ def read_shape_csv(path: str | os.PathLike[str]) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(-1, 2)
 
 
+def _created_mode() -> int:
+    """The mode ``open`` gives a new file under the process's umask (``mkstemp`` gives 0600)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
 def write_shape_csv(path: str | os.PathLike[str], xy: np.ndarray) -> None:
     """Write a shape as CSV (header ``x,y``), atomically: a failed write leaves no partial file."""
     path = Path(path)
@@ -269,6 +276,7 @@ def write_shape_csv(path: str | os.PathLike[str], xy: np.ndarray) -> None:
     except OSError as exc:
         raise InputError(f"{path}: cannot write here ({exc.strerror})") from None
     try:
+        os.fchmod(fd, _created_mode())
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write("x,y\n")
             for x, y in xy:
