@@ -40,13 +40,17 @@ def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
     assert status == 0 and err == ""
     summary = json.loads(out)
     assert set(summary) == {"solver", "status", "n_nodes", "dl_over_lgb", "error",
-                            "max_deviation", "stable_target", "margin", "margin_held",
+                            "max_deviation", "length", "stable_target", "reached",
+                            "reach_distance", "reach_distance_units", "tolerance",
+                            "closed_form", "verdict", "margin", "margin_held",
                             "margin_error", "n_evals", "wall_time_s", "message", "noise",
                             "noise_estimated", "clamp_point", "clamp_angle", "clamp_fitted",
                             "node_to_node", "alpha"}
     assert summary["margin_held"] is True and summary["n_nodes"] == NATURAL.size + 2
     assert summary["solver"] == "gauss-newton"
-    assert summary["stable_target"] is True
+    assert summary["stable_target"] is True and summary["reached"] is True
+    assert summary["verdict"] == ""
+    assert summary["length"] == pytest.approx((NATURAL.size + 1) * DL, rel=1e-12)
     assert summary["noise"] == 0.0 and summary["node_to_node"] is True
     assert np.allclose(summary["clamp_point"], ORIGIN, rtol=0, atol=1e-13)
     assert abs(summary["clamp_angle"] - THETA0) < 1e-13

@@ -4,8 +4,9 @@ The function behind ``rodbench design``. It reads the target (a CSV path or an a
 in the models' frame (units of ``dl``, node 0 at the origin), runs a registered solver on it
 through the counted objective, and returns the design in the target's units and frame as a
 :class:`DesignResult`. Its steps are small functions so that options slot in: checking
-(:func:`_options`), choosing the solver's parameters (:func:`_solver_params`), and measuring the
-design (:func:`_measure`).
+(:func:`_options`), loading the closed-form design (:func:`_closed_form`), choosing the solver
+(:func:`_resolve_solver`) and its parameters (:func:`_solver_params`), measuring the design
+(:func:`_measure`) and saying why it misses the target, when it does (:func:`_verdict`).
 """
 
 from __future__ import annotations
@@ -26,9 +27,10 @@ from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit, fit_measured
+from rodbench.inverse.regularisation import estimate_noise
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
-from rodbench.model.metrics import error_eq7
+from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.validation import check_budgets, check_count, check_real
 
 if TYPE_CHECKING:
@@ -36,13 +38,25 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 AUTO_SOLVER = "gauss-newton"
-"""What ``solver="auto"`` runs where a rod holds the (fitted) target: Levenberg-Marquardt with
-the exact Jacobian from the closed-form start, round-off accuracy in a few forward solves (on
-a resampled polyline it also smooths to the noise level it estimates). Where no rod holds the
-target, ``auto`` runs :data:`INFEASIBLE_SOLVER`."""
+"""What ``solver="auto"`` runs where the closed-form design holds the (fitted) target and the
+rod loaded slowly from it reaches the target: Levenberg-Marquardt with the exact Jacobian from
+the closed-form start, round-off accuracy in a few forward solves (on a resampled polyline it
+also smooths to the noise level it estimates). Elsewhere ``auto`` runs
+:data:`INFEASIBLE_SOLVER`."""
 INFEASIBLE_SOLVER = "closest-stable"
-"""What ``solver="auto"`` runs where no rod holds the target: the closest design that still
-holds with the stiffness margin."""
+"""What ``solver="auto"`` runs where no rod holds the target, or where the closed-form design
+holds it but the loaded rod settles on another branch (docs/physics.md, section 7): the
+closest design whose loaded path reaches a stable shape with the stiffness margin."""
+EXACT_TOLERANCE = 1e-9
+"""Eq. (7) error within which a design reaches an exact (noise-free) target."""
+NOISE_TOLERANCE = 2.0
+"""A measured target's tolerance in units of its noise ``sigma`` (per coordinate, over ``L``):
+points off the rod by ``sigma`` per coordinate lie ``sqrt(pi / 2) sigma = 1.25 sigma`` from it on
+average (eq. 7), so a design within twice the noise is one the points cannot tell from exact."""
+UNITS_HINT_DL_OVER_LGB = 1.0
+"""``dl / L_gb`` above which the verdict asks whether the shape's units are the material's: a
+rod whose every edge is longer than its gravito-bending length holds almost no shape but a
+hanging one (docs/physics.md, section 2)."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +72,56 @@ class DesignOptions:
     budget_work: float | None
     time_limit: float | None
     seed: int
+
+
+@dataclass(frozen=True)
+class ClosedForm:
+    """The closed-form design of a target (docs/physics.md, section 4) and where the rod
+    loaded slowly from its natural state settles (the branch, docs/physics.md, section 7).
+
+    Attributes
+    ----------
+    natural_xy : ndarray, shape (N, 2)
+        The natural shape for which the target is an equilibrium, in the target's units and
+        frame.
+    stable : bool
+        That equilibrium is stable (every LDL^T pivot of the Hessian positive).
+    smallest_pivot : float
+        The smallest pivot, units of ``EI / dl``.
+    reached : bool
+        The forward solve of the natural shape (loaded slowly from zero gravity) converges to
+        the target: eq. (7) error within the target's tolerance.
+    distance : float
+        Largest node distance between that forward solve and the target, over ``L``.
+    length : float
+        Rod length ``L``, the target's units.
+    """
+
+    natural_xy: np.ndarray
+    stable: bool
+    smallest_pivot: float
+    reached: bool
+    distance: float
+    length: float
+
+    @property
+    def note(self) -> str:
+        """The sentence on a stable target the loaded rod does not reach; empty otherwise."""
+        if not self.stable or self.reached:
+            return ""
+        return (f"the closed-form design holds the target if placed in it by hand; left to sag "
+                f"from its natural shape it settles {self.distance * self.length:.3g} away in "
+                f"the target's units ({self.distance:.3g} L)")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "stable": self.stable,
+            "smallest_pivot": self.smallest_pivot,
+            "reached": self.reached,
+            "distance": self.distance,
+            "distance_units": self.distance * self.length,
+            "note": self.note,
+        }
 
 
 @dataclass(frozen=True, repr=False)
@@ -85,9 +149,26 @@ class DesignResult:
         Paper eq. (7) between the deformed design and the target, over the rod length.
     max_deviation : float
         Largest node distance between them, over the rod length.
+    length : float
+        The rod length ``L``, the target's units.
     stable_target : bool
         Some natural shape holds the target as a stable equilibrium (the closed form's
         certificate, docs/physics.md, section 4). When false the design is the closest one found.
+    reached : bool
+        The design, loaded slowly from its natural state (the forward solve), settles on the
+        target: a converged equilibrium within ``tolerance`` (eq. 7). A stable target need not
+        be reached: the loaded rod can settle on another branch.
+    tolerance : float
+        Eq. (7) error within which the design counts as reaching the target:
+        :data:`EXACT_TOLERANCE` for an exact target, :data:`NOISE_TOLERANCE` times the noise
+        (over ``L``) for a measured one.
+    closed_form : ClosedForm
+        The closed-form design and where its loaded rod settles; ``closed_form.note`` is the
+        sentence on a stable target that it does not reach.
+    verdict : str
+        Empty when the design reaches the target; else how far it misses (in the target's
+        units and over ``L``) and why: no rod holds the target, the loaded rod does not reach
+        it, the budget was spent, or the solver stopped short (:func:`_verdict`).
     margin : float
         The relative change of Young's modulus asked for (``dl_over_lgb`` scales as
         ``E^(-1/3)``).
@@ -126,7 +207,12 @@ class DesignResult:
     dl_over_lgb: float
     error: float
     max_deviation: float
+    length: float
     stable_target: bool
+    reached: bool
+    tolerance: float
+    closed_form: ClosedForm
+    verdict: str
     margin: float
     margin_held: bool
     margin_error: float
@@ -150,7 +236,14 @@ class DesignResult:
             "dl_over_lgb": self.dl_over_lgb,
             "error": self.error,
             "max_deviation": self.max_deviation,
+            "length": self.length,
             "stable_target": self.stable_target,
+            "reached": self.reached,
+            "reach_distance": None if self.reached else self.max_deviation,
+            "reach_distance_units": None if self.reached else self.max_deviation * self.length,
+            "tolerance": self.tolerance,
+            "closed_form": self.closed_form.to_dict(),
+            "verdict": self.verdict,
             "margin": self.margin,
             "margin_held": self.margin_held,
             "margin_error": self.margin_error,
@@ -220,13 +313,45 @@ def _options(
                          float(margin), budget_evals, budget_work, time_limit, seed)
 
 
-def _resolve_solver(options: DesignOptions, stable_target: bool) -> DesignOptions:
-    """``auto`` made concrete: :data:`AUTO_SOLVER` or :data:`INFEASIBLE_SOLVER`."""
+def _resolve_solver(options: DesignOptions, closed_form: ClosedForm) -> DesignOptions:
+    """``auto`` made concrete: :data:`AUTO_SOLVER` where the closed-form design holds the target
+    and its loaded rod reaches it, else :data:`INFEASIBLE_SOLVER`."""
     if options.solver is not None:
         return options
-    name = AUTO_SOLVER if stable_target else INFEASIBLE_SOLVER
+    name = AUTO_SOLVER if closed_form.stable and closed_form.reached else INFEASIBLE_SOLVER
     available_solver(name)
     return replace(options, solver=name, label=name)
+
+
+def _tolerance(options: DesignOptions, shape: Shape, problem: Problem,
+               fit: MeasuredFit | None) -> float:
+    """Eq. (7) error within which a design reaches the target: :data:`NOISE_TOLERANCE` times
+    the noise ``sigma / L`` of a measured target (fitted, stated or, for a resampled polyline,
+    estimated, :func:`rodbench.inverse.regularisation.estimate_noise`), at least
+    :data:`EXACT_TOLERANCE`."""
+    if fit is not None:
+        noise = fit.noise / shape.length
+    elif isinstance(options.noise, float):
+        noise = options.noise / shape.length
+    else:
+        noise = estimate_noise(problem.target)
+    return max(EXACT_TOLERANCE, NOISE_TOLERANCE * noise)
+
+
+def _closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
+    """The closed-form design (docs/physics.md, section 4) and its forward solve: the rod
+    loaded slowly from the natural state, which reaches the target or settles elsewhere."""
+    inverse = natural_from_target(problem.target, problem.dl_over_lgb)
+    eq = solve_static(inverse.natural, problem.dl_over_lgb, problem.theta0)
+    reached = bool(inverse.stable and eq.ok and error_eq7(eq.xy, problem.target) <= tolerance)
+    return ClosedForm(
+        natural_xy=shape.to_frame(turning_to_xy(inverse.natural, shape.theta0)),
+        stable=bool(inverse.stable),
+        smallest_pivot=float(inverse.smallest_pivot),
+        reached=reached,
+        distance=max_deviation(eq.xy, problem.target),
+        length=shape.length,
+    )
 
 
 def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict[str, Any]:
@@ -262,13 +387,41 @@ def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool,
     return check.holds, error
 
 
+def _verdict(error: float, deviation: float, tolerance: float, closed_form: ClosedForm,
+             solved: SolveResult, dl_over_lgb: float) -> str:
+    """Empty when the design reaches the target (eq. 7 error within ``tolerance``); else the
+    miss (largest node distance ``deviation`` over ``L``, and in the target's units) and why:
+    no rod holds the target, the loaded rod settles elsewhere (``closed_form.note``), the
+    budget was spent, or the solver stopped short. Above :data:`UNITS_HINT_DL_OVER_LGB` it asks
+    whether the shape's units are the material's."""
+    if error <= tolerance:
+        return ""
+    if not closed_form.stable:
+        why = (f"no rod can hold it as a stable equilibrium at dl/L_gb = {dl_over_lgb:.4g}")
+    elif not closed_form.reached:
+        why = f"not reached: {closed_form.note}"
+    elif solved.status == "budget":
+        why = f"the budget was spent ({solved.message})" if solved.message else (
+            "the budget was spent")
+    else:
+        why = "the solver stopped short" + (f" ({solved.message})" if solved.message else "")
+    if dl_over_lgb > UNITS_HINT_DL_OVER_LGB:
+        why += (f"; dl/L_gb = {dl_over_lgb:.4g} is more than a rod of this length holds: are "
+                "the shape's units those of the material (a shape drawn in millimetres with "
+                "an SI material makes dl 1000 times too long)?")
+    return (f"misses the target by {deviation * closed_form.length:.3g} in its units "
+            f"({deviation:.3g} L; eq. 7 error {error:.3g}, tolerance {tolerance:.3g}): {why}")
+
+
 def _measure(
     shape: Shape, problem: Problem, solved: SolveResult, options: DesignOptions,
-    stable_target: bool, fit: MeasuredFit | None,
+    closed_form: ClosedForm, tolerance: float, fit: MeasuredFit | None,
 ) -> DesignResult:
-    """The design in the target's frame, its deformed shape and the summary numbers."""
+    """The design in the target's frame, its deformed shape, the summary numbers and the
+    verdict."""
     deformed = solve_static(solved.natural, problem.dl_over_lgb, problem.theta0)
     margin_held, margin_error = _margin(solved.natural, problem, options.margin)
+    error, deviation = solved.score.error, solved.score.max_deviation
     return DesignResult(
         natural_xy=shape.to_frame(turning_to_xy(solved.natural, shape.theta0)),
         deformed=shape.to_frame(deformed.xy),
@@ -277,9 +430,14 @@ def _measure(
         target_turning=shape.turning,
         deformed_turning=deformed.turning,
         dl_over_lgb=problem.dl_over_lgb,
-        error=solved.score.error,
-        max_deviation=solved.score.max_deviation,
-        stable_target=stable_target,
+        error=error,
+        max_deviation=deviation,
+        length=shape.length,
+        stable_target=closed_form.stable,
+        reached=bool(deformed.ok and error <= tolerance),
+        tolerance=tolerance,
+        closed_form=closed_form,
+        verdict=_verdict(error, deviation, tolerance, closed_form, solved, problem.dl_over_lgb),
         margin=options.margin,
         margin_held=margin_held,
         margin_error=margin_error,
@@ -328,9 +486,11 @@ def design(
     fit_measured`): points about one edge apart are matched node to node, a dense or irregular
     polyline by each point's distance to the rod's curve, with the clamp, the length and the
     noise fitted or estimated unless given (an exactly equally spaced target is used as it
-    is). Where a rod holds the fitted shape, Gauss-Newton from the closed form designs it to
-    round-off; where none does, ``closest-stable`` finds the closest design that still holds
-    with the stiffness ``margin``.
+    is). Where the closed-form design holds the fitted shape and the rod loaded slowly from it
+    reaches the shape, Gauss-Newton from the closed form designs it to round-off; where no rod
+    holds it, or the loaded rod settles on another branch, ``closest-stable`` finds the
+    closest design that reaches a stable shape with the stiffness ``margin``. The result's
+    ``verdict`` says by how much and why the design misses the target, when it does.
 
     Parameters
     ----------
@@ -345,7 +505,7 @@ def design(
     solver : str, default "auto"
         A registered solver (``rodbench list solvers``), or ``SOLVER:PRESET`` for a preset
         written by ``rodbench tune``; ``"auto"``: :data:`AUTO_SOLVER` where a rod holds the
-        target, :data:`INFEASIBLE_SOLVER` where none does.
+        target and the loaded rod reaches it, :data:`INFEASIBLE_SOLVER` elsewhere.
     noise : float or "auto", optional
         Standard deviation of the measurement noise on each coordinate, in the target's units.
         Stated, the fit's regularisation weight follows the discrepancy principle; not stated
@@ -398,8 +558,10 @@ def design(
     >>> natural = turning_to_xy(0.3 * np.sin(np.linspace(0.0, 3.0, 18)), theta0=0.4, dl=0.01)
     >>> target = forward(natural, dl_over_lgb=0.15).xy
     >>> result = design(target, dl_over_lgb=0.15)
-    >>> result.solver, result.stable_target, bool(result.error < 1e-12)
-    ('gauss-newton', True, True)
+    >>> result.solver, result.stable_target, result.reached, result.verdict
+    ('gauss-newton', True, True, '')
+    >>> bool(result.error < 1e-12)
+    True
     >>> bool(np.abs(result.natural_xy - natural).max() < 1e-12)
     True
     """
@@ -415,8 +577,9 @@ def design(
     ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
     problem = Problem(family="design", instance=shape.name, seed=options.seed,
                       target=shape.in_dl, dl_over_lgb=ratio)
-    stable_target = natural_from_target(problem.target, ratio).stable
-    options = _resolve_solver(options, stable_target)
+    tolerance = _tolerance(options, shape, problem, fit)
+    closed_form = _closed_form(shape, problem, tolerance)
+    options = _resolve_solver(options, closed_form)
     solved = run_solver(
         options.solver,
         problem,
@@ -426,4 +589,4 @@ def design(
         budget_work=options.budget_work,
         time_limit=options.time_limit,
     )
-    return _measure(shape, problem, solved, options, stable_target, fit)
+    return _measure(shape, problem, solved, options, closed_form, tolerance, fit)

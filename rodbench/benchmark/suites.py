@@ -16,6 +16,7 @@ from rodbench.errors import InputError
 
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
+    "unreached",
 )
 """The built-in families, in the order the suites and listings show them."""
 
@@ -49,6 +50,7 @@ _SMOKE = (
     ("noisy", "smooth-1e-3", 0),
     ("infeasible", "fig6-3node", 0),
     ("mismatch", "der-paper", 0),
+    ("unreached", "hook", 0),
 )
 _PAPER = (
     *(("random-smooth", f"{i:02d}", 0) for i in range(4)),
@@ -80,7 +82,7 @@ TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "full")
 SUITES: dict[str, Suite] = {
     suite.name: suite
     for suite in (
-        Suite("smoke", 1, "a small instance of every family, seconds in all (tests, CI)", _SMOKE),
+        Suite("smoke", 2, "a small instance of every family, seconds in all (tests, CI)", _SMOKE),
         Suite("paper", 1, "the paper's cases: random smooth rods (Fig. 3, 7), the four special "
               "curves (Fig. 8) and the tendril sweep (Fig. 9)", _PAPER),
         Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
@@ -90,7 +92,7 @@ SUITES: dict[str, Suite] = {
               "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
-        Suite("full", 2, "every instance of every family, seed 0",
+        Suite("full", 3, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
         Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
               "soft rods drawn with seed 1, disjoint from the test suites", _TRAIN),

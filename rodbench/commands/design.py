@@ -26,8 +26,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "the free end) and write the natural (undeformed) "
         "shape whose static equilibrium under gravity matches it, in the same units and "
         "frame. The points are fitted as measurements (clamp, length and noise fitted unless "
-        "given). When no rod can hold the target, says so on stderr and writes the closest "
-        "design that holds with the stiffness margin. With --resample the polyline is "
+        "given). When the design misses the target (no rod holds it, the rod loaded from "
+        "its natural shape settles elsewhere, or the budget runs out), says by how much and "
+        "why in one line on stderr and writes the closest design that holds with the "
+        "stiffness margin. With --resample the polyline is "
         "resampled instead, and the default solver smooths to the noise it estimates.",
     )
     p.add_argument("target", metavar="TARGET.csv", help="target deformed shape")
@@ -35,9 +37,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="where to write the natural shape")
     add_material_arguments(p)
     p.add_argument("--solver", metavar="NAME", default="auto",
-                   help=f"solver (default auto: {AUTO_SOLVER} where a rod holds the target, "
-                   f"else {INFEASIBLE_SOLVER}; see: rodbench list solvers); "
-                   "SOLVER:PRESET uses a preset written by rodbench tune (e.g. ga:tuned)")
+                   help=f"solver (default auto: {AUTO_SOLVER} where a rod holds the target and "
+                   f"the loaded rod reaches it, else {INFEASIBLE_SOLVER}; see: rodbench list "
+                   "solvers); SOLVER:PRESET uses a preset written by rodbench tune (e.g. ga:tuned)")
     measured = p.add_argument_group(
         "measurement", "without --resample the points are observations of the rod, fitted "
         "node to node when about one edge apart, else by their distance to the rod's curve")
@@ -100,11 +102,7 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict()))
     else:
         print(f"wrote {args.output}: {result}")
-    if not result.stable_target:
-        print(
-            f"rodbench design: no rod can hold {args.target} as a stable equilibrium at "
-            f"dl/L_gb = {result.dl_over_lgb:.4g}; wrote the closest design found "
-            f"(error {result.error:.3g}).",
-            file=sys.stderr,
-        )
+    if result.verdict:
+        print(f"rodbench design: {args.target}: {result.verdict}; wrote the closest design "
+              "found.", file=sys.stderr)
     return 0

@@ -1,0 +1,142 @@
+"""``design``'s verdict: reached or only stable, and one line on every answer that misses.
+
+The hook of ``unreached/hook`` (issue 16) is a stable equilibrium of its closed-form design that
+the rod loaded from its natural shape does not reach; the other lines are the target no rod
+holds, the budget spent, and a shape whose units are not the material's.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import rodbench
+from rodbench import cli
+from rodbench.api.design import EXACT_TOLERANCE, NOISE_TOLERANCE
+from rodbench.benchmark.suites import make_problem
+from rodbench.model.geometry import turning_to_xy, write_shape_csv
+from rodbench.model.inextensible import solve_static
+from rodbench.problems.unreached import DL, physical
+
+SILICONE = rodbench.Rod(2e6, 2e-3, 1100.0)
+NATURAL = 0.3 * np.sin(np.linspace(0.0, 3.0, 18))
+
+
+def _design(capsys, *argv):
+    status = cli.main(["design", *map(str, argv)])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+@pytest.fixture(scope="module")
+def hook() -> np.ndarray:
+    """The hook in metres: 40 points 5 mm apart, 195 mm long."""
+    return make_problem("unreached", "hook").target * DL
+
+
+def test_the_hook_is_stable_but_its_closed_form_design_is_not_reached(hook):
+    params = physical()
+    assert hook.shape == (40, 2)
+    assert np.hypot(*np.diff(hook, axis=0).T) == pytest.approx(np.full(39, 5e-3), abs=1e-15)
+    assert params["dl_over_lgb"] * 39 == pytest.approx(4.3, abs=0.05)
+    problem = make_problem("unreached", "hook")
+    assert problem.feasible and problem.tags["closed_form_pivot"] > 0.01
+    assert problem.tags["closed_form_distance"] > 0.7
+
+
+def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reached(
+        hook, tmp_path, capsys):
+    path = tmp_path / "hook.csv"
+    write_shape_csv(path, hook)
+    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--youngs-modulus", 2e6,
+                               "--radius", 2e-3, "--density", 1100, "--time-limit", 3, "--json")
+    assert status == 0
+    summary = json.loads(out)
+    assert summary["solver"] == "closest-stable" and summary["stable_target"] is True
+    closed = summary["closed_form"]
+    assert closed["stable"] is True and closed["reached"] is False
+    assert closed["distance"] > 0.7
+    assert closed["distance_units"] == pytest.approx(closed["distance"] * 0.195, rel=1e-12)
+    assert closed["note"] == (
+        "the closed-form design holds the target if placed in it by hand; left to sag from its "
+        f"natural shape it settles {closed['distance_units']:.3g} away in the target's units "
+        f"({closed['distance']:.3g} L)")
+    # the search reaches a shape much closer than the closed form's branch, and it holds
+    assert summary["reached"] is False and summary["margin_held"] is True
+    assert summary["reach_distance"] == summary["max_deviation"] < 0.5 * closed["distance"]
+    assert summary["reach_distance_units"] == pytest.approx(
+        summary["max_deviation"] * 0.195, rel=1e-12)
+    assert err.count("\n") == 1 and "not reached: " + closed["note"] in err
+    assert f"misses the target by {summary['reach_distance_units']:.3g} in its units" in err
+    assert err.startswith(f"rodbench design: {path}: ") and summary["verdict"] in err
+
+
+def test_the_closed_form_design_is_reported_as_placed_by_hand(hook):
+    result = rodbench.design(hook, rod=SILICONE, solver="statics")
+    closed = result.closed_form
+    assert result.solver == "statics" and not result.reached and not closed.reached
+    assert closed.natural_xy == pytest.approx(result.natural_xy, abs=1e-12)
+    eq = solve_static(result.natural_turning, result.dl_over_lgb, 0.0)
+    distance = np.hypot(*(eq.xy * DL - hook).T).max() / result.length
+    assert closed.distance == pytest.approx(distance, rel=1e-9) and distance > 0.7
+    assert result.verdict.endswith("not reached: " + closed.note)
+
+
+def test_an_exact_reached_target_has_no_verdict(capsys, tmp_path):
+    path = tmp_path / "exact.csv"
+    write_shape_csv(path, 0.01 * solve_static(NATURAL, 0.15, 0.4).xy)
+    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.15,
+                               "--json")
+    summary = json.loads(out)
+    assert status == 0 and err == ""
+    assert summary["reached"] is True and summary["verdict"] == ""
+    assert summary["reach_distance"] is None and summary["tolerance"] == EXACT_TOLERANCE
+    assert summary["closed_form"]["reached"] is True and summary["closed_form"]["note"] == ""
+
+
+def test_a_measured_target_is_judged_against_its_noise():
+    rng = np.random.default_rng(3)
+    clean = solve_static(NATURAL, 0.15, 0.4).xy
+    noisy = clean + rng.normal(0.0, 1e-3, clean.shape)
+    result = rodbench.design(noisy, dl_over_lgb=0.15, resample=20, noise=1e-3)
+    assert result.tolerance == pytest.approx(NOISE_TOLERANCE * 1e-3 / result.length, rel=1e-12)
+    assert result.error <= result.tolerance and result.reached and result.verdict == ""
+
+
+def test_the_budget_spent_line(capsys, tmp_path):
+    path = tmp_path / "exact.csv"
+    write_shape_csv(path, 0.01 * solve_static(NATURAL, 0.15, 0.4).xy)
+    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.15,
+                               "--solver", "sa", "--budget-evals", 50, "--json")
+    summary = json.loads(out)
+    assert status == 0 and summary["status"] == "budget" and summary["error"] > 1e-3
+    assert err.count("\n") == 1
+    assert "the budget was spent (evaluation budget of 50 spent)" in err
+    miss = summary["max_deviation"]
+    assert f"({miss:.3g} L; eq. 7 error {summary['error']:.3g}, tolerance 1e-09)" in err
+
+
+def test_the_no_rod_holds_it_line(capsys, tmp_path):
+    path = tmp_path / "curl.csv"
+    write_shape_csv(path, 0.01 * turning_to_xy(np.full(6, 0.25)))
+    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.6,
+                               "--budget-evals", 300, "--time-limit", 2, "--json")
+    summary = json.loads(out)
+    assert status == 0 and summary["stable_target"] is False and not summary["reached"]
+    assert err.count("\n") == 1
+    assert "no rod can hold it as a stable equilibrium at dl/L_gb = 0.6" in err
+    assert "material" not in err
+
+
+def test_a_shape_in_millimetres_with_an_si_material_asks_about_units(capsys, tmp_path):
+    path = tmp_path / "mm.csv"
+    write_shape_csv(path, 10.0 * solve_static(NATURAL, 0.15, 0.4).xy)  # 10 "m" edges: mm
+    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--youngs-modulus", 1e9,
+                               "--radius", 1e-3, "--density", 1000, "--budget-evals", 200,
+                               "--time-limit", 2, "--json")
+    summary = json.loads(out)
+    assert status == 0 and summary["dl_over_lgb"] > 1.0
+    assert err.count("\n") == 1
+    assert "are the shape's units those of the material" in err and "millimetres" in err
