@@ -8,13 +8,14 @@ holds, the budget spent, and a shape whose units are not the material's.
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 import rodbench
 from rodbench import cli
-from rodbench.api.design import EXACT_TOLERANCE, NOISE_TOLERANCE
+from rodbench.api.design import EXACT_TOLERANCE, NOISE_TOLERANCE, ClosedForm, _verdict
 from rodbench.benchmark.suites import make_problem
 from rodbench.model.geometry import turning_to_xy, write_shape_csv
 from rodbench.model.inextensible import solve_static
@@ -140,3 +141,13 @@ def test_a_shape_in_millimetres_with_an_si_material_asks_about_units(capsys, tmp
     assert status == 0 and summary["dl_over_lgb"] > 1.0
     assert err.count("\n") == 1
     assert "are the shape's units those of the material" in err and "millimetres" in err
+
+
+def test_a_solver_that_stops_short_of_a_reached_target_says_so():
+    closed = ClosedForm(natural_xy=np.zeros((3, 2)), stable=True, smallest_pivot=0.1,
+                        reached=True, distance=0.0, length=2.0)
+    stopped = SimpleNamespace(status="done", message="stopped at a stationary point")
+    assert _verdict(1e-10, 1e-9, EXACT_TOLERANCE, closed, stopped, 0.1) == ""
+    assert _verdict(0.01, 0.02, EXACT_TOLERANCE, closed, stopped, 0.1) == (
+        "misses the target by 0.04 in its units (0.02 L; eq. 7 error 0.01, tolerance 1e-09): "
+        "the solver stopped short (stopped at a stationary point)")

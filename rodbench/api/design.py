@@ -331,8 +331,8 @@ def _tolerance(options: DesignOptions, shape: Shape, problem: Problem,
     :data:`EXACT_TOLERANCE`."""
     if fit is not None:
         noise = fit.noise / shape.length
-    elif isinstance(options.noise, float):
-        noise = options.noise / shape.length
+    elif options.noise not in (None, "auto"):
+        noise = float(options.noise) / shape.length
     else:
         noise = estimate_noise(problem.target)
     return max(EXACT_TOLERANCE, NOISE_TOLERANCE * noise)
