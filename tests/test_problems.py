@@ -11,6 +11,7 @@ from rodbench.benchmark.family import get_family
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.suites import (
     BUILTIN_FAMILIES,
+    SMOKE_LEAVES_OUT,
     SUITES,
     get_problem,
     make_problem,
@@ -46,7 +47,8 @@ def test_full_suite_holds_every_instance_of_every_family_once(problems):
     names = [f"{f}/{i}" for f, i, _ in suite_members("full")]
     expected = [f"{f}/{i}" for f in BUILTIN_FAMILIES for i in get_family(f).instances()]
     assert names == expected and len(set(names)) == len(names) == len(problems)
-    assert {f for f, _, _ in suite_members("smoke")} == set(BUILTIN_FAMILIES)
+    smoke = {f for f, _, _ in suite_members("smoke")}
+    assert smoke == set(BUILTIN_FAMILIES) - set(SMOKE_LEAVES_OUT)
     for s in SUITES.values():
         assert s.version >= 1 and s.members
         assert {f"{f}/{i}" for f, i, _ in s.members} <= set(names)

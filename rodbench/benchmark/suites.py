@@ -22,6 +22,11 @@ BUILTIN_FAMILIES = (
 
 Member = tuple[str, str, int]
 
+SMOKE_LEAVES_OUT = ("unreached",)
+"""Built-in families without an instance in ``smoke`` (the main job's suite): no design reaches
+their targets, so every solver but the exact ones spends its whole time limit on each, which
+would make the main job a sixth longer. ``full`` has them."""
+
 
 @dataclass(frozen=True)
 class Suite:
@@ -50,7 +55,6 @@ _SMOKE = (
     ("noisy", "smooth-1e-3", 0),
     ("infeasible", "fig6-3node", 0),
     ("mismatch", "der-paper", 0),
-    ("unreached", "hook", 0),
 )
 _PAPER = (
     *(("random-smooth", f"{i:02d}", 0) for i in range(4)),
@@ -82,7 +86,8 @@ TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "full")
 SUITES: dict[str, Suite] = {
     suite.name: suite
     for suite in (
-        Suite("smoke", 2, "a small instance of every family, seconds in all (tests, CI)", _SMOKE),
+        Suite("smoke", 1, "a small instance of every family but unreached, seconds in all (tests, "
+              "CI)", _SMOKE),
         Suite("paper", 1, "the paper's cases: random smooth rods (Fig. 3, 7), the four special "
               "curves (Fig. 8) and the tendril sweep (Fig. 9)", _PAPER),
         Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
