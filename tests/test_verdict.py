@@ -151,3 +151,11 @@ def test_a_solver_that_stops_short_of_a_reached_target_says_so():
     assert _verdict(0.01, 0.02, EXACT_TOLERANCE, closed, stopped, 0.1) == (
         "misses the target by 0.04 in its units (0.02 L; eq. 7 error 0.01, tolerance 1e-09): "
         "the solver stopped short (stopped at a stationary point)")
+
+
+def test_the_plot_says_when_the_design_misses(hook):
+    result = rodbench.design(hook, rod=SILICONE, solver="statics")
+    title = result.plot().axes[0].get_title()
+    assert title == f"shapes: the design misses the target by {result.max_deviation:.3g} L"
+    exact = rodbench.design(solve_static(NATURAL, 0.15, 0.4).xy, dl_over_lgb=0.15)
+    assert exact.plot().axes[0].get_title() == "shapes"

@@ -18,7 +18,8 @@ if TYPE_CHECKING:
 
 class DrawnDesign(Protocol):
     """What the figure draws of a design (a :class:`rodbench.DesignResult` has it all): the
-    node count, the three shapes (N, 2) and their turning angles (N-2,), read-only."""
+    node count, the three shapes (N, 2) and their turning angles (N-2,), whether the design
+    reaches the target and its largest node distance over ``L``, read-only."""
 
     @property
     def n_nodes(self) -> int: ...
@@ -41,13 +42,26 @@ class DrawnDesign(Protocol):
     @property
     def natural_turning(self) -> np.ndarray: ...
 
+    @property
+    def reached(self) -> bool: ...
+
+    @property
+    def max_deviation(self) -> float: ...
+
+
+def _shapes_title(result: DrawnDesign) -> str:
+    """The shapes panel's title: it says when the design misses the target, and by how much."""
+    if result.reached:
+        return "shapes"
+    return f"shapes: the design misses the target by {result.max_deviation:.3g} L"
+
 
 def _draw_shapes(ax: Axes, result: DrawnDesign) -> None:
     ax.plot(*result.target.T, "o", ms=3, color="black", label="target")
     ax.plot(*result.deformed.T, "-", color="tab:red", label="design, deformed")
     ax.plot(*result.natural_xy.T, "--", color="tab:blue", label="design, natural")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set(xlabel="x", ylabel="y", title="shapes")
+    ax.set(xlabel="x", ylabel="y", title=_shapes_title(result))
     ax.legend()
 
 
