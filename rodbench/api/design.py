@@ -396,15 +396,15 @@ def _verdict(error: float, deviation: float, tolerance: float, closed_form: Clos
     whether the shape's units are the material's."""
     if error <= tolerance:
         return ""
+    notes = f" ({solved.message})" if solved.message else ""
     if not closed_form.stable:
-        why = (f"no rod can hold it as a stable equilibrium at dl/L_gb = {dl_over_lgb:.4g}")
+        why = f"no rod can hold it as a stable equilibrium at dl/L_gb = {dl_over_lgb:.4g}"
     elif not closed_form.reached:
         why = f"not reached: {closed_form.note}"
     elif solved.status == "budget":
-        why = f"the budget was spent ({solved.message})" if solved.message else (
-            "the budget was spent")
+        why = "the budget was spent" + notes
     else:
-        why = "the solver stopped short" + (f" ({solved.message})" if solved.message else "")
+        why = "the solver stopped short" + notes
     if dl_over_lgb > UNITS_HINT_DL_OVER_LGB:
         why += (f"; dl/L_gb = {dl_over_lgb:.4g} is more than a rod of this length holds: are "
                 "the shape's units those of the material (a shape drawn in millimetres with "
