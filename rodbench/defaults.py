@@ -6,9 +6,16 @@ between two ways of asking for the same thing.
 
 from __future__ import annotations
 
+import math
+
 MARGIN = 0.01
 """Relative error of Young's modulus a design must tolerate: 1%, the spread of a datasheet
 value for one batch of a common polymer or wire (docs/physics.md, section 9)."""
+
+NATURAL_BOX = (-math.pi / 2, math.pi / 2)
+"""Bounds of every natural turning angle searched by the box solvers and by
+:func:`rodbench.blackbox`, radians: a quarter turn either way holds every target of the suites
+and keeps the box inside ``(-pi, pi)``, where a turning angle is one."""
 
 BUDGET_WORK = 100_000.0
 """Work budget (full-rod solves) of a solver run given no budget at all (no evaluations, work

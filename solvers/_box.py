@@ -11,7 +11,9 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-BOX: dict[str, float] = {"dth_min": -math.pi / 2, "dth_max": math.pi / 2}
+from rodbench.defaults import NATURAL_BOX
+
+BOX: dict[str, float] = {"dth_min": NATURAL_BOX[0], "dth_max": NATURAL_BOX[1]}
 """Bounds of every natural turning angle, radians: ``dth_min`` and ``dth_max``."""
 
 

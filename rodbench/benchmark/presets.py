@@ -29,8 +29,19 @@ def presets_dir(directory: str | os.PathLike | None = None) -> Path:
 
 
 def split_label(label: str) -> tuple[str, str | None]:
-    """``"ga:tuned"`` -> ``("ga", "tuned")``; ``"ga"`` -> ``("ga", None)``."""
+    """``"ga:tuned"`` -> ``("ga", "tuned")``; ``"ga"`` -> ``("ga", None)``.
+
+    A label that starts with a solver namespace (``ng:``, :meth:`Registry.register_namespace
+    <rodbench.benchmark.registry.Registry.register_namespace>`) names its solver with the
+    namespace's colon: ``"ng:NGOpt"`` -> ``("ng:NGOpt", None)``, ``"ng:NGOpt:tuned"`` ->
+    ``("ng:NGOpt", "tuned")``.
+    """
+    from rodbench.benchmark.solver import registry
+
     solver, colon, preset = label.partition(":")
+    if colon and solver in registry.namespaces:
+        name, colon, preset = preset.partition(":")
+        solver = f"{solver}:{name}" if name else label
     if colon and not (solver and preset):
         raise InputError(f"{label!r} is not of the form SOLVER or SOLVER:PRESET")
     return solver, (preset if colon else None)

@@ -59,7 +59,17 @@ def _solvers() -> list[str]:
         params = ", ".join(f"{k}={v!r}" for k, v in cls.parameters.items()) or "-"
         available = "yes" if cls.available() else f"no (needs {', '.join(cls.requires)})"
         lines.append(f"{name:<20} {cls.family:<14} {available:<9}  {params}")
+    for prefix, base in registry.namespaces.items():
+        lines.extend(_namespace(prefix, base))
     return lines
+
+
+def _namespace(prefix: str, base: type) -> list[str]:
+    """The line of a solver namespace (``ng:NAME``) and its ``names``: how to see them."""
+    params = ", ".join(f"{k}={v!r}" for k, v in base.parameters.items()) or "-"
+    available = "yes" if base.available() else f"no (needs {', '.join(base.requires)})"
+    return [f"{prefix + ':NAME':<20} {base.family:<14} {available:<9}  {params}",
+            f"  {prefix}:NAME: {base.names}"]
 
 
 def run(args: argparse.Namespace) -> int:

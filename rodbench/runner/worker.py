@@ -89,9 +89,11 @@ def _warm_up() -> None:
 
 
 def _versions() -> dict[str, str]:
-    """Python, :data:`BASE_PACKAGES` and every registered solver's requirements."""
+    """Python, :data:`BASE_PACKAGES` and every registered solver's (and namespace's)
+    requirements."""
     return package_versions(
-        [*BASE_PACKAGES, *(m for name in registry for m in registry[name].requires)]
+        [*BASE_PACKAGES, *(m for name in registry for m in registry[name].requires),
+         *(m for base in registry.namespaces.values() for m in base.requires)]
     )
 
 
