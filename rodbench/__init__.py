@@ -3,9 +3,11 @@
 The forward models (the exact static solver, the paper's dynamic DER model), geometry, error
 measures, and the benchmark framework around them. From Python as from the command line:
 :func:`design` and :func:`forward` for a shape in its own units (the material as a :class:`Rod`
-or as ``dl_over_lgb``), :func:`load_results` and :func:`write_report` for run folders.
+or as ``dl_over_lgb``), :func:`load_results` and :func:`write_report` for run folders;
+:func:`blackbox` and :mod:`rodbench.interop` for optimisers and frameworks outside rodbench.
 """
 
+from rodbench import interop
 from rodbench.api import (
     DesignResult,
     ForwardResult,
@@ -14,6 +16,8 @@ from rodbench.api import (
     load_results,
     write_report,
 )
+from rodbench.api.blackbox import BlackBox, blackbox
+from rodbench.benchmark.objective import BudgetExhausted
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
 from rodbench.model.elastica import cantilever_elastica
@@ -33,6 +37,8 @@ from rodbench.model.parameters import Rod, dl_over_lgb_from_physical, gravito_be
 from rodbench.version import __version__
 
 __all__ = [
+    "BlackBox",
+    "BudgetExhausted",
     "DesignResult",
     "Equilibrium",
     "ForwardResult",
@@ -40,6 +46,7 @@ __all__ = [
     "Rod",
     "SolveError",
     "__version__",
+    "blackbox",
     "cantilever_elastica",
     "check_shape",
     "design",
@@ -48,6 +55,7 @@ __all__ = [
     "error_eq7",
     "forward",
     "gravito_bending_length",
+    "interop",
     "load_results",
     "max_deviation",
     "read_shape_csv",

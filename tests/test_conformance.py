@@ -36,32 +36,44 @@ FAST = {
     "pso": {"n_particles": 12},
 }
 """Smaller settings where the defaults would make the tiny check slow (the budget binds)."""
+NEVERGRAD = ("ng:NGOpt", "ng:TwoPointsDE")
+"""Nevergrad optimisers checked beside the registered solvers (``ng:NAME`` names are built on
+use, so ``sorted(registry)`` does not list them); skipped without the extra."""
+NODES = {"ng:NGOpt": (33, 33)}
+"""Rod nodes of the two check problems where a solver needs more than (6, 8): Nevergrad
+1.0.12's NGOpt picks its metamodel at these budgets, which fails inside the library on NumPy
+2.4 below about 20 variables ("TypeError: only 0-dimensional arrays can be converted to Python
+scalars"; a failed task, see tests/test_nevergrad.py) and does not start to fit at 31."""
 SPEND_BUDGET = 400
 SPEND_TIME_S = 3.0
 """Budgets of the check that a solver spends what it is given (on a target no rod holds)."""
 
 
-def tiny_problem():
+def tiny_problem(n_nodes: int = 6):
+    """A reachable target: the equilibrium of a known natural shape of ``n_nodes`` nodes."""
     from rodbench.benchmark.problem import Problem
 
-    natural = np.array([0.3, -0.2, 0.25, 0.1])
+    if n_nodes == 6:
+        natural = np.array([0.3, -0.2, 0.25, 0.1])
+    else:
+        natural = 0.3 * np.sin(np.linspace(0.0, 3.0, n_nodes - 2))
     eq = solve_static(natural, 0.3, 0.2)
     return Problem("conformance", "tiny", 0, eq.xy, 0.3, natural=natural)
 
 
-def unreachable_problem():
-    """A soft 8-node rod asked to curl upwards: no natural shape holds it (paper Fig. 6)."""
+def unreachable_problem(n_nodes: int = 8):
+    """A soft rod asked to curl upwards: no natural shape holds it (paper Fig. 6)."""
     from rodbench.benchmark.problem import Problem
     from rodbench.model.geometry import turning_to_xy
 
-    return Problem("conformance", "unreachable", 0, turning_to_xy(np.full(6, 0.25)), 0.6,
-                   feasible=False)
+    return Problem("conformance", "unreachable", 0, turning_to_xy(np.full(n_nodes - 2, 0.25)),
+                   0.6, feasible=False)
 
 
 def check_spends_budget(name: str) -> None:
     """On a target it does not solve to 1e-12, a solver spends at least 90% of its evaluation
     budget or of its time limit, or its message names the stationary point that stopped it."""
-    problem = unreachable_problem()
+    problem = unreachable_problem(NODES.get(name, (6, 8))[1])
     result = run_solver(name, problem, params=FAST.get(name, {}), seed=3,
                         budget_evals=SPEND_BUDGET, time_limit=SPEND_TIME_S)
     assert result.score.error > SOLVED
@@ -83,7 +95,7 @@ def check_conformance(name: str) -> None:
         pytest.skip(f"{name} needs {', '.join(cls.requires)}")
     with pytest.raises(ValueError, match="no parameter"):
         cls(no_such_parameter=1)
-    problem = tiny_problem()
+    problem = tiny_problem(NODES.get(name, (6, 8))[0])
     params = FAST.get(name, {})
     first = run_solver(name, problem, params=params, seed=7, budget_evals=BUDGET)
     assert first.natural.shape == (problem.n_nodes - 2,)
@@ -105,6 +117,12 @@ def check_conformance(name: str) -> None:
 
 @pytest.mark.parametrize("name", sorted(registry))
 def test_solver_conforms(name):
+    check_conformance(name)
+
+
+@pytest.mark.parametrize("name", NEVERGRAD)
+def test_nevergrad_solver_conforms(name):
+    pytest.importorskip("nevergrad")
     check_conformance(name)
 
 

@@ -86,10 +86,13 @@ class Registry(Mapping[str, T], Generic[T]):
         """Forget classes registered at run time and look for installed plug-ins again.
 
         Afterwards the registry holds the built-in classes and those named by the
-        entry-point group now, e.g. after a plug-in distribution was installed.
+        entry-point group now, e.g. after a plug-in distribution was installed; the classes
+        of namespaces are built anew.
         """
         if self._builtin is not None:
             self._classes = dict(self._builtin)
+        for _, build in self._namespaces.values():
+            build.cache_clear()
         self._loaded = False
 
     def _load(self) -> None:
