@@ -32,6 +32,7 @@ nav:
       - Hard targets: guide/hard-targets.md
       - Performance: guide/performance.md
       - Reference report: guide/reference-report.md
+      - Other frameworks: guide/interop.md
       - Extending rodbench: guide/extending.md
       - Results schema: guide/results-schema.md
       - On a cluster: guide/clusters.md

@@ -32,6 +32,8 @@ EXAMPLE_SOURCES = [p.read_text() for p in sorted((ROOT / "examples").rglob("*.py
 TUTORIAL = DOCS / "tutorial" / "design-a-rod.md"
 COMPILE_ONLY = {"guide/clusters.md": "starts a SLURM cluster"}
 """Pages whose plain Python blocks need what a test machine has not, with the reason."""
+NEEDS = {"guide/interop.md": "ioh"}
+"""Pages whose examples need an optional extra (``.ci/run`` installs it); skipped without."""
 CHEAP_COMMANDS = {"forward", "design", "list"}
 """Commands that a shell block's line runs in the tests (seconds each); the others parse only."""
 SHIPPED = "rodbench/data/"
@@ -101,6 +103,8 @@ def doctested(tmp_path_factory):
 
 @pytest.mark.parametrize("page", _pages_with("python"), ids=_name)
 def test_python_blocks_run(page, doctested, tmp_path, monkeypatch):
+    if _name(page) in NEEDS:
+        pytest.importorskip(NEEDS[_name(page)])
     blocks = _blocks(page.read_text(), "python")
     if any(">>> " in b for b in blocks):
         doctested(page)
