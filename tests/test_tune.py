@@ -43,6 +43,7 @@ def test_tune_writes_a_preset_that_run_and_design_load_and_use(tmp_path, monkeyp
     argv = ["run", "--suite", "smoke", "--solvers", "ga,ga:tuned", "--seeds", "1",
             "--budget-evals", "60", "--out", str(out), "--quiet", "--workers", "1"]
     assert cli.main(argv) == 0
+    assert capsys.readouterr().out.startswith("run: suite smoke, solvers ga,ga:tuned, 1 seeds")
     rows = pd.read_json(out / "results.jsonl", lines=True)
     tuned = rows[rows["solver"] == "ga:tuned"]
     assert len(tuned) == len(rows) / 2 and (tuned["status"] != "error").all()
