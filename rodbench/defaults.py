@@ -30,10 +30,11 @@ RUN_SUITE = "smoke"
 """Suite of ``rodbench run`` (and of its main job): every family, seconds in all."""
 RUN_SOLVERS = (
     "statics", "gauss-newton", "least-squares", "bottom-up", "sa", "ga", "pso", "cma-es",
+    "closest-stable",
 )
 """Solvers of ``rodbench run``: the comparison the project exists for, the paper's bottom-up
 beside whole-vector SA, GA, PSO, CMA-ES and least squares, with the closed form and
-Gauss-Newton."""
+Gauss-Newton, and ``closest-stable``, the answer where no rod holds the target."""
 RUN_SEEDS = 3
 """Seeded repeats per problem and solver of ``rodbench run``: three show the spread of a
 randomised solver's results at three times the cost of one run."""
@@ -45,8 +46,10 @@ RUN_OUT = "results"
 """Run folders of ``rodbench run`` go to ``results/SUITE`` unless ``--out`` says otherwise."""
 BENCH_OUT = "reports/bench"
 """Report folder of ``rodbench bench``: the committed timing and robustness reports."""
-PAPER_OUT = "reports/paper"
-"""Output folder of ``rodbench paper``: the committed reproduction of the paper's figures."""
+PAPER_OUT = "results/paper"
+"""Output folder of ``rodbench paper``: outside the tracked tree (``results/`` is ignored), so
+that a plain run rewrites no committed file; ``-o reports/paper`` refreshes the committed
+reproduction of the paper's figures."""
 MAIN_JOB_BUDGET_WORK = 30_000.0
 """Work budget of the main job's tasks (``rodbench run`` with no arguments): one bottom-up
 sweep of a 101-node rod takes 26 000."""

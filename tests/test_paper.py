@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -47,6 +48,8 @@ def test_paper_command_writes_figures_and_keeps_earlier_readme_sections(tmp_path
         return args.func(args)
 
     assert run("--figures", "fig6") == 0
+    err = capsys.readouterr().err
+    assert f"into {tmp_path}" in err and re.search(r"^fig6: \d+\.\d s, ", err, re.M)
     assert run("--figures", "fig3") == 0
     for name in ("fig3", "fig6"):
         assert (tmp_path / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
@@ -57,3 +60,11 @@ def test_paper_command_writes_figures_and_keeps_earlier_readme_sections(tmp_path
     with pytest.raises(InputError, match="no paper figure fig99"):
         run("--figures", "fig99")
     assert list(FIGURES)[:3] == ["fig2", "fig3", "fig6"]
+
+
+def test_paper_writes_outside_the_tracked_files_unless_told():
+    parser = _Parser(prog="rodbench")
+    paper_command.register(parser.add_subparsers(dest="command", parser_class=_Parser))
+    args = parser.parse_args(["paper"])
+    assert args.out == "results/paper" and not args.full
+    assert parser.parse_args(["paper", "-o", "reports/paper", "--full"]).full

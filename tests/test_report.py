@@ -113,6 +113,111 @@ def test_summary_table_on_known_scores():
     assert success[1e-4].text == "17%"
     assert a[-1].text == "best" and float(b[-1].text) < 0.05
     assert c[-1].text == "—"  # one task: no rank-sum test
+    assert "Holds 1% margin" not in table.header  # these rows were not tested for it
+
+
+def test_a_table_with_too_few_tasks_for_any_rank_sum_test_leaves_the_column_out():
+    rows = [{"label": label, "score": s, "wall_time_s": 1.0}
+            for label, scores in (("a", [1e-9, 2e-9, 3e-9]), ("b", [1e-3, 2e-3, 3e-3]))
+            for s in scores]
+    table = summary_table(pd.DataFrame(rows), "t", "t")
+    assert "Rank-sum p vs best" not in table.header
+    assert all(len(row) == len(table.header) for row in table.rows)
+    assert "No rank-sum column" in table.note and "3 tasks" in table.note
+
+
+def test_the_gap_to_the_best_known_counts_only_designs_that_hold_the_margin():
+    from rodbench.report.tables import best_known_table
+
+    frame = pd.DataFrame({
+        "family": "f", "instance": "i",
+        "label": ["close", "holding", "holding", "mixed", "mixed"],
+        "score": [0.08, 0.1, 0.1, 0.05, 0.12],
+        "holds_margin": [False, True, True, False, True],
+    })
+    table = best_known_table(frame, {"f/i": (0.1, "long run")})
+    gaps = {row[3].text: row[5].text for row in table.rows}
+    # 'close' is 20% below the best known with a design that does not hold: no gap for it
+    assert gaps == {"close": "none holds", "holding": "+0%", "mixed": "+20%"}
+    assert {row[3].text: row[5].bold for row in table.rows}["holding"]
+
+
+def _frame(medians: dict[str, tuple[float, float]], stable: bool = True,
+           holds: bool = True) -> pd.DataFrame:
+    """Five tasks per solver at the given (time, error) medians, on two problems."""
+    rows = [{"label": label, "problem": f"p{k % 2}", "score": error, "wall_time_s": time,
+             "stable_target": stable, "has_clean": False, "clean_score": np.nan,
+             "holds_margin": holds, "solved": True}
+            for label, (time, error) in medians.items() for k in range(5)]
+    return pd.DataFrame(rows)
+
+
+def test_the_verdict_names_the_closest_and_the_fastest_solver_with_their_cost():
+    from rodbench.report.verdict import verdict
+
+    held = _frame({"exact": (0.2, 1e-16), "fast": (1e-4, 1e-13), "mid": (2e-3, 1e-15),
+                   "slow": (5.0, 1e-2)})
+    text = verdict(held)
+    assert text.startswith("On the 2 targets a rod holds (20 tasks), `exact` comes closest "
+                           "(median error 1e-16 in 200 ms a task) and `fast` is fastest "
+                           "(median error 1e-13 in 0.1 ms a task); `mid` lies between them")
+    assert "`slow`" not in text  # off the front of median time and error
+    out_of_reach = _frame({"edge": (1.0, 0.07), "kept": (5.0, 0.08)}, stable=False)
+    out_of_reach.loc[out_of_reach["label"] == "edge", "holds_margin"] = False
+    text = verdict(pd.concat([held, out_of_reach], ignore_index=True))
+    assert len(text.split(". On the ")) == 2
+    assert text.endswith("`edge` is both closest and fastest: median error 0.07 in 1 s a "
+                         "task, 0% of its designs holding the 1% margin; of the solvers whose "
+                         "designs all hold the 1% margin, `kept` comes closest (median error "
+                         "0.08 in 5 s a task).")
+
+
+def test_speed_plot_axes_fit_points_at_one_error_and_no_median_hides_another():
+    from rodbench.report.figures import speed_vs_error
+
+    frame = _frame({"a": (5.0, 0.076), "b": (5.0, 0.076), "c": (5.0, 0.0761), "d": (2.0, 0.2)})
+    palette = {k: (0.1, 0.2, 0.3, 1.0) for k in "abcd"}
+    fig = speed_vs_error(frame, palette, "t").figure
+    ax = fig.axes[0]
+    lo, hi = ax.get_ylim()
+    assert 0.01 < lo < 0.076 and 0.2 < hi < 1.0  # not 1e-9 to 1 around points at 0.08
+    assert not [line for line in ax.get_lines() if line.get_ydata()[0] in (1e-3, 1e-9)]
+    labels = [t.get_text() for t in ax.get_xticklabels() + ax.get_yticklabels()]
+    assert not any("times" in t or "×" in t for t in labels)  # plain labels on narrow axes
+    fig.canvas.draw()
+    markers = {c.get_label(): ax.transData.transform(c.get_offsets()[0])
+               for c in ax.collections if c.get_label() in "abcd"}
+    centres = np.array(list(markers.values()))
+    gaps = [np.hypot(*(p - q)) for i, p in enumerate(centres) for q in centres[:i]]
+    assert min(gaps) >= 9.5 * fig.dpi / 72  # one diameter apart: every median shows
+
+
+def test_an_ecdf_no_task_reaches_is_left_out_with_a_reason():
+    from rodbench.report.figures import ecdf
+
+    trace = json.dumps([[1, 0.1, 0.5, 1.0], [100, 1.0, 0.08, 100.0]])
+    frame = _frame({"a": (1.0, 0.08)}).assign(trace=trace)
+    drawn = ecdf(frame, {"a": (0, 0, 1, 1)}, "t")
+    assert drawn.figure is None and "loosest target" in drawn.note
+
+
+def test_a_gallery_of_a_three_node_rod_draws_its_one_turning_angle_per_solver():
+    from rodbench.benchmark.problem import Problem
+    from rodbench.model.geometry import turning_to_xy
+    from rodbench.report.gallery import gallery
+
+    problem = Problem("f", "three", 0, turning_to_xy(np.array([0.8]), 0.0), 0.5)
+    rows = pd.DataFrame({"label": ["a", "b"], "natural": [json.dumps([1.0]), json.dumps([1.1])],
+                         "solved": True, "score": [0.1, 0.2], "error": [0.1, 0.2],
+                         "clamp": None})
+    fig = gallery(problem, rows, {"a": (1, 0, 0, 1), "b": (0, 0, 1, 1)})
+    turning = fig.axes[2]
+    points = [line for line in turning.get_lines() if line.get_marker() == "o"]
+    assert len(points) == 2 and all(len(line.get_xdata()) == 1 for line in points)
+    assert len({line.get_xdata()[0] for line in points}) == 2  # side by side, not on top
+    assert {t.get_text() for t in turning.texts} >= {"1.000", "1.100"}
+    assert not any(ax.get_legend() for ax in fig.axes)  # one legend, outside the panels
+    assert fig.legends
 
 
 def test_anytime_medians_never_rise_when_tasks_start_late():
@@ -121,7 +226,7 @@ def test_anytime_medians_never_rise_when_tasks_start_late():
     late = [[[40, 4e-2, 5e-1, 40.0], [80, 8e-2, 1e-2, 80.0]]] * 3
     frame = pd.DataFrame({"label": "s", "score": 1e-3, "problem": "p",
                           "trace": [json.dumps(t) for t in early + late]})
-    fig = anytime(frame, {"s": (0, 0, 1, 1)}, "t")
+    fig = anytime(frame, {"s": (0, 0, 1, 1)}, "t").figure
     for ax in fig.axes[:3]:
         (line,) = ax.get_lines()
         y = line.get_ydata()

@@ -8,7 +8,10 @@ end is slower than the paper's 1e-6 m/s). The paper reports errors of about 5e-5
 dl/L_gb < 0.0418. To find where that floor comes from, ``bottom-up`` is also run with a
 paper-like search (e_tol = 1e-6 and a small ``iter_lim``), on the static model for every rod
 and with the DER model in its objective (every sub-rod relaxed dynamically, as in the paper)
-for the stiffest rods, :data:`DER_CASES`.
+for the stiffest rods, :data:`DER_CASES`. Those DER-in-the-loop searches are most of the
+figure's time (six runs of 15-40 s on one core, several minutes on a shared machine), so
+:func:`make_quick` (``rodbench paper`` without ``--full``) leaves them out and says so; the
+committed ``reports/paper`` is made with them (``rodbench paper --full -o reports/paper``).
 """
 
 from __future__ import annotations
@@ -250,11 +253,14 @@ def summary(cases: list[Case]) -> str:
         f"{_e(c, 'statics', 'der_error')} |"
         for c in cases
     )
+    der_search = any("der-5" in c.runs for c in cases)
     paper_cols = ("i", "dl/L_gb", "static, iter_lim 5", "static, iter_lim 3",
-                  "DER, iter_lim 5: e DER / e static / time", "DER, iter_lim 3: same")
+                  *(("DER, iter_lim 5: e DER / e static / time", "DER, iter_lim 3: same")
+                    if der_search else ()))
     paper = "\n".join(
         f"| {c.problem.instance} | {c.problem.dl_over_lgb:.4f} | {_e(c, 'static-5')} | "
-        f"{_e(c, 'static-3')} | {_der_cell(c, 'der-5')} | {_der_cell(c, 'der-3')} |"
+        f"{_e(c, 'static-3')} |"
+        + (f" {_der_cell(c, 'der-5')} | {_der_cell(c, 'der-3')} |" if der_search else "")
         for c in cases
     )
     good = [c for c in cases if c.problem.dl_over_lgb <= PAPER_THRESHOLD + 1e-4]
@@ -276,6 +282,24 @@ def summary(cases: list[Case]) -> str:
         f"{_range(not_held, 'statics', 'static_error')} (statics, with its closest-design "
         "refinement)." if not_held else "every rod here holds the tendril."
     )
+    paper_text = (
+        "on the static model (its error), and with the DER model in its objective, every "
+        "sub-rod relaxed dynamically as in the paper (error of the design in DER / on the "
+        "static model / wall time), on the rods with dl/L_gb <= 0.0418:" if der_search else
+        "on the static model (its error). This run leaves out the same search with the DER "
+        "model in its objective (several minutes); `rodbench paper --full` adds it:")
+    floor_text = (
+        f"with the DER model in the loop and e_tol = 1e-6, iter_lim = 5, `bottom-up` ends at "
+        f"{_range(der, 'der-5', 'der_error')} in DER ({_range(der, 'static-5', 'static_error')}"
+        " for the same search on the static model): the dynamic forward solve with the "
+        "paper's threshold adds about the DER model's own offset and stays "
+        f"{_ratio(der, 'der-5')} times or more below 5e-5. With iter_lim = 3 the errors are "
+        f"{_range(der, 'der-3', 'der_error')} in DER and "
+        f"{_range(good, 'static-3', 'static_error')} on the static model,"
+        if der_search else
+        f"with e_tol = 1e-6 and iter_lim = 5 `bottom-up` on the static model ends at "
+        f"{_range(good, 'static-5', 'static_error')}; with iter_lim = 3 at "
+        f"{_range(good, 'static-3', 'static_error')},")
     return f"""## Fig. 9: the tendril on the rods of eq. (21), and the origin of the 5e-5 floor
 
 ![fig9](fig9.png)
@@ -293,9 +317,7 @@ iter_lim = 30, seed 0):
 {exact}
 
 `bottom-up` with a paper-like search, e_tol = 1e-6 (it ends some one-angle searches early;
-iter_lim ends the rest): on the static model (its error), and with the DER model in its
-objective, every sub-rod relaxed dynamically as in the paper (error of the design in DER / on
-the static model / wall time), on the rods with dl/L_gb <= 0.0418:
+iter_lim ends the rest): {paper_text}
 
 {table_header(paper_cols)}
 {paper}
@@ -312,15 +334,10 @@ search has an exact answer. Re-evaluated in DER the same designs are off by
 inextensible static one (stretching at r/dl = 0.1 and the stopped relaxation), still far
 below 5e-5.
 
-Where the 5e-5 comes from: with the DER model in the loop and e_tol = 1e-6, iter_lim = 5,
-`bottom-up` ends at {_range(der, "der-5", "der_error")} in DER ({_range(der, "static-5",
-"static_error")} for the same search on the static model): the dynamic forward solve with the
-paper's threshold adds about the DER model's own offset and stays {_ratio(der, "der-5")} times
-or more below 5e-5. With iter_lim = 3 the errors are
-{_range(der, "der-3", "der_error")} in DER and {_range(good, "static-3", "static_error")} on
-the static model, the paper's level: its floor is the stopping rule of its search (the range
-shrinks by about 14 per iteration from pi, so 3 iterations leave angle errors of about 1e-4
-rad that add up over 100 steps), not the method or the rod. A DER objective must accept a
+Where the 5e-5 comes from: {floor_text}
+the paper's level: its floor is the stopping rule of its search (the range shrinks by about
+14 per iteration from pi, so 3 iterations leave angle errors of about 1e-4 rad that add up
+over 100 steps), not the method or the rod. A DER objective must accept a
 relaxation that stopped by the speed rule: short sub-rods of stiff rods come to rest within
 about 1e-7 dl of the target without meeting `simulate_der`'s force check (residual at most
 1e-3 of their tiny weight), and penalising them steers the search to wrong free-end angles
@@ -328,8 +345,9 @@ about 1e-7 dl of the target without meeting `simulate_der`'s force check (residu
 """
 
 
-def make(out_dir: Path) -> FigureResult:
-    cases = compute()
+def make(out_dir: Path, der_cases=DER_CASES) -> FigureResult:
+    """Fig. 9 with every variant; ``der_cases=()`` leaves out the DER-in-the-loop searches."""
+    cases = compute(der_cases=der_cases)
     files = save(plot(cases), out_dir, "fig9")
     numbers = {c.problem.name: {"dl_over_lgb": c.problem.dl_over_lgb,
                                 "feasible": c.problem.feasible,
@@ -338,3 +356,8 @@ def make(out_dir: Path) -> FigureResult:
                                        "wall_time_s": r.wall_time_s, "n_evals": r.n_evals}
                                    for k, r in c.runs.items()}} for c in cases}
     return FigureResult("fig9", files, summary(cases), numbers)
+
+
+def make_quick(out_dir: Path) -> FigureResult:
+    """Fig. 9 without the searches with the DER model in the loop (:data:`DER_CASES`)."""
+    return make(out_dir, der_cases=())

@@ -5,6 +5,8 @@
 SVG under ``OUT/figures/`` and every table as CSV under ``OUT/tables/``. Given several run
 folders it merges their rows into one report (:mod:`rodbench.runner.merge`):
 
+- a verdict first: per kind of target, which solver comes closest and which is fastest, at
+  what median time (:mod:`~rodbench.report.verdict`);
 - per suite, and per family within it, the median and interquartile range of error and wall
   time per solver, success rates at the error targets, the best value in bold, and a rank-sum
   test against the best solver (:mod:`~rodbench.report.tables`);
@@ -12,7 +14,8 @@ folders it merges their rows into one report (:mod:`rodbench.runner.merge`):
   (:mod:`~rodbench.report.figures`);
 - the budgets, what each solver spent of them and where its time went, with the tuning
   budget of tuned presets (:mod:`~rodbench.report.cost`);
-- per problem with a best-known error (a family's ``best_known``), each solver's gap to it;
+- per problem with a best-known error (a family's ``best_known``), each solver's gap to it
+  over its designs that hold a 1% stiffness margin;
 - the stability table and galleries in the manner of paper Figs. 7 and 8
   (:mod:`~rodbench.report.gallery`).
 """
@@ -42,6 +45,7 @@ from rodbench.report.document import (
 from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
 from rodbench.report.gallery import gallery, gallery_problems
 from rodbench.report.tables import best_known_table, stability_table, summary_table
+from rodbench.report.verdict import verdict
 from rodbench.runner.merge import RunFolders, folders, merge_problems
 
 __all__ = ["build_report"]
@@ -83,8 +87,9 @@ def _overview(frame: pd.DataFrame, directories: list[Path]) -> Section:
         "Runs: " + ", ".join(sorted(frame["run_id"].unique())) + ". Machines: "
         + "; ".join(sorted(m for m in frame["machine"].unique() if isinstance(m, str))) + ".",
         f"Versions: {version_text or 'unknown'}.",
-        FigureRef("speed-error-all", "Speed against error, all families."),
     ]
+    if frame["solved"].any():
+        blocks.append(FigureRef("speed-error-all", "Speed against error, all families."))
     return Section("Overview", blocks)
 
 
@@ -119,12 +124,14 @@ def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path) -> list[
     kinds = (
         ("speed-error", "Speed against error", speed_vs_error,
          "Wall time against error per solved task (dots), each solver's median over all its "
-         "tasks (diamonds) and the Pareto front of the medians (dashed rings)."),
+         "tasks (diamonds) and the Pareto front of the medians (dashed rings). Diamonds that "
+         "would hide one another are drawn around their place (a black dot), with a thin line "
+         "to it."),
         ("ecdf", "ECDFs of run lengths", ecdf,
          "Fraction of (task, target) pairs whose anytime trace reached the target, against "
-         "evaluations and against seconds."),
+         "evaluations, work and seconds."),
         ("anytime", "Anytime traces", anytime,
-         "Best error so far against evaluations and against seconds: median (line) and "
+         "Best error so far against evaluations, work and seconds: median (line) and "
          "interquartile range (band) over tasks."),
     )
     sections = []
@@ -132,8 +139,13 @@ def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path) -> list[
         section = Section(title)
         for stem, scope_title, scope in _scopes(frame):
             name = f"{prefix}-{stem}"
-            save(draw(scope, palette, f"{title}, {scope_title}"), figures, name)
-            section.blocks.append(FigureRef(name, f"{caption} {scope_title.capitalize()}."))
+            drawn = draw(scope, palette, f"{title}, {scope_title}")
+            if drawn.figure is None:
+                section.blocks.append(f"{title}, {scope_title}: no figure. {drawn.note}")
+                continue
+            save(drawn.figure, figures, name)
+            section.blocks.append(FigureRef(name, f"{caption} {scope_title.capitalize()}."
+                                            + (f" {drawn.note}" if drawn.note else "")))
         sections.append(section)
     return sections
 
@@ -177,6 +189,7 @@ def build_report(directories: RunFolders, out: str | os.PathLike | None = None) 
     palette = colors(list(frame["label"].unique()))
     figures = out / FIGURES_DIR
     sections = [
+        Section("Verdict", [verdict(frame)]),
         _overview(frame, paths),
         _tables(frame),
         _cost(frame),

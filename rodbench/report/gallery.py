@@ -53,34 +53,78 @@ def representative(rows: pd.DataFrame) -> dict[str, pd.Series]:
     return chosen
 
 
+FEW_ANGLES = 3
+"""Up to this many turning angles are drawn as markers side by side, one column per angle,
+instead of lines over the nodes (a 3-node rod has one angle: a line of one point is
+invisible)."""
+
+
 def gallery(problem: Problem, rows: pd.DataFrame, palette: dict[str, tuple]) -> Figure:
-    """Target and designs (deformed), natural shapes, and turning angles of one instance."""
-    fig = Figure(figsize=(13, 4.3), layout="constrained")
+    """Target and designs (deformed), natural shapes, and turning angles of one instance.
+
+    One legend, outside the panels, names every line: the solvers' colours are the same in
+    all three panels.
+    """
+    fig = Figure(figsize=(15, 4.3), layout="constrained")
     ax_def, ax_nat, ax_turn = fig.subplots(1, 3)
     origin = tuple(problem.target[0])
     theta0 = problem.theta0
-    nodes = np.arange(1, problem.n_nodes - 1)
     grey = {"color": "0.55", "linewidth": 4, "alpha": 0.6}
     ax_def.plot(*problem.target.T, **grey, label="target")
-    ax_turn.plot(nodes, problem.target_turning, **grey, label="target (deformed)")
+    angles = {"target (deformed)": (problem.target_turning, {"color": "0.55"})}
     if problem.natural is not None:
         ax_nat.plot(*turning_to_xy(problem.natural, theta0, 1.0, origin).T, "k--",
                     linewidth=1.5, label="true natural")
-        ax_turn.plot(nodes, problem.natural, "k--", linewidth=1.5, label="true natural")
+        angles["true natural"] = (problem.natural, {"color": "black", "linestyle": "--"})
     for label, row in representative(rows).items():
         natural = np.asarray(json.loads(row["natural"]), dtype=float)
         point, angle = design_clamp(problem, row.get("clamp"))
         deformed = solve_static(natural, problem.dl_over_lgb, angle).xy + point
         style = {"color": palette[label], "linewidth": 1.2}
         ax_def.plot(*deformed.T, **style, label=f"{label} ({row['error']:.1e})")
-        ax_nat.plot(*turning_to_xy(natural, angle, 1.0, tuple(point)).T, **style, label=label)
-        ax_turn.plot(nodes, natural, **style, marker=".", markersize=3, label=label)
+        ax_nat.plot(*turning_to_xy(natural, angle, 1.0, tuple(point)).T, **style)
+        angles[label] = (natural, {"color": palette[label]})
+    _turning_panel(ax_turn, angles, problem.n_nodes)
     for ax, title in ((ax_def, "deformed: target and designs"), (ax_nat, "natural shapes")):
         ax.set_aspect("equal", adjustable="datalim")
         ax.set(title=title, xlabel="x / dl", ylabel="y / dl")
-    ax_turn.set(title="turning angles", xlabel="node", ylabel="angle (rad)")
-    ax_def.legend(fontsize=7, loc="best")
-    ax_turn.legend(fontsize=7, loc="best")
+    handles, labels = ax_def.get_legend_handles_labels()
+    handles += [h for h in ax_nat.get_lines() if h.get_label() == "true natural"]
+    labels += ["true natural"] * (problem.natural is not None)
+    fig.legend(handles, labels, fontsize=7, loc="outside right upper",
+               title="solver (error of its design)", title_fontsize=7)
     fig.suptitle(f"{problem.name} (seed {problem.seed}): N = {problem.n_nodes}, "
                  f"dl/L_gb = {problem.dl_over_lgb:.4g}")
     return fig
+
+
+def _turning_panel(ax, angles: dict[str, tuple[np.ndarray, dict]], n_nodes: int) -> None:
+    """Turning angles per node: lines, or for :data:`FEW_ANGLES` angles or fewer, one marker
+    per curve side by side at each node, the target's a wide grey bar, each value labelled
+    when there is a single angle."""
+    nodes = np.arange(1, n_nodes - 1)
+    ax.set(title="turning angles", xlabel="node", ylabel="angle (rad)")
+    if nodes.size > FEW_ANGLES:
+        for name, (values, style) in angles.items():
+            if name == "target (deformed)":
+                ax.plot(nodes, values, color="0.55", linewidth=4, alpha=0.6)
+            else:
+                ax.plot(nodes, values, **style, linewidth=1.2, marker=".", markersize=3)
+        return
+    offsets = np.linspace(-0.3, 0.3, len(angles))
+    for offset, (name, (values, style)) in zip(offsets, angles.items(), strict=True):
+        if name == "target (deformed)":
+            ax.hlines(values, nodes - 0.4, nodes + 0.4, color="0.55", linewidth=4, alpha=0.6)
+            if nodes.size == 1:
+                ax.annotate(f"target {values[0]:.3f}", (nodes[0] - 0.4, values[0]), fontsize=7,
+                            xytext=(0, -10), textcoords="offset points", color="0.35")
+            continue
+        ax.plot(nodes + offset, values, linestyle="none", marker="o", markersize=6,
+                color=style["color"], markeredgecolor="black", markeredgewidth=0.5)
+        if nodes.size == 1:
+            ax.annotate(f"{values[0]:.3f}", (nodes[0] + offset, values[0]), fontsize=6,
+                        xytext=(0, 5), textcoords="offset points", ha="center",
+                        rotation=90)
+    ax.set_xticks(nodes)
+    ax.set_xlim(nodes[0] - 0.5, nodes[-1] + 0.5)
+    ax.margins(y=0.2)

@@ -99,11 +99,31 @@ def _bold_best(values: list[float], best: float) -> list[bool]:
 
 # -- tables ----------------------------------------------------------------------------
 MIN_RANK_SUM_TASKS = 5
-"""Fewest tasks per solver for which the rank-sum test is shown (below it, "—")."""
+"""Fewest tasks per solver for which the rank-sum test is shown (below it, "—"; a table in
+which no solver has that many leaves the column out)."""
 SUMMARY_HEADER = (
     "Solver", "Tasks", "Median error", "IQR error", "Median time (s)", "IQR time (s)",
     *(f"Error ≤ {t:.0e}" for t in TARGETS), "Holds 1% margin", "Rank-sum p vs best",
 )
+MARGIN_COLUMN, RANK_SUM_COLUMN = SUMMARY_HEADER[-2:]
+
+
+def _rank_sum_text(scores: dict[str, np.ndarray], label: str, best: str) -> str:
+    """Two-sided Wilcoxon rank-sum p-value of ``label``'s scores against ``best``'s."""
+    if label == best:
+        return "best"
+    if min(len(scores[label]), len(scores[best])) < MIN_RANK_SUM_TASKS:
+        return "—"
+    if np.array_equal(scores[label], scores[best]):
+        return "1.000"
+    return _p_value(float(ranksums(scores[label], scores[best]).pvalue))
+
+
+def _without_columns(header: tuple[str, ...], rows: list[tuple[Cell, ...]],
+                     drop: set[str]) -> tuple[tuple[str, ...], tuple[tuple[Cell, ...], ...]]:
+    keep = [i for i, h in enumerate(header) if h not in drop]
+    return (tuple(header[i] for i in keep),
+            tuple(tuple(row[i] for i in keep) for row in rows))
 
 
 def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
@@ -112,9 +132,10 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
     The best solver has the lowest median score (failed and unsolved tasks count as an
     infinite error); the last column is the two-sided Wilcoxon rank-sum p-value of each
     solver's scores against the best solver's, shown where both have at least
-    :data:`MIN_RANK_SUM_TASKS` tasks. The best value of each column is in bold: the
-    best median time only among solvers with a finite median error, success rates only when
-    above zero.
+    :data:`MIN_RANK_SUM_TASKS` tasks, and left out of a table where no other solver has (the
+    note says so). The margin column is left out where the rows were not tested for it. The
+    best value of each column is in bold: the best median time only among solvers with a
+    finite median error, success rates only when above zero.
     """
     labels = order(frame)
     groups = {label: frame[frame["label"] == label] for label in labels}
@@ -135,15 +156,8 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
         **{t: _bold_best(stats[t], max(stats[t]) or math.nan) for t in TARGETS},
     }
     rows = []
+    p_texts = [_rank_sum_text(scores, label, best) for label in labels]
     for i, label in enumerate(labels):
-        if label == best:
-            p_text = "best"
-        elif min(len(scores[label]), len(scores[best])) < MIN_RANK_SUM_TASKS:
-            p_text = "—"
-        elif np.array_equal(scores[label], scores[best]):
-            p_text = "1.000"
-        else:
-            p_text = _p_value(float(ranksums(scores[label], scores[best]).pvalue))
         rows.append((
             Cell(label),
             Cell(str(len(scores[label]))),
@@ -154,13 +168,25 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
             *(Cell(_percent(stats[t][i]), bold[t][i]) for t in TARGETS),
             Cell(_percent(float(np.mean(groups[label]["holds_margin"])))
                  if "holds_margin" in frame else "—"),
-            Cell(p_text),
+            Cell(p_texts[i]),
         ))
     note = ("Failed tasks and designs that are not a converged, stable equilibrium count as an "
-            "infinite error (shown as —). Holds 1% margin: the share of tasks whose design is "
-            "still a converged, stable equilibrium within 0.02 L of its shape when E is 1% "
-            "lower and 1% higher.")
-    return Table(name, title, SUMMARY_HEADER, tuple(rows), note)
+            "infinite error (shown as —).")
+    drop = set()
+    if "holds_margin" in frame:
+        note += (" Holds 1% margin: the share of tasks whose design is still a converged, "
+                 "stable equilibrium within 0.02 L of its shape when E is 1% lower and 1% "
+                 "higher.")
+    else:
+        drop.add(MARGIN_COLUMN)
+    if all(text in ("best", "—") for text in p_texts):
+        drop.add(RANK_SUM_COLUMN)
+        counts = sorted({len(v) for v in scores.values()})
+        span = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]} to {counts[-1]}"
+        note += (f" No rank-sum column: the test needs at least {MIN_RANK_SUM_TASKS} tasks of "
+                 f"a solver and as many of the best one; the solvers here have {span} tasks.")
+    header, table_rows = _without_columns(SUMMARY_HEADER, rows, drop)
+    return Table(name, title, header, table_rows, note)
 
 
 STABILITY_HEADER = (
@@ -194,31 +220,42 @@ def stability_table(frame: pd.DataFrame) -> Table:
                  tuple(rows), note)
 
 
-BEST_KNOWN_HEADER = ("Problem", "Best known", "Found by", "Solver", "Error", "Gap",
-                     "Holds 1% margin")
+BEST_KNOWN_HEADER = ("Problem", "Best known", "Found by", "Solver", "Error",
+                     "Gap (designs that hold)", "Holds 1% margin")
+
+
+def _gap_cell(mine: pd.DataFrame, best: float) -> Cell:
+    """Gap to the best known of the median score of the designs that hold the margin,
+    ``error / best - 1``; "none holds" where none does. A design that does not hold is no
+    answer to compare with one that does, however close it comes."""
+    holding = mine.loc[mine["holds_margin"].astype(bool), "score"].to_numpy(dtype=float)
+    if holding.size == 0:
+        return Cell("none holds")
+    gap = float(np.median(holding)) / best - 1.0
+    if not math.isfinite(gap):
+        return Cell("—")
+    return Cell(f"{100 * gap:+.0f}%", gap <= 0)
 
 
 def best_known_table(frame: pd.DataFrame, best_known: dict[str, tuple[float, str]]) -> Table:
     """Per problem with a best-known error (``"family/instance" -> (error, found by)``) and
-    per solver: the median score, its gap to the best known, ``error / best - 1``, and the
-    share of the solver's designs that hold with the margin (``holds_margin``)."""
+    per solver: the median score, the gap to the best known of its designs that hold with
+    the margin (``holds_margin``; see :func:`_gap_cell`), and the share that hold."""
     rows = []
     key = frame["family"].astype(str) + "/" + frame["instance"].astype(str)
     for problem, rows_of in frame[key.isin(best_known)].groupby(key, sort=True):
         best, found_by = best_known[str(problem)]
         for label in order(rows_of):
             mine = rows_of[rows_of["label"] == label]
-            error = float(np.median(mine["score"]))
-            gap = error / best - 1.0 if math.isfinite(error) else math.inf
-            holds = float(mine["holds_margin"].mean())
             rows.append((Cell(str(problem)), Cell(_sci(best)), Cell(found_by),
-                         Cell(label), Cell(_sci(error)),
-                         Cell(f"{100 * gap:+.0f}%" if math.isfinite(gap) else "—",
-                              gap <= 0 and holds == 1.0),
-                         Cell(_percent(holds))))
+                         Cell(label), Cell(_sci(float(np.median(mine["score"])))),
+                         _gap_cell(mine, best),
+                         Cell(_percent(float(mine["holds_margin"].mean())))))
     note = ("Best-known errors are the lowest eq. (7) errors found by long runs whose design "
-            "holds with a 1% stiffness margin (problems/infeasible.py). A gap is in bold where "
-            "it is at or below zero and every design of the solver holds with that margin: a "
-            "closer design that does not hold is no better answer.")
+            "holds with a 1% stiffness margin (problems/infeasible.py). The gap is that of the "
+            "median error of the solver's designs that hold with that margin, and \"none "
+            "holds\" where none does: a closer design that does not hold is no better answer "
+            "(the Error column is the median of all its designs). A gap at or below zero is in "
+            "bold.")
     return Table("best-known", "Gap to the best-known design", BEST_KNOWN_HEADER,
                  tuple(rows), note)
