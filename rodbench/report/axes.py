@@ -61,6 +61,10 @@ def readable_log_ticks(axis: Axis) -> None:
     axis.set_minor_formatter(NullFormatter())
 
 
+SPREAD_ROUNDS = 10
+"""Rounds of :func:`spread_markers`: a spread group that lands on other markers joins them."""
+
+
 def _groups(points: np.ndarray, distance: float) -> list[list[int]]:
     """Indices of ``points`` (display coordinates) joined when closer than ``distance``,
     directly or through a chain of such points (single linkage)."""
@@ -88,9 +92,9 @@ def spread_markers(ax: Axes, points: np.ndarray, diameter_pt: float) -> np.ndarr
     Markers closer than a diameter form a group; a group of ``m > 1`` goes on a circle about
     its centre of radius ``max(1.3 d, 1.3 m d / 2 pi)`` (``d`` the diameter), evenly spaced in
     the order of the directions of their own points from the centre, the circle kept inside
-    the axes. A lone marker
-    stays where it is. Call it once the figure's layout is final
-    (``fig.draw_without_rendering()``): it works in display coordinates.
+    the axes. A group that lands on other markers is spread again with them, for up to
+    :data:`SPREAD_ROUNDS` rounds. A lone marker stays where it is. Call it once the figure's
+    layout is final (``fig.draw_without_rendering()``): it works in display coordinates.
     """
     points = np.asarray(points, dtype=float)
     if len(points) < 2:
@@ -99,19 +103,28 @@ def spread_markers(ax: Axes, points: np.ndarray, diameter_pt: float) -> np.ndarr
     shown = to_display.transform(points)
     d = diameter_pt * ax.figure.dpi / 72.0
     box = ax.get_window_extent()
-    for group in _groups(shown.copy(), d):
-        if len(group) < 2:
-            continue
-        members = shown[group]
-        centre = members.mean(axis=0)
-        radius = max(1.3 * d, 1.3 * len(group) * d / (2.0 * math.pi))
-        margin = radius + d
-        centre = np.clip(centre, [box.x0 + margin, box.y0 + margin],
-                         [max(box.x1 - margin, box.x0 + margin),
-                          max(box.y1 - margin, box.y0 + margin)])
-        directions = np.arctan2(*(members - members.mean(axis=0)).T[::-1])
-        by_direction = np.argsort(directions, kind="stable")
-        for k, index in enumerate(np.array(group)[by_direction]):
-            angle = directions[by_direction[0]] + 2.0 * math.pi * k / len(group)
-            shown[index] = centre + radius * np.array([math.cos(angle), math.sin(angle)])
+    for _ in range(SPREAD_ROUNDS):
+        groups = [g for g in _groups(shown, d) if len(g) > 1]
+        if not groups:
+            break
+        for group in groups:
+            shown[group] = _on_circle(shown[group], d, box)
     return to_display.inverted().transform(shown)
+
+
+def _on_circle(members: np.ndarray, d: float, box) -> np.ndarray:
+    """``members`` (display coordinates) evenly spaced on a circle about their centre, in the
+    order of their directions from it, the circle kept inside ``box``."""
+    centre = members.mean(axis=0)
+    radius = max(1.3 * d, 1.3 * len(members) * d / (2.0 * math.pi))
+    margin = radius + d
+    centre = np.clip(centre, [box.x0 + margin, box.y0 + margin],
+                     [max(box.x1 - margin, box.x0 + margin),
+                      max(box.y1 - margin, box.y0 + margin)])
+    directions = np.arctan2(*(members - members.mean(axis=0)).T[::-1])
+    by_direction = np.argsort(directions, kind="stable")
+    placed = np.empty_like(members)
+    for k, index in enumerate(by_direction):
+        angle = directions[by_direction[0]] + 2.0 * math.pi * k / len(members)
+        placed[index] = centre + radius * np.array([math.cos(angle), math.sin(angle)])
+    return placed
