@@ -108,16 +108,22 @@ class Run:
 
 
 def run_variant(problem: Problem, variant: Variant) -> Run:
-    """Run ``variant`` (seed 0) on ``problem``; both errors of its design."""
+    """Run ``variant`` (seed 0) on ``problem``; its error on the static model, and in DER for
+    a variant with the DER model in its objective.
+
+    A static-model variant's design is not relaxed in DER (``der_error`` is NaN): the figure
+    shows it on the static model only, and a DER relaxation of a soft rod to the paper's
+    1e-6 m/s takes minutes.
+    """
     if variant.model == "static":
         result = run_solver(variant.solver, problem, params=variant.params, seed=SEED)
-        natural, wall, n_evals = result.natural, result.wall_time_s, result.n_evals
-    else:
-        solver = registry[variant.solver](**variant.params)
-        objective = Objective(problem, model=variant.model, der_options=der_options(problem))
-        start = time.perf_counter()
-        natural = np.asarray(solver.solve(problem, objective, np.random.default_rng(SEED)))
-        wall, n_evals = time.perf_counter() - start, objective.n_evals
+        return Run(result.natural, problem.score(result.natural).error, math.nan,
+                   result.wall_time_s, result.n_evals)
+    solver = registry[variant.solver](**variant.params)
+    objective = Objective(problem, model=variant.model, der_options=der_options(problem))
+    start = time.perf_counter()
+    natural = np.asarray(solver.solve(problem, objective, np.random.default_rng(SEED)))
+    wall, n_evals = time.perf_counter() - start, objective.n_evals
     return Run(natural, problem.score(natural).error, der_error(problem, natural), wall, n_evals)
 
 
