@@ -80,4 +80,4 @@ def test_fig9_static_variants_on_the_stiffest_rod(tmp_path):
     text = fig9.summary([case])
     assert "| E7 | 5e+09 | 0.0250 | held and reached |" in text
     # without the DER-in-the-loop searches the text says so, and has no column for them
-    assert "`rodbench paper --full` adds it" in text and "DER, iter_lim 5" not in text
+    assert "`rodbench paper --full` adds them" in text and "DER, iter_lim 5" not in text

@@ -139,20 +139,27 @@ class Case:
         return self.design.problem
 
 
-def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS) -> list[Case]:
+def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS,
+            der_all: bool = True) -> list[Case]:
+    """Design and evaluate every rod of ``cases``; the DER variants run on ``der_cases``
+    only, and with ``der_all=False`` the designs of ``bottom-up`` and ``statics`` are relaxed
+    in DER only on the rods with dl/L_gb <= 0.0418 (the others' DER relaxations, of soft rods
+    far from the target, take minutes; their ``der_error`` is NaN)."""
     from rodbench.benchmark.suites import get_problem
 
     out = []
     for name in cases:
         problem = get_problem(name)
         d = design(problem)
+        in_der = der_all or problem.dl_over_lgb <= PAPER_THRESHOLD + 1e-4
         runs = {}
         for v in variants:
             if v.model == "der" and name not in der_cases:
                 continue
             if v in (FINE, STATICS):
                 r = d.results[v.solver]
-                runs[v.key] = Run(r.natural, r.score.error, der_error(problem, r.natural),
+                runs[v.key] = Run(r.natural, r.score.error,
+                                  der_error(problem, r.natural) if in_der else math.nan,
                                   r.wall_time_s, r.n_evals)
             else:
                 runs[v.key] = run_variant(problem, v)
@@ -228,7 +235,8 @@ def plot(cases: list[Case], variants=VARIANTS) -> Figure:
 
 
 def _e(c: Case, key: str, measure: str = "static_error") -> str:
-    return f"{getattr(c.runs[key], measure):.1e}" if key in c.runs else "-"
+    value = getattr(c.runs[key], measure) if key in c.runs else math.nan
+    return f"{value:.1e}" if math.isfinite(value) else "-"
 
 
 def _der_cell(c: Case, key: str) -> str:
@@ -293,7 +301,9 @@ def summary(cases: list[Case]) -> str:
         "sub-rod relaxed dynamically as in the paper (error of the design in DER / on the "
         "static model / wall time), on the rods with dl/L_gb <= 0.0418:" if der_search else
         "on the static model (its error). This run leaves out the same search with the DER "
-        "model in its objective (several minutes); `rodbench paper --full` adds it:")
+        "model in its objective, and the DER relaxations of the designs for the rods above "
+        "dl/L_gb = 0.0418 (\"-\" in the table above; minutes each); `rodbench paper --full` "
+        "adds them:")
     floor_text = (
         f"with the DER model in the loop and e_tol = 1e-6, iter_lim = 5, `bottom-up` ends at "
         f"{_range(der, 'der-5', 'der_error')} in DER ({_range(der, 'static-5', 'static_error')}"
@@ -351,9 +361,10 @@ about 1e-7 dl of the target without meeting `simulate_der`'s force check (residu
 """
 
 
-def make(out_dir: Path, der_cases=DER_CASES) -> FigureResult:
-    """Fig. 9 with every variant; ``der_cases=()`` leaves out the DER-in-the-loop searches."""
-    cases = compute(der_cases=der_cases)
+def make(out_dir: Path, der_cases=DER_CASES, der_all: bool = True) -> FigureResult:
+    """Fig. 9 with every variant; ``der_cases=()`` leaves out the DER-in-the-loop searches,
+    ``der_all=False`` the DER relaxations of the rods above dl/L_gb = 0.0418."""
+    cases = compute(der_cases=der_cases, der_all=der_all)
     files = save(plot(cases), out_dir, "fig9")
     numbers = {c.problem.name: {"dl_over_lgb": c.problem.dl_over_lgb,
                                 "feasible": c.problem.feasible,
@@ -365,5 +376,6 @@ def make(out_dir: Path, der_cases=DER_CASES) -> FigureResult:
 
 
 def make_quick(out_dir: Path) -> FigureResult:
-    """Fig. 9 without the searches with the DER model in the loop (:data:`DER_CASES`)."""
-    return make(out_dir, der_cases=())
+    """Fig. 9 without the searches with the DER model in the loop (:data:`DER_CASES`) and
+    without the DER relaxations of the designs for the soft rods (dl/L_gb > 0.0418)."""
+    return make(out_dir, der_cases=(), der_all=False)
