@@ -8,7 +8,10 @@ end is slower than the paper's 1e-6 m/s). The paper reports errors of about 5e-5
 dl/L_gb < 0.0418. To find where that floor comes from, ``bottom-up`` is also run with a
 paper-like search (e_tol = 1e-6 and a small ``iter_lim``), on the static model for every rod
 and with the DER model in its objective (every sub-rod relaxed dynamically, as in the paper)
-for the stiffest rods, :data:`DER_CASES`.
+for the stiffest rods, :data:`DER_CASES`. Those DER-in-the-loop searches are most of the
+figure's time (six runs of 15-40 s on one core, several minutes on a shared machine), so
+:func:`make_quick` (``rodbench paper`` without ``--full``) leaves them out and says so; the
+committed ``reports/paper`` is made with them (``rodbench paper --full -o reports/paper``).
 """
 
 from __future__ import annotations
@@ -105,16 +108,22 @@ class Run:
 
 
 def run_variant(problem: Problem, variant: Variant) -> Run:
-    """Run ``variant`` (seed 0) on ``problem``; both errors of its design."""
+    """Run ``variant`` (seed 0) on ``problem``; its error on the static model, and in DER for
+    a variant with the DER model in its objective.
+
+    A static-model variant's design is not relaxed in DER (``der_error`` is NaN): the figure
+    shows it on the static model only, and a DER relaxation of a soft rod to the paper's
+    1e-6 m/s takes minutes.
+    """
     if variant.model == "static":
         result = run_solver(variant.solver, problem, params=variant.params, seed=SEED)
-        natural, wall, n_evals = result.natural, result.wall_time_s, result.n_evals
-    else:
-        solver = registry[variant.solver](**variant.params)
-        objective = Objective(problem, model=variant.model, der_options=der_options(problem))
-        start = time.perf_counter()
-        natural = np.asarray(solver.solve(problem, objective, np.random.default_rng(SEED)))
-        wall, n_evals = time.perf_counter() - start, objective.n_evals
+        return Run(result.natural, problem.score(result.natural).error, math.nan,
+                   result.wall_time_s, result.n_evals)
+    solver = registry[variant.solver](**variant.params)
+    objective = Objective(problem, model=variant.model, der_options=der_options(problem))
+    start = time.perf_counter()
+    natural = np.asarray(solver.solve(problem, objective, np.random.default_rng(SEED)))
+    wall, n_evals = time.perf_counter() - start, objective.n_evals
     return Run(natural, problem.score(natural).error, der_error(problem, natural), wall, n_evals)
 
 
@@ -130,20 +139,27 @@ class Case:
         return self.design.problem
 
 
-def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS) -> list[Case]:
+def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS,
+            der_all: bool = True) -> list[Case]:
+    """Design and evaluate every rod of ``cases``; the DER variants run on ``der_cases``
+    only, and with ``der_all=False`` the designs of ``bottom-up`` and ``statics`` are relaxed
+    in DER only on the rods with dl/L_gb <= 0.0418 (the others' DER relaxations, of soft rods
+    far from the target, take minutes; their ``der_error`` is NaN)."""
     from rodbench.benchmark.suites import get_problem
 
     out = []
     for name in cases:
         problem = get_problem(name)
         d = design(problem)
+        in_der = der_all or problem.dl_over_lgb <= PAPER_THRESHOLD + 1e-4
         runs = {}
         for v in variants:
             if v.model == "der" and name not in der_cases:
                 continue
             if v in (FINE, STATICS):
                 r = d.results[v.solver]
-                runs[v.key] = Run(r.natural, r.score.error, der_error(problem, r.natural),
+                runs[v.key] = Run(r.natural, r.score.error,
+                                  der_error(problem, r.natural) if in_der else math.nan,
                                   r.wall_time_s, r.n_evals)
             else:
                 runs[v.key] = run_variant(problem, v)
@@ -219,7 +235,8 @@ def plot(cases: list[Case], variants=VARIANTS) -> Figure:
 
 
 def _e(c: Case, key: str, measure: str = "static_error") -> str:
-    return f"{getattr(c.runs[key], measure):.1e}" if key in c.runs else "-"
+    value = getattr(c.runs[key], measure) if key in c.runs else math.nan
+    return f"{value:.1e}" if math.isfinite(value) else "-"
 
 
 def _der_cell(c: Case, key: str) -> str:
@@ -250,11 +267,14 @@ def summary(cases: list[Case]) -> str:
         f"{_e(c, 'statics', 'der_error')} |"
         for c in cases
     )
+    der_search = any("der-5" in c.runs for c in cases)
     paper_cols = ("i", "dl/L_gb", "static, iter_lim 5", "static, iter_lim 3",
-                  "DER, iter_lim 5: e DER / e static / time", "DER, iter_lim 3: same")
+                  *(("DER, iter_lim 5: e DER / e static / time", "DER, iter_lim 3: same")
+                    if der_search else ()))
     paper = "\n".join(
         f"| {c.problem.instance} | {c.problem.dl_over_lgb:.4f} | {_e(c, 'static-5')} | "
-        f"{_e(c, 'static-3')} | {_der_cell(c, 'der-5')} | {_der_cell(c, 'der-3')} |"
+        f"{_e(c, 'static-3')} |"
+        + (f" {_der_cell(c, 'der-5')} | {_der_cell(c, 'der-3')} |" if der_search else "")
         for c in cases
     )
     good = [c for c in cases if c.problem.dl_over_lgb <= PAPER_THRESHOLD + 1e-4]
@@ -276,6 +296,26 @@ def summary(cases: list[Case]) -> str:
         f"{_range(not_held, 'statics', 'static_error')} (statics, with its closest-design "
         "refinement)." if not_held else "every rod here holds the tendril."
     )
+    paper_text = (
+        "on the static model (its error), and with the DER model in its objective, every "
+        "sub-rod relaxed dynamically as in the paper (error of the design in DER / on the "
+        "static model / wall time), on the rods with dl/L_gb <= 0.0418:" if der_search else
+        "on the static model (its error). This run leaves out the same search with the DER "
+        "model in its objective, and the DER relaxations of the designs for the rods above "
+        "dl/L_gb = 0.0418 (\"-\" in the table above; minutes each); `rodbench paper --full` "
+        "adds them:")
+    floor_text = (
+        f"with the DER model in the loop and e_tol = 1e-6, iter_lim = 5, `bottom-up` ends at "
+        f"{_range(der, 'der-5', 'der_error')} in DER ({_range(der, 'static-5', 'static_error')}"
+        " for the same search on the static model): the dynamic forward solve with the "
+        "paper's threshold adds about the DER model's own offset and stays "
+        f"{_ratio(der, 'der-5')} times or more below 5e-5. With iter_lim = 3 the errors are "
+        f"{_range(der, 'der-3', 'der_error')} in DER and "
+        f"{_range(good, 'static-3', 'static_error')} on the static model,"
+        if der_search else
+        f"with e_tol = 1e-6 and iter_lim = 5 `bottom-up` on the static model ends at "
+        f"{_range(good, 'static-5', 'static_error')}; with iter_lim = 3 at "
+        f"{_range(good, 'static-3', 'static_error')},")
     return f"""## Fig. 9: the tendril on the rods of eq. (21), and the origin of the 5e-5 floor
 
 ![fig9](fig9.png)
@@ -293,9 +333,7 @@ iter_lim = 30, seed 0):
 {exact}
 
 `bottom-up` with a paper-like search, e_tol = 1e-6 (it ends some one-angle searches early;
-iter_lim ends the rest): on the static model (its error), and with the DER model in its
-objective, every sub-rod relaxed dynamically as in the paper (error of the design in DER / on
-the static model / wall time), on the rods with dl/L_gb <= 0.0418:
+iter_lim ends the rest): {paper_text}
 
 {table_header(paper_cols)}
 {paper}
@@ -312,15 +350,10 @@ search has an exact answer. Re-evaluated in DER the same designs are off by
 inextensible static one (stretching at r/dl = 0.1 and the stopped relaxation), still far
 below 5e-5.
 
-Where the 5e-5 comes from: with the DER model in the loop and e_tol = 1e-6, iter_lim = 5,
-`bottom-up` ends at {_range(der, "der-5", "der_error")} in DER ({_range(der, "static-5",
-"static_error")} for the same search on the static model): the dynamic forward solve with the
-paper's threshold adds about the DER model's own offset and stays {_ratio(der, "der-5")} times
-or more below 5e-5. With iter_lim = 3 the errors are
-{_range(der, "der-3", "der_error")} in DER and {_range(good, "static-3", "static_error")} on
-the static model, the paper's level: its floor is the stopping rule of its search (the range
-shrinks by about 14 per iteration from pi, so 3 iterations leave angle errors of about 1e-4
-rad that add up over 100 steps), not the method or the rod. A DER objective must accept a
+Where the 5e-5 comes from: {floor_text}
+the paper's level: its floor is the stopping rule of its search (the range shrinks by about
+14 per iteration from pi, so 3 iterations leave angle errors of about 1e-4 rad that add up
+over 100 steps), not the method or the rod. A DER objective must accept a
 relaxation that stopped by the speed rule: short sub-rods of stiff rods come to rest within
 about 1e-7 dl of the target without meeting `simulate_der`'s force check (residual at most
 1e-3 of their tiny weight), and penalising them steers the search to wrong free-end angles
@@ -328,8 +361,10 @@ about 1e-7 dl of the target without meeting `simulate_der`'s force check (residu
 """
 
 
-def make(out_dir: Path) -> FigureResult:
-    cases = compute()
+def make(out_dir: Path, der_cases=DER_CASES, der_all: bool = True) -> FigureResult:
+    """Fig. 9 with every variant; ``der_cases=()`` leaves out the DER-in-the-loop searches,
+    ``der_all=False`` the DER relaxations of the rods above dl/L_gb = 0.0418."""
+    cases = compute(der_cases=der_cases, der_all=der_all)
     files = save(plot(cases), out_dir, "fig9")
     numbers = {c.problem.name: {"dl_over_lgb": c.problem.dl_over_lgb,
                                 "feasible": c.problem.feasible,
@@ -338,3 +373,9 @@ def make(out_dir: Path) -> FigureResult:
                                        "wall_time_s": r.wall_time_s, "n_evals": r.n_evals}
                                    for k, r in c.runs.items()}} for c in cases}
     return FigureResult("fig9", files, summary(cases), numbers)
+
+
+def make_quick(out_dir: Path) -> FigureResult:
+    """Fig. 9 without the searches with the DER model in the loop (:data:`DER_CASES`) and
+    without the DER relaxations of the designs for the soft rods (dl/L_gb > 0.0418)."""
+    return make(out_dir, der_cases=(), der_all=False)
