@@ -55,6 +55,7 @@ from rodbench.inverse.levenberg_marquardt import (
 from rodbench.inverse.regularisation import discrepancy_principle, second_differences
 from rodbench.model.geometry import (
     SPACING_RTOL,
+    check_shape,
     edge_lengths,
     turning_to_xy,
     turning_to_xy_jacobian,
@@ -72,6 +73,30 @@ FREE_LENGTH_NOISE = 0.02
 choosing ``alpha``: the spline's length (:func:`_start`) reads long by up to 0.5% even on
 exact irregular points, where the fit itself pins it; with more noise the fit would lengthen
 the rod to zigzag through the points, and the spline's estimate is kept."""
+DENSE_POINTS_PER_NODE = 8
+"""Points per node above which a polyline is a dense trace: it is reduced to one estimate per
+node (:func:`_node_estimates`) and those are fitted node to node, in ``O(M)`` for ``M``
+points; up to this many, each point is fitted to the curve (its place one more unknown)."""
+ARC_RUNS_PER_EDGE = 4
+"""Most runs of points per rod edge whose means measure a dense trace's arc length
+(:func:`_arc_fractions`): fewer, longer runs cut the corners of the curve (the arc length
+reads short by ``(theta / k)^2 / 24`` over an edge turning by ``theta`` in ``k`` runs)."""
+RUN_POINTS = 10
+"""Fewest points a run has, where that leaves at least one run per edge: a mean of fewer
+points is too noisy a step along the trace (on the hook of 51 nodes, 10 points per node: the
+fit was 0.36 sigma from the clean nodes with runs of 10 points, 0.49 sigma with runs of
+2.5)."""
+MIN_WINDOW_POINTS = 6
+"""Fewest points a node's estimate of a dense trace is fitted to (:func:`_node_estimates`)."""
+MAX_DEFAULT_NODES = 1001
+"""Points up to which the fitted rod has one node per point unless told otherwise; a longer
+polyline, unless it is an equally spaced rod, gets :data:`DENSE_DEFAULT_NODES`."""
+DENSE_DEFAULT_NODES = 101
+"""Nodes of the rod fitted to a polyline of more than :data:`MAX_DEFAULT_NODES` points
+(the paper's tendril has 101): edges of 1% of its length."""
+MAX_NODES = 3001
+"""Most nodes a measured shape is fitted with: the fit and the design's Gauss-Newton cost
+``O(N^3)``, about 10 s at 3001 nodes on the development machine."""
 LM_RTOL = 1e-9
 """A fit at fixed ``alpha`` stops when a step lowers its cost by less than this fraction: the
 cost is a sum of squared residuals at the noise level, so the shape is then converged to about
@@ -175,14 +200,17 @@ class _MeasuredLeastSquares:
     ``x = v[free]``, the rest held at ``state``: ``free`` masks the rod's stated parameters,
     and ``s`` is fixed node to node (``s_i = i``) and at the two end points on a curve. The
     unknowns mix lengths, angles and places, so the damping is Marquardt's, scaled to the
-    normal matrix's diagonal; places are kept on the rod, ``0 <= s_i <= N - 1``.
+    normal matrix's diagonal; places are kept on the rod, ``0 <= s_i <= N - 1``. Point ``i``'s
+    residual is scaled by ``weights[i]`` (all 1 unless given), the inverse of its standard
+    deviation relative to the others', so that every scaled residual has the same variance.
     """
 
     gain_rtol = LM_RTOL
 
     def __init__(self, points: np.ndarray, state: np.ndarray, free: np.ndarray,
-                 node_to_node: bool) -> None:
-        self.points, self.state = points, state
+                 node_to_node: bool, weights: np.ndarray | None = None) -> None:
+        self.points, self.state, self.node_to_node = points, state, node_to_node
+        self.weights = np.ones(points.shape[0]) if weights is None else weights
         self.n_nodes = n = state.size - points.shape[0] - 2
         places_free = np.zeros(points.shape[0], dtype=bool)
         if not node_to_node:
@@ -212,11 +240,11 @@ class _MeasuredLeastSquares:
         return a[:, None] + np.arange(4), w, dw
 
     def evaluate(self, x: np.ndarray, alpha: float) -> LMIterate:
-        """Residuals ``X(s_i) - Y_i``, flattened (x, y per point)."""
+        """Residuals ``w_i (X(s_i) - Y_i)``, flattened (x, y per point)."""
         v = self.full(x)
         index, w, _ = self._curve(v)
         nodes = _ghosted(_nodes(v[: self.n_nodes + 2]))
-        r = np.einsum("ik,ikc->ic", w, nodes[index]) - self.points
+        r = (np.einsum("ik,ikc->ic", w, nodes[index]) - self.points) * self.weights[:, None]
         return LMIterate(x, r.ravel(), float(np.sum((self.reg @ x) ** 2)), alpha, True)
 
     def jacobian(self, iterate: LMIterate) -> np.ndarray:
@@ -225,16 +253,20 @@ class _MeasuredLeastSquares:
         each free place."""
         v = self.full(iterate.x)
         n = self.n_nodes
+        m_points = self.points.shape[0]
+        if self.node_to_node:  # point i is node i: its rows are node i's, no places
+            j_nodes = turning_to_xy_jacobian(v[4 : n + 2], v[2], v[3])
+            j_nodes *= self.weights[:, None, None]
+            return j_nodes.reshape(2 * m_points, -1)[:, self.free[: n + 2]]
         index, w, dw = self._curve(v)
         nodes = _ghosted(_nodes(v[: n + 2]))
         jac = _ghosted(turning_to_xy_jacobian(v[4 : n + 2], v[2], v[3]))
         j_rod = np.einsum("ik,ikcp->icp", w, jac[index])
-        m_points = self.points.shape[0]
         j_places = np.zeros((m_points, 2, m_points))
         j_places[np.arange(m_points), :, np.arange(m_points)] = np.einsum(
             "ik,ikc->ic", dw, nodes[index])
-        j = np.concatenate((j_rod, j_places), axis=2).reshape(2 * m_points, -1)
-        return j[:, self.free]
+        j = np.concatenate((j_rod, j_places), axis=2) * self.weights[:, None, None]
+        return j.reshape(2 * m_points, -1)[:, self.free]
 
     def project(self, x: np.ndarray) -> np.ndarray:
         """``x`` with its places clipped to the rod, ``[0, N - 1]``."""
@@ -299,10 +331,8 @@ def fit_measured(
     InputError
         For fewer than 3 points or nodes, or a non-positive length or noise.
     """
-    points = np.asarray(points, dtype=float)
-    if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 3:
-        raise InputError("a measured shape needs at least 3 points (x, y)")
-    n = points.shape[0] if n_nodes is None else check_count("n_nodes", n_nodes, 3)
+    points = _checked_points(points)
+    n = _node_count(points, n_nodes)
     if length is not None:
         length = check_real("length", length, "positive")
     if noise is not None:
@@ -311,12 +341,18 @@ def fit_measured(
         clamp_point = _clamp_point(clamp_point)
     if clamp_angle is not None:
         clamp_angle = check_real("clamp_angle", clamp_angle)
-    gaps = edge_lengths(points)
-    quartiles = np.percentile(gaps, [25.0, 75.0])
-    node_to_node = n == points.shape[0] and bool(
-        (quartiles[1] - quartiles[0]) / np.median(gaps) <= SPACING_SPREAD
-    )
-    exact = n == points.shape[0] and np.ptp(gaps) <= SPACING_RTOL * np.mean(gaps)
+    weights, spread, dense = None, 1.0, None
+    if points.shape[0] > DENSE_POINTS_PER_NODE * n:
+        dense = _node_estimates(points, n)
+        points, weights, spread = dense.estimates, dense.weights, dense.spread
+        node_to_node, exact = True, False
+    else:
+        gaps = edge_lengths(points)
+        quartiles = np.percentile(gaps, [25.0, 75.0])
+        node_to_node = n == points.shape[0] and bool(
+            (quartiles[1] - quartiles[0]) / np.median(gaps) <= SPACING_SPREAD
+        )
+        exact = n == points.shape[0] and np.ptp(gaps) <= SPACING_RTOL * np.mean(gaps)
     stated = clamp_point is not None or clamp_angle is not None or length is not None
     if exact and not stated and not noise:
         return _as_measured(points)
@@ -326,15 +362,17 @@ def fit_measured(
     free[2] = clamp_angle is None
     free[3] = length is None and node_to_node
     problem = _MeasuredLeastSquares(points, _start_state(points, u, node_to_node), free,
-                                    node_to_node)
+                                    node_to_node, weights)
     fit = problem.fit_at(problem.start(0.0), 0.0)
     sigma = 0.0 if noise is None else float(noise)
     if noise is not None:
-        level = math.sqrt(2.0 if node_to_node else 1.0) * sigma
+        level = math.sqrt(2.0 if node_to_node else 1.0) * sigma * spread
         if sigma > 0.0 and fit.rms < level and n > 4:
             fit = discrepancy_principle(problem.fit_at, fit, level, LOG_ALPHA)[0]
     elif not exact and n > 4:
         fit, sigma = _gcv(problem, fit)
+        if dense is not None:
+            sigma = dense.noise
     v = problem.full(fit.x)
     if length is None and not node_to_node and sigma < FREE_LENGTH_NOISE * v[3]:
         free[3] = True  # quiet points fix the length better than the spline through them
@@ -345,8 +383,178 @@ def fit_measured(
         turning=v[4 : n + 2], clamp_point=v[:2].copy(), clamp_angle=float(v[2]),
         dl=float(v[3]), noise=sigma, noise_estimated=noise is None,
         clamp_point_fitted=clamp_point is None, clamp_angle_fitted=clamp_angle is None,
-        node_to_node=node_to_node, alpha=fit.alpha, rms=fit.rms,
+        node_to_node=node_to_node, alpha=fit.alpha,
+        rms=fit.rms if weights is None else _rms(fit.residuals.reshape(-1, 2) / weights[:, None]),
     )
+
+
+def _checked_points(points: object) -> np.ndarray:
+    """The points as an (M, 2) float array, else :class:`InputError` naming the problem (the
+    checks of :func:`~rodbench.model.geometry.check_shape` on a polyline, any spacing)."""
+    try:
+        array = np.asarray(points, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("a measured shape must be an (M, 2) array of points (x, y)") from None
+    if array.ndim != 2 or array.shape[1] != 2 or array.shape[0] < 3:
+        raise InputError("a measured shape needs at least 3 points (x, y)")
+    return check_shape(array, require_equal_spacing=False)
+
+
+def _node_count(points: np.ndarray, n_nodes: object) -> int:
+    """Nodes of the fitted rod: ``n_nodes`` if given, else one per point up to
+    :data:`MAX_DEFAULT_NODES` points or for equally spaced points (an exact rod), else
+    :data:`DENSE_DEFAULT_NODES`; at most :data:`MAX_NODES`."""
+    m = points.shape[0]
+    gaps = edge_lengths(points)
+    if n_nodes is not None:
+        n = check_count("n_nodes", n_nodes, 3)
+    elif m <= MAX_DEFAULT_NODES or np.ptp(gaps) <= SPACING_RTOL * np.mean(gaps):
+        n = m
+    else:
+        n = DENSE_DEFAULT_NODES
+    if n > MAX_NODES:
+        raise InputError(
+            f"a rod of {n} nodes is more than a fit and design take (at most {MAX_NODES}: "
+            f"their cost grows as N^3); ask for fewer (n_nodes, on the command line --n-nodes)"
+        )
+    return n
+
+
+def _rms(residuals: np.ndarray) -> float:
+    """RMS length of the rows of ``residuals``, shape (M, 2)."""
+    return float(np.sqrt(np.mean(np.sum(residuals**2, axis=1))))
+
+
+def _arc_fractions(points: np.ndarray, n_runs: int) -> np.ndarray:
+    """Each point's place along a dense trace, as a fraction of its length, shape (M,).
+
+    The points, in their order, are cut into ``n_runs`` runs of (nearly) equal count; run
+    ``b``'s mean has noise ``sigma sqrt(n_runs / M)``, and the chord lengths between
+    consecutive means add up to ``t_b``, the arc length at the run's mean index (the
+    tangential noise of the means telescopes in that sum, so ``t_b`` is off by about one
+    mean's noise; the points' own chord lengths would add ``sigma`` per point). A point's
+    ``t`` is interpolated on its index between those of the runs (linearly extrapolated past
+    the first and the last), and ``u = (t - t_0) / (t_{M-1} - t_0)``.
+
+    Raises
+    ------
+    InputError
+        Where the trace has no length (all its runs share one mean).
+    """
+    m = points.shape[0]
+    bounds = np.linspace(0, m, min(n_runs, m) + 1).round().astype(int)
+    counts = np.diff(bounds)
+    means = np.add.reduceat(points, bounds[:-1], axis=0) / counts[:, None]
+    centres = 0.5 * (bounds[:-1] + bounds[1:] - 1)
+    steps = np.diff(means, axis=0)
+    run = np.arange(steps.shape[0])
+    tangent = means[np.minimum(run + 2, means.shape[0] - 1)] - means[np.maximum(run - 1, 0)]
+    along_step = np.sum(steps * tangent, axis=1) / np.hypot(*tangent.T)
+    t = np.concatenate(([0.0], np.cumsum(np.maximum(along_step, 0.0))))
+    if t[-1] <= 0.0:
+        raise InputError("the points have no length: their runs all average to one point")
+    index = np.arange(m, dtype=float)
+    along = np.interp(index, centres, t)
+    k = max(2, min(2 * ARC_RUNS_PER_EDGE, t.size // 2))
+    for outside, run in ((index < centres[0], slice(0, k)), (index > centres[-1], slice(-k, None))):
+        line = np.polynomial.Polynomial.fit(centres[run], t[run], 1)
+        along[outside] = line(index[outside])
+    along = np.maximum.accumulate(along)  # the lines meet the interpolant within the noise
+    return (along - along[0]) / (along[-1] - along[0])
+
+
+def _local_quadratic(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The design ``X = [1, d, d^2]`` of a quadratic in ``d`` and its pseudo-inverse ``X^+``
+    (least squares: coefficients ``X^+ P`` of points ``P``); a line, then a constant, where
+    the places ``d`` do not fix a quadratic (fewer than 3 distinct)."""
+    for degree in (2, 1, 0):
+        design = d[:, None] ** np.arange(degree + 1)
+        singular = np.linalg.svd(design, compute_uv=False)
+        if singular[-1] > 1e-8 * singular[0]:
+            break
+    return design, np.linalg.pinv(design)
+
+
+@dataclass(frozen=True)
+class _DenseTrace:
+    """A dense trace reduced to one estimate per node (:func:`_node_estimates`).
+
+    Attributes
+    ----------
+    estimates : ndarray, shape (N, 2)
+        Node estimates, node 0 first.
+    weights : ndarray, shape (N,)
+        ``f / f_k``: estimate ``k`` has noise ``sigma f_k`` per coordinate, ``f`` the RMS of
+        the ``f_k``, so each weighted residual has noise ``sigma f``.
+    spread : float
+        ``f``.
+    noise : float
+        ``sigma``, the points' noise per coordinate, from their scatter about the local
+        quadratics: ``sigma^2 = sum |P - X X^+ P|^2 / (2 sum (c_k - p_k))`` over windows of
+        ``c_k`` points and ``p_k`` coefficients.
+    """
+
+    estimates: np.ndarray
+    weights: np.ndarray
+    spread: float
+    noise: float
+
+
+def _node_estimates(points: np.ndarray, n: int) -> _DenseTrace:
+    """One estimate of each of the ``n`` nodes from a dense trace, its weight, and the noise.
+
+    The rod's nodes are points of the curve one chord ``dl`` apart, so node ``k`` sits at
+    arc length ``s_k = sum_{j<k} a_j``, where the arc over edge ``j`` is
+    ``a_j = dl (theta_j / 2) / sin(theta_j / 2)``, ``theta_j = (phi_j + phi_{j+1}) / 2`` the
+    angle it turns through (``phi`` the turning angles at the nodes, the end ones repeated).
+    The places are first taken at equal arc lengths, then at these from the turning angles
+    of that first estimate (the correction is of order ``theta^2 / 24``; equal arc lengths
+    alone put the nodes up to 1e-4 L off along the curve of a sagging hook). Node ``k``'s
+    estimate is the value at its place ``c_k = s_k / s_{n-1}`` (a fraction of the trace,
+    :func:`_arc_fractions`) of the quadratic fitted by least squares to the points whose
+    fractions are nearer ``c_k`` than any other node's: a local quadratic regression,
+    ``Y_k = e_0^T X^+ P`` with ``X = [1, d, d^2]`` and ``d = 2 (n - 1) (u - c_k)`` (in half
+    edges); unbiased where the curve is quadratic over an edge, where a mean would lie
+    ``kappa dl^2 / 24`` inside a bend. The windows do not overlap, so the estimates are
+    independent; one with fewer than :data:`MIN_WINDOW_POINTS` points is widened to that
+    many. With noise ``sigma`` per coordinate on the points, estimate ``k`` has noise
+    ``sigma f_k``, ``f_k = |e_0^T X^+|``.
+    """
+    u = _arc_fractions(points, int(np.clip(points.shape[0] // RUN_POINTS, n - 1,
+                                           ARC_RUNS_PER_EDGE * (n - 1))))
+    first = _estimates_at(points, u, np.linspace(0.0, 1.0, n))[0]
+    turning = xy_to_turning(first)[1]
+    ends = np.concatenate((turning[:1], turning, turning[-1:]))
+    arc = 1.0 / np.sinc(0.25 * (ends[:-1] + ends[1:]) / math.pi)  # over the chord
+    estimates, spreads, noise = _estimates_at(
+        points, u, np.concatenate(([0.0], np.cumsum(arc))) / arc.sum())
+    spread = float(np.sqrt(np.mean(spreads**2)))
+    return _DenseTrace(estimates, spread / spreads, spread, noise)
+
+
+def _estimates_at(points: np.ndarray, u: np.ndarray,
+                  places: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Local quadratic estimates of the trace at ``places`` (fractions, increasing) from the
+    points at fractions ``u``, their noise over the points', and the points' noise
+    (:func:`_node_estimates`, :class:`_DenseTrace`)."""
+    m, n = points.shape[0], places.size
+    bounds = np.searchsorted(u, np.concatenate(([-1.0], 0.5 * (places[:-1] + places[1:]),
+                                                [2.0])))
+    estimates, spreads = np.empty((n, 2)), np.empty(n)
+    scatter, dof = 0.0, 0
+    for k, centre in enumerate(places):
+        lo, hi = int(bounds[k]), int(bounds[k + 1])
+        if hi - lo < MIN_WINDOW_POINTS:
+            lo = int(np.clip(np.searchsorted(u, centre) - MIN_WINDOW_POINTS // 2, 0,
+                             m - MIN_WINDOW_POINTS))
+            hi = lo + MIN_WINDOW_POINTS
+        design, inverse = _local_quadratic(2.0 * (n - 1) * (u[lo:hi] - centre))
+        coefficients = inverse @ points[lo:hi]
+        estimates[k] = coefficients[0]
+        spreads[k] = np.linalg.norm(inverse[0])
+        scatter += float(np.sum((points[lo:hi] - design @ coefficients) ** 2))
+        dof += 2 * (hi - lo - design.shape[1])
+    return estimates, spreads, math.sqrt(scatter / dof) if dof > 0 else 0.0
 
 
 def _as_measured(points: np.ndarray) -> MeasuredFit:
@@ -370,11 +578,9 @@ def _start(
     """Start: the clamp stated or at the first point, and the turning angles and length of a
     smoothing spline through the points (smoothing by generalised cross-validation, scipy's
     ``make_smoothing_spline``), sampled at ``n`` places by chord length."""
-    from scipy.interpolate import make_smoothing_spline
-
     s = np.concatenate(([0.0], np.cumsum(edge_lengths(points))))
-    if points.shape[0] >= 5:
-        curve = [make_smoothing_spline(s, points[:, c]) for c in range(2)]
+    curve = _smoothing_spline(s, points) if points.shape[0] >= 5 else None
+    if curve is not None:
         fine = np.column_stack([c(np.linspace(0.0, s[-1], 20 * n)) for c in curve])
         nodes = np.column_stack([c(np.linspace(0.0, s[-1], n)) for c in curve])
         smoothed = float(edge_lengths(fine).sum())
@@ -393,6 +599,18 @@ def _start(
         turning[0] += theta[0] - clamp_angle
     u[4:] = turning
     return u
+
+
+def _smoothing_spline(s: np.ndarray, points: np.ndarray) -> list | None:
+    """scipy's ``make_smoothing_spline`` of each coordinate over ``s``, or ``None`` where it
+    finds the problem ill-posed (its Cholesky factorisation fails); the start then follows
+    the points themselves."""
+    from scipy.interpolate import make_smoothing_spline
+
+    try:
+        return [make_smoothing_spline(s, points[:, c]) for c in range(2)]
+    except (ValueError, np.linalg.LinAlgError):
+        return None
 
 
 GCV_STEP = 0.25

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from rodbench.errors import InputError
+from rodbench.model._geometry_kernels import chord_points
 
 SPACING_RTOL = 1e-6
 """Largest relative spread of edge lengths accepted as equal spacing."""
@@ -152,12 +153,10 @@ def check_shape(xy: np.ndarray, *, require_equal_spacing: bool = True) -> np.nda
     return xy
 
 
-def _chord_points(xy: np.ndarray, chord: float, n_edges: int) -> tuple[np.ndarray, float]:
-    """Step ``n_edges`` chords of length ``chord`` along the polyline ``xy``.
-
-    Each step goes to the first point further along the polyline at straight-line distance
-    ``chord`` from the current one. Until that point is met every later vertex lies within
-    ``chord``, so on each segment the crossing is the larger root of a quadratic.
+def _chord_points(xy: np.ndarray, arc: np.ndarray, chord: float,
+                  n_edges: int) -> tuple[np.ndarray, float]:
+    """Step ``n_edges`` chords of length ``chord`` along the polyline ``xy`` with cumulative
+    arc length ``arc`` (:func:`rodbench.model._geometry_kernels.chord_points`, one pass).
 
     Returns
     -------
@@ -166,23 +165,9 @@ def _chord_points(xy: np.ndarray, chord: float, n_edges: int) -> tuple[np.ndarra
     remaining : float
         Polyline arc length left after the last step, or -1 when it ran out.
     """
-    points = [xy[0].copy()]
-    seg, pos = 0, xy[0].copy()
-    for _ in range(n_edges):
-        while seg < len(xy) - 1:
-            a, d = xy[seg], xy[seg + 1] - xy[seg]
-            f = a - pos
-            qa, qb, qc = d @ d, 2.0 * (f @ d), f @ f - chord * chord
-            t = (-qb + math.sqrt(max(qb * qb - 4.0 * qa * qc, 0.0))) / (2.0 * qa)
-            if t <= 1.0:
-                pos = a + t * d
-                points.append(pos)
-                break
-            seg += 1
-        else:
-            return np.array(points), -1.0
-    rest = np.hypot(*(xy[seg + 1] - pos)) + edge_lengths(xy[seg + 1 :]).sum()
-    return np.array(points), float(rest)
+    out = np.empty((n_edges + 1, 2))
+    count, remaining = chord_points(xy, arc, float(chord), int(n_edges), out)
+    return out[:count], float(remaining)
 
 
 def resample_polyline(xy: np.ndarray, n_nodes: int) -> np.ndarray:
@@ -192,7 +177,9 @@ def resample_polyline(xy: np.ndarray, n_nodes: int) -> np.ndarray:
     straight-line distance between consecutive nodes is the same for all edges, so the result
     passes :func:`check_shape`. The common edge length is found by bisection between half
     and all of the equal arc-length spacing; the last node then lies within about 1e-15 of
-    the polyline's length from its end.
+    the polyline's length from its end. Each bisection step is one compiled pass over the
+    vertices, so ``M`` vertices cost ``O(M)`` a step, about 50 steps in all (10^5 vertices
+    take a fraction of a second).
 
     Parameters
     ----------
@@ -205,22 +192,27 @@ def resample_polyline(xy: np.ndarray, n_nodes: int) -> np.ndarray:
     -------
     ndarray, shape (n_nodes, 2)
     """
-    if int(n_nodes) != n_nodes or n_nodes < 3:
-        raise InputError(f"resample needs an integer of at least 3 nodes, got {n_nodes}")
+    try:
+        whole = int(n_nodes) == n_nodes and n_nodes >= 3
+    except (TypeError, ValueError, OverflowError):
+        whole = False
+    if not whole:
+        raise InputError(f"resample needs an integer of at least 3 nodes, got {n_nodes!r}")
     n_nodes = int(n_nodes)
     xy = check_shape(xy, require_equal_spacing=False)
     n_edges = n_nodes - 1
-    hi = float(edge_lengths(xy).sum()) / n_edges  # a chord never exceeds the arc it spans
+    arc = np.concatenate(([0.0], np.cumsum(edge_lengths(xy))))
+    hi = float(arc[-1]) / n_edges  # a chord never exceeds the arc it spans
     lo = 0.5 * hi
-    while _chord_points(xy, lo, n_edges)[1] < 0.0:
+    while _chord_points(xy, arc, lo, n_edges)[1] < 0.0:
         lo *= 0.5
     while hi - lo > 1e-15 * hi:
         mid = 0.5 * (lo + hi)
-        if _chord_points(xy, mid, n_edges)[1] >= 0.0:
+        if _chord_points(xy, arc, mid, n_edges)[1] >= 0.0:
             lo = mid
         else:
             hi = mid
-    return _chord_points(xy, lo, n_edges)[0]
+    return _chord_points(xy, arc, lo, n_edges)[0]
 
 
 def read_shape_csv(path: str | os.PathLike[str]) -> np.ndarray:
