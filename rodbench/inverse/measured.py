@@ -15,7 +15,12 @@ The observations are the measured points ``Y_i``, each matched to a place ``s_i`
   the free end), so at the optimum ``X(s_i)`` is the foot of the perpendicular from ``Y_i`` to
   that curve and the residual is the distance of each point to it. Without a stated length
   the curve fit starts from a smoothing spline's length and frees it only where the points
-  are quiet (:data:`FREE_LENGTH_NOISE`).
+  are quiet (:data:`FREE_LENGTH_NOISE`);
+- a dense trace, more than :data:`DENSE_POINTS_PER_NODE` points a node, is first reduced to
+  one estimate per node, a local quadratic regression of the points nearest it along the
+  trace (:func:`_node_estimates`), and those are matched node to node, each residual weighted
+  by its estimate's noise: ``O(M)`` for ``M`` points, where one place per point would cost
+  ``O(M^3)``.
 
 The fit is Tikhonov-regularised least squares (after Tong, Hao, Li, Huang, IJNME 2025):
 
@@ -310,7 +315,11 @@ def fit_measured(
     points : array_like, shape (M, 2)
         Measured points from the clamp to the free end.
     n_nodes : int, optional
-        Nodes of the rod; default ``M``.
+        Nodes of the rod; default ``M`` up to :data:`MAX_DEFAULT_NODES` points (1001) or for
+        equally spaced points, else :data:`DENSE_DEFAULT_NODES` (101); at most
+        :data:`MAX_NODES` (3001). With more than :data:`DENSE_POINTS_PER_NODE` points a node
+        the points are a dense trace, reduced to one estimate per node
+        (:func:`_node_estimates`) and fitted node to node, in ``O(M)``.
     length : float, optional
         Rod length ``(N - 1) dl``. When not given it is fitted node to node, and on a curve
         taken from a smoothing spline through the points (a curve fit leaves the length
@@ -329,7 +338,8 @@ def fit_measured(
     Raises
     ------
     InputError
-        For fewer than 3 points or nodes, or a non-positive length or noise.
+        For fewer than 3 points or nodes, more than :data:`MAX_NODES` nodes, a NaN or
+        repeated point, a trace with no length, or a non-positive length or noise.
     """
     points = _checked_points(points)
     n = _node_count(points, n_nodes)
