@@ -88,9 +88,9 @@ ARC_RUNS_PER_EDGE = 4
 reads short by ``(theta / k)^2 / 24`` over an edge turning by ``theta`` in ``k`` runs)."""
 RUN_POINTS = 10
 """Fewest points a run has, where that leaves at least one run per edge: a mean of fewer
-points is too noisy a step along the trace (on the hook of 51 nodes, 10 points per node: the
-fit was 0.36 sigma from the clean nodes with runs of 10 points, 0.49 sigma with runs of
-2.5)."""
+points is too noisy a step along the trace (on the hook of 51 nodes, 10 points a node: the
+fit was 0.26 sigma from the clean nodes with runs of 10 points, 0.49 sigma with runs of 2.5,
+medians of 8)."""
 MIN_WINDOW_POINTS = 6
 """Fewest points a node's estimate of a dense trace is fitted to (:func:`_node_estimates`)."""
 MAX_DEFAULT_NODES = 1001
@@ -438,13 +438,17 @@ def _rms(residuals: np.ndarray) -> float:
 def _arc_fractions(points: np.ndarray, n_runs: int) -> np.ndarray:
     """Each point's place along a dense trace, as a fraction of its length, shape (M,).
 
-    The points, in their order, are cut into ``n_runs`` runs of (nearly) equal count; run
-    ``b``'s mean has noise ``sigma sqrt(n_runs / M)``, and the chord lengths between
-    consecutive means add up to ``t_b``, the arc length at the run's mean index (the
-    tangential noise of the means telescopes in that sum, so ``t_b`` is off by about one
-    mean's noise; the points' own chord lengths would add ``sigma`` per point). A point's
-    ``t`` is interpolated on its index between those of the runs (linearly extrapolated past
-    the first and the last), and ``u = (t - t_0) / (t_{M-1} - t_0)``.
+    The points, in their order, are cut into ``n_runs`` runs of (nearly) equal count, whose
+    means ``m_b`` have noise ``sigma sqrt(n_runs / M)``. The arc length at run ``b``'s mean
+    index is ``t_b = sum_{a<b} (m_{a+1} - m_a) . T_a``, each step projected on the tangent
+    ``T_a`` along ``m_{a+2} - m_{a-1}``: the means' noise along the trace telescopes in that
+    sum, and the noise across it, which lengthens each chord by about its square over the
+    step, enters only through the tangent (on the hook at 20 points a node, runs of 5: fits
+    0.37 sigma from the clean nodes with the chord lengths, 0.27 sigma with the projected
+    steps, medians of 8). A point's ``t`` is interpolated on its index between the runs'; past the
+    first and the last run's it follows the least-squares line through the ``t_b`` of two
+    edges' runs (the trace's ends are where its first and last point are), and
+    ``u = (t - t_0) / (t_{M-1} - t_0)``, made nondecreasing.
 
     Raises
     ------
@@ -453,22 +457,23 @@ def _arc_fractions(points: np.ndarray, n_runs: int) -> np.ndarray:
     """
     m = points.shape[0]
     bounds = np.linspace(0, m, min(n_runs, m) + 1).round().astype(int)
-    counts = np.diff(bounds)
-    means = np.add.reduceat(points, bounds[:-1], axis=0) / counts[:, None]
+    means = np.add.reduceat(points, bounds[:-1], axis=0) / np.diff(bounds)[:, None]
     centres = 0.5 * (bounds[:-1] + bounds[1:] - 1)
     steps = np.diff(means, axis=0)
-    run = np.arange(steps.shape[0])
-    tangent = means[np.minimum(run + 2, means.shape[0] - 1)] - means[np.maximum(run - 1, 0)]
-    along_step = np.sum(steps * tangent, axis=1) / np.hypot(*tangent.T)
+    step = np.arange(steps.shape[0])
+    tangent = means[np.minimum(step + 2, means.shape[0] - 1)] - means[np.maximum(step - 1, 0)]
+    norm = np.hypot(*tangent.T)
+    along_step = np.where(norm > 0.0, np.sum(steps * tangent, axis=1) / np.where(
+        norm > 0.0, norm, 1.0), np.hypot(*steps.T))
     t = np.concatenate(([0.0], np.cumsum(np.maximum(along_step, 0.0))))
-    if t[-1] <= 0.0:
+    if not t[-1] > 0.0:
         raise InputError("the points have no length: their runs all average to one point")
     index = np.arange(m, dtype=float)
     along = np.interp(index, centres, t)
     k = max(2, min(2 * ARC_RUNS_PER_EDGE, t.size // 2))
-    for outside, run in ((index < centres[0], slice(0, k)), (index > centres[-1], slice(-k, None))):
-        line = np.polynomial.Polynomial.fit(centres[run], t[run], 1)
-        along[outside] = line(index[outside])
+    for outside, runs in ((index < centres[0], slice(0, k)), (index > centres[-1],
+                                                              slice(-k, None))):
+        along[outside] = np.polynomial.Polynomial.fit(centres[runs], t[runs], 1)(index[outside])
     along = np.maximum.accumulate(along)  # the lines meet the interpolant within the noise
     return (along - along[0]) / (along[-1] - along[0])
 
