@@ -133,3 +133,16 @@ def test_awkward_dense_traces_get_an_answer_or_a_sentence(points):
         assert np.all(np.isfinite(fit.xy)) and fit.xy.shape == (DENSE_DEFAULT_NODES, 2)
     nodes = resample_polyline(points, 101)
     assert np.ptp(edge_lengths(nodes)) / edge_lengths(nodes).mean() < 1e-9
+
+
+def test_design_of_a_1001_node_target_recovers_its_natural_shape():
+    """docs/guide/performance.md states its time (0.5 s to 2 s on the development machine)."""
+    from rodbench import design, turning_to_xy
+
+    n = 1001
+    natural = turning_to_xy(0.3 * np.sin(np.linspace(0.0, 3.0, n - 2)) * 18 / (n - 2),
+                            theta0=0.4, dl=1.0 / (n - 1))
+    target = forward(natural, dl_over_lgb=3.0 / (n - 1)).xy
+    result = design(target, dl_over_lgb=3.0 / (n - 1))
+    assert result.n_nodes == n and result.stable_target and result.error < 1e-12
+    assert np.abs(result.natural_xy - natural).max() < 1e-9
