@@ -42,7 +42,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "measurement", "without --resample the points are observations of the rod, fitted "
         "node to node when about one edge apart, else by their distance to the rod's curve")
     measured.add_argument("--n-nodes", type=int, metavar="N",
-                          help="nodes of the rod (default: one per point)")
+                          help="nodes of the rod (default: one per point, 101 past 1001 points)")
     measured.add_argument("--length", type=float, metavar="L",
                           help="rod length, the target's units (default: fitted)")
     measured.add_argument("--clamp-point", metavar="X,Y",
