@@ -77,7 +77,7 @@ def test_report_shows_the_gap_to_the_best_known_error():
     table = best_known_table(frame, {"infeasible/upright-3": BEST_KNOWN["upright-3"]})
     gaps = {row[3].text: (row[5].text, row[5].bold, row[6].text) for row in table.rows}
     assert gaps == {"a": ("+0%", True, "100%"), "b": ("+50%", False, "100%"),
-                    "c": ("—", False, "0%")}
+                    "c": ("none holds", False, "0%")}
     closer_but_unheld = frame.assign(score=0.5 * best, holds_margin=False)
     table = best_known_table(closer_but_unheld, {"infeasible/upright-3": BEST_KNOWN["upright-3"]})
     assert not any(row[5].bold for row in table.rows)  # a closer design that does not hold

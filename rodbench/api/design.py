@@ -529,7 +529,7 @@ def design(
         Resample the polyline to this many equally spaced nodes instead of fitting it (node 0
         and the first edge are then the clamp).
     n_nodes : int, optional
-        Nodes of the rod; default one per point.
+        Nodes of the rod; default one per point, 101 past 1001 points (at most 3001).
     length : float, optional
         Rod length, the target's units; fitted when not given.
     clamp_point : (float, float), optional
