@@ -176,17 +176,28 @@ def test_independent_check_refutes_an_unstable_equilibrium():
     assert check["residual"] < 1e-12 and check["eig_min_rel"] < 0 and check["refuted"]
 
 
-def test_bench_branch_quick_writes_the_report(tmp_path, capsys):
+def test_bench_branch_quick_writes_the_report(tmp_path, capsys, monkeypatch):
     checkout = Path(rodbench.__file__).resolve().parents[1]
+    monkeypatch.chdir(checkout)  # the edge sample's reference answers are under ./reports
     assert _main(["bench", "branch", "--quick", "--samples", "4", "--baseline", str(checkout),
                   "--out", str(tmp_path)]) == 0
-    assert "loading-branch benchmark" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "loading-branch benchmark" in out and "## Edge sample" in out
     data = json.loads((tmp_path / "branch.json").read_text())
     assert data["benchmark"] == "branch" and data["counts"]["rods"] == 4
     assert data["counts"]["disagreements"] == len(data["disagreements"]) == 0
     assert data["counts"]["not_ok"] == 0 and data["counts"]["compared"] >= 1
     for row in data["timings"].values():
         assert row["current"] > 0 and row["baseline"] > 0
+    assert data["baseline"].startswith("commit ") and str(checkout) not in data["baseline"]
+    edge = data["edge"]
+    assert {r["source"] for r in edge["rods"]} == {"reference", "fresh", "long cma-es"}
+    assert sum(c["rods"] for c in edge["counts"].values()) == edge["total"]["rods"] == len(
+        edge["rods"])
+    for r in edge["rods"]:
+        assert r["problem"] and r["solver"] and isinstance(r["seed"], int)
+        assert r["disagreement"] == (r["refs_agree"] and not r["fold"]
+                                     and r["distance"] > data["agree"])
 
 
 def test_bench_branch_rejects_a_baseline_that_is_no_checkout(tmp_path):

@@ -8,6 +8,12 @@ steps. Where the two continuations reach full load and agree (largest node dista
 theirs: a larger distance is a *disagreement*. Folds (the stable branch ends before full load)
 are counted, from :func:`solve_static`'s flag and from the continuations.
 
+A second sample, the *edge sample* (:func:`run_edge`, :mod:`rodbench.studies.branch_edge`),
+holds the natural shapes that solvers answer on the ``infeasible``, ``tendril-sweep`` and
+``unreached`` families and long ``cma-es`` searches for soft targets no rod holds: designs at
+the edge of the stable set, where branches part (issue 16). It is compared by the same rule,
+per source.
+
 The time per solve is measured on stiff rods (the benchmark cantilever and random smooth
 shapes of the same rod, as in ``bench forward``) and on a sample of the soft rods, and, with
 ``baseline``, the same for the ``solve_static`` of another rodbench checkout (today's code),
@@ -29,6 +35,7 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.machine import describe_machine, machine_markdown
+from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inextensible import follow_load, solve_static
 from rodbench.studies import (
     CANTILEVER,
@@ -39,6 +46,21 @@ from rodbench.studies import (
     random_knots,
     spline_turning,
     write_study,
+)
+from rodbench.studies.branch_edge import (
+    FRESH_FAMILIES,
+    FRESH_SEED,
+    FRESH_TIME,
+    FRESH_WORK,
+    SEARCH_EVALS,
+    SEARCH_SEEDS,
+    SEARCH_TARGETS,
+    EdgeRod,
+    available_solvers,
+    fresh_rods,
+    reference_rods,
+    save_edge_rods,
+    search_rods,
 )
 
 LENGTH_RANGE = (1.0, 50.0)
@@ -63,6 +85,9 @@ SOFT_TIMED = 100
 """Soft rods of the sample that are timed."""
 ROUNDS = 7
 """Timing rounds (fresh processes) per code version."""
+QUICK_EDGE = {"reference": 6, "solvers": ("statics", "cma-es"), "work": 20.0, "evals": 200}
+"""The edge sample of ``--quick``: the first reference answers, two solvers on the first
+instance of each fresh family with a tiny budget, one short search."""
 
 
 def sample_rods(count: int, seed: int) -> list[SampledRod]:
@@ -94,13 +119,19 @@ def node_distance(a: np.ndarray, b: np.ndarray) -> float:
 
 def compare(rod: SampledRod) -> dict:
     """:func:`solve_static` against the two reference continuations of :data:`STEPS`."""
+    return compare_with_reference(rod)[0]
+
+
+def compare_with_reference(rod: SampledRod) -> tuple[dict, Equilibrium]:
+    """:func:`compare`'s record, and the continuation in ``STEPS[-1]`` steps it measured
+    ``distance`` from."""
     eq = solve_static(rod.natural, rod.dl_over_lgb, rod.theta0)
     refs = [follow_load(rod.natural, rod.dl_over_lgb, rod.theta0, steps=s) for s in STEPS]
     refs_reach = all(r.converged for r in refs)
     refs_distance = node_distance(refs[0].xy, refs[1].xy)
     refs_agree = refs_reach and refs_distance <= AGREE
     distance = node_distance(eq.xy, refs[1].xy)
-    return {
+    record = {
         "n_nodes": rod.n_nodes, "dl_over_lgb": rod.dl_over_lgb,
         "length_over_lgb": rod.length_over_lgb, "theta0": rod.theta0,
         "ok": eq.ok, "fold": eq.fold, "fold_load": eq.fold_load,
@@ -111,6 +142,7 @@ def compare(rod: SampledRod) -> dict:
         "distance": distance,
         "disagreement": refs_agree and not eq.fold and distance > AGREE,
     }
+    return record, refs[1]
 
 
 def _stiff_rods() -> list[SampledRod]:
@@ -167,8 +199,84 @@ def _timings(rods: list[SampledRod], baseline: Path | None, rounds: int) -> dict
     return out
 
 
+def edge_sample(quick: bool, reports: str) -> list[EdgeRod]:
+    """The edge sample (:mod:`rodbench.studies.branch_edge`), or its ``--quick`` cut
+    :data:`QUICK_EDGE`."""
+    if not quick:
+        return [*reference_rods(reports), *fresh_rods(), *search_rods()]
+    return [*reference_rods(reports)[: QUICK_EDGE["reference"]],
+            *fresh_rods(list(QUICK_EDGE["solvers"]), QUICK_EDGE["work"], instances=1),
+            *search_rods(QUICK_EDGE["evals"], SEARCH_SEEDS[:1], tuple(SEARCH_TARGETS)[:1])]
+
+
+def _edge_settings(quick: bool, reports: str) -> dict:
+    if quick:
+        return {"quick": QUICK_EDGE, "reports": reports}
+    return {"reports": reports, "reference_families": "infeasible, tendril-sweep, unreached",
+            "fresh_families": list(FRESH_FAMILIES), "fresh_solvers": available_solvers(),
+            "fresh_seed": FRESH_SEED, "fresh_work": FRESH_WORK, "fresh_time_limit_s": FRESH_TIME,
+            "search_solver": "cma-es", "search_targets": SEARCH_TARGETS,
+            "search_seeds": list(SEARCH_SEEDS), "search_evals": SEARCH_EVALS}
+
+
+def _source_order(record: dict) -> tuple[int, str]:
+    return ["reference", "fresh", "long cma-es"].index(record["source"]), record["family"]
+
+
+def run_edge(quick: bool = False, reports: str = "reports",
+             rods_file: str | None = None) -> dict:
+    """Compare the edge sample's rods with the reference continuations, by source.
+
+    Parameters
+    ----------
+    quick : bool
+        The small sample :data:`QUICK_EDGE`.
+    reports : str
+        Folder holding the run folders ``reference*`` (the ``reference`` source).
+    rods_file : str, optional
+        Where to save the sample and the 4000-step shapes
+        (:func:`rodbench.studies.branch_edge.save_edge_rods`).
+    """
+    start = time.perf_counter()
+    rods = edge_sample(quick, reports)
+    collected = time.perf_counter()
+    compared = [compare_with_reference(r.rod) for r in rods]
+    done = time.perf_counter()
+    if rods_file is not None:
+        save_edge_rods(rods_file, rods, [ref.xy for _, ref in compared],
+                       [ref.converged for _, ref in compared])
+    records = [r.provenance() | record | {"index": i}
+               for i, (r, (record, _)) in enumerate(zip(rods, compared, strict=True))]
+    groups: dict[str, list[dict]] = {}
+    for record in sorted(records, key=_source_order):
+        groups.setdefault(f"{record['source']}: {record['family']}", []).append(record)
+    return {
+        "settings": _edge_settings(quick, reports),
+        "counts": {name: _counts(group) for name, group in groups.items()},
+        "total": _counts(records), "collect_s": collected - start, "compare_s": done - collected,
+        "rods": records,
+        "disagreements": [r for r in records if r["disagreement"]],
+        "notable": [r for r in records if r["fold"] or not r["refs_agree"] or not r["ok"]],
+    }
+
+
+def _checkout_label(root: Path) -> str:
+    """The baseline as its commit (no machine-local path): ``commit <sha>``, marked where
+    the checkout has uncommitted changes; ``a checkout without git`` elsewhere."""
+    def git(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True,
+                              check=False)
+
+    head = git("rev-parse", "--short=12", "HEAD")
+    if head.returncode != 0:
+        return "a checkout without git"
+    dirty = git("status", "--porcelain", "--untracked-files=no").stdout.strip()
+    return f"commit {head.stdout.strip()}" + (" with uncommitted changes" if dirty else "")
+
+
 def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quick: bool = False,
-               out: str = "reports/bench") -> dict:
+               out: str = "reports/bench", edge: bool = True, reports: str = "reports",
+               rods_file: str | None = None) -> dict:
     """Compare ``samples`` random soft rods with the reference continuations; time solves.
 
     Parameters
@@ -180,9 +288,12 @@ def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quic
     baseline : str, optional
         Root of another rodbench checkout whose ``solve_static`` is timed beside this one.
     quick : bool
-        One timing round, for a smoke test.
+        One timing round and the small edge sample, for a smoke test.
     out : str
         Report folder.
+    edge, reports, rods_file
+        Whether to compare the edge sample too (:func:`run_edge`, with ``reports`` and
+        ``rods_file``).
     """
     base = None
     if baseline is not None:
@@ -196,6 +307,7 @@ def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quic
     wall = time.perf_counter() - start
     rounds = 1 if quick else ROUNDS
     timings = _timings(rods, base, rounds)
+    edge_data = run_edge(quick, reports, rods_file) if edge else None
     data = {
         "benchmark": "branch", "samples": samples, "seed": seed, "quick": quick,
         "distribution": {"length_over_lgb": f"log-uniform in {list(LENGTH_RANGE)}",
@@ -205,10 +317,11 @@ def run_branch(samples: int, *, seed: int = 0, baseline: str | None = None, quic
                          "rough_turning_std": f"uniform in {list(ROUGH_SCALE)}"},
         "steps": list(STEPS), "agree": AGREE,
         "counts": _counts(records), "wall_s": wall, "timings": timings, "rounds": rounds,
-        "baseline": str(base) if base is not None else None,
+        "baseline": _checkout_label(base) if base is not None else None,
         "disagreements": [r | {"index": i} for i, r in enumerate(records) if r["disagreement"]],
         "notable": [r | {"index": i} for i, r in enumerate(records)
                     if r["fold"] or not r["refs_agree"] or not r["ok"]],
+        "edge": edge_data,
         "machine": describe_machine(),
     }
     markdown = branch_markdown(data)
@@ -291,7 +404,7 @@ def branch_markdown(data: dict) -> str:
         "",
         f"Medians over {data['rounds']} rounds of 3 repeats, each round a fresh process, the "
         "current code and the baseline alternating"
-        + (f"; baseline: `solve_static` of `{data['baseline']}`." if data["baseline"]
+        + (f"; baseline: `solve_static` of rodbench at {data['baseline']}." if data["baseline"]
            else " (no --baseline given)."),
         f" Stiff: the benchmark cantilever (L/L_gb = {CANTILEVER.length_over_lgb:.2f}, "
         f"N = {STIFF_NODES}) straight and with {STIFF_SHAPES} random smooth natural shapes "
@@ -314,5 +427,68 @@ def branch_markdown(data: dict) -> str:
             [[r["index"], r["n_nodes"], f"{r['length_over_lgb']:.3g}", f"{r['theta0']:.3f}",
               f"{r['distance']:.2e}", r["certified"], r["continuation_steps"]]
              for r in data["disagreements"]]), ""]
+    if data["edge"] is not None:
+        lines += _edge_markdown(data["edge"])
     lines += ["## Machine", "", machine_markdown(data["machine"])]
     return "\n".join(lines)
+
+
+def edge_table(edge: dict) -> str:
+    """The edge sample's outcomes per source and family, and in all."""
+    def row(name: str, c: dict) -> list:
+        return [name, c["rods"], c["refs_agree"], c["compared"], c["disagreements"],
+                c["folds_flagged"], c["refs_fold"], c["refs_fold_not_flagged"],
+                c["refs_disagree"], c["not_ok"]]
+
+    return markdown_table(
+        ["source: family", "rods", "continuations agree", "compared", "**disagreements**",
+         "folds flagged", "continuations fold", "of which not flagged",
+         "continuations differ", "not ok"],
+        [*(row(name, c) for name, c in edge["counts"].items()),
+         row("**all**", edge["total"])])
+
+
+def _edge_rows(records: list[dict]) -> list[list]:
+    return [[r["index"], r["source"], r["problem"], r["solver"], r["seed"], r["n_nodes"],
+             f"{r['length_over_lgb']:.3g}", f"{r['theta0']:.3f}", _load(r["fold_load"]),
+             " / ".join(_load(x) for x in r["refs_fold_load"]), f"{r['refs_distance']:.2e}",
+             f"{r['distance']:.2e}"] for r in records]
+
+
+def _edge_markdown(edge: dict) -> list[str]:
+    s = edge["settings"]
+    if "quick" in s:
+        sources = f"the --quick cut {s['quick']}"
+    else:
+        targets = ", ".join(f"{name} (N = {n}, L/L_gb = {length:g}, theta0 = {theta0:g}, "
+                            f"turning {turning:g})"
+                            for name, (n, length, theta0, turning) in s["search_targets"].items())
+        sources = (
+            f"*reference*: every answer on {s['reference_families']} in the committed run "
+            f"folders `{s['reports']}/reference*` (their `natural` column, on the problem of "
+            f"that folder's problems.jsonl); *fresh*: every available solver "
+            f"({', '.join(s['fresh_solvers'])}) on every instance of "
+            f"{' and '.join(s['fresh_families'])}, seed {s['fresh_seed']}, "
+            f"{s['fresh_work']:g} full-rod solves and {s['fresh_time_limit_s']:g} s each; "
+            f"*long cma-es*: `cma-es` with {s['search_evals']} forward solves, seeds "
+            f"{s['search_seeds']}, on soft targets no rod holds: {targets}.")
+    headers = ["rod", "source", "problem", "solver", "seed", "N", "L/L_gb", "theta0",
+               "fold load", "fold loads (400 / 4000)", "400 vs 4000 / L",
+               "solve_static vs 4000 / L"]
+    lines = [
+        "## Edge sample: natural shapes that solvers answer", "",
+        "Designs at the edge of the stable set, where branches part, compared by the same "
+        f"rule. Sources: {sources} Each rod's solver, problem and seed are in branch.json "
+        f"(`edge.rods`). Collecting took {edge['collect_s']:.0f} s, comparing "
+        f"{edge['compare_s']:.1f} s.",
+        "",
+        edge_table(edge),
+        "",
+    ]
+    if edge["disagreements"]:
+        lines += ["### Edge disagreements", "", markdown_table(headers,
+                  _edge_rows(edge["disagreements"])), ""]
+    if edge["notable"]:
+        lines += ["### Edge folds and disagreeing continuations", "",
+                  markdown_table(headers, _edge_rows(edge["notable"])), ""]
+    return lines
