@@ -6,9 +6,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from rodbench.benchmark.suites import get_problem
 from rodbench.inverse.closed_form import natural_from_target
+from rodbench.model.inextensible import follow_load, solve_static
 from rodbench.studies import SampledRod
 from rodbench.studies.branch_edge import (
     EDGE_FAMILIES,
@@ -56,3 +58,63 @@ def test_saved_edge_rods_pad_with_nan_and_keep_the_provenance(tmp_path):
     assert np.allclose(data["theta0"], [1.2, 1.8])
     assert list(data["reference_reached"]) == [True, False]
     assert list(data["problem"]) == ["unreached/x4@0", "unreached/x6@0"]
+
+
+# issue 16, the branch at the stability edge. Two designs of the edge sample of `bench branch`
+# on which plain continuations in 400 and 4000 load steps both end in a fold at the same load
+# fraction (to 1e-8), while `solve_static` answers a stable shape at full load with no fold:
+# it steps over the fold onto another branch and says nothing.
+# 1. `cma-es`, seed 1, 10 000 evaluations on edge-search/tilted-1.0 (a straight soft rod
+#    pointing up at 1 rad from its clamp, N = 21, L/L_gb = 18, which no rod holds): the
+#    continuations fold at load 0.80662; `solve_static` ends 0.027 L from their last stable
+#    shape, smallest pivot 0.033, after 18 continuation steps.
+SEARCH_NATURAL = np.array([
+    -0.9041579599125603, 0.8360156527894645, 0.1433690072323942, 1.5701841650507629,
+    1.0222052118547786, -1.3980188566262586, -1.3286956535832315, -0.6368527426965335,
+    -0.7817884832423424, -1.5664974905243987, 1.5694681230646552, -1.5664678521831275,
+    -1.1432923448289873, 1.5696936976347562, -1.5685539708887815, -0.19728667740395067,
+    -1.560860718961383, 1.569549423845219, 1.569219034480825,
+])
+SEARCH_RATIO, SEARCH_THETA0 = 0.9, 1.0
+# 2. `statics` (seed 3613048882) on infeasible/tilted-34 in reports/reference-infeasible
+#    (N = 41, L/L_gb = 4, clamp at 0.6 rad): the continuations fold at load 0.89102;
+#    `solve_static` ends 0.45 L away, smallest pivot 6.6e-9.
+TILTED_NATURAL = np.array([
+    -0.25619861959454016, 1.2440955301023164, -1.405105338303365, 1.1089778486503674,
+    2.0203970049776934, 3.0934946628687796, 1.5549814077735802, -0.9318512099286546,
+    0.29786696416882147, 0.5173178843104798, 0.2751356334776618, -1.1769685669979666,
+    1.3209755681237674, -0.500709727712689, 0.4544222908318684, 2.2356934590744917,
+    2.5965654422375746, 1.246345846581159, -0.6452411162221421, 0.8273069736913017,
+    0.929916051927688, 1.7479399170117405, 2.501440757690096, 1.0965726672046678,
+    1.407523199554756, 2.4609666806019908, 1.5635569013022124, 0.5042991865400445,
+    0.3299597868807159, 0.08356508324020606, 0.26058756982636727, 0.5754654847069837,
+    -0.9450541756465581, -0.463910722225481, 0.14241041598704132, 0.7989300737934997,
+    1.916379876263992, 2.239823118028719, -0.10723995489824416,
+])
+TILTED_RATIO, TILTED_THETA0 = 0.1, 0.6
+EDGE_FOLDS = {
+    "search": (SEARCH_NATURAL, SEARCH_RATIO, SEARCH_THETA0, 0.80662),
+    "tilted-34": (TILTED_NATURAL, TILTED_RATIO, TILTED_THETA0, 0.89102),
+}
+
+
+def _fold_load(case: str) -> float:
+    natural, ratio, theta0, _ = EDGE_FOLDS[case]
+    coarse, fine = (follow_load(natural, ratio, theta0, steps=s) for s in (400, 4000))
+    assert coarse.fold and fine.fold and abs(coarse.fold_load - fine.fold_load) < 1e-6
+    return fine.fold_load
+
+
+@pytest.mark.parametrize("case", list(EDGE_FOLDS))
+def test_plain_continuations_fold_at_the_same_load(case):
+    assert abs(_fold_load(case) - EDGE_FOLDS[case][3]) < 1e-5
+
+
+@pytest.mark.xfail(strict=True, reason="issue 16: solve_static steps over the fold that plain "
+                   "continuations in 400 and 4000 steps find, and answers a stable shape at "
+                   "full load with fold=False")
+@pytest.mark.parametrize("case", list(EDGE_FOLDS))
+def test_solve_static_flags_the_fold_plain_continuations_find(case):
+    natural, ratio, theta0, _ = EDGE_FOLDS[case]
+    eq = solve_static(natural, ratio, theta0)
+    assert eq.fold and abs(eq.fold_load - _fold_load(case)) < 1e-4

@@ -76,7 +76,8 @@ ROUGH_SCALE = (0.01, 0.5)
 STEPS = (400, 4000)
 """Load steps of the two reference continuations."""
 AGREE = 1e-6
-"""Largest node distance, over L, at which two shapes count as the same."""
+"""Largest node distance, over L, at which two shapes count as the same, and largest
+difference of load fractions at which two folds count as the same."""
 STIFF_NODES = 101
 """N of the stiff timing rods (the benchmark cantilever at N = 101)."""
 STIFF_SHAPES = 10
@@ -130,6 +131,8 @@ def compare_with_reference(rod: SampledRod) -> tuple[dict, Equilibrium]:
     refs_reach = all(r.converged for r in refs)
     refs_distance = node_distance(refs[0].xy, refs[1].xy)
     refs_agree = refs_reach and refs_distance <= AGREE
+    refs_same_fold = (not any(r.converged for r in refs)
+                      and abs(refs[0].fold_load - refs[1].fold_load) <= AGREE)
     distance = node_distance(eq.xy, refs[1].xy)
     record = {
         "n_nodes": rod.n_nodes, "dl_over_lgb": rod.dl_over_lgb,
@@ -139,8 +142,10 @@ def compare_with_reference(rod: SampledRod) -> tuple[dict, Equilibrium]:
         "continuation_steps": eq.info["continuation_steps"],
         "refs_reach_full_load": refs_reach, "refs_fold_load": [r.fold_load for r in refs],
         "refs_distance": refs_distance, "refs_agree": refs_agree,
-        "distance": distance,
+        "distance": distance, "distance_coarse": node_distance(eq.xy, refs[0].xy),
         "disagreement": refs_agree and not eq.fold and distance > AGREE,
+        "refs_same_fold": refs_same_fold,
+        "missed_fold": refs_same_fold and not eq.fold,
     }
     return record, refs[1]
 
@@ -343,6 +348,7 @@ def _counts(records: list[dict]) -> dict:
         "folds_flagged_refs_agree": sum(r["fold"] and r["refs_agree"] for r in records),
         "refs_fold_not_flagged": sum(not r["refs_reach_full_load"] and not r["fold"]
                                      for r in records),
+        "missed_folds": count("missed_fold"),
         "compared": sum(r["refs_agree"] and not r["fold"] for r in records),
         "disagreements": count("disagreement"),
         "not_ok": sum(not r["ok"] for r in records),
@@ -390,6 +396,8 @@ def branch_markdown(data: dict) -> str:
              c["folds_flagged_refs_agree"]],
             ["continuations end in a fold", c["refs_fold"]],
             ["  of which solve_static flags no fold", c["refs_fold_not_flagged"]],
+            ["  **of which both fold at the same load and no fold is flagged (missed folds)**",
+             c["missed_folds"]],
             ["continuations reach full load but differ", c["refs_disagree"]],
             ["solve_static result not ok", c["not_ok"]],
         ]),
@@ -438,12 +446,12 @@ def edge_table(edge: dict) -> str:
     def row(name: str, c: dict) -> list:
         return [name, c["rods"], c["refs_agree"], c["compared"], c["disagreements"],
                 c["folds_flagged"], c["refs_fold"], c["refs_fold_not_flagged"],
-                c["refs_disagree"], c["not_ok"]]
+                c["missed_folds"], c["refs_disagree"], c["not_ok"]]
 
     return markdown_table(
         ["source: family", "rods", "continuations agree", "compared", "**disagreements**",
          "folds flagged", "continuations fold", "of which not flagged",
-         "continuations differ", "not ok"],
+         "**missed folds**", "continuations differ", "not ok"],
         [*(row(name, c) for name, c in edge["counts"].items()),
          row("**all**", edge["total"])])
 
@@ -452,7 +460,7 @@ def _edge_rows(records: list[dict]) -> list[list]:
     return [[r["index"], r["source"], r["problem"], r["solver"], r["seed"], r["n_nodes"],
              f"{r['length_over_lgb']:.3g}", f"{r['theta0']:.3f}", _load(r["fold_load"]),
              " / ".join(_load(x) for x in r["refs_fold_load"]), f"{r['refs_distance']:.2e}",
-             f"{r['distance']:.2e}"] for r in records]
+             f"{r['distance_coarse']:.2e} / {r['distance']:.2e}"] for r in records]
 
 
 def _edge_markdown(edge: dict) -> list[str]:
@@ -474,7 +482,7 @@ def _edge_markdown(edge: dict) -> list[str]:
             f"{s['search_seeds']}, on soft targets no rod holds: {targets}.")
     headers = ["rod", "source", "problem", "solver", "seed", "N", "L/L_gb", "theta0",
                "fold load", "fold loads (400 / 4000)", "400 vs 4000 / L",
-               "solve_static vs 4000 / L"]
+               "solve_static vs 400 / 4000, / L"]
     lines = [
         "## Edge sample: natural shapes that solvers answer", "",
         "Designs at the edge of the stable set, where branches part, compared by the same "
@@ -483,6 +491,10 @@ def _edge_markdown(edge: dict) -> list[str]:
         f"{edge['compare_s']:.1f} s.",
         "",
         edge_table(edge),
+        "",
+        "*Missed folds*: both continuations end in a fold at the same load fraction (within "
+        f"{AGREE:g}) and `solve_static` flags none: it has stepped over the fold onto another "
+        "branch and answers a stable shape at full load as if the rod had reached it.",
         "",
     ]
     if edge["disagreements"]:
