@@ -232,6 +232,10 @@ def run_edge(quick: bool = False, reports: str = "reports",
              rods_file: str | None = None) -> dict:
     """Compare the edge sample's rods with the reference continuations, by source.
 
+    Returns the settings, the counts per ``source: family`` and in all, every rod's
+    provenance and comparison (``rods``), and the indices of its ``disagreements`` and of its
+    ``notable`` rods (a fold flagged, continuations that fold or differ, or a result not ok).
+
     Parameters
     ----------
     quick : bool
@@ -260,8 +264,9 @@ def run_edge(quick: bool = False, reports: str = "reports",
         "counts": {name: _counts(group) for name, group in groups.items()},
         "total": _counts(records), "collect_s": collected - start, "compare_s": done - collected,
         "rods": records,
-        "disagreements": [r for r in records if r["disagreement"]],
-        "notable": [r for r in records if r["fold"] or not r["refs_agree"] or not r["ok"]],
+        "disagreements": [r["index"] for r in records if r["disagreement"]],
+        "notable": [r["index"] for r in records
+                    if r["fold"] or not r["refs_agree"] or not r["ok"]],
     }
 
 
@@ -497,10 +502,9 @@ def _edge_markdown(edge: dict) -> list[str]:
         "branch and answers a stable shape at full load as if the rod had reached it.",
         "",
     ]
-    if edge["disagreements"]:
-        lines += ["### Edge disagreements", "", markdown_table(headers,
-                  _edge_rows(edge["disagreements"])), ""]
-    if edge["notable"]:
-        lines += ["### Edge folds and disagreeing continuations", "",
-                  markdown_table(headers, _edge_rows(edge["notable"])), ""]
+    for title, key in (("Edge disagreements", "disagreements"),
+                       ("Edge folds and disagreeing continuations", "notable")):
+        if edge[key]:
+            rows = _edge_rows([edge["rods"][i] for i in edge[key]])
+            lines += [f"### {title}", "", markdown_table(headers, rows), ""]
     return lines
