@@ -83,3 +83,15 @@ TUNE_PRESET_NAME = "tuned"
 DER_RADIUS_OVER_DL = 0.1
 """``r / dl`` of the DER model when the rod's material is not given: the paper's rods,
 r = 1 mm with dl = 1 cm."""
+
+RADIUS_OVER_DL = 0.1
+"""Rod radius over edge length assumed by the self-contact check of :func:`rodbench.design`
+where the material is given as ``dl_over_lgb`` alone: the paper's rods, r = 1 mm on edges of
+1 cm (docs/physics.md, section 11). ``radius_over_dl`` (``--radius-over-dl``) states it."""
+CONTACT_FREE_STEPS = 16
+"""Equal steps from a self-contacting design to the target's own shape at which
+:func:`rodbench.design` looks for the closest design free of self-contact: each costs three
+forward solves (the stiffness margin), and 16 find a clear region a sixteenth wide."""
+CONTACT_FREE_BISECTIONS = 8
+"""Bisections that bring the first clear step of :data:`CONTACT_FREE_STEPS` towards the design,
+to 1/4096 of the way."""

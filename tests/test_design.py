@@ -45,7 +45,8 @@ def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
                             "closed_form", "verdict", "margin", "margin_held",
                             "margin_error", "n_evals", "wall_time_s", "message", "noise",
                             "noise_estimated", "clamp_point", "clamp_angle", "clamp_fitted",
-                            "node_to_node", "alpha"}
+                            "node_to_node", "alpha", "natural_self_contact",
+                            "deformed_self_contact", "self_contact"}
     assert summary["margin_held"] is True and summary["n_nodes"] == NATURAL.size + 2
     assert summary["solver"] == "gauss-newton"
     assert summary["stable_target"] is True and summary["reached"] is True

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from rodbench.api.material import RodLike, resolve_dl_over_lgb
+from rodbench.api.self_contact import DesignContact, contact_radius, settle_contact
 from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, shape_from_fit
 from rodbench.benchmark.presets import resolve_preset
 from rodbench.benchmark.problem import Problem
@@ -185,6 +186,9 @@ class DesignResult:
         target's units) and ``noise_estimated``, ``clamp_point``, ``clamp_angle`` and
         ``clamp_fitted``, ``node_to_node`` and the regularisation weight ``alpha``; empty for a
         resampled target.
+    contact : DesignContact
+        Where the natural, the deformed and the target shape pass through themselves at the
+        rod's radius (:mod:`rodbench.api.self_contact`, docs/physics.md, section 11).
     n_evals : int
         Forward solves the solver used.
     wall_time_s : float
@@ -222,10 +226,21 @@ class DesignResult:
     status: str
     message: str
     measurement: dict[str, Any] = field(default_factory=dict)
+    contact: DesignContact | None = None
 
     @property
     def n_nodes(self) -> int:
         return self.target.shape[0]
+
+    @property
+    def natural_self_contact(self) -> bool:
+        """The natural shape passes through itself at the rod's radius."""
+        return self.contact is not None and self.contact.natural.found
+
+    @property
+    def deformed_self_contact(self) -> bool:
+        """The deformed shape passes through itself at the rod's radius."""
+        return self.contact is not None and self.contact.deformed.found
 
     def to_dict(self) -> dict[str, Any]:
         """The summary that ``rodbench design --json`` prints, as plain Python values."""
@@ -251,6 +266,7 @@ class DesignResult:
             "wall_time_s": self.wall_time_s,
             "message": self.message,
             **self.measurement,
+            **({} if self.contact is None else self.contact.to_dict()),
         }
 
     def __repr__(self) -> str:
@@ -479,6 +495,7 @@ def design(
     length: float | None = None,
     clamp_point: tuple[float, float] | None = None,
     clamp_angle: float | None = None,
+    radius_over_dl: float | None = None,
 ) -> DesignResult:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
@@ -490,7 +507,11 @@ def design(
     reaches the shape, Gauss-Newton from the closed form designs it to round-off; where no rod
     holds it, or the loaded rod settles on another branch, ``closest-stable`` finds the
     closest design that reaches a stable shape with the stiffness ``margin``. The result's
-    ``verdict`` says by how much and why the design misses the target, when it does.
+    ``verdict`` says by how much and why the design misses the target, when it does, and where
+    its natural or deformed shape passes through itself (``natural_self_contact``,
+    ``deformed_self_contact``); where the radius is known (a ``rod``, or ``radius_over_dl``)
+    and it does, the answer is the closest design found free of self-contact
+    (:func:`rodbench.api.self_contact.settle_contact`, docs/physics.md, section 11).
 
     Parameters
     ----------
@@ -537,6 +558,10 @@ def design(
         noisy point).
     clamp_angle : float, optional
         Clamp angle in radians; fitted when not given.
+    radius_over_dl : float, optional
+        Rod radius over the edge length for the self-contact check where the material is
+        ``dl_over_lgb``; without it the check assumes
+        :data:`~rodbench.defaults.RADIUS_OVER_DL` and only reports. A ``rod`` has its radius.
 
     Returns
     -------
@@ -575,6 +600,7 @@ def design(
     else:
         shape = load_shape(target, resample)
     ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
+    radius = contact_radius(rod, radius_over_dl, shape.dl)
     problem = Problem(family="design", instance=shape.name, seed=options.seed,
                       target=shape.in_dl, dl_over_lgb=ratio)
     tolerance = _tolerance(options, shape, problem, fit)
@@ -589,4 +615,11 @@ def design(
         budget_work=options.budget_work,
         time_limit=options.time_limit,
     )
-    return _measure(shape, problem, solved, options, closed_form, tolerance, fit)
+    result = _measure(shape, problem, solved, options, closed_form, tolerance, fit)
+
+    def remeasure(natural: np.ndarray) -> DesignResult:
+        return _measure(shape, problem, replace(solved, natural=natural,
+                                                score=problem.score(natural)),
+                        options, closed_form, tolerance, fit)
+
+    return settle_contact(result, problem, radius, options.margin, remeasure)

@@ -13,7 +13,7 @@ import sys
 
 from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
-from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
+from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
 
@@ -29,7 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "given). When the design misses the target (no rod holds it, the rod loaded from "
         "its natural shape settles elsewhere, or the budget runs out), says by how much and "
         "why in one line on stderr and writes the closest design that holds with the "
-        "stiffness margin. With --resample the polyline is "
+        "stiffness margin; so too where the natural or deformed shape passes through itself "
+        "at the rod's radius. With --resample the polyline is "
         "resampled instead, and the default solver smooths to the noise it estimates.",
     )
     p.add_argument("target", metavar="TARGET.csv", help="target deformed shape")
@@ -54,6 +55,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     measured.add_argument("--noise", type=float, metavar="SIGMA",
                           help="noise per coordinate, the target's units (default: estimated "
                           "by generalised cross-validation)")
+    p.add_argument("--radius-over-dl", type=float, metavar="R",
+                   help="rod radius over edge length for the self-contact check with "
+                   f"--dl-over-lgb (default: {RADIUS_OVER_DL:g} assumed, the paper's rods, and "
+                   "contact only reported; given, a design that passes through itself is "
+                   "replaced by the closest one found clear of itself)")
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help="relative error of Young's modulus the design must tolerate "
                    f"(default {MARGIN:g})")
@@ -91,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
         length=args.length,
         clamp_point=None if args.clamp_point is None else args.clamp_point.split(","),
         clamp_angle=args.clamp_angle,
+        radius_over_dl=args.radius_over_dl,
     )
     write_shape_csv(args.output, result.natural_xy)
     if args.plot is not None:
@@ -103,6 +110,6 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"wrote {args.output}: {result}")
     if result.verdict:
-        print(f"rodbench design: {args.target}: {result.verdict}; wrote the closest design "
-              "found.", file=sys.stderr)
+        wrote = "wrote the design" if result.reached else "wrote the closest design found"
+        print(f"rodbench design: {args.target}: {result.verdict}; {wrote}.", file=sys.stderr)
     return 0
