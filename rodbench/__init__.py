@@ -17,6 +17,7 @@ from rodbench.api import (
     write_report,
 )
 from rodbench.api.blackbox import BlackBox, blackbox
+from rodbench.api.designable import Designability, designable
 from rodbench.benchmark.objective import BudgetExhausted
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
@@ -40,6 +41,7 @@ __all__ = [
     "BlackBox",
     "BudgetExhausted",
     "DesignResult",
+    "Designability",
     "Equilibrium",
     "ForwardResult",
     "InputError",
@@ -50,6 +52,7 @@ __all__ = [
     "cantilever_elastica",
     "check_shape",
     "design",
+    "designable",
     "dl_over_lgb_from_physical",
     "edge_angles",
     "error_eq7",

@@ -16,7 +16,8 @@ from collections.abc import Sequence
 
 from rodbench.errors import InputError, SolveError, WorkerError
 
-COMMANDS = ("run", "report", "design", "forward", "list", "show", "paper", "bench", "tune")
+COMMANDS = ("run", "report", "design", "designable", "forward", "list", "show", "paper", "bench",
+            "tune")
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
 
 

@@ -84,10 +84,11 @@ DER_RADIUS_OVER_DL = 0.1
 """``r / dl`` of the DER model when the rod's material is not given: the paper's rods,
 r = 1 mm with dl = 1 cm."""
 
-RADIUS_OVER_DL = 0.1
+RADIUS_OVER_DL = DER_RADIUS_OVER_DL
 """Rod radius over edge length assumed by the self-contact check of :func:`rodbench.design`
-where the material is given as ``dl_over_lgb`` alone: the paper's rods, r = 1 mm on edges of
-1 cm (docs/physics.md, section 11). ``radius_over_dl`` (``--radius-over-dl``) states it."""
+and :func:`rodbench.designable` where the material is given as ``dl_over_lgb`` alone: the
+same rod as the DER model's, the paper's (docs/physics.md, section 11). ``radius_over_dl``
+(``--radius-over-dl``) states it."""
 CONTACT_FREE_STEPS = 16
 """Equal steps from a self-contacting design to the target's own shape at which
 :func:`rodbench.design` looks for the closest design free of self-contact: each costs three
@@ -95,3 +96,22 @@ forward solves (the stiffness margin), and 16 find a clear region a sixteenth wi
 CONTACT_FREE_BISECTIONS = 8
 """Bisections that bring the first clear step of :data:`CONTACT_FREE_STEPS` towards the design,
 to 1/4096 of the way."""
+
+DESIGNABLE_BOUNDS = (1e-3, 1.0)
+"""dl/L_gb scanned by :func:`rodbench.designable`: from a rod so stiff that it keeps its shape
+(the paper's stiffest, 0.02, over 20) to one whose every edge is a gravito-bending length,
+which holds almost nothing but a hanging shape (docs/physics.md, section 2)."""
+DESIGNABLE_SCAN = 37
+"""Points of the log-spaced scan over :data:`DESIGNABLE_BOUNDS` before bisection: 12 a decade,
+so that a designable interval narrower than a fifth of its dl/L_gb would be missed."""
+DESIGNABLE_TOLERANCE = 1e-3
+"""Relative tolerance of each end of a designable range: a tenth of the 1% margin's 0.34%
+change of dl/L_gb (docs/physics.md, section 9)."""
+DESIGNABLE_RADIUS_BOUNDS = (1e-3, 1.0)
+"""Radii over the edge length searched for a material's smallest radius: a rod thinner than a
+thousandth of an edge, or thicker than an edge, is no rod the discrete model describes."""
+DESIGNABLE_REACH = 1e-6
+"""Eq. (7) error within which the loaded rod of a closed-form design counts as reaching the
+target in :func:`rodbench.designable`: the forward solve's own tolerance leaves 1e-17 to
+2e-9 (above the 1e-9 of an exact design polished by Gauss-Newton), while a rod that settles
+on another branch misses by 1e-2 and more."""

@@ -1,0 +1,466 @@
+"""``rodbench.designable``: the materials that can make a target (docs/physics.md, section 11).
+
+A target is *designable* at ``dl/L_gb = x`` when its closed-form design (docs/physics.md,
+section 4) is a certified stable equilibrium, the rod loaded slowly from that natural shape
+reaches the target (eq. 7 error within :data:`~rodbench.defaults.DESIGNABLE_REACH`), the
+design holds with the stiffness margin (section 9) and neither the natural shape nor the
+target passes through itself at the rod's radius (section 11). The closed form is exact and
+``O(N)``, so each ``x`` costs three forward solves; :func:`designable` scans ``x`` on a log grid
+over :data:`~rodbench.defaults.DESIGNABLE_BOUNDS` and bisects each change between designable
+and not to the relative tolerance :data:`~rodbench.defaults.DESIGNABLE_TOLERANCE`. With the
+material's numbers, ``x = dl (8 rho g / (r^2 E))^(1/3)`` (paper eq. 5) turns the range into
+the smallest radius of a material or the smallest Young's modulus at a radius.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from rodbench.api.shapes import Shape, ShapeSource, load_shape
+from rodbench.defaults import (
+    DESIGNABLE_BOUNDS,
+    DESIGNABLE_RADIUS_BOUNDS,
+    DESIGNABLE_REACH,
+    DESIGNABLE_SCAN,
+    DESIGNABLE_TOLERANCE,
+    MARGIN,
+    RADIUS_OVER_DL,
+)
+from rodbench.errors import InputError
+from rodbench.inverse.closed_form import natural_from_target
+from rodbench.inverse.margin import check_margin
+from rodbench.model.contact import self_contact
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.inextensible import solve_static
+from rodbench.model.metrics import error_eq7
+from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
+from rodbench.validation import check_real
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+@dataclass(frozen=True)
+class Point:
+    """The target at one ``dl/L_gb``: whether it is designable and why not.
+
+    Attributes
+    ----------
+    dl_over_lgb : float
+    stable : bool
+        The closed-form design's certificate holds (some rod holds the target).
+    reached : bool
+        Its slowly loaded rod reaches the target (eq. 7 within
+        :data:`~rodbench.defaults.DESIGNABLE_REACH`).
+    margin_held : bool
+        It holds with the stiffness margin.
+    clear : bool
+        Neither the natural shape nor the target passes through itself.
+    error : float
+        Eq. (7) error of the loaded rod against the target (inf where the certificate fails
+        or the forward solve does not converge to a stable shape).
+    """
+
+    dl_over_lgb: float
+    stable: bool
+    reached: bool
+    margin_held: bool
+    clear: bool
+    error: float
+
+    @property
+    def designable(self) -> bool:
+        return self.stable and self.reached and self.margin_held and self.clear
+
+
+def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
+             margin: float = MARGIN) -> Point:
+    """The target (units of ``dl``, node 0 at the origin) at ``dl_over_lgb`` with a rod of
+    radius ``radius_over_dl`` dl: the closed form, its loaded rod, the margin and
+    self-contact."""
+    inverse = natural_from_target(target, dl_over_lgb)
+    theta0 = math.atan2(target[1, 1] - target[0, 1], target[1, 0] - target[0, 0])
+
+    def solve(natural: np.ndarray, ratio: float):
+        return solve_static(natural, ratio, theta0)
+
+    if not inverse.stable:
+        return Point(dl_over_lgb, False, False, False, False, math.inf)
+    check = check_margin(inverse.natural, dl_over_lgb, margin, solve)
+    eq = check.nominal
+    error = float(error_eq7(eq.xy, target)) if eq.ok else math.inf
+    clear = not (self_contact(turning_to_xy(inverse.natural, theta0), radius_over_dl).found
+                 or self_contact(target, radius_over_dl).found)
+    return Point(dl_over_lgb, True, bool(error <= DESIGNABLE_REACH), bool(check.holds), clear,
+                 error)
+
+
+def intervals(predicate: Callable[[float], bool], bounds: tuple[float, float],
+              n_scan: int = DESIGNABLE_SCAN,
+              tolerance: float = DESIGNABLE_TOLERANCE) -> list[tuple[float, float]]:
+    """The intervals of ``bounds`` where ``predicate`` holds: a scan of ``n_scan`` points
+    uniform in log space, then each change between neighbours bisected (in log space) until
+    the bracket's ends are within the relative ``tolerance``. An interval that reaches a scan
+    end is cut there.
+
+    Examples
+    --------
+    >>> [tuple(round(v, 3) for v in i) for i in intervals(lambda x: 0.2 < x < 0.5, (0.01, 1))]
+    [(0.2, 0.5)]
+    """
+    grid = np.geomspace(bounds[0], bounds[1], n_scan)
+    flags = [bool(predicate(float(x))) for x in grid]
+
+    def edge(passing: float, failing: float) -> float:
+        while abs(math.log(failing / passing)) > math.log1p(tolerance):
+            middle = math.sqrt(passing * failing)
+            if predicate(middle):
+                passing = middle
+            else:
+                failing = middle
+        return passing
+
+    found, start = [], None
+    for k, flag in enumerate(flags):
+        if flag and start is None:
+            start = float(grid[0]) if k == 0 else edge(float(grid[k]), float(grid[k - 1]))
+        if not flag and start is not None:
+            found.append((start, edge(float(grid[k - 1]), float(grid[k]))))
+            start = None
+    if start is not None:
+        found.append((start, float(grid[-1])))
+    return found
+
+
+@dataclass(frozen=True)
+class MaterialAnswer:
+    """One material's answer: designable or not, and at what radius or modulus.
+
+    Attributes
+    ----------
+    name : str
+    youngs_modulus, density : float or None
+        Pa and kg/m^3, as given.
+    radius : float or None
+        The radius asked about, m, or the smallest radius at which the material is designable.
+    designable : bool
+        Designable at ``radius`` (given), or at some radius within the searched bounds.
+    smallest : str
+        What was searched for: ``"radius"``, ``"youngs_modulus"`` or ``""`` (all given).
+    dl_over_lgb : float or None
+        dl/L_gb at the answer.
+    """
+
+    name: str
+    youngs_modulus: float | None
+    density: float | None
+    radius: float | None
+    designable: bool
+    smallest: str
+    dl_over_lgb: float | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class Designability:
+    """Where a target is designable (:func:`designable`).
+
+    Attributes
+    ----------
+    dl_over_lgb_range : (float, float) or None
+        The lowest interval of dl/L_gb in which the target is designable; None when it is
+        nowhere in the bounds. Its lower end is the scan's where it reaches it.
+    intervals : list of (float, float)
+        Every interval found (usually one: small dl/L_gb is a stiff rod that holds its shape).
+    radius_over_dl : float
+        Radius of the self-contact check in units of dl.
+    radius_source : str
+        ``"radius"`` (given in m), ``"radius_over_dl"`` (given) or ``"assumed"``
+        (:data:`~rodbench.defaults.RADIUS_OVER_DL`).
+    target_self_contact : bool
+        The target itself passes through itself at that radius (then nothing is designable).
+    bounds : (float, float)
+        The dl/L_gb scanned.
+    tolerance : float
+        Relative tolerance of each end.
+    dl : float
+        The target's edge length, its units (m for the material answers).
+    points : list of Point
+        The scan, for the figure.
+    materials : list of MaterialAnswer
+        The material answers asked for.
+    """
+
+    dl_over_lgb_range: tuple[float, float] | None
+    intervals: list[tuple[float, float]]
+    radius_over_dl: float
+    radius_source: str
+    target_self_contact: bool
+    bounds: tuple[float, float]
+    tolerance: float
+    dl: float
+    points: list[Point] = field(repr=False)
+    materials: list[MaterialAnswer] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """What ``rodbench designable --json`` prints."""
+        return {
+            "dl_over_lgb_range": None if self.dl_over_lgb_range is None
+            else list(self.dl_over_lgb_range),
+            "intervals": [list(i) for i in self.intervals],
+            "radius_over_dl": self.radius_over_dl,
+            "radius_source": self.radius_source,
+            "target_self_contact": self.target_self_contact,
+            "bounds": list(self.bounds),
+            "tolerance": self.tolerance,
+            "dl": self.dl,
+            "materials": [m.to_dict() for m in self.materials],
+        }
+
+    def __str__(self) -> str:
+        if self.dl_over_lgb_range is None:
+            return (f"not designable for dl/L_gb in [{self.bounds[0]:.3g}, {self.bounds[1]:.3g}]"
+                    f" at r = {self.radius_over_dl:.3g} dl")
+        low, high = self.dl_over_lgb_range
+        return (f"designable for dl/L_gb from {low:.4g} to {high:.4g} at r = "
+                f"{self.radius_over_dl:.3g} dl")
+
+    def plot(self) -> Figure:
+        """Eq. (7) error of the closed-form design's loaded rod against dl/L_gb, the
+        designable range shaded (like the paper's Fig. 9B)."""
+        return designable_figure(self)
+
+
+def _material_answers(shape: Shape, radius_over_dl: Callable[[float | None], float],
+                      range_at: Callable[[float], tuple[float, float] | None],
+                      materials: Sequence[tuple[str, float | None, float | None, float | None]],
+                      gravity: float, margin: float, tolerance: float) -> list[MaterialAnswer]:
+    """Each ``(name, E, density, radius)``: designable at the radius, or the smallest radius
+    (E given), or the smallest E (radius given)."""
+    answers = []
+    target = shape.in_dl
+    for name, e, rho, r in materials:
+        if rho is None:
+            raise InputError(f"material {name!r}: give its density")
+        if e is not None and r is not None:
+            x = dl_over_lgb_from_physical(e, r, rho, shape.dl, gravity)
+            ok = evaluate(target, x, radius_over_dl(r), margin).designable
+            answers.append(MaterialAnswer(name, e, rho, r, ok, "", x))
+        elif e is not None:
+            answers.append(_smallest_radius(name, e, rho, shape, target, gravity, margin,
+                                            tolerance))
+        elif r is not None:
+            found = range_at(r)
+            high = None if found is None else found[1]
+            smallest = None if high is None else 8.0 * rho * gravity * (shape.dl / high) ** 3 / r**2
+            answers.append(MaterialAnswer(name, smallest, rho, r, found is not None,
+                                          "youngs_modulus", high))
+        else:
+            raise InputError(f"material {name!r}: give its Young's modulus or its radius")
+    return answers
+
+
+def _smallest_radius(name: str, e: float, rho: float, shape: Shape, target: np.ndarray,
+                     gravity: float, margin: float, tolerance: float) -> MaterialAnswer:
+    """The smallest radius (over :data:`~rodbench.defaults.DESIGNABLE_RADIUS_BOUNDS` dl) at
+    which the material is designable: thicker is stiffer (smaller dl/L_gb) but touches itself
+    sooner."""
+
+    def ok(r_over_dl: float) -> bool:
+        x = dl_over_lgb_from_physical(e, r_over_dl * shape.dl, rho, shape.dl, gravity)
+        return evaluate(target, x, r_over_dl, margin).designable
+
+    found = intervals(cache(ok), DESIGNABLE_RADIUS_BOUNDS, tolerance=tolerance)
+    if not found:
+        return MaterialAnswer(name, e, rho, None, False, "radius", None)
+    radius = found[0][0] * shape.dl
+    return MaterialAnswer(name, e, rho, radius, True, "radius",
+                          dl_over_lgb_from_physical(e, radius, rho, shape.dl, gravity))
+
+
+def read_materials(path: str | os.PathLike[str]) -> list[tuple[str, float, float]]:
+    """A CSV of materials with header ``name,youngs_modulus,density`` (SI units)."""
+    try:
+        with Path(path).open(newline="") as handle:
+            rows = list(csv.DictReader(handle))
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
+    if not rows or {"name", "youngs_modulus", "density"} - set(rows[0]):
+        raise InputError(f"{path}: the header must be 'name,youngs_modulus,density'")
+    materials = []
+    for line, row in enumerate(rows, start=2):
+        try:
+            materials.append((row["name"], check_real("youngs_modulus", row["youngs_modulus"],
+                                                      "positive"),
+                              check_real("density", row["density"], "positive")))
+        except InputError as exc:
+            raise InputError(f"{path}, line {line}: {exc}") from None
+    return materials
+
+
+def designable(
+    target: ShapeSource,
+    *,
+    radius_over_dl: float | None = None,
+    radius: float | None = None,
+    youngs_modulus: float | None = None,
+    density: float | None = None,
+    gravity: float = STANDARD_GRAVITY,
+    materials: str | os.PathLike[str] | Sequence[tuple[str, float, float]] | None = None,
+    margin: float = MARGIN,
+    bounds: tuple[float, float] = DESIGNABLE_BOUNDS,
+    tolerance: float = DESIGNABLE_TOLERANCE,
+    resample: int | None = None,
+) -> Designability:
+    """The range of dl/L_gb in which the target is designable, and what materials make it.
+
+    Designable means: the closed-form design is certified stable, the slowly loaded rod
+    reaches the target, the design holds with the stiffness ``margin`` and neither it nor the
+    target passes through itself (docs/physics.md, section 11).
+
+    Parameters
+    ----------
+    target : path or array_like, shape (N, 2)
+        Target shape, equally spaced nodes from the clamp (``resample`` otherwise); in metres
+        for the material answers.
+    radius_over_dl : float, optional
+        Radius of the self-contact check over the edge length; default ``radius / dl`` where a
+        radius is given, else :data:`~rodbench.defaults.RADIUS_OVER_DL`.
+    radius : float, optional
+        Rod radius, m. With ``density`` alone: the smallest Young's modulus.
+    youngs_modulus : float, optional
+        Pa. With ``density`` alone: the smallest radius; with both: designable or not.
+    density : float, optional
+        kg/m^3, for the material answers.
+    gravity : float, default 9.8
+    materials : path or sequence of (name, E, density), optional
+        Materials (a CSV ``name,youngs_modulus,density``): each one's smallest radius.
+    margin : float, default 0.01
+        The stiffness margin (docs/physics.md, section 9).
+    bounds : (float, float)
+        The dl/L_gb scanned.
+    tolerance : float
+        Relative tolerance of each end of the range.
+    resample : int, optional
+        Resample the target to this many equally spaced nodes first.
+
+    Returns
+    -------
+    Designability
+        ``dl_over_lgb_range``, the material answers, ``to_dict()`` and ``plot()``.
+
+    Examples
+    --------
+    A gentle hook: designable up to a critical dl/L_gb where the loaded rod stops reaching it.
+
+    >>> import numpy as np
+    >>> from rodbench import designable, turning_to_xy
+    >>> hook = turning_to_xy(np.linspace(0.0, 0.2, 28), theta0=0.3)
+    >>> answer = designable(hook)
+    >>> low, high = answer.dl_over_lgb_range
+    >>> bool(low == answer.bounds[0] and 0.05 < high < 1.0)
+    True
+    """
+    shape = load_shape(target, resample)
+    target_dl = shape.in_dl
+    bounds = (check_real("bounds", bounds[0], "positive"), check_real("bounds", bounds[1],
+                                                                       "positive"))
+    if bounds[0] >= bounds[1]:
+        raise InputError(f"bounds must rise, got {bounds}")
+    tolerance = check_real("tolerance", tolerance, "positive")
+
+    def radius_dl(r: float | None) -> float:
+        return RADIUS_OVER_DL if r is None else check_real("radius", r, "positive") / shape.dl
+
+    if radius_over_dl is not None:
+        rod_radius_dl, source = check_real("radius_over_dl", radius_over_dl, "positive"), \
+            "radius_over_dl"
+    elif radius is not None:
+        rod_radius_dl, source = radius_dl(radius), "radius"
+    else:
+        rod_radius_dl, source = RADIUS_OVER_DL, "assumed"
+    points: dict[tuple[float, float], Point] = {}
+
+    def at(x: float, r_dl: float) -> Point:
+        if (x, r_dl) not in points:
+            points[(x, r_dl)] = evaluate(target_dl, x, r_dl, margin)
+        return points[(x, r_dl)]
+
+    def range_at(r: float) -> tuple[float, float] | None:
+        found = intervals(lambda x: at(x, radius_dl(r)).designable, bounds, tolerance=tolerance)
+        return found[0] if found else None
+
+    found = intervals(lambda x: at(x, rod_radius_dl).designable, bounds, tolerance=tolerance)
+    asked = _asked(youngs_modulus, density, radius, materials)
+    answers = _material_answers(shape, radius_dl, range_at, asked, gravity, margin, tolerance)
+    scan = sorted((p for (x, r), p in points.items() if r == rod_radius_dl),
+                  key=lambda p: p.dl_over_lgb)
+    return Designability(
+        dl_over_lgb_range=found[0] if found else None,
+        intervals=found,
+        radius_over_dl=rod_radius_dl,
+        radius_source=source,
+        target_self_contact=self_contact(target_dl, rod_radius_dl).found,
+        bounds=bounds,
+        tolerance=tolerance,
+        dl=shape.dl,
+        points=scan,
+        materials=answers,
+    )
+
+
+def _asked(youngs_modulus: float | None, density: float | None, radius: float | None,
+           materials: str | os.PathLike[str] | Sequence[tuple[str, float, float]] | None,
+           ) -> list[tuple[str, float | None, float | None, float | None]]:
+    """The material questions: the one given by its numbers, then the list's."""
+    asked: list[tuple[str, float | None, float | None, float | None]] = []
+    if youngs_modulus is not None or density is not None:
+        if density is None:
+            raise InputError("give the density with the Young's modulus or the radius")
+        if youngs_modulus is None and radius is None:
+            raise InputError("give the Young's modulus or the radius with the density")
+        asked.append(("given", youngs_modulus, density, radius))
+    if materials is not None:
+        rows = read_materials(materials) if isinstance(materials, str | os.PathLike) \
+            else materials
+        asked.extend((str(n), check_real("youngs_modulus", e, "positive"),
+                      check_real("density", rho, "positive"), None) for n, e, rho in rows)
+    return asked
+
+
+def designable_figure(answer: Designability) -> Figure:
+    """The figure of :meth:`Designability.plot`: eq. (7) error against dl/L_gb (log-log), the
+    designable range shaded, the points where no rod holds the target marked at the top."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
+    xs = np.array([p.dl_over_lgb for p in answer.points])
+    errors = np.array([p.error for p in answer.points])
+    finite = np.isfinite(errors)
+    floor = 1e-17
+    ax.loglog(xs[finite], np.maximum(errors[finite], floor), "o-", ms=3, color="k",
+              label="closed-form design, loaded slowly (eq. 7)")
+    top = np.max(errors[finite], initial=1.0) * 10.0
+    held = np.array([p.stable for p in answer.points])
+    ax.plot(xs[~held], np.full((~held).sum(), top), "x", color="tab:red",
+            label="no rod holds the target")
+    for k, (low, high) in enumerate(answer.intervals):
+        ax.axvspan(low, high, color="tab:green", alpha=0.2,
+                   label="designable" if k == 0 else None)
+    ax.axhline(DESIGNABLE_REACH, color="0.5", ls=":", lw=1, label="reached (eq. 7 tolerance)")
+    ax.set_xlabel("dl / L_gb")
+    ax.set_ylabel("eq. 7 error")
+    ax.set_title(f"{answer}", fontsize=9)
+    ax.legend(fontsize=8, loc="upper left")
+    return fig
