@@ -12,6 +12,7 @@ import json
 import sys
 
 from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
+from rodbench.api.export import check_export, export_shape
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
@@ -74,6 +75,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the target, the deformed design, the natural shape and the "
                    "turning angles")
+    p.add_argument("--export", action="append", default=[], metavar="NATURAL.svg|.stl",
+                   help="also write the natural shape to make it from, coordinates read as "
+                   "metres: .svg at 1:1 in mm stroked with the rod's diameter, .stl a "
+                   "watertight tube of its radius (repeat for both)")
     p.add_argument("--json", action="store_true",
                    help="write the summary to stdout as one JSON object")
     p.set_defaults(func=run)
@@ -82,6 +87,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     check_output_folder("-o", args.output)
     check_output_folder("--plot", args.plot)
+    for path in args.export:
+        check_export(path)
     result = design(
         args.target,
         **material_keywords(args),
@@ -100,6 +107,8 @@ def run(args: argparse.Namespace) -> int:
         radius_over_dl=args.radius_over_dl,
     )
     write_shape_csv(args.output, result.natural_xy)
+    for path in args.export:
+        export_shape(path, result.natural_xy, result.contact.radius.radius)
     if args.plot is not None:
         try:
             result.plot().savefig(args.plot, dpi=120)
