@@ -87,3 +87,12 @@ def test_the_radius_is_given_once():
     with pytest.raises(InputError, match="give the radius once"):
         design(np.column_stack([np.arange(5.0), np.zeros(5)]) * DL,
                rod=Rod(1e9, 1e-3, 1000.0), radius_over_dl=0.1)
+
+
+def test_no_false_alarm_on_the_designs_of_the_paper_curves():
+    family = get_family("paper-special")
+    for instance in family.instances():
+        problem = family.make(instance)
+        result = design(problem.target, dl_over_lgb=problem.dl_over_lgb)
+        assert result.reached, instance
+        assert not result.natural_self_contact and not result.deformed_self_contact, instance
