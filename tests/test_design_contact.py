@@ -96,3 +96,14 @@ def test_no_false_alarm_on_the_designs_of_the_paper_curves():
         result = design(problem.target, dl_over_lgb=problem.dl_over_lgb)
         assert result.reached, instance
         assert not result.natural_self_contact and not result.deformed_self_contact, instance
+
+
+def test_the_polish_brings_the_clear_design_closer(coil):
+    from rodbench.inverse.contact_free import Rod, line_search, polish
+
+    rod = Rod(coil.target, coil.dl_over_lgb, coil.theta0, 0.1, 0.01)
+    start = line_search(rod, coil.natural, coil.target_turning)
+    assert start is not None and start.clear
+    polished = polish(rod, start)
+    assert polished.clear and polished.error < 0.7 * start.error
+    assert not self_contact(turning_to_xy(polished.natural, coil.theta0), 0.1).found

@@ -4,9 +4,9 @@
 :func:`rodbench.model.contact.self_contact` at the rod's radius: the :class:`~rodbench.Rod`'s
 where the material is physical, ``radius_over_dl`` times the edge length where it is given,
 else the paper's rods' :data:`~rodbench.defaults.RADIUS_OVER_DL` (stated as assumed). Where the
-radius is known and the design passes through itself, :func:`contact_free_design` looks for
-the closest design clear of itself that still holds with the stiffness margin, along the line
-from the design's natural turning angles to the target's own.
+radius is known and the design passes through itself,
+:func:`rodbench.inverse.contact_free.contact_free_design` looks for the closest design clear
+of itself that still holds with the stiffness margin.
 """
 
 from __future__ import annotations
@@ -18,13 +18,10 @@ from typing import Any
 import numpy as np
 
 from rodbench.api.material import RodLike, as_rod
-from rodbench.defaults import CONTACT_FREE_BISECTIONS, CONTACT_FREE_STEPS, RADIUS_OVER_DL
+from rodbench.defaults import RADIUS_OVER_DL
 from rodbench.errors import InputError
-from rodbench.inverse.margin import check_margin
+from rodbench.inverse.contact_free import contact_free_design
 from rodbench.model.contact import SelfContact, self_contact
-from rodbench.model.geometry import turning_to_xy
-from rodbench.model.inextensible import solve_static
-from rodbench.model.metrics import error_eq7
 from rodbench.validation import check_real
 
 
@@ -127,70 +124,6 @@ def check_contact(natural_xy: np.ndarray, deformed_xy: np.ndarray, target_xy: np
                          self_contact(target_xy, radius.radius))
 
 
-@dataclass(frozen=True)
-class Candidate:
-    """A natural shape on the line from the design to the target's own, and how it fares."""
-
-    t: float
-    natural: np.ndarray
-    clear: bool
-    error: float
-
-
-def _candidate(t: float, start: np.ndarray, end: np.ndarray, dl_over_lgb: float,
-               theta0: float, target: np.ndarray, radius: float, margin: float) -> Candidate:
-    """``natural_t = (1 - t) natural_design + t turning_target``: clear when its forward solve
-    holds with the stiffness margin and neither it nor its natural shape passes through itself
-    (lengths in units of ``dl``)."""
-    natural = (1.0 - t) * start + t * end
-
-    def solve(turning: np.ndarray, ratio: float):
-        return solve_static(turning, ratio, theta0)
-
-    check = check_margin(natural, dl_over_lgb, margin, solve)
-    clear = bool(check.holds
-                 and not self_contact(turning_to_xy(natural, theta0), radius).found
-                 and not self_contact(check.nominal.xy, radius).found)
-    error = error_eq7(check.nominal.xy, target) if check.nominal.ok else np.inf
-    return Candidate(t, natural, clear, float(error))
-
-
-def contact_free_design(start: np.ndarray, end: np.ndarray, dl_over_lgb: float,
-                        theta0: float, target: np.ndarray, radius: float,
-                        margin: float) -> Candidate | None:
-    """The closest clear design on the line from ``start`` (the design's natural turning
-    angles) to ``end`` (the target's): the first clear ``t`` of
-    :data:`~rodbench.defaults.CONTACT_FREE_STEPS` equal steps from 0, then
-    :data:`~rodbench.defaults.CONTACT_FREE_BISECTIONS` bisections towards the last step that
-    was not clear. ``target`` and ``radius`` in units of ``dl``, node 0 at the origin.
-
-    Returns
-    -------
-    Candidate or None
-        The clear candidate found nearest the design, or None when no step is clear.
-    """
-
-    def at(t: float) -> Candidate:
-        return _candidate(t, start, end, dl_over_lgb, theta0, target, radius, margin)
-
-    steps = np.linspace(0.0, 1.0, CONTACT_FREE_STEPS + 1)[1:]
-    low, found = 0.0, None
-    for t in steps:
-        found = at(float(t))
-        if found.clear:
-            break
-        low = float(t)
-    if found is None or not found.clear:
-        return None
-    for _ in range(CONTACT_FREE_BISECTIONS):
-        middle = at(0.5 * (low + found.t))
-        if middle.clear:
-            found = middle
-        else:
-            low = middle.t
-    return found
-
-
 def _with(result: Any, contact: DesignContact, verdict: str) -> Any:
     return replace(result, contact=contact, verdict=verdict)
 
@@ -199,7 +132,8 @@ def settle_contact(result: Any, problem: Any, radius: ContactRadius, margin: flo
                    remeasure: Callable[[np.ndarray], Any]) -> Any:
     """The design with its :class:`DesignContact` and a verdict that says where it passes
     through itself. Where the radius is known and it does, the closest clear design instead
-    (:func:`contact_free_design`, measured by ``remeasure(natural_turning)``), or the design
+    (:func:`rodbench.inverse.contact_free.contact_free_design`, measured by
+    ``remeasure(natural_turning)``), or the design
     with the sentence that none was found.
 
     ``result`` is a :class:`rodbench.DesignResult` and ``problem`` its
@@ -215,19 +149,20 @@ def settle_contact(result: Any, problem: Any, radius: ContactRadius, margin: flo
     if contact.target.found:
         note = f"{sentence}; the target itself passes through itself: no rod reaches it"
         return _with(result, replace(contact, note=note), _joined(result.verdict, note))
-    found = contact_free_design(result.natural_turning, result.target_turning,
-                                problem.dl_over_lgb, problem.theta0, problem.target,
-                                radius.radius / dl, margin)
+    found = contact_free_design(problem.target, problem.dl_over_lgb, problem.theta0,
+                                radius.radius / dl, margin, result.natural_turning,
+                                result.target_turning)
     if found is None:
         note = (f"{sentence}; no design free of self-contact was found between it and the "
                 "target's own shape, so this is the closest design")
         return _with(result, replace(contact, note=note), _joined(result.verdict, note))
     clear = remeasure(found.natural)
     note = (f"in the plain design {sentence}; answered instead the closest "
-            f"design found free of self-contact ({found.t:.3g} of the way from that design's "
-            f"natural turning angles to the target's), holding the {margin:.0%} stiffness "
-            f"margin, which misses the target by {clear.max_deviation * clear.length:.3g} in "
-            f"its units ({clear.max_deviation:.3g} L; eq. 7 error {clear.error:.3g})")
+            "design found free of self-contact (a line search from that design towards the "
+            "target's own shape, then Levenberg-Marquardt with a clearance penalty), holding "
+            f"the {margin:.0%} stiffness margin, which misses the target by "
+            f"{clear.max_deviation * clear.length:.3g} in its units ({clear.max_deviation:.3g} "
+            f"L; eq. 7 error {clear.error:.3g})")
     clear_contact = replace(check_contact(clear.natural_xy, clear.deformed, clear.target,
                                           radius), note=note)
     return _with(clear, clear_contact, note)
