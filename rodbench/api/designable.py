@@ -289,21 +289,31 @@ def _smallest_radius(name: str, e: float, rho: float, shape: Shape, target: np.n
                           dl_over_lgb_from_physical(e, radius, rho, shape.dl, gravity))
 
 
+MATERIAL_COLUMNS = {"youngs_modulus": ("youngs_modulus", "E"), "density": ("density", "rho")}
+"""The columns of a materials CSV beside ``name``, each by its name or its symbol."""
+
+
 def read_materials(path: str | os.PathLike[str]) -> list[tuple[str, float, float]]:
-    """A CSV of materials with header ``name,youngs_modulus,density`` (SI units)."""
+    """A CSV of materials with header ``name,youngs_modulus,density`` (or ``name,E,rho``; SI
+    units), one material a row."""
     try:
         with Path(path).open(newline="") as handle:
             rows = list(csv.DictReader(handle))
     except OSError as exc:
         raise InputError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
-    if not rows or {"name", "youngs_modulus", "density"} - set(rows[0]):
-        raise InputError(f"{path}: the header must be 'name,youngs_modulus,density'")
+    header = set(rows[0]) if rows else set()
+    columns = {key: next((c for c in names if c in header), None)
+               for key, names in MATERIAL_COLUMNS.items()}
+    if "name" not in header or None in columns.values():
+        raise InputError(f"{path}: the header must be 'name,youngs_modulus,density' "
+                         "(or 'name,E,rho')")
     materials = []
     for line, row in enumerate(rows, start=2):
         try:
-            materials.append((row["name"], check_real("youngs_modulus", row["youngs_modulus"],
-                                                      "positive"),
-                              check_real("density", row["density"], "positive")))
+            materials.append((row["name"],
+                              check_real("youngs_modulus", row[columns["youngs_modulus"]],
+                                         "positive"),
+                              check_real("density", row[columns["density"]], "positive")))
         except InputError as exc:
             raise InputError(f"{path}, line {line}: {exc}") from None
     return materials

@@ -39,8 +39,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--gravity", type=float, metavar="G", default=STANDARD_GRAVITY,
                    help=f"gravitational acceleration, m/s^2 (default {STANDARD_GRAVITY})")
     p.add_argument("--materials", metavar="MATERIALS.csv",
-                   help="materials, header name,youngs_modulus,density (SI): each one's "
-                   "smallest radius")
+                   help="materials, header name,youngs_modulus,density or name,E,rho (SI): "
+                   "each one's smallest radius")
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help=f"relative error of Young's modulus to hold (default {MARGIN:g})")
     p.add_argument("--resample", type=int, metavar="N",
