@@ -160,12 +160,16 @@ def settle_contact(result: Any, problem: Any, radius: ContactRadius, margin: flo
     note = (f"in the plain design {sentence}; answered instead the closest "
             "design found free of self-contact (a line search from that design towards the "
             "target's own shape, then Levenberg-Marquardt with a clearance penalty), holding "
-            f"the {margin:.0%} stiffness margin, which misses the target by "
-            f"{clear.max_deviation * clear.length:.3g} in its units ({clear.max_deviation:.3g} "
-            f"L; eq. 7 error {clear.error:.3g})")
+            f"the {margin:.0%} stiffness margin")
+    if result.verdict:  # the plain design missed too: the clear one's miss and why come first
+        verdict = _joined(clear.verdict, note)
+    else:
+        verdict = (f"{note}, which misses the target by "
+                   f"{clear.max_deviation * clear.length:.3g} in its units "
+                   f"({clear.max_deviation:.3g} L; eq. 7 error {clear.error:.3g})")
     clear_contact = replace(check_contact(clear.natural_xy, clear.deformed, clear.target,
                                           radius), note=note)
-    return _with(clear, clear_contact, note)
+    return _with(clear, clear_contact, verdict)
 
 
 def _joined(verdict: str, said: str) -> str:

@@ -37,6 +37,9 @@ so that a step meets the penalty's slope before it reaches the wall."""
 PENALTY = 10.0
 """``w``: penalty per unit of ``dl`` inside the clearance, against node residuals over ``L``
 (units of ``L``): ten times a residual of the same length."""
+MAX_TURNING = 0.95 * np.pi
+"""Largest natural turning angle a step of :func:`polish` may reach: a turning angle is one
+only inside ``(-pi, pi)``, and a step beyond it is refused like one that touches."""
 POLISH_ITERATIONS = 40
 """Levenberg-Marquardt iterations of :func:`polish` (each one forward solve and its Jacobian,
 more where a step is refused)."""
@@ -147,9 +150,8 @@ def polish(rod: Rod, start: Candidate) -> Candidate:
         normal = jacobian.T @ jacobian
         step = np.linalg.solve(normal + damping * np.diag(np.diag(normal) + 1e-12), -gradient)
         trial = natural + step
-        trial_eq = rod.solve(trial)
-        if (trial_eq.ok and np.abs(trial).max() < np.pi
-                and not rod.touches(trial, trial_eq.xy)):
+        trial_eq = rod.solve(trial) if np.abs(trial).max() < MAX_TURNING else None
+        if trial_eq is not None and trial_eq.ok and not rod.touches(trial, trial_eq.xy):
             trial_residual, trial_jacobian = _system(rod, trial, trial_eq)
             if trial_residual @ trial_residual < residual @ residual:
                 natural, eq, residual, jacobian = trial, trial_eq, trial_residual, trial_jacobian
