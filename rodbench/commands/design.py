@@ -12,8 +12,9 @@ import json
 import sys
 
 from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
+from rodbench.api.export import check_export, export_shape
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
-from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
+from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
 
@@ -29,7 +30,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "given). When the design misses the target (no rod holds it, the rod loaded from "
         "its natural shape settles elsewhere, or the budget runs out), says by how much and "
         "why in one line on stderr and writes the closest design that holds with the "
-        "stiffness margin. With --resample the polyline is "
+        "stiffness margin; so too where the natural or deformed shape passes through itself "
+        "at the rod's radius. With --resample the polyline is "
         "resampled instead, and the default solver smooths to the noise it estimates.",
     )
     p.add_argument("target", metavar="TARGET.csv", help="target deformed shape")
@@ -54,6 +56,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     measured.add_argument("--noise", type=float, metavar="SIGMA",
                           help="noise per coordinate, the target's units (default: estimated "
                           "by generalised cross-validation)")
+    p.add_argument("--radius-over-dl", type=float, metavar="R",
+                   help="rod radius over edge length for the self-contact check with "
+                   f"--dl-over-lgb (default: {RADIUS_OVER_DL:g} assumed, the paper's rods, and "
+                   "contact only reported; given, a design that passes through itself is "
+                   "replaced by the closest one found clear of itself)")
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help="relative error of Young's modulus the design must tolerate "
                    f"(default {MARGIN:g})")
@@ -68,6 +75,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the target, the deformed design, the natural shape and the "
                    "turning angles")
+    p.add_argument("--export", action="append", default=[], metavar="NATURAL.svg|.stl",
+                   help="also write the natural shape to make it from, coordinates read as "
+                   "metres: .svg at 1:1 in mm stroked with the rod's diameter, .stl a "
+                   "watertight tube of its radius (repeat for both)")
     p.add_argument("--json", action="store_true",
                    help="write the summary to stdout as one JSON object")
     p.set_defaults(func=run)
@@ -76,6 +87,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     check_output_folder("-o", args.output)
     check_output_folder("--plot", args.plot)
+    for path in args.export:
+        check_export(path)
     result = design(
         args.target,
         **material_keywords(args),
@@ -91,8 +104,11 @@ def run(args: argparse.Namespace) -> int:
         length=args.length,
         clamp_point=None if args.clamp_point is None else args.clamp_point.split(","),
         clamp_angle=args.clamp_angle,
+        radius_over_dl=args.radius_over_dl,
     )
     write_shape_csv(args.output, result.natural_xy)
+    for path in args.export:
+        export_shape(path, result.natural_xy, result.contact.radius.radius)
     if args.plot is not None:
         try:
             result.plot().savefig(args.plot, dpi=120)
@@ -103,6 +119,6 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"wrote {args.output}: {result}")
     if result.verdict:
-        print(f"rodbench design: {args.target}: {result.verdict}; wrote the closest design "
-              "found.", file=sys.stderr)
+        wrote = "wrote the design" if result.reached else "wrote the closest design found"
+        print(f"rodbench design: {args.target}: {result.verdict}; {wrote}.", file=sys.stderr)
     return 0
