@@ -440,7 +440,12 @@ def _asked(youngs_modulus: float | None, density: float | None, radius: float | 
             raise InputError("give the density with the Young's modulus or the radius")
         if youngs_modulus is None and radius is None:
             raise InputError("give the Young's modulus or the radius with the density")
-        asked.append(("given", youngs_modulus, density, radius))
+        numbers = [f"E = {youngs_modulus:g} Pa"] if youngs_modulus is not None else []
+        numbers.append(f"{density:g} kg/m^3")
+        if radius is not None:
+            numbers.append(f"r = {radius:g} m")
+        asked.append(("the given material (" + ", ".join(numbers) + ")",
+                      youngs_modulus, density, radius))
     if materials is not None:
         rows = read_materials(materials) if isinstance(materials, str | os.PathLike) \
             else materials
