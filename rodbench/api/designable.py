@@ -233,8 +233,9 @@ class Designability:
             return (f"not designable for dl/L_gb in [{self.bounds[0]:.3g}, {self.bounds[1]:.3g}]"
                     f" at r = {self.radius_over_dl:.3g} dl")
         low, high = self.dl_over_lgb_range
-        return (f"designable for dl/L_gb from {low:.4g} to {high:.4g} at r = "
-                f"{self.radius_over_dl:.3g} dl")
+        span = (f"up to {high:.4g} (the smallest searched is {low:.3g})" if low <= self.bounds[0]
+                else f"from {low:.4g} to {high:.4g}")
+        return f"designable for dl/L_gb {span} at r = {self.radius_over_dl:.3g} dl"
 
     def plot(self) -> Figure:
         """Eq. (7) error of the closed-form design's loaded rod against dl/L_gb, the
