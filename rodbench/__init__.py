@@ -34,6 +34,8 @@ from rodbench.model.geometry import (
 from rodbench.model.inextensible import solve_static, solve_static_batch
 from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
 from rodbench.model.parameters import Rod, dl_over_lgb_from_physical, gravito_bending_length
+from rodbench.model.scene import Scene
+from rodbench.model.scene_static import solve_scene
 from rodbench.version import __version__
 
 __all__ = [
@@ -44,6 +46,7 @@ __all__ = [
     "ForwardResult",
     "InputError",
     "Rod",
+    "Scene",
     "SolveError",
     "__version__",
     "blackbox",
@@ -61,6 +64,7 @@ __all__ = [
     "read_shape_csv",
     "resample_polyline",
     "simulate_der",
+    "solve_scene",
     "solve_static",
     "solve_static_batch",
     "turning_rms_error",

@@ -1,0 +1,356 @@
+"""Numba kernels of the static solver for clamped-free scenes (docs/physics.md, section 10).
+
+Unknowns are the edge angles ``theta_1..theta_{N-2}`` (``theta_0`` is clamped). In units of
+``dl`` and ``EI / dl`` (``EI`` of the reference rod) the energy at load fraction ``lam`` is
+
+    E = sum_{i=1}^{N-2} 1/2 b_i (kappa_i - kappabar_i)^2
+        + lam sum_{j=0}^{N-2} (V_j sin(theta_j) - H_j cos(theta_j)),
+
+``b_i`` the stiffness of node i, ``V_j`` the downward and ``H_j`` the horizontal load beyond
+edge j (:meth:`rodbench.model.scene.Scene.loads`). Its gradient and tridiagonal Hessian:
+
+    dE/dtheta_j = tau_j - tau_{j+1} + lam (V_j cos(theta_j) + H_j sin(theta_j)),
+    tau_i = b_i (kappa_i - kappabar_i) s_i,  s_i = 1 + kappa_i^2 / 4,  tau_{N-1} = 0,
+    H = J^T diag(c) J + diag(lam (H_j cos(theta_j) - V_j sin(theta_j))),
+    c_i = b_i s_i (s_i + (kappa_i - kappabar_i) kappa_i / 2).
+
+With ``b = 1``, ``H = 0`` and ``V_j = gamma W_j`` this is the default scene's energy
+(:mod:`rodbench.model._inextensible_kernels`), whose small tridiagonal kernels are reused.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from rodbench.model._inextensible_kernels import curvature, ldlt_factor, ldlt_solve
+
+ROUNDOFF_STEP = 1e-13
+"""Newton step, relative to the largest edge angle, that counts as round-off."""
+ROUNDOFF_TOL = 1e-8
+"""Largest relative residual accepted when the Newton step is at round-off level."""
+MAX_ESCAPES = 8
+"""Saddle escapes of one non-strict Newton solve."""
+MAX_LOAD_STEP = 0.25
+"""Largest load step of :func:`continuation`, a fraction of the full load."""
+MAX_PREDICTOR = 0.3
+"""Largest edge-angle change, radians, of one tangent predictor."""
+MAX_CORRECTION = 0.1
+"""Largest edge-angle change, radians, the corrector may make to the prediction."""
+FOLD_STEP = 1e-6
+"""Load step below which the continuation calls the end of the stable branch a fold."""
+
+CONVERGED, STABLE, ITERATIONS, RESIDUAL, CONTINUATION_STEPS, SMALLEST_PIVOT, FOLD_LOAD = range(7)
+"""Indices of ``stats`` of :func:`solve_scene`."""
+N_STATS = 7
+"""Entries of ``stats``."""
+
+
+@njit(cache=True)
+def energy(theta, kappabar, b, v, h, lam):
+    """Total energy at edge angles ``theta`` and load fraction ``lam``; ``inf`` once a
+    turning angle reaches +-pi."""
+    e = 0.0
+    for j in range(theta.size):
+        e += lam * (v[j] * math.sin(theta[j]) - h[j] * math.cos(theta[j]))
+    for i in range(1, theta.size):
+        dth = theta[i] - theta[i - 1]
+        if abs(dth) >= math.pi:
+            return math.inf
+        d = 2.0 * math.tan(0.5 * dth) - kappabar[i - 1]
+        e += 0.5 * b[i - 1] * d * d
+    return e
+
+
+@njit(cache=True)
+def gradient_hessian(theta, kappabar, b, v, h, lam, grad, diag, off):
+    """Gradient and tridiagonal Hessian over ``theta[1:]`` (module docstring); returns the
+    largest ``|tau_i|``."""
+    m = theta.size - 1
+    tau_next = 0.0
+    c_next = 0.0
+    tau_max = 0.0
+    for j in range(m, 0, -1):
+        sj, cj = math.sin(theta[j]), math.cos(theta[j])
+        k = curvature(sj, cj, math.sin(theta[j - 1]), math.cos(theta[j - 1]))
+        s = 1.0 + 0.25 * k * k
+        d = k - kappabar[j - 1]
+        tau = b[j - 1] * d * s
+        c = b[j - 1] * s * (s + 0.5 * d * k)
+        grad[j - 1] = tau - tau_next + lam * (v[j] * cj + h[j] * sj)
+        diag[j - 1] = c + c_next + lam * (h[j] * cj - v[j] * sj)
+        if j < m:
+            off[j - 1] = -c_next
+        tau_max = max(tau_max, abs(tau))
+        tau_next = tau
+        c_next = c
+    return tau_max
+
+
+@njit(cache=True)
+def load_scale(v, h):
+    """The largest load beyond an edge, ``max_j |V_j| + |H_j|``: the moment scale of the loads."""
+    scale = 0.0
+    for j in range(v.size):
+        scale = max(scale, abs(v[j]) + abs(h[j]))
+    return scale
+
+
+@njit(cache=True)
+def escape_saddle(theta, kappabar, b, v, h, lam, e0, grad, off, piv, step):
+    """Step from a saddle along a direction of negative curvature read off ``L D L^T``
+    (``d`` solving ``L^T d = e_k`` at the most negative pivot has ``d^T H d = D_k < 0``);
+    True if the energy fell."""
+    m = theta.size - 1
+    k = 0
+    for i in range(m):
+        if piv[i] < piv[k]:
+            k = i
+    step[:] = 0.0
+    step[k] = 1.0
+    for i in range(k - 1, -1, -1):
+        step[i] = -off[i] / piv[i] * step[i + 1]
+    smax = 0.0
+    slope = 0.0
+    for i in range(m):
+        smax = max(smax, abs(step[i]))
+        slope += grad[i] * step[i]
+    sign = -1.0 if slope > 0.0 else 1.0
+    alpha = 0.5 / smax
+    trial = theta.copy()
+    for _ in range(40):
+        for i in range(m):
+            trial[i + 1] = theta[i + 1] + sign * alpha * step[i]
+        if energy(trial, kappabar, b, v, h, lam) < e0:
+            theta[:] = trial
+            return True
+        alpha *= 0.5
+    return False
+
+
+@njit(cache=True)
+def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol):
+    """Minimise the energy at load fraction ``lam`` from ``theta`` (in place), damped Newton.
+
+    Each step solves ``(H + shift I) p = -g`` with the smallest shift that makes the matrix
+    positive definite, then backtracks on the energy (Armijo). With ``strict`` a Hessian that
+    is not positive definite ends the solve unconverged (so a continuation keeps to its
+    branch); without it a saddle is left along negative curvature. Converged when
+    ``max|g| <= tol (1 + max|tau| + lam max_j(|V_j| + |H_j|))``, or at a round-off-level step.
+
+    Returns ``(converged, iterations, residual, pivot)``, ``pivot`` the smallest LDL^T pivot
+    of the unshifted Hessian over its largest diagonal entry (``-inf`` unless converged).
+    """
+    m = theta.size - 1
+    grad, diag, off = np.empty(m), np.empty(m), np.empty(max(m - 1, 0))
+    piv, step, trial = np.empty(m), np.empty(m), theta.copy()
+    e0 = energy(theta, kappabar, b, v, h, lam)
+    loads = lam * load_scale(v, h)
+    slack = 1e-13 * (1.0 + abs(e0) + loads * theta.size)
+    residual = math.inf
+    escapes = 0
+    for it in range(max_iter + 1):
+        tau_max = gradient_hessian(theta, kappabar, b, v, h, lam, grad, diag, off)
+        gmax = 0.0
+        dmax = 1e-300
+        for i in range(m):
+            gmax = max(gmax, abs(grad[i]))
+            dmax = max(dmax, abs(diag[i]))
+        residual = gmax / (1.0 + tau_max + loads)
+        if residual <= tol:
+            pivot = ldlt_factor(diag, off, 0.0, piv) / dmax
+            if strict or pivot > stable_tol or escapes == MAX_ESCAPES or it == max_iter:
+                return True, it, residual, pivot
+            escapes += 1
+            if not escape_saddle(theta, kappabar, b, v, h, lam, e0, grad, off, piv, step):
+                return True, it, residual, pivot
+            e0 = energy(theta, kappabar, b, v, h, lam)
+            continue
+        if it == max_iter:
+            break
+        shift = 0.0
+        while ldlt_factor(diag, off, shift, piv) <= 1e-12 * dmax:
+            if strict:
+                return False, it, residual, -math.inf
+            shift = max(2.0 * shift, 1e-6 * dmax + 1e-12)
+        ldlt_solve(off, piv, -grad, step)
+        slope = 0.0
+        smax = 0.0
+        tmax = 1.0
+        for i in range(m):
+            slope += grad[i] * step[i]
+            smax = max(smax, abs(step[i]))
+            tmax = max(tmax, abs(theta[i + 1]))
+        if shift == 0.0 and smax <= ROUNDOFF_STEP * tmax and residual <= ROUNDOFF_TOL:
+            return True, it, residual, ldlt_factor(diag, off, 0.0, piv) / dmax
+        alpha = 1.0
+        accepted = False
+        e1 = e0
+        for _ in range(60):
+            for i in range(m):
+                trial[i + 1] = theta[i + 1] + alpha * step[i]
+            e1 = energy(trial, kappabar, b, v, h, lam)
+            if e1 <= e0 + 1e-4 * alpha * slope + slack:
+                accepted = True
+                break
+            alpha *= 0.5
+        if not accepted:
+            break
+        theta[:] = trial
+        e0 = e1
+    return False, max_iter, residual, -math.inf
+
+
+@njit(cache=True)
+def tangent_at(theta, kappabar, b, v, h, lam, out):
+    """``dtheta / dlam = -H(lam)^-1 (V cos(theta) + H sin(theta))`` at the equilibrium
+    ``theta`` of load fraction ``lam``; returns the largest ``|out|`` (-1 where the Hessian
+    is not positive definite)."""
+    m = theta.size - 1
+    grad, diag, off, piv = np.empty(m), np.empty(m), np.empty(max(m - 1, 0)), np.empty(m)
+    gradient_hessian(theta, kappabar, b, v, h, lam, grad, diag, off)
+    if ldlt_factor(diag, off, 0.0, piv) <= 0.0:
+        return -1.0
+    rhs = np.empty(m)
+    for i in range(m):
+        rhs[i] = -(v[i + 1] * math.cos(theta[i + 1]) + h[i + 1] * math.sin(theta[i + 1]))
+    ldlt_solve(off, piv, rhs, out)
+    smax = 0.0
+    for i in range(m):
+        smax = max(smax, abs(out[i]))
+    return smax
+
+
+@njit(cache=True)
+def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol):
+    """Follow the stable equilibrium from the natural shape (``lam = 0``) to full load.
+
+    Natural-parameter continuation in ``lam``: a tangent predictor (at most
+    :data:`MAX_PREDICTOR` radians and :data:`MAX_LOAD_STEP` of load), a strict Newton
+    corrector; a step is accepted when the corrector converges to a stable equilibrium
+    within :data:`MAX_CORRECTION` of the prediction (the step then grows by 1.5), else it
+    halves. Below :data:`FOLD_STEP` the stable branch has ended in a fold: the load fraction
+    is recorded and a non-strict descent at a load 1e-3 larger finds a shape the rod may snap
+    to. Returns ``(reached_full_load, iterations, steps, fold_load)``, ``fold_load`` NaN when
+    there is no fold.
+    """
+    m = theta.size - 1
+    slope = np.empty(m)
+    saved = theta.copy()
+    predicted = theta.copy()
+    fold_load = math.nan
+    lam, dlam = 0.0, MAX_LOAD_STEP
+    smax = tangent_at(theta, kappabar, b, v, h, 0.0, slope)
+    ok = smax >= 0.0
+    iterations = 0
+    steps = 0
+    while ok and lam < 1.0 and steps < 10000:
+        steps += 1
+        saved[:] = theta
+        lam_step = min(dlam, 1.0 - lam)
+        if smax >= 0.0:
+            lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
+            for i in range(m):
+                theta[i + 1] = saved[i + 1] + lam_step * slope[i]
+        predicted[:] = theta
+        target = 1.0 if lam + lam_step >= 1.0 - 1e-12 else lam + lam_step
+        ok, its, _, pivot = newton(theta, kappabar, b, v, h, target, tol, max_iter, True,
+                                   stable_tol)
+        iterations += its
+        correction = 0.0
+        for i in range(1, theta.size):
+            correction = max(correction, abs(theta[i] - predicted[i]))
+        if ok and pivot > stable_tol and correction <= MAX_CORRECTION:
+            lam = target
+            dlam = min(1.5 * lam_step, MAX_LOAD_STEP)
+            smax = tangent_at(theta, kappabar, b, v, h, lam, slope)
+            continue
+        theta[:] = saved
+        dlam = 0.5 * lam_step
+        ok = True
+        if dlam < FOLD_STEP:
+            if math.isnan(fold_load):
+                fold_load = lam
+            lam = min(1.0, lam + 1e-3)
+            dlam = MAX_LOAD_STEP
+            ok, its, _, pivot = newton(theta, kappabar, b, v, h, lam, tol, 20 * max_iter,
+                                       False, stable_tol)
+            iterations += its
+            smax = (tangent_at(theta, kappabar, b, v, h, lam, slope)
+                    if ok and pivot > stable_tol else -1.0)
+    return ok and lam >= 1.0, iterations, steps, fold_load
+
+
+@njit(cache=True, nogil=True)
+def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, turning, xy, stats):
+    """Static equilibrium of one clamped-free scene into ``turning`` (N-2) and ``xy`` (N, 2).
+
+    The equilibrium is the stable one the loads reach when raised together from zero
+    (:func:`continuation` from the natural shape), checked by a final Newton solve at full
+    load. ``stats`` receives the entries named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
+    """
+    m = natural.size
+    theta = np.empty(m + 1)
+    kappabar = np.empty(m)
+    theta[0] = theta0
+    for i in range(m):
+        kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
+        theta[i + 1] = theta[i] + natural[i]
+    _, its, steps, fold_load = continuation(theta, kappabar, b, v, h, tol, max_iter,
+                                            stable_tol)
+    ok, its2, residual, pivot = newton(theta, kappabar, b, v, h, 1.0, tol, max_iter, False,
+                                       stable_tol)
+    xy[0, 0] = 0.0
+    xy[0, 1] = 0.0
+    for j in range(m + 1):
+        if j > 0:
+            turning[j - 1] = theta[j] - theta[j - 1]
+        xy[j + 1, 0] = xy[j, 0] + math.cos(theta[j])
+        xy[j + 1, 1] = xy[j, 1] + math.sin(theta[j])
+    stats[CONVERGED] = 1.0 if ok else 0.0
+    stats[STABLE] = 1.0 if (ok and pivot > stable_tol) else 0.0
+    stats[ITERATIONS] = its + its2
+    stats[RESIDUAL] = residual
+    stats[CONTINUATION_STEPS] = steps
+    stats[SMALLEST_PIVOT] = pivot
+    stats[FOLD_LOAD] = fold_load
+
+
+@njit(cache=True)
+def equilibrium_check(theta, kappabar, b, v, h):
+    """``(relative residual, smallest relative pivot)`` of the full-load energy at ``theta``,
+    as in :func:`newton`: the pivot is positive exactly when ``theta`` is a strict minimum."""
+    m = theta.size - 1
+    grad, diag, off, piv = np.empty(m), np.empty(m), np.empty(max(m - 1, 0)), np.empty(m)
+    tau_max = gradient_hessian(theta, kappabar, b, v, h, 1.0, grad, diag, off)
+    gmax = 0.0
+    dmax = 1e-300
+    for i in range(m):
+        gmax = max(gmax, abs(grad[i]))
+        dmax = max(dmax, abs(diag[i]))
+    return gmax / (1.0 + tau_max + load_scale(v, h)), ldlt_factor(diag, off, 0.0, piv) / dmax
+
+
+@njit(cache=True)
+def closed_form_inverse(turning, theta0, b, v, h, natural):
+    """Natural turning angles that hold the deformed ``turning`` in equilibrium under the
+    scene's loads (docs/physics.md, section 10): from the free end,
+    ``tau_j = -sum_{l >= j} (V_l cos(theta_l) + H_l sin(theta_l))``,
+    ``kappabar_j = kappa_j - tau_j / (b_j (1 + kappa_j^2 / 4))``,
+    ``natural_j = 2 atan(kappabar_j / 2)``. Returns :func:`equilibrium_check` at the target.
+    """
+    m = turning.size
+    theta = np.empty(m + 1)
+    theta[0] = theta0
+    for i in range(m):
+        theta[i + 1] = theta[i] + turning[i]
+    kappabar = np.empty(m)
+    moment = 0.0
+    for j in range(m, 0, -1):
+        moment -= v[j] * math.cos(theta[j]) + h[j] * math.sin(theta[j])
+        kappa = 2.0 * math.tan(0.5 * turning[j - 1])
+        kappabar[j - 1] = kappa - moment / (b[j - 1] * (1.0 + 0.25 * kappa * kappa))
+        natural[j - 1] = 2.0 * math.atan(0.5 * kappabar[j - 1])
+    return equilibrium_check(theta, kappabar, b, v, h)

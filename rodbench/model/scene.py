@@ -1,0 +1,352 @@
+"""A scene: the rod's stiffness and weight along its length, its loads and its supports.
+
+The default scene is today's: a uniform rod clamped at node 0 and free at the other end,
+loaded by its own weight. A :class:`Scene` generalises it (docs/physics.md, section 10):
+
+- the rod: bending stiffness ``b_i = EI_i / EI`` at each interior node and weight
+  ``m_k`` of each node relative to the uniform rod's (``EI`` and the weight of the reference
+  rod, the one ``dl_over_lgb`` describes), or a radius profile ``r_k``, which gives
+  ``b_k = (r_k / r)^4`` and ``m_k = (r_k / r)^2``;
+- the loads: point masses at nodes, as fractions of the uniform rod's own mass (a tip mass),
+  and point forces ``(F_x, F_y)`` at nodes, as fractions of its own weight (a pull), with a
+  gravity scale on every weight (buoyancy: ``1 - rho_fluid / rho``);
+- the supports: clamped at node 0 and free (the default), clamped at both ends (the far end's
+  point and angle) or clamped and pinned (the far end's point). The static solver handles the
+  clamped-free scenes.
+
+Masses and forces in these units do not depend on the number of nodes; the profiles are per
+node and fix it. :meth:`Scene.physical` makes a scene of SI values as :class:`Rod` has them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rodbench.errors import InputError
+from rodbench.model.parameters import Rod, gravity_weight
+from rodbench.validation import check_real
+
+SUPPORTS = ("clamped-free", "clamped-clamped", "clamped-pinned")
+"""The supports of a scene: node 0 is always clamped; the far end is free, clamped or pinned."""
+
+
+def _profile(name: str, values: object) -> tuple[float, ...] | None:
+    """A profile of positive finite numbers as a tuple, or None."""
+    if values is None:
+        return None
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"the {name} profile must be a list of numbers") from None
+    if array.ndim != 1 or array.size == 0:
+        raise InputError(f"the {name} profile must be one list of numbers, got shape "
+                         f"{array.shape}")
+    if not np.all(np.isfinite(array) & (array > 0.0)):
+        raise InputError(f"the {name} profile must be positive and finite everywhere")
+    return tuple(float(v) for v in array)
+
+
+def _node(what: str, node: object) -> int:
+    if isinstance(node, bool) or not isinstance(node, int | np.integer):
+        raise InputError(f"a {what} needs a whole node number, got {node!r}")
+    return int(node)
+
+
+def _point_masses(masses: object) -> tuple[tuple[int, float], ...]:
+    out = []
+    for entry in masses or ():
+        try:
+            node, mass = entry
+        except (TypeError, ValueError):
+            raise InputError(f"a point mass is (node, mass), got {entry!r}") from None
+        mass = check_real("a point mass", mass, "finite")
+        if mass < 0.0:
+            raise InputError(f"a point mass cannot be negative, got {mass!r} at node {node}")
+        out.append((_node("point mass", node), mass))
+    return tuple(out)
+
+
+def _point_forces(forces: object) -> tuple[tuple[int, float, float], ...]:
+    out = []
+    for entry in forces or ():
+        try:
+            node, fx, fy = entry
+        except (TypeError, ValueError):
+            raise InputError(f"a point force is (node, F_x, F_y), got {entry!r}") from None
+        out.append((_node("point force", node), check_real("a point force's F_x", fx),
+                    check_real("a point force's F_y", fy)))
+    return tuple(out)
+
+
+def _far_end(support: str, far_end: object) -> tuple[float, ...] | None:
+    if support == "clamped-free":
+        if far_end is not None:
+            raise InputError("a free far end takes no far_end point; give the support "
+                             "'clamped-clamped' or 'clamped-pinned' with it")
+        return None
+    if far_end is None:
+        raise InputError(f"a {support} scene needs the far end's point (far_end)")
+    try:
+        values = tuple(float(v) for v in far_end)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise InputError(f"far_end must be numbers X,Y[,ANGLE], got {far_end!r}") from None
+    if not all(math.isfinite(v) for v in values):
+        raise InputError(f"far_end must be finite, got {far_end!r}")
+    if support == "clamped-pinned" and len(values) != 2:
+        raise InputError("a pinned far end turns freely: give its point X,Y without an angle")
+    if support == "clamped-clamped" and len(values) != 3:
+        raise InputError("a clamped far end needs its point and angle X,Y,ANGLE")
+    if math.hypot(values[0], values[1]) > 1.0:
+        raise InputError(f"the far end ({values[0]:g}, {values[1]:g}) L lies further from the "
+                         "clamp than the rod's length")
+    return values
+
+
+@dataclass(frozen=True)
+class SceneLoads:
+    """A scene resolved for a rod of N nodes, in units of ``EI / dl`` (docs/physics.md, 10).
+
+    Attributes
+    ----------
+    stiffness : ndarray, shape (N-2,)
+        ``b_i``, bending stiffness of interior node i relative to the reference rod.
+    vertical : ndarray, shape (N-1,)
+        ``V_j``, the downward load beyond edge j: weights and point masses of the nodes
+        beyond it times the gravity scale, less the point forces' y components.
+    horizontal : ndarray, shape (N-1,)
+        ``H_j``, the point forces' x components beyond edge j.
+    """
+
+    stiffness: np.ndarray
+    vertical: np.ndarray
+    horizontal: np.ndarray
+
+
+@dataclass(frozen=True)
+class Scene:
+    """What a rod is, what loads it and what holds it (docs/physics.md, section 10).
+
+    Parameters
+    ----------
+    stiffness : sequence of float, optional
+        Bending stiffness at each of the N-2 interior nodes relative to the reference rod's
+        ``EI`` (the one ``dl_over_lgb`` describes); uniform (all 1) when not given.
+    weight : sequence of float, optional
+        Weight of each of the N nodes relative to the uniform rod's lumped weight there
+        (node 0's is carried by the clamp); uniform when not given.
+    point_masses : sequence of (node, mass), optional
+        Masses at nodes, each a fraction of the uniform rod's own mass (a tip mass: node -1).
+        Negative node numbers count from the free end.
+    point_forces : sequence of (node, F_x, F_y), optional
+        Forces at nodes, each component a fraction of the uniform rod's own weight (a pull
+        along +x at the tip: ``(-1, f, 0)``); they do not turn with the rod.
+    gravity_scale : float, default 1
+        Factor on every weight and point mass: ``1 - rho_fluid / rho`` for a rod in a fluid
+        (buoyancy); 0 leaves only the point forces.
+    support : {"clamped-free", "clamped-clamped", "clamped-pinned"}
+        Node 0 is clamped; the far end is free (default), clamped or pinned.
+    far_end : (x, y) or (x, y, angle), optional
+        The far support in units of the rod length, relative to the clamp: its point, and its
+        angle where it is clamped.
+
+    Raises
+    ------
+    InputError
+        A negative mass, a profile that is not positive, a far end further from the clamp
+        than the rod's length, a pin given an angle, an unknown support.
+
+    Examples
+    --------
+    >>> Scene().is_default
+    True
+    >>> Scene(point_masses=[(-1, 0.5)]).describe()
+    'point mass 0.5 at node -1'
+    >>> Scene(point_masses=[(-1, -0.1)])
+    Traceback (most recent call last):
+    ...
+    rodbench.errors.InputError: a point mass cannot be negative, got -0.1 at node -1
+    """
+
+    stiffness: tuple[float, ...] | None = None
+    weight: tuple[float, ...] | None = None
+    point_masses: tuple[tuple[int, float], ...] = ()
+    point_forces: tuple[tuple[int, float, float], ...] = ()
+    gravity_scale: float = 1.0
+    support: str = "clamped-free"
+    far_end: tuple[float, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if self.support not in SUPPORTS:
+            raise InputError(f"support must be one of {', '.join(SUPPORTS)}, got "
+                             f"{self.support!r}")
+        scale = check_real("gravity_scale", self.gravity_scale, "nonnegative")
+        values = {
+            "stiffness": _profile("stiffness", self.stiffness),
+            "weight": _profile("weight", self.weight),
+            "point_masses": _point_masses(self.point_masses),
+            "point_forces": _point_forces(self.point_forces),
+            "gravity_scale": scale,
+            "far_end": _far_end(self.support, self.far_end),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def physical(
+        cls,
+        rod: Rod,
+        length: float,
+        *,
+        radius_profile: object = None,
+        tip_mass: float = 0.0,
+        fluid_density: float = 0.0,
+    ) -> Scene:
+        """A clamped-free scene of SI values: the rod's material, a radius profile, a tip
+        mass and the fluid it hangs in.
+
+        Parameters
+        ----------
+        rod : Rod
+            The reference rod; its radius ``r`` is the one ``dl_over_lgb`` is made of.
+        length : float
+            The rod's length ``L`` in m.
+        radius_profile : sequence of float, optional
+            The radius ``r_k`` at each node in m: stiffness ``(r_k / r)^4`` at the interior
+            nodes and weight ``(r_k / r)^2`` at every node.
+        tip_mass : float, default 0
+            A mass at the free end in kg, as a fraction ``M / (rho pi r^2 L)`` of the uniform
+            rod's own mass.
+        fluid_density : float, default 0
+            The density of the fluid around the rod in kg/m^3: gravity scale
+            ``1 - rho_fluid / rho`` (the tip mass is taken as apparent mass in the fluid, so
+            give its weight in the fluid over g).
+
+        Examples
+        --------
+        >>> rod = Rod(1e9, 1e-3, 1000.0)
+        >>> scene = Scene.physical(rod, 0.5, tip_mass=1e-3, fluid_density=500.0)
+        >>> round(scene.point_masses[0][1], 4), scene.gravity_scale
+        (0.6366, 0.5)
+        """
+        length = check_real("the rod's length", length, "positive")
+        mass = check_real("tip_mass", tip_mass, "finite")
+        if mass < 0.0:
+            raise InputError(f"the tip mass cannot be negative, got {mass!r} kg")
+        fluid = check_real("fluid_density", fluid_density, "nonnegative")
+        if fluid > rod.density:
+            raise InputError(f"a fluid of density {fluid:g} kg/m^3 is denser than the rod "
+                             f"({rod.density:g}): it floats, and hangs from nothing")
+        radius = _profile("radius", radius_profile)
+        stiffness = weight = None
+        if radius is not None:
+            ratio = np.asarray(radius) / rod.radius
+            stiffness, weight = tuple(ratio[1:-1] ** 4), tuple(ratio**2)
+            if len(radius) < 3:
+                raise InputError("a radius profile needs one radius per node, at least 3")
+        rod_mass = rod.density * math.pi * rod.radius**2 * length
+        return cls(stiffness=stiffness, weight=weight,
+                   point_masses=((-1, mass / rod_mass),) if mass > 0.0 else (),
+                   gravity_scale=1.0 - fluid / rod.density)
+
+    @property
+    def is_default(self) -> bool:
+        """Today's scene: a uniform clamped-free rod under its own weight, nothing else."""
+        return self == Scene()
+
+    @property
+    def n_nodes(self) -> int | None:
+        """The number of nodes the profiles fix, or None when the scene has none."""
+        if self.weight is not None:
+            return len(self.weight)
+        if self.stiffness is not None:
+            return len(self.stiffness) + 2
+        return None
+
+    def describe(self) -> str:
+        """What the scene adds to today's, in a few words; empty for the default."""
+        parts = []
+        if self.stiffness is not None or self.weight is not None:
+            parts.append(f"profile over {self.n_nodes} nodes")
+        parts += [f"point mass {m:g} at node {k}" for k, m in self.point_masses]
+        parts += [f"point force ({fx:g}, {fy:g}) at node {k}" for k, fx, fy in self.point_forces]
+        if self.gravity_scale != 1.0:
+            parts.append(f"gravity scale {self.gravity_scale:g}")
+        if self.support != "clamped-free":
+            parts.append(f"{self.support} at {', '.join(f'{v:g}' for v in self.far_end)}")
+        return ", ".join(parts)
+
+    def check_nodes(self, n_nodes: int) -> None:
+        """Raise :class:`InputError` unless the scene fits a rod of ``n_nodes`` nodes."""
+        if self.stiffness is not None and len(self.stiffness) != n_nodes - 2:
+            raise InputError(f"the stiffness profile has {len(self.stiffness)} values; a rod "
+                             f"of {n_nodes} nodes needs one per interior node, {n_nodes - 2}")
+        if self.weight is not None and len(self.weight) != n_nodes:
+            raise InputError(f"the weight profile has {len(self.weight)} values; a rod of "
+                             f"{n_nodes} nodes needs one per node")
+        for what, node in ([("point mass", k) for k, _ in self.point_masses]
+                           + [("point force", k) for k, _, _ in self.point_forces]):
+            if not -n_nodes < node < n_nodes:
+                raise InputError(f"a {what} at node {node} is off a rod of {n_nodes} nodes")
+            if node % n_nodes == 0:
+                raise InputError(f"a {what} at node 0 is carried by the clamp; put it on "
+                                 "nodes 1 to N-1")
+
+    def tail(self, first_edge: int, n_nodes: int) -> Scene:
+        """The scene of the sub-rod from node ``first_edge`` of a rod of ``n_nodes`` nodes to
+        the free end, clamped at that node.
+
+        Its point loads are those of the nodes beyond the new clamp, renumbered from it (a
+        load at or before the new clamp is carried by it); profiles are cut the same way.
+        Solve it with ``full_nodes=n_nodes`` in :meth:`loads`, so that masses and forces keep
+        the whole rod's units.
+        """
+        self.check_nodes(n_nodes)
+        if first_edge == 0:
+            return self
+        masses = tuple((k % n_nodes - first_edge, m) for k, m in self.point_masses
+                       if k % n_nodes > first_edge)
+        forces = tuple((k % n_nodes - first_edge, fx, fy) for k, fx, fy in self.point_forces
+                       if k % n_nodes > first_edge)
+        return Scene(
+            stiffness=None if self.stiffness is None else self.stiffness[first_edge:],
+            weight=None if self.weight is None else self.weight[first_edge:],
+            point_masses=masses, point_forces=forces, gravity_scale=self.gravity_scale,
+            support=self.support, far_end=self.far_end,
+        )
+
+    def loads(self, n_nodes: int, dl_over_lgb: float, full_nodes: int | None = None) -> SceneLoads:
+        """The stiffness and the loads beyond each edge for a rod of ``n_nodes`` nodes.
+
+        ``gamma = (dl / L_gb)^3 / 2`` is the weight of one uniform interior node in units of
+        ``EI / dl^2`` (docs/physics.md, section 2), so the uniform rod's own mass is ``N - 1``
+        of them. Point masses and forces are fractions of the rod of ``full_nodes`` nodes
+        (default ``n_nodes``: a sub-rod keeps the whole rod's units). Returns ``b_i``,
+        ``V_j = gamma (s sum_{k>j} (w_k m_k + M_k) - sum_{k>j} Fy_k)`` and
+        ``H_j = gamma sum_{k>j} Fx_k`` (``s`` the gravity scale, ``w_k`` 1 at interior nodes
+        and 1/2 at the free end, ``M``, ``F`` in units of one node's weight).
+        """
+        self.check_nodes(n_nodes)
+        gamma = gravity_weight(dl_over_lgb)
+        units = (n_nodes if full_nodes is None else full_nodes) - 1
+        node_weight = np.ones(n_nodes)
+        node_weight[-1] = 0.5
+        if self.weight is not None:
+            node_weight *= np.asarray(self.weight)
+        down = self.gravity_scale * node_weight
+        across = np.zeros(n_nodes)
+        for k, m in self.point_masses:
+            down[k] += self.gravity_scale * m * units
+        for k, fx, fy in self.point_forces:
+            down[k] -= fy * units
+            across[k] += fx * units
+        down[0] = across[0] = 0.0
+        # beyond edge j: nodes j+1 .. N-1, a cumulative sum from the free end
+        vertical = gamma * np.cumsum(down[::-1])[::-1][1:]
+        horizontal = gamma * np.cumsum(across[::-1])[::-1][1:]
+        stiffness = (np.ones(n_nodes - 2) if self.stiffness is None
+                     else np.asarray(self.stiffness, dtype=float))
+        return SceneLoads(np.ascontiguousarray(stiffness), np.ascontiguousarray(vertical),
+                          np.ascontiguousarray(horizontal))

@@ -1,0 +1,114 @@
+"""Static equilibrium of a rod in a :class:`~rodbench.model.scene.Scene`.
+
+The default scene goes to :func:`rodbench.model.inextensible.solve_static` unchanged (same
+numbers, same speed). Other clamped-free scenes are solved by :mod:`rodbench.model.
+_scene_kernels`: Newton on the edge angles with the tridiagonal Hessian of docs/physics.md,
+section 10 (O(N) a step), on the branch that every load reaches when all of them are raised
+together from zero, followed by a step-controlled continuation; folds are flagged and
+stability is the sign of every LDL^T pivot, as for the default scene (section 7).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rodbench.errors import InputError
+from rodbench.model import _scene_kernels as kernels
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
+from rodbench.model.scene import Scene, SceneLoads
+from rodbench.validation import check_real, check_scalar, check_turning
+
+
+def check_scene(scene: Scene | None) -> Scene:
+    """The scene itself, or the default one for None; a clamped-free scene only."""
+    if scene is None:
+        return Scene()
+    if not isinstance(scene, Scene):
+        raise InputError(f"scene must be a rodbench.Scene, got {type(scene).__name__}")
+    if scene.support != "clamped-free":
+        raise InputError(f"the static solver handles clamped-free scenes; a {scene.support} "
+                         "scene is not supported yet")
+    return scene
+
+
+def solve_scene_loads(
+    natural: np.ndarray, theta0: float, loads: SceneLoads, *, tol: float = TOL,
+    max_iter: int = MAX_ITER,
+) -> Equilibrium:
+    """:func:`solve_scene` on loads already resolved (:meth:`Scene.loads`), unchecked."""
+    turning = np.empty(natural.size)
+    xy = np.empty((natural.size + 2, 2))
+    stats = np.empty(kernels.N_STATS)
+    kernels.solve_scene(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal,
+                        tol, max_iter, STABLE_TOL, turning, xy, stats)
+    values = stats.tolist()
+    converged = values[kernels.CONVERGED] != 0.0
+    fold_load = values[kernels.FOLD_LOAD]
+    fold = not math.isnan(fold_load)
+    info = {"continuation_steps": int(values[kernels.CONTINUATION_STEPS]),
+            "smallest_pivot": values[kernels.SMALLEST_PIVOT]}
+    return Equilibrium(turning, xy, converged, converged and values[kernels.STABLE] != 0.0,
+                       int(values[kernels.ITERATIONS]), values[kernels.RESIDUAL], theta0, fold,
+                       fold_load if fold else None, info)
+
+
+def solve_scene(
+    natural_turning: np.ndarray,
+    dl_over_lgb: float,
+    theta0: float = 0.0,
+    scene: Scene | None = None,
+    *,
+    tol: float = TOL,
+    max_iter: int = MAX_ITER,
+) -> Equilibrium:
+    """Static equilibrium of an inextensible clamped-free rod in a scene.
+
+    Minimises ``sum 1/2 b_i (kappa_i - kappabar_i)^2 + sum_j (V_j sin(theta_j) -
+    H_j cos(theta_j))`` over the edge angles (docs/physics.md, section 10): stiffness ``b_i``
+    per interior node, ``V_j`` and ``H_j`` the downward and horizontal loads beyond edge j.
+
+    Parameters
+    ----------
+    natural_turning : array_like, shape (N-2,)
+        Natural turning angles, each in ``(-pi, pi)``.
+    dl_over_lgb : float
+        Edge length over the gravito-bending length of the reference rod (the one the
+        scene's stiffness and weight are relative to).
+    theta0 : float
+        Clamp angle.
+    scene : Scene, optional
+        The scene; the default (None or ``Scene()``) is :func:`~rodbench.solve_static`'s.
+    tol, max_iter
+        As for :func:`~rodbench.solve_static`.
+
+    Returns
+    -------
+    Equilibrium
+        The stable equilibrium the loads reach when raised together from zero, with
+        ``fold``/``fold_load`` where that branch ends first; ``converged`` and ``stable``
+        only when the gradient test and every LDL^T pivot pass. ``info`` holds
+        ``continuation_steps`` and ``smallest_pivot``.
+
+    Examples
+    --------
+    A tip mass of half the rod's own mass pulls the tip of a straight cantilever lower:
+
+    >>> import numpy as np
+    >>> from rodbench import Scene, solve_static
+    >>> straight = np.zeros(29)
+    >>> alone = solve_static(straight, 0.05)
+    >>> loaded = solve_scene(straight, 0.05, scene=Scene(point_masses=[(-1, 0.5)]))
+    >>> loaded.ok, bool(loaded.xy[-1, 1] < alone.xy[-1, 1])
+    (True, True)
+    """
+    scene = check_scene(scene)
+    if scene.is_default:
+        return solve_static(natural_turning, dl_over_lgb, theta0, tol=tol, max_iter=max_iter)
+    natural = check_turning(natural_turning, 1)
+    theta0 = check_scalar("theta0", theta0, False)
+    check_real("dl_over_lgb", dl_over_lgb, "positive")
+    loads = scene.loads(natural.size + 2, dl_over_lgb)
+    return solve_scene_loads(natural, theta0, loads, tol=tol, max_iter=max_iter)
