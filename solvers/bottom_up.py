@@ -70,10 +70,14 @@ class BottomUp(Solver):
     minimum outside the next range, and the later angles only partly make up for it: eq. (7)
     errors of 1e-5 to 3e-4 on the exact static model, seed-dependent, where the default
     reaches 1e-12 to 1e-10. The last step is the whole rod and goes through the full-rod objective.
+
+    It runs the model only through the objective, whose sub-rods carry the loads beyond their
+    clamps, so it designs for every clamped-free scene (docs/physics.md, section 10).
     """
 
     name = "bottom-up"
     family = "bottom-up"
+    scenes = ("default", "clamped-free")
     parameters: ClassVar[dict[str, Any]] = {
         **BOX,
         "n_seed": 30,

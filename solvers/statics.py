@@ -31,17 +31,28 @@ class Statics(Solver):
     closed form and from the target's own turning angles, restarted while budget is left),
     whose iterations accept only stable forward solves and so end at the closest stable
     design they reach.
+
+    In a clamped-free scene (docs/physics.md, section 10) the closed form takes the moment of
+    the scene's loads beyond each node; the refinement's exact Jacobian is the default
+    scene's, so there an unheld target's closed form is the answer, with the message.
     """
 
     name = "statics"
     family = "exact"
     parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS}
+    scenes = ("default", "clamped-free")
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         inverse = closed_form(problem)
         if inverse.stable:
+            return inverse.natural
+        if problem.scene is not None:
+            self.message = ("no rod holds the target: it is not a stable equilibrium of its "
+                            "closed-form natural shape (smallest pivot "
+                            f"{inverse.smallest_pivot:.3g}); answered that closed form, as a "
+                            "scene has no refinement yet")
             return inverse.natural
         self.message = unheld_message(inverse)
         return refine(problem, objective, rng, int(self.params["max_iter"]))

@@ -196,7 +196,47 @@ def test_a_sub_rod_keeps_the_loads_beyond_its_clamp():
     scene = Scene(weight=np.linspace(1.0, 2.0, 10), point_masses=[(-1, 0.5), (3, 0.2)],
                   point_forces=[(6, 0.1, 0.0)])
     whole = scene.loads(10, 0.4)
-    tail = scene.tail(4, 10).loads(6, 0.4, full_nodes=10)
+    tail = scene.tail(4, 10).loads(6, 0.4)
     assert np.allclose(tail.vertical, whole.vertical[4:])
     assert np.allclose(tail.horizontal, whole.horizontal[4:])
     assert np.allclose(tail.stiffness, whole.stiffness[4:])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_closed_form_design_of_a_scene_reproduces_its_target(seed):
+    from rodbench.inverse.closed_form import natural_from_target
+
+    rng = np.random.default_rng(seed)
+    n = 60
+    scene = Scene(stiffness=np.linspace(2.0, 0.5, n - 2), weight=np.linspace(1.5, 0.4, n),
+                  point_masses=[(-1, 0.3)], point_forces=[(-1, 0.2, 0.0)], gravity_scale=0.7)
+    natural = 0.3 * np.sin(np.linspace(0.0, 3.0, n - 2) + rng.uniform(0, 3)) / np.sqrt(n)
+    target = solve_scene(natural, 0.1, 0.3, scene).xy
+    inverse = natural_from_target(target, 0.1, scene=scene)
+    assert inverse.stable
+    assert np.abs(inverse.natural - natural).max() < 1e-10
+    again = solve_scene(inverse.natural, 0.1, 0.3, scene)
+    assert rodbench.error_eq7(again.xy, target) < 1e-9
+
+
+def scene_problem(n=12, seed=0):
+    from rodbench.benchmark.problem import Problem
+
+    rng = np.random.default_rng(seed)
+    scene = Scene(point_masses=[(-1, 0.4)], stiffness=np.linspace(1.5, 0.7, n - 2))
+    natural = rng.uniform(-0.3, 0.3, n - 2)
+    eq = solve_scene(natural, 0.3, 0.2, scene)
+    return Problem(family="test", instance="tip", seed=seed, target=eq.xy, dl_over_lgb=0.3,
+                   natural=natural, feasible=True, scene=scene)
+
+
+def test_statics_and_bottom_up_design_a_scene_and_other_solvers_refuse_it():
+    from rodbench.benchmark.solver import run_solver
+
+    problem = scene_problem()
+    exact = run_solver("statics", problem)
+    assert exact.score.error < 1e-12 and exact.score.stable
+    searched = run_solver("bottom-up", problem, seed=1, budget_evals=20000)
+    assert searched.score.error < 1e-6 and searched.score.stable
+    with pytest.raises(InputError, match="designs for the default scenes"):
+        run_solver("cma-es", problem, budget_evals=10)

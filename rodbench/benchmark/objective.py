@@ -26,6 +26,8 @@ from rodbench.model.der import paper_equilibrium, simulate_der
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inextensible import solve_static, solve_static_batch
 from rodbench.model.metrics import error_eq7, node_residuals, rod_length
+from rodbench.model.scene import Scene
+from rodbench.model.scene_static import solve_scene
 
 PENALTY = 1.0
 """Added to the error of a candidate whose forward solve is not a converged, stable
@@ -136,7 +138,8 @@ class Objective:
     ) -> None:
         self.problem = problem
         self.model = model
-        self._solve, self._solve_batch = _forward_model(model, dict(der_options or {}))
+        self._solve, self._solve_batch = _forward_model(model, dict(der_options or {}),
+                                                        problem.scene)
         if budget_evals is None and budget_work is None and time_limit is None:
             budget_work = DEFAULT_BUDGET_WORK
         self.budget_evals = budget_evals
@@ -407,7 +410,10 @@ class Objective:
             raise ValueError(f"sub-rod from edge {first_edge} needs {tail.shape[0] - 2} angles")
         self._charge(1, tail.shape[0])
         d = tail[1] - tail[0]
-        eq = self._forward(self._solve, natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
+        solve = self._solve
+        if self.problem.scene is not None:  # the sub-rod carries the loads beyond its clamp
+            solve = _scene_forward(self.problem.scene.tail(first_edge, target.shape[0]))[0]
+        eq = self._forward(solve, natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
         error = error_eq7(eq.xy + tail[0], tail)
         return error if eq.ok else error + PENALTY
 
@@ -419,8 +425,26 @@ FORWARD_MODELS = ("static", "der")
 """Names accepted by the ``model`` keyword of :class:`Objective`."""
 
 
-def _forward_model(model: str, der_options: dict[str, Any]) -> tuple[Forward, ForwardBatch]:
-    """Single and batch forward solves ``(natural, dl_over_lgb, theta0)`` of ``model``."""
+def _scene_forward(scene: Scene) -> tuple[Forward, ForwardBatch]:
+    """Single and batch static solves ``(natural, dl_over_lgb, theta0)`` in ``scene``."""
+
+    def solve(natural: np.ndarray, dl_over_lgb: float, theta0: float) -> Equilibrium:
+        return solve_scene(natural, dl_over_lgb, theta0, scene)
+
+    def solve_batch(naturals: np.ndarray, dl_over_lgb: float, theta0: float) -> list:
+        return [solve(natural, dl_over_lgb, theta0) for natural in naturals]
+
+    return solve, solve_batch
+
+
+def _forward_model(model: str, der_options: dict[str, Any],
+                   scene: Scene | None = None) -> tuple[Forward, ForwardBatch]:
+    """Single and batch forward solves ``(natural, dl_over_lgb, theta0)`` of ``model``, in
+    ``scene`` (None: the default scene, whose static solves are :func:`solve_static`'s)."""
+    if scene is not None:
+        if model != "static":
+            raise ValueError(f"the {model} model has no scenes yet; use the static model")
+        return _scene_forward(scene)
     if model == "static":
         return solve_static, solve_static_batch
     if model == "der":

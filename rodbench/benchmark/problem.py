@@ -17,8 +17,9 @@ from typing import Any
 import numpy as np
 
 from rodbench.model.geometry import check_shape, clamp_angle, xy_to_turning
-from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
+from rodbench.model.scene import Scene
+from rodbench.model.scene_static import solve_scene
 
 
 @dataclass(frozen=True)
@@ -97,6 +98,9 @@ class Problem:
         Whether node 0 and the first edge of the target are the rod's clamp exactly (default).
         False where they were measured with noise like every other point: a solver may then
         answer a :class:`ClampedDesign`.
+    scene : Scene, optional
+        The rod's profile, loads and supports (docs/physics.md, section 10); None for the
+        default scene, a uniform clamped-free rod under its own weight.
     """
 
     family: str
@@ -111,6 +115,7 @@ class Problem:
     description: str = ""
     tags: dict[str, Any] = field(default_factory=dict)
     clamp_known: bool = True
+    scene: Scene | None = None
 
     def __post_init__(self) -> None:
         target = check_shape(self.target)
@@ -121,6 +126,11 @@ class Problem:
             raise ValueError(f"{self.name}: clean_target has shape {np.shape(self.clean_target)}")
         if not self.dl_over_lgb > 0:
             raise ValueError(f"{self.name}: dl_over_lgb must be positive")
+        if self.scene is not None:
+            if self.scene.is_default:
+                object.__setattr__(self, "scene", None)
+            else:
+                self.scene.check_nodes(target.shape[0])
 
     @property
     def name(self) -> str:
@@ -153,7 +163,7 @@ class Problem:
             if self.clamp_known:
                 raise ValueError(f"{self.name}: its clamp is known; a design cannot move it")
             point, angle = np.asarray(clamp[0], dtype=float), float(clamp[1])
-        eq = solve_static(natural_turning, self.dl_over_lgb, angle)
+        eq = solve_scene(natural_turning, self.dl_over_lgb, angle, self.scene)
         xy = eq.xy + point
         return Score(
             error=error_eq7(xy, self.target),

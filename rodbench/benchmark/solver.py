@@ -48,6 +48,11 @@ class Solver:
     search_space : dict
         Parameter name -> :class:`~rodbench.benchmark.search_space.Range` or
         :class:`~rodbench.benchmark.search_space.Choice`: what ``rodbench tune`` may change.
+    scenes : tuple of str
+        The scenes the solver designs for (:func:`scene_kind`): ``"default"`` (a uniform
+        clamped-free rod under its own weight, every solver's) and ``"clamped-free"`` (any
+        clamped-free scene: profiles, point masses and forces, buoyancy). The runner runs a
+        solver only on problems whose scene it claims.
 
     Attributes
     ----------
@@ -61,6 +66,7 @@ class Solver:
     requires: ClassVar[tuple[str, ...]] = ()
     parameters: ClassVar[dict[str, Any]] = {}
     search_space: ClassVar[dict[str, Range | Choice]] = {}
+    scenes: ClassVar[tuple[str, ...]] = ("default",)
 
     def __init__(self, **params: Any) -> None:
         unknown = sorted(set(params) - set(self.parameters))
@@ -83,6 +89,17 @@ class Solver:
     def available(cls) -> bool:
         """True when every module in ``requires`` can be imported."""
         return all(importlib.util.find_spec(m) is not None for m in cls.requires)
+
+
+def scene_kind(problem: Problem) -> str:
+    """``"default"`` for a problem of the default scene, else its support (``"clamped-free"``,
+    ``"clamped-clamped"``, ``"clamped-pinned"``): what :attr:`Solver.scenes` lists."""
+    return "default" if problem.scene is None else problem.scene.support
+
+
+def supports(cls: type[Solver], problem: Problem) -> bool:
+    """Whether solver ``cls`` claims the scene of ``problem``."""
+    return scene_kind(problem) in cls.scenes
 
 
 registry: Registry[type[Solver]] = Registry("solver", "rodbench.solvers", ENTRY_POINT_GROUP)
@@ -157,6 +174,9 @@ def run_solver(
     to the caller.
     """
     cls = registry[name]
+    if not supports(cls, problem):
+        raise InputError(f"solver {name!r} designs for the {', '.join(cls.scenes)} scenes, not "
+                         f"for a {scene_kind(problem)} scene ({problem.scene.describe()})")
     solver = cls(**dict(params or {}))
     objective = Objective(
         problem, budget_evals=budget_evals, time_limit=time_limit, budget_work=budget_work

@@ -31,7 +31,8 @@ RESTART_SPREAD = 0.1
 
 def closed_form(problem: Problem) -> InverseResult:
     """The closed-form natural shape of ``problem``'s target and its stability certificate."""
-    return natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
+    return natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0,
+                                scene=problem.scene)
 
 
 def unheld_message(inverse: InverseResult) -> str:

@@ -254,7 +254,9 @@ class Scene:
     @property
     def is_default(self) -> bool:
         """Today's scene: a uniform clamped-free rod under its own weight, nothing else."""
-        return self == Scene()
+        return (self.stiffness is None and self.weight is None and not self.point_masses
+                and not self.point_forces and self.gravity_scale == 1.0
+                and self.support == "clamped-free")
 
     @property
     def n_nodes(self) -> int | None:
@@ -299,17 +301,17 @@ class Scene:
         the free end, clamped at that node.
 
         Its point loads are those of the nodes beyond the new clamp, renumbered from it (a
-        load at or before the new clamp is carried by it); profiles are cut the same way.
-        Solve it with ``full_nodes=n_nodes`` in :meth:`loads`, so that masses and forces keep
-        the whole rod's units.
+        load at or before the new clamp is carried by it), and rescaled to the sub-rod's own
+        mass, so that they stay the same loads; profiles are cut the same way.
         """
         self.check_nodes(n_nodes)
         if first_edge == 0:
             return self
-        masses = tuple((k % n_nodes - first_edge, m) for k, m in self.point_masses
+        units = (n_nodes - 1) / (n_nodes - 1 - first_edge)
+        masses = tuple((k % n_nodes - first_edge, m * units) for k, m in self.point_masses
                        if k % n_nodes > first_edge)
-        forces = tuple((k % n_nodes - first_edge, fx, fy) for k, fx, fy in self.point_forces
-                       if k % n_nodes > first_edge)
+        forces = tuple((k % n_nodes - first_edge, fx * units, fy * units)
+                       for k, fx, fy in self.point_forces if k % n_nodes > first_edge)
         return Scene(
             stiffness=None if self.stiffness is None else self.stiffness[first_edge:],
             weight=None if self.weight is None else self.weight[first_edge:],
@@ -317,20 +319,19 @@ class Scene:
             support=self.support, far_end=self.far_end,
         )
 
-    def loads(self, n_nodes: int, dl_over_lgb: float, full_nodes: int | None = None) -> SceneLoads:
+    def loads(self, n_nodes: int, dl_over_lgb: float) -> SceneLoads:
         """The stiffness and the loads beyond each edge for a rod of ``n_nodes`` nodes.
 
         ``gamma = (dl / L_gb)^3 / 2`` is the weight of one uniform interior node in units of
         ``EI / dl^2`` (docs/physics.md, section 2), so the uniform rod's own mass is ``N - 1``
-        of them. Point masses and forces are fractions of the rod of ``full_nodes`` nodes
-        (default ``n_nodes``: a sub-rod keeps the whole rod's units). Returns ``b_i``,
+        of them. Returns ``b_i``,
         ``V_j = gamma (s sum_{k>j} (w_k m_k + M_k) - sum_{k>j} Fy_k)`` and
         ``H_j = gamma sum_{k>j} Fx_k`` (``s`` the gravity scale, ``w_k`` 1 at interior nodes
         and 1/2 at the free end, ``M``, ``F`` in units of one node's weight).
         """
         self.check_nodes(n_nodes)
         gamma = gravity_weight(dl_over_lgb)
-        units = (n_nodes if full_nodes is None else full_nodes) - 1
+        units = n_nodes - 1
         node_weight = np.ones(n_nodes)
         node_weight[-1] = 0.5
         if self.weight is not None:

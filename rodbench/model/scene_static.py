@@ -104,8 +104,7 @@ def solve_scene(
     >>> loaded.ok, bool(loaded.xy[-1, 1] < alone.xy[-1, 1])
     (True, True)
     """
-    scene = check_scene(scene)
-    if scene.is_default:
+    if scene is None or check_scene(scene).is_default:
         return solve_static(natural_turning, dl_over_lgb, theta0, tol=tol, max_iter=max_iter)
     natural = check_turning(natural_turning, 1)
     theta0 = check_scalar("theta0", theta0, False)
