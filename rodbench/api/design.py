@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from rodbench.api.material import RodLike, resolve_dl_over_lgb
+from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
+from rodbench.api.scenes import SCENE_SOLVER, SceneLike, resolve_scene, scene_nodes
 from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, shape_from_fit
 from rodbench.benchmark.presets import resolve_preset
 from rodbench.benchmark.problem import Problem
@@ -29,8 +30,8 @@ from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit, fit_measured
 from rodbench.inverse.regularisation import estimate_noise
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7, max_deviation
+from rodbench.model.scene_static import solve_scene
 from rodbench.validation import check_budgets, check_count, check_real
 
 if TYPE_CHECKING:
@@ -341,8 +342,8 @@ def _tolerance(options: DesignOptions, shape: Shape, problem: Problem,
 def _closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
     """The closed-form design (docs/physics.md, section 4) and its forward solve: the rod
     loaded slowly from the natural state, which reaches the target or settles elsewhere."""
-    inverse = natural_from_target(problem.target, problem.dl_over_lgb)
-    eq = solve_static(inverse.natural, problem.dl_over_lgb, problem.theta0)
+    inverse = natural_from_target(problem.target, problem.dl_over_lgb, scene=problem.scene)
+    eq = solve_scene(inverse.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
     reached = bool(inverse.stable and eq.ok and error_eq7(eq.xy, problem.target) <= tolerance)
     return ClosedForm(
         natural_xy=shape.to_frame(turning_to_xy(inverse.natural, shape.theta0)),
@@ -375,7 +376,7 @@ def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool,
     target at ``E`` and ``E (1 -+ margin)``."""
 
     def solve(natural: np.ndarray, dl_over_lgb: float):
-        return solve_static(natural, dl_over_lgb, problem.theta0)
+        return solve_scene(natural, dl_over_lgb, problem.theta0, problem.scene)
 
     check = check_margin(natural, problem.dl_over_lgb, margin, solve)
     perturbed = check.perturbed
@@ -419,7 +420,7 @@ def _measure(
 ) -> DesignResult:
     """The design in the target's frame, its deformed shape, the summary numbers and the
     verdict."""
-    deformed = solve_static(solved.natural, problem.dl_over_lgb, problem.theta0)
+    deformed = solve_scene(solved.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
     margin_held, margin_error = _margin(solved.natural, problem, options.margin)
     error, deviation = solved.score.error, solved.score.max_deviation
     return DesignResult(
@@ -479,6 +480,7 @@ def design(
     length: float | None = None,
     clamp_point: tuple[float, float] | None = None,
     clamp_angle: float | None = None,
+    scene: SceneLike | None = None,
 ) -> DesignResult:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
@@ -537,6 +539,10 @@ def design(
         noisy point).
     clamp_angle : float, optional
         Clamp angle in radians; fitted when not given.
+    scene : Scene or mapping, optional
+        Loads and a profile beyond the rod's own weight (docs/physics.md, section 10), as for
+        :func:`rodbench.forward`; a profile fixes ``n_nodes``. ``"auto"`` runs
+        :data:`~rodbench.api.scenes.SCENE_SOLVER` in a scene.
 
     Returns
     -------
@@ -567,6 +573,8 @@ def design(
     """
     options = _options(solver, noise, margin, budget_evals, budget_work, time_limit, seed)
     fit = None
+    if n_nodes is None and resample is None:
+        n_nodes = scene_nodes(scene)
     if resample is None:
         fit = fit_measured(load_points(target), n_nodes=n_nodes, length=length,
                            clamp_point=clamp_point, clamp_angle=clamp_angle,
@@ -576,9 +584,13 @@ def design(
         shape = load_shape(target, resample)
     ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
     problem = Problem(family="design", instance=shape.name, seed=options.seed,
-                      target=shape.in_dl, dl_over_lgb=ratio)
+                      target=shape.in_dl, dl_over_lgb=ratio,
+                      scene=resolve_scene(scene, None if rod is None else as_rod(rod),
+                                          shape.n_nodes, shape.length))
     tolerance = _tolerance(options, shape, problem, fit)
     closed_form = _closed_form(shape, problem, tolerance)
+    if problem.scene is not None and options.solver is None:
+        options = replace(options, solver=SCENE_SOLVER, label=SCENE_SOLVER)
     options = _resolve_solver(options, closed_form)
     solved = run_solver(
         options.solver,

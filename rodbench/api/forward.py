@@ -13,13 +13,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
+from rodbench.api.scenes import SceneLike, resolve_scene
 from rodbench.api.shapes import Shape, ShapeSource, load_shape
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
 from rodbench.model.equilibrium import Equilibrium
-from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import Rod
+from rodbench.model.scene import Scene
+from rodbench.model.scene_static import solve_scene
 from rodbench.validation import check_real
 
 MODELS = ("static", "der")
@@ -104,9 +106,12 @@ def _radius_over_dl(rod: Rod | None, radius_over_dl: float | None, dl: float) ->
     return check_real("radius_over_dl", radius_over_dl, "positive")
 
 
-def _solve(shape: Shape, dl_over_lgb: float, model: str, radius_over_dl: float) -> Equilibrium:
+def _solve(shape: Shape, dl_over_lgb: float, model: str, radius_over_dl: float,
+           scene: Scene | None) -> Equilibrium:
     if model == "static":
-        return solve_static(shape.turning, dl_over_lgb, shape.theta0)
+        return solve_scene(shape.turning, dl_over_lgb, shape.theta0, scene)
+    if scene is not None:
+        raise InputError("the DER model has no scenes yet; use the static model for a scene")
     return simulate_der(shape.turning, dl_over_lgb, shape.theta0, radius_over_dl=radius_over_dl)
 
 
@@ -119,6 +124,7 @@ def forward(
     radius_over_dl: float | None = None,
     resample: int | None = None,
     check: bool = True,
+    scene: SceneLike | None = None,
 ) -> ForwardResult:
     """The deformed shape under gravity of a rod with the given natural shape.
 
@@ -143,6 +149,11 @@ def forward(
     check : bool, default True
         Raise :class:`~rodbench.errors.SolveError` unless the result is a converged, stable
         equilibrium; with False, return it with its flags (``converged``, ``stable``).
+    scene : Scene or mapping, optional
+        Loads and a profile beyond the rod's own weight (docs/physics.md, section 10): a
+        :class:`~rodbench.Scene`, or a mapping (``tip_mass``, ``buoyancy``,
+        ``radius_profile``...) in SI units with ``rod`` and nondimensional with
+        ``dl_over_lgb`` (:mod:`rodbench.api.scenes`). Static model only.
 
     Returns
     -------
@@ -175,7 +186,10 @@ def forward(
         raise InputError("radius_over_dl applies to the DER model only (model='der')")
     radius = (_radius_over_dl(None if rod is None else as_rod(rod), radius_over_dl, shape.dl)
               if model == "der" else 0.0)
-    eq = _solve(shape, ratio, model, radius)
+    physical = None if rod is None else as_rod(rod)
+    length = shape.length if physical is not None else 1.0
+    eq = _solve(shape, ratio, model, radius,
+                resolve_scene(scene, physical, shape.n_nodes, length))
     result = ForwardResult(shape.to_frame(eq.xy), shape, eq, ratio, model)
     if check and not result.ok:
         raise SolveError(result.message)

@@ -13,6 +13,7 @@ import sys
 
 from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
+from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
@@ -54,6 +55,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     measured.add_argument("--noise", type=float, metavar="SIGMA",
                           help="noise per coordinate, the target's units (default: estimated "
                           "by generalised cross-validation)")
+    add_scene_arguments(p)
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help="relative error of Young's modulus the design must tolerate "
                    f"(default {MARGIN:g})")
@@ -91,6 +93,7 @@ def run(args: argparse.Namespace) -> int:
         length=args.length,
         clamp_point=None if args.clamp_point is None else args.clamp_point.split(","),
         clamp_angle=args.clamp_angle,
+        **scene_keyword(args),
     )
     write_shape_csv(args.output, result.natural_xy)
     if args.plot is not None:

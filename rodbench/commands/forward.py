@@ -10,6 +10,7 @@ import argparse
 
 from rodbench.api.forward import MODELS, forward
 from rodbench.commands._common import add_material_arguments, material_keywords
+from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.model.geometry import write_shape_csv
 
@@ -26,6 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", metavar="DEFORMED.csv", required=True,
                    help="where to write the deformed shape")
     add_material_arguments(p)
+    add_scene_arguments(p)
     p.add_argument("--model", choices=MODELS, default="static",
                    help="inextensible statics (default) or the paper's dynamic DER model")
     p.add_argument("--radius-over-dl", type=float, metavar="R",
@@ -36,7 +38,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     result = forward(args.natural, **material_keywords(args), model=args.model,
-                     radius_over_dl=args.radius_over_dl, resample=args.resample)
+                     radius_over_dl=args.radius_over_dl, resample=args.resample,
+                     **scene_keyword(args))
     write_shape_csv(args.output, result.xy)
     print(
         f"wrote {args.output}: {result.natural_shape.n_nodes} nodes, dl/L_gb = "

@@ -1,0 +1,204 @@
+"""The ``scene=`` of :func:`rodbench.design` and :func:`rodbench.forward`, and its flags.
+
+A scene reaches the functions as a :class:`~rodbench.Scene` (nondimensional, used as it is)
+or as a mapping, the form a ``--scene FILE.toml`` file and the flags ``--tip-mass``,
+``--buoyancy`` and ``--radius-profile`` give. A mapping's values are physical where the rod's
+material is (``rod=``) and nondimensional where ``dl_over_lgb`` is:
+
+- ``tip_mass``: kg; a fraction of the rod's own mass;
+- ``buoyancy``: the fluid's density in kg/m^3; the fluid's density over the rod's;
+- ``radius_profile``: the radius at each node in m; over the reference radius;
+- ``point_masses``: ``[[node, kg], ...]``; ``[[node, fraction of the rod's mass], ...]``;
+- ``point_forces``: ``[[node, F_x, F_y], ...]`` in N; in fractions of the rod's own weight;
+- ``stiffness``, ``weight`` (relative profiles, as :class:`~rodbench.Scene` has them) and
+  ``gravity_scale`` (a factor on every weight): the same either way.
+
+The shape fixes what the units need: its number of nodes and, with a rod, its length in m
+(the weight of the uniform reference rod is ``rho pi r^2 L g``).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import tomllib
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from rodbench.errors import InputError
+from rodbench.model.parameters import Rod
+from rodbench.model.scene import Scene
+
+SceneLike = Scene | Mapping[str, Any]
+"""A :class:`~rodbench.Scene`, or a mapping of the keys of this module's table."""
+
+SCENE_SOLVER = "statics"
+"""What ``solver="auto"`` of :func:`rodbench.design` runs in a scene: the closed form of
+docs/physics.md, section 10, with its stability certificate."""
+
+KEYS = ("tip_mass", "buoyancy", "radius_profile", "point_masses", "point_forces", "stiffness",
+        "weight", "gravity_scale")
+"""The keys a scene mapping may have (a clamped-free scene's)."""
+
+
+def read_scene_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """The mapping of a ``--scene FILE.toml`` file (read with :mod:`tomllib`).
+
+    Examples of its lines: ``tip_mass = 0.002``, ``buoyancy = 1000.0``,
+    ``point_forces = [[-1, 0.01, 0.0]]``, ``radius_profile = "taper.csv"`` (a file beside it).
+    """
+    try:
+        with open(path, "rb") as handle:
+            data = tomllib.load(handle)
+    except OSError as exc:
+        raise InputError(f"--scene {path}: cannot read it ({exc.strerror})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"--scene {path}: not valid TOML ({exc})") from None
+    profile = data.get("radius_profile")
+    if isinstance(profile, str):
+        data["radius_profile"] = read_radius_profile(
+            os.path.join(os.path.dirname(os.fspath(path)), profile))
+    return data
+
+
+def read_radius_profile(path: str | os.PathLike[str]) -> list[float]:
+    """The radii of a ``--radius-profile FILE.csv``: a header ``radius`` and one row per node."""
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read the radius profile ({exc.strerror})") from None
+    if not rows or [cell.strip() for cell in rows[0]] != ["radius"]:
+        raise InputError(f"{path}: a radius profile has the header 'radius' and one radius "
+                         "per node")
+    try:
+        return [float(row[0]) for row in rows[1:] if row]
+    except ValueError:
+        raise InputError(f"{path}: every row of a radius profile must be one number") from None
+
+
+def scene_arguments(toml: str | None, tip_mass: float | None, buoyancy: float | None,
+                    radius_profile: str | None) -> dict[str, Any] | None:
+    """The scene mapping of the command-line flags (None when none is given); flags override
+    the TOML file's keys."""
+    scene = {} if toml is None else read_scene_toml(toml)
+    if tip_mass is not None:
+        scene["tip_mass"] = tip_mass
+    if buoyancy is not None:
+        scene["buoyancy"] = buoyancy
+    if radius_profile is not None:
+        scene["radius_profile"] = read_radius_profile(radius_profile)
+    return scene or None
+
+
+def scene_nodes(scene: SceneLike | None) -> int | None:
+    """The number of nodes a scene's profile fixes, or None."""
+    if scene is None:
+        return None
+    if isinstance(scene, Scene):
+        return scene.n_nodes
+    for key, extra in (("radius_profile", 0), ("weight", 0), ("stiffness", 2)):
+        if scene.get(key) is not None:
+            return len(scene[key]) + extra
+    return None
+
+
+def _mass_units(rod: Rod | None, length: float) -> float:
+    """The uniform reference rod's own mass, kg with a rod, else 1 (masses are fractions)."""
+    return 1.0 if rod is None else rod.density * math.pi * rod.radius**2 * length
+
+
+def resolve_scene(scene: SceneLike | None, rod: Rod | None, n_nodes: int,
+                  length: float) -> Scene | None:
+    """The :class:`Scene` for a shape of ``n_nodes`` nodes and ``length`` m (with a rod), or
+    None for the default scene.
+
+    Raises
+    ------
+    InputError
+        An unknown key, a value of the wrong kind, a profile that does not fit the shape, a
+        fluid at least as dense as the rod, or a negative mass.
+    """
+    if scene is None:
+        return None
+    if isinstance(scene, Scene):
+        resolved = scene
+    elif isinstance(scene, Mapping):
+        profile = scene.get("radius_profile")
+        if profile is not None and len(profile) != n_nodes:
+            raise InputError(f"the radius profile has {len(profile)} radii; the rod has "
+                             f"{n_nodes} nodes and needs one per node")
+        resolved = _scene_of_mapping(scene, rod, length)
+    else:
+        raise InputError(f"scene must be a rodbench.Scene or a mapping, got "
+                         f"{type(scene).__name__}")
+    if resolved.support != "clamped-free":
+        raise InputError(f"design and forward handle clamped-free scenes; a {resolved.support} "
+                         "scene is not supported yet")
+    resolved.check_nodes(n_nodes)
+    return None if resolved.is_default else resolved
+
+
+def _number(key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(f"the scene's {key} must be a number, got {value!r}")
+    return float(value)
+
+
+def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, length: float) -> Scene:
+    unknown = sorted(set(scene) - set(KEYS))
+    if unknown:
+        raise InputError(f"a scene has no {', '.join(unknown)}; its keys are {', '.join(KEYS)}")
+    mass_units = _mass_units(rod, length)
+    masses = [(node, _number("point mass", m) / mass_units)
+              for node, m in _pairs(scene.get("point_masses", ()), 2, "point_masses")]
+    tip = _number("tip_mass", scene.get("tip_mass", 0.0))
+    if tip < 0.0:
+        raise InputError(f"the tip mass cannot be negative, got {tip!r}")
+    if tip > 0.0:
+        masses.append((-1, tip / mass_units))
+    forces = [(node, _number("F_x", fx) / _weight_units(rod, mass_units),
+               _number("F_y", fy) / _weight_units(rod, mass_units))
+              for node, fx, fy in _pairs(scene.get("point_forces", ()), 3, "point_forces")]
+    stiffness, weight = scene.get("stiffness"), scene.get("weight")
+    profile = scene.get("radius_profile")
+    if profile is not None:
+        if stiffness is not None or weight is not None:
+            raise InputError("give a radius profile or stiffness and weight profiles, not both")
+        ratio = np.asarray(_radii(profile)) / (1.0 if rod is None else rod.radius)
+        stiffness, weight = ratio[1:-1] ** 4, ratio**2
+    scale = _number("gravity_scale", scene.get("gravity_scale", 1.0))
+    if "buoyancy" in scene:
+        fluid = _number("buoyancy", scene["buoyancy"]) / (1.0 if rod is None else rod.density)
+        if not 0.0 <= fluid < 1.0:
+            raise InputError("the fluid's density must be zero or more and less than the "
+                             "rod's (a denser fluid floats the rod)")
+        scale *= 1.0 - fluid
+    return Scene(stiffness=stiffness, weight=weight, point_masses=masses, point_forces=forces,
+                 gravity_scale=scale)
+
+
+def _weight_units(rod: Rod | None, mass_units: float) -> float:
+    return 1.0 if rod is None else mass_units * rod.gravity
+
+
+def _radii(profile: Any) -> list[float]:
+    try:
+        radii = [float(r) for r in profile]
+    except (TypeError, ValueError):
+        raise InputError("a radius profile must be a list of numbers, one per node") from None
+    if len(radii) < 3 or not all(math.isfinite(r) and r > 0.0 for r in radii):
+        raise InputError("a radius profile needs a positive radius at each node, at least 3")
+    return radii
+
+
+def _pairs(entries: Any, size: int, key: str) -> list[tuple]:
+    out = []
+    for entry in entries:
+        if not isinstance(entry, list | tuple) or len(entry) != size:
+            raise InputError(f"each of the scene's {key} has {size} values, got {entry!r}")
+        out.append(tuple(entry))
+    return out

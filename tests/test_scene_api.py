@@ -1,0 +1,85 @@
+"""Scenes through ``rodbench.design``/``forward`` and their flags (docs/physics.md, section 10):
+round trips to eq. (7) error 1e-9, physical units against nondimensional ones, bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import rodbench
+from rodbench import Rod, Scene, design, forward
+from rodbench.cli import main
+
+ROD = Rod(1e8, 1e-3, 1000.0)
+NATURAL = rodbench.turning_to_xy(0.3 * np.sin(np.linspace(0.0, 3.0, 38)), theta0=0.4, dl=0.01)
+TAPER = list(np.linspace(1e-3, 0.5e-3, 40))
+
+
+@pytest.mark.parametrize("scene", [{"tip_mass": 2e-3}, {"buoyancy": 500.0},
+                                   {"radius_profile": TAPER},
+                                   {"tip_mass": 1e-3, "point_forces": [[-1, 2e-3, 0.0]]}])
+def test_design_reproduces_the_forward_shape_of_a_physical_scene(scene):
+    deformed = forward(NATURAL, rod=ROD, scene=scene)
+    assert deformed.ok
+    assert deformed.tip_displacement != pytest.approx(forward(NATURAL, rod=ROD).tip_displacement)
+    result = design(deformed.xy, rod=ROD, scene=scene)
+    assert result.solver == "statics" and result.reached and result.verdict == ""
+    assert result.error < 1e-9
+    assert np.abs(result.natural_xy - NATURAL).max() < 1e-9
+
+
+def test_physical_and_nondimensional_scenes_agree():
+    length = 39 * 0.01
+    rod_mass = ROD.density * math.pi * ROD.radius**2 * length
+    physical = {"tip_mass": 2e-3, "buoyancy": 250.0, "radius_profile": TAPER}
+    ratio = ROD.dl_over_lgb(0.01)
+    fractions = {"tip_mass": 2e-3 / rod_mass, "buoyancy": 0.25,
+                 "radius_profile": list(np.asarray(TAPER) / ROD.radius)}
+    a = forward(NATURAL, rod=ROD, scene=physical).xy
+    b = forward(NATURAL, dl_over_lgb=ratio, scene=fractions).xy
+    scene = Scene(point_masses=[(-1, 2e-3 / rod_mass)], gravity_scale=0.75,
+                  stiffness=(np.asarray(TAPER[1:-1]) / 1e-3) ** 4,
+                  weight=(np.asarray(TAPER) / 1e-3) ** 2)
+    c = forward(NATURAL, dl_over_lgb=ratio, scene=scene).xy
+    assert np.abs(a - b).max() < 1e-12 and np.abs(a - c).max() < 1e-12
+
+
+def test_the_command_line_scene_flags_and_file(tmp_path, capsys):
+    rodbench.write_shape_csv(tmp_path / "n.csv", NATURAL)
+    (tmp_path / "taper.csv").write_text("radius\n" + "\n".join(map(str, TAPER)) + "\n")
+    (tmp_path / "s.toml").write_text('tip_mass = 0.002\nradius_profile = "taper.csv"\n')
+    material = ["--youngs-modulus", "1e8", "--radius", "1e-3", "--density", "1000"]
+    assert main(["forward", str(tmp_path / "n.csv"), "-o", str(tmp_path / "d.csv"), *material,
+                 "--scene", str(tmp_path / "s.toml"), "--buoyancy", "300"]) == 0
+    expected = forward(NATURAL, rod=ROD, scene={"tip_mass": 2e-3, "radius_profile": TAPER,
+                                                "buoyancy": 300.0}).xy
+    assert np.abs(rodbench.read_shape_csv(tmp_path / "d.csv") - expected).max() < 1e-12
+    assert main(["design", str(tmp_path / "d.csv"), "-o", str(tmp_path / "back.csv"), *material,
+                 "--tip-mass", "0.002", "--radius-profile", str(tmp_path / "taper.csv"),
+                 "--buoyancy", "300"]) == 0
+    assert np.abs(rodbench.read_shape_csv(tmp_path / "back.csv") - NATURAL).max() < 1e-9
+    assert main(["forward", str(tmp_path / "n.csv"), "-o", str(tmp_path / "d2.csv"),
+                 "--dl-over-lgb", "0.1", "--tip-mass", "0.5"]) == 0
+
+
+@pytest.mark.parametrize(("flags", "words"), [
+    (["--tip-mass", "-0.5"], "cannot be negative"),
+    (["--buoyancy", "1.5"], "less than the rod's"),
+    (["--resample", "30", "--radius-profile", "taper.csv"], "has 40 radii"),
+    (["--scene", "bad.toml"], "a scene has no tip_mas"),
+    (["--scene", "nothere.toml"], "cannot read it"),
+    (["--scene", "broken.toml"], "not valid TOML"),
+    (["--tip-mass", "0.5", "--model", "der"], "DER model has no scenes"),
+])
+def test_bad_scene_flags_give_one_sentence_and_exit_2(flags, words, tmp_path, capsys,
+                                                      monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rodbench.write_shape_csv("n.csv", NATURAL)
+    (tmp_path / "taper.csv").write_text("radius\n" + "\n".join(map(str, TAPER)) + "\n")
+    (tmp_path / "bad.toml").write_text("tip_mas = 1\n")
+    (tmp_path / "broken.toml").write_text("tip_mass = \n")
+    assert main(["forward", "n.csv", "-o", "d.csv", "--dl-over-lgb", "0.1", *flags]) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err and err.count("\n") == 1
