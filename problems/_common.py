@@ -14,8 +14,9 @@ from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.geometry import clamp_angle, edge_lengths, resample_polyline
-from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
+from rodbench.model.scene import Scene
+from rodbench.model.scene_static import solve_scene
 from rodbench.paper.curves import CURVES, curve_target
 from rodbench.paper.rods import PAPER_DENSITY, PAPER_DL, PAPER_RADIUS
 
@@ -71,15 +72,17 @@ def physical(youngs_modulus: float, dl: float = PAPER_DL) -> dict[str, float]:
     }
 
 
-def forward_target(natural: np.ndarray, dl_over_lgb: float, theta0: float = 0.0) -> np.ndarray:
-    """Deformed shape (units of dl, node 0 at the origin) of a natural shape under gravity.
+def forward_target(natural: np.ndarray, dl_over_lgb: float, theta0: float = 0.0,
+                   scene: Scene | None = None) -> np.ndarray:
+    """Deformed shape (units of dl, node 0 at the origin) of a natural shape under gravity,
+    in ``scene`` (None: the default scene).
 
     Raises
     ------
     SolveError
         If the static solve does not end at a converged, stable equilibrium.
     """
-    eq = solve_static(natural, dl_over_lgb, theta0)
+    eq = solve_scene(natural, dl_over_lgb, theta0, scene)
     if not eq.ok:
         raise SolveError(f"forward solve failed (residual {eq.residual:.2g})")
     return eq.xy
@@ -118,14 +121,17 @@ def certified_problem(
     distance between its forward solve and the clean target (the target itself when there is
     no clean one), and ``tags["reachable"]`` says whether that is within :data:`REACH_TOL`:
     a target can be a stable equilibrium of its natural shape and still not be the one the
-    rod reaches under load (several equilibria).
+    rod reaches under load (several equilibria). A ``scene`` among the fields is the
+    certificate's and the truth's too.
     """
-    certificate = natural_from_target(target, dl_over_lgb)
+    scene = fields.get("scene")
+    certificate = natural_from_target(target, dl_over_lgb, scene=scene)
     tags = {**(tags or {}), "closed_form_pivot": certificate.smallest_pivot}
     if fields.get("natural") is not None:
         reference = fields.get("clean_target")
         reference = target if reference is None else reference
-        eq = solve_static(fields["natural"], dl_over_lgb, clamp_angle(reference))  # true clamp
+        # at the true clamp
+        eq = solve_scene(fields["natural"], dl_over_lgb, clamp_angle(reference), scene)
         deviation = float(np.hypot(*(eq.xy + reference[0] - reference).T).max())
         tags["truth_deviation"] = deviation
         tags["reachable"] = bool(eq.ok and deviation <= REACH_TOL)
@@ -164,4 +170,31 @@ def special_problem(
         description=f"paper curve {curve.title}, {curve.length:.3g} m, E = {youngs_modulus:.3g} Pa",
         tags={"paper": paper, "curve": name, "length_m": curve.length,
               "scale": scale},
+    )
+
+
+SCENE_N_RANGE = (30, 80)
+"""Nodes of the scene families' rods."""
+SCENE_DL_OVER_LGB_RANGE = (2e-2, 8e-2)
+"""``dl / L_gb`` of the scene families' reference rods (log-uniform)."""
+
+
+def scene_problem(family: str, instance: str, seed: int, rng: np.random.Generator,
+                  make_scene: Any, description: str, tags: dict[str, Any]) -> Problem:
+    """A random smooth natural rod in a clamped-free scene, forward-solved to its target.
+
+    ``N`` is drawn from :data:`SCENE_N_RANGE`, ``dl / L_gb`` log-uniformly from
+    :data:`SCENE_DL_OVER_LGB_RANGE`, the clamp angle from ``[-0.5, 0.5]`` rad, the natural
+    shape by :func:`random_natural`; ``make_scene(n_nodes)`` gives the scene, in which the
+    target is the truth's forward solve (docs/physics.md, section 10).
+    """
+    n_nodes = int(rng.integers(SCENE_N_RANGE[0], SCENE_N_RANGE[1] + 1))
+    dl_over_lgb = float(np.exp(rng.uniform(*np.log(SCENE_DL_OVER_LGB_RANGE))))
+    theta0 = float(rng.uniform(-0.5, 0.5))
+    natural = random_natural(rng, n_nodes)
+    scene = make_scene(n_nodes)
+    return certified_problem(
+        family, instance, seed, forward_target(natural, dl_over_lgb, theta0, scene),
+        dl_over_lgb, natural=natural, scene=scene,
+        description=f"{description}: {scene.describe()}", tags=tags,
     )

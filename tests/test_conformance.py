@@ -61,6 +61,17 @@ def tiny_problem(n_nodes: int = 6):
     return Problem("conformance", "tiny", 0, eq.xy, 0.3, natural=natural)
 
 
+def scene_problem(n_nodes: int = 6):
+    """A reachable target in a clamped-free scene: a tapered rod with a tip mass and a pull."""
+    from rodbench.benchmark.problem import Problem
+
+    natural = 0.3 * np.sin(np.linspace(0.0, 3.0, n_nodes - 2))
+    scene = rodbench.Scene(stiffness=np.linspace(1.5, 0.6, n_nodes - 2),
+                           point_masses=[(-1, 0.5)], point_forces=[(-1, 0.2, 0.0)])
+    eq = rodbench.solve_scene(natural, 0.3, 0.2, scene)
+    return Problem("conformance", "scene", 0, eq.xy, 0.3, natural=natural, scene=scene)
+
+
 def unreachable_problem(n_nodes: int = 8):
     """A soft rod asked to curl upwards: no natural shape holds it (paper Fig. 6)."""
     from rodbench.benchmark.problem import Problem
@@ -118,6 +129,27 @@ def check_conformance(name: str) -> None:
 @pytest.mark.parametrize("name", sorted(registry))
 def test_solver_conforms(name):
     check_conformance(name)
+
+
+@pytest.mark.parametrize("name", sorted(registry))
+def test_solver_runs_on_each_scene_it_claims_and_refuses_the_others(name):
+    cls = registry[name]
+    if not cls.available():
+        pytest.skip(f"{name} needs {', '.join(cls.requires)}")
+    assert "default" in cls.scenes
+    problem = scene_problem(NODES.get(name, (6, 8))[0])
+    if "clamped-free" not in cls.scenes:
+        with pytest.raises(InputError, match="designs for the default scenes"):
+            run_solver(name, problem, budget_evals=BUDGET)
+        return
+    params = FAST.get(name, {})
+    first = run_solver(name, problem, params=params, seed=7, budget_evals=BUDGET)
+    assert first.natural.shape == (problem.n_nodes - 2,) and first.n_evals <= BUDGET
+    assert first.score.error == problem.score(first.natural).error
+    if cls.family == "exact":
+        assert first.score.error < 1e-9 and first.score.stable
+    second = run_solver(name, problem, params=params, seed=7, budget_evals=BUDGET)
+    assert np.array_equal(first.natural, second.natural)
 
 
 @pytest.mark.parametrize("name", NEVERGRAD)

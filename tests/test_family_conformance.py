@@ -16,7 +16,7 @@ from rodbench.benchmark.suites import get_problem
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.model.geometry import clamp_angle, edge_lengths
-from rodbench.model.inextensible import solve_static
+from rodbench.model.scene_static import solve_scene
 
 REACH_TOL = 1e-6
 """Largest node distance (units of dl) at which the truth counts as reproducing the target."""
@@ -46,11 +46,12 @@ def check_family(name: str) -> None:
         lengths = edge_lengths(target)
         assert np.ptp(lengths) <= 1e-6 * lengths.mean(), f"{name}/{instance}: uneven edges"
         if problem.feasible is not None:
-            certificate = natural_from_target(target, problem.dl_over_lgb)
+            certificate = natural_from_target(target, problem.dl_over_lgb, scene=problem.scene)
             assert problem.feasible is certificate.stable, f"{name}/{instance}: feasibility"
         if problem.natural is not None:
             reference = target if problem.clean_target is None else problem.clean_target
-            eq = solve_static(problem.natural, problem.dl_over_lgb, clamp_angle(reference))
+            eq = solve_scene(problem.natural, problem.dl_over_lgb, clamp_angle(reference),
+                             problem.scene)
             reached = bool(eq.ok and np.abs(eq.xy + reference[0] - reference).max() <= REACH_TOL)
             claimed = problem.tags.get("reachable", True)
             assert claimed == reached, f"{name}/{instance}: the truth's stated reachability"

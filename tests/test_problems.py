@@ -11,6 +11,7 @@ from rodbench.benchmark.family import get_family
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.suites import (
     BUILTIN_FAMILIES,
+    SCENE_FAMILIES,
     SMOKE_LEAVES_OUT,
     SUITES,
     get_problem,
@@ -24,7 +25,7 @@ from rodbench.commands import show as show_command
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target, natural_from_turning
 from rodbench.model.geometry import clamp_angle, edge_lengths
-from rodbench.model.inextensible import solve_static
+from rodbench.model.scene_static import solve_scene
 from rodbench.paper import curves
 from rodbench.paper.rods import PAPER_YOUNGS_MODULUS
 from rodbench.problems import random_smooth
@@ -93,7 +94,7 @@ def test_the_truth_reproduces_the_target_under_the_forward_model(problems):
         if p.natural is None:
             continue
         reference = p.target if p.clean_target is None else p.clean_target
-        eq = solve_static(p.natural, p.dl_over_lgb, clamp_angle(reference))
+        eq = solve_scene(p.natural, p.dl_over_lgb, clamp_angle(reference), p.scene)
         deviation = np.abs(eq.xy + reference[0] - reference).max()
         assert p.tags["reachable"] == (deviation <= 1e-6), name
         if name in UNREACHABLE or p.family == "mismatch":
@@ -123,11 +124,11 @@ def test_noisy_targets_differ_from_the_clean_one_by_about_the_stated_noise(probl
 
 def test_feasibility_is_the_stability_certificate(problems):
     for name, p in problems.items():
-        certificate = natural_from_target(p.target, p.dl_over_lgb)
+        certificate = natural_from_target(p.target, p.dl_over_lgb, scene=p.scene)
         assert p.feasible is certificate.stable, name
         if p.family == "infeasible":
             assert not p.feasible and certificate.smallest_pivot < 0.0, name
-        elif p.family in ("random-smooth", "paper-special", "hard", "mismatch"):
+        elif p.family in ("random-smooth", "paper-special", "hard", "mismatch", *SCENE_FAMILIES):
             assert p.feasible, name
     sweep = [problems[f"tendril-sweep/E{i}"].feasible for i in range(1, 8)]
     assert sweep == [False, False, False, True, True, True, True]

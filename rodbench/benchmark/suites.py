@@ -14,18 +14,23 @@ from rodbench.benchmark.family import family_registry, get_family
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
 
+SCENE_FAMILIES = ("tip-loaded", "tapered", "buoyant")
+"""The built-in families of scenes beyond a uniform rod under its own weight (docs/physics.md,
+section 10); only solvers that claim their scenes (:attr:`rodbench.benchmark.solver.Solver.
+scenes`) run on them."""
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
-    "unreached",
+    "unreached", *SCENE_FAMILIES,
 )
 """The built-in families, in the order the suites and listings show them."""
 
 Member = tuple[str, str, int]
 
-SMOKE_LEAVES_OUT = ("unreached",)
+SMOKE_LEAVES_OUT = ("unreached", *SCENE_FAMILIES)
 """Built-in families without an instance in ``smoke`` (the main job's suite): no design reaches
-their targets, so every solver but the exact ones spends its whole time limit on each, which
-would make the main job a sixth longer. ``full`` has them."""
+the targets of ``unreached``, so every solver but the exact ones spends its whole time limit on
+each, which would make the main job a sixth longer; the scene families have their own suite,
+``scenes``. ``full`` has them all."""
 
 
 @dataclass(frozen=True)
@@ -80,7 +85,7 @@ _TRAIN = (
 """Training instances for ``rodbench tune``: the generators of the test suites with seed 1,
 where every test suite uses seed 0, so no instance is shared."""
 
-TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "full")
+TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "full", "scenes")
 """The suites results are reported on; ``train`` shares no instance with them."""
 
 SUITES: dict[str, Suite] = {
@@ -97,8 +102,10 @@ SUITES: dict[str, Suite] = {
               "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
-        Suite("full", 3, "every instance of every family, seed 0",
+        Suite("full", 4, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
+        Suite("scenes", 1, "tip-loaded, tapered and buoyant rods, for the solvers that claim "
+              "their scenes", tuple(m for family in SCENE_FAMILIES for m in _all(family))),
         Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
               "soft rods drawn with seed 1, disjoint from the test suites", _TRAIN),
     )

@@ -15,7 +15,7 @@ from typing import Any
 
 from rodbench.benchmark.presets import resolve_preset, split_label
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import available_solver, registry
+from rodbench.benchmark.solver import available_solver, registry, supports
 from rodbench.defaults import TASK_TIME_LIMIT_S
 from rodbench.errors import InputError
 from rodbench.runner.store import dumps, problem_id
@@ -162,7 +162,8 @@ def make_tasks(
     suite: str = "custom",
     budget_work: float | None = None,
 ) -> list[Task]:
-    """Every (problem, solver, repeat) task, problem by problem.
+    """Every (problem, solver, repeat) task, problem by problem, where the solver claims the
+    problem's scene (:attr:`~rodbench.benchmark.solver.Solver.scenes`).
 
     Parameters
     ----------
@@ -191,10 +192,12 @@ def make_tasks(
         raise InputError(f"parameters are set for {', '.join(stray)}, which is not run")
     resolved = {name: resolve_params(name, params.get(name)) for name in solvers}
     presets = {name: resolve_preset(name)[1] for name in solvers}
+    classes = {name: available_solver(resolve_preset(name)[0]) for name in solvers}
     return [
         Task(problem, name, resolved[name], repeat, budget_evals, limit, suite, budget_work,
              presets[name])
         for problem in problems
         for name in dict.fromkeys(solvers)
+        if supports(classes[name], problem)
         for repeat in range(seeds)
     ]
