@@ -30,6 +30,7 @@ nav:
       - Budgets: guide/budgets.md
       - Tuning: guide/tuning.md
       - Hard targets: guide/hard-targets.md
+      - Scenes: guide/scenes.md
       - Performance: guide/performance.md
       - Reference report: guide/reference-report.md
       - Other frameworks: guide/interop.md

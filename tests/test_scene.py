@@ -57,8 +57,8 @@ def test_gradient_and_hessian_match_finite_differences_of_the_node_energy(seed):
     kappabar = 2.0 * np.tan(0.5 * natural)
     m = n - 2
     grad, diag, off = np.empty(m), np.empty(m), np.empty(m - 1)
-    kernels.gradient_hessian(theta, kappabar, loads.stiffness, loads.vertical, loads.horizontal,
-                             1.0, grad, diag, off)
+    kernels.gradient_hessian(np.sin(theta), np.cos(theta), kappabar, loads.stiffness,
+                             loads.vertical, loads.horizontal, 1.0, grad, diag, off)
     hess = np.diag(diag) + np.diag(off, 1) + np.diag(off, -1)
 
     def f(x):
@@ -66,7 +66,8 @@ def test_gradient_and_hessian_match_finite_differences_of_the_node_energy(seed):
 
     assert np.allclose(grad, fd_gradient(f, theta[1:]), atol=1e-6, rtol=1e-6)
     assert np.allclose(hess, fd_hessian(f, theta[1:]), atol=1e-4, rtol=1e-4)
-    energy = kernels.energy(theta, kappabar, loads.stiffness, loads.vertical, loads.horizontal, 1.0)
+    energy = kernels.energy(theta, kappabar, loads.stiffness, loads.vertical, loads.horizontal,
+                            1.0, np.empty(n - 1), np.empty(n - 1))
     # the two energies differ by a constant only: the node energy has no constant term, and
     # the kernel's sum over edges is the same sum regrouped, so they agree exactly
     assert energy == pytest.approx(f(theta[1:]), rel=1e-12, abs=1e-12)

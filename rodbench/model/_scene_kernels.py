@@ -46,41 +46,51 @@ CONVERGED, STABLE, ITERATIONS, RESIDUAL, CONTINUATION_STEPS, SMALLEST_PIVOT, FOL
 """Indices of ``stats`` of :func:`solve_scene`."""
 N_STATS = 7
 """Entries of ``stats``."""
+N_WORK = 11
+"""Rows of the work array: gradient, diagonal, off-diagonal, pivots, step, trial angles, sines
+and cosines of the current and of the trial angles, right-hand side."""
 
 
 @njit(cache=True)
-def energy(theta, kappabar, b, v, h, lam):
-    """Total energy at edge angles ``theta`` and load fraction ``lam``; ``inf`` once a
-    turning angle reaches +-pi."""
+def edge_trig(theta, sin_t, cos_t):
+    """Fill ``sin_t``, ``cos_t`` with the sines and cosines of the edge angles ``theta``."""
+    for j in range(theta.size):
+        sin_t[j] = math.sin(theta[j])
+        cos_t[j] = math.cos(theta[j])
+
+
+@njit(cache=True)
+def energy(theta, kappabar, b, v, h, lam, sin_t, cos_t):
+    """Total energy at edge angles ``theta`` and load fraction ``lam``; fills ``sin_t``,
+    ``cos_t`` with their sines and cosines. ``inf`` once a turning angle reaches +-pi."""
+    edge_trig(theta, sin_t, cos_t)
     e = 0.0
     for j in range(theta.size):
-        e += lam * (v[j] * math.sin(theta[j]) - h[j] * math.cos(theta[j]))
+        e += lam * (v[j] * sin_t[j] - h[j] * cos_t[j])
     for i in range(1, theta.size):
-        dth = theta[i] - theta[i - 1]
-        if abs(dth) >= math.pi:
+        if abs(theta[i] - theta[i - 1]) >= math.pi:
             return math.inf
-        d = 2.0 * math.tan(0.5 * dth) - kappabar[i - 1]
+        d = curvature(sin_t[i], cos_t[i], sin_t[i - 1], cos_t[i - 1]) - kappabar[i - 1]
         e += 0.5 * b[i - 1] * d * d
     return e
 
 
 @njit(cache=True)
-def gradient_hessian(theta, kappabar, b, v, h, lam, grad, diag, off):
-    """Gradient and tridiagonal Hessian over ``theta[1:]`` (module docstring); returns the
-    largest ``|tau_i|``."""
-    m = theta.size - 1
+def gradient_hessian(sin_t, cos_t, kappabar, b, v, h, lam, grad, diag, off):
+    """Gradient and tridiagonal Hessian over ``theta[1:]`` (module docstring) from the edge
+    angles' sines and cosines; returns the largest ``|tau_i|``."""
+    m = sin_t.size - 1
     tau_next = 0.0
     c_next = 0.0
     tau_max = 0.0
     for j in range(m, 0, -1):
-        sj, cj = math.sin(theta[j]), math.cos(theta[j])
-        k = curvature(sj, cj, math.sin(theta[j - 1]), math.cos(theta[j - 1]))
+        k = curvature(sin_t[j], cos_t[j], sin_t[j - 1], cos_t[j - 1])
         s = 1.0 + 0.25 * k * k
         d = k - kappabar[j - 1]
         tau = b[j - 1] * d * s
         c = b[j - 1] * s * (s + 0.5 * d * k)
-        grad[j - 1] = tau - tau_next + lam * (v[j] * cj + h[j] * sj)
-        diag[j - 1] = c + c_next + lam * (h[j] * cj - v[j] * sj)
+        grad[j - 1] = tau - tau_next + lam * (v[j] * cos_t[j] + h[j] * sin_t[j])
+        diag[j - 1] = c + c_next + lam * (h[j] * cos_t[j] - v[j] * sin_t[j])
         if j < m:
             off[j - 1] = -c_next
         tau_max = max(tau_max, abs(tau))
@@ -99,11 +109,13 @@ def load_scale(v, h):
 
 
 @njit(cache=True)
-def escape_saddle(theta, kappabar, b, v, h, lam, e0, grad, off, piv, step):
-    """Step from a saddle along a direction of negative curvature read off ``L D L^T``
-    (``d`` solving ``L^T d = e_k`` at the most negative pivot has ``d^T H d = D_k < 0``);
-    True if the energy fell."""
+def escape_saddle(theta, kappabar, b, v, h, lam, e0, work):
+    """Step from a saddle along a direction of negative curvature read off ``L D L^T`` in the
+    work array (``d`` solving ``L^T d = e_k`` at the most negative pivot has
+    ``d^T H d = D_k < 0``); True if the energy fell (``theta`` and its trig then updated)."""
     m = theta.size - 1
+    grad, off, piv, step, trial = work[0, :m], work[2, : max(m - 1, 0)], work[3, :m], \
+        work[4, :m], work[5]
     k = 0
     for i in range(m):
         if piv[i] < piv[k]:
@@ -119,20 +131,26 @@ def escape_saddle(theta, kappabar, b, v, h, lam, e0, grad, off, piv, step):
         slope += grad[i] * step[i]
     sign = -1.0 if slope > 0.0 else 1.0
     alpha = 0.5 / smax
-    trial = theta.copy()
+    trial[0] = theta[0]
     for _ in range(40):
         for i in range(m):
             trial[i + 1] = theta[i + 1] + sign * alpha * step[i]
-        if energy(trial, kappabar, b, v, h, lam) < e0:
+        if energy(trial, kappabar, b, v, h, lam, work[8], work[9]) < e0:
             theta[:] = trial
+            work[6][:] = work[8]
+            work[7][:] = work[9]
             return True
         alpha *= 0.5
     return False
 
 
 @njit(cache=True)
-def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol):
+def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol, work):
     """Minimise the energy at load fraction ``lam`` from ``theta`` (in place), damped Newton.
+
+    Rows 6 and 7 of ``work`` must hold the sines and cosines of ``theta`` on entry, and hold
+    those of the final iterate on return, with the gradient, the Hessian and (on convergence)
+    its unshifted LDL^T factors in rows 0 to 3.
 
     Each step solves ``(H + shift I) p = -g`` with the smallest shift that makes the matrix
     positive definite, then backtracks on the energy (Armijo). With ``strict`` a Hessian that
@@ -144,15 +162,16 @@ def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol):
     of the unshifted Hessian over its largest diagonal entry (``-inf`` unless converged).
     """
     m = theta.size - 1
-    grad, diag, off = np.empty(m), np.empty(m), np.empty(max(m - 1, 0))
-    piv, step, trial = np.empty(m), np.empty(m), theta.copy()
-    e0 = energy(theta, kappabar, b, v, h, lam)
+    grad, diag, off = work[0, :m], work[1, :m], work[2, : max(m - 1, 0)]
+    piv, step, trial, rhs = work[3, :m], work[4, :m], work[5], work[10, :m]
+    sin_t, cos_t, sin_n, cos_n = work[6], work[7], work[8], work[9]
+    e0 = energy(theta, kappabar, b, v, h, lam, sin_n, cos_n)
     loads = lam * load_scale(v, h)
     slack = 1e-13 * (1.0 + abs(e0) + loads * theta.size)
     residual = math.inf
     escapes = 0
     for it in range(max_iter + 1):
-        tau_max = gradient_hessian(theta, kappabar, b, v, h, lam, grad, diag, off)
+        tau_max = gradient_hessian(sin_t, cos_t, kappabar, b, v, h, lam, grad, diag, off)
         gmax = 0.0
         dmax = 1e-300
         for i in range(m):
@@ -164,9 +183,9 @@ def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol):
             if strict or pivot > stable_tol or escapes == MAX_ESCAPES or it == max_iter:
                 return True, it, residual, pivot
             escapes += 1
-            if not escape_saddle(theta, kappabar, b, v, h, lam, e0, grad, off, piv, step):
+            if not escape_saddle(theta, kappabar, b, v, h, lam, e0, work):
                 return True, it, residual, pivot
-            e0 = energy(theta, kappabar, b, v, h, lam)
+            e0 = energy(theta, kappabar, b, v, h, lam, sin_n, cos_n)
             continue
         if it == max_iter:
             break
@@ -175,7 +194,9 @@ def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol):
             if strict:
                 return False, it, residual, -math.inf
             shift = max(2.0 * shift, 1e-6 * dmax + 1e-12)
-        ldlt_solve(off, piv, -grad, step)
+        for i in range(m):
+            rhs[i] = -grad[i]
+        ldlt_solve(off, piv, rhs, step)
         slope = 0.0
         smax = 0.0
         tmax = 1.0
@@ -188,10 +209,11 @@ def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol):
         alpha = 1.0
         accepted = False
         e1 = e0
+        trial[0] = theta[0]
         for _ in range(60):
             for i in range(m):
                 trial[i + 1] = theta[i + 1] + alpha * step[i]
-            e1 = energy(trial, kappabar, b, v, h, lam)
+            e1 = energy(trial, kappabar, b, v, h, lam, sin_n, cos_n)
             if e1 <= e0 + 1e-4 * alpha * slope + slack:
                 accepted = True
                 break
@@ -199,23 +221,22 @@ def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol):
         if not accepted:
             break
         theta[:] = trial
+        sin_t[:] = sin_n
+        cos_t[:] = cos_n
         e0 = e1
     return False, max_iter, residual, -math.inf
 
 
 @njit(cache=True)
-def tangent_at(theta, kappabar, b, v, h, lam, out):
-    """``dtheta / dlam = -H(lam)^-1 (V cos(theta) + H sin(theta))`` at the equilibrium
-    ``theta`` of load fraction ``lam``; returns the largest ``|out|`` (-1 where the Hessian
-    is not positive definite)."""
-    m = theta.size - 1
-    grad, diag, off, piv = np.empty(m), np.empty(m), np.empty(max(m - 1, 0)), np.empty(m)
-    gradient_hessian(theta, kappabar, b, v, h, lam, grad, diag, off)
-    if ldlt_factor(diag, off, 0.0, piv) <= 0.0:
-        return -1.0
-    rhs = np.empty(m)
+def tangent(v, h, work, out):
+    """The branch tangent ``dtheta / dlam = -H^-1 (V cos(theta) + H sin(theta))`` with the
+    Hessian's factors and the angles' trig that a converged :func:`newton` left in ``work``;
+    returns the largest ``|out|``."""
+    m = out.size
+    off, piv, rhs = work[2, : max(m - 1, 0)], work[3, :m], work[10, :m]
+    sin_t, cos_t = work[6], work[7]
     for i in range(m):
-        rhs[i] = -(v[i + 1] * math.cos(theta[i + 1]) + h[i + 1] * math.sin(theta[i + 1]))
+        rhs[i] = -(v[i + 1] * cos_t[i + 1] + h[i + 1] * sin_t[i + 1])
     ldlt_solve(off, piv, rhs, out)
     smax = 0.0
     for i in range(m):
@@ -224,7 +245,7 @@ def tangent_at(theta, kappabar, b, v, h, lam, out):
 
 
 @njit(cache=True)
-def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol):
+def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol, work):
     """Follow the stable equilibrium from the natural shape (``lam = 0``) to full load.
 
     Natural-parameter continuation in ``lam``: a tangent predictor (at most
@@ -242,9 +263,10 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol):
     predicted = theta.copy()
     fold_load = math.nan
     lam, dlam = 0.0, MAX_LOAD_STEP
-    smax = tangent_at(theta, kappabar, b, v, h, 0.0, slope)
-    ok = smax >= 0.0
-    iterations = 0
+    edge_trig(theta, work[6], work[7])
+    ok, iterations, _, pivot = newton(theta, kappabar, b, v, h, 0.0, tol, max_iter, True,
+                                      stable_tol, work)
+    smax = tangent(v, h, work, slope) if ok and pivot > stable_tol else -1.0
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
         steps += 1
@@ -256,8 +278,9 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol):
                 theta[i + 1] = saved[i + 1] + lam_step * slope[i]
         predicted[:] = theta
         target = 1.0 if lam + lam_step >= 1.0 - 1e-12 else lam + lam_step
+        edge_trig(theta, work[6], work[7])
         ok, its, _, pivot = newton(theta, kappabar, b, v, h, target, tol, max_iter, True,
-                                   stable_tol)
+                                   stable_tol, work)
         iterations += its
         correction = 0.0
         for i in range(1, theta.size):
@@ -265,7 +288,7 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol):
         if ok and pivot > stable_tol and correction <= MAX_CORRECTION:
             lam = target
             dlam = min(1.5 * lam_step, MAX_LOAD_STEP)
-            smax = tangent_at(theta, kappabar, b, v, h, lam, slope)
+            smax = tangent(v, h, work, slope)
             continue
         theta[:] = saved
         dlam = 0.5 * lam_step
@@ -275,11 +298,11 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol):
                 fold_load = lam
             lam = min(1.0, lam + 1e-3)
             dlam = MAX_LOAD_STEP
+            edge_trig(theta, work[6], work[7])
             ok, its, _, pivot = newton(theta, kappabar, b, v, h, lam, tol, 20 * max_iter,
-                                       False, stable_tol)
+                                       False, stable_tol, work)
             iterations += its
-            smax = (tangent_at(theta, kappabar, b, v, h, lam, slope)
-                    if ok and pivot > stable_tol else -1.0)
+            smax = tangent(v, h, work, slope) if ok and pivot > stable_tol else -1.0
     return ok and lam >= 1.0, iterations, steps, fold_load
 
 
@@ -298,17 +321,20 @@ def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, turning, xy
     for i in range(m):
         kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
         theta[i + 1] = theta[i] + natural[i]
+    work = np.zeros((N_WORK, m + 1))
     _, its, steps, fold_load = continuation(theta, kappabar, b, v, h, tol, max_iter,
-                                            stable_tol)
+                                            stable_tol, work)
+    edge_trig(theta, work[6], work[7])
     ok, its2, residual, pivot = newton(theta, kappabar, b, v, h, 1.0, tol, max_iter, False,
-                                       stable_tol)
+                                       stable_tol, work)
+    sin_t, cos_t = work[6], work[7]
     xy[0, 0] = 0.0
     xy[0, 1] = 0.0
     for j in range(m + 1):
         if j > 0:
             turning[j - 1] = theta[j] - theta[j - 1]
-        xy[j + 1, 0] = xy[j, 0] + math.cos(theta[j])
-        xy[j + 1, 1] = xy[j, 1] + math.sin(theta[j])
+        xy[j + 1, 0] = xy[j, 0] + cos_t[j]
+        xy[j + 1, 1] = xy[j, 1] + sin_t[j]
     stats[CONVERGED] = 1.0 if ok else 0.0
     stats[STABLE] = 1.0 if (ok and pivot > stable_tol) else 0.0
     stats[ITERATIONS] = its + its2
@@ -323,8 +349,10 @@ def equilibrium_check(theta, kappabar, b, v, h):
     """``(relative residual, smallest relative pivot)`` of the full-load energy at ``theta``,
     as in :func:`newton`: the pivot is positive exactly when ``theta`` is a strict minimum."""
     m = theta.size - 1
-    grad, diag, off, piv = np.empty(m), np.empty(m), np.empty(max(m - 1, 0)), np.empty(m)
-    tau_max = gradient_hessian(theta, kappabar, b, v, h, 1.0, grad, diag, off)
+    work = np.zeros((N_WORK, theta.size))
+    grad, diag, off, piv = work[0, :m], work[1, :m], work[2, : max(m - 1, 0)], work[3, :m]
+    edge_trig(theta, work[6], work[7])
+    tau_max = gradient_hessian(work[6], work[7], kappabar, b, v, h, 1.0, grad, diag, off)
     gmax = 0.0
     dmax = 1e-300
     for i in range(m):
