@@ -38,17 +38,20 @@ def test_gradient_and_hessian_match_finite_differences():
     xy, kappabar = _bent_rod(n_nodes, seed=0)
     mass = kernels.node_masses(n_nodes)
     n = 2 * (n_nodes - 2)
+    rng = np.random.default_rng(1)  # a scene's stiffness factors and point forces
+    scene = (rng.uniform(0.5, 2.0, n_nodes - 2), rng.uniform(0.5, 2.0, n_nodes - 1),
+             rng.normal(0.0, 0.3, (n_nodes, 2)))
 
     def energy(q):
         x = xy.copy()
         x[2:] = q.reshape(-1, 2)
-        return kernels.potential(x, kappabar, ks, gamma, mass)
+        return kernels.potential(x, kappabar, ks, gamma * mass, *scene)
 
     def grad_hess(q):
         x = xy.copy()
         x[2:] = q.reshape(-1, 2)
         g, band = np.empty(n), np.empty((n, kernels.BW + 1))
-        kernels.gradient_hessian(x, kappabar, ks, gamma, mass, g, band, True)
+        kernels.gradient_hessian(x, kappabar, ks, gamma * mass, *scene, g, band, True)
         return g, _dense(band)
 
     q = xy[2:].ravel().copy()
@@ -69,8 +72,8 @@ def test_band_cholesky_solves_and_detects_indefinite():
     xy, kappabar = _bent_rod(9, seed=1)
     n = 14
     band = np.empty((n, kernels.BW + 1))
-    kernels.gradient_hessian(xy, kappabar, 37.0, 0.2, kernels.node_masses(9), np.empty(n), band,
-                             True)  # fmt: skip
+    kernels.gradient_hessian(xy, kappabar, 37.0, 0.2 * kernels.node_masses(9), np.ones(7),
+                             np.ones(8), np.zeros((9, 2)), np.empty(n), band, True)
     dense = _dense(band)
     lowest = np.linalg.eigvalsh(dense)[0]
     upper = np.empty_like(band)

@@ -241,3 +241,20 @@ def test_statics_and_bottom_up_design_a_scene_and_other_solvers_refuse_it():
     assert searched.score.error < 1e-6 and searched.score.stable
     with pytest.raises(InputError, match="designs for the default scenes"):
         run_solver("cma-es", problem, budget_evals=10)
+
+
+@pytest.mark.parametrize("family", ["tip-loaded", "tapered", "buoyant"])
+def test_the_der_model_agrees_with_the_statics_on_every_scene_family(family):
+    # the independent check: the extensible dynamic model at r / dl = 0.01 (stretching strain
+    # ~ 1e-5) relaxes to the static shape of the scene within 2e-4 dl at every node (the 18
+    # instances: 1.3e-6 to 5.8e-5 dl)
+    from rodbench.benchmark.family import get_family
+    from rodbench.model.der import simulate_der
+
+    for instance in get_family(family).instances():
+        problem = get_family(family).make(instance)
+        der = simulate_der(problem.natural, problem.dl_over_lgb, problem.theta0,
+                           radius_over_dl=0.01, scene=problem.scene)
+        assert der.converged and der.stable, problem.name
+        gap = np.hypot(*(der.xy - problem.target).T).max()
+        assert gap < 2e-4, (problem.name, gap)

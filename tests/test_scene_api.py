@@ -71,7 +71,7 @@ def test_the_command_line_scene_flags_and_file(tmp_path, capsys):
     (["--scene", "bad.toml"], "a scene has no tip_mas"),
     (["--scene", "nothere.toml"], "cannot read it"),
     (["--scene", "broken.toml"], "not valid TOML"),
-    (["--tip-mass", "0.5", "--model", "der"], "DER model has no scenes"),
+    (["--scene", "pinned.toml"], "a scene has no support"),
 ])
 def test_bad_scene_flags_give_one_sentence_and_exit_2(flags, words, tmp_path, capsys,
                                                       monkeypatch):
@@ -80,6 +80,17 @@ def test_bad_scene_flags_give_one_sentence_and_exit_2(flags, words, tmp_path, ca
     (tmp_path / "taper.csv").write_text("radius\n" + "\n".join(map(str, TAPER)) + "\n")
     (tmp_path / "bad.toml").write_text("tip_mas = 1\n")
     (tmp_path / "broken.toml").write_text("tip_mass = \n")
+    (tmp_path / "pinned.toml").write_text("support = 'clamped-pinned'\n")
     assert main(["forward", "n.csv", "-o", "d.csv", "--dl-over-lgb", "0.1", *flags]) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err and err.count("\n") == 1
+
+
+def test_the_der_model_runs_a_scene_from_the_command_line(tmp_path):
+    rodbench.write_shape_csv(tmp_path / "n.csv", NATURAL)
+    assert main(["forward", str(tmp_path / "n.csv"), "-o", str(tmp_path / "d.csv"),
+                 "--dl-over-lgb", "0.1", "--tip-mass", "0.5", "--model", "der",
+                 "--radius-over-dl", "0.01"]) == 0
+    static = forward(NATURAL, dl_over_lgb=0.1, scene={"tip_mass": 0.5}).xy
+    gap = np.abs(rodbench.read_shape_csv(tmp_path / "d.csv") - static).max()
+    assert gap < 1e-4 * 0.39  # the rod's length is 0.39 of the CSV's units

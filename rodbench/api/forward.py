@@ -19,6 +19,7 @@ from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
 from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import Rod
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
@@ -108,11 +109,12 @@ def _radius_over_dl(rod: Rod | None, radius_over_dl: float | None, dl: float) ->
 
 def _solve(shape: Shape, dl_over_lgb: float, model: str, radius_over_dl: float,
            scene: Scene | None) -> Equilibrium:
+    if model == "static" and scene is None:
+        return solve_static(shape.turning, dl_over_lgb, shape.theta0)
     if model == "static":
         return solve_scene(shape.turning, dl_over_lgb, shape.theta0, scene)
-    if scene is not None:
-        raise InputError("the DER model has no scenes yet; use the static model for a scene")
-    return simulate_der(shape.turning, dl_over_lgb, shape.theta0, radius_over_dl=radius_over_dl)
+    return simulate_der(shape.turning, dl_over_lgb, shape.theta0, radius_over_dl=radius_over_dl,
+                        scene=scene)
 
 
 def forward(
@@ -153,7 +155,7 @@ def forward(
         Loads and a profile beyond the rod's own weight (docs/physics.md, section 10): a
         :class:`~rodbench.Scene`, or a mapping (``tip_mass``, ``buoyancy``,
         ``radius_profile``...) in SI units with ``rod`` and nondimensional with
-        ``dl_over_lgb`` (:mod:`rodbench.api.scenes`). Static model only.
+        ``dl_over_lgb`` (:mod:`rodbench.api.scenes`).
 
     Returns
     -------

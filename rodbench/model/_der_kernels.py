@@ -5,13 +5,16 @@ Planar rod, no twist. Units: lengths ``dl``, energies ``EI / dl``, masses ``rho 
 1 are clamped, paper assumptions 1-2), ``n = 2 (N - 2)`` degrees of freedom ordered
 ``x_2, y_2, x_3, y_3, ...``. The potential is
 
-    E = sum_{i=0}^{N-2} 1/2 k_s (|e^i| - 1)^2                      (paper eq. 1)
-      + sum_{i=1}^{N-2} 1/2 (kappa_i - kappabar_i)^2                (paper eq. 2)
-      + gamma sum_k m_k y_k,
+    E = sum_{i=0}^{N-2} 1/2 k_s a_i (|e^i| - 1)^2                  (paper eq. 1)
+      + sum_{i=1}^{N-2} 1/2 b_i (kappa_i - kappabar_i)^2            (paper eq. 2)
+      + sum_k (g_k y_k - F_k . X_k),
 
 ``k_s = EA dl^2 / EI``, ``kappa_i = 2 tan(phi_i / 2) = 2 (e^{i-1} x e^i) / (|e^{i-1}| |e^i| +
-e^{i-1} . e^i)`` with ``phi_i`` the signed angle from ``e^{i-1}`` to ``e^i``, lumped masses
-``m_k = 1`` (interior) and ``1/2`` (free end), ``gamma = (dl / L_gb)^3 / 2``.
+e^{i-1} . e^i)`` with ``phi_i`` the signed angle from ``e^{i-1}`` to ``e^i``. In the default
+scene the stiffness factors are ``a_i = b_i = 1``, the weights ``g_k = gamma m_k`` with lumped
+masses ``m_k = 1`` (interior) and ``1/2`` (free end), ``gamma = (dl / L_gb)^3 / 2``, and there
+are no point forces ``F_k``; a scene (docs/physics.md, section 10) sets them per edge and
+node (``stretch`` ``a``, ``bend`` ``b``, ``weight`` ``g``, ``force`` ``F``).
 
 A stretching term couples two nodes and a bending term three, so the Hessian over the
 ``n`` coordinates is a symmetric band matrix of half-bandwidth 5. It is stored in upper band
@@ -69,8 +72,8 @@ def turning_from_positions(xy, turning):
 
 
 @njit(cache=True)
-def potential(xy, kappabar, ks, gamma, mass):
-    """Total potential ``E_s + E_b + E_g`` (paper eq. 1-2 plus gravity) at ``xy``.
+def potential(xy, kappabar, ks, weight, bend, stretch, force):
+    """Total potential ``E_s + E_b + E_g`` (paper eq. 1-2 plus the loads) at ``xy``.
 
     Returns ``inf`` when a turning angle reaches +-pi (``kappa`` infinite) or an edge
     collapses to zero length.
@@ -81,7 +84,7 @@ def potential(xy, kappabar, ks, gamma, mass):
         ex = xy[j + 1, 0] - xy[j, 0]
         ey = xy[j + 1, 1] - xy[j, 1]
         strain = math.sqrt(ex * ex + ey * ey) - 1.0
-        e += 0.5 * ks * strain * strain
+        e += 0.5 * ks * stretch[j] * strain * strain
     for i in range(1, n_nodes - 1):
         ax = xy[i, 0] - xy[i - 1, 0]
         ay = xy[i, 1] - xy[i - 1, 1]
@@ -91,9 +94,11 @@ def potential(xy, kappabar, ks, gamma, mass):
         if not den > 0.0:
             return math.inf
         d = 2.0 * (ax * by - ay * bx) / den - kappabar[i - 1]
-        e += 0.5 * d * d
+        e += 0.5 * bend[i - 1] * d * d
     for k in range(2, n_nodes):
-        e += gamma * mass[k] * xy[k, 1]
+        e += weight[k] * xy[k, 1]
+    for k in range(2, n_nodes):
+        e -= force[k, 0] * xy[k, 0] + force[k, 1] * xy[k, 1]
     return e
 
 
@@ -128,7 +133,7 @@ def _add_grad(grad, k, gx, gy):
 
 
 @njit(cache=True)
-def gradient_hessian(xy, kappabar, ks, gamma, mass, grad, band, want_hessian):
+def gradient_hessian(xy, kappabar, ks, weight, bend, stretch, force, grad, band, want_hessian):
     """Gradient and banded Hessian of the potential over the free coordinates.
 
     Stretching of edge ``e = X_{j+1} - X_j`` (paper eq. 1), with ``l = |e|``, ``t = e / l``:
@@ -141,8 +146,10 @@ def gradient_hessian(xy, kappabar, ks, gamma, mass, grad, band, want_hessian):
     d s hess(phi)``, where ``grad theta(a) = (-a_y, a_x) / |a|^2`` and ``hess theta(a) =
     [[2 a_x a_y, a_y^2 - a_x^2], [a_y^2 - a_x^2, -2 a_x a_y]] / |a|^4``.
 
-    Gravity adds ``gamma m_k`` to each ``dE/dy_k`` and nothing to the Hessian. ``band`` is
-    only filled when ``want_hessian``. Returns the largest stretching strain ``max ||e| - 1|``.
+    The stiffness factors ``stretch`` and ``bend`` multiply each term; the weights add ``g_k``
+    to each ``dE/dy_k``, the point forces ``-F_k`` to ``dE/dX_k``, and neither anything to the
+    Hessian. ``band`` is only filled when ``want_hessian``. Returns the largest stretching
+    strain ``max ||e| - 1|``.
     """
     n_nodes = xy.shape[0]
     grad[:] = 0.0
@@ -155,13 +162,14 @@ def gradient_hessian(xy, kappabar, ks, gamma, mass, grad, band, want_hessian):
         ln = math.sqrt(ex * ex + ey * ey)
         tx = ex / ln
         ty = ey / ln
-        f = ks * (ln - 1.0)
+        kj = ks * stretch[j]
+        f = kj * (ln - 1.0)
         max_strain = max(max_strain, abs(ln - 1.0))
         _add_grad(grad, j + 1, f * tx, f * ty)
         _add_grad(grad, j, -f * tx, -f * ty)
         if want_hessian:
-            g = ks * (1.0 - 1.0 / ln)
-            q = ks / ln
+            g = kj * (1.0 - 1.0 / ln)
+            q = kj / ln
             hxx = g + q * tx * tx
             hxy = q * tx * ty
             hyy = g + q * ty * ty
@@ -178,7 +186,7 @@ def gradient_hessian(xy, kappabar, ks, gamma, mass, grad, band, want_hessian):
         kappa = 2.0 * (ax * by - ay * bx) / (math.sqrt(a2 * b2) + ax * bx + ay * by)
         s = 1.0 + 0.25 * kappa * kappa
         d = kappa - kappabar[i - 1]
-        ds = d * s
+        ds = bend[i - 1] * d * s
         # grad phi with respect to X_{i-1}, X_i, X_{i+1}
         gax = -ay / a2
         gay = ax / a2
@@ -192,7 +200,7 @@ def gradient_hessian(xy, kappabar, ks, gamma, mass, grad, band, want_hessian):
         _add_grad(grad, i + 1, ds * g2x, ds * g2y)
         if not want_hessian:
             continue
-        c = s * (s + 0.5 * d * kappa)
+        c = bend[i - 1] * s * (s + 0.5 * d * kappa)
         a4 = a2 * a2
         b4 = b2 * b2
         axx = 2.0 * ax * ay / a4
@@ -231,7 +239,10 @@ def gradient_hessian(xy, kappabar, ks, gamma, mass, grad, band, want_hessian):
             c * g2y * g2x + ds * bxy, c * g2y * g2y - ds * bxx,
         )  # fmt: skip
     for k in range(2, n_nodes):
-        grad[2 * (k - 2) + 1] += gamma * mass[k]
+        grad[2 * (k - 2) + 1] += weight[k]
+    for k in range(2, n_nodes):
+        grad[2 * (k - 2)] -= force[k, 0]
+        grad[2 * (k - 2) + 1] -= force[k, 1]
     return max_strain
 
 
@@ -289,14 +300,15 @@ def band_solve(upper, rhs, out):
 
 
 @njit(cache=True)
-def _incremental_potential(xy, x_hat, x_old, mass, a_inertia, a_damp, kappabar, ks, gamma):
+def _incremental_potential(xy, x_hat, x_old, mass, a_inertia, a_damp, kappabar, ks, loads):
     """``Phi(q) = |q - q_hat|_M^2 / (2 h^2) + c |q - q_old|_M^2 / (2 h) + E(q)``.
 
     Its stationary points are the solutions of the implicit Euler step (paper eq. 3a with
     ``F_damp = -c M qdot_{k+1}``): ``grad Phi = 0`` is eq. 3a divided by ``h^2``.
-    ``a_inertia = 1 / h^2``, ``a_damp = c / h``.
+    ``a_inertia = 1 / h^2``, ``a_damp = c / h``; ``loads`` is ``(weight, bend, stretch, force)``
+    of :func:`potential`.
     """
-    e = potential(xy, kappabar, ks, gamma, mass)
+    e = potential(xy, kappabar, ks, *loads)
     for k in range(2, xy.shape[0]):
         for c in range(2):
             u = xy[k, c] - x_hat[k, c]
@@ -307,7 +319,7 @@ def _incremental_potential(xy, x_hat, x_old, mass, a_inertia, a_damp, kappabar, 
 
 @njit(cache=True)
 def implicit_step(
-    xy, vel, h, damping, kappabar, ks, gamma, mass, max_newton, pwork, vwork, band, upper
+    xy, vel, h, damping, kappabar, ks, loads, mass, max_newton, pwork, vwork, band, upper
 ):
     """One implicit Euler step of paper eq. 3a-3c, in place on ``xy`` and ``vel``.
 
@@ -339,14 +351,14 @@ def implicit_step(
     for k in range(2, n_nodes):
         diag_add[2 * (k - 2)] = mass[k] * (a_inertia + a_damp)
         diag_add[2 * (k - 2) + 1] = mass[k] * (a_inertia + a_damp)
-    phi0 = _incremental_potential(trial, x_hat, x_old, mass, a_inertia, a_damp, kappabar, ks, gamma)
+    phi0 = _incremental_potential(trial, x_hat, x_old, mass, a_inertia, a_damp, kappabar, ks, loads)
     slack = 1e-14 * (1.0 + abs(phi0))
     prev = math.inf
     ok = False
     it = 0
     while it < max_newton:
         it += 1
-        gradient_hessian(trial, kappabar, ks, gamma, mass, grad, band, True)
+        gradient_hessian(trial, kappabar, ks, *loads, grad, band, True)
         for k in range(2, n_nodes):
             for c in range(2):
                 i = 2 * (k - 2) + c
@@ -370,7 +382,7 @@ def implicit_step(
                 xy[k, 0] = trial[k, 0] + alpha * step[2 * (k - 2)]
                 xy[k, 1] = trial[k, 1] + alpha * step[2 * (k - 2) + 1]
             phi1 = _incremental_potential(
-                xy, x_hat, x_old, mass, a_inertia, a_damp, kappabar, ks, gamma
+                xy, x_hat, x_old, mass, a_inertia, a_damp, kappabar, ks, loads
             )
             if phi1 <= phi0 + 1e-4 * alpha * slope + slack:
                 accepted = True
@@ -427,7 +439,25 @@ N_STATS = 10
 def relax(
     natural, theta0, gamma, ks, h0, damping, tip_tol, max_steps, min_steps, max_newton, xy, stats
 ):
-    """Dynamic relaxation of the rod from rest in its natural shape (paper sec. 2.1).
+    """Dynamic relaxation of the rod from rest in its natural shape (paper sec. 2.1): the
+    default scene of :func:`relax_scene`, unit stiffness factors, weights ``gamma m_k`` and no
+    point forces."""
+    n_nodes = natural.size + 2
+    mass = node_masses(n_nodes)
+    weight = np.empty(n_nodes)
+    for k in range(n_nodes):
+        weight[k] = gamma * mass[k]
+    relax_scene(natural, theta0, ks, weight, np.ones(n_nodes - 2), np.ones(n_nodes - 1),
+                np.zeros((n_nodes, 2)), mass, h0, damping, tip_tol, max_steps, min_steps,
+                max_newton, xy, stats)
+
+
+@njit(cache=True)
+def relax_scene(natural, theta0, ks, weight, bend, stretch, force, mass, h0, damping, tip_tol,
+                max_steps, min_steps, max_newton, xy, stats):
+    """Dynamic relaxation of the rod from rest in its natural shape (paper sec. 2.1), in a
+    scene: ``weight``, ``bend``, ``stretch`` and ``force`` as in :func:`potential`, ``mass``
+    the inertial node masses (units ``rho A dl``).
 
     Implicit Euler steps (:func:`implicit_step`) of nominal size ``h0``; a failed step is
     retried with half the step (down to ``1e-8 h0``), and the step doubles back towards ``h0``
@@ -443,7 +473,7 @@ def relax(
     """
     n_nodes = natural.size + 2
     n = 2 * (n_nodes - 2)
-    mass = node_masses(n_nodes)
+    loads = (weight, bend, stretch, force)
     kappabar = np.empty(natural.size)
     for i in range(natural.size):
         kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
@@ -463,7 +493,7 @@ def relax(
     met = False
     while steps < max_steps:
         ok, its = implicit_step(
-            xy, vel, h, damping, kappabar, ks, gamma, mass, max_newton, pwork, vwork, band, upper
+            xy, vel, h, damping, kappabar, ks, loads, mass, max_newton, pwork, vwork, band, upper
         )
         newton_total += its
         if not ok:
@@ -482,7 +512,7 @@ def relax(
             met = True
             break
     grad = np.empty(n)
-    max_strain = gradient_hessian(xy, kappabar, ks, gamma, mass, grad, band, True)
+    max_strain = gradient_hessian(xy, kappabar, ks, *loads, grad, band, True)
     gmax = 0.0
     for i in range(n):
         gmax = max(gmax, abs(grad[i]))

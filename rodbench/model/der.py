@@ -40,6 +40,7 @@ from rodbench.errors import InputError
 from rodbench.model import _der_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.parameters import gravity_weight
+from rodbench.model.scene import Scene
 from rodbench.validation import check_scalar, check_turning
 
 CANTILEVER_EIGENVALUE = 3.516
@@ -65,16 +66,26 @@ STABLE_TOL = 1e-13
 positive (the stretching stiffness makes the largest diagonal ``~ 2 k_s``)."""
 
 
-def slowest_frequency(n_nodes: int, dl_over_lgb: float) -> float:
+TIP_MASS_SHARE = 0.2427
+"""Share of a cantilever's own mass that moves with its tip in its first mode (Rayleigh):
+``omega^2 = 3 EI / (L^3 (M + 0.2427 rho A L))`` with a tip mass ``M``."""
+
+
+def slowest_frequency(n_nodes: int, dl_over_lgb: float, tip_mass: float = 0.0) -> float:
     """Estimate of the slowest angular frequency of the rod, in ``1 / T``.
 
     ``omega = sqrt((3.516 / L^2)^2 + gamma / L)``, ``L = N - 1``: the first clamped-free
     bending mode of a straight rod, plus a pendulum term ``gamma / L`` (gravity per unit mass
-    over length) that dominates for rods much longer than ``L_gb``.
+    over length) that dominates for rods much longer than ``L_gb``. A point mass ``tip_mass``
+    (a fraction of the rod's own mass) lowers the bending term by
+    ``0.2427 / (0.2427 + tip_mass)`` (:data:`TIP_MASS_SHARE`).
     """
     length = n_nodes - 1.0
     gamma = gravity_weight(dl_over_lgb)
-    return math.sqrt((CANTILEVER_EIGENVALUE / length**2) ** 2 + gamma / length)
+    bending = (CANTILEVER_EIGENVALUE / length**2) ** 2
+    if tip_mass > 0.0:
+        bending *= TIP_MASS_SHARE / (TIP_MASS_SHARE + tip_mass)
+    return math.sqrt(bending + gamma / length)
 
 
 def simulate_der(
@@ -87,6 +98,7 @@ def simulate_der(
     damping: float | None = None,
     tip_speed_tol: float | None = None,
     max_steps: int | None = None,
+    scene: Scene | None = None,
 ) -> Equilibrium:
     """Rest shape of the extensible DER rod after dynamic relaxation under gravity.
 
@@ -113,6 +125,12 @@ def simulate_der(
         default ``1e-7 omega (N - 1)``.
     max_steps : int, optional
         Time-step limit; default 20000.
+    scene : Scene, optional
+        A clamped-free scene (docs/physics.md, section 10): stiffness and weight profiles (the
+        stretching stiffness of an edge scales with the mean weight factor of its nodes, its
+        cross-section for one density), point masses (inertia and weight), point forces and
+        the gravity scale. The loads are applied at once, as gravity is. The default (None)
+        is the paper's model, unchanged.
 
     Returns
     -------
@@ -145,7 +163,8 @@ def simulate_der(
     n_nodes = natural.size + 2
     gamma = gravity_weight(ratio)
     ks = 4.0 / radius**2
-    omega = slowest_frequency(n_nodes, ratio)
+    point_mass = 0.0 if scene is None else sum(m for _, m in scene.point_masses)
+    omega = slowest_frequency(n_nodes, ratio, point_mass)
     h = STEP_FACTOR / omega if time_step is None else check_scalar("time_step", time_step, True)
     if damping is None:
         c = DAMPING_FACTOR * omega
@@ -167,12 +186,20 @@ def simulate_der(
 
     xy = np.empty((n_nodes, 2))
     stats = np.empty(kernels.N_STATS)
-    kernels.relax(
-        natural, theta0, gamma, ks, h, c, v_tol, max_steps, MIN_STEPS, MAX_NEWTON, xy, stats
-    )
+    if scene is None or scene.is_default:
+        kernels.relax(
+            natural, theta0, gamma, ks, h, c, v_tol, max_steps, MIN_STEPS, MAX_NEWTON, xy, stats
+        )
+        load = gamma * (n_nodes - 1.5)
+    else:
+        nodes = _scene_nodes(scene, n_nodes, ratio)
+        kernels.relax_scene(natural, theta0, ks, nodes.weight, nodes.bend, nodes.stretch,
+                            nodes.force, nodes.mass, h, c, v_tol, max_steps, MIN_STEPS,
+                            MAX_NEWTON, xy, stats)
+        load = float(np.abs(nodes.weight[2:]).sum() + np.abs(nodes.force[2:]).sum())
     turning = np.empty(natural.size)
     kernels.turning_from_positions(xy, turning)
-    scale = gamma * (n_nodes - 1.5) + FORCE_FLOOR * (1.0 + ks) * n_nodes
+    scale = load + FORCE_FLOOR * (1.0 + ks) * n_nodes
     residual = float(stats[kernels.STATIC_GRADIENT_MAX]) / scale
     converged = bool(stats[kernels.TIP_CRITERION_MET]) and residual <= RESIDUAL_TOL
     pivot = float(stats[kernels.SMALLEST_PIVOT])
@@ -198,6 +225,16 @@ def simulate_der(
             "step_failed": bool(stats[kernels.STEP_FAILED]),
         },
     )
+
+
+def _scene_nodes(scene: Scene, n_nodes: int, dl_over_lgb: float):
+    """The scene per node (:meth:`Scene.node_loads`), for a clamped-free scene only."""
+    if not isinstance(scene, Scene):
+        raise InputError(f"scene must be a rodbench.Scene, got {type(scene).__name__}")
+    if scene.support != "clamped-free":
+        raise InputError(f"the DER model handles clamped-free scenes; a {scene.support} scene "
+                         "is not supported yet")
+    return scene.node_loads(n_nodes, dl_over_lgb)
 
 
 def paper_equilibrium(eq: Equilibrium) -> Equilibrium:

@@ -126,6 +126,32 @@ class SceneLoads:
 
 
 @dataclass(frozen=True)
+class NodeLoads:
+    """A scene resolved per node for a rod of N nodes (units ``rho A dl`` and ``EI / dl^2``).
+
+    Attributes
+    ----------
+    mass : ndarray, shape (N,)
+        Node masses (the rod's lumped mass and the point masses; node 0's is 0).
+    weight : ndarray, shape (N,)
+        Downward weight of each node, the gravity scale included.
+    force : ndarray, shape (N, 2)
+        Point forces at the nodes.
+    bend : ndarray, shape (N-2,)
+        Bending stiffness factor of each interior node.
+    stretch : ndarray, shape (N-1,)
+        Stretching stiffness factor of each edge (the mean weight factor of its nodes: the
+        cross-section's area, for a rod of one density).
+    """
+
+    mass: np.ndarray
+    weight: np.ndarray
+    force: np.ndarray
+    bend: np.ndarray
+    stretch: np.ndarray
+
+
+@dataclass(frozen=True)
 class Scene:
     """What a rod is, what loads it and what holds it (docs/physics.md, section 10).
 
@@ -319,35 +345,48 @@ class Scene:
             support=self.support, far_end=self.far_end,
         )
 
-    def loads(self, n_nodes: int, dl_over_lgb: float) -> SceneLoads:
-        """The stiffness and the loads beyond each edge for a rod of ``n_nodes`` nodes.
+    def node_loads(self, n_nodes: int, dl_over_lgb: float) -> NodeLoads:
+        """The scene per node for a rod of ``n_nodes`` nodes: what the DER model takes.
 
         ``gamma = (dl / L_gb)^3 / 2`` is the weight of one uniform interior node in units of
         ``EI / dl^2`` (docs/physics.md, section 2), so the uniform rod's own mass is ``N - 1``
-        of them. Returns ``b_i``,
-        ``V_j = gamma (s sum_{k>j} (w_k m_k + M_k) - sum_{k>j} Fy_k)`` and
-        ``H_j = gamma sum_{k>j} Fx_k`` (``s`` the gravity scale, ``w_k`` 1 at interior nodes
-        and 1/2 at the free end, ``M``, ``F`` in units of one node's weight).
+        node masses: node k's mass is ``w_k m_k + M_k (N - 1)`` (``w_k`` 1 inside and 1/2 at
+        the free end, ``m_k`` the weight profile, ``M_k`` the point masses), its weight
+        ``gamma s`` times that (``s`` the gravity scale), and a point force
+        ``gamma (N - 1) F_k``.
         """
         self.check_nodes(n_nodes)
         gamma = gravity_weight(dl_over_lgb)
         units = n_nodes - 1
-        node_weight = np.ones(n_nodes)
-        node_weight[-1] = 0.5
+        mass = np.ones(n_nodes)
+        mass[-1] = 0.5
         if self.weight is not None:
-            node_weight *= np.asarray(self.weight)
-        down = self.gravity_scale * node_weight
-        across = np.zeros(n_nodes)
+            mass *= np.asarray(self.weight)
         for k, m in self.point_masses:
-            down[k] += self.gravity_scale * m * units
+            mass[k] += m * units
+        force = np.zeros((n_nodes, 2))
         for k, fx, fy in self.point_forces:
-            down[k] -= fy * units
-            across[k] += fx * units
-        down[0] = across[0] = 0.0
+            force[k] += (gamma * units * fx, gamma * units * fy)
+        mass[0] = 0.0
+        force[0] = 0.0
+        bend = (np.ones(n_nodes - 2) if self.stiffness is None
+                else np.asarray(self.stiffness, dtype=float))
+        area = np.ones(n_nodes) if self.weight is None else np.asarray(self.weight, dtype=float)
+        return NodeLoads(mass=mass, weight=gamma * self.gravity_scale * mass, force=force,
+                         bend=np.ascontiguousarray(bend),
+                         stretch=np.ascontiguousarray(0.5 * (area[1:] + area[:-1])))
+
+    def loads(self, n_nodes: int, dl_over_lgb: float) -> SceneLoads:
+        """The stiffness and the loads beyond each edge for a rod of ``n_nodes`` nodes
+        (docs/physics.md, section 10): ``b_i``,
+        ``V_j = sum_{k>j} (g_k - F_y,k)`` and ``H_j = sum_{k>j} F_x,k`` with the weights
+        ``g_k`` and forces ``F_k`` of :meth:`node_loads`.
+        """
+        nodes = self.node_loads(n_nodes, dl_over_lgb)
+        down = nodes.weight - nodes.force[:, 1]
+        across = nodes.force[:, 0]
         # beyond edge j: nodes j+1 .. N-1, a cumulative sum from the free end
-        vertical = gamma * np.cumsum(down[::-1])[::-1][1:]
-        horizontal = gamma * np.cumsum(across[::-1])[::-1][1:]
-        stiffness = (np.ones(n_nodes - 2) if self.stiffness is None
-                     else np.asarray(self.stiffness, dtype=float))
-        return SceneLoads(np.ascontiguousarray(stiffness), np.ascontiguousarray(vertical),
+        vertical = np.cumsum(down[::-1])[::-1][1:]
+        horizontal = np.cumsum(across[::-1])[::-1][1:]
+        return SceneLoads(nodes.bend, np.ascontiguousarray(vertical),
                           np.ascontiguousarray(horizontal))
