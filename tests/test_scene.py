@@ -189,8 +189,11 @@ def test_a_scene_that_does_not_fit_the_rod_is_an_input_error():
         solve_scene(np.zeros(8), 0.1, 0.0, Scene(point_masses=[(0, 1.0)]))
     with pytest.raises(InputError, match="off a rod"):
         solve_scene(np.zeros(8), 0.1, 0.0, Scene(point_masses=[(12, 1.0)]))
+    from rodbench.inverse.closed_form import natural_from_turning
+
     with pytest.raises(InputError, match="not supported yet"):
-        solve_scene(np.zeros(8), 0.1, 0.0, Scene(support="clamped-pinned", far_end=(0.5, 0.0)))
+        natural_from_turning(np.zeros(8), 0.1, 0.0,
+                             scene=Scene(support="clamped-pinned", far_end=(0.5, 0.0)))
 
 
 def test_a_sub_rod_keeps_the_loads_beyond_its_clamp():

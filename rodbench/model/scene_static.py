@@ -19,18 +19,20 @@ from rodbench.model import _scene_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
 from rodbench.model.scene import Scene, SceneLoads
+from rodbench.model.supported import solve_supported
 from rodbench.validation import check_real, check_scalar, check_turning
 
 
-def check_scene(scene: Scene | None) -> Scene:
-    """The scene itself, or the default one for None; a clamped-free scene only."""
+def check_scene(scene: Scene | None, held: bool = False) -> Scene:
+    """The scene itself, or the default one for None; a clamped-free scene only, unless
+    ``held`` allows a rod held at both ends too."""
     if scene is None:
         return Scene()
     if not isinstance(scene, Scene):
         raise InputError(f"scene must be a rodbench.Scene, got {type(scene).__name__}")
-    if scene.support != "clamped-free":
-        raise InputError(f"the static solver handles clamped-free scenes; a {scene.support} "
-                         "scene is not supported yet")
+    if scene.support != "clamped-free" and not held:
+        raise InputError(f"this handles clamped-free scenes; a {scene.support} scene is not "
+                         "supported yet")
     return scene
 
 
@@ -80,7 +82,10 @@ def solve_scene(
     theta0 : float
         Clamp angle.
     scene : Scene, optional
-        The scene; the default (None or ``Scene()``) is :func:`~rodbench.solve_static`'s.
+        The scene; the default (None or ``Scene()``) is :func:`~rodbench.solve_static`'s. A
+        rod held at both ends (``clamped-clamped``, ``clamped-pinned``) goes to
+        :func:`rodbench.model.supported.solve_supported` (``tol`` and ``max_iter`` are its
+        own there).
     tol, max_iter
         As for :func:`~rodbench.solve_static`.
 
@@ -104,8 +109,10 @@ def solve_scene(
     >>> loaded.ok, bool(loaded.xy[-1, 1] < alone.xy[-1, 1])
     (True, True)
     """
-    if scene is None or check_scene(scene).is_default:
+    if scene is None or check_scene(scene, held=True).is_default:
         return solve_static(natural_turning, dl_over_lgb, theta0, tol=tol, max_iter=max_iter)
+    if scene.support != "clamped-free":
+        return solve_supported(natural_turning, dl_over_lgb, theta0, scene)
     natural = check_turning(natural_turning, 1)
     theta0 = check_scalar("theta0", theta0, False)
     check_real("dl_over_lgb", dl_over_lgb, "positive")
