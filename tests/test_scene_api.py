@@ -94,3 +94,27 @@ def test_the_der_model_runs_a_scene_from_the_command_line(tmp_path):
     static = forward(NATURAL, dl_over_lgb=0.1, scene={"tip_mass": 0.5}).xy
     gap = np.abs(rodbench.read_shape_csv(tmp_path / "d.csv") - static).max()
     assert gap < 1e-4 * 0.39  # the rod's length is 0.39 of the CSV's units
+
+
+def test_forward_holds_the_far_end_where_told_and_design_refuses_it(tmp_path, capsys):
+    rodbench.write_shape_csv(tmp_path / "n.csv", NATURAL)
+    origin, length = NATURAL[0], 39 * 0.01
+    far = [float(v) for v in origin + np.array([0.7, -0.3]) * length]
+    args = ["forward", str(tmp_path / "n.csv"), "-o", str(tmp_path / "d.csv"),
+            "--dl-over-lgb", "0.05"]
+    assert main([*args, "--far-end", f"{far[0]!r},{far[1]!r}"]) == 0
+    held = rodbench.read_shape_csv(tmp_path / "d.csv")
+    assert np.allclose(held[-1], far, atol=1e-9)
+    assert main([*args, "--far-end", f"{far[0]!r},{far[1]!r},-0.5"]) == 0
+    clamped = rodbench.read_shape_csv(tmp_path / "d.csv")
+    last = clamped[-1] - clamped[-2]
+    assert np.allclose(clamped[-1], far, atol=1e-9)
+    assert np.arctan2(last[1], last[0]) == pytest.approx(-0.5, abs=1e-9)
+    capsys.readouterr()
+    assert main([*args, "--far-end", "5,5"]) == 2
+    assert "further from the clamp than the rod's length" in capsys.readouterr().err
+    assert main(["design", str(tmp_path / "d.csv"), "-o", str(tmp_path / "x.csv"),
+                 "--dl-over-lgb", "0.05", "--far-end", f"{far[0]!r},{far[1]!r}"]) == 2
+    assert "not supported yet" in capsys.readouterr().err
+    assert main([*args, "--far-end", "1,2,3,4"]) == 2
+    assert "X,Y or X,Y,ANGLE" in capsys.readouterr().err

@@ -585,8 +585,7 @@ def design(
     ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
     problem = Problem(family="design", instance=shape.name, seed=options.seed,
                       target=shape.in_dl, dl_over_lgb=ratio,
-                      scene=resolve_scene(scene, None if rod is None else as_rod(rod),
-                                          shape.n_nodes, shape.length))
+                      scene=resolve_scene(scene, None if rod is None else as_rod(rod), shape))
     tolerance = _tolerance(options, shape, problem, fit)
     closed_form = _closed_form(shape, problem, tolerance)
     if problem.scene is not None and options.solver is None:

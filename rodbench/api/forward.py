@@ -155,7 +155,8 @@ def forward(
         Loads and a profile beyond the rod's own weight (docs/physics.md, section 10): a
         :class:`~rodbench.Scene`, or a mapping (``tip_mass``, ``buoyancy``,
         ``radius_profile``...) in SI units with ``rod`` and nondimensional with
-        ``dl_over_lgb`` (:mod:`rodbench.api.scenes`).
+        ``dl_over_lgb`` (:mod:`rodbench.api.scenes`); ``far_end`` holds the far end too
+        (static model only).
 
     Returns
     -------
@@ -188,10 +189,8 @@ def forward(
         raise InputError("radius_over_dl applies to the DER model only (model='der')")
     radius = (_radius_over_dl(None if rod is None else as_rod(rod), radius_over_dl, shape.dl)
               if model == "der" else 0.0)
-    physical = None if rod is None else as_rod(rod)
-    length = shape.length if physical is not None else 1.0
     eq = _solve(shape, ratio, model, radius,
-                resolve_scene(scene, physical, shape.n_nodes, length))
+                resolve_scene(scene, None if rod is None else as_rod(rod), shape, held=True))
     result = ForwardResult(shape.to_frame(eq.xy), shape, eq, ratio, model)
     if check and not result.ok:
         raise SolveError(result.message)

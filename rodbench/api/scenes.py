@@ -11,7 +11,9 @@ material is (``rod=``) and nondimensional where ``dl_over_lgb`` is:
 - ``point_masses``: ``[[node, kg], ...]``; ``[[node, fraction of the rod's mass], ...]``;
 - ``point_forces``: ``[[node, F_x, F_y], ...]`` in N; in fractions of the rod's own weight;
 - ``stiffness``, ``weight`` (relative profiles, as :class:`~rodbench.Scene` has them) and
-  ``gravity_scale`` (a factor on every weight): the same either way.
+  ``gravity_scale`` (a factor on every weight): the same either way;
+- ``far_end``: ``[X, Y]`` (pinned there) or ``[X, Y, ANGLE]`` (clamped there, its last edge at
+  the angle), in the shape's units and frame, either way (``forward`` only).
 
 The shape fixes what the units need: its number of nodes and, with a rod, its length in m
 (the weight of the uniform reference rod is ``rho pi r^2 L g``).
@@ -28,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from rodbench.api.shapes import Shape
 from rodbench.errors import InputError
 from rodbench.model.parameters import Rod
 from rodbench.model.scene import Scene
@@ -40,8 +43,8 @@ SCENE_SOLVER = "statics"
 docs/physics.md, section 10, with its stability certificate."""
 
 KEYS = ("tip_mass", "buoyancy", "radius_profile", "point_masses", "point_forces", "stiffness",
-        "weight", "gravity_scale")
-"""The keys a scene mapping may have (a clamped-free scene's)."""
+        "weight", "gravity_scale", "far_end")
+"""The keys a scene mapping may have."""
 
 
 def read_scene_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -81,10 +84,13 @@ def read_radius_profile(path: str | os.PathLike[str]) -> list[float]:
 
 
 def scene_arguments(toml: str | None, tip_mass: float | None, buoyancy: float | None,
-                    radius_profile: str | None) -> dict[str, Any] | None:
+                    radius_profile: str | None,
+                    far_end: str | None = None) -> dict[str, Any] | None:
     """The scene mapping of the command-line flags (None when none is given); flags override
-    the TOML file's keys."""
+    the TOML file's keys. ``far_end`` is the text ``X,Y[,ANGLE]``."""
     scene = {} if toml is None else read_scene_toml(toml)
+    if far_end is not None:
+        scene["far_end"] = far_end.split(",")
     if tip_mass is not None:
         scene["tip_mass"] = tip_mass
     if buoyancy is not None:
@@ -111,10 +117,11 @@ def _mass_units(rod: Rod | None, length: float) -> float:
     return 1.0 if rod is None else rod.density * math.pi * rod.radius**2 * length
 
 
-def resolve_scene(scene: SceneLike | None, rod: Rod | None, n_nodes: int,
-                  length: float) -> Scene | None:
-    """The :class:`Scene` for a shape of ``n_nodes`` nodes and ``length`` m (with a rod), or
-    None for the default scene.
+def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape,
+                  held: bool = False) -> Scene | None:
+    """The :class:`Scene` for ``shape`` (its nodes; with a rod its length, in m; a mapping's
+    ``far_end`` in its units and frame), or None for the default scene. ``held`` allows a rod
+    held at both ends (``forward``), else only clamped-free scenes (``design``).
 
     Raises
     ------
@@ -124,6 +131,7 @@ def resolve_scene(scene: SceneLike | None, rod: Rod | None, n_nodes: int,
     """
     if scene is None:
         return None
+    n_nodes = shape.n_nodes
     if isinstance(scene, Scene):
         resolved = scene
     elif isinstance(scene, Mapping):
@@ -131,13 +139,13 @@ def resolve_scene(scene: SceneLike | None, rod: Rod | None, n_nodes: int,
         if profile is not None and len(profile) != n_nodes:
             raise InputError(f"the radius profile has {len(profile)} radii; the rod has "
                              f"{n_nodes} nodes and needs one per node")
-        resolved = _scene_of_mapping(scene, rod, length)
+        resolved = _scene_of_mapping(scene, rod, shape)
     else:
         raise InputError(f"scene must be a rodbench.Scene or a mapping, got "
                          f"{type(scene).__name__}")
-    if resolved.support != "clamped-free":
-        raise InputError(f"design and forward handle clamped-free scenes; a {resolved.support} "
-                         "scene is not supported yet")
+    if resolved.support != "clamped-free" and not held:
+        raise InputError(f"design handles clamped-free scenes; a {resolved.support} scene "
+                         "(--far-end) is not supported yet")
     resolved.check_nodes(n_nodes)
     return None if resolved.is_default else resolved
 
@@ -148,11 +156,11 @@ def _number(key: str, value: Any) -> float:
     return float(value)
 
 
-def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, length: float) -> Scene:
+def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, shape: Shape) -> Scene:
     unknown = sorted(set(scene) - set(KEYS))
     if unknown:
         raise InputError(f"a scene has no {', '.join(unknown)}; its keys are {', '.join(KEYS)}")
-    mass_units = _mass_units(rod, length)
+    mass_units = _mass_units(rod, shape.length)
     masses = [(node, _number("point mass", m) / mass_units)
               for node, m in _pairs(scene.get("point_masses", ()), 2, "point_masses")]
     tip = _number("tip_mass", scene.get("tip_mass", 0.0))
@@ -177,8 +185,25 @@ def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, length: float) 
             raise InputError("the fluid's density must be zero or more and less than the "
                              "rod's (a denser fluid floats the rod)")
         scale *= 1.0 - fluid
+    support, far_end = _support(scene.get("far_end"), shape)
     return Scene(stiffness=stiffness, weight=weight, point_masses=masses, point_forces=forces,
-                 gravity_scale=scale)
+                 gravity_scale=scale, support=support, far_end=far_end)
+
+
+def _support(far_end: Any, shape: Shape) -> tuple[str, tuple[float, ...] | None]:
+    """The support of a ``far_end`` given as ``X,Y[,ANGLE]`` in the shape's units and frame:
+    pinned without the angle, clamped with it (docs/physics.md, section 10)."""
+    if far_end is None:
+        return "clamped-free", None
+    try:
+        values = [float(v) for v in far_end]
+    except (TypeError, ValueError):
+        raise InputError(f"the far end is X,Y or X,Y,ANGLE, got {far_end!r}") from None
+    if len(values) not in (2, 3):
+        raise InputError(f"the far end is X,Y or X,Y,ANGLE, got {far_end!r}")
+    point = (np.array(values[:2]) - shape.origin) / shape.length
+    return (("clamped-pinned", tuple(point)) if len(values) == 2
+            else ("clamped-clamped", (*point, values[2])))
 
 
 def _weight_units(rod: Rod | None, mass_units: float) -> float:

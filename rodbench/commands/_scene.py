@@ -1,5 +1,5 @@
 """The scene flags of ``design`` and ``forward``: ``--scene``, ``--tip-mass``, ``--buoyancy``,
-``--radius-profile`` (docs/physics.md, section 10; :mod:`rodbench.api.scenes`)."""
+``--radius-profile``, ``--far-end`` (docs/physics.md, section 10; :mod:`rodbench.api.scenes`)."""
 
 from __future__ import annotations
 
@@ -24,6 +24,9 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--buoyancy", type=float, metavar="RHO_FLUID",
                        help="the density of the fluid the rod is in: kg/m^3, or a fraction "
                        "of the rod's density")
+    group.add_argument("--far-end", metavar="X,Y[,ANGLE]",
+                       help="hold the far end too, at X,Y in the shape's units: pinned, or "
+                       "clamped with its last edge at ANGLE radians (forward, static model)")
     group.add_argument("--radius-profile", metavar="FILE.csv",
                        help="the radius at each node (header 'radius', one row per node): m, "
                        "or relative to the reference rod's; fixes the number of nodes")
@@ -32,4 +35,4 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
 def scene_keyword(args: argparse.Namespace) -> dict[str, Any]:
     """``{"scene": mapping or None}`` for :func:`rodbench.design` and :func:`rodbench.forward`."""
     return {"scene": scene_arguments(args.scene, args.tip_mass, args.buoyancy,
-                                     args.radius_profile)}
+                                     args.radius_profile, args.far_end)}
