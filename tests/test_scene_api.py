@@ -118,3 +118,9 @@ def test_forward_holds_the_far_end_where_told_and_design_refuses_it(tmp_path, ca
     assert "not supported yet" in capsys.readouterr().err
     assert main([*args, "--far-end", "1,2,3,4"]) == 2
     assert "X,Y or X,Y,ANGLE" in capsys.readouterr().err
+
+
+def test_show_draws_a_scene_problem(tmp_path, capsys):
+    path = tmp_path / "pull.png"
+    assert main(["show", "tip-loaded/pull-00", "-o", str(path)]) == 0
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
+from rodbench.commands._scene import draw_scene
 from rodbench.model.geometry import turning_to_xy
 
 
@@ -41,9 +42,11 @@ def plot_problem(problem: Problem, path: Path) -> None:
                 label="measured points")
     ax.plot(*problem.target.T, ".-", color="tab:blue", ms=3, lw=0.8, label="target (deformed)")
     ax.plot(*problem.target[:2].T, "-", color="k", lw=3, label="clamped edge")
+    draw_scene(ax, problem.scene, problem.target)
     feasible = {True: "feasible", False: "infeasible", None: "feasibility unknown"}
+    scene = "" if problem.scene is None else f"\n{problem.scene.describe()}"
     ax.set_title(f"{problem.name}@{problem.seed}: N = {problem.n_nodes}, "
-                 f"dl/L_gb = {problem.dl_over_lgb:.4g}, {feasible[problem.feasible]}",
+                 f"dl/L_gb = {problem.dl_over_lgb:.4g}, {feasible[problem.feasible]}{scene}",
                  fontsize=10)
     ax.set_xlabel("x / dl")
     ax.set_ylabel("y / dl")
