@@ -261,3 +261,39 @@ def test_the_der_model_agrees_with_the_statics_on_every_scene_family(family):
         assert der.converged and der.stable, problem.name
         gap = np.hypot(*(der.xy - problem.target).T).max()
         assert gap < 2e-4, (problem.name, gap)
+
+
+def test_the_certified_full_load_newton_lands_where_the_continuation_does():
+    # the branch certificate of docs/physics.md, section 7, generalised (section 10): where
+    # it holds, the full-load Newton's answer is the end of the loading branch
+    from rodbench.model.scene_static import solve_scene_loads
+    from rodbench.problems._common import random_natural
+
+    rng = np.random.default_rng(5)
+    held = 0
+    for _ in range(60):
+        n = int(rng.integers(10, 120))
+        length_over_lgb = float(np.exp(rng.uniform(np.log(0.5), np.log(6.0))))
+        scene = Scene(stiffness=np.linspace(1.0, rng.uniform(0.3, 2.0), n - 2),
+                      weight=np.linspace(1.0, rng.uniform(0.3, 1.5), n),
+                      point_masses=[(-1, rng.uniform(0.0, 1.0))],
+                      point_forces=[(-1, rng.uniform(-0.3, 0.5), rng.uniform(-0.3, 0.3))],
+                      gravity_scale=rng.uniform(0.2, 1.0))
+        natural = random_natural(rng, n)
+        theta0 = rng.uniform(-1.5, 1.5)
+        loads = scene.loads(n, length_over_lgb / (n - 1))
+        certified = solve_scene_loads(natural, theta0, loads)
+        followed = solve_scene_loads(natural, theta0, loads, certify=False)
+        if certified.info["branch_certificate"] > 0.0:
+            held += 1
+            assert certified.info["continuation_steps"] == 0
+            assert followed.ok and not followed.fold
+            assert np.abs(certified.xy - followed.xy).max() < 1e-7
+        else:
+            assert np.array_equal(certified.xy, followed.xy)
+    assert 10 < held < 60  # it holds for stiff rods, not for the softest
+    # past Euler's load the branch folds: the certificate cannot hold
+    n, q = 101, 2.0
+    column = Scene(point_forces=[(-1, 0.0, -np.pi**2 / 4.0)], gravity_scale=0.0)
+    eq = solve_scene(np.zeros(n - 2), (2.0 * q / (n - 1) ** 3) ** (1.0 / 3.0), np.pi / 2, column)
+    assert eq.fold and eq.info["branch_certificate"] <= 0.0

@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from rodbench.model._inextensible_kernels import curvature, ldlt_factor, ldlt_solve
+from rodbench.model._scene_branch_kernels import BOX_ROWS, branch_certificate
 
 ROUNDOFF_STEP = 1e-13
 """Newton step, relative to the largest edge angle, that counts as round-off."""
@@ -42,9 +43,10 @@ MAX_CORRECTION = 0.1
 FOLD_STEP = 1e-6
 """Load step below which the continuation calls the end of the stable branch a fold."""
 
-CONVERGED, STABLE, ITERATIONS, RESIDUAL, CONTINUATION_STEPS, SMALLEST_PIVOT, FOLD_LOAD = range(7)
+(CONVERGED, STABLE, ITERATIONS, RESIDUAL, CONTINUATION_STEPS, SMALLEST_PIVOT, FOLD_LOAD,
+ CERTIFICATE) = range(8)
 """Indices of ``stats`` of :func:`solve_scene`."""
-N_STATS = 7
+N_STATS = 8
 """Entries of ``stats``."""
 N_WORK = 11
 """Rows of the work array: gradient, diagonal, off-diagonal, pivots, step, trial angles, sines
@@ -307,12 +309,16 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol, work):
 
 
 @njit(cache=True, nogil=True)
-def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, turning, xy, stats):
+def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, certify, turning, xy,
+                stats):
     """Static equilibrium of one clamped-free scene into ``turning`` (N-2) and ``xy`` (N, 2).
 
-    The equilibrium is the stable one the loads reach when raised together from zero
-    (:func:`continuation` from the natural shape), checked by a final Newton solve at full
-    load. ``stats`` receives the entries named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
+    The equilibrium is the stable one the loads reach when raised together from zero. Where
+    the branch certificate (:mod:`rodbench.model._scene_branch_kernels`; tried when
+    ``certify``) proves it unique at every load, a strict full-load Newton from the natural
+    shape finds it; elsewhere (or where that Newton fails) :func:`continuation` follows the
+    branch from the natural shape. A final Newton solve at full load checks the answer.
+    ``stats`` receives the entries named by :data:`CONVERGED` ... :data:`CERTIFICATE`.
     """
     m = natural.size
     theta = np.empty(m + 1)
@@ -322,8 +328,25 @@ def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, turning, xy
         kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
         theta[i + 1] = theta[i] + natural[i]
     work = np.zeros((N_WORK, m + 1))
-    _, its, steps, fold_load = continuation(theta, kappabar, b, v, h, tol, max_iter,
-                                            stable_tol, work)
+    certificate = -math.inf
+    if certify:
+        scratch = np.empty((2 * BOX_ROWS, m))
+        edge_trig(theta, work[6], work[7])
+        certificate = branch_certificate(theta[1:], work[7, 1:], work[6, 1:], kappabar, b, v, h,
+                                         scratch[:BOX_ROWS], scratch[BOX_ROWS:])
+    ok, its, steps, fold_load = False, 0, 0, math.nan
+    if certificate > 0.0:
+        start = theta.copy()
+        edge_trig(theta, work[6], work[7])
+        ok, its, _, pivot = newton(theta, kappabar, b, v, h, 1.0, tol, max_iter, True,
+                                   stable_tol, work)
+        ok = ok and pivot > stable_tol
+        if not ok:
+            theta[:] = start
+    if not ok:
+        _, its2, steps, fold_load = continuation(theta, kappabar, b, v, h, tol, max_iter,
+                                                 stable_tol, work)
+        its += its2
     edge_trig(theta, work[6], work[7])
     ok, its2, residual, pivot = newton(theta, kappabar, b, v, h, 1.0, tol, max_iter, False,
                                        stable_tol, work)
@@ -342,6 +365,7 @@ def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, turning, xy
     stats[CONTINUATION_STEPS] = steps
     stats[SMALLEST_PIVOT] = pivot
     stats[FOLD_LOAD] = fold_load
+    stats[CERTIFICATE] = certificate
 
 
 @njit(cache=True)

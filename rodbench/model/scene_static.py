@@ -4,13 +4,16 @@ The default scene goes to :func:`rodbench.model.inextensible.solve_static` uncha
 numbers, same speed). Other clamped-free scenes are solved by :mod:`rodbench.model.
 _scene_kernels`: Newton on the edge angles with the tridiagonal Hessian of docs/physics.md,
 section 10 (O(N) a step), on the branch that every load reaches when all of them are raised
-together from zero, followed by a step-controlled continuation; folds are flagged and
-stability is the sign of every LDL^T pivot, as for the default scene (section 7).
+together from zero: a full-load Newton where the scene's branch certificate proves that branch
+unique, else a step-controlled continuation; folds are flagged and stability is the sign of
+every LDL^T pivot, as for the default scene (section 7). Rods held at both ends go to
+:mod:`rodbench.model.supported`.
 """
 
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -21,6 +24,19 @@ from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
 from rodbench.model.scene import Scene, SceneLoads
 from rodbench.model.supported import solve_supported
 from rodbench.validation import check_real, check_scalar, check_turning
+
+LOADS_CACHE = 64
+"""Scenes whose resolved loads :func:`scene_loads` keeps."""
+
+
+@lru_cache(maxsize=LOADS_CACHE)
+def scene_loads(scene: Scene, n_nodes: int, dl_over_lgb: float) -> SceneLoads:
+    """:meth:`Scene.loads`, kept for the last :data:`LOADS_CACHE` scenes (a design solves one
+    scene many times); the arrays are read-only."""
+    loads = scene.loads(n_nodes, dl_over_lgb)
+    for array in (loads.stiffness, loads.vertical, loads.horizontal):
+        array.flags.writeable = False
+    return loads
 
 
 def check_scene(scene: Scene | None, held: bool = False) -> Scene:
@@ -38,20 +54,23 @@ def check_scene(scene: Scene | None, held: bool = False) -> Scene:
 
 def solve_scene_loads(
     natural: np.ndarray, theta0: float, loads: SceneLoads, *, tol: float = TOL,
-    max_iter: int = MAX_ITER,
+    max_iter: int = MAX_ITER, certify: bool = True,
 ) -> Equilibrium:
-    """:func:`solve_scene` on loads already resolved (:meth:`Scene.loads`), unchecked."""
+    """:func:`solve_scene` on loads already resolved (:meth:`Scene.loads`), unchecked;
+    ``certify=False`` skips the branch certificate and always follows the loads by
+    continuation (the reference the certificate is tested against)."""
     turning = np.empty(natural.size)
     xy = np.empty((natural.size + 2, 2))
     stats = np.empty(kernels.N_STATS)
     kernels.solve_scene(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal,
-                        tol, max_iter, STABLE_TOL, turning, xy, stats)
+                        tol, max_iter, STABLE_TOL, certify, turning, xy, stats)
     values = stats.tolist()
     converged = values[kernels.CONVERGED] != 0.0
     fold_load = values[kernels.FOLD_LOAD]
     fold = not math.isnan(fold_load)
     info = {"continuation_steps": int(values[kernels.CONTINUATION_STEPS]),
-            "smallest_pivot": values[kernels.SMALLEST_PIVOT]}
+            "smallest_pivot": values[kernels.SMALLEST_PIVOT],
+            "branch_certificate": values[kernels.CERTIFICATE]}
     return Equilibrium(turning, xy, converged, converged and values[kernels.STABLE] != 0.0,
                        int(values[kernels.ITERATIONS]), values[kernels.RESIDUAL], theta0, fold,
                        fold_load if fold else None, info)
@@ -95,7 +114,8 @@ def solve_scene(
         The stable equilibrium the loads reach when raised together from zero, with
         ``fold``/``fold_load`` where that branch ends first; ``converged`` and ``stable``
         only when the gradient test and every LDL^T pivot pass. ``info`` holds
-        ``continuation_steps`` and ``smallest_pivot``.
+        ``continuation_steps`` (0 where the certified full-load Newton sufficed),
+        ``smallest_pivot`` and ``branch_certificate`` (positive where it holds).
 
     Examples
     --------
@@ -116,5 +136,5 @@ def solve_scene(
     natural = check_turning(natural_turning, 1)
     theta0 = check_scalar("theta0", theta0, False)
     check_real("dl_over_lgb", dl_over_lgb, "positive")
-    loads = scene.loads(natural.size + 2, dl_over_lgb)
+    loads = scene_loads(scene, natural.size + 2, float(dl_over_lgb))
     return solve_scene_loads(natural, theta0, loads, tol=tol, max_iter=max_iter)
