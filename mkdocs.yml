@@ -31,6 +31,7 @@ nav:
       - Tuning: guide/tuning.md
       - Hard targets: guide/hard-targets.md
       - Making a design: guide/making.md
+      - Scenes: guide/scenes.md
       - Performance: guide/performance.md
       - Reference report: guide/reference-report.md
       - Other frameworks: guide/interop.md

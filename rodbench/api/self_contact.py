@@ -149,6 +149,10 @@ def settle_contact(result: Any, problem: Any, radius: ContactRadius, margin: flo
     if contact.target.found:
         note = f"{sentence}; the target itself passes through itself: no rod reaches it"
         return _with(result, replace(contact, note=note), _joined(result.verdict, note))
+    if problem.scene is not None:
+        note = (f"{sentence}; the search for a design free of self-contact models the rod's "
+                "own weight only, not this scene, so this is the plain design")
+        return _with(result, replace(contact, note=note), _joined(result.verdict, note))
     found = contact_free_design(problem.target, problem.dl_over_lgb, problem.theta0,
                                 radius.radius / dl, margin, result.natural_turning,
                                 result.target_turning)

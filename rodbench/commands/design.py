@@ -14,6 +14,7 @@ import sys
 from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
 from rodbench.api.export import check_export, export_shape
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
+from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.model.geometry import write_shape_csv
@@ -61,6 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    f"--dl-over-lgb (default: {RADIUS_OVER_DL:g} assumed, the paper's rods, and "
                    "contact only reported; given, a design that passes through itself is "
                    "replaced by the closest one found clear of itself)")
+    add_scene_arguments(p)
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help="relative error of Young's modulus the design must tolerate "
                    f"(default {MARGIN:g})")
@@ -105,6 +107,7 @@ def run(args: argparse.Namespace) -> int:
         clamp_point=None if args.clamp_point is None else args.clamp_point.split(","),
         clamp_angle=args.clamp_angle,
         radius_over_dl=args.radius_over_dl,
+        **scene_keyword(args),
     )
     write_shape_csv(args.output, result.natural_xy)
     for path in args.export:
