@@ -1,5 +1,5 @@
-"""``rodbench bench``: speed (``forward``, ``solvers``, ``objective``) and robustness
-(``stability``, ``branch``)."""
+"""``rodbench bench``: speed (``forward``, ``solvers``, ``objective``), robustness
+(``stability``, ``branch``) and measured shapes (``measured``)."""
 
 from __future__ import annotations
 
@@ -84,6 +84,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(o)
     o.set_defaults(func=_run_objective)
 
+    m = benches.add_parser(
+        "measured",
+        help="designs from noisy measured shapes against the clean shape",
+        description="Fit the noisy family's measured tendrils and random smooth rods (noise "
+        "of 1e-4, 1e-3 and 3e-3 L on every point), clamp fitted or stated, and report the "
+        "design's eq. (7) error from the clean shape over the noisy points' own.",
+    )
+    m.add_argument("--draws", type=argument_type(1), default=8, metavar="D",
+                   help="seeds per noise level and shape (default 8)")
+    _common(m)
+    m.set_defaults(func=_run_measured)
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
@@ -135,4 +147,11 @@ def _run_objective(args: argparse.Namespace) -> int:
 
     data = run_objective(args.repeats, quick=args.quick,
                          out=args.out)
+    return _report(data)
+
+
+def _run_measured(args: argparse.Namespace) -> int:
+    from rodbench.studies.measured import run_measured
+
+    data = run_measured(args.draws, quick=args.quick, out=args.out)
     return _report(data)
