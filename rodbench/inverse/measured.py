@@ -57,7 +57,7 @@ from rodbench.inverse.levenberg_marquardt import (
     LMIterate,
     levenberg_marquardt,
 )
-from rodbench.inverse.regularisation import discrepancy_principle, second_differences
+from rodbench.inverse.regularisation import differences, discrepancy_principle
 from rodbench.model.geometry import (
     SPACING_RTOL,
     check_shape,
@@ -102,6 +102,14 @@ DENSE_DEFAULT_NODES = 101
 MAX_NODES = 3001
 """Most nodes a measured shape is fitted with: the fit and the design's Gauss-Newton cost
 ``O(N^3)``, about 10 s at 3001 nodes on the development machine."""
+PENALTY_ORDER = 4
+"""Order ``k`` of the differences of the deformed turning angles that the fit penalises
+(:func:`~rodbench.inverse.regularisation.differences`): small on a smooth rod (a curvature
+that is a cubic in arc length has none), of order ``sigma / dl`` for noise. Against second
+differences it lowered the design's error from the clean shape on noisy tendrils and random
+smooth rods at every noise level (``rodbench bench measured``, docs/physics.md, section 8):
+a higher order leaves a curving rod's slowly varying curvature alone, so ``alpha`` can be
+larger and take out more of the noise."""
 LM_RTOL = 1e-9
 """A fit at fixed ``alpha`` stops when a step lowers its cost by less than this fraction: the
 cost is a sum of squared residuals at the noise level, so the shape is then converged to about
@@ -221,8 +229,9 @@ class _MeasuredLeastSquares:
         if not node_to_node:
             places_free[1:-1] = True
         self.free = np.concatenate((free, places_free))
-        reg = np.zeros((max(n - 4, 0), state.size))
-        reg[:, 4 : n + 2] = second_differences(n - 2)
+        penalty = differences(n - 2, PENALTY_ORDER)
+        reg = np.zeros((penalty.shape[0], state.size))
+        reg[:, 4 : n + 2] = penalty
         self.reg = reg[:, self.free]
         self.exact_rms = MACHINE_RMS * (n - 1) * state[3]
 
@@ -630,9 +639,30 @@ def _smoothing_spline(s: np.ndarray, points: np.ndarray) -> list | None:
 
 GCV_STEP = 0.25
 """Step of the search over ``log10 alpha`` of :func:`_gcv`."""
+GCV_PATIENCE = 3.0
+"""Decades past its lowest value over which GCV must keep above it before :func:`_gcv` stops
+climbing: GCV has shallow local minima at small ``alpha`` (with one decade, the paper's tendril
+at 1e-4 L stopped at one and was 0.53x the noise's error from the clean shape, against 0.48x at
+the lowest GCV over ``alpha`` up to 1e8)."""
+GCV_REFINEMENTS = 2
+"""Halvings of :data:`GCV_STEP` with which :func:`_gcv` refines the lowest GCV it found."""
 LOG_ALPHA = (-12.0, 8.0)
 """Bracket of ``log10 alpha`` that the discrepancy principle searches (residuals in the
 points' units, turning angles in radians)."""
+
+
+def _gcv_score(problem: _MeasuredLeastSquares, fit: LMIterate,
+               log_alpha: float) -> tuple[float, LMIterate, float]:
+    """GCV at ``alpha = 10^log_alpha``, the fit there (warm-started from ``fit``) and the
+    residual degrees of freedom ``m - tr A`` (:func:`_gcv`)."""
+    alpha = 10.0**log_alpha
+    fit = problem.fit_at(fit, alpha)
+    j = problem.jacobian(fit)
+    normal = j.T @ j
+    reg_normal = problem.reg.T @ problem.reg
+    dof = fit.residuals.size - float(np.trace(np.linalg.solve(normal + alpha * reg_normal,
+                                                               normal)))
+    return fit.misfit / dof**2, fit, dof
 
 
 def _gcv(problem: _MeasuredLeastSquares, fit: LMIterate) -> tuple[LMIterate, float]:
@@ -643,23 +673,26 @@ def _gcv(problem: _MeasuredLeastSquares, fit: LMIterate) -> tuple[LMIterate, flo
     coordinate is then ``sigma^2 = |r|^2 / (m - tr A)`` (on a curve the places ``s_i`` are
     among the fitted parameters, so ``tr A`` counts the tangential residuals they absorb).
     ``alpha`` runs up from 1e-4 in steps of :data:`GCV_STEP` decades, each fit warm-started
-    from the last, until GCV has risen for a whole decade past its minimum.
+    from the last, until GCV has stayed above its lowest value for :data:`GCV_PATIENCE`
+    decades (or ``alpha`` passes 1e8); the lowest is then refined by :data:`GCV_REFINEMENTS`
+    halvings of the step on either side.
     """
     best = None
     log_alpha = -4.0
-    reg_normal = problem.reg.T @ problem.reg
     while log_alpha <= 8.0:
-        alpha = 10.0**log_alpha
-        fit = problem.fit_at(fit, alpha)
-        j = problem.jacobian(fit)
-        normal = j.T @ j
-        dof = fit.residuals.size - float(np.trace(np.linalg.solve(normal + alpha * reg_normal,
-                                                                   normal)))
-        score = fit.misfit / dof**2
+        score, fit, dof = _gcv_score(problem, fit, log_alpha)
         if best is None or score < best[0]:
             best = (score, fit, dof, log_alpha)
-        elif log_alpha - best[3] >= 1.0:
+        elif log_alpha - best[3] >= GCV_PATIENCE:
             break
         log_alpha += GCV_STEP
+    step = GCV_STEP
+    for _ in range(GCV_REFINEMENTS):
+        step /= 2.0
+        centre = best
+        for log_alpha in (centre[3] - step, centre[3] + step):
+            score, fit, dof = _gcv_score(problem, centre[1], log_alpha)
+            if score < best[0]:
+                best = (score, fit, dof, log_alpha)
     _, fit, dof, _ = best
     return fit, math.sqrt(fit.misfit / dof) if dof > 0 else 0.0

@@ -35,10 +35,16 @@ Iterate = TypeVar("Iterate", bound=_Fitted)
 
 def second_differences(m: int) -> np.ndarray:
     """``D2``, shape (m-2, m): ``(D2 x)_i = x_i - 2 x_{i+1} + x_{i+2}``."""
-    d = np.zeros((max(m - 2, 0), m))
-    for i in range(m - 2):
-        d[i, i : i + 3] = (1.0, -2.0, 1.0)
-    return d
+    return differences(m, 2)
+
+
+def differences(m: int, order: int) -> np.ndarray:
+    """``Dk``, shape (m-k, m), ``k = order``: ``(Dk x)_i = sum_j (-1)^(k-j) C(k, j) x_{i+j}``,
+    the ``k``-th forward difference (no rows where ``m <= k``); it annihilates polynomials of
+    degree below ``k`` in ``i``."""
+    if m <= order:
+        return np.zeros((0, m))
+    return np.diff(np.eye(m), order, axis=0)
 
 
 def estimate_noise(target: np.ndarray) -> float:
