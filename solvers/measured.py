@@ -3,7 +3,7 @@
 Where the family keeps the measured points (``problem.tags["polyline"]``, in the target's
 frame), they are fitted as observations of the rod (:func:`rodbench.inverse.measured.
 fit_measured`): with the rod's own length (``N - 1`` edges of ``dl``), matched node to node
-when they are about one edge apart and to the rod's curve otherwise, smoothed by second-difference
+when they are about one edge apart and to the rod's curve otherwise, smoothed by fourth-difference
 Tikhonov with the weight from generalised cross-validation (or, with ``noise="stated"``, from
 the discrepancy principle at the family's stated noise). Where the problem's clamp is known it
 is used as given; where it was measured with the rest (``problem.clamp_known`` false) it is

@@ -3,7 +3,7 @@
 - :mod:`~rodbench.inverse.closed_form`: the closed form and its certificate;
 - :mod:`~rodbench.inverse.levenberg_marquardt`: the one Levenberg-Marquardt iteration, and the
   regularised fit of a target's nodes the gradient solvers share;
-- :mod:`~rodbench.inverse.regularisation`: the second differences, the noise estimate and the
+- :mod:`~rodbench.inverse.regularisation`: the difference operators, the noise estimate and the
   discrepancy principle of every regularised fit;
 - :mod:`~rodbench.inverse.refinement`: the closed form refined where it misses the target;
 - :mod:`~rodbench.inverse.measured`: the fit of measured points;

@@ -24,17 +24,19 @@ The observations are the measured points ``Y_i``, each matched to a place ``s_i`
 
 The fit is Tikhonov-regularised least squares (after Tong, Hao, Li, Huang, IJNME 2025):
 
-    min  sum_i |X(s_i) - Y_i|^2 + alpha sum_i (phi_{i+2} - 2 phi_{i+1} + phi_i)^2,
+    min  sum_i |X(s_i) - Y_i|^2 + alpha sum_i (D4 phi)_i^2,
+    (D4 phi)_i = phi_i - 4 phi_{i+1} + 6 phi_{i+2} - 4 phi_{i+3} + phi_{i+4},
 
 over whichever of ``p0``, ``theta0`` and ``dl`` are not stated, and ``phi``; the penalty is
-on the second differences of the turning angles, which are small on a smooth rod and of order
-``sigma / dl`` for noise (on the paper's tendril they gave smaller errors against the clean
-shape than first differences or the angles themselves). The weight ``alpha`` is chosen
+on the fourth differences of the turning angles (:data:`PENALTY_ORDER`), which are small on a
+smooth rod and of order ``sigma / dl`` for noise (on noisy tendrils and random smooth rods
+they gave smaller errors against the clean shape than second differences, which in turn did
+better than first differences or the angles themselves). The weight ``alpha`` is chosen
 by generalised cross-validation (GCV, Golub, Heath and Wahba 1979) when the noise is not
-stated: it needs no noise level, it estimates one (reported), and on noisy tendrils and random
-smooth rods it left designs 0.3x to 0.45x the noise's own error from the clean shape, against
-0.4x to 0.5x for the discrepancy principle with an estimated noise level (the estimate reads
-high where the curvature varies, and the principle then over-smooths). When the noise
+stated: it needs no noise level, it estimates one (reported), and it did better than the
+discrepancy principle with an estimated noise level (the estimate reads high where the
+curvature varies, and the principle then over-smooths); ``rodbench bench measured`` measures
+the designs it gives (docs/physics.md, section 8). When the noise
 ``sigma`` is stated, Morozov's discrepancy principle uses it: the largest ``alpha`` whose
 residual is no larger than the noise itself, ``sum |r|^2 = d M sigma^2`` (``d = 2``
 coordinates node to node, ``d = 1`` normal component on a curve); the residual grows

@@ -1,11 +1,12 @@
 """Tikhonov regularisation of a fit to a noisy target: the penalty, the noise, the weight.
 
-A noisy target is fitted by ``min ||r(x)||^2 + alpha ||D2 phi||^2`` (docs/physics.md,
-section 4.2): the residuals ``r`` of the fit and the second differences ``D2`` of the turning
-angles ``phi`` it varies, which are small on a smooth rod and of order ``sigma / dl`` for
-noise of ``sigma``. This module holds what every such fit shares: the operator ``D2``, an
-estimate of ``sigma`` from the target alone, and Morozov's discrepancy principle, which
-chooses ``alpha`` for a known ``sigma``.
+A noisy target is fitted by ``min ||r(x)||^2 + alpha ||Dk phi||^2`` (docs/physics.md,
+sections 4.2 and 8): the residuals ``r`` of the fit and the ``k``-th differences ``Dk`` of the
+turning angles ``phi`` it varies (``k = 2`` for a target's nodes, 4 for measured points),
+which are small on a smooth rod and of order ``sigma / dl`` for noise of ``sigma``. This
+module holds what every such fit shares: the operators ``D2`` and ``Dk``, an estimate of
+``sigma`` from the target alone, and Morozov's discrepancy principle, which chooses ``alpha``
+for a known ``sigma``.
 """
 
 from __future__ import annotations
