@@ -111,7 +111,8 @@ that is a cubic in arc length has none), of order ``sigma / dl`` for noise. Agai
 differences it lowered the design's error from the clean shape on noisy tendrils and random
 smooth rods at every noise level (``rodbench bench measured``, docs/physics.md, section 8):
 a higher order leaves a curving rod's slowly varying curvature alone, so ``alpha`` can be
-larger and take out more of the noise."""
+larger and take out more of the noise. A rod of fewer than ``k + 3`` nodes gets the order
+``N - 3``, the highest with a difference to penalise."""
 LM_RTOL = 1e-9
 """A fit at fixed ``alpha`` stops when a step lowers its cost by less than this fraction: the
 cost is a sum of squared residuals at the noise level, so the shape is then converged to about
@@ -231,7 +232,7 @@ class _MeasuredLeastSquares:
         if not node_to_node:
             places_free[1:-1] = True
         self.free = np.concatenate((free, places_free))
-        penalty = differences(n - 2, PENALTY_ORDER)
+        penalty = differences(n - 2, min(PENALTY_ORDER, n - 3))  # a row from 5 nodes on
         reg = np.zeros((penalty.shape[0], state.size))
         reg[:, 4 : n + 2] = penalty
         self.reg = reg[:, self.free]
