@@ -1,11 +1,12 @@
 """Tikhonov regularisation of a fit to a noisy target: the penalty, the noise, the weight.
 
-A noisy target is fitted by ``min ||r(x)||^2 + alpha ||D2 phi||^2`` (docs/physics.md,
-section 4.2): the residuals ``r`` of the fit and the second differences ``D2`` of the turning
-angles ``phi`` it varies, which are small on a smooth rod and of order ``sigma / dl`` for
-noise of ``sigma``. This module holds what every such fit shares: the operator ``D2``, an
-estimate of ``sigma`` from the target alone, and Morozov's discrepancy principle, which
-chooses ``alpha`` for a known ``sigma``.
+A noisy target is fitted by ``min ||r(x)||^2 + alpha ||Dk phi||^2`` (docs/physics.md,
+sections 4.2 and 8): the residuals ``r`` of the fit and the ``k``-th differences ``Dk`` of the
+turning angles ``phi`` it varies (``k = 2`` for a target's nodes, 4 for measured points),
+which are small on a smooth rod and of order ``sigma / dl`` for noise of ``sigma``. This
+module holds what every such fit shares: the operators ``D2`` and ``Dk``, an estimate of
+``sigma`` from the target alone, and Morozov's discrepancy principle, which chooses ``alpha``
+for a known ``sigma``.
 """
 
 from __future__ import annotations
@@ -35,10 +36,16 @@ Iterate = TypeVar("Iterate", bound=_Fitted)
 
 def second_differences(m: int) -> np.ndarray:
     """``D2``, shape (m-2, m): ``(D2 x)_i = x_i - 2 x_{i+1} + x_{i+2}``."""
-    d = np.zeros((max(m - 2, 0), m))
-    for i in range(m - 2):
-        d[i, i : i + 3] = (1.0, -2.0, 1.0)
-    return d
+    return differences(m, 2)
+
+
+def differences(m: int, order: int) -> np.ndarray:
+    """``Dk``, shape (m-k, m), ``k = order``: ``(Dk x)_i = sum_j (-1)^(k-j) C(k, j) x_{i+j}``,
+    the ``k``-th forward difference (no rows where ``m <= k``); it annihilates polynomials of
+    degree below ``k`` in ``i``."""
+    if m <= order:
+        return np.zeros((0, m))
+    return np.diff(np.eye(m), order, axis=0)
 
 
 def estimate_noise(target: np.ndarray) -> float:
