@@ -13,7 +13,9 @@ from rodbench import Rod, Scene, design, forward
 from rodbench.cli import main
 
 ROD = Rod(1e8, 1e-3, 1000.0)
-NATURAL = rodbench.turning_to_xy(0.3 * np.sin(np.linspace(0.0, 3.0, 38)), theta0=0.4, dl=0.01)
+NATURAL = rodbench.turning_to_xy(0.15 * np.sin(np.linspace(0.0, 3.0, 38)), theta0=0.4, dl=0.01)
+"""A natural shape free of self-contact at the rod's radius (0.3 rad a node would coil through
+itself, and `design` would say so)."""
 TAPER = list(np.linspace(1e-3, 0.5e-3, 40))
 
 
