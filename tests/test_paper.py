@@ -7,12 +7,14 @@ import re
 
 import numpy as np
 import pytest
+from threadpoolctl import threadpool_info
 
 from rodbench.cli import _Parser
 from rodbench.commands import paper as paper_command
 from rodbench.errors import InputError
 from rodbench.paper import fig2, fig3, fig6
-from rodbench.paper.figures import FIGURES
+from rodbench.paper._plot import FigureResult
+from rodbench.paper.figures import BLAS_THREADS, FIGURES, make_figures
 
 
 def test_fig2_deviation_of_31_nodes_is_just_under_the_papers_bound():
@@ -68,3 +70,16 @@ def test_paper_writes_outside_the_tracked_files_unless_told():
     args = parser.parse_args(["paper"])
     assert args.out == "results/paper" and not args.full
     assert parser.parse_args(["paper", "-o", "reports/paper", "--full"]).full
+
+
+def test_figures_are_made_with_one_blas_thread(tmp_path, monkeypatch):
+    """The refinements' small dense solves run single-threaded, as in the runner's workers."""
+    seen = []
+
+    def probe(out_dir):
+        seen.extend(p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas")
+        return FigureResult("probe", [], "## probe")
+
+    monkeypatch.setitem(FIGURES, "probe", probe)
+    make_figures(tmp_path, ["probe"])
+    assert seen and set(seen) == {BLAS_THREADS} == {1}

@@ -81,3 +81,13 @@ def test_fig9_static_variants_on_the_stiffest_rod(tmp_path):
     assert "| E7 | 5e+09 | 0.0250 | held and reached |" in text
     # without the DER-in-the-loop searches the text says so, and has no column for them
     assert "`rodbench paper --full` adds them" in text and "DER, iter_lim 5" not in text
+
+
+def test_fig9_statics_on_a_rod_that_holds_no_tendril_spends_its_stated_budget():
+    """Its refinement restarts until the budget ends it: the figure's budget, not 100 000."""
+    problem = get_problem("tendril-sweep/E1")
+    d = fig7.design(problem, solvers=("statics",), budgets={"statics": 40})
+    result = d.results["statics"]
+    assert not problem.feasible
+    assert result.status == "budget" and result.n_evals == 40
+    assert result.score.error < 0.5  # the refinement improved on the straight rod

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import re
+from html import escape
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +17,7 @@ from rodbench import cli
 from rodbench.report import build_report
 from rodbench.report.data import TARGETS, load_results, run_lengths
 from rodbench.report.figures import anytime, pareto_front
+from rodbench.report.markup import inline_html, plain_text
 from rodbench.report.tables import summary_table
 from rodbench.runner import make_tasks, run_tasks
 
@@ -359,3 +361,20 @@ def test_the_margin_column_checks_a_design_at_the_clamp_it_answered():
                           "natural": json.dumps([0.0] * 10),
                           "clamp": [None, json.dumps([0.0, 0.0, 0.0])]})
     assert with_margin(frame, {"c/measured@0": problem})["holds_margin"].tolist() == [False, True]
+
+
+def test_inline_code_is_html_code_in_the_report(report):
+    """Every `x` of the Markdown report is <code>x</code> in the HTML, never a backtick."""
+    markdown = (report / "report.md").read_text()
+    html = (report / "index.html").read_text()
+    spans = set(re.findall(r"`([^`]+)`", markdown))
+    assert spans, "the report has no inline code to render"
+    assert "`" not in html
+    for span in spans:
+        assert f"<code>{escape(span)}</code>" in html
+
+
+def test_inline_html_escapes_then_marks_code():
+    assert inline_html("run `a<b` & `c`") == "run <code>a&lt;b</code> &amp; <code>c</code>"
+    assert inline_html("no code, a lone ` stays") == "no code, a lone ` stays"
+    assert plain_text('`x` "y"') == "x &quot;y&quot;"

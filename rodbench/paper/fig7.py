@@ -15,6 +15,7 @@ shared with Figs. 8 and 9.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -68,10 +69,15 @@ PAPER_PARAMS = {"bottom-up": {"sweeps": 1, "checkpoints": 0}}
 """The paper's method is one sweep from the free end."""
 
 
-def design(problem: Problem, solvers=SOLVERS, params=None) -> Design:
-    """Run each solver (seed 0, ``params[solver]`` overrides, default :data:`PAPER_PARAMS`)."""
+def design(problem: Problem, solvers=SOLVERS, params=None,
+           budgets: Mapping[str, int] | None = None) -> Design:
+    """Run each solver (seed 0, ``params[solver]`` overrides, default :data:`PAPER_PARAMS`);
+    ``budgets[solver]`` is its budget in forward solves (``run_solver``'s ``budget_evals``; a
+    solver not named gets ``run_solver``'s default)."""
     params = PAPER_PARAMS if params is None else params
-    results = {s: run_solver(s, problem, params=params.get(s)) for s in solvers}
+    budgets = budgets or {}
+    results = {s: run_solver(s, problem, params=params.get(s), budget_evals=budgets.get(s))
+               for s in solvers}
     deformed = {
         s: solve_static(r.natural, problem.dl_over_lgb, problem.theta0).xy + problem.target[0]
         for s, r in results.items()

@@ -47,6 +47,11 @@ PAPER_ERROR = 5e-5
 PAPER_THRESHOLD = 0.0418
 """dl/L_gb below which the paper reports good agreement."""
 SEED = 0
+STATICS_EVALS = 1000
+"""Forward solves of ``statics`` on a rod that no natural shape holds the tendril on: its
+refinement (:func:`rodbench.inverse.refinement.refine`) restarts until the budget is spent, and
+``run_solver``'s default budget (100 000 full-rod solves, about 10 ms each on these soft rods)
+would take tens of minutes a rod for an error that changes in the second digit."""
 
 
 @dataclass(frozen=True)
@@ -150,7 +155,7 @@ def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS,
     out = []
     for name in cases:
         problem = get_problem(name)
-        d = design(problem)
+        d = design(problem, budgets={"statics": STATICS_EVALS})
         in_der = der_all or problem.dl_over_lgb <= PAPER_THRESHOLD + 1e-4
         runs = {}
         for v in variants:
@@ -258,12 +263,14 @@ def _ratio(cases: list[Case], key: str) -> str:
 
 def summary(cases: list[Case]) -> str:
     exact_cols = ("i", "E (Pa)", "dl/L_gb", "certificate", "bottom-up e", "time (s)",
-                  "statics e", "time (ms)", "bottom-up in DER", "statics in DER")
+                  "statics e", "time (s)", "statics solves", "bottom-up in DER",
+                  "statics in DER")
     exact = "\n".join(
         f"| {c.problem.instance} | {c.problem.physical['youngs_modulus']:.3g} | "
         f"{c.problem.dl_over_lgb:.4f} | {_status(c.problem)} | {_e(c, 'bottom-up')} | "
         f"{c.runs['bottom-up'].wall_time_s:.1f} | {_e(c, 'statics')} | "
-        f"{c.runs['statics'].wall_time_s * 1e3:.2f} | {_e(c, 'bottom-up', 'der_error')} | "
+        f"{c.runs['statics'].wall_time_s:.2g} | {c.runs['statics'].n_evals} | "
+        f"{_e(c, 'bottom-up', 'der_error')} | "
         f"{_e(c, 'statics', 'der_error')} |"
         for c in cases
     )
@@ -327,7 +334,8 @@ eq. (7); "in DER": the design's rest shape in the paper's dynamic DER model (ext
 r/dl = 0.1, relaxed until the free end is slower than the paper's 1e-6 m/s).
 
 Exact static forward model (`bottom-up`: N_seed = 30, k_r = 0.5, e_tol = 1e-12,
-iter_lim = 30, seed 0):
+iter_lim = 30, seed 0; `statics`: the closed form where a rod holds the tendril, else its
+refinement with a budget of {STATICS_EVALS} forward solves):
 
 {table_header(exact_cols)}
 {exact}

@@ -5,6 +5,11 @@ the figure (PNG and SVG) and returns a Markdown paragraph comparing it with the 
 Each paragraph is also saved as ``<name>.md`` so that the README, assembled by
 :func:`make_figures` from every ``<name>.md`` in the folder in :data:`FIGURES` order, keeps
 figures made by earlier runs. A new figure registers by adding an entry to :data:`FIGURES`.
+
+The figures run with one BLAS thread (:data:`BLAS_THREADS`), as the runner's workers do: the
+Levenberg-Marquardt steps of the refinements solve small dense systems (about 100 x 100), which
+a multi-threaded BLAS makes slower on a shared machine, by 3x on the whole of ``statics``' run
+on a soft tendril at a load of 7 on two cores.
 """
 
 from __future__ import annotations
@@ -12,6 +17,8 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
+
+from threadpoolctl import threadpool_limits
 
 from rodbench.errors import InputError
 from rodbench.paper import fig2, fig3, fig6, fig7, fig8, fig9
@@ -39,6 +46,9 @@ paper's dynamic DER model. Each section says how the figure compares with the pa
 """
 
 
+BLAS_THREADS = 1
+"""BLAS threads while the figures are made."""
+
 Progress = Callable[[FigureResult, float], None]
 """Called after each figure with what it wrote and the seconds it took."""
 
@@ -57,7 +67,8 @@ def make_figures(out_dir: str | Path, names: Iterable[str] | None = None,
     results = []
     for name in names:
         start = time.perf_counter()
-        result = (FIGURES if full else {**FIGURES, **QUICK})[name](out)
+        with threadpool_limits(BLAS_THREADS, user_api="blas"):
+            result = (FIGURES if full else {**FIGURES, **QUICK})[name](out)
         (out / f"{name}.md").write_text(result.summary.rstrip() + "\n", encoding="utf-8")
         results.append(result)
         if progress is not None:

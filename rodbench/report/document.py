@@ -3,11 +3,11 @@ self-contained ``index.html`` and a ``report.md`` that link to the files beside 
 
 from __future__ import annotations
 
-import html
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from rodbench.report.markup import inline_html, plain_text
 from rodbench.report.tables import Table
 
 FIGURES_DIR = "figures"
@@ -22,6 +22,8 @@ thead { background: #f2f2f2; }
 figure { margin: 1em 0; }
 figure img { max-width: 100%; }
 figcaption, .note { font-size: 0.85em; color: #555; }
+code { font-family: ui-monospace, monospace; font-size: 0.92em; background: #f4f4f4;
+       padding: 0 0.2em; }
 """
 
 
@@ -68,15 +70,15 @@ def _table_csv(table: Table) -> str:
 
 def _html_block(block: Block) -> str:
     if isinstance(block, Table):
-        note = f"{html.escape(block.note)} " if block.note else ""
-        return (f"<h3>{html.escape(block.title)}</h3>\n{block.html()}\n"
+        note = f"{inline_html(block.note)} " if block.note else ""
+        return (f"<h3>{inline_html(block.title)}</h3>\n{block.html()}\n"
                 f'<p class="note">{note}<a href="{_table_csv(block)}">CSV</a></p>')
     if isinstance(block, FigureRef):
-        caption = html.escape(block.caption)
-        return (f'<figure><a href="{block.svg}"><img src="{block.png}" alt="{caption}"></a>'
-                f'<figcaption>{caption} (<a href="{block.png}">PNG</a>, '
+        return (f'<figure><a href="{block.svg}"><img src="{block.png}" '
+                f'alt="{plain_text(block.caption)}"></a>'
+                f'<figcaption>{inline_html(block.caption)} (<a href="{block.png}">PNG</a>, '
                 f'<a href="{block.svg}">SVG</a>)</figcaption></figure>')
-    return f"<p>{html.escape(block)}</p>"
+    return f"<p>{inline_html(block)}</p>"
 
 
 def _markdown_block(block: Block) -> str:
@@ -91,17 +93,17 @@ def _markdown_block(block: Block) -> str:
 
 def write_html(path: Path, title: str, sections: list[Section]) -> None:
     """A single HTML page with a table of contents; images and CSVs by relative links."""
-    toc = "\n".join(f'<li><a href="#{s.anchor}">{html.escape(s.title)}</a></li>'
+    toc = "\n".join(f'<li><a href="#{s.anchor}">{inline_html(s.title)}</a></li>'
                     for s in sections)
     body = "\n".join(
-        f'<h2 id="{s.anchor}">{html.escape(s.title)}</h2>\n'
+        f'<h2 id="{s.anchor}">{inline_html(s.title)}</h2>\n'
         + "\n".join(_html_block(b) for b in s.blocks)
         for s in sections
     )
     path.write_text(
         f'<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
-        f"<title>{html.escape(title)}</title>\n<style>{_STYLE}</style>\n</head>\n<body>\n"
-        f"<h1>{html.escape(title)}</h1>\n<ul>\n{toc}\n</ul>\n{body}\n</body>\n</html>\n"
+        f"<title>{plain_text(title)}</title>\n<style>{_STYLE}</style>\n</head>\n<body>\n"
+        f"<h1>{inline_html(title)}</h1>\n<ul>\n{toc}\n</ul>\n{body}\n</body>\n</html>\n"
     )
 
 

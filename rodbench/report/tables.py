@@ -6,7 +6,6 @@ A :class:`Table` holds formatted cells with a bold flag and renders to Markdown,
 from __future__ import annotations
 
 import csv
-import html
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,6 +15,7 @@ import pandas as pd
 from scipy.stats import ranksums
 
 from rodbench.report.data import TARGETS, order
+from rodbench.report.markup import inline_html
 
 
 @dataclass(frozen=True)
@@ -52,10 +52,10 @@ class Table:
         """The table as an HTML ``<table>``, bold cells in ``<b>``."""
 
         def cell(c: Cell) -> str:
-            text = html.escape(c.text)
+            text = inline_html(c.text)
             return f"<td><b>{text}</b></td>" if c.bold else f"<td>{text}</td>"
 
-        head = "".join(f"<th>{html.escape(h)}</th>" for h in self.header)
+        head = "".join(f"<th>{inline_html(h)}</th>" for h in self.header)
         body = "\n".join("<tr>" + "".join(cell(c) for c in row) + "</tr>" for row in self.rows)
         return f"<table>\n<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody>\n</table>"
 
