@@ -36,6 +36,11 @@ REACH_TOL = 1e-6
 """Largest node distance (units of dl) at which a forward solve reaches the designed shape."""
 PATH_STEPS = 12
 """Bisection steps along the path from a start toward an unreached designed shape."""
+SLSQP_EVALUATIONS_PER_SOLVE = 1
+"""Evaluations of the deformed-coordinate search's error (eq. 7 and the smallest eigenvalue,
+with gradients) that the local stage may spend per forward solve of its share: one costs
+about as much as a solve (1.5 ms against 0.7 ms and 2.6 ms on rods of 40 and 101 nodes), so
+under an evaluation or work budget the stage ends in proportion to it, as the others do."""
 
 
 @dataclass(frozen=True)
@@ -74,6 +79,28 @@ class Settings:
             cma_evals=int(params["cma_evals"]),
             cma_sigma=float(params["cma_sigma"]),
         )
+
+
+@dataclass
+class Allowance:
+    """Evaluations of the error that the deformed-coordinate search may still spend; ``None``:
+    no limit but the objective's deadline."""
+
+    left: int | None
+
+    @classmethod
+    def of(cls, objective: Objective) -> Allowance:
+        """:data:`SLSQP_EVALUATIONS_PER_SOLVE` per full-rod solve ``objective`` has left."""
+        solves = objective.evals_left()
+        return cls(None if solves is None else SLSQP_EVALUATIONS_PER_SOLVE * solves)
+
+    @property
+    def spent(self) -> bool:
+        return self.left is not None and self.left <= 0
+
+    def spend(self, evaluations: int) -> None:
+        if self.left is not None:
+            self.left -= evaluations
 
 
 def closer(design: Design | None, best: Design | None) -> bool:
@@ -164,12 +191,14 @@ def local_search(problem: Problem, objective: Objective, rng: np.random.Generato
                  best: Design | None, settings: Settings,
                  closed_form: np.ndarray) -> Iterator[Design]:
     """Stage 2: the path from the best design's deformed shape toward the target, then the
-    deformed-coordinate search from each start in turn until ``objective`` is spent.
+    deformed-coordinate search from each start in turn until ``objective`` is spent, or the
+    search's :class:`Allowance` (fixed from the solves ``objective`` has at the start).
 
     The random starts are drawn first, so the generator's later draws do not depend on where
     the stage ends.
     """
     check = DesignCheck(problem, objective, settings.margin)
+    allowance = Allowance.of(objective)
     naturals = _start_naturals(problem, closed_form, settings.n_random, rng)
     if best is not None:
         design = check.furthest_along(best.turning, problem.target_turning)
@@ -177,9 +206,9 @@ def local_search(problem: Problem, objective: Objective, rng: np.random.Generato
             best = design
             yield design
     for start in _starts(objective, naturals):
-        if objective.spent:
+        if objective.spent or allowance.spent:
             return
-        design = _design_from(check, start, settings.floors)
+        design = _design_from(check, start, settings.floors, allowance)
         if closer(design, best):
             best = design
             yield design
@@ -209,25 +238,28 @@ def _starts(objective: Objective, naturals: list[np.ndarray]) -> list[np.ndarray
     return starts
 
 
-def _design_from(check: DesignCheck, start: np.ndarray,
-                 floors: tuple[float, ...]) -> Design | None:
+def _design_from(check: DesignCheck, start: np.ndarray, floors: tuple[float, ...],
+                 allowance: Allowance) -> Design | None:
     """The design from ``start`` at the lowest floor that the forward model reaches and holds.
 
     Floors are tried from the middle of ``floors``: down while the design holds, up until
     it does. When no floor's shape is reached and held, the best design along the paths
-    from ``start`` toward them. The search stops trying floors when the objective is spent,
-    and its SLSQP runs stop at the objective's deadline.
+    from ``start`` toward them. The search stops trying floors when the objective or the
+    ``allowance`` is spent; its SLSQP runs stop at the objective's deadline and at the
+    allowance's end, and are charged to it.
     """
     problem, objective = check.problem, check.objective
     middle = len(floors) // 2
     shapes, found = [], None
     for index in [*range(middle, len(floors)), *range(middle - 1, -1, -1)]:
-        if objective.spent:
+        if objective.spent or allowance.spent:
             break
         if found is not None and index > middle:
             continue
-        shape = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
-                                   start, floors[index], objective.deadline)
+        held = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+                                  start, floors[index], objective.deadline, allowance.left)
+        allowance.spend(held.evaluations)
+        shape = held.turning
         design = check.if_reached(shape)
         if design is None:
             shapes.append(shape)

@@ -20,7 +20,10 @@ solves than of the time, so that the later ones keep enough:
    a floor, and the closed form turns it into a design. The floor is raised until the design
    holds with the margin; where the forward model does not reach the designed shape, the design
    follows the straight path from the start toward it, as far as the forward model still
-   reaches. SLSQP runs no forward solve, so it stops at the stage's deadline. On short rods,
+   reaches. SLSQP runs no forward solve, so it stops at the stage's deadline and after as
+   many evaluations of its error as the stage has forward solves
+   (:data:`~rodbench.solvers._closest_stages.SLSQP_EVALUATIONS_PER_SOLVE`, about the same
+   cost each), so that an evaluation or work budget bounds its time too. On short rods,
    where the solves rather than the time bind, this stage finds the closest designs.
 3. Polish: Levenberg-Marquardt on the node residuals, then CMA-ES with a small step on the
    natural turning angles around the best design, restarted from the best design with the same
@@ -101,7 +104,9 @@ class ClosestStable(Solver):
     The solver spends its whole budget (evaluations, work or time), stage by stage. Each
     start costs about one forward solve, each floor tried three (the margin test), a path
     bisection up to ``PATH_STEPS`` (12) times four; the deformed-coordinate search itself runs
-    no forward solve and stops at its share's deadline, so the time limit holds. When the
+    no forward solve and stops at its share's deadline and after one evaluation of its error
+    per forward solve its share has, so the time limit holds and an evaluation or work
+    budget ends it in proportion. When the
     budget runs out the best design that held so far is the answer (the best evaluated
     candidate need not hold with the margin).
     """

@@ -8,6 +8,7 @@ import pytest
 from rodbench.benchmark.family import get_family
 from rodbench.benchmark.solver import run_solver
 from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.closest import closest_held_shape
 from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
 from rodbench.inverse.stable_set import smallest_eigenvalue, stability_margin
 from rodbench.model.inextensible import solve_static
@@ -118,3 +119,36 @@ def test_closest_stable_keeps_to_its_time_limit():
     result = run_solver("closest-stable", problem, time_limit=1.0, seed=0)
     assert result.wall_time_s < 1.5
     assert result.score.converged and result.score.stable
+
+
+def test_closest_stable_keeps_to_an_evaluation_budget_without_a_clock(monkeypatch):
+    """With only an evaluation budget, the deformed-coordinate search (no forward solve) stops
+    after one evaluation of its error per solve of its share: on the hook of ``unreached``
+    the SLSQP runs used to spend minutes on a budget of 2000 solves."""
+    from rodbench.solvers import _closest_stages as stages
+
+    spent = []
+
+    def counted(*args, **kwargs):
+        held = closest_held_shape(*args, **kwargs)
+        spent.append(held.evaluations)
+        return held
+
+    monkeypatch.setattr(stages, "closest_held_shape", counted)
+    problem = get_family("unreached").make("hook", 0)
+    budget = 300
+    result = run_solver("closest-stable", problem, budget_evals=budget, seed=0)
+    assert result.n_evals <= budget and spent
+    assert sum(spent) <= stages.SLSQP_EVALUATIONS_PER_SOLVE * budget
+    assert result.score.converged and result.score.stable
+
+
+def test_closest_held_shape_stops_after_its_evaluations():
+    problem = get_family("unreached").make("hook", 0)
+    start = solve_static(np.zeros(problem.n_nodes - 2), problem.dl_over_lgb, problem.theta0)
+    held = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+                              start.turning, 1e-4, max_evaluations=5)
+    assert held.evaluations == 5 and held.turning.shape == (problem.n_nodes - 2,)
+    free = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+                              start.turning, 1e-4)
+    assert free.evaluations > 5

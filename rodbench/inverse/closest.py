@@ -11,17 +11,21 @@ turning angles ``phi`` alone, with no forward solve:
 ``X_k(phi) = sum_{j<k} (cos theta_j, sin theta_j)``, ``theta_j = theta0 + sum_{i<=j} phi_i``.
 The node distances are smoothed as ``sqrt(d^2 + eps^2)`` so the objective is differentiable;
 both gradients are exact (:func:`~rodbench.inverse.stable_set.smallest_eigenvalue`), and SLSQP
-solves it, stopping at a wall-clock deadline when one is given (the search runs no forward
-solve, so no evaluation budget bounds it).
+solves it, stopping at a wall-clock deadline or after a number of evaluations of the error,
+when given (the search runs no forward solve, so the caller sets both from its budget). SLSQP
+runs with one BLAS thread: its steps solve systems of ``N`` unknowns, which a multi-threaded BLAS
+makes ten times slower on a loaded two-core machine.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
 
 from rodbench.inverse.stable_set import smallest_eigenvalue
 from rodbench.model.geometry import edge_angles, turning_to_xy
@@ -55,8 +59,21 @@ def eq7_and_gradient(
     return float(scale * dist.sum()), scale * d_phi
 
 
-class _Deadline(Exception):
-    """Raised inside SLSQP's objective once the deadline has passed."""
+SLSQP_ITERATIONS = 200
+"""Iterations of one SLSQP run at most."""
+
+
+@dataclass(frozen=True)
+class HeldShape:
+    """What one SLSQP run answers: deformed turning angles and the evaluations of the error
+    (with its gradient) it spent."""
+
+    turning: np.ndarray
+    evaluations: int
+
+
+class _Stop(Exception):
+    """Raised inside SLSQP's objective at the deadline or once its evaluations are spent."""
 
 
 def closest_held_shape(
@@ -66,7 +83,8 @@ def closest_held_shape(
     start: np.ndarray,
     floor: float,
     deadline: float = math.inf,
-) -> np.ndarray:
+    max_evaluations: int | None = None,
+) -> HeldShape:
     """Deformed turning angles near ``start`` closest to ``target`` with the stability floor.
 
     Parameters
@@ -84,13 +102,20 @@ def closest_held_shape(
         about 2 on a gently bent rod).
     deadline : float
         ``time.perf_counter()`` value at which SLSQP stops (default: none).
+    max_evaluations : int, optional
+        Evaluations of the error after which SLSQP stops (default: none but
+        :data:`SLSQP_ITERATIONS`); each costs about one forward solve of the rod.
 
     Returns
     -------
-    ndarray, shape (N-2,)
-        The local optimum SLSQP reaches, or its last iterate at the deadline; it satisfies the
-        floor only to SLSQP's tolerance, so the caller confirms it by a forward solve.
+    HeldShape
+        ``turning``, shape (N-2,): the local optimum SLSQP reaches, or its last iterate at the
+        deadline or the last evaluation allowed; it satisfies the floor only to SLSQP's
+        tolerance, so the caller confirms it by a forward solve. ``evaluations``: how many it
+        spent.
     """
+    if max_evaluations is not None and max_evaluations < 1:
+        raise ValueError(f"max_evaluations must be at least 1, got {max_evaluations}")
     start = np.clip(np.asarray(start, dtype=float), -MAX_DEFORMED_TURNING, MAX_DEFORMED_TURNING)
     memo: dict[bytes, tuple[float, np.ndarray]] = {}
 
@@ -102,27 +127,30 @@ def closest_held_shape(
         return memo[key]
 
     last = [start]
+    evaluations = [0]
 
     def error(phi: np.ndarray) -> tuple[float, np.ndarray]:
-        if time.perf_counter() > deadline:
-            raise _Deadline
+        if time.perf_counter() > deadline or evaluations[0] == max_evaluations:
+            raise _Stop
+        evaluations[0] += 1
         last[0] = np.array(phi, dtype=float)
         return eq7_and_gradient(phi, target, theta0)
 
     try:
-        result = minimize(
-            error,
-            start,
-            jac=True,
-            method="SLSQP",
-            bounds=[(-MAX_DEFORMED_TURNING, MAX_DEFORMED_TURNING)] * start.size,
-            constraints=[{
-                "type": "ineq",
-                "fun": lambda phi: eigenvalue(phi)[0] - floor,
-                "jac": lambda phi: eigenvalue(phi)[1],
-            }],
-            options={"maxiter": 200, "ftol": 1e-12},
-        )
-    except _Deadline:
-        return last[0]
-    return np.asarray(result.x, dtype=float)
+        with threadpool_limits(1, user_api="blas"):
+            result = minimize(
+                error,
+                start,
+                jac=True,
+                method="SLSQP",
+                bounds=[(-MAX_DEFORMED_TURNING, MAX_DEFORMED_TURNING)] * start.size,
+                constraints=[{
+                    "type": "ineq",
+                    "fun": lambda phi: eigenvalue(phi)[0] - floor,
+                    "jac": lambda phi: eigenvalue(phi)[1],
+                }],
+                options={"maxiter": SLSQP_ITERATIONS, "ftol": 1e-12},
+            )
+    except _Stop:
+        return HeldShape(last[0], evaluations[0])
+    return HeldShape(np.asarray(result.x, dtype=float), evaluations[0])
