@@ -233,10 +233,17 @@ def plot(cases: list[Case], variants=VARIANTS) -> Figure:
     b.set_xticks(ratio, [f"{r:.4f}" for r in ratio], minor=False)
     b.minorticks_off()
     b.set(xlabel="dl/L_gb", ylabel="e (eq. 7)", title="(B) error against dl/L_gb",
-          ylim=(1e-15, 3.0))
+          ylim=(_floor(cases), 3.0))
     b.grid(alpha=0.3, which="major")
     b.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     return fig
+
+
+def _floor(cases: list[Case]) -> float:
+    """Bottom of panel B: the decade below the one of its smallest positive error."""
+    errors = [e for c in cases for r in c.runs.values() for e in (r.static_error, r.der_error)
+              if math.isfinite(e) and e > 0]
+    return 10.0 ** math.floor(math.log10(min(errors, default=1e-14)) - 1.0)
 
 
 def _e(c: Case, key: str, measure: str = "static_error") -> str:
