@@ -85,7 +85,7 @@ def plot(result: Convergence) -> Figure:
     ax.plot([], [], "--", color="k", lw=0.8, label="continuum elastica")
     ax.set(xlabel="x (m)", ylabel="y (m)", title="(A) undeformed and deformed rods, L = 0.6 m")
     ax.set_aspect("equal")
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))  # the rods fill (A)
     for i, (e, c) in enumerate(zip(result.youngs_moduli, colours, strict=False)):
         bx = fig.add_subplot(grid[1, i])
         tips = result.tips[i] * 1e3

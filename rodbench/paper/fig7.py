@@ -96,9 +96,10 @@ def machine_line() -> str:
 def plot_design(
     a1: Axes, a2: Axes, d: Design, label: str, title: str, truth: str = "true"
 ) -> None:
-    """Turning angles (``a1``) and curves (``a2``) of one design (paper Fig. 7 and 8 panels).
+    """Turning angles (``a1``) and curves (``a2``) of one design (paper Fig. 7 and 8 panels),
+    without legends (:func:`plot_designs` draws one per row, outside the panels).
 
-    ``truth`` names the problem's known natural shape in the legends.
+    ``truth`` names the problem's known natural shape in the labels.
     """
     p = d.problem
     nodes = np.arange(1, p.n_nodes - 1)
@@ -108,8 +109,8 @@ def plot_design(
         a1.plot(nodes, r.natural, **STYLE[s], label=s)
     a1.plot(nodes, p.target_turning, "-", color="tab:blue", lw=0.8, alpha=0.6,
             label="target (deformed)")
-    a1.set(title=f"({label}1) {title}", xlabel="node i", ylabel="turning angle (rad)")
-    a1.legend(fontsize=7)
+    a1.set(xlabel="node i", ylabel="turning angle (rad)")
+    a1.set_title(f"({label}1) {title}", fontsize=10)
     if p.natural is not None:
         a2.plot(*(turning_to_xy(p.natural, p.theta0) + p.target[0]).T, "-", color="0.6", lw=3,
                 label=f"{truth} undeformed")
@@ -123,15 +124,21 @@ def plot_design(
     a2.set_aspect("equal", adjustable="datalim")
     a2.set(title=f"({label}2) curves, N = {p.n_nodes}, dl/L_gb = {p.dl_over_lgb:.4f}",
            xlabel="x / dl", ylabel="y / dl")
-    a2.legend(fontsize=6)
+    a2.title.set_fontsize(10)
 
 
 def plot_designs(designs: list[Design], titles: list[str], truth: str = "true") -> Figure:
-    """Two rows of panels, one column per design."""
-    fig = Figure(figsize=(4.6 * len(designs), 9), layout="constrained")
-    axes = fig.subplots(2, len(designs), squeeze=False)
+    """Two rows of panels, one column per design, each row with its legend below it (the
+    curves fill their panels, so a legend inside would cover them)."""
+    fig = Figure(figsize=(4.6 * len(designs), 10), layout="constrained")
+    rows = fig.subfigures(2, 1)
+    top = rows[0].subplots(1, len(designs), squeeze=False)[0]
+    bottom = rows[1].subplots(1, len(designs), squeeze=False)[0]
     for k, (d, title) in enumerate(zip(designs, titles, strict=True)):
-        plot_design(axes[0, k], axes[1, k], d, "ABCD"[k], title, truth)
+        plot_design(top[k], bottom[k], d, "ABCD"[k], title, truth)
+    for row, axes in zip(rows, (top, bottom), strict=True):
+        handles, labels = axes[0].get_legend_handles_labels()
+        row.legend(handles, labels, loc="outside lower center", ncol=len(labels), fontsize=9)
     return fig
 
 
