@@ -3,7 +3,8 @@
 Each command lives in its own module under :mod:`rodbench.commands` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func(args) -> int``. Bad input is
 reported as one sentence on stderr with exit status 2; a failed solve with exit status 3; a run
-whose worker processes cannot start with exit status 4.
+whose worker processes cannot start with exit status 4. Every command runs with
+:data:`rodbench.defaults.BLAS_THREADS` BLAS threads.
 """
 
 from __future__ import annotations
@@ -14,6 +15,9 @@ import re
 import sys
 from collections.abc import Sequence
 
+from threadpoolctl import threadpool_limits
+
+from rodbench.defaults import BLAS_THREADS
 from rodbench.errors import InputError, SolveError, WorkerError
 
 COMMANDS = ("run", "report", "design", "designable", "forward", "list", "show", "paper", "bench",
@@ -65,7 +69,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = build_parser().parse_args(attach_negative_numbers(argv))
     try:
-        return int(args.func(args) or 0)
+        with threadpool_limits(BLAS_THREADS, user_api="blas"):
+            return int(args.func(args) or 0)
     except InputError as exc:
         print(f"rodbench {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -84,6 +84,12 @@ DER_RADIUS_OVER_DL = 0.1
 """``r / dl`` of the DER model when the rod's material is not given: the paper's rods,
 r = 1 mm with dl = 1 cm."""
 
+BLAS_THREADS = 1
+"""BLAS threads of every command, of the paper's figures and of closest-stable's SLSQP, as of
+the runner's workers: the dense algebra here is small (about 100 x 100, Levenberg-Marquardt
+steps and SLSQP), which a multi-threaded BLAS makes slower, by 3x on ``statics``' run on a
+soft tendril and 13x on one SLSQP run at a load of 7 on two cores."""
+
 RADIUS_OVER_DL = DER_RADIUS_OVER_DL
 """Rod radius over edge length assumed by the self-contact check of :func:`rodbench.design`
 and :func:`rodbench.designable` where the material is given as ``dl_over_lgb`` alone: the

@@ -11,10 +11,11 @@ from threadpoolctl import threadpool_info
 
 from rodbench.cli import _Parser
 from rodbench.commands import paper as paper_command
+from rodbench.defaults import BLAS_THREADS
 from rodbench.errors import InputError
 from rodbench.paper import fig2, fig3, fig6
 from rodbench.paper._plot import FigureResult
-from rodbench.paper.figures import BLAS_THREADS, FIGURES, make_figures
+from rodbench.paper.figures import FIGURES, make_figures
 
 
 def test_fig2_deviation_of_31_nodes_is_just_under_the_papers_bound():
@@ -83,3 +84,26 @@ def test_figures_are_made_with_one_blas_thread(tmp_path, monkeypatch):
     monkeypatch.setitem(FIGURES, "probe", probe)
     make_figures(tmp_path, ["probe"])
     assert seen and set(seen) == {BLAS_THREADS} == {1}
+
+
+def test_every_command_runs_with_one_blas_thread(monkeypatch, capsys):
+    """``rodbench COMMAND`` limits BLAS as the figures do (a design's Levenberg-Marquardt steps
+    are small dense solves too)."""
+    from rodbench import cli
+    from rodbench.commands import list as list_command
+
+    seen = []
+
+    def probe(args):
+        seen.extend(p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas")
+        return 0
+
+    real = list_command.register
+
+    def register(subparsers):
+        real(subparsers)
+        subparsers.choices["list"].set_defaults(func=probe)
+
+    monkeypatch.setattr(list_command, "register", register)
+    assert cli.main(["list", "solvers"]) == 0
+    assert seen and set(seen) == {BLAS_THREADS}

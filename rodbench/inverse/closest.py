@@ -27,6 +27,7 @@ import numpy as np
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
+from rodbench.defaults import BLAS_THREADS
 from rodbench.inverse.stable_set import smallest_eigenvalue
 from rodbench.model.geometry import edge_angles, turning_to_xy
 
@@ -137,7 +138,7 @@ def closest_held_shape(
         return eq7_and_gradient(phi, target, theta0)
 
     try:
-        with threadpool_limits(1, user_api="blas"):
+        with threadpool_limits(BLAS_THREADS, user_api="blas"):
             result = minimize(
                 error,
                 start,
