@@ -296,13 +296,29 @@ def newton_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     return False, max_iter, residual, -math.inf
 
 
-MAX_LOAD_STEP = 0.25
-"""Largest load step of :func:`continuation`, as a fraction of the full load."""
-MAX_PREDICTOR = 0.3
+MAX_PREDICTOR = 2.0
 """Largest edge-angle change, radians, of one tangent predictor of :func:`continuation`."""
-MAX_CORRECTION = 0.1
-"""Largest edge-angle change, radians, that the Newton corrector of :func:`continuation` may
-make to the predicted shape; a larger one rejects the step (it may have changed branch)."""
+MAX_CORRECTION = 2.0
+"""Largest first Newton correction, radians of edge angle, that :func:`continuation` accepts
+at a predicted shape; a larger one rejects the step."""
+MAX_BEND = 2.0
+"""Largest first Newton correction at a predicted shape, relative to the length of the
+prediction (plus :data:`CORRECTOR_STEP`), that :func:`continuation` accepts: the branch may
+bend away from its tangent within a step by at most this much (docs/physics.md, section 7)."""
+MAX_CONTRACTION = 0.25
+"""Largest contraction ``|delta_1| / |delta_0|`` of the first two Newton corrections at a
+predicted shape that :func:`continuation` accepts (docs/physics.md, section 7)."""
+TARGET_CONTRACTION = 0.1
+"""Contraction that :func:`continuation` chooses its next load step for."""
+MAX_GROWTH = 4.0
+"""Largest factor by which one accepted step of :func:`continuation` lengthens the next."""
+STRETCH = 1.3
+"""A load step of :func:`continuation` that would leave less than ``STRETCH - 1`` of itself to
+full load is stretched to reach it."""
+CORRECTOR_STEP = 1e-2
+"""Newton correction, radians, below which the corrector of an intermediate load stops."""
+CORRECTOR_ITER = 6
+"""Newton corrections of one corrector before the step counts as rejected."""
 FOLD_STEP = 1e-6
 """Load step, as a fraction of the full load, below which :func:`continuation` calls the end
 of the stable branch a fold."""
@@ -325,6 +341,19 @@ def tangent(theta, gamma, w, off, piv, out):
 
 
 @njit(cache=True)
+def tangent_from_trig(cos_t, gamma, w, off, piv, rhs, out):
+    """:func:`tangent` from the cosines ``cos_t`` of the edge angles; ``rhs`` is scratch."""
+    m = cos_t.size - 1
+    for i in range(m):
+        rhs[i] = -gamma * w[i + 1] * cos_t[i + 1]
+    ldlt_solve(off, piv, rhs, out)
+    smax = 0.0
+    for i in range(m):
+        smax = max(smax, abs(out[i]))
+    return smax
+
+
+@njit(cache=True)
 def predict(theta, lam_step, slope, saved):
     """Tangent predictor ``theta + lam_step * slope``; keeps ``theta`` if a turning reaches pi."""
     m = theta.size - 1
@@ -337,16 +366,219 @@ def predict(theta, lam_step, slope, saved):
 
 
 @njit(cache=True)
+def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, stable_tol, work):
+    """Pure Newton from a predicted shape ``theta`` (updated in place), watched for branch jumps.
+
+    Each iteration evaluates the gradient and Hessian, and computes the Newton correction
+    ``delta_k = -H^-1 g``. The corrector gives up (returns ``accepted`` false) as soon as an
+    iterate's Hessian has an LDL^T pivot at or below ``stable_tol`` of its largest diagonal
+    (not a stable state), a turning angle reaches +-pi, the first correction exceeds
+    :data:`MAX_CORRECTION` or :data:`MAX_BEND` times ``predicted`` (the length of the
+    prediction, radians) plus :data:`CORRECTOR_STEP`, the contraction
+    ``|delta_1| / |delta_0|`` exceeds :data:`MAX_CONTRACTION`, or :data:`CORRECTOR_ITER`
+    corrections do not converge. It has converged when the relative residual (as in
+    :func:`newton_from_trig`) is at most ``tol`` (or at the round-off level of
+    :func:`newton_from_trig`), or, with ``step_tol`` positive, when a correction after the
+    first (so that the contraction was checked) is at most ``step_tol`` radians: that last
+    correction is then applied without a new evaluation. Rows 6 and 7 of ``work`` hold the
+    sines and cosines, and the factorisation the Hessian, of the last evaluated iterate.
+
+    Returns ``(accepted, converged, evaluations, first, contraction, residual, pivot)``:
+    ``converged`` false with ``accepted`` true means the checks passed but ``tol`` was not
+    reached in :data:`CORRECTOR_ITER` corrections; ``first`` is ``|delta_0|`` and
+    ``contraction`` ``|delta_1| / |delta_0|`` (0 when it converged at the prediction), both
+    max-norms in radians; ``residual`` and ``pivot`` (relative, as :func:`newton_from_trig`
+    returns them) are those of the last evaluated iterate.
+    """
+    m = theta.size - 1
+    grad, diag, off, piv, step = work_views(work, m)
+    rhs, sin_t, cos_t = work[5], work[6], work[7]
+    first = 0.0
+    contraction = 0.0
+    residual = math.inf
+    pivot = -math.inf
+    for it in range(CORRECTOR_ITER + 1):
+        for i in range(m):
+            if abs(theta[i + 1] - theta[i]) >= math.pi:
+                return False, False, it, first, contraction, residual, pivot
+        edge_trig(theta, sin_t, cos_t)
+        tau_max = gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off)
+        gmax = 0.0
+        dmax = 1e-300
+        tmax = 1.0
+        for i in range(m):
+            gmax = max(gmax, abs(grad[i]))
+            dmax = max(dmax, abs(diag[i]))
+            tmax = max(tmax, abs(theta[i + 1]))
+        residual = gmax / (1.0 + tau_max + gamma * w[0])
+        pivot = ldlt_factor(diag, off, 0.0, piv) / dmax
+        if pivot <= stable_tol:
+            return False, False, it + 1, first, contraction, residual, pivot
+        for i in range(m):
+            rhs[i] = -grad[i]
+        ldlt_solve(off, piv, rhs[:m], step)
+        smax = 0.0
+        for i in range(m):
+            smax = max(smax, abs(step[i]))
+        if it == 0:
+            first = smax
+            if first > MAX_CORRECTION or first > MAX_BEND * predicted + CORRECTOR_STEP:
+                return False, False, 1, first, contraction, residual, pivot
+        elif it == 1:
+            contraction = smax / max(first, 1e-300)
+            if contraction > MAX_CONTRACTION:
+                return False, False, 2, first, contraction, residual, pivot
+        if residual <= tol or (smax <= ROUNDOFF_STEP * tmax and residual <= ROUNDOFF_TOL):
+            return True, True, it + 1, first, contraction, residual, pivot
+        if it >= 1 and smax <= step_tol:
+            for i in range(m):
+                theta[i + 1] += step[i]
+            return True, True, it + 1, first, contraction, residual, pivot
+        if it == CORRECTOR_ITER:
+            break
+        for i in range(m):
+            theta[i + 1] += step[i]
+    return True, False, CORRECTOR_ITER + 1, first, contraction, residual, pivot
+
+
+@njit(cache=True)
+def next_load_step(lam_step, predicted, first, contraction, accepted):
+    """The next load step of :func:`continuation` from the corrector's first correction and
+    contraction, and the prediction's length ``predicted``.
+
+    The first correction and the contraction grow like ``lam_step^2`` for a tangent
+    predictor (its error is second order), the bend (first correction over ``predicted``)
+    like ``lam_step``; the step that would give :data:`TARGET_CONTRACTION`, half of
+    :data:`MAX_CORRECTION` and half of :data:`MAX_BEND` is ``lam_step`` times the smallest of
+    these factors; an accepted step grows at most :data:`MAX_GROWTH` times, a rejected one
+    shrinks at least by half.
+    """
+    factor = MAX_GROWTH * MAX_GROWTH
+    if contraction > 0.0:
+        factor = min(factor, TARGET_CONTRACTION / contraction)
+    if first > 0.0:
+        factor = min(factor, 0.5 * MAX_CORRECTION / first)
+        bend = 0.5 * MAX_BEND * predicted / first
+        factor = min(factor, bend * bend)
+    factor = math.sqrt(factor)
+    if accepted:
+        return lam_step * factor
+    return lam_step * min(0.5, max(factor, 0.1))
+
+
+@njit(cache=True)
 def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work):
     """Follow the stable equilibrium from load fraction ``lam0`` to 1 (``theta`` in place).
 
+    ``theta`` is the branch's equilibrium at ``lam0`` (the natural shape for ``lam0 = 0``);
+    rows 6 and 7 of ``work`` hold its sines and cosines.
+
+    Predictor-corrector continuation in the load fraction ``lam``: each step predicts along
+    the tangent ``dtheta/dlam = -H^-1 gamma W cos(theta)`` (:func:`tangent_from_trig`, with
+    the LDL^T of the last corrector iterate), at most :data:`MAX_PREDICTOR` radians of
+    edge-angle change, and corrects by pure Newton (:func:`corrector`). A step is accepted
+    only when every corrector iterate is a stable state, the first correction is at most
+    :data:`MAX_CORRECTION` radians and the first two contract by :data:`MAX_CONTRACTION` or
+    better: Newton then converges from the prediction to the one equilibrium in a
+    neighbourhood of it that is several first corrections wide, and the branch, which starts
+    within the prediction error of the prediction, is that equilibrium (docs/physics.md,
+    section 7). The next step is sized from the contraction (:func:`next_load_step`), so that
+    the checks pass with a margin. At full load, a strict damped Newton polishes the corrector's
+    result to ``tol``.
+
+    Where the step falls below :data:`FOLD_STEP`, the stable branch ends in a fold: the rod
+    snaps through, and an energy descent at a load 1e-3 larger finds a shape it may land on
+    (which one depends on the dynamics, not the statics); the load fraction of the first
+    fold is returned. Returns ``(reached_full_load, iterations, steps, fold_load, residual,
+    pivot)``, ``fold_load`` NaN when the branch has no fold, ``residual`` and ``pivot`` those
+    of the last Newton solve (:func:`newton_from_trig`) when the full load was reached.
+    Iterations count the corrector's evaluations and the Newton iterations.
+    """
+    m = theta.size - 1
+    _, _, off, piv, _ = work_views(work, m)
+    cos_t = work[7]
+    slope = np.empty(m)
+    rhs = np.empty(m)
+    saved = np.empty(theta.size)
+    fold_load = math.nan
+    lam = lam0
+    ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, gamma * lam0, w, tol,
+                                                       max_iter, True, work)
+    ok = ok and pivot > stable_tol
+    smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope) if ok else -1.0
+    lam_step = 1.0 - lam0
+    steps = 0
+    while ok and lam < 1.0 and steps < 10000:
+        steps += 1
+        saved[:] = theta
+        if smax >= 0.0:
+            lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
+        if lam + STRETCH * lam_step >= 1.0:
+            lam_step = 1.0 - lam
+        predicted = 0.0
+        if smax >= 0.0:
+            predict(theta, lam_step, slope, saved)
+            predicted = lam_step * smax
+        last = lam + lam_step >= 1.0 - 1e-12
+        target = 1.0 if last else lam + lam_step
+        accepted, converged, its, first, contraction, residual, pivot = corrector(
+            theta, kappabar, gamma * target, w, predicted, tol,
+            0.0 if last else CORRECTOR_STEP, stable_tol, work
+        )
+        iterations += its
+        if accepted and last and not converged:  # round-off: polish by damped Newton
+            converged, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter,
+                                                     True, work)
+            iterations += its
+            converged = converged and pivot > stable_tol
+        accepted = accepted and converged
+        if accepted:
+            lam = target
+            lam_step = next_load_step(lam_step, predicted, first, contraction, True)
+            smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope)
+            continue
+        theta[:] = saved
+        lam_step = next_load_step(lam_step, predicted, first, contraction, False)
+        ok = True
+        if lam_step < FOLD_STEP:
+            if math.isnan(fold_load):
+                fold_load = lam
+            lam = min(1.0, lam + 1e-3)
+            lam_step = 1.0 - lam
+            ok, its, residual, pivot = newton(
+                theta, kappabar, gamma * lam, w, tol, 20 * max_iter, False, work
+            )
+            iterations += its
+            smax = -1.0
+            if ok and pivot > stable_tol:
+                smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope)
+    reached = ok and lam >= 1.0 and math.isnan(fold_load)
+    return reached, iterations, steps, fold_load, residual, pivot
+
+
+CAREFUL_LOAD_STEP = 0.25
+"""Largest load step of :func:`careful_continuation`, as a fraction of the full load."""
+CAREFUL_PREDICTOR = 0.3
+"""Largest edge-angle change, radians, of one tangent predictor of :func:`careful_continuation`."""
+CAREFUL_CORRECTION = 0.1
+"""Largest edge-angle change, radians, that the Newton corrector of :func:`careful_continuation`
+may make to the predicted shape; a larger one rejects the step (it may have changed branch)."""
+
+
+@njit(cache=True)
+def careful_continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work):
+    """:func:`continuation` in short steps, where that one ends in a fold (``theta`` in place).
+
     ``theta`` is the branch's equilibrium at ``lam0`` (the natural shape for ``lam0 = 0``).
+    A fast continuation whose checks reject every step near a sharp turn of the branch (a
+    near-bifurcation) would call it a fold; this one, the solver's continuation before the
+    predictor-corrector, decides instead.
 
     Natural-parameter continuation in the load fraction ``lam``: each step
-    predicts along the tangent (:func:`tangent`), at most :data:`MAX_PREDICTOR` radians of
-    edge-angle change and :data:`MAX_LOAD_STEP` of load, and corrects by strict Newton
+    predicts along the tangent (:func:`tangent`), at most :data:`CAREFUL_PREDICTOR` radians of
+    edge-angle change and :data:`CAREFUL_LOAD_STEP` of load, and corrects by strict Newton
     (:func:`newton`). A step is accepted when the corrector converges to a stable
-    equilibrium within :data:`MAX_CORRECTION` radians of the prediction; the step then
+    equilibrium within :data:`CAREFUL_CORRECTION` radians of the prediction; the step then
     grows by 1.5, else it halves. The branch is followed as a fine continuation follows it.
 
     Where the step falls below :data:`FOLD_STEP`, the stable branch ends in a fold: the rod
@@ -361,7 +593,7 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     saved = np.empty(theta.size)
     predicted = np.empty(theta.size)
     fold_load = math.nan
-    lam, dlam = lam0, MAX_LOAD_STEP
+    lam, dlam = lam0, CAREFUL_LOAD_STEP
     ok, iterations, _, pivot = newton(theta, kappabar, gamma * lam0, w, tol, max_iter, True, work)
     smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
     steps = 0
@@ -370,7 +602,7 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
         saved[:] = theta
         lam_step = min(dlam, 1.0 - lam)
         if smax >= 0.0:
-            lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
+            lam_step = min(lam_step, CAREFUL_PREDICTOR / max(smax, 1e-300))
             predict(theta, lam_step, slope, saved)
         predicted[:] = theta
         target = 1.0 if lam + lam_step >= 1.0 - 1e-12 else lam + lam_step
@@ -379,9 +611,9 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
         correction = 0.0
         for i in range(1, theta.size):
             correction = max(correction, abs(theta[i] - predicted[i]))
-        if ok and pivot > stable_tol and correction <= MAX_CORRECTION:
+        if ok and pivot > stable_tol and correction <= CAREFUL_CORRECTION:
             lam = target
-            dlam = min(1.5 * lam_step, MAX_LOAD_STEP)
+            dlam = min(1.5 * lam_step, CAREFUL_LOAD_STEP)
             smax = tangent(theta, gamma, w, off, piv, slope)
             continue
         theta[:] = saved
@@ -391,7 +623,7 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
             if math.isnan(fold_load):
                 fold_load = lam
             lam = min(1.0, lam + 1e-3)
-            dlam = MAX_LOAD_STEP
+            dlam = CAREFUL_LOAD_STEP
             ok, its, _, pivot = newton(
                 theta, kappabar, gamma * lam, w, tol, 20 * max_iter, False, work
             )
@@ -512,9 +744,11 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     unique at every load up to the full one, a strict full-load Newton from the natural shape
     finds it; otherwise (or if that Newton fails) :func:`continuation` follows the branch
     from the largest load of :data:`START_LOADS` at which the certificate holds (its
-    equilibrium found the same way), else from zero load, then a final Newton check at full
-    load. ``stats`` receives the entries
-    named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
+    equilibrium found the same way), else from zero load, to a converged stable equilibrium
+    at full load. Where it ends in a fold, :func:`careful_continuation` follows the branch
+    again from the same start and decides; where that one folds too, a damped Newton at full
+    load from where it ended. ``stats`` receives the entries named by :data:`CONVERGED` ...
+    :data:`FOLD_LOAD`.
     """
     n_edges = natural.size + 1
     w, kappabar, theta = natural_state(natural, theta0)
@@ -548,13 +782,26 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
                     lam0 = fraction
                 else:
                     theta[:] = start
+                    edge_trig(theta, sin_t, cos_t)
                 break
-        _, its2, steps, fold_load = continuation(
+        branch_start = theta.copy()
+        ok, its2, steps, fold_load, residual, pivot = continuation(
             theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
         )
-        ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
-        its += its2 + its3
-    # every path ends in a Newton solve, which leaves the final angles' sines and cosines
+        its += its2
+        if not math.isnan(fold_load):  # a fold, or a turn too sharp for the fast checks
+            theta[:] = branch_start
+            ok = False
+            _, its4, steps4, fold_load = careful_continuation(
+                theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
+            )
+            its += its4
+            steps += steps4
+        if not ok:  # a fold: descend at full load from the last state
+            ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False,
+                                               work)
+            its += its3
+    # every path ends in an evaluation at the final angles, which leaves their sines and cosines
     shape_from_trig(theta, sin_t, cos_t, turning, xy)
     stats[CONVERGED] = 1.0 if ok else 0.0
     stats[STABLE] = 1.0 if (ok and pivot > stable_tol) else 0.0
@@ -615,3 +862,18 @@ def equilibrium_check(theta, kappabar, gamma):
         gmax = max(gmax, abs(grad[i]))
         dmax = max(dmax, abs(diag[i]))
     return gmax / (1.0 + tau_max + gamma * w[0]), ldlt_factor(diag, off, 0.0, piv) / dmax
+
+
+@njit(cache=True, nogil=True)
+def full_load_newton(natural, theta0, gamma, tol, max_iter, turning, xy):
+    """Yardstick for timing studies, not for users: a damped Newton at full load from the
+    natural shape, with the energy of :func:`solve_one` and no branch control.
+
+    It may land on any stable equilibrium (or a saddle it could not leave): the cost of one
+    solve without the loading-branch promise. Returns ``(converged, iterations)``.
+    """
+    w, kappabar, theta = natural_state(natural, theta0)
+    work = np.zeros((N_WORK, natural.size + 1))
+    ok, its, _, _ = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
+    shape_from_trig(theta, work[6], work[7], turning, xy)
+    return ok, its
