@@ -320,8 +320,10 @@ CORRECTOR_STEP = 1e-2
 CORRECTOR_ITER = 6
 """Newton corrections of one corrector before the step counts as rejected."""
 FOLD_STEP = 1e-6
-"""Load step, as a fraction of the full load, below which :func:`continuation` calls the end
-of the stable branch a fold."""
+"""Load step, as a fraction of the full load, below which :func:`continuation` stops (and
+:func:`careful_continuation` calls the end of the stable branch a fold)."""
+MAX_STEPS = 500
+"""Load steps, accepted or not, after which :func:`continuation` stops."""
 
 
 @njit(cache=True)
@@ -483,16 +485,18 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     neighbourhood of it that is several first corrections wide, and the branch, which starts
     within the prediction error of the prediction, is that equilibrium (docs/physics.md,
     section 7). The next step is sized from the contraction (:func:`next_load_step`), so that
-    the checks pass with a margin. At full load, a strict damped Newton polishes the corrector's
+    the checks pass with a margin; after a rejected step, the next accepted one does not
+    lengthen the step, so that steps shrink towards a fold instead of creeping up to it. At
+    full load, a strict damped Newton polishes the corrector's
     result to ``tol``.
 
-    Where the step falls below :data:`FOLD_STEP`, the stable branch ends in a fold: the rod
-    snaps through, and an energy descent at a load 1e-3 larger finds a shape it may land on
-    (which one depends on the dynamics, not the statics); the load fraction of the first
-    fold is returned. Returns ``(reached_full_load, iterations, steps, fold_load, residual,
-    pivot)``, ``fold_load`` NaN when the branch has no fold, ``residual`` and ``pivot`` those
-    of the last Newton solve (:func:`newton_from_trig`) when the full load was reached.
-    Iterations count the corrector's evaluations and the Newton iterations.
+    Where the step falls below :data:`FOLD_STEP` (or :data:`MAX_STEPS` steps do not reach
+    full load) it stops: the branch may end in a fold there, or turn more sharply than these
+    checks follow, which :func:`careful_continuation` decides. Returns ``(reached_full_load,
+    iterations, steps, stop_load, residual, pivot)``, ``stop_load`` NaN when full load was
+    reached, else the load fraction of the last state (``theta``); ``residual`` and ``pivot``
+    (relative, as :func:`newton_from_trig`) those of the full-load equilibrium. Iterations
+    count the corrector's evaluations and the Newton iterations.
     """
     m = theta.size - 1
     _, _, off, piv, _ = work_views(work, m)
@@ -500,15 +504,15 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     slope = np.empty(m)
     rhs = np.empty(m)
     saved = np.empty(theta.size)
-    fold_load = math.nan
     lam = lam0
     ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, gamma * lam0, w, tol,
                                                        max_iter, True, work)
     ok = ok and pivot > stable_tol
     smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope) if ok else -1.0
     lam_step = 1.0 - lam0
+    retried = False
     steps = 0
-    while ok and lam < 1.0 and steps < 10000:
+    while ok and lam < 1.0 and steps < MAX_STEPS:
         steps += 1
         saved[:] = theta
         if smax >= 0.0:
@@ -534,25 +538,19 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
         accepted = accepted and converged
         if accepted:
             lam = target
-            lam_step = next_load_step(lam_step, predicted, first, contraction, True)
+            grown = next_load_step(lam_step, predicted, first, contraction, True)
+            lam_step = min(grown, lam_step) if retried else grown
+            retried = False
             smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope)
             continue
         theta[:] = saved
         lam_step = next_load_step(lam_step, predicted, first, contraction, False)
+        retried = True
         ok = True
         if lam_step < FOLD_STEP:
-            if math.isnan(fold_load):
-                fold_load = lam
-            lam = min(1.0, lam + 1e-3)
-            lam_step = 1.0 - lam
-            ok, its, residual, pivot = newton(
-                theta, kappabar, gamma * lam, w, tol, 20 * max_iter, False, work
-            )
-            iterations += its
-            smax = -1.0
-            if ok and pivot > stable_tol:
-                smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope)
-    reached = ok and lam >= 1.0 and math.isnan(fold_load)
+            break
+    reached = ok and lam >= 1.0
+    fold_load = math.nan if reached else lam
     return reached, iterations, steps, fold_load, residual, pivot
 
 
@@ -785,11 +783,11 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
                     edge_trig(theta, sin_t, cos_t)
                 break
         branch_start = theta.copy()
-        ok, its2, steps, fold_load, residual, pivot = continuation(
+        ok, its2, steps, _, residual, pivot = continuation(
             theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
         )
         its += its2
-        if not math.isnan(fold_load):  # a fold, or a turn too sharp for the fast checks
+        if not ok:  # a fold, or a turn too sharp for the fast checks
             theta[:] = branch_start
             ok = False
             _, its4, steps4, fold_load = careful_continuation(
