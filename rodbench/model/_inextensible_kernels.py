@@ -868,10 +868,11 @@ def full_load_newton(natural, theta0, gamma, tol, max_iter, turning, xy):
     natural shape, with the energy of :func:`solve_one` and no branch control.
 
     It may land on any stable equilibrium (or a saddle it could not leave): the cost of one
-    solve without the loading-branch promise. Returns ``(converged, iterations)``.
+    solve without the loading-branch promise. Returns ``(converged, iterations, residual,
+    pivot)`` as :func:`newton_from_trig` does.
     """
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, natural.size + 1))
-    ok, its, _, _ = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
+    ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
     shape_from_trig(theta, work[6], work[7], turning, xy)
-    return ok, its
+    return ok, its, residual, pivot

@@ -7,6 +7,8 @@ so ``dl / L_gb = (L / L_gb) / (N - 1)``):
   and on random smooth natural shapes (one set of spline knots per shape, the same curve at
   every N), with Newton iteration counts and, for the cantilever, the tip's distance from the
   continuum elastica;
+- soft rods: :func:`rodbench.solve_static` against :func:`full_load_newton` (a yardstick, not
+  for users: the same energy, no branch control) at L/L_gb = 1 to 50, N = 101 and 1001;
 - the batch throughput of :func:`rodbench.solve_static_batch` with all Numba threads and with one;
 - :func:`rodbench.model.der.simulate_der` (the paper's dynamic model) on the cantilever, if present;
 - with ``peers``: PyElastica relaxing the same cantilever (:mod:`rodbench.studies.peers`).
@@ -21,8 +23,17 @@ import numba
 import numpy as np
 
 from rodbench.machine import describe_machine, machine_markdown, package_version
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.elastica import cantilever_elastica
-from rodbench.model.inextensible import solve_static, solve_static_batch
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.inextensible import (
+    MAX_ITER,
+    STABLE_TOL,
+    TOL,
+    solve_static,
+    solve_static_batch,
+)
+from rodbench.model.parameters import gravity_weight
 from rodbench.studies import (
     CANTILEVER,
     TOTAL_TURNING,
@@ -34,6 +45,7 @@ from rodbench.studies import (
     spline_turning,
     write_study,
 )
+from rodbench.validation import check_scalar, check_turning
 
 NODES = (31, 101, 301, 1001)
 """Node counts of the per-solve timings."""
@@ -44,6 +56,67 @@ BATCH_SHAPES = 2000
 DER_NODES = (61, 101)
 PEER_NODES = 61
 SEED = 0
+SOFT_LENGTHS = (1.0, 2.5, 5.0, 10.0, 20.0, 50.0)
+"""L/L_gb of the soft-rod rows."""
+SOFT_NODES = (101, 1001)
+"""N of the soft-rod rows."""
+SOFT_AMPLITUDE = 0.1
+"""Amplitude, radians, of the soft rods' natural edge angles ``0.1 sin(2 pi s / L)``."""
+YARDSTICK_MAX_ITER = 20 * MAX_ITER
+"""Newton iterations allowed to :func:`full_load_newton` (very soft rods take hundreds)."""
+
+
+def full_load_newton(natural_turning: np.ndarray, dl_over_lgb: float,
+                     theta0: float = 0.0) -> Equilibrium:
+    """A yardstick for timings, not for users: a damped Newton at full load from the natural
+    shape, with :func:`rodbench.solve_static`'s energy (docs/physics.md, section 3), input
+    checks and result, and no branch control.
+
+    It may land on another equilibrium than the slowly-loaded branch (docs/physics.md,
+    section 7): it is the price of one solve without that promise, as rodbench 0.1 paid it.
+    """
+    natural = check_turning(natural_turning, 1)
+    gamma = gravity_weight(dl_over_lgb)
+    theta0 = check_scalar("theta0", theta0, False)
+    turning = np.empty(natural.size)
+    xy = np.empty((natural.size + 2, 2))
+    ok, its, residual, pivot = kernels.full_load_newton(natural, theta0, gamma, TOL,
+                                                        YARDSTICK_MAX_ITER, turning, xy)
+    return Equilibrium(turning, xy, bool(ok), bool(ok) and pivot > STABLE_TOL, int(its),
+                       float(residual), theta0, False, None, {})
+
+
+def soft_natural(n_nodes: int) -> np.ndarray:
+    """Natural turning angles of the soft rows: edge angles ``0.1 sin(2 pi s / L)``."""
+    return np.diff(SOFT_AMPLITUDE * np.sin(2.0 * np.pi * np.linspace(0.0, 1.0, n_nodes - 1)))
+
+
+def _soft_rows(repeats: int, min_time: float, lengths, nodes) -> list[dict]:
+    """solve_static and the yardstick on each rod, timed alternately in each repeat."""
+    rows = []
+    for n in nodes:
+        natural = soft_natural(n)
+        for length in lengths:
+            ratio = length / (n - 1)
+            times: dict[str, list[float]] = {"solve_static": [], "full_load_newton": []}
+            for _ in range(repeats):
+                for name, fn in (("solve_static", solve_static), ("full_load_newton",
+                                                                  full_load_newton)):
+                    t, _ = per_call_time(lambda f=fn, s=natural, r=ratio: f(s, r), 1, min_time)
+                    times[name].append(t)
+            eq, ref = solve_static(natural, ratio), full_load_newton(natural, ratio)
+            t_solve = float(np.median(times["solve_static"]))
+            t_ref = float(np.median(times["full_load_newton"]))
+            rows.append({
+                "n_nodes": n, "length_over_lgb": length, "dl_over_lgb": ratio,
+                "time_solve_static_s": t_solve, "time_full_load_newton_s": t_ref,
+                "ratio": t_solve / t_ref, "continuation_steps": eq.info["continuation_steps"],
+                "iterations": eq.iterations, "full_load_newton_iterations": ref.iterations,
+                "certified": eq.info["branch_certificate"] > 0.0, "ok": eq.ok,
+                "fold": eq.fold, "full_load_newton_ok": ref.ok,
+                "same_shape": bool(np.abs(eq.xy - ref.xy).max() / (n - 1) <= 1e-6),
+            })
+    return rows
 
 
 def _tip_error(xy: np.ndarray, tip: np.ndarray) -> float:
@@ -224,6 +297,8 @@ def run_forward(
                 "random": _ratio(random, 1001, 101),
             },
         },
+        "soft": _soft_rows(repeats, min_time, SOFT_LENGTHS[:3] if quick else SOFT_LENGTHS,
+                           SOFT_NODES[:1] if quick else SOFT_NODES),
         "batch": _batch(rod, 200 if quick else BATCH_SHAPES, repeats, min_time),
         "der": _der(rod, DER_NODES[:1] if quick else DER_NODES, 1 if quick else repeats, tip),
         "peers": (_peers(rod, repeats, min_time, tip, quick) if peers
@@ -235,6 +310,17 @@ def run_forward(
         report = {k: v for k, v in data.items() if k != "markdown"}
         data["files"] = [str(p) for p in write_study(out, "forward", report, data["markdown"])]
     return data
+
+
+def _soft_table(rows: list[dict]) -> str:
+    return markdown_table(
+        ["N", "L/L_gb", "solve_static", "full-load Newton", "ratio", "continuation steps",
+         "iterations (solve_static / Newton)", "certified", "same shape"],
+        [[r["n_nodes"], f"{r['length_over_lgb']:g}", fmt_time(r["time_solve_static_s"]),
+          fmt_time(r["time_full_load_newton_s"]), f"{r['ratio']:.2f}", r["continuation_steps"],
+          f"{r['iterations']} / {r['full_load_newton_iterations']}",
+          "yes" if r["certified"] else "no", "yes" if r["same_shape"] else "NO"]
+         for r in rows])
 
 
 def _g(value: float | None, digits: int = 3) -> str:
@@ -274,6 +360,16 @@ def forward_markdown(data: dict) -> str:
         f"time(N=1001) / time(N=101): cantilever {_g(ratio['cantilever'])}, random "
         f"{_g(ratio['random'])}. Random shapes: {static['random'][0]['shapes']} cubic-spline "
         f"natural curvatures (6 knots), total turning {static['random_total_turning_rad']} rad.",
+        "",
+        "## Soft rods: solve_static against a full-load Newton",
+        "",
+        f"Natural edge angles {SOFT_AMPLITUDE:g} sin(2 pi s / L), clamp horizontal. The yardstick "
+        "(`rodbench.studies.forward.full_load_newton`, not for users) is a damped Newton at full "
+        "load from the natural shape with the same energy, checks and result and no branch "
+        "control, as rodbench 0.1 solved; it may land on another branch. Each repeat times "
+        "the two in turn; medians.",
+        "",
+        _soft_table(data["soft"]),
         "",
         f"## solve_static_batch: {batch['shapes']} random shapes, N = {batch['n_nodes']}",
         "",
