@@ -312,9 +312,9 @@ TARGET_CONTRACTION = 0.1
 """Contraction that :func:`continuation` chooses its next load step for."""
 MAX_GROWTH = 4.0
 """Largest factor by which one accepted step of :func:`continuation` lengthens the next."""
-STRETCH = 1.3
+STRETCH = 1.5
 """A load step of :func:`continuation` that would leave less than ``STRETCH - 1`` of itself to
-full load is stretched to reach it."""
+full load is stretched to reach it (not right after a rejected step)."""
 CORRECTOR_STEP = 1e-2
 """Newton correction, radians, below which the corrector of an intermediate load stops."""
 CORRECTOR_ITER = 6
@@ -517,7 +517,7 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
         saved[:] = theta
         if smax >= 0.0:
             lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
-        if lam + STRETCH * lam_step >= 1.0:
+        if not retried and lam + STRETCH * lam_step >= 1.0:
             lam_step = 1.0 - lam
         predicted = 0.0
         if smax >= 0.0:
