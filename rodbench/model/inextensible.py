@@ -8,8 +8,11 @@ quasi-static load path from the natural shape reaches (gravity raised slowly fro
 fine continuation finds it. A full-load Newton from the natural shape is used only where the
 branch certificate (:mod:`rodbench.model._branch_kernels`) proves the equilibrium unique at
 every load up to the full one, which makes any equilibrium found the end of that path; this
-holds for stiff rods, at a few O(N) passes. Elsewhere the load is followed by a step-controlled
-continuation, from zero or from the largest load fraction at which the certificate holds.
+holds for stiff rods, at a few O(N) passes. Elsewhere the load is followed by a
+predictor-corrector continuation (tangent predictor, pure Newton corrector whose contraction
+and length are checked against a branch jump; docs/physics.md, section 7), from zero or from
+the largest load fraction at which the certificate holds; where it stops short of full load,
+the earlier careful continuation in short steps decides whether the branch folds.
 Where the stable branch ends in a fold before full load, the result says so (``fold``,
 ``fold_load``): the rod snaps there, and where it lands is a question of dynamics.
 """
@@ -100,8 +103,10 @@ def solve_static(
         (module docstring). ``converged`` and ``stable`` are only true when the gradient
         criterion is met and every LDL^T pivot of the Hessian is positive. ``fold`` and
         ``fold_load`` report a fold of the branch before full load; ``info`` holds
-        ``continuation_steps`` (0 when the certified full-load Newton sufficed),
-        ``smallest_pivot`` and ``branch_certificate`` (positive when the certificate holds).
+        ``continuation_steps`` (0 when the certified full-load Newton sufficed, else the load
+        steps tried, accepted or not), ``smallest_pivot`` and ``branch_certificate``
+        (positive when the certificate holds). ``iterations`` counts every Newton iteration
+        and continuation corrector evaluation.
 
     Notes
     -----
@@ -114,8 +119,11 @@ def solve_static(
     the equilibrium is unique at every load and the slowly-loaded branch reaches full load
     without a fold.
     Then the full-load Newton's answer is that branch's end. The certificate is sufficient,
-    not necessary: where it fails nothing is assumed, and the branch is followed instead.
-    Proof and bounds: :mod:`rodbench.model._branch_kernels`.
+    not necessary: where it fails nothing is assumed, and the branch is followed instead, by
+    the predictor-corrector continuation of
+    :func:`rodbench.model._inextensible_kernels.continuation` (a handful of load steps on
+    soft rods; its acceptance checks and why they keep the branch: docs/physics.md,
+    section 7). Proof and bounds: :mod:`rodbench.model._branch_kernels`.
     """
     natural = check_turning(natural_turning, 1)
     gamma = gravity_weight(dl_over_lgb)  # checks that dl_over_lgb is positive and finite

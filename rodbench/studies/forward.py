@@ -91,26 +91,48 @@ def soft_natural(n_nodes: int) -> np.ndarray:
     return np.diff(SOFT_AMPLITUDE * np.sin(2.0 * np.pi * np.linspace(0.0, 1.0, n_nodes - 1)))
 
 
+def _alternate(first: Callable[[], object], second: Callable[[], object], repeats: int,
+               min_time: float) -> tuple[list[float], list[float]]:
+    """Per-call times of ``first`` and ``second`` in each of ``repeats`` repeats, the two
+    called in turn within each repeat (so that load on a shared machine hits both alike)."""
+    first()
+    second()
+    start = time.perf_counter()
+    first()
+    second()
+    calls = max(1, int(min_time / max(time.perf_counter() - start, 1e-9)))
+    times_a, times_b = [], []
+    for _ in range(repeats):
+        total_a = total_b = 0.0
+        for _ in range(calls):
+            t0 = time.perf_counter()
+            first()
+            t1 = time.perf_counter()
+            second()
+            total_a += t1 - t0
+            total_b += time.perf_counter() - t1
+        times_a.append(total_a / calls)
+        times_b.append(total_b / calls)
+    return times_a, times_b
+
+
 def _soft_rows(repeats: int, min_time: float, lengths, nodes) -> list[dict]:
-    """solve_static and the yardstick on each rod, timed alternately in each repeat."""
+    """solve_static and the yardstick on each rod, called in turn (:func:`_alternate`)."""
     rows = []
     for n in nodes:
         natural = soft_natural(n)
         for length in lengths:
             ratio = length / (n - 1)
-            times: dict[str, list[float]] = {"solve_static": [], "full_load_newton": []}
-            for _ in range(repeats):
-                for name, fn in (("solve_static", solve_static), ("full_load_newton",
-                                                                  full_load_newton)):
-                    t, _ = per_call_time(lambda f=fn, s=natural, r=ratio: f(s, r), 1, min_time)
-                    times[name].append(t)
+            t_a, t_b = _alternate(lambda s=natural, r=ratio: solve_static(s, r),
+                                  lambda s=natural, r=ratio: full_load_newton(s, r),
+                                  repeats, min_time)
             eq, ref = solve_static(natural, ratio), full_load_newton(natural, ratio)
-            t_solve = float(np.median(times["solve_static"]))
-            t_ref = float(np.median(times["full_load_newton"]))
             rows.append({
                 "n_nodes": n, "length_over_lgb": length, "dl_over_lgb": ratio,
-                "time_solve_static_s": t_solve, "time_full_load_newton_s": t_ref,
-                "ratio": t_solve / t_ref, "continuation_steps": eq.info["continuation_steps"],
+                "time_solve_static_s": float(np.median(t_a)),
+                "time_full_load_newton_s": float(np.median(t_b)),
+                "ratio": float(np.median(np.array(t_a) / np.array(t_b))),
+                "continuation_steps": eq.info["continuation_steps"],
                 "iterations": eq.iterations, "full_load_newton_iterations": ref.iterations,
                 "certified": eq.info["branch_certificate"] > 0.0, "ok": eq.ok,
                 "fold": eq.fold, "full_load_newton_ok": ref.ok,
@@ -366,8 +388,9 @@ def forward_markdown(data: dict) -> str:
         f"Natural edge angles {SOFT_AMPLITUDE:g} sin(2 pi s / L), clamp horizontal. The yardstick "
         "(`rodbench.studies.forward.full_load_newton`, not for users) is a damped Newton at full "
         "load from the natural shape with the same energy, checks and result and no branch "
-        "control, as rodbench 0.1 solved; it may land on another branch. Each repeat times "
-        "the two in turn; medians.",
+        "control, as rodbench 0.1 solved; it may land on another branch. Within each repeat the "
+        "two are called in turn, call by call; times are medians over the repeats, the ratio "
+        "the median of the repeats' ratios.",
         "",
         _soft_table(data["soft"]),
         "",
