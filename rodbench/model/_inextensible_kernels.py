@@ -694,9 +694,10 @@ def shape_from_trig(theta, sin_t, cos_t, turning, xy):
         xy[j + 1, 1] = xy[j, 1] + sin_t[j]
 
 
-START_LOADS = (0.85, 0.7, 0.5, 0.25)
-"""Load fractions, largest first, from which :func:`solve_one` starts the continuation where
-the branch certificate fails at full load but holds there."""
+START_LOADS = (0.25, 0.5, 0.7, 0.85)
+"""Load fractions from which :func:`solve_one` starts the continuation where the branch
+certificate fails at full load: the largest at which it holds, tried in ascending order up to
+the first at which it fails (a soft rod pays for one check)."""
 
 CONVERGED = 0
 """Index in ``stats`` of :func:`solve_one`: 1 when the solve converged, else 0."""
@@ -741,7 +742,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
     unique at every load up to the full one, a strict full-load Newton from the natural shape
     finds it; otherwise (or if that Newton fails) :func:`continuation` follows the branch
-    from the largest load of :data:`START_LOADS` at which the certificate holds (its
+    from the largest load of :data:`START_LOADS` at which the certificate holds, up to the
+    first at which it fails (its
     equilibrium found the same way), else from zero load, to a converged stable equilibrium
     at full load. Where it ends in a fold, :func:`careful_continuation` follows the branch
     again from the same start and decides; where that one folds too, a damped Newton at full
@@ -769,19 +771,20 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
             theta[:] = start
             edge_trig(theta, sin_t, cos_t)
         lam0 = 0.0
-        for fraction in START_LOADS:
+        for fraction in START_LOADS:  # ascending: stop at the first that fails
             if load_certificate(kappabar, cos_t[1:], sin_t[1:], gamma, w, fraction,
-                                scratch[:BOX_ROWS]) > 0.0:
-                ok, its0, _, pivot = newton_from_trig(
-                    theta, kappabar, gamma * fraction, w, tol, max_iter, True, work
-                )
-                its += its0
-                if ok and pivot > stable_tol:
-                    lam0 = fraction
-                else:
-                    theta[:] = start
-                    edge_trig(theta, sin_t, cos_t)
+                                scratch[:BOX_ROWS]) <= 0.0:
                 break
+            lam0 = fraction
+        if lam0 > 0.0:
+            ok, its0, _, pivot = newton_from_trig(
+                theta, kappabar, gamma * lam0, w, tol, max_iter, True, work
+            )
+            its += its0
+            if not (ok and pivot > stable_tol):
+                lam0 = 0.0
+                theta[:] = start
+                edge_trig(theta, sin_t, cos_t)
         branch_start = theta.copy()
         ok, its2, steps, _, residual, pivot = continuation(
             theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work

@@ -93,24 +93,28 @@ def soft_natural(n_nodes: int) -> np.ndarray:
 
 def _alternate(first: Callable[[], object], second: Callable[[], object], repeats: int,
                min_time: float) -> tuple[list[float], list[float]]:
-    """Per-call times of ``first`` and ``second`` in each of ``repeats`` repeats, the two
-    called in turn within each repeat (so that load on a shared machine hits both alike)."""
+    """Per-call CPU times of ``first`` and ``second`` in each of ``repeats`` repeats.
+
+    The two are called in turn within each repeat, and timed by the calling thread's CPU
+    clock (:func:`time.thread_time`): on a machine shared with other jobs, the time a call
+    waits for a core does not count against it.
+    """
     first()
     second()
-    start = time.perf_counter()
+    start = time.thread_time()
     first()
     second()
-    calls = max(1, int(min_time / max(time.perf_counter() - start, 1e-9)))
+    calls = max(1, int(min_time / max(time.thread_time() - start, 1e-6)))
     times_a, times_b = [], []
     for _ in range(repeats):
         total_a = total_b = 0.0
         for _ in range(calls):
-            t0 = time.perf_counter()
+            t0 = time.thread_time()
             first()
-            t1 = time.perf_counter()
+            t1 = time.thread_time()
             second()
             total_a += t1 - t0
-            total_b += time.perf_counter() - t1
+            total_b += time.thread_time() - t1
         times_a.append(total_a / calls)
         times_b.append(total_b / calls)
     return times_a, times_b
@@ -389,8 +393,9 @@ def forward_markdown(data: dict) -> str:
         "(`rodbench.studies.forward.full_load_newton`, not for users) is a damped Newton at full "
         "load from the natural shape with the same energy, checks and result and no branch "
         "control, as rodbench 0.1 solved; it may land on another branch. Within each repeat the "
-        "two are called in turn, call by call; times are medians over the repeats, the ratio "
-        "the median of the repeats' ratios.",
+        "two are called in turn, call by call, timed by the thread's CPU clock (time waiting "
+        "for a core on a shared machine does not count); times are medians over the repeats, "
+        "the ratio the median of the repeats' ratios.",
         "",
         _soft_table(data["soft"]),
         "",
