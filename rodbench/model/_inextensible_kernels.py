@@ -694,10 +694,11 @@ def shape_from_trig(theta, sin_t, cos_t, turning, xy):
         xy[j + 1, 1] = xy[j, 1] + sin_t[j]
 
 
-START_LOADS = (0.25, 0.5, 0.7, 0.85)
+START_LOADS = (0.85, 0.25, 0.5, 0.7)
 """Load fractions from which :func:`solve_one` starts the continuation where the branch
-certificate fails at full load: the largest at which it holds, tried in ascending order up to
-the first at which it fails (a soft rod pays for one check)."""
+certificate fails at full load: the first, the largest, if the certificate holds there; else
+the largest of the others at which it holds, tried in ascending order up to the first at
+which it fails (a soft rod pays for two checks, not four)."""
 
 CONVERGED = 0
 """Index in ``stats`` of :func:`solve_one`: 1 when the solve converged, else 0."""
@@ -742,8 +743,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
     unique at every load up to the full one, a strict full-load Newton from the natural shape
     finds it; otherwise (or if that Newton fails) :func:`continuation` follows the branch
-    from the largest load of :data:`START_LOADS` at which the certificate holds, up to the
-    first at which it fails (its
+    from the largest load of :data:`START_LOADS` at which the certificate holds, as tried
+    there (its
     equilibrium found the same way), else from zero load, to a converged stable equilibrium
     at full load. Where it ends in a fold, :func:`careful_continuation` follows the branch
     again from the same start and decides; where that one folds too, a damped Newton at full
@@ -771,11 +772,15 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
             theta[:] = start
             edge_trig(theta, sin_t, cos_t)
         lam0 = 0.0
-        for fraction in START_LOADS:  # ascending: stop at the first that fails
+        for fraction in START_LOADS:
             if load_certificate(kappabar, cos_t[1:], sin_t[1:], gamma, w, fraction,
                                 scratch[:BOX_ROWS]) <= 0.0:
+                if lam0 == 0.0 and fraction == START_LOADS[0]:
+                    continue  # the largest fails: try the others, smallest first
                 break
             lam0 = fraction
+            if fraction == START_LOADS[0]:
+                break
         if lam0 > 0.0:
             ok, its0, _, pivot = newton_from_trig(
                 theta, kappabar, gamma * lam0, w, tol, max_iter, True, work
