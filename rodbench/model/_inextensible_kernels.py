@@ -368,7 +368,7 @@ def predict(theta, lam_step, slope, saved):
 
 
 @njit(cache=True)
-def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, stable_tol, work):
+def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, stable_tol, work):
     """Pure Newton from a predicted shape ``theta`` (updated in place), watched for branch jumps.
 
     Each iteration evaluates the gradient and Hessian, and computes the Newton correction
@@ -378,8 +378,8 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, stable_tol, w
     :data:`MAX_CORRECTION` or :data:`MAX_BEND` times ``predicted`` (the length of the
     prediction, radians) plus :data:`CORRECTOR_STEP`, the contraction
     ``|delta_1| / |delta_0|`` exceeds :data:`MAX_CONTRACTION`, or :data:`CORRECTOR_ITER`
-    corrections do not converge. It has converged when the relative residual (as in
-    :func:`newton_from_trig`) is at most ``tol`` (or at the round-off level of
+    corrections (at most ``max_iter``) do not converge. It has converged when the relative
+    residual (as in :func:`newton_from_trig`) is at most ``tol`` (or at the round-off level of
     :func:`newton_from_trig`), or, with ``step_tol`` positive, when a correction after the
     first (so that the contraction was checked) is at most ``step_tol`` radians: that last
     correction is then applied without a new evaluation. Rows 6 and 7 of ``work`` hold the
@@ -387,7 +387,7 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, stable_tol, w
 
     Returns ``(accepted, converged, evaluations, first, contraction, residual, pivot)``:
     ``converged`` false with ``accepted`` true means the checks passed but ``tol`` was not
-    reached in :data:`CORRECTOR_ITER` corrections; ``first`` is ``|delta_0|`` and
+    reached in the corrections allowed; ``first`` is ``|delta_0|`` and
     ``contraction`` ``|delta_1| / |delta_0|`` (0 when it converged at the prediction), both
     max-norms in radians; ``residual`` and ``pivot`` (relative, as :func:`newton_from_trig`
     returns them) are those of the last evaluated iterate.
@@ -399,7 +399,8 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, stable_tol, w
     contraction = 0.0
     residual = math.inf
     pivot = -math.inf
-    for it in range(CORRECTOR_ITER + 1):
+    n_iter = min(CORRECTOR_ITER, max_iter)
+    for it in range(n_iter + 1):
         for i in range(m):
             if abs(theta[i + 1] - theta[i]) >= math.pi:
                 return False, False, it, first, contraction, residual, pivot
@@ -436,11 +437,11 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, stable_tol, w
             for i in range(m):
                 theta[i + 1] += step[i]
             return True, True, it + 1, first, contraction, residual, pivot
-        if it == CORRECTOR_ITER:
+        if it == n_iter:
             break
         for i in range(m):
             theta[i + 1] += step[i]
-    return True, False, CORRECTOR_ITER + 1, first, contraction, residual, pivot
+    return True, False, n_iter + 1, first, contraction, residual, pivot
 
 
 @njit(cache=True)
@@ -508,29 +509,26 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, gamma * lam0, w, tol,
                                                        max_iter, True, work)
     ok = ok and pivot > stable_tol
-    smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope) if ok else -1.0
+    smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope) if ok else 0.0
     lam_step = 1.0 - lam0
     retried = False
     steps = 0
     while ok and lam < 1.0 and steps < MAX_STEPS:
         steps += 1
         saved[:] = theta
-        if smax >= 0.0:
-            lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
+        lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
         if not retried and lam + STRETCH * lam_step >= 1.0:
             lam_step = 1.0 - lam
-        predicted = 0.0
-        if smax >= 0.0:
-            predict(theta, lam_step, slope, saved)
-            predicted = lam_step * smax
+        predict(theta, lam_step, slope, saved)
+        predicted = lam_step * smax
         last = lam + lam_step >= 1.0 - 1e-12
         target = 1.0 if last else lam + lam_step
         accepted, converged, its, first, contraction, residual, pivot = corrector(
             theta, kappabar, gamma * target, w, predicted, tol,
-            0.0 if last else CORRECTOR_STEP, stable_tol, work
+            0.0 if last else CORRECTOR_STEP, max_iter, stable_tol, work
         )
         iterations += its
-        if accepted and last and not converged:  # round-off: polish by damped Newton
+        if accepted and last and not converged:  # round-off: polish by strict damped Newton
             converged, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter,
                                                      True, work)
             iterations += its
