@@ -382,8 +382,12 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
     residual (as in :func:`newton_from_trig`) is at most ``tol`` (or at the round-off level of
     :func:`newton_from_trig`), or, with ``step_tol`` positive, when a correction after the
     first (so that the contraction was checked) is at most ``step_tol`` radians: that last
-    correction is then applied without a new evaluation. Rows 6 and 7 of ``work`` hold the
-    sines and cosines, and the factorisation the Hessian, of the last evaluated iterate.
+    correction is then applied without a new evaluation. Converged with ``step_tol`` zero
+    (full load), the correction computed at the converged iterate is applied too, so that an
+    ill-conditioned rod (small pivots, N in the thousands) is not left with the error of a
+    residual just below ``tol``; the residual returned, that of the iterate before it, bounds
+    the final one. Rows 6 and 7 of ``work`` hold the sines and cosines of ``theta`` on return,
+    the factorisation the Hessian of the last evaluated iterate.
 
     Returns ``(accepted, converged, evaluations, first, contraction, residual, pivot)``:
     ``converged`` false with ``accepted`` true means the checks passed but ``tol`` was not
@@ -432,6 +436,10 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
             if contraction > MAX_CONTRACTION:
                 return False, False, 2, first, contraction, residual, pivot
         if residual <= tol or (smax <= ROUNDOFF_STEP * tmax and residual <= ROUNDOFF_TOL):
+            if step_tol == 0.0:  # the correction computed at the solution: one more digit
+                for i in range(m):
+                    theta[i + 1] += step[i]
+                edge_trig(theta, sin_t, cos_t)
             return True, True, it + 1, first, contraction, residual, pivot
         if it >= 1 and smax <= step_tol:
             for i in range(m):
