@@ -60,9 +60,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "branch",
         help="does solve_static land on the slowly-loaded branch? (and its time per solve)",
         description="Solve random soft natural rods (L/L_gb 1 to 50, several clamp angles) "
-        "and compare each with plain continuations in 400 and 4000 load steps; count "
-        "disagreements and folds, and time solve_static on stiff and soft rods, beside "
-        "another checkout's with --baseline.",
+        "and the natural shapes solvers answer at the stability edge (the reference run "
+        "folders, fresh short runs of every solver on tendril-sweep and unreached, long "
+        "cma-es searches on soft targets no rod holds), and compare each with plain "
+        "continuations in 400 and 4000 load steps; count disagreements, folds and missed "
+        "folds, and time solve_static on stiff and soft rods, beside another checkout's with "
+        "--baseline.",
     )
     b.add_argument("--samples", type=argument_type(1), default=1000, metavar="S",
                    help="random rods (default 1000)")
