@@ -14,6 +14,8 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register
+from rodbench.defaults import MARGIN
+from rodbench.inverse.held import design_held
 from rodbench.inverse.levenberg_marquardt import LM_ITERATIONS
 from rodbench.inverse.refinement import closed_form, refine, unheld_message
 
@@ -39,12 +41,15 @@ class Statics(Solver):
 
     name = "statics"
     family = "exact"
-    parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS}
-    scenes = ("default", "clamped-free")
+    parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS,
+                                            "criterion": "least-stress", "margin": MARGIN}
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
+        if problem.scene is not None and problem.scene.support != "clamped-free":
+            return self._held(problem)
         inverse = closed_form(problem)
         if inverse.stable:
             return inverse.natural
@@ -56,3 +61,18 @@ class Statics(Solver):
             return inverse.natural
         self.message = unheld_message(inverse)
         return refine(problem, objective, rng, int(self.params["max_iter"]))
+
+    def _held(self, problem: Problem) -> np.ndarray:
+        """The member of a held target's family the criterion picks (class notes)."""
+        held = design_held(problem.target_turning, problem.theta0,
+                           problem.target - problem.target[0], problem.dl_over_lgb,
+                           problem.scene, self.params["criterion"], float(self.params["margin"]))
+        chosen = held.chosen
+        moment = f", moment {chosen.parameters[2]:.4g} EI/dl" if held.dimension == 3 else ""
+        self.message = (f"family of dimension {held.dimension}, criterion {held.criterion}: "
+                        f"reaction ({chosen.parameters[0]:.4g}, {chosen.parameters[1]:.4g}) "
+                        f"EI/dl^2{moment}")
+        if not chosen.kept:
+            self.message += ("; no member tried is stable, reached and holds the margin: "
+                             f"answered the criterion's optimum ({held.tried} tried)")
+        return chosen.natural

@@ -3,6 +3,7 @@ round trips to eq. (7) error 1e-9, physical units against nondimensional ones, b
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -98,7 +99,7 @@ def test_the_der_model_runs_a_scene_from_the_command_line(tmp_path):
     assert gap < 1e-4 * 0.39  # the rod's length is 0.39 of the CSV's units
 
 
-def test_forward_holds_the_far_end_where_told_and_design_refuses_it(tmp_path, capsys):
+def test_forward_holds_the_far_end_where_told_and_design_refuses_a_target_off_it(tmp_path, capsys):
     rodbench.write_shape_csv(tmp_path / "n.csv", NATURAL)
     origin, length = NATURAL[0], 39 * 0.01
     far = [float(v) for v in origin + np.array([0.7, -0.3]) * length]
@@ -115,9 +116,16 @@ def test_forward_holds_the_far_end_where_told_and_design_refuses_it(tmp_path, ca
     capsys.readouterr()
     assert main([*args, "--far-end", "5,5"]) == 2
     assert "further from the clamp than the rod's length" in capsys.readouterr().err
-    assert main(["design", str(tmp_path / "d.csv"), "-o", str(tmp_path / "x.csv"),
-                 "--dl-over-lgb", "0.05", "--far-end", f"{far[0]!r},{far[1]!r}"]) == 2
-    assert "not supported yet" in capsys.readouterr().err
+    design_args = ["design", str(tmp_path / "d.csv"), "-o", str(tmp_path / "x.csv"),
+                   "--dl-over-lgb", "0.05", "--json", "--far-end"]
+    assert main([*design_args, f"{far[0]!r},{far[1]!r},-0.5", "--criterion", "straightest"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["error"] < 1e-9 and summary["reached"] and summary["margin_held"]
+    assert summary["held"]["family_dimension"] == 3
+    assert summary["held"]["criterion"] == "straightest"
+    assert main([*design_args, f"{far[0] + 0.01!r},{far[1]!r},-0.5"]) == 2
+    err = capsys.readouterr().err
+    assert "the target's far end is not at the far support" in err and err.count("\n") == 1
     assert main([*args, "--far-end", "1,2,3,4"]) == 2
     assert "X,Y or X,Y,ANGLE" in capsys.readouterr().err
 

@@ -27,6 +27,13 @@ from rodbench.benchmark.solver import SolveResult, available_solver, registry, r
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
+from rodbench.inverse.held import (
+    CRITERIA,
+    FAR_END_TOL,
+    HeldDesign,
+    design_held,
+    far_end_miss,
+)
 from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit, fit_measured
 from rodbench.inverse.regularisation import estimate_noise
@@ -187,6 +194,13 @@ class DesignResult:
         target's units) and ``noise_estimated``, ``clamp_point``, ``clamp_angle`` and
         ``clamp_fitted``, ``node_to_node`` and the regularisation weight ``alpha``; empty for a
         resampled target.
+    held : dict
+        For a rod held at both ends (docs/physics.md, section 10): ``family_dimension`` (3
+        clamped, 2 pinned), the ``criterion`` used, the ``reaction`` chosen (the far
+        support's force ``reaction``, units ``EI / dl^2``, ``moment`` where clamped, the
+        criterion's ``value``, whether it is ``stable``, ``reached`` and ``margin_held``),
+        ``members_tried`` and the ``members`` reported (each criterion's best kept member);
+        empty otherwise.
     contact : DesignContact
         Where the natural, the deformed and the target shape pass through themselves at the
         rod's radius (:mod:`rodbench.api.self_contact`, docs/physics.md, section 11).
@@ -228,6 +242,7 @@ class DesignResult:
     message: str
     measurement: dict[str, Any] = field(default_factory=dict)
     contact: DesignContact | None = None
+    held: dict[str, Any] = field(default_factory=dict)
 
     @property
     def n_nodes(self) -> int:
@@ -267,6 +282,7 @@ class DesignResult:
             "wall_time_s": self.wall_time_s,
             "message": self.message,
             **self.measurement,
+            **({"held": self.held} if self.held else {}),
             **({} if self.contact is None else self.contact.to_dict()),
         }
 
@@ -369,6 +385,26 @@ def _closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm
         distance=max_deviation(eq.xy, problem.target),
         length=shape.length,
     )
+
+
+def _held_closed_form(shape: Shape, problem: Problem, tolerance: float, criterion: str,
+                      margin: float) -> tuple[ClosedForm, HeldDesign]:
+    """The design of a target held at both ends (:func:`rodbench.inverse.held.design_held`:
+    the member of the family of exact designs that ``criterion`` picks among those stable,
+    reached and holding the ``margin``), as a :class:`ClosedForm`."""
+    theta = problem.theta0 + np.concatenate(([0.0], np.cumsum(problem.target_turning)))
+    if far_end_miss(theta, problem.scene) > FAR_END_TOL:
+        raise InputError("the target's far end is not at the far support (--far-end): no rod "
+                         "held there takes that shape")
+    held = design_held(problem.target_turning, problem.theta0,
+                       problem.target - problem.target[0], problem.dl_over_lgb,
+                       problem.scene, criterion, margin, tolerance)
+    eq = solve_scene(held.chosen.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
+    closed_form = ClosedForm(
+        natural_xy=shape.to_frame(turning_to_xy(held.chosen.natural, shape.theta0)),
+        stable=held.chosen.stable, smallest_pivot=float("nan"), reached=held.chosen.reached,
+        distance=max_deviation(eq.xy, problem.target), length=shape.length)
+    return closed_form, held
 
 
 def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict[str, Any]:
@@ -498,6 +534,7 @@ def design(
     clamp_angle: float | None = None,
     radius_over_dl: float | None = None,
     scene: SceneLike | None = None,
+    criterion: str = "least-stress",
 ) -> DesignResult:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
@@ -567,7 +604,13 @@ def design(
     scene : Scene or mapping, optional
         Loads and a profile beyond the rod's own weight (docs/physics.md, section 10), as for
         :func:`rodbench.forward`; a profile fixes ``n_nodes``. ``"auto"`` runs
-        :data:`~rodbench.api.scenes.SCENE_SOLVER` in a scene.
+        :data:`~rodbench.api.scenes.SCENE_SOLVER` in a scene. With ``far_end`` the rod is
+        held at both ends and its exact designs form a family (docs/physics.md, section 10).
+    criterion : {"least-stress", "straightest"}
+        How a rod held at both ends picks its design in that family: the least sum of squared
+        bending moments once assembled, or the natural shape closest to straight (the least
+        sum of squared natural curvatures); the result's ``held`` says which and the
+        reaction chosen.
 
     Returns
     -------
@@ -597,6 +640,8 @@ def design(
     True
     """
     options = _options(solver, noise, margin, budget_evals, budget_work, time_limit, seed)
+    if criterion not in CRITERIA:
+        raise InputError(f"criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
     fit = None
     if n_nodes is None and resample is None:
         n_nodes = scene_nodes(scene)
@@ -613,20 +658,29 @@ def design(
                       target=shape.in_dl, dl_over_lgb=ratio,
                       scene=resolve_scene(scene, None if rod is None else as_rod(rod), shape))
     tolerance = _tolerance(options, shape, problem, fit)
-    closed_form = _closed_form(shape, problem, tolerance)
+    held = problem.scene is not None and problem.scene.support != "clamped-free"
+    if held:
+        closed_form, family = _held_closed_form(shape, problem, tolerance, criterion,
+                                                options.margin)
+    else:
+        closed_form = _closed_form(shape, problem, tolerance)
     if problem.scene is not None and options.solver is None:
         options = replace(options, solver=SCENE_SOLVER, label=SCENE_SOLVER)
     options = _resolve_solver(options, closed_form)
+    params = _solver_params(options, shape, measured=resample is not None)
+    held_solver = held and "criterion" in registry[options.solver].parameters
     solved = run_solver(
         options.solver,
         problem,
-        params=_solver_params(options, shape, measured=resample is not None),
+        params={**params, "criterion": criterion} if held_solver else params,
         seed=options.seed,
         budget_evals=options.budget_evals,
         budget_work=options.budget_work,
         time_limit=options.time_limit,
     )
     result = _measure(shape, problem, solved, options, closed_form, tolerance, fit)
+    if held:
+        result = replace(result, held=family.to_dict())
 
     def remeasure(natural: np.ndarray) -> DesignResult:
         return _measure(shape, problem, replace(solved, natural=natural,

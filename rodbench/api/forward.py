@@ -190,7 +190,7 @@ def forward(
     radius = (_radius_over_dl(None if rod is None else as_rod(rod), radius_over_dl, shape.dl)
               if model == "der" else 0.0)
     eq = _solve(shape, ratio, model, radius,
-                resolve_scene(scene, None if rod is None else as_rod(rod), shape, held=True))
+                resolve_scene(scene, None if rod is None else as_rod(rod), shape))
     result = ForwardResult(shape.to_frame(eq.xy), shape, eq, ratio, model)
     if check and not result.ok:
         raise SolveError(result.message)

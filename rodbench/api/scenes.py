@@ -13,7 +13,7 @@ material is (``rod=``) and nondimensional where ``dl_over_lgb`` is:
 - ``stiffness``, ``weight`` (relative profiles, as :class:`~rodbench.Scene` has them) and
   ``gravity_scale`` (a factor on every weight): the same either way;
 - ``far_end``: ``[X, Y]`` (pinned there) or ``[X, Y, ANGLE]`` (clamped there, its last edge at
-  the angle), in the shape's units and frame, either way (``forward`` only).
+  the angle), in the shape's units and frame, either way.
 
 The shape fixes what the units need: its number of nodes and, with a rod, its length in m
 (the weight of the uniform reference rod is ``rho pi r^2 L g``).
@@ -117,11 +117,9 @@ def _mass_units(rod: Rod | None, length: float) -> float:
     return 1.0 if rod is None else rod.density * math.pi * rod.radius**2 * length
 
 
-def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape,
-                  held: bool = False) -> Scene | None:
+def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape) -> Scene | None:
     """The :class:`Scene` for ``shape`` (its nodes; with a rod its length, in m; a mapping's
-    ``far_end`` in its units and frame), or None for the default scene. ``held`` allows a rod
-    held at both ends (``forward``), else only clamped-free scenes (``design``).
+    ``far_end`` in its units and frame), or None for the default scene.
 
     Raises
     ------
@@ -143,9 +141,6 @@ def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape,
     else:
         raise InputError(f"scene must be a rodbench.Scene or a mapping, got "
                          f"{type(scene).__name__}")
-    if resolved.support != "clamped-free" and not held:
-        raise InputError(f"design handles clamped-free scenes; a {resolved.support} scene "
-                         "(--far-end) is not supported yet")
     resolved.check_nodes(n_nodes)
     return None if resolved.is_default else resolved
 

@@ -17,6 +17,7 @@ from rodbench.commands._common import add_material_arguments, check_output_folde
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
+from rodbench.inverse.held import CRITERIA
 from rodbench.model.geometry import write_shape_csv
 
 
@@ -63,6 +64,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "contact only reported; given, a design that passes through itself is "
                    "replaced by the closest one found clear of itself)")
     add_scene_arguments(p)
+    p.add_argument("--criterion", choices=CRITERIA, default="least-stress",
+                   help="with --far-end, how the design is chosen among the exact designs "
+                   "(the far support's reaction is free): least-stress, the least sum of "
+                   "squared bending moments once assembled (default), or straightest, the "
+                   "natural shape closest to straight")
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help="relative error of Young's modulus the design must tolerate "
                    f"(default {MARGIN:g})")
@@ -108,6 +114,7 @@ def run(args: argparse.Namespace) -> int:
         clamp_angle=args.clamp_angle,
         radius_over_dl=args.radius_over_dl,
         **scene_keyword(args),
+        criterion=args.criterion,
     )
     write_shape_csv(args.output, result.natural_xy)
     for path in args.export:
@@ -121,6 +128,8 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict()))
     else:
         print(f"wrote {args.output}: {result}")
+        if result.held:
+            print(f"held at both ends: {result.message}")
     if result.verdict:
         wrote = "wrote the design" if result.reached else "wrote the closest design found"
         print(f"rodbench design: {args.target}: {result.verdict}; {wrote}.", file=sys.stderr)

@@ -241,3 +241,19 @@ def solve_supported(
             "fold_stage": None if reached else ("support" if fold < 1.0 else "loads")}
     return Equilibrium(turning, xy, reached, reached and stable, iterations, math.nan, theta0,
                        not reached, None if reached else max(fold - 1.0, 0.0), info)
+
+
+def held_stability(
+    theta: np.ndarray, natural_turning: np.ndarray, reaction: np.ndarray, dl_over_lgb: float,
+    scene: Scene,
+) -> tuple[bool, float]:
+    """Whether edge angles ``theta`` with the far end's ``reaction`` are a stable equilibrium
+    of ``natural_turning`` at full load: the bordered matrix has exactly two negative
+    eigenvalues (module docstring), and the smallest relative LDL^T pivot of ``H_L``.
+
+    The caller states that ``theta`` meets the support (``theta[-1]`` is the far clamp's angle
+    where it is clamped); the equilibrium itself is not checked here.
+    """
+    system = _Bordered(np.asarray(natural_turning, dtype=float), float(theta[0]), scene,
+                       dl_over_lgb)
+    return system.stable(_State(np.array(theta, dtype=float), np.asarray(reaction, float), 2.0))

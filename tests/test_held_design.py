@@ -1,0 +1,112 @@
+"""Designs for rods held at both ends (rodbench/inverse/held.py, docs/physics.md section 10):
+the family of exact designs, the two criteria, and the round trip through ``design``."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rodbench import Scene, design, forward, turning_to_xy
+from rodbench.inverse.held import design_held, held_family
+from rodbench.model import supported
+from rodbench.model.metrics import error_eq7
+from rodbench.model.scene_static import solve_scene
+
+N = 41
+NATURAL = -0.02 + 0.05 * np.sin(np.linspace(0.0, 3.0, N - 2))
+SCENES = [
+    Scene(support="clamped-pinned", far_end=(0.8, 0.1)),
+    Scene(support="clamped-pinned", far_end=(0.6, -0.3), point_masses=[(20, 0.4)]),
+    Scene(support="clamped-clamped", far_end=(0.8, 0.0, 0.3)),
+    Scene(support="clamped-clamped", far_end=(0.7, -0.2, -0.5), point_masses=[(20, 0.3)],
+          point_forces=[(10, 0.1, 0.0)]),
+]
+
+
+def _target(scene: Scene, dl_over_lgb: float = 0.1, theta0: float = 0.2):
+    eq = solve_scene(NATURAL, dl_over_lgb, theta0, scene)
+    assert eq.ok
+    return eq
+
+
+def _lagrangian_residual(theta, natural, reaction, dl_over_lgb, scene):
+    system = supported._Bordered(natural, theta[0], scene, dl_over_lgb)
+    grad, miss, *_ = system.parts(supported._State(theta.copy(), np.asarray(reaction), 2.0))
+    return max(np.abs(grad).max(), np.abs(miss).max())
+
+
+@pytest.mark.parametrize("scene", SCENES, ids=lambda s: s.support)
+def test_every_member_of_the_family_holds_the_target_in_equilibrium(scene):
+    eq = _target(scene)
+    family = held_family(eq.turning, 0.2, 0.1, scene)
+    assert family.dimension == (3 if scene.support == "clamped-clamped" else 2)
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        p = rng.normal(0.0, 0.02, family.dimension)
+        natural = family.natural(p)
+        theta = family.theta
+        assert _lagrangian_residual(theta, natural, p[:2], 0.1, scene) < 1e-12
+    # the forward solve's own reaction is a member, and its natural shape is the truth
+    truth = np.array(eq.info["reaction"])
+    if family.dimension == 3:  # the far clamp's moment: tau at the last node
+        kappa, s = family.kappa[-1], family.s[-1]
+        kbar = 2.0 * np.tan(0.5 * NATURAL[-1])
+        truth = np.append(truth, family.b[-1] * (kappa - kbar) * s)
+    assert np.abs(family.natural(truth) - NATURAL).max() < 1e-8
+
+
+@pytest.mark.parametrize("criterion", ["least-stress", "straightest"])
+def test_each_criterion_is_least_at_its_optimum(criterion):
+    eq = _target(SCENES[3])
+    family = held_family(eq.turning, 0.2, 0.1, SCENES[3])
+    c, d = family.criterion(criterion)
+    best = np.linalg.lstsq(c, d, rcond=None)[0]
+
+    def value(p):
+        natural = family.natural(p)
+        kappabar = 2.0 * np.tan(0.5 * natural)
+        if criterion == "straightest":
+            return np.sum(kappabar**2)
+        return np.sum((family.b * (family.kappa - kappabar)) ** 2)
+
+    assert value(best) == pytest.approx(np.sum((c @ best - d) ** 2), rel=1e-9)
+    rng = np.random.default_rng(2)
+    assert all(value(best + rng.normal(0.0, 1e-3, 3)) > value(best) for _ in range(20))
+
+
+@pytest.mark.parametrize("scene", SCENES, ids=lambda s: s.support)
+@pytest.mark.parametrize("criterion", ["least-stress", "straightest"])
+def test_design_held_reproduces_the_target_with_every_member_it_reports(scene, criterion):
+    eq = _target(scene)
+    held = design_held(eq.turning, 0.2, eq.xy, 0.1, scene, criterion, 0.01)
+    theta = held_family(eq.turning, 0.2, 0.1, scene).theta
+    assert held.chosen.kept and held.chosen.criterion == criterion
+    assert held.members and held.members[0] is held.chosen
+    for member in held.members:
+        assert member.kept
+        again = solve_scene(member.natural, 0.1, 0.2, scene)
+        assert again.ok and error_eq7(again.xy, eq.xy) < 1e-9
+        assert supported.held_stability(theta, member.natural, member.parameters[:2], 0.1,
+                                        scene)[0]
+
+
+def test_design_of_a_held_target_in_its_units_and_frame():
+    natural = turning_to_xy(NATURAL, theta0=0.2, dl=0.01) + np.array([1.0, 2.0])
+    for far in ([1.3, 2.05], [1.3, 2.0, 0.3]):
+        target = forward(natural, dl_over_lgb=0.1, scene={"far_end": far}).xy
+        for criterion in ("least-stress", "straightest"):
+            result = design(target, dl_over_lgb=0.1, scene={"far_end": far},
+                            criterion=criterion)
+            assert result.solver == "statics" and result.reached and result.margin_held
+            assert result.error < 1e-9 and result.verdict == ""
+            held = result.to_dict()["held"]
+            assert held["family_dimension"] == len(far)
+            assert held["criterion"] == criterion and held["reaction"]["reached"]
+            assert "family of dimension" in result.message
+
+
+def test_design_refuses_an_unknown_criterion():
+    from rodbench.errors import InputError
+
+    with pytest.raises(InputError, match="criterion must be one of"):
+        design(turning_to_xy(NATURAL, dl=0.01), dl_over_lgb=0.1, criterion="prettiest")
