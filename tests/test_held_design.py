@@ -8,6 +8,7 @@ import pytest
 
 from rodbench import Scene, design, forward, turning_to_xy
 from rodbench.inverse.held import design_held, held_family
+from rodbench.model import _supported_kernels as kernels
 from rodbench.model import supported
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene_static import solve_scene
@@ -30,9 +31,12 @@ def _target(scene: Scene, dl_over_lgb: float = 0.1, theta0: float = 0.2):
 
 
 def _lagrangian_residual(theta, natural, reaction, dl_over_lgb, scene):
-    system = supported._Bordered(natural, theta[0], scene, dl_over_lgb)
-    grad, miss, *_ = system.parts(supported._State(theta.copy(), np.asarray(reaction), 2.0))
-    return max(np.abs(grad).max(), np.abs(miss).max())
+    system = supported._system(natural, theta[0], scene, dl_over_lgb)
+    work, miss = np.zeros((kernels.N_WORK, theta.size + 1)), np.empty(2)
+    kernels.assemble(theta, np.asarray(reaction, float), 2.0, system.kappabar, system.b,
+                     system.v, system.h, system.path, system.clamped, system.free,
+                     system.scale, work, miss)
+    return max(np.abs(work[kernels.GRAD, :system.free]).max(), np.abs(miss).max())
 
 
 @pytest.mark.parametrize("scene", SCENES, ids=lambda s: s.support)

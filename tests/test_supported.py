@@ -8,7 +8,15 @@ import pytest
 from scipy.integrate import solve_bvp
 
 from rodbench import InputError, Scene, solve_scene
-from rodbench.model.supported import _Bordered, _State, solve_supported
+from rodbench.model import _supported_kernels as kernels
+from rodbench.model.supported import (
+    MAX_ITER,
+    MAX_NEWTON_STEP,
+    TOL,
+    _system,
+    held_stability,
+    solve_supported,
+)
 
 IMPERFECTION = -0.01
 """Natural curvature amplitude ``eps`` (units 1/L) of the rods: ``kappabar(s) = eps cos(2 pi s)``,
@@ -78,16 +86,19 @@ def test_only_the_first_buckling_mode_of_a_clamped_column_is_stable():
     scene = Scene(support="clamped-clamped", far_end=(d, 0.0, 0.0), gravity_scale=0.0)
     first = solve_scene(natural(n), 0.01, 0.0, scene)
     assert first.ok
-    system = _Bordered(natural(n), 0.0, scene, 0.01)
+    system = _system(natural(n), 0.0, scene, 0.01)
     s = np.linspace(0.0, 1.0, n)
-    second = _State(-0.3 * np.sin(4.0 * np.pi * s[:-1]), np.array([-160.0, 0.0]) / (n - 1) ** 2,
-                    2.0)
-    second.theta -= second.theta.mean()
-    converged, _, _ = system.newton(second)
-    assert converged and not system.stable(second)[0]
+    theta = -0.3 * np.sin(4.0 * np.pi * s[:-1])
+    theta -= theta.mean()
+    reaction = np.array([-160.0, 0.0]) / (n - 1) ** 2
+    converged, _ = kernels.newton(theta, reaction, 2.0, system.kappabar, system.b, system.v,
+                                  system.h, system.path, system.clamped, system.free,
+                                  system.scale, TOL, MAX_ITER, MAX_NEWTON_STEP,
+                                  np.zeros((kernels.N_WORK, n)))
+    assert converged and not held_stability(theta, natural(n), reaction, 0.01, scene)[0]
     elastica = [held_elastica(d, 0.0, mode=m).p[0] for m in (1, 2)]
     assert elastica[1] / elastica[0] == pytest.approx(4.0, rel=0.1)
-    found = [first.info["reaction"][0] * (n - 1) ** 2, second.reaction[0] * (n - 1) ** 2]
+    found = [first.info["reaction"][0] * (n - 1) ** 2, reaction[0] * (n - 1) ** 2]
     assert found == pytest.approx(elastica, rel=0.04)
 
 

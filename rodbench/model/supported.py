@@ -30,8 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.errors import InputError
-from rodbench.model import _scene_kernels as kernels
-from rodbench.model._inextensible_kernels import ldlt_factor, ldlt_solve
+from rodbench.model import _scene_kernels
+from rodbench.model import _supported_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.scene import Scene
 from rodbench.validation import check_real, check_turning
@@ -52,138 +52,45 @@ FOLD_STEP = 1e-6
 """Path step below which the continuation calls the end of the stable path a fold."""
 
 
-@dataclass
-class _State:
-    """A point of the path: edge angles, the far end's reaction, the path parameter."""
+@dataclass(frozen=True)
+class _System:
+    """One supported rod's data for the kernels of :mod:`rodbench.model._supported_kernels`."""
 
-    theta: np.ndarray
-    reaction: np.ndarray
-    t: float
+    kappabar: np.ndarray
+    b: np.ndarray
+    v: np.ndarray
+    h: np.ndarray
+    path: np.ndarray
+    clamped: bool
+    free: int
+    scale: float
+    start: np.ndarray
 
+    @property
+    def far_point(self) -> np.ndarray:
+        return self.path[2:4]
 
-class _Bordered:
-    """The bordered Newton system of one supported rod (module docstring)."""
-
-    def __init__(self, natural: np.ndarray, theta0: float, scene: Scene, dl_over_lgb: float):
-        n_nodes = natural.size + 2
-        loads = scene.loads(n_nodes, dl_over_lgb)
-        self.b, self.v, self.h = loads.stiffness, loads.vertical, loads.horizontal
-        self.kappabar = 2.0 * np.tan(0.5 * natural)
-        self.start = theta0 + np.concatenate(([0.0], np.cumsum(natural)))
-        self.clamped = scene.support == "clamped-clamped"
-        self.free = natural.size - (1 if self.clamped else 0)  # unknown edge angles
-        length = n_nodes - 1.0
-        far = scene.far_end
-        self.p0 = np.array([np.cos(self.start).sum(), np.sin(self.start).sum()])
-        self.p1 = length * np.array(far[:2])
-        self.alpha0 = self.start[-1]
-        self.alpha1 = far[2] if self.clamped else self.alpha0
-        self.scale = 1.0 + kernels.load_scale(self.v, self.h)
-
-    def support(self, t: float) -> tuple[np.ndarray, float, float]:
-        """The far end's point, its last edge's angle and the load fraction at ``t``."""
-        move = min(t, 1.0)
-        return (self.p0 + move * (self.p1 - self.p0),
-                self.alpha0 + move * (self.alpha1 - self.alpha0), max(t - 1.0, 0.0))
-
-    def parts(self, state: _State):
-        """Residuals, the free block of ``H_L`` and ``A`` at ``state``."""
-        theta, r = state.theta.copy(), state.reaction
-        point, alpha, lam = self.support(state.t)
-        if self.clamped:
-            theta[-1] = alpha
-        m = theta.size - 1
-        sin_t, cos_t = np.sin(theta), np.cos(theta)
-        grad, diag, off = np.empty(m), np.empty(m), np.empty(max(m - 1, 0))
-        tau_max = kernels.gradient_hessian(sin_t, cos_t, self.kappabar, self.b, self.v, self.h,
-                                           lam, grad, diag, off)
-        grad += r[0] * sin_t[1:] - r[1] * cos_t[1:]
-        diag += r[0] * cos_t[1:] + r[1] * sin_t[1:]
-        n = self.free
-        a = np.vstack([-sin_t[1:n + 1], cos_t[1:n + 1]])
-        miss = np.array([cos_t.sum(), sin_t.sum()]) - point
-        scale = self.scale + tau_max + abs(r[0]) + abs(r[1])
-        return (grad[:n], miss, diag[:n].copy(), off[:n - 1].copy(), a, scale, theta)
-
-    @staticmethod
-    def solve(diag: np.ndarray, off: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-        piv = np.empty(diag.size)
-        out = np.empty(diag.size)
-        ldlt_factor(diag, off, 0.0, piv)
-        ldlt_solve(off, piv, np.ascontiguousarray(rhs), out)
-        return out
-
-    def inertia(self, diag: np.ndarray, off: np.ndarray, a: np.ndarray) -> tuple[int, float]:
-        """Negative eigenvalues of the bordered matrix and the smallest relative |pivot|."""
-        piv = np.empty(diag.size)
-        if ldlt_factor(diag, off, 0.0, piv) == 0.0 or not np.all(np.isfinite(piv)):
-            return -1, 0.0
-        schur = a @ np.column_stack([self.solve(diag, off, a[0]), self.solve(diag, off, a[1])])
-        eig = np.linalg.eigvalsh(0.5 * (schur + schur.T))
-        smallest = float(np.abs(piv).min() / max(np.abs(diag).max(), 1e-300))
-        return int((piv < 0.0).sum() + (eig > 0.0).sum()), smallest
-
-    def newton(self, state: _State) -> tuple[bool, int, float]:
-        """Bordered Newton at ``state.t`` from ``state`` (in place); ``(converged, iterations,
-        residual)``."""
-        residual = math.inf
-        for it in range(MAX_ITER + 1):
-            grad, miss, diag, off, a, scale, _ = self.parts(state)
-            residual = max(np.abs(grad).max() / scale, np.abs(miss).max() / len(state.theta))
-            if residual <= TOL:
-                return True, it, residual
-            if it == MAX_ITER:
-                break
-            piv = np.empty(diag.size)
-            if ldlt_factor(diag, off, 0.0, piv) == 0.0:
-                return False, it, residual
-            # [[H, A^T], [A, 0]] [d; u] = [-g; -miss], u = -dR: Schur complement on u
-            h_g = self.solve(diag, off, grad)
-            h_a = np.column_stack([self.solve(diag, off, a[0]), self.solve(diag, off, a[1])])
-            schur = a @ h_a
-            try:
-                u = np.linalg.solve(schur, miss - a @ h_g)
-            except np.linalg.LinAlgError:
-                return False, it, residual
-            step = -h_g - h_a @ u
-            shrink = min(1.0, MAX_NEWTON_STEP / max(np.abs(step).max(), 1e-300))
-            state.theta[1:self.free + 1] += shrink * step
-            state.reaction -= shrink * u
-        return False, MAX_ITER, residual
-
-    def stable(self, state: _State) -> tuple[bool, float]:
-        """Whether ``state`` is a strict minimum on the rods that meet the support."""
-        _, _, diag, off, a, _, _ = self.parts(state)
-        negative, pivot = self.inertia(diag, off, a)
-        return negative == 2, pivot
+    def far_angle(self, t: float) -> float:
+        """The far clamp's angle at path parameter ``t``."""
+        return float(self.path[4] + min(t, 1.0) * (self.path[5] - self.path[4]))
 
 
-def _follow(system: _Bordered, state: _State) -> tuple[_State, int, int, float]:
-    """The continuation of the module docstring from ``state`` at ``t = 0`` to ``t = 2``:
-    ``(last state, iterations, steps, fold parameter or NaN)``."""
-    previous = None
-    dt = MAX_PATH_STEP
-    iterations = steps = 0
-    while state.t < 2.0 and steps < 100000:
-        steps += 1
-        target = min(2.0, state.t + dt)
-        trial = _State(state.theta.copy(), state.reaction.copy(), target)
-        if previous is not None:  # secant predictor
-            ratio = (target - state.t) / (state.t - previous.t)
-            trial.theta += ratio * (state.theta - previous.theta)
-            trial.reaction += ratio * (state.reaction - previous.reaction)
-        predicted = trial.theta.copy()
-        ok, its, _ = system.newton(trial)
-        iterations += its
-        if ok and np.abs(trial.theta - predicted).max() <= MAX_CORRECTION:
-            if system.stable(trial)[0]:
-                previous, state = state, trial
-                dt = min(1.5 * dt, MAX_PATH_STEP)
-                continue
-        dt *= 0.5
-        if dt < FOLD_STEP:
-            return state, iterations, steps, state.t
-    return state, iterations, steps, math.nan
+def _system(natural: np.ndarray, theta0: float, scene: Scene, dl_over_lgb: float) -> _System:
+    """The kernels' data: the natural curvatures, the scene's stiffness and loads, and the
+    path from where the natural shape puts the far end to its support."""
+    n_nodes = natural.size + 2
+    loads = scene.loads(n_nodes, dl_over_lgb)
+    start = theta0 + np.concatenate(([0.0], np.cumsum(natural)))
+    clamped = scene.support == "clamped-clamped"
+    far = scene.far_end
+    p1 = (n_nodes - 1.0) * np.array(far[:2])
+    path = np.array([np.cos(start).sum(), np.sin(start).sum(), p1[0], p1[1], start[-1],
+                     far[2] if clamped else start[-1]])
+    return _System(2.0 * np.tan(0.5 * natural), np.ascontiguousarray(loads.stiffness, float),
+                   np.ascontiguousarray(loads.vertical, float),
+                   np.ascontiguousarray(loads.horizontal, float), path, clamped,
+                   natural.size - (1 if clamped else 0),
+                   1.0 + _scene_kernels.load_scale(loads.vertical, loads.horizontal), start)
 
 
 def solve_supported(
@@ -223,22 +130,28 @@ def solve_supported(
     theta0 = check_real("theta0", theta0)
     if not isinstance(scene, Scene) or scene.support == "clamped-free":
         raise InputError("solve_supported needs a clamped-clamped or clamped-pinned scene")
-    system = _Bordered(natural, theta0, scene, dl_over_lgb)
+    system = _system(natural, theta0, scene, dl_over_lgb)
     if system.clamped:
-        last = np.array([math.cos(system.alpha1), math.sin(system.alpha1)])
-        if np.hypot(*(system.p1 - last)) > natural.size + 1e-12:
+        last = np.array([math.cos(system.path[5]), math.sin(system.path[5])])
+        if np.hypot(*(system.far_point - last)) > natural.size + 1e-12:
             raise InputError("a clamped far end at that point and angle lies further from "
                              "the clamp than the rod's length")
-    state, iterations, steps, fold = _follow(system, _State(system.start.copy(), np.zeros(2),
-                                                            0.0))
-    _, _, _, _, _, _, theta = system.parts(state)
-    stable, pivot = system.stable(state)
-    reached = math.isnan(fold)
+    theta, reaction = system.start.copy(), np.zeros(2)
+    stats = np.empty(kernels.N_STATS)
+    t = kernels.follow(theta, reaction, system.kappabar, system.b, system.v, system.h,
+                       system.path, system.clamped, system.free, system.scale, TOL, MAX_ITER,
+                       MAX_NEWTON_STEP, MAX_PATH_STEP, MAX_CORRECTION, FOLD_STEP, stats)
+    if system.clamped:
+        theta[-1] = system.far_angle(t)
+    reached = bool(stats[kernels.OK])
+    stable = stats[kernels.NEGATIVE] == 2
+    fold = float(stats[kernels.FOLD])
     turning = np.diff(theta)
     xy = np.vstack([[0.0, 0.0], np.cumsum(np.column_stack([np.cos(theta), np.sin(theta)]), 0)])
-    info = {"reaction": state.reaction.tolist(), "continuation_steps": steps,
-            "smallest_pivot": pivot,
+    info = {"reaction": reaction.tolist(), "continuation_steps": int(stats[kernels.STEPS]),
+            "smallest_pivot": float(stats[kernels.SMALLEST_PIVOT]),
             "fold_stage": None if reached else ("support" if fold < 1.0 else "loads")}
+    iterations = int(stats[kernels.ITERATIONS])
     return Equilibrium(turning, xy, reached, reached and stable, iterations, math.nan, theta0,
                        not reached, None if reached else max(fold - 1.0, 0.0), info)
 
@@ -254,6 +167,11 @@ def held_stability(
     The caller states that ``theta`` meets the support (``theta[-1]`` is the far clamp's angle
     where it is clamped); the equilibrium itself is not checked here.
     """
-    system = _Bordered(np.asarray(natural_turning, dtype=float), float(theta[0]), scene,
-                       dl_over_lgb)
-    return system.stable(_State(np.array(theta, dtype=float), np.asarray(reaction, float), 2.0))
+    natural = np.asarray(natural_turning, dtype=float)
+    system = _system(natural, float(theta[0]), scene, dl_over_lgb)
+    work = np.zeros((kernels.N_WORK, natural.size + 2))
+    negative, pivot = kernels.stable(np.array(theta, dtype=float), np.asarray(reaction, float),
+                                     2.0, system.kappabar, system.b, system.v, system.h,
+                                     system.path, system.clamped, system.free, system.scale,
+                                     work)
+    return negative == 2, float(pivot)
