@@ -198,3 +198,53 @@ def scene_problem(family: str, instance: str, seed: int, rng: np.random.Generato
         dl_over_lgb, natural=natural, scene=scene,
         description=f"{description}: {scene.describe()}", tags=tags,
     )
+
+
+HELD_MAX_TURNING = 0.05
+"""Bound of the natural turning angles of the held families' rods, radians a node (gentler
+than :data:`MAX_TURNING`: a rod held at both ends is a span, not a coil)."""
+HELD_CHORD_RANGE = (0.75, 0.95)
+"""The far support's distance from the clamp, a fraction of where the natural shape puts it."""
+HELD_ANGLE_RANGE = (-0.3, 0.3)
+"""The far clamp's angle less the natural shape's last edge angle, radians."""
+HELD_DRAWS = 20
+"""Natural shapes drawn before a held family gives up on an instance."""
+
+
+def held_problem(family: str, instance: str, seed: int, rng: np.random.Generator,
+                 support: str, mass: float, tags: dict[str, Any]) -> Problem:
+    """A random smooth natural rod held at both ends, forward-solved to its target.
+
+    ``N``, ``dl / L_gb`` and the clamp angle are drawn as in :func:`scene_problem`, the natural
+    shape by :func:`random_natural` with :data:`HELD_MAX_TURNING`; the far support is the point
+    the natural shape puts its far end at, brought towards the clamp by a factor of
+    :data:`HELD_CHORD_RANGE`, and (``clamped-clamped``) the last edge turned by
+    :data:`HELD_ANGLE_RANGE`; a ``mass`` above zero (a fraction of the rod's own) hangs at its
+    middle node. The target is the truth's forward solve along the held path
+    (docs/physics.md, section 10); a draw whose path folds is drawn again (at most
+    :data:`HELD_DRAWS` times). The target is feasible: the truth holds it stably.
+    """
+    for _ in range(HELD_DRAWS):
+        n_nodes = int(rng.integers(SCENE_N_RANGE[0], SCENE_N_RANGE[1] + 1))
+        dl_over_lgb = float(np.exp(rng.uniform(*np.log(SCENE_DL_OVER_LGB_RANGE))))
+        theta0 = float(rng.uniform(-0.5, 0.5))
+        natural = random_natural(rng, n_nodes, HELD_MAX_TURNING)
+        theta = theta0 + np.concatenate(([0.0], np.cumsum(natural)))
+        chord = np.array([np.cos(theta).sum(), np.sin(theta).sum()]) / (n_nodes - 1.0)
+        point = tuple(float(v) for v in chord * rng.uniform(*HELD_CHORD_RANGE))
+        angle = float(theta[-1] + rng.uniform(*HELD_ANGLE_RANGE))
+        far_end = (*point, angle) if support == "clamped-clamped" else point
+        masses = [(n_nodes // 2, mass)] if mass > 0.0 else []
+        scene = Scene(point_masses=masses, support=support, far_end=far_end)
+        eq = solve_scene(natural, dl_over_lgb, theta0, scene)
+        if eq.ok:
+            break
+    else:
+        raise SolveError(f"{family}/{instance}: no held path of {HELD_DRAWS} draws ends stable")
+    return Problem(
+        family=family, instance=instance, seed=seed, target=eq.xy, dl_over_lgb=dl_over_lgb,
+        feasible=True, natural=natural, scene=scene,
+        description=f"random smooth rod held at both ends: {scene.describe()}",
+        tags={**tags, "reaction": eq.info["reaction"], "truth_deviation": 0.0,
+              "reachable": True},
+    )

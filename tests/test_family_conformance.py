@@ -15,6 +15,7 @@ from rodbench.benchmark.family import ProblemFamily, family_registry, get_family
 from rodbench.benchmark.suites import get_problem
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
+from rodbench.inverse.held import design_held
 from rodbench.model.geometry import clamp_angle, edge_lengths
 from rodbench.model.scene_static import solve_scene
 
@@ -45,7 +46,12 @@ def check_family(name: str) -> None:
         assert np.all(np.isfinite(target)) and np.array_equal(target[0], [0.0, 0.0])
         lengths = edge_lengths(target)
         assert np.ptp(lengths) <= 1e-6 * lengths.mean(), f"{name}/{instance}: uneven edges"
-        if problem.feasible is not None:
+        if problem.feasible is not None and problem.scene is not None and (
+                problem.scene.support != "clamped-free"):  # held: some member of the family
+            held = design_held(problem.target_turning, problem.theta0, target,
+                               problem.dl_over_lgb, problem.scene)
+            assert problem.feasible is held.chosen.stable, f"{name}/{instance}: feasibility"
+        elif problem.feasible is not None:
             certificate = natural_from_target(target, problem.dl_over_lgb, scene=problem.scene)
             assert problem.feasible is certificate.stable, f"{name}/{instance}: feasibility"
         if problem.natural is not None:

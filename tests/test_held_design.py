@@ -114,3 +114,24 @@ def test_design_refuses_an_unknown_criterion():
 
     with pytest.raises(InputError, match="criterion must be one of"):
         design(turning_to_xy(NATURAL, dl=0.01), dl_over_lgb=0.1, criterion="prettiest")
+
+
+@pytest.mark.parametrize("family", ["clamped-clamped", "clamped-pinned"])
+def test_the_held_families_are_designed_to_round_off_by_statics(family):
+    from rodbench.benchmark.family import get_family
+    from rodbench.benchmark.solver import run_solver
+    from rodbench.benchmark.suites import SUITES
+
+    members = {(f, i) for f, i, _ in SUITES["scenes"].members} & {
+        (f, i) for f, i, _ in SUITES["full"].members}
+    for instance in get_family(family).instances():
+        assert (family, instance) in members
+        problem = get_family(family).make(instance)
+        assert problem.feasible and problem.scene.support == family
+        truth = problem.score(problem.natural)
+        assert truth.error < 1e-12 and truth.stable, problem.name
+        again = get_family(family).make(instance)
+        assert np.array_equal(again.target, problem.target)  # seeded
+        solved = run_solver("statics", problem)
+        assert solved.score.error < 1e-9 and solved.score.stable, problem.name
+        assert f"family of dimension {3 if family == 'clamped-clamped' else 2}" in solved.message

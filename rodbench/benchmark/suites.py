@@ -14,7 +14,7 @@ from rodbench.benchmark.family import family_registry, get_family
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
 
-SCENE_FAMILIES = ("tip-loaded", "tapered", "buoyant")
+SCENE_FAMILIES = ("tip-loaded", "tapered", "buoyant", "clamped-clamped", "clamped-pinned")
 """The built-in families of scenes beyond a uniform rod under its own weight (docs/physics.md,
 section 10); only solvers that claim their scenes (:attr:`rodbench.benchmark.solver.Solver.
 scenes`) run on them."""
@@ -102,10 +102,11 @@ SUITES: dict[str, Suite] = {
               "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
-        Suite("full", 4, "every instance of every family, seed 0",
+        Suite("full", 5, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
-        Suite("scenes", 1, "tip-loaded, tapered and buoyant rods, for the solvers that claim "
-              "their scenes", tuple(m for family in SCENE_FAMILIES for m in _all(family))),
+        Suite("scenes", 2, "tip-loaded, tapered and buoyant rods and rods held at both ends "
+              "(clamped-clamped, clamped-pinned), for the solvers that claim their scenes",
+              tuple(m for family in SCENE_FAMILIES for m in _all(family))),
         Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
               "soft rods drawn with seed 1, disjoint from the test suites", _TRAIN),
     )
