@@ -19,7 +19,8 @@ The path (docs/physics.md, section 10): unloaded, the far end is taken from wher
 shape puts it to its support along a straight line (and, clamped, its angle turned linearly),
 then every load rises from zero together; a step-controlled continuation with a secant
 predictor follows that path, accepting only stable equilibria, and flags a fold where the
-step falls below :data:`FOLD_STEP`.
+step falls below :data:`FOLD_STEP`. The loop runs in the Numba kernels of
+:mod:`rodbench.model._supported_kernels`; this module checks the input and builds their data.
 """
 
 from __future__ import annotations
@@ -144,7 +145,7 @@ def solve_supported(
     if system.clamped:
         theta[-1] = system.far_angle(t)
     reached = bool(stats[kernels.OK])
-    stable = stats[kernels.NEGATIVE] == 2
+    stable = bool(stats[kernels.NEGATIVE] == 2)
     fold = float(stats[kernels.FOLD])
     turning = np.diff(theta)
     xy = np.vstack([[0.0, 0.0], np.cumsum(np.column_stack([np.cos(theta), np.sin(theta)]), 0)])
