@@ -135,3 +135,22 @@ def test_the_held_families_are_designed_to_round_off_by_statics(family):
         solved = run_solver("statics", problem)
         assert solved.score.error < 1e-9 and solved.score.stable, problem.name
         assert f"family of dimension {3 if family == 'clamped-clamped' else 2}" in solved.message
+
+
+def test_bad_held_input_to_design_is_one_sentence_and_exit_2(tmp_path, capsys):
+    from rodbench import write_shape_csv
+    from rodbench.cli import main
+
+    write_shape_csv(tmp_path / "t.csv", turning_to_xy(NATURAL, dl=0.01))
+    args = ["design", str(tmp_path / "t.csv"), "-o", str(tmp_path / "x.csv"),
+            "--dl-over-lgb", "0.1", "--far-end"]
+    for far, words in (("5,5", "further from the clamp than the rod's length"),
+                       ("0.1,0.0", "the target's far end is not at the far support"),
+                       ("1,2,3,4", "X,Y or X,Y,ANGLE")):
+        assert main([*args, far]) == 2
+        err = capsys.readouterr().err
+        assert words in err and err.count("\n") == 1 and "Traceback" not in err
+    from rodbench.errors import InputError
+
+    with pytest.raises(InputError, match="a pinned far end turns freely"):
+        Scene(support="clamped-pinned", far_end=(0.5, 0.0, 0.1))
