@@ -115,3 +115,8 @@ DESIGNABLE_REACH = 1e-6
 target in :func:`rodbench.designable`: the forward solve's own tolerance leaves 1e-17 to
 2e-9 (above the 1e-9 of an exact design polished by Gauss-Newton), while a rod that settles
 on another branch misses by 1e-2 and more."""
+
+SPACE_CURVATURE_MAX = 32 * math.pi
+"""Bound of every curvature parameter of the ``arcs:K`` and ``spline:K`` design spaces, over
+the rod length (``k L``): sixteen full turns of a rod of constant curvature, past the curliest
+of the paper's curves (the tendril's tip, 99.5; docs/physics.md, section 12)."""

@@ -23,6 +23,13 @@ from rodbench.benchmark.objective import BudgetExhausted, Objective, TracePoint
 from rodbench.benchmark.problem import ClampedDesign, Problem, Score
 from rodbench.benchmark.registry import Registry
 from rodbench.benchmark.search_space import Choice, Range
+from rodbench.benchmark.space import (
+    DesignSpace,
+    SolverBox,
+    SpaceObjective,
+    SpaceProblem,
+    space_of,
+)
 from rodbench.errors import InputError
 
 ENTRY_POINT_GROUP = "rodbench.solvers"
@@ -131,6 +138,10 @@ class SolveResult:
     clamp: tuple[np.ndarray, float] | None = None
     """``(clamp_point, clamp_angle)`` the solver answered, where the problem's clamp was
     measured (else None: the target's own)."""
+    space: DesignSpace | None = None
+    """The design space searched (:mod:`rodbench.benchmark.space`), else None."""
+    parameters: np.ndarray | None = None
+    """The answer's parameters in ``space`` (``natural`` is their turning angles)."""
 
     @property
     def solver_time_s(self) -> float:
@@ -147,8 +158,14 @@ def run_solver(
     budget_evals: int | None = None,
     time_limit: float | None = None,
     budget_work: float | None = None,
+    space: DesignSpace | None = None,
 ) -> SolveResult:
     """Run one registered solver on one problem and score its answer.
+
+    In a design ``space`` (default: the problem's own, ``tags["space"]``, where it has one) the
+    solver searches the space's parameters through :class:`~rodbench.benchmark.space.
+    SpaceProblem` and :class:`~rodbench.benchmark.space.SpaceObjective`, in its box
+    ``[dth_min, dth_max]`` where it has one; the answer is their turning angles.
 
     ``status`` is ``"done"`` when the solver returned, ``"budget"`` when it ran out of budget
     (the best full-rod candidate it evaluated is then the answer). With no budget at all the
@@ -162,18 +179,29 @@ def run_solver(
         problem, budget_evals=budget_evals, time_limit=time_limit, budget_work=budget_work
     )
     rng = np.random.default_rng(seed)
+    space = space_of(problem) if space is None else space
+    view = None if space is None else _space_view(space, solver.params, objective)
     start = time.perf_counter()
     status, message = "done", ""
-    clamp = None
+    clamp = parameters = None
     try:
-        answer = solver.solve(problem, objective, rng)
+        if view is None:
+            answer = solver.solve(problem, objective, rng)
+        else:
+            answer = solver.solve(SpaceProblem(problem, view.box), view, rng)
         if isinstance(answer, ClampedDesign):  # problem.score refuses it where the clamp is known
             clamp = (np.asarray(answer.clamp_point, dtype=float), float(answer.clamp_angle))
             answer = answer.natural
+        if view is not None:
+            parameters = view.box.parameters(answer)
+            answer = space.turning(parameters)
         natural = np.asarray(answer, dtype=float)
     except BudgetExhausted as exc:
         status, message = "budget", str(exc)
-        if objective.best_natural is None:
+        if view is not None and view.best_parameters is not None:
+            parameters = view.best_parameters
+            natural = space.turning(parameters)
+        elif objective.best_natural is None:
             natural = np.zeros(problem.n_nodes - 2)
             message += "; no full-rod candidate evaluated, answered the straight rod"
         else:
@@ -198,4 +226,17 @@ def run_solver(
         message=message,
         work=objective.work,
         forward_time_s=objective.forward_seconds,
+        space=space,
+        parameters=parameters,
     )
+
+
+def _space_view(space: DesignSpace, params: Mapping[str, Any],
+                objective: Objective) -> SpaceObjective:
+    """The objective of ``space`` in the solver's box (``dth_min``, ``dth_max`` where its
+    parameters have them, else :data:`~rodbench.defaults.NATURAL_BOX`)."""
+    if "dth_min" in params and "dth_max" in params:
+        box = SolverBox(space, float(params["dth_min"]), float(params["dth_max"]))
+    else:
+        box = SolverBox(space)
+    return SpaceObjective(objective, box)

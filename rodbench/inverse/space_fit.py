@@ -1,0 +1,118 @@
+"""Levenberg-Marquardt in a design space, with exact sensitivities by the chain rule.
+
+In a design space (:mod:`rodbench.benchmark.space`, docs/physics.md, section 12) the natural
+turning angles are ``dthbar(p)``; the node residuals ``r = (X(dthbar(p)) - Xhat) / L`` have the
+Jacobian
+
+    dr/dp = (dr/d dthbar) (d dthbar/dp),
+
+the first factor from the implicit function theorem at the equilibrium
+(:func:`rodbench.model.sensitivity.residual_jacobian`, section 3), the second the space's own.
+:class:`SpaceLeastSquares` is that fit as :func:`~rodbench.inverse.levenberg_marquardt.
+levenberg_marquardt` iterates it: each evaluation one counted forward solve, Marquardt's
+damping (the parameters have different scales), steps projected into the bounds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.space import DesignSpace, SpaceObjective
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.levenberg_marquardt import (
+    MACHINE_RMS,
+    NATURAL_GAIN_RTOL,
+    LMIterate,
+    levenberg_marquardt,
+)
+from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.metrics import node_residuals
+from rodbench.model.sensitivity import residual_jacobian
+
+DAMPING_FLOOR = 1e-12
+"""Smallest entry of Marquardt's damping scale ``diag(J^T J)``, relative to its largest: a
+parameter that moves no node (an arc of zero length) is still damped."""
+
+
+@dataclass(frozen=True)
+class SpaceIterate(LMIterate):
+    """An iterate of the fit in a space: ``x`` the parameters.
+
+    Attributes
+    ----------
+    eq : Equilibrium
+        The forward solve of the turning angles of ``x`` (one counted evaluation).
+    """
+
+    eq: Equilibrium
+
+
+class SpaceLeastSquares:
+    """``Phi(p) = ||r(p)||^2`` over a space's parameters ``p``, each evaluation a counted
+    forward solve through ``objective`` (a :class:`~rodbench.benchmark.space.SpaceObjective`).
+
+    An evaluation whose forward solve is not converged and stable is not admissible, so
+    iterates stay on stable equilibria, where the Jacobian is exact.
+    """
+
+    gain_rtol = NATURAL_GAIN_RTOL
+    exact_rms = MACHINE_RMS
+
+    def __init__(self, problem: Problem, objective: SpaceObjective, max_iter: int) -> None:
+        self.problem, self.objective, self.max_iter = problem, objective, max_iter
+        self.space: DesignSpace = objective.space
+        self.reg = np.zeros((0, self.space.dimension))
+
+    def evaluate(self, p: np.ndarray, alpha: float = 0.0) -> SpaceIterate:
+        """Forward-solve the turning angles of ``p`` (counts one) and form the residuals."""
+        p = self.space.clip(p)
+        eq, _ = self.objective.evaluate_parameters(p)
+        residuals = node_residuals(eq.xy, self.problem.target)
+        return SpaceIterate(p, residuals, 0.0, alpha, eq.ok, eq)
+
+    def jacobian(self, fit: SpaceIterate) -> np.ndarray:
+        """``dr/dp = residual_jacobian(eq) @ space.jacobian(p)``: no further forward solve."""
+        natural = self.space.turning(fit.x)
+        return residual_jacobian(fit.eq, natural, self.problem.dl_over_lgb) @ \
+            self.space.jacobian(fit.x)
+
+    def project(self, p: np.ndarray) -> np.ndarray:
+        """``p`` clipped into the space's bounds."""
+        return self.space.clip(p)
+
+    def damping(self, normal: np.ndarray) -> np.ndarray:
+        """Marquardt's ``D = diag(J^T J)``, floored at :data:`DAMPING_FLOOR` of its largest."""
+        diag = np.diag(normal)
+        return np.maximum(diag, DAMPING_FLOOR * max(float(diag.max()), 1.0))
+
+    def run(self, fit: SpaceIterate) -> SpaceIterate:
+        """:func:`levenberg_marquardt` from ``fit``, ``max_iter`` iterations."""
+        return levenberg_marquardt(self, fit, self.max_iter)
+
+
+def default_starts(problem: Problem, space: DesignSpace) -> list[np.ndarray]:
+    """The space's fits (:meth:`DesignSpace.fit`) of the closed-form design
+    (docs/physics.md, section 4) and of the target's own turning angles: where a design of
+    the space holds the target exactly, the first is it."""
+    closed = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
+    natural = np.clip(closed.natural, -math.pi + 1e-3, math.pi - 1e-3)
+    return [space.fit(natural), space.fit(problem.target_turning)]
+
+
+def fit_in_space(
+    problem: Problem, lsq: SpaceLeastSquares, starts: list[np.ndarray]
+) -> SpaceIterate:
+    """The best of the Levenberg-Marquardt runs from ``starts`` (stopping once one reaches
+    the target to round-off)."""
+    best = None
+    for start in starts:
+        fit = lsq.run(lsq.evaluate(start))
+        if best is None or fit.cost < best.cost:
+            best = fit
+        if lsq.objective.solved:
+            break
+    return best
