@@ -4,6 +4,10 @@ made in a space."""
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -113,3 +117,32 @@ def test_the_gradient_solver_runs_without_a_space():
     eq = solve_static(natural, 0.15, 0.2)
     result = run_solver("space-lm", Problem("t", "plain", 0, eq.xy, 0.15), budget_evals=50)
     assert result.score.error < 1e-9 and result.parameters is None
+
+
+def test_design_in_arcs_answers_the_table_a_person_bends_wire_to(tmp_path):
+    space = parse_space("arcs:4", 61)
+    target = solve_static(space.turning(ARCS), 0.1, 0.0).xy * 0.01
+    path = tmp_path / "target.csv"
+    np.savetxt(path, target, delimiter=",", header="x,y", comments="")
+    table = tmp_path / "arcs.csv"
+    out = subprocess.run(
+        [sys.executable, "-m", "rodbench", "design", str(path), "--dl-over-lgb", "0.1",
+         "--space", "arcs:4", "--resample", "61", "-o", str(tmp_path / "nat.csv"),
+         "--export", str(table), "--json"], capture_output=True, text=True, check=True)
+    summary = json.loads(out.stdout)
+    assert summary["solver"] == "space-lm" and summary["space"] == "arcs:4"
+    assert summary["error"] < 1e-9
+    lengths = [arc["length"] for arc in summary["arcs"]]
+    # arc 1 takes 0.3 of the 0.6 m rod, arc 2 0.35 of the rest...; radii are 1 / |k|
+    assert np.allclose(lengths, [0.18, 0.147, 0.1365, 0.1365], atol=1e-9)
+    assert np.allclose([arc["radius"] for arc in summary["arcs"]],
+                       0.6 / np.abs(ARCS[3:]), rtol=1e-9)
+    assert table.read_text().splitlines()[0] == "arc,start,length,radius,curvature,turns"
+
+
+def test_an_arc_table_needs_an_arcs_space(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-m", "rodbench", "design", "none.csv", "--dl-over-lgb", "0.1",
+         "-o", str(tmp_path / "nat.csv"), "--export", str(tmp_path / "arcs.csv")],
+        capture_output=True, text=True)
+    assert out.returncode == 2 and "arcs:K" in out.stderr and "Traceback" not in out.stderr

@@ -20,9 +20,11 @@ import numpy as np
 from rodbench.api.material import RodLike, resolve_dl_over_lgb
 from rodbench.api.self_contact import DesignContact, contact_radius, settle_contact
 from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, shape_from_fit
+from rodbench.api.space_design import SPACE_SOLVER, space_summary
 from rodbench.benchmark.presets import resolve_preset
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, available_solver, registry, run_solver
+from rodbench.benchmark.space import parse_space
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
@@ -189,6 +191,10 @@ class DesignResult:
     contact : DesignContact
         Where the natural, the deformed and the target shape pass through themselves at the
         rod's radius (:mod:`rodbench.api.self_contact`, docs/physics.md, section 11).
+    space : dict
+        For a design in a design space (``space=``): ``space``, its ``parameters`` by name
+        and, for ``arcs:K``, ``arcs`` (each arc's start, length, curvature and radius in the
+        target's units; :mod:`rodbench.api.space_design`); empty otherwise.
     n_evals : int
         Forward solves the solver used.
     wall_time_s : float
@@ -227,6 +233,7 @@ class DesignResult:
     message: str
     measurement: dict[str, Any] = field(default_factory=dict)
     contact: DesignContact | None = None
+    space: dict[str, Any] = field(default_factory=dict)
 
     @property
     def n_nodes(self) -> int:
@@ -267,6 +274,7 @@ class DesignResult:
             "message": self.message,
             **self.measurement,
             **({} if self.contact is None else self.contact.to_dict()),
+            **self.space,
         }
 
     def __repr__(self) -> str:
@@ -329,12 +337,17 @@ def _options(
                          float(margin), budget_evals, budget_work, time_limit, seed)
 
 
-def _resolve_solver(options: DesignOptions, closed_form: ClosedForm) -> DesignOptions:
-    """``auto`` made concrete: :data:`AUTO_SOLVER` where the closed-form design holds the target
-    and its loaded rod reaches it, else :data:`INFEASIBLE_SOLVER`."""
+def _resolve_solver(options: DesignOptions, closed_form: ClosedForm,
+                    in_space: bool = False) -> DesignOptions:
+    """``auto`` made concrete: in a design space :data:`~rodbench.api.space_design.SPACE_SOLVER`;
+    else :data:`AUTO_SOLVER` where the closed-form design holds the target and its loaded rod
+    reaches it, else :data:`INFEASIBLE_SOLVER`."""
     if options.solver is not None:
         return options
-    name = AUTO_SOLVER if closed_form.stable and closed_form.reached else INFEASIBLE_SOLVER
+    if in_space:
+        name = SPACE_SOLVER
+    else:
+        name = AUTO_SOLVER if closed_form.stable and closed_form.reached else INFEASIBLE_SOLVER
     available_solver(name)
     return replace(options, solver=name, label=name)
 
@@ -496,6 +509,7 @@ def design(
     clamp_point: tuple[float, float] | None = None,
     clamp_angle: float | None = None,
     radius_over_dl: float | None = None,
+    space: str | None = None,
 ) -> DesignResult:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
@@ -562,6 +576,12 @@ def design(
         Rod radius over the edge length for the self-contact check where the material is
         ``dl_over_lgb``; without it the check assumes
         :data:`~rodbench.defaults.RADIUS_OVER_DL` and only reports. A ``rod`` has its radius.
+    space : str, optional
+        A design space the natural shape must lie in (:func:`rodbench.benchmark.space.
+        parse_space`): ``"arcs:K"``, K circular arcs, or ``"spline:K"``, a natural curvature
+        spline through K values (docs/physics.md, section 12); ``solver="auto"`` then runs
+        ``space-lm``, and every whole-vector solver searches the space. Self-contact is
+        reported there, not avoided (a design clear of itself would leave the space).
 
     Returns
     -------
@@ -605,7 +625,8 @@ def design(
                       target=shape.in_dl, dl_over_lgb=ratio)
     tolerance = _tolerance(options, shape, problem, fit)
     closed_form = _closed_form(shape, problem, tolerance)
-    options = _resolve_solver(options, closed_form)
+    design_space = None if space is None else parse_space(space, problem.n_nodes)
+    options = _resolve_solver(options, closed_form, design_space is not None)
     solved = run_solver(
         options.solver,
         problem,
@@ -614,12 +635,17 @@ def design(
         budget_evals=options.budget_evals,
         budget_work=options.budget_work,
         time_limit=options.time_limit,
+        space=design_space,
     )
     result = _measure(shape, problem, solved, options, closed_form, tolerance, fit)
+    if design_space is not None:
+        result = replace(result, space=space_summary(design_space, solved.parameters,
+                                                     shape.length))
 
     def remeasure(natural: np.ndarray) -> DesignResult:
         return _measure(shape, problem, replace(solved, natural=natural,
                                                 score=problem.score(natural)),
                         options, closed_form, tolerance, fit)
 
-    return settle_contact(result, problem, radius, options.margin, remeasure)
+    return settle_contact(result, problem, radius, options.margin, remeasure,
+                          avoid=design_space is None)

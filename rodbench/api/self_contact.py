@@ -129,7 +129,7 @@ def _with(result: Any, contact: DesignContact, verdict: str) -> Any:
 
 
 def settle_contact(result: Any, problem: Any, radius: ContactRadius, margin: float,
-                   remeasure: Callable[[np.ndarray], Any]) -> Any:
+                   remeasure: Callable[[np.ndarray], Any], avoid: bool = True) -> Any:
     """The design with its :class:`DesignContact` and a verdict that says where it passes
     through itself. Where the radius is known and it does, the closest clear design instead
     (:func:`rodbench.inverse.contact_free.contact_free_design`, measured by
@@ -144,7 +144,7 @@ def settle_contact(result: Any, problem: Any, radius: ContactRadius, margin: flo
     sentence = contact.sentence(dl)
     if not contact.found:
         return _with(result, contact, result.verdict)
-    if not radius.known:
+    if not radius.known or not avoid:  # avoid false: a design space keeps its design
         return _with(result, contact, _joined(result.verdict, sentence))
     if contact.target.found:
         note = f"{sentence}; the target itself passes through itself: no rod reaches it"

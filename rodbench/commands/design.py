@@ -13,6 +13,7 @@ import sys
 
 from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
 from rodbench.api.export import check_export, export_shape
+from rodbench.api.space_design import SPACE_SOLVER, arc_lines, write_arcs_csv
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
@@ -75,10 +76,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="FILE.png",
                    help="draw the target, the deformed design, the natural shape and the "
                    "turning angles")
-    p.add_argument("--export", action="append", default=[], metavar="NATURAL.svg|.stl",
+    p.add_argument("--space", metavar="SPACE",
+                   help="design in a space a workshop can make: arcs:K (K circular arcs, "
+                   "lengths and curvatures free) or spline:K (natural curvature a spline "
+                   f"through K values); solver auto runs {SPACE_SOLVER} there, and the summary "
+                   "gives the parameters (for arcs, each arc's length and radius)")
+    p.add_argument("--export", action="append", default=[], metavar="NATURAL.svg|.stl|.csv",
                    help="also write the natural shape to make it from, coordinates read as "
                    "metres: .svg at 1:1 in mm stroked with the rod's diameter, .stl a "
-                   "watertight tube of its radius (repeat for both)")
+                   "watertight tube of its radius; with --space arcs:K, .csv the table of "
+                   "arcs (start, length, radius, curvature, turns; the shape's units); repeat "
+                   "for several")
     p.add_argument("--json", action="store_true",
                    help="write the summary to stdout as one JSON object")
     p.set_defaults(func=run)
@@ -87,8 +95,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     check_output_folder("-o", args.output)
     check_output_folder("--plot", args.plot)
+    tables = [path for path in args.export if path.lower().endswith(".csv")]
     for path in args.export:
-        check_export(path)
+        if path not in tables:
+            check_export(path)
+    if tables and not (args.space or "").startswith("arcs"):
+        raise InputError(f"--export {tables[0]}: an arc table needs --space arcs:K")
     result = design(
         args.target,
         **material_keywords(args),
@@ -105,10 +117,14 @@ def run(args: argparse.Namespace) -> int:
         clamp_point=None if args.clamp_point is None else args.clamp_point.split(","),
         clamp_angle=args.clamp_angle,
         radius_over_dl=args.radius_over_dl,
+        space=args.space,
     )
     write_shape_csv(args.output, result.natural_xy)
     for path in args.export:
-        export_shape(path, result.natural_xy, result.contact.radius.radius)
+        if path in tables:
+            write_arcs_csv(path, result.space)
+        else:
+            export_shape(path, result.natural_xy, result.contact.radius.radius)
     if args.plot is not None:
         try:
             result.plot().savefig(args.plot, dpi=120)
@@ -118,6 +134,8 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict()))
     else:
         print(f"wrote {args.output}: {result}")
+        for line in arc_lines(result.space):
+            print(line)
     if result.verdict:
         wrote = "wrote the design" if result.reached else "wrote the closest design found"
         print(f"rodbench design: {args.target}: {result.verdict}; {wrote}.", file=sys.stderr)
