@@ -39,6 +39,7 @@ class SpaceLM(Solver):
 
     name = "space-lm"
     family = "gradient"
+    searches_spaces = True
     parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS, "starts": None,
                                             "spread": 0.02}
     search_space: ClassVar[dict[str, Range]] = {"spread": Range(1e-3, 0.3, log=True)}

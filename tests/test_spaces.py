@@ -15,9 +15,11 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.space import ArcsSpace, SolverBox, SpaceObjective, parse_space
+from rodbench.benchmark.suites import make_problem, suite_members
 from rodbench.errors import InputError
 from rodbench.inverse.space_fit import SpaceLeastSquares
 from rodbench.model.inextensible import solve_static
+from rodbench.runner.tasks import make_tasks
 
 ARCS = np.array([0.3, 0.35, 0.5, 3.0, -4.0, 6.0, -2.0])
 """Four arcs on 61 nodes: fractions of the rod left, curvatures times L."""
@@ -146,3 +148,25 @@ def test_an_arc_table_needs_an_arcs_space(tmp_path):
          "-o", str(tmp_path / "nat.csv"), "--export", str(tmp_path / "arcs.csv")],
         capture_output=True, text=True)
     assert out.returncode == 2 and "arcs:K" in out.stderr and "Traceback" not in out.stderr
+
+
+@pytest.mark.parametrize("member", suite_members("make"))
+def test_the_gradient_solver_recovers_every_target_of_the_make_suite(member):
+    problem = make_problem(*member)
+    assert problem.tags["reachable"] and problem.feasible
+    result = run_solver("space-lm", problem, budget_evals=100)
+    assert result.score.error < 1e-9
+    assert np.allclose(result.parameters, problem.tags["parameters"], atol=1e-6)
+
+
+def test_a_solver_that_needs_the_turning_angles_refuses_a_space():
+    with pytest.raises(InputError, match="does not search design spaces"):
+        run_solver("bottom-up", make_problem("arcs", "k2-n41"), budget_evals=10)
+
+
+def test_the_runner_pairs_a_space_problem_only_with_solvers_that_search_spaces():
+    problems = [make_problem("arcs", "k2-n41"), make_problem("random-smooth", "00")]
+    tasks = make_tasks(problems, ["statics", "space-lm", "cma-es"], budget_evals=10)
+    assert [(t.problem.family, t.solver) for t in tasks] == [
+        ("arcs", "space-lm"), ("arcs", "cma-es"),
+        ("random-smooth", "statics"), ("random-smooth", "space-lm"), ("random-smooth", "cma-es")]

@@ -55,6 +55,11 @@ class Solver:
     search_space : dict
         Parameter name -> :class:`~rodbench.benchmark.search_space.Range` or
         :class:`~rodbench.benchmark.search_space.Choice`: what ``rodbench tune`` may change.
+    searches_spaces : bool or None
+        The solver can search a design space (:mod:`rodbench.benchmark.space`) through its
+        views; ``None``: exactly where its ``family`` is ``"heuristic"`` or
+        ``"model-based"`` (whole-vector searches that read only ``n_nodes - 2`` unknowns in
+        their box and the objective's values, :meth:`in_spaces`).
 
     Attributes
     ----------
@@ -68,6 +73,7 @@ class Solver:
     requires: ClassVar[tuple[str, ...]] = ()
     parameters: ClassVar[dict[str, Any]] = {}
     search_space: ClassVar[dict[str, Range | Choice]] = {}
+    searches_spaces: ClassVar[bool | None] = None
 
     def __init__(self, **params: Any) -> None:
         unknown = sorted(set(params) - set(self.parameters))
@@ -85,6 +91,13 @@ class Solver:
         :class:`~rodbench.benchmark.problem.ClampedDesign` may answer the clamp as well.
         """
         raise NotImplementedError
+
+    @classmethod
+    def in_spaces(cls) -> bool:
+        """The solver can search a design space (:attr:`searches_spaces`)."""
+        if cls.searches_spaces is None:
+            return cls.family in ("heuristic", "model-based")
+        return cls.searches_spaces
 
     @classmethod
     def available(cls) -> bool:
@@ -180,6 +193,9 @@ def run_solver(
     )
     rng = np.random.default_rng(seed)
     space = space_of(problem) if space is None else space
+    if space is not None and not cls.in_spaces():
+        raise InputError(f"solver {name!r} does not search design spaces ({space.name}); "
+                         "heuristic and model-based solvers and space-lm do")
     view = None if space is None else _space_view(space, solver.params, objective)
     start = time.perf_counter()
     status, message = "done", ""

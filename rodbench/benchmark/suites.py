@@ -16,16 +16,17 @@ from rodbench.errors import InputError
 
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
-    "unreached",
+    "unreached", "arcs", "spline",
 )
 """The built-in families, in the order the suites and listings show them."""
 
 Member = tuple[str, str, int]
 
-SMOKE_LEAVES_OUT = ("unreached",)
+SMOKE_LEAVES_OUT = ("unreached", "arcs", "spline")
 """Built-in families without an instance in ``smoke`` (the main job's suite): no design reaches
-their targets, so every solver but the exact ones spends its whole time limit on each, which
-would make the main job a sixth longer. ``full`` has them."""
+the targets of ``unreached``, so every solver but the exact ones spends its whole time limit
+on each, which would make the main job a sixth longer; ``arcs`` and ``spline`` are posed in
+design spaces, which only some solvers search (suite ``make``). ``full`` has them."""
 
 
 @dataclass(frozen=True)
@@ -72,6 +73,9 @@ _REFERENCE = (
     ("infeasible", "upright-3", 0),
 )
 
+_MAKE = (*_all("arcs"), *_all("spline"))
+"""Targets made in the design spaces a workshop can make (docs/physics.md, section 12)."""
+
 _TRAIN = (
     *(("random-smooth", f"{i:02d}", 1) for i in range(4)),
     ("noisy", "smooth-1e-3", 1),
@@ -80,7 +84,7 @@ _TRAIN = (
 """Training instances for ``rodbench tune``: the generators of the test suites with seed 1,
 where every test suite uses seed 0, so no instance is shared."""
 
-TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "full")
+TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "make", "full")
 """The suites results are reported on; ``train`` shares no instance with them."""
 
 SUITES: dict[str, Suite] = {
@@ -97,7 +101,10 @@ SUITES: dict[str, Suite] = {
               "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
-        Suite("full", 3, "every instance of every family, seed 0",
+        Suite("make", 1, "targets made from K circular arcs and K-point curvature splines, "
+              "designed in arcs:K and spline:K (heuristic and model-based solvers and "
+              "space-lm search the spaces)", _MAKE),
+        Suite("full", 4, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
         Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
               "soft rods drawn with seed 1, disjoint from the test suites", _TRAIN),

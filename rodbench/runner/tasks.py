@@ -162,7 +162,8 @@ def make_tasks(
     suite: str = "custom",
     budget_work: float | None = None,
 ) -> list[Task]:
-    """Every (problem, solver, repeat) task, problem by problem.
+    """Every (problem, solver, repeat) task, problem by problem; a problem posed in a design
+    space (``tags["space"]``) only with the solvers that search spaces.
 
     Parameters
     ----------
@@ -196,5 +197,6 @@ def make_tasks(
              presets[name])
         for problem in problems
         for name in dict.fromkeys(solvers)
+        if "space" not in problem.tags or registry[resolve_preset(name)[0]].in_spaces()
         for repeat in range(seeds)
     ]
