@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 
+from rodbench.benchmark.family import get_family
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import run_solver
@@ -150,8 +151,9 @@ def test_an_arc_table_needs_an_arcs_space(tmp_path):
     assert out.returncode == 2 and "arcs:K" in out.stderr and "Traceback" not in out.stderr
 
 
-@pytest.mark.parametrize("member", suite_members("make"))
-def test_the_gradient_solver_recovers_every_target_of_the_make_suite(member):
+@pytest.mark.parametrize("member", [m for m in suite_members("make")
+                                    if m[0] in ("arcs", "spline")])
+def test_the_gradient_solver_recovers_every_target_made_in_a_space(member):
     problem = make_problem(*member)
     assert problem.tags["reachable"] and problem.feasible
     result = run_solver("space-lm", problem, budget_evals=100)
@@ -170,3 +172,13 @@ def test_the_runner_pairs_a_space_problem_only_with_solvers_that_search_spaces()
     assert [(t.problem.family, t.solver) for t in tasks] == [
         ("arcs", "space-lm"), ("arcs", "cma-es"),
         ("random-smooth", "statics"), ("random-smooth", "space-lm"), ("random-smooth", "cma-es")]
+
+
+def test_the_paper_curves_in_a_space_have_best_known_errors_the_solver_reaches():
+    family = get_family("paper-spaces")
+    assert set(family.best_known) == set(family.instances())
+    problem = family.make("parabola-spline8")
+    assert problem.tags["space"] == "spline:8" and problem.n_nodes == 26
+    result = run_solver("space-lm", problem, budget_evals=300)
+    best = family.best_known["parabola-spline8"][0]
+    assert 0.999 * best <= result.score.error < 1.05 * best  # the long run went lower

@@ -16,17 +16,18 @@ from rodbench.errors import InputError
 
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
-    "unreached", "arcs", "spline",
+    "unreached", "arcs", "spline", "paper-spaces",
 )
 """The built-in families, in the order the suites and listings show them."""
 
 Member = tuple[str, str, int]
 
-SMOKE_LEAVES_OUT = ("unreached", "arcs", "spline")
+SMOKE_LEAVES_OUT = ("unreached", "arcs", "spline", "paper-spaces")
 """Built-in families without an instance in ``smoke`` (the main job's suite): no design reaches
 the targets of ``unreached``, so every solver but the exact ones spends its whole time limit
-on each, which would make the main job a sixth longer; ``arcs`` and ``spline`` are posed in
-design spaces, which only some solvers search (suite ``make``). ``full`` has them."""
+on each, which would make the main job a sixth longer; ``arcs``, ``spline`` and
+``paper-spaces`` are posed in design spaces, which only some solvers search (suite ``make``).
+``full`` has them."""
 
 
 @dataclass(frozen=True)
@@ -73,8 +74,9 @@ _REFERENCE = (
     ("infeasible", "upright-3", 0),
 )
 
-_MAKE = (*_all("arcs"), *_all("spline"))
-"""Targets made in the design spaces a workshop can make (docs/physics.md, section 12)."""
+_MAKE = (*_all("arcs"), *_all("spline"), *_all("paper-spaces"))
+"""Targets made in the design spaces a workshop can make, and the paper's curves designed in
+them (docs/physics.md, section 12)."""
 
 _TRAIN = (
     *(("random-smooth", f"{i:02d}", 1) for i in range(4)),
@@ -102,8 +104,8 @@ SUITES: dict[str, Suite] = {
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
         Suite("make", 1, "targets made from K circular arcs and K-point curvature splines, "
-              "designed in arcs:K and spline:K (heuristic and model-based solvers and "
-              "space-lm search the spaces)", _MAKE),
+              "and the paper's curves, designed in arcs:K and spline:K (heuristic and "
+              "model-based solvers and space-lm search the spaces)", _MAKE),
         Suite("full", 4, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
         Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
