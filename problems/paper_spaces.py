@@ -50,7 +50,7 @@ class PaperSpaces(ProblemFamily):
         "tendril-spline8": (0.000848106, HOW),
     }
     """The lowest eq. (7) error known of each instance and how it was found (AMD EPYC, 2 cores
-    shared, load average 2.6; 1.5 to 36 s a run)."""
+    shared, load average 2.6; 1.9 to 9.8 s a run)."""
 
     def instances(self) -> list[str]:
         return [_instance(curve, space) for curve in CURVES for space in SPACES]

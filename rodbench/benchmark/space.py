@@ -40,6 +40,11 @@ SPACE_KINDS = ("arcs", "spline", "turning")
 """Names of the design spaces, as ``--space`` spells them (``arcs:K``, ``spline:K``)."""
 FIT_TOL = 1e-14
 """``ftol``, ``xtol`` and ``gtol`` of the least-squares fit of a space to turning angles."""
+FIT_EVALS = 100
+"""Evaluations of the map in one least-squares fit from one start: an exact fit converges in
+a few; an inexact one is only a start for the forward fit."""
+FIT_EXACT = 1e-24
+"""Sum of squared turning-angle misfits (radians) at which a fit is exact: no further start."""
 
 
 def _kappa(turning: np.ndarray) -> np.ndarray:
@@ -107,10 +112,12 @@ class DesignSpace:
             result = least_squares(
                 lambda p: self.turning(p) - turning, self._interior(start),
                 jac=self.jacobian, bounds=(self.lower, self.upper), method="trf",
-                ftol=FIT_TOL, xtol=FIT_TOL, gtol=FIT_TOL,
+                ftol=FIT_TOL, xtol=FIT_TOL, gtol=FIT_TOL, max_nfev=FIT_EVALS,
             )
             if result.cost < best_cost:
                 best, best_cost = result.x, result.cost
+            if 2.0 * best_cost <= FIT_EXACT:
+                break
         return self.clip(best)
 
     def _interior(self, p: np.ndarray) -> np.ndarray:
@@ -204,22 +211,24 @@ class ArcsSpace(DesignSpace):
         kappa, ends, k, integral = self._kappa(p)
         _, hat = _hat_integral(ends[1:-1], self._nodes)
         d_kappa_d_end = hat * (k[:-1] - k[1:])  # (N-2, K-1)
-        f = np.asarray(p, dtype=float)[: self.n_arcs - 1]
-        d_end_d_f = np.zeros((self.n_arcs - 1, self.n_arcs - 1))
-        for j in range(self.n_arcs - 1):
-            for m in range(j + 1):
-                d_end_d_f[j, m] = (self.n_nodes - 1) * np.prod(np.delete(1.0 - f[: j + 1], m))
+        d_end_d_f = self._end_jacobian(np.asarray(p, dtype=float)[: self.n_arcs - 1])
         d_kappa = np.hstack([d_kappa_d_end @ d_end_d_f,
                              np.diff(integral, axis=1) / (self.n_nodes - 1)])
         return _turning(kappa)[1][:, None] * d_kappa
 
+    def _end_jacobian(self, f: np.ndarray) -> np.ndarray:
+        """``d b_j / d f_m = (N - 1) prod_{l <= j, l != m} (1 - f_l)`` for ``m <= j``, else 0."""
+        j, m, k = np.ogrid[: f.size, : f.size, : f.size]
+        factors = np.where((k <= j) & (k != m), 1.0 - f[k], 1.0)
+        return np.where(m[..., 0] <= j[..., 0], (self.n_nodes - 1) * factors.prod(axis=2), 0.0)
+
     def starts(self, turning: np.ndarray) -> list[np.ndarray]:
-        """Equal arcs, the best split of ``kappa`` into K constant pieces (:func:`_segments`)
+        """The best split of ``kappa`` into K constant pieces (:func:`_segments`), equal arcs,
         and that split with one cut moved by one or two nodes, each arc at its mean curvature
         (an arc end shares a node between two arcs, which the split cannot tell)."""
         kappa = _kappa(turning)
         best = _segments(kappa, self.n_arcs)
-        cuts = [np.linspace(0, kappa.size, self.n_arcs + 1).round().astype(int)[1:-1], best]
+        cuts = [best, np.linspace(0, kappa.size, self.n_arcs + 1).round().astype(int)[1:-1]]
         for j in range(self.n_arcs - 1):
             for shift in (-2, -1, 1, 2):
                 moved = best.copy()
