@@ -47,7 +47,8 @@ class PaperSpaces(ProblemFamily):
         "parabola-spline8": (0.000121257, HOW),
         "tendril-arcs4": (0.00736866, HOW),
         "tendril-arcs8": (0.00048235, HOW),
-        "tendril-spline8": (0.000848106, HOW),
+        "tendril-spline8": (0.000841332, "space-lm, 1000 full-rod solves, seed 3493693240: "
+                            "its task of the make reference run (reports/reference-make)"),
     }
     """The lowest eq. (7) error known of each instance and how it was found (AMD EPYC, 2 cores
     shared, load average 2.6; 1.9 to 9.8 s a run)."""
