@@ -21,9 +21,11 @@ from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
 from rodbench.api.scenes import SCENE_SOLVER, SceneLike, resolve_scene, scene_nodes
 from rodbench.api.self_contact import DesignContact, contact_radius, settle_contact
 from rodbench.api.shapes import Shape, ShapeSource, load_points, load_shape, shape_from_fit
+from rodbench.api.space_design import SPACE_SOLVER, space_summary
 from rodbench.benchmark.presets import resolve_preset
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, available_solver, registry, run_solver
+from rodbench.benchmark.space import parse_space
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
@@ -204,6 +206,10 @@ class DesignResult:
     contact : DesignContact
         Where the natural, the deformed and the target shape pass through themselves at the
         rod's radius (:mod:`rodbench.api.self_contact`, docs/physics.md, section 11).
+    space : dict
+        For a design in a design space (``space=``): ``space``, its ``parameters`` by name
+        and, for ``arcs:K``, ``arcs`` (each arc's start, length, curvature and radius in the
+        target's units; :mod:`rodbench.api.space_design`); empty otherwise.
     n_evals : int
         Forward solves the solver used.
     wall_time_s : float
@@ -243,6 +249,7 @@ class DesignResult:
     measurement: dict[str, Any] = field(default_factory=dict)
     contact: DesignContact | None = None
     held: dict[str, Any] = field(default_factory=dict)
+    space: dict[str, Any] = field(default_factory=dict)
 
     @property
     def n_nodes(self) -> int:
@@ -284,6 +291,7 @@ class DesignResult:
             **self.measurement,
             **({"held": self.held} if self.held else {}),
             **({} if self.contact is None else self.contact.to_dict()),
+            **self.space,
         }
 
     def __repr__(self) -> str:
@@ -346,12 +354,17 @@ def _options(
                          float(margin), budget_evals, budget_work, time_limit, seed)
 
 
-def _resolve_solver(options: DesignOptions, closed_form: ClosedForm) -> DesignOptions:
-    """``auto`` made concrete: :data:`AUTO_SOLVER` where the closed-form design holds the target
-    and its loaded rod reaches it, else :data:`INFEASIBLE_SOLVER`."""
+def _resolve_solver(options: DesignOptions, closed_form: ClosedForm,
+                    in_space: bool = False) -> DesignOptions:
+    """``auto`` made concrete: in a design space :data:`~rodbench.api.space_design.SPACE_SOLVER`;
+    else :data:`AUTO_SOLVER` where the closed-form design holds the target and its loaded rod
+    reaches it, else :data:`INFEASIBLE_SOLVER`."""
     if options.solver is not None:
         return options
-    name = AUTO_SOLVER if closed_form.stable and closed_form.reached else INFEASIBLE_SOLVER
+    if in_space:
+        name = SPACE_SOLVER
+    else:
+        name = AUTO_SOLVER if closed_form.stable and closed_form.reached else INFEASIBLE_SOLVER
     available_solver(name)
     return replace(options, solver=name, label=name)
 
@@ -535,6 +548,7 @@ def design(
     radius_over_dl: float | None = None,
     scene: SceneLike | None = None,
     criterion: str = "least-stress",
+    space: str | None = None,
 ) -> DesignResult:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
@@ -611,6 +625,12 @@ def design(
         bending moments once assembled, or the natural shape closest to straight (the least
         sum of squared natural curvatures); the result's ``held`` says which and the
         reaction chosen.
+    space : str, optional
+        A design space the natural shape must lie in (:func:`rodbench.benchmark.space.
+        parse_space`): ``"arcs:K"``, K circular arcs, or ``"spline:K"``, a natural curvature
+        spline through K values (docs/physics.md, section 12); ``solver="auto"`` then runs
+        ``space-lm``, and every whole-vector solver searches the space. Self-contact is
+        reported there, not avoided (a design clear of itself would leave the space).
 
     Returns
     -------
@@ -664,9 +684,13 @@ def design(
                                                 options.margin)
     else:
         closed_form = _closed_form(shape, problem, tolerance)
+    if space is not None and problem.scene is not None:
+        raise InputError("a design space is for a uniform rod under its own weight only: "
+                         "give a space or a scene, not both")
+    design_space = None if space is None else parse_space(space, problem.n_nodes)
     if problem.scene is not None and options.solver is None:
         options = replace(options, solver=SCENE_SOLVER, label=SCENE_SOLVER)
-    options = _resolve_solver(options, closed_form)
+    options = _resolve_solver(options, closed_form, design_space is not None)
     params = _solver_params(options, shape, measured=resample is not None)
     held_solver = held and "criterion" in registry[options.solver].parameters
     solved = run_solver(
@@ -677,14 +701,19 @@ def design(
         budget_evals=options.budget_evals,
         budget_work=options.budget_work,
         time_limit=options.time_limit,
+        space=design_space,
     )
     result = _measure(shape, problem, solved, options, closed_form, tolerance, fit)
     if held:
         result = replace(result, held=family.to_dict())
+    if design_space is not None:
+        result = replace(result, space=space_summary(design_space, solved.parameters,
+                                                     shape.length))
 
     def remeasure(natural: np.ndarray) -> DesignResult:
         return _measure(shape, problem, replace(solved, natural=natural,
                                                 score=problem.score(natural)),
                         options, closed_form, tolerance, fit)
 
-    return settle_contact(result, problem, radius, options.margin, remeasure)
+    return settle_contact(result, problem, radius, options.margin, remeasure,
+                          avoid=design_space is None)

@@ -20,17 +20,18 @@ section 10); only solvers that claim their scenes (:attr:`rodbench.benchmark.sol
 scenes`) run on them."""
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
-    "unreached", *SCENE_FAMILIES,
+    "unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces",
 )
 """The built-in families, in the order the suites and listings show them."""
 
 Member = tuple[str, str, int]
 
-SMOKE_LEAVES_OUT = ("unreached", *SCENE_FAMILIES)
+SMOKE_LEAVES_OUT = ("unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces")
 """Built-in families without an instance in ``smoke`` (the main job's suite): no design reaches
-the targets of ``unreached``, so every solver but the exact ones spends its whole time limit on
-each, which would make the main job a sixth longer; the scene families have their own suite,
-``scenes``. ``full`` has them all."""
+the targets of ``unreached``, so every solver but the exact ones spends its whole time limit
+on each, which would make the main job a sixth longer; the scene families have their own suite,
+``scenes``; ``arcs``, ``spline`` and ``paper-spaces`` are posed in design spaces, which only
+some solvers search (suite ``make``). ``full`` has them all."""
 
 
 @dataclass(frozen=True)
@@ -77,6 +78,10 @@ _REFERENCE = (
     ("infeasible", "upright-3", 0),
 )
 
+_MAKE = (*_all("arcs"), *_all("spline"), *_all("paper-spaces"))
+"""Targets made in the design spaces a workshop can make, and the paper's curves designed in
+them (docs/physics.md, section 12)."""
+
 _TRAIN = (
     *(("random-smooth", f"{i:02d}", 1) for i in range(4)),
     ("noisy", "smooth-1e-3", 1),
@@ -85,7 +90,7 @@ _TRAIN = (
 """Training instances for ``rodbench tune``: the generators of the test suites with seed 1,
 where every test suite uses seed 0, so no instance is shared."""
 
-TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "full", "scenes")
+TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "make", "full", "scenes")
 """The suites results are reported on; ``train`` shares no instance with them."""
 
 SUITES: dict[str, Suite] = {
@@ -102,7 +107,10 @@ SUITES: dict[str, Suite] = {
               "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
-        Suite("full", 5, "every instance of every family, seed 0",
+        Suite("make", 1, "targets made from K circular arcs and K-point curvature splines, "
+              "and the paper's curves, designed in arcs:K and spline:K (heuristic and "
+              "model-based solvers and space-lm search the spaces)", _MAKE),
+        Suite("full", 6, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
         Suite("scenes", 2, "tip-loaded, tapered and buoyant rods and rods held at both ends "
               "(clamped-clamped, clamped-pinned), for the solvers that claim their scenes",

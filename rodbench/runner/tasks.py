@@ -163,7 +163,8 @@ def make_tasks(
     budget_work: float | None = None,
 ) -> list[Task]:
     """Every (problem, solver, repeat) task, problem by problem, where the solver claims the
-    problem's scene (:attr:`~rodbench.benchmark.solver.Solver.scenes`).
+    problem's scene (:attr:`~rodbench.benchmark.solver.Solver.scenes`); a problem posed in a
+    design space (``tags["space"]``) only with the solvers that search spaces.
 
     Parameters
     ----------
@@ -199,5 +200,6 @@ def make_tasks(
         for problem in problems
         for name in dict.fromkeys(solvers)
         if supports(classes[name], problem)
+        and ("space" not in problem.tags or registry[resolve_preset(name)[0]].in_spaces())
         for repeat in range(seeds)
     ]
