@@ -323,6 +323,31 @@ def test_labels_tell_budget_kinds_and_presets_apart():
     assert list(solver_labels(frame)) == ["bottom-up@evals", "bottom-up@work", "ga", "ga:tuned"]
 
 
+def test_a_parameter_a_row_does_not_record_counts_as_the_default():
+    """Runs of ``statics`` from before its ``criterion`` and ``margin`` existed are the same
+    variant as runs that record their defaults; a parameter set apart from the defaults is
+    still told apart."""
+    import json
+
+    import pandas as pd
+
+    from rodbench.benchmark.solver import registry
+    from rodbench.report.data import solver_labels
+
+    defaults = registry["statics"].parameters
+    other = {**defaults, "criterion": "straightest"}
+    frame = pd.DataFrame({
+        "solver": ["statics"] * 3,
+        "solver_params": [json.dumps({"max_iter": defaults["max_iter"]}), json.dumps(defaults),
+                          json.dumps(other)],
+        "budget_evals": [None] * 3,
+        "budget_work": [1000.0] * 3,
+    })
+    labels = list(solver_labels(frame))
+    assert labels[0] == labels[1] == "statics[criterion=least-stress]"
+    assert labels[2] == "statics[criterion=straightest]"
+
+
 def _buckling_ratio() -> float:
     """``dl_over_lgb`` at which an upright 12-node column buckles, by bisection."""
     from rodbench.model.inextensible import solve_static

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import registry
 from rodbench.runner.merge import RunFolders, merge_frames
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
@@ -31,10 +32,20 @@ def _budget_kind(evals: object, work: object) -> str:
     return "work" if pd.notna(work) else "time"
 
 
+def _with_defaults(solver: str, params: dict) -> dict:
+    """``params`` with the solver's declared defaults for those a row does not record: a
+    parameter added after the run (as ``statics``' ``criterion`` for rods held at both ends)
+    does not make the same run look like another variant."""
+    if solver not in registry:
+        return params
+    return {**registry[solver].parameters, **params}
+
+
 def solver_labels(frame: pd.DataFrame) -> pd.Series:
     """Display name per row: the solver, plus the parameters that differ when it ran with
-    several parameter sets, plus the kind of budget (``@evals``, ``@work``) when it ran under
-    several kinds."""
+    several parameter sets (a parameter a row does not record counting as the solver's
+    default), plus the kind of budget (``@evals``, ``@work``) when it ran under several
+    kinds."""
     labels = frame["solver"].astype(object).copy()
     kinds = pd.Series([_budget_kind(e, w) for e, w in zip(frame["budget_evals"],
                                                            frame["budget_work"], strict=True)],
@@ -43,7 +54,9 @@ def solver_labels(frame: pd.DataFrame) -> pd.Series:
         variants = rows["solver_params"].unique()
         if len(variants) < 2:
             continue
-        params = {v: json.loads(v) for v in variants}
+        params = {v: _with_defaults(str(solver), json.loads(v)) for v in variants}
+        if len({json.dumps(p, sort_keys=True) for p in params.values()}) < 2:
+            continue
         varying = sorted(k for k in set().union(*params.values())
                          if len({json.dumps(p.get(k)) for p in params.values()}) > 1)
         for variant, p in params.items():
