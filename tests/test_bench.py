@@ -216,3 +216,13 @@ def test_objective_bench_reports_its_ratios(tmp_path):
         assert all(r[k] > 0 for k in r if k.endswith("_s"))
     assert "call overhead" in (tmp_path / "objective.md").read_text()
     assert json.loads((tmp_path / "objective.json").read_text())["rows"][0]["n_nodes"] == 64
+
+
+def test_bench_spaces_quick_writes_one_run_per_curve_space_and_solver(tmp_path, capsys):
+    assert _main(["bench", "spaces", "--quick", "--out", str(tmp_path)]) == 0
+    assert "arcs" in capsys.readouterr().out
+    data = json.loads((tmp_path / "spaces.json").read_text())
+    runs = {(r["curve"], r["space"], r["solver"]) for r in data["results"]}
+    assert len(runs) == len(data["results"]) == 4 * 2 * 2  # curves x (arcs:2, spline:2) x solvers
+    assert all(r["n_evals"] <= data["budget_evals"] and r["error"] >= 0 for r in data["results"])
+    assert (tmp_path / "spaces.md").read_text().startswith("# rodbench design-space benchmark")

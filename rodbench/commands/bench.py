@@ -1,5 +1,5 @@
 """``rodbench bench``: speed (``forward``, ``solvers``, ``objective``), robustness
-(``stability``, ``branch``) and measured shapes (``measured``)."""
+(``stability``, ``branch``), measured shapes (``measured``) and design spaces (``spaces``)."""
 
 from __future__ import annotations
 
@@ -99,6 +99,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(m)
     m.set_defaults(func=_run_measured)
 
+    d = benches.add_parser(
+        "spaces",
+        help="how the design's error falls with K in arcs:K and spline:K",
+        description="Design the paper's four curves in arcs:K and spline:K (K = 1, 2, 4, 8) "
+        "with space-lm and cma-es, 1000 full-rod solves a run, and report the eq. (7) error.",
+    )
+    _common(d)
+    d.set_defaults(func=_run_spaces)
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
@@ -151,6 +160,12 @@ def _run_objective(args: argparse.Namespace) -> int:
     data = run_objective(args.repeats, quick=args.quick,
                          out=args.out)
     return _report(data)
+
+
+def _run_spaces(args: argparse.Namespace) -> int:
+    from rodbench.studies.spaces import run_spaces
+
+    return _report(run_spaces(quick=args.quick, out=args.out))
 
 
 def _run_measured(args: argparse.Namespace) -> int:

@@ -3,20 +3,28 @@ paper's four special curves (the ``paper-special`` family, at their rods' dl/L_g
 gradient solver ``space-lm`` and one heuristic (docs/physics.md, section 12).
 
 Each (curve, space, solver) run has the same evaluation budget of full-rod solves and seed 0.
+``rodbench bench spaces`` runs it (:func:`run_spaces`) and writes ``spaces.md`` and
+``spaces.json``.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 
 from rodbench.benchmark.family import get_family
 from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.space import parse_space
+from rodbench.machine import describe_machine, machine_markdown
+from rodbench.studies import write_study
 
 KS = (1, 2, 4, 8)
 """Numbers of arcs and of spline points in the sweep (``spline:1`` does not exist: 2)."""
 SOLVERS = ("space-lm", "cma-es")
 BUDGET_EVALS = 1000
+QUICK_KS = (2,)
+"""K of :func:`run_spaces`' smoke test."""
+QUICK_BUDGET_EVALS = 20
 
 
 def space_sweep(ks: Sequence[int] = KS, solvers: Sequence[str] = SOLVERS,
@@ -54,3 +62,30 @@ def sweep_markdown(rows: list[dict[str, object]]) -> str:
             lines.append(f"| {curve} | {kind} | " + " | ".join(
                 "" if v is None else f"{v:.2g}" for v in values) + " |")
     return "\n".join(lines)
+
+
+def run_spaces(*, quick: bool = False, out: str = "reports/bench") -> dict:
+    """The sweep (:func:`space_sweep`) as a study: its table, the machine, the wall time.
+
+    Parameters
+    ----------
+    quick : bool
+        K = 2 only, :data:`QUICK_BUDGET_EVALS` solves a run, for a smoke test.
+    out : str
+        Report folder.
+    """
+    budget = QUICK_BUDGET_EVALS if quick else BUDGET_EVALS
+    start = time.perf_counter()
+    rows = space_sweep(QUICK_KS if quick else KS, budget_evals=budget)
+    wall = time.perf_counter() - start
+    machine = describe_machine()
+    markdown = "\n\n".join([
+        "# rodbench design-space benchmark",
+        f"Eq. (7) error of the design in arcs:K and spline:K on the paper's four curves, "
+        f"{budget} full-rod solves a run, seed 0 ({len(rows)} runs in {wall:.0f} s).",
+        sweep_markdown(rows),
+        "## Machine\n\n" + machine_markdown(machine),
+    ])
+    data = {"budget_evals": budget, "results": rows, "wall_time_s": wall, "machine": machine}
+    files = write_study(out, "spaces", data, markdown)
+    return {"markdown": markdown, "files": [str(p) for p in files], "results": rows}
