@@ -62,12 +62,13 @@ def test_saved_edge_rods_pad_with_nan_and_keep_the_provenance(tmp_path):
 
 # issue 16, the branch at the stability edge. Two designs of the edge sample of `bench branch`
 # on which plain continuations in 400 and 4000 load steps both end in a fold at the same load
-# fraction (to 1e-8), while `solve_static` answers a stable shape at full load with no fold:
-# it steps over the fold onto another branch and says nothing.
+# fraction (to 1e-8), while `solve_static`'s careful continuation (run where the fast one stops
+# short of full load) stepped over the fold onto another branch and said nothing; the plain
+# continuation in equal steps now decides there, and the fold is flagged.
 # 1. `cma-es`, seed 1, 10 000 evaluations on edge-search/tilted-1.0 (a straight soft rod
 #    pointing up at 1 rad from its clamp, N = 21, L/L_gb = 18, which no rod holds): the
-#    continuations fold at load 0.80662; `solve_static` ends 0.027 L from their last stable
-#    shape, smallest pivot 0.033, after 18 continuation steps.
+#    continuations fold at load 0.80662; `solve_static` ended 0.027 L from their last stable
+#    shape, smallest pivot 0.033, with no fold.
 SEARCH_NATURAL = np.array([
     -0.9041579599125603, 0.8360156527894645, 0.1433690072323942, 1.5701841650507629,
     1.0222052118547786, -1.3980188566262586, -1.3286956535832315, -0.6368527426965335,
@@ -78,7 +79,7 @@ SEARCH_NATURAL = np.array([
 SEARCH_RATIO, SEARCH_THETA0 = 0.9, 1.0
 # 2. `statics` (seed 3613048882) on infeasible/tilted-34 in reports/reference-infeasible
 #    (N = 41, L/L_gb = 4, clamp at 0.6 rad): the continuations fold at load 0.89102;
-#    `solve_static` ends 0.45 L away, smallest pivot 6.6e-9.
+#    `solve_static` ended 0.45 L away, smallest pivot 6.6e-9, with no fold.
 TILTED_NATURAL = np.array([
     -0.25619861959454016, 1.2440955301023164, -1.405105338303365, 1.1089778486503674,
     2.0203970049776934, 3.0934946628687796, 1.5549814077735802, -0.9318512099286546,
@@ -110,9 +111,6 @@ def test_plain_continuations_fold_at_the_same_load(case):
     assert abs(_fold_load(case) - EDGE_FOLDS[case][3]) < 1e-5
 
 
-@pytest.mark.xfail(strict=True, reason="issue 16: solve_static steps over the fold that plain "
-                   "continuations in 400 and 4000 steps find, and answers a stable shape at "
-                   "full load with fold=False")
 @pytest.mark.parametrize("case", list(EDGE_FOLDS))
 def test_solve_static_flags_the_fold_plain_continuations_find(case):
     natural, ratio, theta0, _ = EDGE_FOLDS[case]

@@ -700,6 +700,10 @@ def shape_from_trig(theta, sin_t, cos_t, turning, xy):
         xy[j + 1, 1] = xy[j, 1] + sin_t[j]
 
 
+VERIFY_STEPS = 400
+"""Equal load steps of the plain continuation (:func:`fixed_step_continuation`) that decides
+where the fast continuation stopped short of full load and the careful one did not: the
+careful one's longer steps can jump a fold onto another branch."""
 START_LOADS = (0.85, 0.25, 0.5, 0.7)
 """Load fractions from which :func:`solve_one` starts the continuation where the branch
 certificate fails at full load: the first, the largest, if the certificate holds there; else
@@ -747,16 +751,17 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
 
     The equilibrium wanted is the stable one that grows out of the natural shape as the load
     rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
-    unique at every load up to the full one, a strict full-load Newton from the natural shape
-    finds it; otherwise (or if that Newton fails) :func:`continuation` follows the branch
-    from the largest load of :data:`START_LOADS` at which the certificate holds, as tried
-    there (its
-    equilibrium found the same way), else from zero load, to a converged stable equilibrium
-    at full load. Where it ends in a fold, :func:`careful_continuation` follows the branch
-    again from the same start and decides; where that one folds too, a damped Newton at full
-    load from where it ended. ``stats`` receives the entries named by :data:`CONVERGED` ...
-    :data:`FOLD_LOAD`.
-    """
+    unique at every load up to the full one, a strict full-load Newton from the natural shape finds
+    it; otherwise (or if that Newton fails) :func:`continuation` follows the branch from the largest
+    load of :data:`START_LOADS` at which the certificate holds, as tried there (its equilibrium
+    found the same way), else from zero load, to a converged stable equilibrium at full load. Where
+    it ends in a fold, :func:`careful_continuation` follows the branch again from the same start and
+    decides; where that one reaches full load without a fold, its longer steps may have jumped the
+    fold the fast steps stopped at, and the plain continuation in :data:`VERIFY_STEPS` equal steps
+    (:func:`fixed_step_continuation`, the reference of ``bench branch``) decides: its fold is
+    flagged, or the careful answer stands. Where a fold is flagged, a damped Newton at full load
+    from where the branch ended. ``stats`` receives the entries named by :data:`CONVERGED` ...
+    :data:`FOLD_LOAD`. """
     n_edges = natural.size + 1
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
@@ -804,11 +809,25 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
         if not ok:  # a fold, or a turn too sharp for the fast checks
             theta[:] = branch_start
             ok = False
-            _, its4, steps4, fold_load = careful_continuation(
+            reached, its4, steps4, fold_load = careful_continuation(
                 theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
             )
             its += its4
             steps += steps4
+            if reached and math.isnan(fold_load):
+                # the careful steps may have jumped the fold the fast ones stopped at: the
+                # plain continuation in equal steps decides
+                careful = theta.copy()
+                theta[:] = start
+                plain, its5, last_stable = fixed_step_continuation(
+                    theta, kappabar, gamma, w, VERIFY_STEPS, tol, max_iter, stable_tol, work
+                )
+                its += its5
+                steps += VERIFY_STEPS
+                if plain:
+                    theta[:] = careful
+                else:
+                    fold_load = last_stable
         if not ok:  # a fold: descend at full load from the last state
             ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False,
                                                work)
