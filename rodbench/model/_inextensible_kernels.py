@@ -761,7 +761,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     (:func:`fixed_step_continuation`, the reference of ``bench branch``) decides: its fold is
     flagged, or the careful answer stands. Where a fold is flagged, a damped Newton at full load
     from where the branch ended. ``stats`` receives the entries named by :data:`CONVERGED` ...
-    :data:`FOLD_LOAD`. """
+    :data:`FOLD_LOAD`.
+    """
     n_edges = natural.size + 1
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
