@@ -134,3 +134,8 @@ def test_show_draws_a_scene_problem(tmp_path, capsys):
     path = tmp_path / "pull.png"
     assert main(["show", "tip-loaded/pull-00", "-o", str(path)]) == 0
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_design_refuses_a_design_space_in_a_scene():
+    with pytest.raises(rodbench.InputError, match="space or a scene, not both"):
+        design(NATURAL, rod=ROD, scene={"tip_mass": 2e-3}, space="arcs:2")
