@@ -305,6 +305,10 @@ MAX_BEND = 2.0
 """Largest first Newton correction at a predicted shape, relative to the length of the
 prediction (plus :data:`CORRECTOR_STEP`), that :func:`continuation` accepts: the branch may
 bend away from its tangent within a step by at most this much (docs/physics.md, section 7)."""
+MAX_TANGENT_CHANGE = 0.9
+"""Largest change of the branch tangent over one accepted step of :func:`continuation`
+(max-norm, relative to the larger of the two tangents): a larger one means the corrector
+may have settled on another branch, and the step is taken again, shorter."""
 MAX_CONTRACTION = 0.25
 """Largest contraction ``|delta_1| / |delta_0|`` of the first two Newton corrections at a
 predicted shape that :func:`continuation` accepts (docs/physics.md, section 7)."""
@@ -511,6 +515,7 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     _, _, off, piv, _ = work_views(work, m)
     cos_t = work[7]
     slope = np.empty(m)
+    previous = np.empty(m)
     rhs = np.empty(m)
     saved = np.empty(theta.size)
     lam = lam0
@@ -543,12 +548,20 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
             converged = converged and pivot > stable_tol
         accepted = accepted and converged
         if accepted:
-            lam = target
-            grown = next_load_step(lam_step, predicted, first, contraction, True)
-            lam_step = min(grown, lam_step) if retried else grown
-            retried = False
-            smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope)
-            continue
+            previous[:] = slope
+            new_smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope)
+            change = 0.0
+            for i in range(m):
+                change = max(change, abs(slope[i] - previous[i]))
+            if change <= MAX_TANGENT_CHANGE * max(smax, new_smax):
+                lam = target
+                smax = new_smax
+                grown = next_load_step(lam_step, predicted, first, contraction, True)
+                lam_step = min(grown, lam_step) if retried else grown
+                retried = False
+                continue
+            slope[:] = previous  # the branch turned within the step: too long to follow it
+            first = 2.0 * MAX_CORRECTION
         theta[:] = saved
         lam_step = next_load_step(lam_step, predicted, first, contraction, False)
         retried = True
