@@ -1,0 +1,209 @@
+"""The bottom-up moment balance for thickness: the radius profile that holds a target.
+
+The natural shape is given (straight by default) and the radius of each edge is the design
+variable (docs/physics.md, section 12, "Thickness"). Per-edge radii ``r_e`` enter the scene
+of docs/physics.md, section 10 as
+
+    x_e = (r_e / r)^2                         (cross-section of edge e, reference radius r)
+    b_i = x_i^2                               (stiffness of node i: its outer edge, i)
+    w_k m_k = (x_{k-1} + x_k) / 2,  x_{N-1} = 0 (node k lumps half of each edge beside it)
+
+Sweeping from the free end, the moment at node i is that of the weight beyond it,
+
+    tau_i = -gamma sum_{l >= i} cos(theta_l) sum_{k > l} w_k m_k,
+
+and only the half of edge i lumped at node i+1 is not yet known, so the balance
+``b_i (kappa_i - kappabar_i) s_i = tau_i``, ``s_i = 1 + kappa_i^2 / 4``, is the quadratic
+
+    d_i x_i^2 + (gamma cos(theta_i) / 2) x_i + gamma (cos(theta_i) R_i + S_{i+1}) = 0,
+
+``d_i = (kappa_i - kappabar_i) s_i``, ``R_i`` the weight beyond node i+1 plus the half of edge
+i+1 at it, ``S_{i+1}`` the moment of everything beyond edge i. It is solved exactly for its
+positive root. Edge 0 lies in the clamp and moves nothing; it takes edge 1's radius.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from rodbench.errors import InputError
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.model.geometry import check_shape, edge_angles, turning_to_xy, xy_to_turning
+from rodbench.model.metrics import error_eq7
+from rodbench.model.parameters import gravity_weight
+from rodbench.model.scene import Scene
+from rodbench.model.scene_static import solve_scene
+from rodbench.validation import check_real
+
+REACH_TOL = 1e-9
+"""Largest eq. 7 error at which the forward solve of a design counts as reaching the target."""
+
+
+@dataclass(frozen=True)
+class ThicknessResult:
+    """A radius profile from the bottom-up moment balance and its checks.
+
+    Attributes
+    ----------
+    radius_ratio : ndarray, shape (N-1,)
+        ``r_e / r`` per edge, ``r`` the reference radius ``dl_over_lgb`` is made of; NaN from
+        ``no_radius_node`` to the clamp where the sweep stopped.
+    scene : Scene or None
+        The scene of that profile (stiffness and weight per node), None where it stopped.
+    no_radius_node : int or None
+        The node nearest the free end whose balance has no positive root: the target bends
+        against the weight there, and no radius holds it.
+    ambiguous_nodes : tuple of int
+        Nodes whose balance had two positive roots (the larger is taken).
+    stable : bool
+        The target is a stable equilibrium of the natural shape in that scene.
+    error : float
+        Eq. 7 error of the forward solve of the natural shape in that scene, NaN where it
+        stopped.
+    """
+
+    radius_ratio: np.ndarray
+    scene: Scene | None
+    no_radius_node: int | None
+    ambiguous_nodes: tuple[int, ...]
+    stable: bool
+    error: float
+
+    @property
+    def ok(self) -> bool:
+        """Every node has a radius, the target is stable and the forward solve reaches it."""
+        return (self.no_radius_node is None and self.stable
+                and bool(self.error <= REACH_TOL))
+
+
+def positive_roots(a: float, b: float, c: float) -> list[float]:
+    """The positive real roots of ``a x^2 + b x + c = 0``, ascending, computed without
+    cancellation (``q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2``, roots ``q / a`` and ``c / q``)."""
+    if a == 0.0:
+        return [-c / b] if b != 0.0 and -c / b > 0.0 else []
+    disc = b * b - 4.0 * a * c
+    if disc < 0.0:
+        return []
+    q = -0.5 * (b + math.copysign(math.sqrt(disc), b))
+    roots = [q / a] + ([c / q] if q != 0.0 else [])
+    return sorted(x for x in roots if x > 0.0)
+
+
+def edge_sections(turning: np.ndarray, natural: np.ndarray, theta0: float,
+                  gamma: float) -> tuple[np.ndarray, int | None, tuple[int, ...]]:
+    """The sweep from the free end: ``x_e = (r_e / r)^2`` per edge (module docstring).
+
+    Returns the sections (NaN from a node without a root to the clamp), that node, and the
+    nodes with two positive roots.
+    """
+    n_edges = turning.size + 1
+    theta = edge_angles(turning, theta0)
+    kappa = 2.0 * np.tan(0.5 * turning)
+    change = (kappa - 2.0 * np.tan(0.5 * natural)) * (1.0 + 0.25 * kappa**2)
+    x = np.full(n_edges + 1, np.nan)
+    x[n_edges] = 0.0            # no edge beyond the free end
+    beyond = 0.0                # weight of the nodes beyond node i+1
+    moment = 0.0                # S_{i+1}: moment of the weight beyond edge i
+    ambiguous = []
+    for i in range(n_edges - 1, 0, -1):
+        cos_i = math.cos(theta[i])
+        rest = beyond + 0.5 * x[i + 1]
+        roots = positive_roots(change[i - 1], 0.5 * gamma * cos_i,
+                               gamma * (cos_i * rest + moment))
+        if not roots:
+            return x[:n_edges], i, tuple(ambiguous)
+        if len(roots) == 2:
+            ambiguous.append(i)
+        x[i] = roots[-1]
+        beyond = rest + 0.5 * x[i]      # now the weight beyond node i
+        moment += cos_i * beyond
+    x[0] = x[1]
+    return x[:n_edges], None, tuple(ambiguous)
+
+
+def scene_of_sections(x: np.ndarray) -> Scene:
+    """The scene of per-edge sections ``x_e``: ``b_i = x_i^2``, node weights
+    ``(x_{k-1} + x_k) / 2`` over the uniform rod's ``w_k`` (1 inside, 1/2 at the free end)."""
+    x = np.asarray(x, dtype=float)
+    lumped = 0.5 * (np.concatenate(([x[0]], x)) + np.concatenate((x, [0.0])))
+    lumped[0] = x[0]
+    lumped[-1] *= 2.0
+    return Scene(stiffness=tuple(x[1:] ** 2), weight=tuple(lumped))
+
+
+def thickness_from_turning(turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.0,
+                           natural: np.ndarray | None = None) -> ThicknessResult:
+    """The radius per edge that makes the target an equilibrium of a given natural shape
+    (docs/physics.md, section 12): the sweep of :func:`edge_sections`, then the certificate
+    of the target in that scene and a forward solve of it.
+
+    Parameters
+    ----------
+    turning : ndarray, shape (N-2,)
+        Target turning angles.
+    dl_over_lgb : float
+        Edge length over the gravito-bending length of the reference rod (radius ``r``).
+    theta0 : float
+        Clamp angle.
+    natural : ndarray, shape (N-2,), optional
+        Natural turning angles; straight (zeros) when not given.
+    """
+    turning = np.ascontiguousarray(turning, dtype=float)
+    natural = np.zeros_like(turning) if natural is None else np.asarray(natural, dtype=float)
+    x, stopped, ambiguous = edge_sections(turning, natural, theta0, gravity_weight(dl_over_lgb))
+    if stopped is not None:
+        return ThicknessResult(np.sqrt(x), None, stopped, ambiguous, False, math.nan)
+    scene = scene_of_sections(x)
+    certificate = natural_from_turning(turning, dl_over_lgb, theta0, scene=scene)
+    solved = solve_scene(natural, dl_over_lgb, theta0, scene)
+    target = turning_to_xy(turning, theta0)
+    error = error_eq7(solved.xy, target) if solved.ok else math.inf
+    return ThicknessResult(np.sqrt(x), scene, None, ambiguous, certificate.stable, error)
+
+
+def design_thickness(target: np.ndarray, dl_over_lgb: float, *,
+                     natural: np.ndarray | None = None,
+                     radius_range: tuple[float, float] | None = None) -> ThicknessResult:
+    """:func:`thickness_from_turning` for a target of node coordinates, checked.
+
+    Parameters
+    ----------
+    target : array_like, shape (N, 2)
+        Equally spaced target nodes.
+    dl_over_lgb : float
+        Of the reference rod, whose radius the ratios are relative to.
+    natural : array_like, shape (N-2,), optional
+        Natural turning angles (straight when not given).
+    radius_range : (low, high), optional
+        Bounds on ``r_e / r``; a design outside them is refused.
+
+    Raises
+    ------
+    InputError
+        A node without a radius (the target bends against its weight there), a target the
+        design does not hold stably or reach, or radii outside ``radius_range``; one sentence.
+    """
+    theta0, turning, _ = xy_to_turning(check_shape(target))
+    check_real("dl_over_lgb", dl_over_lgb, "positive")
+    if natural is not None:
+        natural = np.asarray(natural, dtype=float)
+        if natural.shape != turning.shape:
+            raise InputError(f"the natural shape has {natural.size} turning angles; the "
+                             f"target needs {turning.size}")
+    result = thickness_from_turning(turning, dl_over_lgb, theta0, natural)
+    if result.no_radius_node is not None:
+        raise InputError(f"no radius holds the target at node {result.no_radius_node}: it "
+                         "bends there against the moment of the weight beyond it")
+    if not result.ok:
+        raise InputError("the radius profile makes the target an equilibrium, but not one the "
+                         f"rod holds (stable: {result.stable}, eq. 7 error {result.error:.3g})")
+    if radius_range is not None:
+        low, high = radius_range
+        ratio = result.radius_ratio
+        if ratio.min() < low or ratio.max() > high:
+            raise InputError(f"the radius profile needs r / r_ref from {ratio.min():.6g} to "
+                             f"{ratio.max():.6g}, outside [{low:g}, {high:g}]")
+    return result
