@@ -1,0 +1,71 @@
+"""The bottom-up moment balance for thickness (docs/physics.md, section 12)."""
+
+import numpy as np
+import pytest
+
+from rodbench.errors import InputError
+from rodbench.inverse.thickness import (
+    design_thickness,
+    positive_roots,
+    scene_of_sections,
+    thickness_from_turning,
+)
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.scene_static import solve_scene
+
+
+def _profile(n_nodes: int, seed: int) -> np.ndarray:
+    """A smooth random radius ratio per edge, edge 0 equal to edge 1 (it lies in the clamp)."""
+    rng = np.random.default_rng(seed)
+    s = np.linspace(0.0, 1.0, n_nodes - 1)
+    ratio = 1.0 + sum(rng.uniform(-0.15, 0.15) * np.cos(k * np.pi * s) for k in range(1, 4))
+    ratio[0] = ratio[1]
+    return ratio
+
+
+@pytest.mark.parametrize(("n_nodes", "dl_over_lgb", "seed"),
+                         [(21, 0.2, 0), (51, 0.08, 1), (101, 0.04, 2), (101, 0.03, 3)])
+def test_recovers_a_known_profile_of_a_straight_rod(n_nodes, dl_over_lgb, seed):
+    truth = _profile(n_nodes, seed)
+    natural = np.zeros(n_nodes - 2)
+    held = solve_scene(natural, dl_over_lgb, 0.0, scene_of_sections(truth**2))
+    assert held.ok
+    result = design_thickness(held.xy, dl_over_lgb)
+    assert result.ok and result.error < 1e-9
+    assert np.max(np.abs(result.radius_ratio / truth - 1.0)) < 1e-6
+
+
+def test_recovers_a_profile_under_a_curved_natural_shape():
+    n_nodes, dl_over_lgb = 61, 0.06
+    truth = _profile(n_nodes, 7)
+    natural = -0.02 * np.sin(np.linspace(0.0, 3.0, n_nodes - 2))
+    held = solve_scene(natural, dl_over_lgb, 0.3, scene_of_sections(truth**2))
+    result = design_thickness(held.xy, dl_over_lgb, natural=natural)
+    assert result.error < 1e-9
+    assert np.max(np.abs(result.radius_ratio / truth - 1.0)) < 1e-6
+
+
+def test_a_target_bent_against_the_weight_has_no_radius():
+    turning = np.full(19, 0.02)          # a horizontal clamp curling upwards
+    result = thickness_from_turning(turning, 0.1)
+    assert result.no_radius_node == 19 and not result.ok
+    with pytest.raises(InputError, match="no radius holds the target at node 19"):
+        design_thickness(turning_to_xy(turning), 0.1)
+
+
+def test_radius_range_refuses_a_profile_outside_it():
+    truth = _profile(31, 4)
+    held = solve_scene(np.zeros(29), 0.1, 0.0, scene_of_sections(truth**2))
+    with pytest.raises(InputError, match="outside"):
+        design_thickness(held.xy, 0.1, radius_range=(truth.min() + 0.01, 2.0))
+    assert design_thickness(held.xy, 0.1, radius_range=(0.5, 2.0)).ok
+
+
+@pytest.mark.parametrize(("a", "b", "c"),
+                         [(-1.0, 1e8, 1.0), (2.0, -3.0, 1.0), (1.0, 1.0, 1.0), (0.0, 2.0, -1.0)])
+def test_positive_roots_solve_the_quadratic(a, b, c):
+    for x in positive_roots(a, b, c):
+        assert x > 0.0 and abs(a * x * x + b * x + c) <= 1e-12 * max(abs(a * x * x), abs(b * x),
+                                                                       abs(c))
+    assert len(positive_roots(a, b, c)) == {(-1.0, 1e8, 1.0): 1, (2.0, -3.0, 1.0): 2,
+                                            (1.0, 1.0, 1.0): 0, (0.0, 2.0, -1.0): 1}[(a, b, c)]
