@@ -69,3 +69,21 @@ def test_positive_roots_solve_the_quadratic(a, b, c):
                                                                        abs(c))
     assert len(positive_roots(a, b, c)) == {(-1.0, 1e8, 1.0): 1, (2.0, -3.0, 1.0): 2,
                                             (1.0, 1.0, 1.0): 0, (0.0, 2.0, -1.0): 1}[(a, b, c)]
+
+
+def test_the_radius_in_metres_does_not_depend_on_the_reference_rod():
+    from rodbench.inverse.thickness import radius_profile
+    from rodbench.model.parameters import Rod
+
+    truth = 0.8e-3 * _profile(41, 5)            # metres, per edge
+    rod = Rod(2e6, 1e-3, 1100.0)
+    dl = 0.004
+    held = solve_scene(np.zeros(39), rod.dl_over_lgb(dl), 0.0,
+                       scene_of_sections((truth / rod.radius) ** 2))
+    target = held.xy * dl
+    alone, _ = radius_profile(target, 2e6, 1100.0)
+    boxed, _ = radius_profile(target, 2e6, 1100.0, radius_range=(0.5e-3, 1.5e-3))
+    assert np.max(np.abs(alone / truth - 1.0)) < 1e-6
+    assert np.max(np.abs(boxed / truth - 1.0)) < 1e-6
+    with pytest.raises(InputError, match="outside"):
+        radius_profile(target, 2e6, 1100.0, radius_range=(0.5e-3, 0.8e-3))

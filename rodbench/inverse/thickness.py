@@ -32,8 +32,8 @@ import numpy as np
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.geometry import check_shape, edge_angles, turning_to_xy, xy_to_turning
-from rodbench.model.metrics import error_eq7
-from rodbench.model.parameters import gravity_weight
+from rodbench.model.metrics import error_eq7, rod_length
+from rodbench.model.parameters import Rod, gravity_weight
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.validation import check_real
@@ -201,9 +201,62 @@ def design_thickness(target: np.ndarray, dl_over_lgb: float, *,
         raise InputError("the radius profile makes the target an equilibrium, but not one the "
                          f"rod holds (stable: {result.stable}, eq. 7 error {result.error:.3g})")
     if radius_range is not None:
-        low, high = radius_range
-        ratio = result.radius_ratio
-        if ratio.min() < low or ratio.max() > high:
-            raise InputError(f"the radius profile needs r / r_ref from {ratio.min():.6g} to "
-                             f"{ratio.max():.6g}, outside [{low:g}, {high:g}]")
+        _check_range(result.radius_ratio, radius_range, "r / r_ref")
     return result
+
+
+def _check_range(radius: np.ndarray, bounds: tuple[float, float], unit: str) -> None:
+    """Raise :class:`InputError` unless every radius lies within ``bounds``."""
+    low, high = bounds
+    if radius.min() < low or radius.max() > high:
+        raise InputError(f"the radius profile needs {unit} from {radius.min():.6g} to "
+                         f"{radius.max():.6g}, outside [{low:g}, {high:g}]")
+
+
+def radius_profile(target: np.ndarray, youngs_modulus: float, density: float, *,
+                   natural: np.ndarray | None = None,
+                   radius_range: tuple[float, float] | None = None,
+                   gravity: float | None = None) -> tuple[np.ndarray, ThicknessResult]:
+    """The radius of each edge in m of a rod of one material that holds a target in m.
+
+    The sweep of :func:`design_thickness` runs for a reference rod of radius ``r`` (the
+    largest of ``radius_range``, or 1 mm) and answers ``r_e = r sqrt(x_e)``. The answer does
+    not depend on ``r``: scaling it by ``c`` scales ``gamma`` by ``c^2`` and ``x_e`` by
+    ``c^-2``, and the balance ``d_i x_i^2 = gamma (...)`` is homogeneous of degree two in
+    ``(x, 1 / gamma)`` (docs/physics.md, section 12).
+
+    Parameters
+    ----------
+    target : array_like, shape (N, 2)
+        Equally spaced target nodes in m.
+    youngs_modulus, density : float
+        ``E`` in Pa and ``rho`` in kg/m^3.
+    natural : array_like, shape (N-2,), optional
+        Natural turning angles (straight when not given).
+    radius_range : (r_min, r_max), optional
+        Bounds on every edge's radius in m; a profile outside them is refused.
+    gravity : float, optional
+        ``g`` in m/s^2 (:class:`~rodbench.model.parameters.Rod`'s default when not given).
+
+    Returns
+    -------
+    radius : ndarray, shape (N-1,)
+        Radius of each edge in m.
+    result : ThicknessResult
+        The design relative to the reference rod.
+    """
+    target = check_shape(target)
+    if radius_range is not None:
+        low = check_real("the smallest radius", radius_range[0], "positive")
+        high = check_real("the largest radius", radius_range[1], "positive")
+        if low > high:
+            raise InputError(f"the radius range [{low:g}, {high:g}] m is empty")
+    reference = 1e-3 if radius_range is None else high
+    rod = (Rod(youngs_modulus, reference, density) if gravity is None
+           else Rod(youngs_modulus, reference, density, gravity))
+    dl = rod_length(target) / (target.shape[0] - 1)
+    result = design_thickness(target, rod.dl_over_lgb(dl), natural=natural)
+    radius = reference * result.radius_ratio
+    if radius_range is not None:
+        _check_range(radius, (low, high), "radii in m")
+    return radius, result
