@@ -87,3 +87,58 @@ def test_the_radius_in_metres_does_not_depend_on_the_reference_rod():
     assert np.max(np.abs(boxed / truth - 1.0)) < 1e-6
     with pytest.raises(InputError, match="outside"):
         radius_profile(target, 2e6, 1100.0, radius_range=(0.5e-3, 0.8e-3))
+
+
+def _sag(tmp_path, natural_turning, youngs_modulus, truth):
+    """A target in m: the rod of radii ``truth`` (m per edge) and 1 cm edges sagging."""
+    from rodbench.model.geometry import write_shape_csv
+    from rodbench.model.parameters import Rod
+
+    rod = Rod(youngs_modulus, 1e-3, 1000.0)
+    held = solve_scene(natural_turning, rod.dl_over_lgb(0.01), 0.0,
+                       scene_of_sections((truth / rod.radius) ** 2))
+    write_shape_csv(tmp_path / "sag.csv", held.xy * 0.01)
+    return str(tmp_path / "sag.csv")
+
+
+def test_design_space_thickness_answers_the_profile(tmp_path, capsys):
+    import json
+
+    from rodbench import cli
+    from rodbench.model.geometry import read_shape_csv
+
+    truth = 1e-3 * _profile(41, 6)
+    target = _sag(tmp_path, np.zeros(39), 5e7, truth)
+    natural = str(tmp_path / "natural.csv")
+    assert cli.main(["design", target, "-o", natural, "--space", "thickness",
+                     "--youngs-modulus", "5e7", "--density", "1000",
+                     "--radius-range", "0.5e-3,2e-3", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["solver"] == "moment-balance" and summary["reached"]
+    assert summary["error"] < 1e-9 and not summary["deformed_self_contact"]
+    assert np.max(np.abs(np.array(summary["radius_profile"]) / truth - 1.0)) < 1e-6
+    straight = read_shape_csv(natural)
+    np.testing.assert_allclose(straight[:, 1], 0.0, atol=1e-15)
+    np.testing.assert_allclose(straight[-1, 0], 0.4, rtol=1e-12)
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    (["--dl-over-lgb", "0.1"], "drop --dl-over-lgb"),
+    (["--radius-range", "1e-3"], "--radius-range takes R_MIN,R_MAX"),
+    (["--radius-range", "0.1e-3,0.2e-3"], "outside [0.0001, 0.0002]"),
+])
+def test_design_space_thickness_refuses_in_one_sentence(tmp_path, capsys, extra, message):
+    from rodbench import cli
+
+    target = _sag(tmp_path, np.zeros(19), 5e7, np.full(20, 1e-3))
+    argv = ["design", target, "-o", str(tmp_path / "n.csv"), "--space", "thickness",
+            "--youngs-modulus", "5e7", "--density", "1000", *extra]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_a_rod_hanging_plumb_and_unbent_has_its_radius_unfixed():
+    turning = np.zeros(9)
+    with pytest.raises(InputError, match="hangs plumb there with its natural curvature"):
+        design_thickness(turning_to_xy(turning, -np.pi / 2), 0.1)

@@ -14,6 +14,11 @@ import sys
 from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
 from rodbench.api.export import check_export, export_shape
 from rodbench.api.space_design import SPACE_SOLVER, arc_lines, write_arcs_csv
+from rodbench.api.thickness_design import (
+    THICKNESS_SOLVER,
+    THICKNESS_SPACE,
+    design_thickness_profile,
+)
 from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
@@ -88,7 +93,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="design in a space a workshop can make: arcs:K (K circular arcs, "
                    "lengths and curvatures free) or spline:K (natural curvature a spline "
                    f"through K values); solver auto runs {SPACE_SOLVER} there, and the summary "
-                   "gives the parameters (for arcs, each arc's length and radius)")
+                   "gives the parameters (for arcs, each arc's length and radius); or "
+                   "thickness, a radius per edge of a rod of given --youngs-modulus and "
+                   f"--density, by the bottom-up moment balance ({THICKNESS_SOLVER})")
+    p.add_argument("--radius-range", metavar="R_MIN,R_MAX",
+                   help="with --space thickness: bounds on every edge's radius, m")
+    p.add_argument("--natural", metavar="NATURAL.csv",
+                   help="with --space thickness: the given natural shape (default straight)")
     p.add_argument("--export", action="append", default=[], metavar="NATURAL.svg|.stl|.csv",
                    help="also write the natural shape to make it from, coordinates read as "
                    "metres: .svg at 1:1 in mm stroked with the rod's diameter, .stl a "
@@ -100,8 +111,54 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _radius_range(text: str | None) -> tuple[float, float] | None:
+    """``R_MIN,R_MAX`` as two numbers, or None."""
+    if text is None:
+        return None
+    try:
+        low, high = (float(v) for v in text.split(","))
+    except ValueError:
+        raise InputError(f"--radius-range takes R_MIN,R_MAX in m, got {text!r}") from None
+    return low, high
+
+
+def run_thickness(args: argparse.Namespace) -> int:
+    """``design --space thickness``: the radius per edge, written beside the natural shape."""
+    given = [option for option, value in (
+        ("--dl-over-lgb", args.dl_over_lgb), ("--radius", args.radius), ("--plot", args.plot),
+        ("--export", args.export or None), ("--n-nodes", args.n_nodes),
+        ("--length", args.length), ("--clamp-point", args.clamp_point),
+        ("--clamp-angle", args.clamp_angle), ("--noise", args.noise)) if value is not None]
+    if scene_keyword(args)["scene"] is not None:
+        given.append("a scene")
+    if args.solver != "auto":
+        given.append("--solver")
+    if given:
+        raise InputError(f"--space thickness designs a radius per edge of an equally spaced "
+                         f"target for --youngs-modulus and --density alone; drop {given[0]}")
+    if args.youngs_modulus is None or args.density is None:
+        raise InputError("--space thickness needs the material: --youngs-modulus and --density")
+    made = design_thickness_profile(args.target, youngs_modulus=args.youngs_modulus,
+                                    density=args.density, gravity=args.gravity,
+                                    natural=args.natural, resample=args.resample,
+                                    radius_range=_radius_range(args.radius_range))
+    write_shape_csv(args.output, made.natural_xy)
+    print(json.dumps(made.to_dict()) if args.json else f"wrote {args.output}: {made}")
+    for what, found in (("natural", made.natural_self_contact),
+                        ("deformed", made.deformed_self_contact)):
+        if found:
+            print(f"rodbench design: {args.target}: the {what} shape passes through itself at "
+                  "the largest radius.", file=sys.stderr)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     check_output_folder("-o", args.output)
+    if args.space == THICKNESS_SPACE:
+        return run_thickness(args)
+    for option in ("radius_range", "natural"):
+        if getattr(args, option) is not None:
+            raise InputError(f"--{option.replace('_', '-')} goes with --space thickness")
     check_output_folder("--plot", args.plot)
     tables = [path for path in args.export if path.lower().endswith(".csv")]
     for path in args.export:

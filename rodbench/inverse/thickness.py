@@ -40,6 +40,9 @@ from rodbench.validation import check_real
 
 REACH_TOL = 1e-9
 """Largest eq. 7 error at which the forward solve of a design counts as reaching the target."""
+PLUMB_TOL = 1e-9
+"""Largest |cos(theta)| and change of turning angle (rad) at which a node hangs plumb and
+unbent, and its balance ``0 = 0`` fixes no radius."""
 
 
 @dataclass(frozen=True)
@@ -114,6 +117,7 @@ def edge_sections(turning: np.ndarray, natural: np.ndarray, theta0: float,
         roots = positive_roots(change[i - 1], 0.5 * gamma * cos_i,
                                gamma * (cos_i * rest + moment))
         if not roots:
+            x[:i + 1] = np.nan
             return x[:n_edges], i, tuple(ambiguous)
         if len(roots) == 2:
             ambiguous.append(i)
@@ -195,14 +199,27 @@ def design_thickness(target: np.ndarray, dl_over_lgb: float, *,
                              f"target needs {turning.size}")
     result = thickness_from_turning(turning, dl_over_lgb, theta0, natural)
     if result.no_radius_node is not None:
-        raise InputError(f"no radius holds the target at node {result.no_radius_node}: it "
-                         "bends there against the moment of the weight beyond it")
+        raise InputError(f"no radius holds the target at node {result.no_radius_node}: "
+                         f"{_why_no_radius(turning, natural, theta0, result.no_radius_node)}")
     if not result.ok:
         raise InputError("the radius profile makes the target an equilibrium, but not one the "
                          f"rod holds (stable: {result.stable}, eq. 7 error {result.error:.3g})")
     if radius_range is not None:
         _check_range(result.radius_ratio, radius_range, "r / r_ref")
     return result
+
+
+def _why_no_radius(turning: np.ndarray, natural: np.ndarray | None, theta0: float,
+                   node: int) -> str:
+    """Why node ``node`` has no radius: the rod hangs plumb there with its natural curvature
+    (no moment and no curvature change, so every radius balances and none is fixed), or the
+    target bends against the moment of the weight beyond it."""
+    bend = turning[node - 1] - (0.0 if natural is None else natural[node - 1])
+    plumb = abs(math.cos(edge_angles(turning, theta0)[node])) <= PLUMB_TOL
+    if plumb and abs(bend) <= PLUMB_TOL:
+        return ("the rod hangs plumb there with its natural curvature, so the moment balance "
+                "fixes no radius")
+    return "it bends there against the moment of the weight beyond it"
 
 
 def _check_range(radius: np.ndarray, bounds: tuple[float, float], unit: str) -> None:
