@@ -58,14 +58,15 @@ class ThicknessResult:
         The scene of that profile (stiffness and weight per node), None where it stopped.
     no_radius_node : int or None
         The node nearest the free end whose balance has no positive root: the target bends
-        against the weight there, and no radius holds it.
+        against the weight there and no radius holds it, or it hangs plumb and unbent there
+        and the balance ``0 = 0`` fixes none.
     ambiguous_nodes : tuple of int
         Nodes whose balance had two positive roots (the larger is taken).
     stable : bool
         The target is a stable equilibrium of the natural shape in that scene.
     error : float
-        Eq. 7 error of the forward solve of the natural shape in that scene, NaN where it
-        stopped.
+        Eq. 7 error of the forward solve of the natural shape in that scene, NaN where the
+        sweep stopped and infinite where the forward solve failed.
     """
 
     radius_ratio: np.ndarray
