@@ -497,7 +497,9 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     better: Newton then converges from the prediction to the one equilibrium in a
     neighbourhood of it that is several first corrections wide, and the branch, which starts
     within the prediction error of the prediction, is that equilibrium (docs/physics.md,
-    section 7). The next step is sized from the contraction (:func:`next_load_step`), so that
+    section 7). The branch tangent at the accepted equilibrium must also be within
+    :data:`MAX_TANGENT_CHANGE` of the step's first one, else the step is taken again, shorter.
+    The next step is sized from the contraction (:func:`next_load_step`), so that
     the checks pass with a margin; after a rejected step, the next accepted one does not
     lengthen the step, so that steps shrink towards a fold instead of creeping up to it. At
     full load, a strict damped Newton polishes the corrector's
