@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from rodbench.benchmark.family import ProblemFamily
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import SolveError
 from rodbench.inverse.closed_form import natural_from_target
@@ -209,6 +210,9 @@ HELD_ANGLE_RANGE = (-0.3, 0.3)
 """The far clamp's angle less the natural shape's last edge angle, radians."""
 HELD_DRAWS = 20
 """Natural shapes drawn before a held family gives up on an instance."""
+HELD_MASS_RANGE = (0.2, 1.0)
+"""Mass at the middle node of a held family's ``mass-`` instances, a fraction of the rod's
+own mass."""
 
 
 def held_problem(family: str, instance: str, seed: int, rng: np.random.Generator,
@@ -248,3 +252,18 @@ def held_problem(family: str, instance: str, seed: int, rng: np.random.Generator
         tags={**tags, "reaction": eq.info["reaction"], "truth_deviation": 0.0,
               "reachable": True},
     )
+
+
+class HeldFamily(ProblemFamily):
+    """A family of random smooth rods held at both ends (:func:`held_problem`), its ``name``
+    also the far support's: instances ``span-00``..``span-03`` carry their own weight,
+    ``mass-00`` and ``mass-01`` also a mass of :data:`HELD_MASS_RANGE` at the middle node."""
+
+    def instances(self) -> list[str]:
+        return [f"span-{i:02d}" for i in range(4)] + [f"mass-{i:02d}" for i in range(2)]
+
+    def build(self, instance: str, seed: int) -> Problem:
+        rng = rng_for(self.name, instance, seed)
+        mass = float(rng.uniform(*HELD_MASS_RANGE)) if instance.startswith("mass") else 0.0
+        return held_problem(self.name, instance, seed, rng, self.name, mass,
+                            {"middle_mass": mass})

@@ -11,26 +11,13 @@ the truth's forward solve along the held path (:func:`rodbench.problems._common.
 
 from __future__ import annotations
 
-from rodbench.benchmark.family import ProblemFamily, register_family
-from rodbench.benchmark.problem import Problem
-from rodbench.problems._common import held_problem, rng_for
-
-FAMILY = "clamped-clamped"
-MASS_RANGE = (0.2, 1.0)
-"""Mass at the middle node, a fraction of the rod's own mass."""
+from rodbench.benchmark.family import register_family
+from rodbench.problems._common import HeldFamily
 
 
 @register_family
-class ClampedClamped(ProblemFamily):
+class ClampedClamped(HeldFamily):
     """``clamped-clamped``: random smooth rods clamped at both ends."""
 
-    name = FAMILY
+    name = "clamped-clamped"
     description = "random smooth rods clamped at both ends"
-
-    def instances(self) -> list[str]:
-        return [f"span-{i:02d}" for i in range(4)] + [f"mass-{i:02d}" for i in range(2)]
-
-    def build(self, instance: str, seed: int) -> Problem:
-        rng = rng_for(FAMILY, instance, seed)
-        mass = float(rng.uniform(*MASS_RANGE)) if instance.startswith("mass") else 0.0
-        return held_problem(FAMILY, instance, seed, rng, FAMILY, mass, {"middle_mass": mass})
