@@ -8,10 +8,13 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rodbench.errors import InputError
 from rodbench.model.parameters import STANDARD_GRAVITY
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:
@@ -46,3 +49,11 @@ def check_output_folder(option: str, path: str | None) -> None:
     """A file the command will write must go to a folder that exists."""
     if path is not None and not Path(path).resolve().parent.is_dir():
         raise InputError(f"{option} {path}: its folder does not exist")
+
+
+def save_plot(path: str, figure: Figure) -> None:
+    """Write ``--plot PATH``; a file that cannot be written is one sentence."""
+    try:
+        figure.savefig(path, dpi=120)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"--plot {path}: cannot write the plot ({exc})") from None

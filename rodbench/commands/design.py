@@ -19,7 +19,12 @@ from rodbench.api.thickness_design import (
     THICKNESS_SPACE,
     design_thickness_profile,
 )
-from rodbench.commands._common import add_material_arguments, check_output_folder, material_keywords
+from rodbench.commands._common import (
+    add_material_arguments,
+    check_output_folder,
+    material_keywords,
+    save_plot,
+)
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
@@ -193,10 +198,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             export_shape(path, result.natural_xy, result.contact.radius.radius)
     if args.plot is not None:
-        try:
-            result.plot().savefig(args.plot, dpi=120)
-        except (OSError, ValueError) as exc:
-            raise InputError(f"--plot {args.plot}: cannot write the plot ({exc})") from None
+        save_plot(args.plot, result.plot())
     if args.json:
         print(json.dumps(result.to_dict()))
     else:

@@ -11,9 +11,8 @@ import argparse
 import json
 
 from rodbench.api.designable import designable
-from rodbench.commands._common import check_output_folder
+from rodbench.commands._common import check_output_folder, save_plot
 from rodbench.defaults import DESIGNABLE_RADIUS_BOUNDS, MARGIN, RADIUS_OVER_DL
-from rodbench.errors import InputError
 from rodbench.model.parameters import STANDARD_GRAVITY
 
 
@@ -74,10 +73,7 @@ def run(args: argparse.Namespace) -> int:
                         gravity=args.gravity, materials=args.materials, margin=args.margin,
                         resample=args.resample)
     if args.plot is not None:
-        try:
-            result.plot().savefig(args.plot, dpi=120)
-        except (OSError, ValueError) as exc:
-            raise InputError(f"--plot {args.plot}: cannot write the plot ({exc})") from None
+        save_plot(args.plot, result.plot())
     if args.json:
         print(json.dumps(result.to_dict()))
         return 0
