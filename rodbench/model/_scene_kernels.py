@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._inextensible_kernels import curvature, ldlt_factor, ldlt_solve
+from rodbench.model._inextensible_kernels import curvature, edge_trig, ldlt_factor, ldlt_solve
 from rodbench.model._scene_branch_kernels import BOX_ROWS, branch_certificate
 
 ROUNDOFF_STEP = 1e-13
@@ -51,14 +51,6 @@ N_STATS = 8
 N_WORK = 11
 """Rows of the work array: gradient, diagonal, off-diagonal, pivots, step, trial angles, sines
 and cosines of the current and of the trial angles, right-hand side."""
-
-
-@njit(cache=True)
-def edge_trig(theta, sin_t, cos_t):
-    """Fill ``sin_t``, ``cos_t`` with the sines and cosines of the edge angles ``theta``."""
-    for j in range(theta.size):
-        sin_t[j] = math.sin(theta[j])
-        cos_t[j] = math.cos(theta[j])
 
 
 @njit(cache=True)
