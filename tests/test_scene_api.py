@@ -139,3 +139,19 @@ def test_show_draws_a_scene_problem(tmp_path, capsys):
 def test_design_refuses_a_design_space_in_a_scene():
     with pytest.raises(rodbench.InputError, match="space or a scene, not both"):
         design(NATURAL, rod=ROD, scene={"tip_mass": 2e-3}, space="arcs:2")
+
+
+def test_design_says_an_unreached_scene_design_was_not_searched(tmp_path, capsys):
+    """In a scene `auto` runs `statics`, whose closed form a soft curl's loaded rod does not
+    reach: stderr says it misses, and that the design written is statics' own, not a
+    searched closest one."""
+    s = np.linspace(0.0, 1.0, 41)
+    target = tmp_path / "curl.csv"
+    curl = rodbench.turning_to_xy(np.diff(-0.2 - 2.5 * s**2), theta0=-0.2, dl=0.005)
+    np.savetxt(target, curl, delimiter=",", header="x,y", comments="")
+    status = main(["design", str(target), "-o", str(tmp_path / "natural.csv"),
+                   "--youngs-modulus", "2e6", "--radius", "2e-3", "--density", "1100",
+                   "--tip-mass", "0.002"])
+    err = capsys.readouterr().err
+    assert status == 0 and "misses the target" in err and "not reached" in err
+    assert err.rstrip().endswith("wrote the statics design, which no search refined.")

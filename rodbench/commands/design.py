@@ -208,6 +208,11 @@ def run(args: argparse.Namespace) -> int:
         for line in arc_lines(result.space):
             print(line)
     if result.verdict:
-        wrote = "wrote the design" if result.reached else "wrote the closest design found"
+        if result.reached:
+            wrote = "wrote the design"
+        elif result.n_evals:
+            wrote = "wrote the closest design found"
+        else:  # no search ran (statics in a scene): the closed form, as it is
+            wrote = f"wrote the {result.solver} design, which no search refined"
         print(f"rodbench design: {args.target}: {result.verdict}; {wrote}.", file=sys.stderr)
     return 0
