@@ -131,3 +131,23 @@ def test_solve_static_flags_the_fold_plain_continuations_find(case):
     natural, ratio, theta0, _ = EDGE_FOLDS[case]
     eq = solve_static(natural, ratio, theta0)
     assert eq.fold and abs(eq.fold_load - _fold_load(case)) < 1e-4
+
+
+@pytest.mark.parametrize("delta", [0.05, 0.02, 0.01])
+def test_continuations_follow_natural_hairpins(delta):
+    # Natural turning angles pi - delta (answers of gauss-newton and space-lm on infeasible
+    # and unreached targets have them) leave a round-off residual up to 1e-4 at zero load;
+    # the plain continuations must still start, reach full load and agree with solve_static.
+    natural = np.zeros(39)
+    natural[[5, 20]] = np.pi - delta
+    natural[[12, 30]] = -(np.pi - delta)
+    eq = solve_static(natural, 0.1, 0.5 * np.pi)
+    ref = follow_load(natural, 0.1, 0.5 * np.pi, steps=400)
+    assert eq.ok and not eq.fold and ref.converged
+    assert np.abs(eq.xy - ref.xy).max() / 40 < 1e-12
+
+
+def test_a_hairpin_beyond_round_off_is_not_converged():
+    natural = np.zeros(39)
+    natural[[5, 20]] = np.pi - 0.005
+    assert not solve_static(natural, 0.1, 0.5 * np.pi).ok

@@ -52,9 +52,12 @@ def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reac
     path = tmp_path / "hook.csv"
     write_shape_csv(path, hook)
     status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--youngs-modulus", 2e6,
-                               "--radius", 2e-3, "--density", 1100, "--time-limit", 3, "--json")
+                               "--radius", 2e-3, "--density", 1100, "--budget-evals", 3000,
+                               "--time-limit", 120, "--json")
     assert status == 0
     summary = json.loads(out)
+    # a budget of forward solves, not of seconds: the search answers the same design under load
+    assert summary["n_evals"] == 3000
     assert summary["solver"] == "closest-stable" and summary["stable_target"] is True
     closed = summary["closed_form"]
     assert closed["stable"] is True and closed["reached"] is False

@@ -36,8 +36,14 @@ def weights_beyond(n_edges):
 
 ROUNDOFF_STEP = 1e-13
 """Newton step, relative to the largest edge angle, that counts as round-off."""
-ROUNDOFF_TOL = 1e-8
-"""Largest relative residual accepted when the Newton step is at round-off level."""
+ROUNDOFF_TOL = 1e-4
+"""Largest relative residual accepted when the Newton step is at round-off level.
+
+A turning angle ``pi - delta`` makes ``d kappa / d phi ~ 4 / delta^2``, Hessian entries
+``~ 32 / delta^4`` and a gradient that round-off in the angles leaves at about
+``eps |theta| 32 / delta^4``: 1e-8 for delta = 0.04 rad, 1e-4 for delta = 0.004 rad. Newton
+cannot move such angles further; shapes whose turning comes closer to +-pi than about
+0.004 rad are reported not converged."""
 
 STABLE_PIVOT = 1e-11
 """Smallest LDL^T pivot, relative to the largest Hessian diagonal, counted as positive."""

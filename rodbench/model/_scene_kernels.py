@@ -25,13 +25,16 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._inextensible_kernels import curvature, edge_trig, ldlt_factor, ldlt_solve
+from rodbench.model._inextensible_kernels import (
+    ROUNDOFF_STEP,
+    ROUNDOFF_TOL,
+    curvature,
+    edge_trig,
+    ldlt_factor,
+    ldlt_solve,
+)
 from rodbench.model._scene_branch_kernels import BOX_ROWS, branch_certificate
 
-ROUNDOFF_STEP = 1e-13
-"""Newton step, relative to the largest edge angle, that counts as round-off."""
-ROUNDOFF_TOL = 1e-8
-"""Largest relative residual accepted when the Newton step is at round-off level."""
 MAX_ESCAPES = 8
 """Saddle escapes of one non-strict Newton solve."""
 MAX_LOAD_STEP = 0.25

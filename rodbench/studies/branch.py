@@ -5,7 +5,10 @@ angles) are solved by :func:`rodbench.solve_static` and followed from zero load 
 continuations (:func:`rodbench.model.inextensible.follow_load`) in 400 and 4000 equal load
 steps. Where the two continuations reach full load and agree (largest node distance at most
 :data:`AGREE` of the rod length L) and :func:`solve_static` flags no fold, its shape must be
-theirs: a larger distance is a *disagreement*. Folds (the stable branch ends before full load)
+theirs: a shape farther than :data:`AGREE` from both is a *disagreement*. (Within
+:data:`AGREE` of either one is on their branch: at a fold the equilibrium is fixed only to
+about the square root of the Newton tolerance, and the two continuations differ by up to
+that.) Folds (the stable branch ends before full load)
 are counted, from :func:`solve_static`'s flag and from the continuations.
 
 A second sample, the *edge sample* (:func:`run_edge`, :mod:`rodbench.studies.branch_edge`),
@@ -143,7 +146,8 @@ def compare_with_reference(rod: SampledRod) -> tuple[dict, Equilibrium]:
         "refs_reach_full_load": refs_reach, "refs_fold_load": [r.fold_load for r in refs],
         "refs_distance": refs_distance, "refs_agree": refs_agree,
         "distance": distance, "distance_coarse": node_distance(eq.xy, refs[0].xy),
-        "disagreement": refs_agree and not eq.fold and distance > AGREE,
+        "disagreement": (refs_agree and not eq.fold
+                         and min(distance, node_distance(eq.xy, refs[0].xy)) > AGREE),
         "refs_same_fold": refs_same_fold,
         "missed_fold": refs_same_fold and not eq.fold,
     }
@@ -389,7 +393,9 @@ def branch_markdown(data: dict) -> str:
         f"by `solve_static` and followed from zero load by plain continuations in "
         f"{STEPS[0]} and {STEPS[1]} equal load steps. Disagreement: the two continuations "
         f"reach full load within {AGREE:g} L of each other, `solve_static` flags no fold, "
-        f"and its shape is more than {AGREE:g} L from theirs (largest node distance).",
+        f"and its shape is more than {AGREE:g} L from each of them (largest node distance; "
+        f"at a fold the equilibrium is fixed only to about the square root of the Newton "
+        f"tolerance, and the two continuations differ by up to that).",
         "",
         markdown_table(["outcome", "rods"], [
             ["branch certificate holds (full-load Newton used)", c["certified"]],
