@@ -16,7 +16,7 @@ from runner_helpers import make_problems, plugin_solvers
 from rodbench import cli
 from rodbench.report import build_report
 from rodbench.report.data import TARGETS, load_results, run_lengths
-from rodbench.report.figures import anytime, pareto_front
+from rodbench.report.figures import anytime, colors, pareto_front
 from rodbench.report.markup import inline_html, plain_text
 from rodbench.report.tables import summary_table
 from rodbench.runner import make_tasks, run_tasks
@@ -403,3 +403,10 @@ def test_inline_html_escapes_then_marks_code():
     assert inline_html("run `a<b` & `c`") == "run <code>a&lt;b</code> &amp; <code>c</code>"
     assert inline_html("no code, a lone ` stays") == "no code, a lone ` stays"
     assert plain_text('`x` "y"') == "x &quot;y&quot;"
+
+
+@pytest.mark.parametrize("count", [3, 10, 20, 24, 60])
+def test_every_label_of_a_report_gets_its_own_colour(count):
+    # the committed reference report has 24 solver labels: tab20 alone repeats four
+    palette = colors([f"solver-{i:02d}" for i in range(count)])
+    assert len(set(palette.values())) == count

@@ -51,9 +51,20 @@ class Drawn:
 
 
 def colors(labels: Sequence[str]) -> dict[str, tuple]:
-    """One colour per label, the same in every figure of a report."""
-    cmap = matplotlib.colormaps["tab10" if len(labels) <= 10 else "tab20"]
-    return {label: cmap(i % cmap.N) for i, label in enumerate(sorted(labels))}
+    """One colour per label, the same in every figure of a report.
+
+    Up to 10 labels take ``tab10``, up to 20 ``tab20``; beyond, ``tab20b`` and ``tab20c``
+    follow, darkest shade of each of their hue groups first, so that up to 60 labels get
+    distinct colours (a report of every solver and preset has about 25).
+    """
+    if len(labels) <= 10:
+        table = list(matplotlib.colormaps["tab10"].colors)
+    else:
+        table = list(matplotlib.colormaps["tab20"].colors)
+        for name in ("tab20b", "tab20c"):
+            extra = matplotlib.colormaps[name].colors
+            table += [extra[4 * group + shade] for shade in range(4) for group in range(5)]
+    return {label: table[i % len(table)] for i, label in enumerate(sorted(labels))}
 
 
 def save(fig: Figure, directory: Path, name: str) -> list[Path]:
