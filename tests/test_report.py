@@ -410,3 +410,19 @@ def test_every_label_of_a_report_gets_its_own_colour(count):
     # the committed reference report has 24 solver labels: tab20 alone repeats four
     palette = colors([f"solver-{i:02d}" for i in range(count)])
     assert len(set(palette.values())) == count
+
+
+def test_the_verdict_compares_solvers_only_on_the_targets_they_all_ran():
+    from rodbench.report.verdict import verdict_paragraphs
+
+    everywhere = _frame({"exact": (0.2, 1e-16), "fast": (1e-4, 1e-13)}).assign(family="a")
+    # 'fast' does not run on family b, where 'exact' is far off: pooled, 'exact' would look
+    # worse than 'fast' overall although it wins on every target both ran
+    elsewhere = _frame({"exact": (0.2, 1e-2)}).assign(family="b")
+    elsewhere["problem"] = "q" + elsewhere["problem"]
+    held, = verdict_paragraphs(pd.concat([everywhere, elsewhere], ignore_index=True))
+    first, second = held.split(". On the ")
+    assert first.startswith("On the 2 targets a rod holds (family a; 10 tasks), `exact` comes "
+                            "closest (median error 1e-16")
+    assert second == ("2 targets a rod holds (family b; 5 tasks), only `exact` ran: median "
+                      "error 0.01 in 200 ms a task.")

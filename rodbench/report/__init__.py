@@ -45,7 +45,7 @@ from rodbench.report.document import (
 from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
 from rodbench.report.gallery import gallery, gallery_problems
 from rodbench.report.tables import best_known_table, stability_table, summary_table
-from rodbench.report.verdict import verdict
+from rodbench.report.verdict import verdict_paragraphs
 from rodbench.runner.merge import RunFolders, folders, merge_problems
 
 __all__ = ["build_report"]
@@ -189,7 +189,7 @@ def build_report(directories: RunFolders, out: str | os.PathLike | None = None) 
     palette = colors(list(frame["label"].unique()))
     figures = out / FIGURES_DIR
     sections = [
-        Section("Verdict", [verdict(frame)]),
+        Section("Verdict", verdict_paragraphs(frame)),
         _overview(frame, paths),
         _tables(frame),
         _cost(frame),

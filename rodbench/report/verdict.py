@@ -3,7 +3,11 @@ fastest, and at what cost, read off the Pareto front of the solvers' median time
 
 The kinds are targets a rod holds, targets no rod holds (the problem's ``stable_target``),
 targets whose feasibility is not recorded, and measured targets scored against their clean
-shape (``has_clean``). One sentence each, for the kinds the results hold.
+shape (``has_clean``). One sentence each, for the kinds the results hold. Medians are compared
+only between solvers that ran on the same targets: where solvers ran on different targets of a
+kind (a report of several run folders, or solvers that claim only some scenes or design
+spaces), the kind's targets are split by the set of solvers that ran on them, one sentence per
+set, naming its families.
 """
 
 from __future__ import annotations
@@ -71,14 +75,24 @@ def _at(medians: pd.DataFrame, label: str, margin: bool) -> str:
     return text
 
 
-def kind_sentence(rows: pd.DataFrame, what: tuple[str, str], column: str) -> str:
+def kind_sentence(rows: pd.DataFrame, what: tuple[str, str], column: str,
+                  families: bool = False) -> str:
     """One sentence on ``rows``: the closest and the fastest solver on the front of median
-    time and error, and those between them."""
+    time and error, and those between them; with ``families``, the scope names the
+    families of the targets."""
     medians = _medians(rows, column)
     finite = medians[np.isfinite(medians["error"]) & np.isfinite(medians["time"])]
     n = rows["problem"].nunique()
     scope = f"On the {n} {what[1]}" if n > 1 else f"On the one {what[0]}"
-    scope += f" ({len(rows)} tasks)"
+    tasks = f"{len(rows)} tasks"
+    if families:
+        names = sorted(rows["family"].unique())
+        tasks = f"{'family' if len(names) == 1 else 'families'} {', '.join(names)}; {tasks}"
+    scope += f" ({tasks})"
+    if len(finite) == 1 and len(medians) == 1:
+        label = finite.index[0]
+        return (f"{scope}, only `{label}` ran: "
+                f"{_at(medians, label, what == NO_ROD_HOLDS)}.")
     if finite.empty:
         return (f"{scope}, no solver returned a converged, stable design on most of its tasks: "
                 "every median error is infinite.")
@@ -114,12 +128,31 @@ def _holding_clause(finite: pd.DataFrame, closest: str) -> str:
             f"{seconds_text(m['time'])} a task)")
 
 
-def verdict(frame: pd.DataFrame) -> str:
-    """The report's opening paragraph: :func:`kind_sentence` for each kind in :data:`KINDS`
-    that the results hold."""
-    sentences = []
+def same_solvers(rows: pd.DataFrame) -> list[pd.DataFrame]:
+    """``rows`` split by the set of solvers that ran on each problem, the set with the most
+    problems first (ties: the one with more solvers)."""
+    solvers = rows.groupby("problem")["label"].agg(frozenset)
+    groups = solvers.groupby(solvers).groups
+    ordered = sorted(groups.items(), key=lambda item: (-len(item[1]), -len(item[0])))
+    return [rows[rows["problem"].isin(problems)] for _, problems in ordered]
+
+
+def verdict_paragraphs(frame: pd.DataFrame) -> list[str]:
+    """The report's opening paragraphs, one per kind in :data:`KINDS` that the results hold:
+    :func:`kind_sentence` for each set of solvers that ran on the same targets of that kind
+    (:func:`same_solvers`)."""
+    paragraphs = []
     for what, select, column in KINDS:
         rows = frame[select(frame).to_numpy(dtype=bool)]
-        if not rows.empty:
-            sentences.append(kind_sentence(rows, what, column))
-    return " ".join(sentences)
+        if rows.empty:
+            continue
+        groups = same_solvers(rows)
+        paragraphs.append(" ".join(kind_sentence(group, what, column,
+                                                 families=len(groups) > 1)
+                                   for group in groups))
+    return paragraphs
+
+
+def verdict(frame: pd.DataFrame) -> str:
+    """:func:`verdict_paragraphs` as one text."""
+    return " ".join(verdict_paragraphs(frame))
