@@ -138,8 +138,8 @@ class Objective:
     ) -> None:
         self.problem = problem
         self.model = model
-        self._solve, self._solve_batch = _forward_model(model, dict(der_options or {}),
-                                                        problem.scene)
+        self._der_options = dict(der_options or {})
+        self._solve, self._solve_batch = _forward_model(model, self._der_options, problem.scene)
         if budget_evals is None and budget_work is None and time_limit is None:
             budget_work = DEFAULT_BUDGET_WORK
         self.budget_evals = budget_evals
@@ -412,7 +412,8 @@ class Objective:
         d = tail[1] - tail[0]
         solve = self._solve
         if self.problem.scene is not None:  # the sub-rod carries the loads beyond its clamp
-            solve = _scene_forward(self.problem.scene.tail(first_edge, target.shape[0]))[0]
+            solve = _forward_model(self.model, self._der_options,
+                                   self.problem.scene.tail(first_edge, target.shape[0]))[0]
         eq = self._forward(solve, natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
         error = error_eq7(eq.xy + tail[0], tail)
         return error if eq.ok else error + PENALTY
@@ -440,17 +441,15 @@ def _scene_forward(scene: Scene) -> tuple[Forward, ForwardBatch]:
 def _forward_model(model: str, der_options: dict[str, Any],
                    scene: Scene | None = None) -> tuple[Forward, ForwardBatch]:
     """Single and batch forward solves ``(natural, dl_over_lgb, theta0)`` of ``model``, in
-    ``scene`` (None: the default scene, whose static solves are :func:`solve_static`'s)."""
-    if scene is not None:
-        if model != "static":
-            raise ValueError(f"the {model} model has no scenes yet; use the static model")
-        return _scene_forward(scene)
+    ``scene`` (None: the default scene, whose static solves are :func:`solve_static`'s; the
+    DER model runs every scene, held far ends included)."""
     if model == "static":
-        return solve_static, solve_static_batch
+        return (solve_static, solve_static_batch) if scene is None else _scene_forward(scene)
     if model == "der":
 
         def der(natural: np.ndarray, dl_over_lgb: float, theta0: float) -> Equilibrium:
-            return paper_equilibrium(simulate_der(natural, dl_over_lgb, theta0, **der_options))
+            return paper_equilibrium(simulate_der(natural, dl_over_lgb, theta0, scene=scene,
+                                                  **der_options))
 
         def der_batch(naturals: np.ndarray, dl_over_lgb: float, theta0: float) -> list:
             return [der(natural, dl_over_lgb, theta0) for natural in naturals]

@@ -1,9 +1,12 @@
 """Numba kernels of the extensible dynamic discrete-elastic-rod (DER) model (paper sec. 2.1).
 
 Planar rod, no twist. Units: lengths ``dl``, energies ``EI / dl``, masses ``rho A dl``, time
-``T = sqrt(rho A dl^4 / EI)``. The unknowns are the coordinates of nodes ``2..N-1`` (nodes 0 and
-1 are clamped, paper assumptions 1-2), ``n = 2 (N - 2)`` degrees of freedom ordered
-``x_2, y_2, x_3, y_3, ...``. The potential is
+``T = sqrt(rho A dl^4 / EI)``. The unknowns are the coordinates of nodes ``2..F-1`` (nodes 0 and
+1 are clamped, paper assumptions 1-2), ``n = 2 (F - 2)`` degrees of freedom ordered
+``x_2, y_2, x_3, y_3, ...``. ``F = N`` for a free far end; a held far end fixes node ``N-1``
+(pinned, ``F = N - 1``) or, clamped, its whole last edge, nodes ``N-2`` and ``N-1``
+(``F = N - 2``). The kernels read ``F`` off the length of the gradient, ``n / 2 + 2``.
+The potential is
 
     E = sum_{i=0}^{N-2} 1/2 k_s a_i (|e^i| - 1)^2                  (paper eq. 1)
       + sum_{i=1}^{N-2} 1/2 b_i (kappa_i - kappabar_i)^2            (paper eq. 2)
@@ -106,10 +109,10 @@ def potential(xy, kappabar, ks, weight, bend, stretch, force):
 def _add_block(band, a, b, hxx, hxy, hyx, hyy):
     """Add the 2x2 block ``d^2E / dX_a dX_b`` (``a <= b``, node indices) to the band.
 
-    Rows and columns of the clamped nodes 0 and 1 are dropped; for ``a == b`` only the upper
-    triangle is stored (``hxy == hyx``).
+    Rows and columns of the clamped nodes 0 and 1 and of held nodes (``b >= F``) are dropped;
+    for ``a == b`` only the upper triangle is stored (``hxy == hyx``).
     """
-    if a < 2:
+    if a < 2 or 2 * (b - 2) >= band.shape[0]:
         return
     ia = 2 * (a - 2)
     ib = 2 * (b - 2)
@@ -126,8 +129,9 @@ def _add_block(band, a, b, hxx, hxy, hyx, hyy):
 
 @njit(cache=True, inline="always")
 def _add_grad(grad, k, gx, gy):
-    """Add ``dE/dX_k`` to the gradient over the free coordinates (skips clamped nodes)."""
-    if k >= 2:
+    """Add ``dE/dX_k`` to the gradient over the free coordinates (skips clamped and held
+    nodes)."""
+    if k >= 2 and 2 * (k - 2) < grad.size:
         grad[2 * (k - 2)] += gx
         grad[2 * (k - 2) + 1] += gy
 
@@ -148,10 +152,12 @@ def gradient_hessian(xy, kappabar, ks, weight, bend, stretch, force, grad, band,
 
     The stiffness factors ``stretch`` and ``bend`` multiply each term; the weights add ``g_k``
     to each ``dE/dy_k``, the point forces ``-F_k`` to ``dE/dX_k``, and neither anything to the
-    Hessian. ``band`` is only filled when ``want_hessian``. Returns the largest stretching
-    strain ``max ||e| - 1|``.
+    Hessian. ``band`` is only filled when ``want_hessian``. ``grad`` (and ``band``) cover the
+    free nodes ``2..F-1``, ``F = grad.size / 2 + 2``. Returns the largest stretching strain
+    ``max ||e| - 1|``.
     """
     n_nodes = xy.shape[0]
+    free = grad.size // 2 + 2
     grad[:] = 0.0
     if want_hessian:
         band[:, :] = 0.0
@@ -238,9 +244,9 @@ def gradient_hessian(xy, kappabar, ks, weight, bend, stretch, force, grad, band,
             c * g2x * g2x + ds * bxx, c * g2x * g2y + ds * bxy,
             c * g2y * g2x + ds * bxy, c * g2y * g2y - ds * bxx,
         )  # fmt: skip
-    for k in range(2, n_nodes):
+    for k in range(2, free):
         grad[2 * (k - 2) + 1] += weight[k]
-    for k in range(2, n_nodes):
+    for k in range(2, free):
         grad[2 * (k - 2)] -= force[k, 0]
         grad[2 * (k - 2) + 1] -= force[k, 1]
     return max_strain
@@ -329,12 +335,17 @@ def implicit_step(
     incremental potential. Converged when a Newton correction is below 1e-10 dl, or (noise
     floor) when it has stopped shrinking while below 1e-7 dl.
 
+    Only the free nodes ``2..F-1`` move (``F = n / 2 + 2`` for the ``n`` entries of a row of
+    ``vwork``); held nodes stay where the caller put them for the end of the step, with zero
+    velocity.
+
     Returns ``(ok, newton_iterations)``. On failure (Jacobian not positive definite, line search
     or iteration limit) ``xy`` and ``vel`` are left unchanged, so the caller can retry with a
     smaller ``h``.
     """
     n_nodes = xy.shape[0]
-    n = 2 * (n_nodes - 2)
+    n = vwork.shape[1]
+    free = n // 2 + 2
     x_old = pwork[0]
     x_hat = pwork[1]
     trial = pwork[2]
@@ -348,7 +359,7 @@ def implicit_step(
             x_old[k, c] = xy[k, c]
             x_hat[k, c] = xy[k, c] + h * vel[k, c]
             trial[k, c] = x_hat[k, c]
-    for k in range(2, n_nodes):
+    for k in range(2, free):
         diag_add[2 * (k - 2)] = mass[k] * (a_inertia + a_damp)
         diag_add[2 * (k - 2) + 1] = mass[k] * (a_inertia + a_damp)
     phi0 = _incremental_potential(trial, x_hat, x_old, mass, a_inertia, a_damp, kappabar, ks, loads)
@@ -359,7 +370,7 @@ def implicit_step(
     while it < max_newton:
         it += 1
         gradient_hessian(trial, kappabar, ks, *loads, grad, band, True)
-        for k in range(2, n_nodes):
+        for k in range(2, free):
             for c in range(2):
                 i = 2 * (k - 2) + c
                 grad[i] += mass[k] * (
@@ -378,7 +389,7 @@ def implicit_step(
         alpha = 1.0
         accepted = False
         for _ in range(30):
-            for k in range(2, n_nodes):
+            for k in range(2, free):
                 xy[k, 0] = trial[k, 0] + alpha * step[2 * (k - 2)]
                 xy[k, 1] = trial[k, 1] + alpha * step[2 * (k - 2) + 1]
             phi1 = _incremental_potential(
@@ -390,7 +401,7 @@ def implicit_step(
             alpha *= 0.5
         if not accepted:
             break
-        for k in range(2, n_nodes):
+        for k in range(2, free):
             trial[k, 0] = xy[k, 0]
             trial[k, 1] = xy[k, 1]
         phi0 = phi1
@@ -400,7 +411,7 @@ def implicit_step(
             break
         prev = pmax
     if ok:
-        for k in range(2, n_nodes):
+        for k in range(2, free):
             for c in range(2):
                 vel[k, c] = (trial[k, c] - x_old[k, c]) / h
                 xy[k, c] = trial[k, c]
@@ -440,29 +451,81 @@ def relax(
     natural, theta0, gamma, ks, h0, damping, tip_tol, max_steps, min_steps, max_newton, xy, stats
 ):
     """Dynamic relaxation of the rod from rest in its natural shape (paper sec. 2.1): the
-    default scene of :func:`relax_scene`, unit stiffness factors, weights ``gamma m_k`` and no
-    point forces."""
+    default scene of :func:`relax_scene`, unit stiffness factors, weights ``gamma m_k``, no
+    point forces and a free far end."""
     n_nodes = natural.size + 2
     mass = node_masses(n_nodes)
     weight = np.empty(n_nodes)
     for k in range(n_nodes):
         weight[k] = gamma * mass[k]
     relax_scene(natural, theta0, ks, weight, np.ones(n_nodes - 2), np.ones(n_nodes - 1),
-                np.zeros((n_nodes, 2)), mass, h0, damping, tip_tol, max_steps, min_steps,
-                max_newton, xy, stats)
+                np.zeros((n_nodes, 2)), mass, n_nodes, np.zeros(6), 0.0, h0, damping, tip_tol,
+                max_steps, min_steps, max_newton, xy, stats)
 
 
 @njit(cache=True)
-def relax_scene(natural, theta0, ks, weight, bend, stretch, force, mass, h0, damping, tip_tol,
-                max_steps, min_steps, max_newton, xy, stats):
+def hold_far_end(xy, path, free, p):
+    """Put the held far end at fraction ``p`` (0 to 1) of its way to the support.
+
+    ``path`` is ``(x_0, y_0, x_1, y_1, alpha_0, alpha_1)``: node ``N-1`` goes along the line
+    from ``(x_0, y_0)`` to ``(x_1, y_1)``; clamped (``free == N - 2``) its last edge turns
+    from ``alpha_0`` to ``alpha_1`` meanwhile, node ``N-2`` one unit behind it along the edge.
+    A free far end (``free == N``) is left alone.
+    """
+    n_nodes = xy.shape[0]
+    if free == n_nodes:
+        return
+    tip = n_nodes - 1
+    xy[tip, 0] = path[0] + p * (path[2] - path[0])
+    xy[tip, 1] = path[1] + p * (path[3] - path[1])
+    if free == n_nodes - 2:
+        alpha = path[4] + p * (path[5] - path[4])
+        xy[tip - 1, 0] = xy[tip, 0] - math.cos(alpha)
+        xy[tip - 1, 1] = xy[tip, 1] - math.sin(alpha)
+
+
+@njit(cache=True)
+def rest_speed(vel, free):
+    """The speed the stopping rule watches: the free end's (paper assumption 4) where the far
+    end is free (``free == N``), else the fastest free node's."""
+    n_nodes = vel.shape[0]
+    if free == n_nodes:
+        return math.sqrt(vel[n_nodes - 1, 0] ** 2 + vel[n_nodes - 1, 1] ** 2)
+    fastest = 0.0
+    for k in range(2, free):
+        fastest = max(fastest, math.sqrt(vel[k, 0] ** 2 + vel[k, 1] ** 2))
+    return fastest
+
+
+@njit(cache=True)
+def scale_loads(weight, force, lam, weight_now, force_now):
+    """``weight_now = lam weight`` and ``force_now = lam force``: the loads at fraction
+    ``lam``."""
+    for k in range(weight.size):
+        weight_now[k] = lam * weight[k]
+        force_now[k, 0] = lam * force[k, 0]
+        force_now[k, 1] = lam * force[k, 1]
+
+
+@njit(cache=True)
+def relax_scene(natural, theta0, ks, weight, bend, stretch, force, mass, free, path, ramp, h0,
+                damping, tip_tol, max_steps, min_steps, max_newton, xy, stats):
     """Dynamic relaxation of the rod from rest in its natural shape (paper sec. 2.1), in a
     scene: ``weight``, ``bend``, ``stretch`` and ``force`` as in :func:`potential`, ``mass``
-    the inertial node masses (units ``rho A dl``).
+    the inertial node masses (units ``rho A dl``), ``free`` the first held node ``F`` (``N``:
+    the far end is free).
+
+    A held far end follows the path of the static solver (docs/physics.md, section 10) in
+    time: over ``0 <= t < ramp`` it is brought from where the natural shape puts it to its
+    support (:func:`hold_far_end`, at ``p = t / ramp``) with no load, then over
+    ``ramp <= t < 2 ramp`` every load rises linearly from zero (:func:`scale_loads`); with
+    ``ramp = 0`` (a free far end) the loads act at once, as the paper's gravity does.
 
     Implicit Euler steps (:func:`implicit_step`) of nominal size ``h0``; a failed step is
     retried with half the step (down to ``1e-8 h0``), and the step doubles back towards ``h0``
-    after each success. Stops once the speed of the free end falls below ``tip_tol`` after at
-    least ``min_steps`` steps (paper assumption 4), or after ``max_steps`` steps.
+    after each success. Stops once, after ``2 ramp`` and at least ``min_steps`` steps, the
+    speed of :func:`rest_speed` falls below ``tip_tol`` (paper assumption 4), or after
+    ``max_steps`` steps.
 
     ``xy`` (N, 2) receives the final node coordinates. ``stats`` receives the entries named
     by :data:`TIP_CRITERION_MET` ... :data:`SMALLEST_PIVOT`: ``static_gradient_max`` is the
@@ -472,8 +535,10 @@ def relax_scene(natural, theta0, ks, weight, bend, stretch, force, mass, h0, dam
     largest diagonal entry, or the first non-positive one.
     """
     n_nodes = natural.size + 2
-    n = 2 * (n_nodes - 2)
-    loads = (weight, bend, stretch, force)
+    n = 2 * (free - 2)
+    weight_now = np.empty(n_nodes)
+    force_now = np.empty((n_nodes, 2))
+    loads = (weight_now, bend, stretch, force_now)
     kappabar = np.empty(natural.size)
     for i in range(natural.size):
         kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
@@ -492,6 +557,9 @@ def relax_scene(natural, theta0, ks, weight, bend, stretch, force, mass, h0, dam
     tip_speed = math.inf
     met = False
     while steps < max_steps:
+        stage = (t + h) / ramp if ramp > 0.0 else 2.0
+        hold_far_end(xy, path, free, min(stage, 1.0))
+        scale_loads(weight, force, min(max(stage - 1.0, 0.0), 1.0), weight_now, force_now)
         ok, its = implicit_step(
             xy, vel, h, damping, kappabar, ks, loads, mass, max_newton, pwork, vwork, band, upper
         )
@@ -506,13 +574,13 @@ def relax_scene(natural, theta0, ks, weight, bend, stretch, force, mass, h0, dam
         steps += 1
         t += h
         h = min(h0, 2.0 * h)
-        tip = n_nodes - 1
-        tip_speed = math.sqrt(vel[tip, 0] ** 2 + vel[tip, 1] ** 2)
-        if steps >= min_steps and tip_speed < tip_tol:
+        tip_speed = rest_speed(vel, free)
+        if steps >= min_steps and t >= 2.0 * ramp and tip_speed < tip_tol:
             met = True
             break
     grad = np.empty(n)
-    max_strain = gradient_hessian(xy, kappabar, ks, *loads, grad, band, True)
+    max_strain = gradient_hessian(xy, kappabar, ks, weight, bend, stretch, force, grad, band,
+                                  True)
     gmax = 0.0
     for i in range(n):
         gmax = max(gmax, abs(grad[i]))

@@ -40,7 +40,8 @@ from rodbench.errors import InputError
 from rodbench.model import _der_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.parameters import gravity_weight
-from rodbench.model.scene import Scene
+from rodbench.model.scene import NodeLoads, Scene
+from rodbench.model.supported import check_reach, far_end_path
 from rodbench.validation import check_scalar, check_turning
 
 CANTILEVER_EIGENVALUE = 3.516
@@ -65,6 +66,10 @@ STABLE_TOL = 1e-13
 """Smallest Cholesky pivot of the potential's Hessian, over its largest diagonal, counted as
 positive (the stretching stiffness makes the largest diagonal ``~ 2 k_s``)."""
 
+
+HELD_RAMP = 80.0
+"""Duration of each stage of a held far end's path, times ``1 / omega``: bringing the far end
+to its support, then raising the loads (about 320 time steps each)."""
 
 TIP_MASS_SHARE = 0.2427
 """Share of a cantilever's own mass that moves with its tip in its first mode (Rayleigh):
@@ -126,11 +131,15 @@ def simulate_der(
     max_steps : int, optional
         Time-step limit; default 20000.
     scene : Scene, optional
-        A clamped-free scene (docs/physics.md, section 10): stiffness and weight profiles (the
-        stretching stiffness of an edge scales with the mean weight factor of its nodes, its
-        cross-section for one density), point masses (inertia and weight), point forces and
-        the gravity scale. The loads are applied at once, as gravity is. The default (None)
-        is the paper's model, unchanged.
+        A scene (docs/physics.md, section 10): stiffness and weight profiles (the stretching
+        stiffness of an edge scales with the mean weight factor of its nodes, its
+        cross-section for one density), point masses (inertia and weight), point forces, the
+        gravity scale and the far end's support. With a free far end the loads are applied
+        at once, as gravity is. A held far end holds node ``N-1`` (pinned) or its whole last
+        edge, nodes ``N-2`` and ``N-1`` (clamped, as node 0's first edge is), and follows the
+        static solver's path in time: over ``80 / omega`` the far end is brought from where
+        the natural shape puts it to its support with no load, then over ``80 / omega`` every
+        load rises linearly from zero. The default (None) is the paper's model, unchanged.
 
     Returns
     -------
@@ -146,15 +155,20 @@ def simulate_der(
         diagonal entry. ``info`` holds ``time`` (simulated, units ``T``), ``time_step``,
         ``damping``, ``tip_speed_tol``, ``omega``, ``max_strain`` (largest ``||e| - 1|``),
         ``tip_speed``, ``newton_iterations``, ``step_halvings``, ``smallest_pivot`` and
-        ``step_failed`` (a step failed even at ``1e-8 h``).
+        ``step_failed`` (a step failed even at ``1e-8 h``). With a held far end
+        ``tip_speed`` is the speed of the fastest free node (the rule stops once it is below
+        ``tip_speed_tol``, after the path), and ``info["reaction"]`` the force the support
+        exerts on the rod, ``sum_k dE/dX_k`` over the held nodes (units ``EI / dl^2``, as
+        :func:`~rodbench.model.supported.solve_supported`'s).
 
     Raises
     ------
     InputError
         For turning angles that are not finite or not in ``(-pi, pi)``, fewer than 3 nodes,
         a non-positive or non-finite ``dl_over_lgb``, ``radius_over_dl``, ``time_step``,
-        ``damping`` (zero allowed) or ``tip_speed_tol``, a non-finite ``theta0`` or a
-        ``max_steps`` that is not a positive integer.
+        ``damping`` (zero allowed) or ``tip_speed_tol``, a non-finite ``theta0``, a
+        ``max_steps`` that is not a positive integer, or a held far end that leaves no free
+        node or that the rod cannot reach.
     """
     natural = check_turning(natural_turning)
     ratio = check_scalar("dl_over_lgb", dl_over_lgb, True)
@@ -186,6 +200,7 @@ def simulate_der(
 
     xy = np.empty((n_nodes, 2))
     stats = np.empty(kernels.N_STATS)
+    held = {}
     if scene is None or scene.is_default:
         kernels.relax(
             natural, theta0, gamma, ks, h, c, v_tol, max_steps, MIN_STEPS, MAX_NEWTON, xy, stats
@@ -193,10 +208,14 @@ def simulate_der(
         load = gamma * (n_nodes - 1.5)
     else:
         nodes = _scene_nodes(scene, n_nodes, ratio)
+        free, path = _far_end(natural, theta0, scene)
+        ramp = 0.0 if free == n_nodes else HELD_RAMP / omega
         kernels.relax_scene(natural, theta0, ks, nodes.weight, nodes.bend, nodes.stretch,
-                            nodes.force, nodes.mass, h, c, v_tol, max_steps, MIN_STEPS,
-                            MAX_NEWTON, xy, stats)
+                            nodes.force, nodes.mass, free, path, ramp, h, c, v_tol, max_steps,
+                            MIN_STEPS, MAX_NEWTON, xy, stats)
         load = float(np.abs(nodes.weight[2:]).sum() + np.abs(nodes.force[2:]).sum())
+        if free < n_nodes:
+            held["reaction"] = _reaction(xy, natural, ks, nodes, free).tolist()
     turning = np.empty(natural.size)
     kernels.turning_from_positions(xy, turning)
     scale = load + FORCE_FLOOR * (1.0 + ks) * n_nodes
@@ -223,18 +242,48 @@ def simulate_der(
             "step_halvings": int(stats[kernels.STEP_HALVINGS]),
             "smallest_pivot": pivot,
             "step_failed": bool(stats[kernels.STEP_FAILED]),
+            **held,
         },
     )
 
 
-def _scene_nodes(scene: Scene, n_nodes: int, dl_over_lgb: float):
-    """The scene per node (:meth:`Scene.node_loads`), for a clamped-free scene only."""
+def _scene_nodes(scene: Scene, n_nodes: int, dl_over_lgb: float) -> NodeLoads:
+    """The scene per node (:meth:`Scene.node_loads`)."""
     if not isinstance(scene, Scene):
         raise InputError(f"scene must be a rodbench.Scene, got {type(scene).__name__}")
-    if scene.support != "clamped-free":
-        raise InputError(f"the DER model handles clamped-free scenes; a {scene.support} scene "
-                         "is not supported yet")
     return scene.node_loads(n_nodes, dl_over_lgb)
+
+
+def _far_end(natural: np.ndarray, theta0: float, scene: Scene) -> tuple[int, np.ndarray]:
+    """The first held node ``F`` and the far end's path of
+    :func:`~rodbench.model.supported.far_end_path` (zeros for a free far end, ``F = N``).
+
+    Pinned, ``F = N - 1``; clamped, ``F = N - 2``: the whole last edge is held. At least one
+    node (node 2) must stay free.
+    """
+    n_nodes = natural.size + 2
+    if scene.support == "clamped-free":
+        return n_nodes, np.zeros(6)
+    clamped = scene.support == "clamped-clamped"
+    free = n_nodes - (2 if clamped else 1)
+    if free < 3:
+        raise InputError(f"a {scene.support} rod of {n_nodes} nodes has no free node between "
+                         f"its supports; give it at least {5 if clamped else 4}")
+    path = far_end_path(natural, theta0, scene)
+    check_reach(path, natural, clamped)
+    return free, path
+
+
+def _reaction(xy: np.ndarray, natural: np.ndarray, ks: float, nodes: NodeLoads,
+              free: int) -> np.ndarray:
+    """The held nodes' force on the rod at rest: ``R = sum_{k >= F} dE/dX_k``, the force that
+    balances the potential's pull on them (units ``EI / dl^2``)."""
+    n_nodes = xy.shape[0]
+    grad = np.empty(2 * (n_nodes - 2))
+    kappabar = 2.0 * np.tan(0.5 * natural)
+    kernels.gradient_hessian(xy, kappabar, ks, nodes.weight, nodes.bend, nodes.stretch,
+                             nodes.force, grad, np.empty((1, kernels.BW + 1)), False)
+    return grad[2 * (free - 2):].reshape(-1, 2).sum(axis=0)
 
 
 def paper_equilibrium(eq: Equilibrium) -> Equilibrium:

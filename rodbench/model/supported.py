@@ -67,13 +67,34 @@ class _System:
     scale: float
     start: np.ndarray
 
-    @property
-    def far_point(self) -> np.ndarray:
-        return self.path[2:4]
-
     def far_angle(self, t: float) -> float:
         """The far clamp's angle at path parameter ``t``."""
         return float(self.path[4] + min(t, 1.0) * (self.path[5] - self.path[4]))
+
+
+def far_end_path(natural: np.ndarray, theta0: float, scene: Scene) -> np.ndarray:
+    """The far end's way to its support: ``(x_0, y_0, x_1, y_1, alpha_0, alpha_1)``.
+
+    ``(x_0, y_0)`` is where the natural shape (clamped at node 0 at ``theta0``) puts the far
+    node and ``alpha_0`` its last edge's angle; ``(x_1, y_1) = (N - 1) P`` the support's point
+    in units of ``dl`` and ``alpha_1`` its angle (a pinned end keeps ``alpha_0``).
+    """
+    start = theta0 + np.concatenate(([0.0], np.cumsum(natural)))
+    clamped = scene.support == "clamped-clamped"
+    far = scene.far_end
+    p1 = (natural.size + 1.0) * np.array(far[:2])
+    return np.array([np.cos(start).sum(), np.sin(start).sum(), p1[0], p1[1], start[-1],
+                     far[2] if clamped else start[-1]])
+
+
+def check_reach(path: np.ndarray, natural: np.ndarray, clamped: bool) -> None:
+    """Raise :class:`InputError` where a clamped far end's last edge puts its inner node
+    further from the clamp than the rest of the rod reaches (``N - 2`` edges)."""
+    if clamped:
+        last = np.array([math.cos(path[5]), math.sin(path[5])])
+        if np.hypot(*(path[2:4] - last)) > natural.size + 1e-12:
+            raise InputError("a clamped far end at that point and angle lies further from "
+                             "the clamp than the rod's length")
 
 
 def _system(natural: np.ndarray, theta0: float, scene: Scene, dl_over_lgb: float) -> _System:
@@ -83,10 +104,7 @@ def _system(natural: np.ndarray, theta0: float, scene: Scene, dl_over_lgb: float
     loads = scene.loads(n_nodes, dl_over_lgb)
     start = theta0 + np.concatenate(([0.0], np.cumsum(natural)))
     clamped = scene.support == "clamped-clamped"
-    far = scene.far_end
-    p1 = (n_nodes - 1.0) * np.array(far[:2])
-    path = np.array([np.cos(start).sum(), np.sin(start).sum(), p1[0], p1[1], start[-1],
-                     far[2] if clamped else start[-1]])
+    path = far_end_path(natural, theta0, scene)
     return _System(2.0 * np.tan(0.5 * natural), np.ascontiguousarray(loads.stiffness, float),
                    np.ascontiguousarray(loads.vertical, float),
                    np.ascontiguousarray(loads.horizontal, float), path, clamped,
@@ -132,11 +150,7 @@ def solve_supported(
     if not isinstance(scene, Scene) or scene.support == "clamped-free":
         raise InputError("solve_supported needs a clamped-clamped or clamped-pinned scene")
     system = _system(natural, theta0, scene, dl_over_lgb)
-    if system.clamped:
-        last = np.array([math.cos(system.path[5]), math.sin(system.path[5])])
-        if np.hypot(*(system.far_point - last)) > natural.size + 1e-12:
-            raise InputError("a clamped far end at that point and angle lies further from "
-                             "the clamp than the rod's length")
+    check_reach(system.path, natural, system.clamped)
     theta, reaction = system.start.copy(), np.zeros(2)
     stats = np.empty(kernels.N_STATS)
     t = kernels.follow(theta, reaction, system.kappabar, system.b, system.v, system.h,
