@@ -38,6 +38,7 @@ class OptunaSampler(Solver):
     """
 
     family = "model-based"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     parameters: ClassVar[dict[str, Any]] = {
         **BOX,
         "n_trials": None,

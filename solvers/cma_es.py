@@ -44,6 +44,7 @@ class CMAES(Solver):
 
     name = "cma-es"
     family = "heuristic"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     requires = ("cmaes",)
     parameters: ClassVar[dict[str, Any]] = {
         **BOX,

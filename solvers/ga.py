@@ -79,6 +79,7 @@ class GeneticAlgorithm(Solver):
 
     name = "ga"
     family = "heuristic"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     requires = ("deap",)
     parameters: ClassVar[dict[str, Any]] = {
         **BOX,

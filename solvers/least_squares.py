@@ -34,7 +34,8 @@ class LeastSquares(Solver):
     ----------
     jac : {"2-point", "exact"}
         Finite differences (counted forward solves) or the implicit-function-theorem Jacobian
-        at the equilibrium of the last residual evaluation.
+        at the equilibrium of the last residual evaluation; that one is the default scene's,
+        so in any other scene only ``"2-point"`` runs.
     start : {"target", "straight"}
         Start from the target's own turning angles or from a straight rod.
     max_nfev : int or None
@@ -50,6 +51,7 @@ class LeastSquares(Solver):
 
     name = "least-squares"
     family = "gradient"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     parameters: ClassVar[dict[str, Any]] = {
         "jac": "2-point",
         "start": "target",
@@ -70,6 +72,9 @@ class LeastSquares(Solver):
         p = self.params
         if p["jac"] not in ("2-point", "exact"):
             raise ValueError(f"jac must be '2-point' or 'exact', got {p['jac']!r}")
+        if p["jac"] == "exact" and problem.scene is not None:
+            raise ValueError("jac='exact' is the default scene's Jacobian; in a scene use "
+                             "jac='2-point'")
         if p["start"] not in ("target", "straight"):
             raise ValueError(f"start must be 'target' or 'straight', got {p['start']!r}")
         m = problem.n_nodes - 2

@@ -63,6 +63,7 @@ class Nevergrad(Solver):
 
     name = "ng"
     family = "heuristic"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     requires = ("nevergrad",)
     parameters: ClassVar[dict[str, Any]] = {**BOX, "num_workers": 4}
     search_space: ClassVar[dict[str, Range | Choice]] = {

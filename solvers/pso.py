@@ -71,6 +71,7 @@ class ParticleSwarm(Solver):
 
     name = "pso"
     family = "heuristic"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     requires = ("pyswarms",)
     parameters: ClassVar[dict[str, Any]] = {
         **BOX,

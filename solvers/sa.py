@@ -40,6 +40,7 @@ class SimulatedAnnealing(Solver):
 
     name = "sa"
     family = "heuristic"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     parameters: ClassVar[dict[str, Any]] = {
         **BOX,
         "initial_temp": 5230.0,

@@ -61,15 +61,29 @@ def tiny_problem(n_nodes: int = 6):
     return Problem("conformance", "tiny", 0, eq.xy, 0.3, natural=natural)
 
 
-def scene_problem(n_nodes: int = 6):
-    """A reachable target in a clamped-free scene: a tapered rod with a tip mass and a pull."""
+SCENE_KINDS = ("clamped-free", "clamped-clamped", "clamped-pinned")
+"""The scenes beyond the default a solver may claim (:attr:`Solver.scenes`)."""
+
+
+def scene_problem(n_nodes: int = 6, support: str = "clamped-free"):
+    """A reachable target in a scene: a tapered rod with a tip mass and a pull, free at its far
+    end; or held there (``support``), its far end 10% nearer the clamp than its natural shape
+    puts it (clamped at its natural angle), with a mass at the middle node."""
     from rodbench.benchmark.problem import Problem
 
     natural = 0.3 * np.sin(np.linspace(0.0, 3.0, n_nodes - 2))
-    scene = rodbench.Scene(stiffness=np.linspace(1.5, 0.6, n_nodes - 2),
-                           point_masses=[(-1, 0.5)], point_forces=[(-1, 0.2, 0.0)])
+    if support == "clamped-free":
+        scene = rodbench.Scene(stiffness=np.linspace(1.5, 0.6, n_nodes - 2),
+                               point_masses=[(-1, 0.5)], point_forces=[(-1, 0.2, 0.0)])
+    else:
+        shape = turning_to_xy(natural, theta0=0.2)
+        far = 0.9 * shape[-1] / (n_nodes - 1)
+        angle = 0.2 + natural.sum()
+        scene = rodbench.Scene(point_masses=[(n_nodes // 2, 0.3)], support=support,
+                               far_end=(*far, angle) if support == "clamped-clamped" else far)
     eq = rodbench.solve_scene(natural, 0.3, 0.2, scene)
-    return Problem("conformance", "scene", 0, eq.xy, 0.3, natural=natural, scene=scene)
+    assert eq.ok
+    return Problem("conformance", support, 0, eq.xy, 0.3, natural=natural, scene=scene)
 
 
 def unreachable_problem(n_nodes: int = 8):
@@ -131,15 +145,31 @@ def test_solver_conforms(name):
     check_conformance(name)
 
 
+@pytest.mark.parametrize("kind", SCENE_KINDS)
 @pytest.mark.parametrize("name", sorted(registry))
-def test_solver_runs_on_each_scene_it_claims_and_refuses_the_others(name):
+def test_solver_runs_on_each_scene_it_claims_and_refuses_the_others(name, kind):
     cls = registry[name]
     if not cls.available():
         pytest.skip(f"{name} needs {', '.join(cls.requires)}")
-    assert "default" in cls.scenes
-    problem = scene_problem(NODES.get(name, (6, 8))[0])
-    if "clamped-free" not in cls.scenes:
-        with pytest.raises(InputError, match="designs for the default scenes"):
+    check_scene_claim(name, kind)
+
+
+@pytest.mark.parametrize("kind", SCENE_KINDS)
+@pytest.mark.parametrize("name", NEVERGRAD)
+def test_nevergrad_solver_runs_on_each_scene_it_claims(name, kind):
+    pytest.importorskip("nevergrad")
+    check_scene_claim(name, kind)
+
+
+def check_scene_claim(name: str, kind: str) -> None:
+    """A solver claiming the ``kind`` of scene designs for it as in its default scene
+    (answer's shape, budget, score, determinism; an exact one reaches the target), and one
+    not claiming it is refused in one sentence."""
+    cls = registry[name]
+    assert "default" in cls.scenes and set(cls.scenes) <= {"default", *SCENE_KINDS}
+    problem = scene_problem(NODES.get(name, (6, 8))[0], kind)
+    if kind not in cls.scenes:
+        with pytest.raises(InputError, match="designs for the default"):
             run_solver(name, problem, budget_evals=BUDGET)
         return
     params = FAST.get(name, {})

@@ -234,7 +234,7 @@ def scene_problem(n=12, seed=0):
                    natural=natural, feasible=True, scene=scene)
 
 
-def test_statics_and_bottom_up_design_a_scene_and_other_solvers_refuse_it():
+def test_statics_and_bottom_up_design_a_scene_and_a_default_scene_solver_refuses_it():
     from rodbench.benchmark.solver import run_solver
 
     problem = scene_problem()
@@ -243,7 +243,7 @@ def test_statics_and_bottom_up_design_a_scene_and_other_solvers_refuse_it():
     searched = run_solver("bottom-up", problem, seed=1, budget_evals=20000)
     assert searched.score.error < 1e-6 and searched.score.stable
     with pytest.raises(InputError, match="designs for the default scenes"):
-        run_solver("cma-es", problem, budget_evals=10)
+        run_solver("gauss-newton", problem, budget_evals=10)
 
 
 @pytest.mark.parametrize("family", ["tip-loaded", "tapered", "buoyant"])

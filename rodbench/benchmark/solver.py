@@ -57,9 +57,10 @@ class Solver:
         :class:`~rodbench.benchmark.search_space.Choice`: what ``rodbench tune`` may change.
     scenes : tuple of str
         The scenes the solver designs for (:func:`scene_kind`): ``"default"`` (a uniform
-        clamped-free rod under its own weight, every solver's) and ``"clamped-free"`` (any
-        clamped-free scene: profiles, point masses and forces, buoyancy). The runner runs a
-        solver only on problems whose scene it claims.
+        clamped-free rod under its own weight, every solver's), ``"clamped-free"`` (any
+        clamped-free scene: profiles, point masses and forces, buoyancy), ``"clamped-clamped"``
+        and ``"clamped-pinned"`` (rods held at both ends). The runner runs a solver only on
+        problems whose scene it claims.
     searches_spaces : bool or None
         The solver can search a design space (:mod:`rodbench.benchmark.space`) through its
         views; ``None``: exactly where its ``family`` is ``"heuristic"`` or
