@@ -32,10 +32,23 @@ N_STATS = 6
 
 
 @njit(cache=True)
+def turned_back(theta, sin_t, cos_t):
+    """Whether a turning angle ``theta_j - theta_{j-1}`` reaches +-pi, or its curvature
+    ``2 tan(phi / 2)`` has a denominator ``1 + cos(phi)`` that rounds to zero or below."""
+    for j in range(1, theta.size):
+        if (abs(theta[j] - theta[j - 1]) >= math.pi
+                or 1.0 + cos_t[j] * cos_t[j - 1] + sin_t[j] * sin_t[j - 1] <= 0.0):
+            return True
+    return False
+
+
+@njit(cache=True)
 def assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work, miss):
     """Gradient of the Lagrangian, the free block of ``H_L`` and ``A`` at ``(theta, R, t)``
     into ``work``, the far end's miss into ``miss``; returns the moment scale of the
-    convergence test (module docstring of :mod:`rodbench.model.supported`)."""
+    convergence test (module docstring of :mod:`rodbench.model.supported`), or -1 where an
+    edge turns back on the one before (:func:`turned_back`: the bending energy is infinite
+    there, and nothing is assembled)."""
     move = min(t, 1.0)
     lam = max(t - 1.0, 0.0)
     th = work[THETA, :theta.size]
@@ -51,6 +64,8 @@ def assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, wo
         cos_t[j] = math.cos(th[j])
         sx += cos_t[j]
         sy += sin_t[j]
+    if turned_back(th, sin_t, cos_t):
+        return -1.0
     grad, diag, off = work[GRAD, :m], work[DIAG, :m], work[OFF, :max(m - 1, 0)]
     tau_max = gradient_hessian(sin_t, cos_t, kappabar, b, v, h, lam, grad, diag, off)
     for k in range(m):
@@ -116,6 +131,8 @@ def newton(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, tol,
     for it in range(max_iter + 1):
         scale = assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale,
                          work, miss)
+        if scale < 0.0:
+            return False, it
         residual = max(abs(miss[0]), abs(miss[1])) / n_edges
         for k in range(free):
             residual = max(residual, abs(work[GRAD, k]) / scale)
@@ -153,9 +170,11 @@ def newton(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, tol,
 @njit(cache=True)
 def stable(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work):
     """``(negative eigenvalues of the bordered matrix, smallest relative pivot)`` at
-    ``(theta, R, t)``: stable exactly where the count is 2."""
+    ``(theta, R, t)``: stable exactly where the count is 2 (-1 where an edge turns back)."""
     miss = np.empty(2)
-    assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work, miss)
+    if assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work,
+                miss) < 0.0:
+        return -1, 0.0
     return inertia(free, work)
 
 
