@@ -200,7 +200,7 @@ def simulate_der(
 
     xy = np.empty((n_nodes, 2))
     stats = np.empty(kernels.N_STATS)
-    held = {}
+    held: dict[str, list[float]] = {}
     if scene is None or scene.is_default:
         kernels.relax(
             natural, theta0, gamma, ks, h, c, v_tol, max_steps, MIN_STEPS, MAX_NEWTON, xy, stats
@@ -276,8 +276,8 @@ def _far_end(natural: np.ndarray, theta0: float, scene: Scene) -> tuple[int, np.
 
 def _reaction(xy: np.ndarray, natural: np.ndarray, ks: float, nodes: NodeLoads,
               free: int) -> np.ndarray:
-    """The held nodes' force on the rod at rest: ``R = sum_{k >= F} dE/dX_k``, the force that
-    balances the potential's pull on them (units ``EI / dl^2``)."""
+    """The support's force on the rod at rest, ``R = sum_{k >= F} dE/dX_k`` over the held
+    nodes: what balances the potential's pull on them (units ``EI / dl^2``)."""
     n_nodes = xy.shape[0]
     grad = np.empty(2 * (n_nodes - 2))
     kappabar = 2.0 * np.tan(0.5 * natural)
