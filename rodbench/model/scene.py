@@ -11,8 +11,10 @@ loaded by its own weight. A :class:`Scene` generalises it (docs/physics.md, sect
   and point forces ``(F_x, F_y)`` at nodes, as fractions of its own weight (a pull), with a
   gravity scale on every weight (buoyancy: ``1 - rho_fluid / rho``);
 - the supports: clamped at node 0 and free (the default), clamped at both ends (the far end's
-  point and angle) or clamped and pinned (the far end's point). The static solver handles the
-  clamped-free scenes.
+  point and angle) or clamped and pinned (the far end's point). Every support has a static
+  solver (:mod:`rodbench.model.scene_static` for the clamped-free scenes,
+  :mod:`rodbench.model.supported` for the held ones) and a dynamic DER one
+  (:mod:`rodbench.model.der`).
 
 Masses and forces in these units do not depend on the number of nodes; the profiles are per
 node and fix it. :meth:`Scene.physical` makes a scene of SI values as :class:`Rod` has them.
