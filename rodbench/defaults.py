@@ -126,3 +126,7 @@ SPACE_CURVATURE_MAX = 32 * math.pi
 """Bound of every curvature parameter of the ``arcs:K`` and ``spline:K`` design spaces, over
 the rod length (``k L``): sixteen full turns of a rod of constant curvature, past the curliest
 of the paper's curves (the tendril's tip, 99.5; docs/physics.md, section 12)."""
+THICKNESS_RADIUS_RANGE = (0.5, 2.0)
+"""Bounds ``[r_min, r_max]`` of every edge's radius over the reference radius in the
+``thickness`` design space: stiffness from 1/16 to 16 times the reference rod's, weight from
+1/4 to 4 times (docs/physics.md, section 12)."""

@@ -14,10 +14,12 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.space import SpaceProblem
 from rodbench.defaults import MARGIN
 from rodbench.inverse.held import design_held
 from rodbench.inverse.levenberg_marquardt import LM_ITERATIONS
 from rodbench.inverse.refinement import closed_form, refine, unheld_message
+from rodbench.inverse.space_fit import moment_balance
 
 
 @register
@@ -37,6 +39,10 @@ class Statics(Solver):
     In a clamped-free scene (docs/physics.md, section 10) the closed form takes the moment of
     the scene's loads beyond each node; the refinement's exact Jacobian is the default
     scene's, so there an unheld target's closed form is the answer, with the message.
+
+    In the ``thickness`` design space (docs/physics.md, section 12) the closed form is the
+    bottom-up moment balance of the radii (:func:`rodbench.inverse.space_fit.moment_balance`),
+    clipped into the space's bounds, with a message where it needed clipping.
     """
 
     name = "statics"
@@ -44,10 +50,15 @@ class Statics(Solver):
     parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS,
                                             "criterion": "least-stress", "margin": MARGIN}
     scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
+    searches_spaces = True
+    spaces: ClassVar[tuple[str, ...]] = ("thickness",)
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
+        if isinstance(problem, SpaceProblem):  # the thickness space: the moment balance
+            answer, self.message = moment_balance(problem)
+            return answer
         if problem.scene is not None and problem.scene.support != "clamped-free":
             return self._held(problem)
         inverse = closed_form(problem)

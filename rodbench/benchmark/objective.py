@@ -341,13 +341,25 @@ class Objective:
             self._totals.forward_seconds += time.perf_counter() - start
 
     # -- evaluations --------------------------------------------------------------------
-    def _evaluate(self, natural_turning: np.ndarray) -> tuple[Equilibrium, float]:
+    def _evaluate(self, natural_turning: np.ndarray,
+                  solve: Forward | None = None) -> tuple[Equilibrium, float]:
         natural = np.asarray(natural_turning, dtype=float)
         self._charge(1, self.problem.n_nodes)
-        eq = self._forward(self._solve, natural, self.problem.dl_over_lgb, self.problem.theta0)
+        eq = self._forward(self._solve if solve is None else solve, natural,
+                           self.problem.dl_over_lgb, self.problem.theta0)
         value = self._value(eq)
         self._record_one(value, natural)
         return eq, value
+
+    def evaluate_in(self, natural_turning: np.ndarray,
+                    scene: Scene) -> tuple[Equilibrium, float]:
+        """Forward-solve one candidate in ``scene`` instead of the problem's (counts one) and
+        return the equilibrium and its value, recorded as any full-rod candidate: for a
+        design space whose parameters set the scene (the ``thickness`` space,
+        docs/physics.md, section 12). Static model only."""
+        if self.model != "static":
+            raise ValueError(f"the {self.model} model has no scenes yet; use the static model")
+        return self._evaluate(natural_turning, _scene_forward(scene)[0])
 
     def equilibrium(self, natural_turning: np.ndarray) -> Equilibrium:
         """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""

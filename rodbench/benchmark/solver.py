@@ -65,6 +65,9 @@ class Solver:
         views; ``None``: exactly where its ``family`` is ``"heuristic"`` or
         ``"model-based"`` (whole-vector searches that read only ``n_nodes - 2`` unknowns in
         their box and the objective's values, :meth:`in_spaces`).
+    spaces : tuple of str or None
+        The kinds of design space it searches, where :attr:`searches_spaces` (``statics``:
+        ``("thickness",)``); None: every one.
 
     Attributes
     ----------
@@ -80,6 +83,7 @@ class Solver:
     search_space: ClassVar[dict[str, Range | Choice]] = {}
     scenes: ClassVar[tuple[str, ...]] = ("default",)
     searches_spaces: ClassVar[bool | None] = None
+    spaces: ClassVar[tuple[str, ...] | None] = None
 
     def __init__(self, **params: Any) -> None:
         unknown = sorted(set(params) - set(self.parameters))
@@ -99,11 +103,14 @@ class Solver:
         raise NotImplementedError
 
     @classmethod
-    def in_spaces(cls) -> bool:
-        """The solver can search a design space (:attr:`searches_spaces`)."""
-        if cls.searches_spaces is None:
-            return cls.family in ("heuristic", "model-based")
-        return cls.searches_spaces
+    def in_spaces(cls, space: str | None = None) -> bool:
+        """The solver can search a design space (:attr:`searches_spaces`), the space ``space``
+        (e.g. ``"arcs:4"``) where given (:attr:`spaces`)."""
+        searches = (cls.family in ("heuristic", "model-based") if cls.searches_spaces is None
+                    else cls.searches_spaces)
+        if space is None or cls.spaces is None:
+            return searches
+        return searches and space.split(":")[0] in cls.spaces
 
     @classmethod
     def available(cls) -> bool:
@@ -213,7 +220,7 @@ def run_solver(
     )
     rng = np.random.default_rng(seed)
     space = space_of(problem) if space is None else space
-    if space is not None and not cls.in_spaces():
+    if space is not None and not cls.in_spaces(space.name):
         raise InputError(f"solver {name!r} does not search design spaces ({space.name}); "
                          "heuristic and model-based solvers and space-lm do")
     view = None if space is None else _space_view(space, solver.params, objective)
@@ -248,11 +255,12 @@ def run_solver(
         raise ValueError(
             f"solver {name!r} returned shape {natural.shape}, expected ({problem.n_nodes - 2},)"
         )
+    scored = problem if space is None else space.posed(problem, parameters)
     return SolveResult(
         solver=name,
         params=solver.params,
         natural=natural,
-        score=problem.score(natural, clamp),
+        score=scored.score(natural, clamp),
         clamp=clamp,
         status=status,
         n_evals=objective.n_evals,

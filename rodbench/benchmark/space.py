@@ -6,7 +6,10 @@ of an N-node rod, with its exact Jacobian ``d dthbar / dp`` (docs/physics.md, se
 - ``turning``: every natural turning angle free (``p`` is the natural shape itself);
 - ``arcs:K``: K circular arcs laid end to end, their lengths and curvatures free;
 - ``spline:K``: the natural curvature a natural cubic spline through K values equally spaced
-  along the rod.
+  along the rod;
+- ``thickness``: a given natural shape (straight by default) and the radius of each edge free
+  within ``[r_min, r_max]``: the parameters set the rod's scene (its stiffness and weight
+  profiles), not its natural shape (:attr:`DesignSpace.designs_scene`).
 
 Every whole-vector solver searches a space unchanged through two views (:class:`SpaceProblem`
 and :class:`SpaceObjective`), which :func:`~rodbench.benchmark.solver.run_solver` puts between
@@ -20,7 +23,7 @@ from __future__ import annotations
 import itertools
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -29,15 +32,25 @@ from scipy.optimize import least_squares
 
 from rodbench.benchmark.objective import BudgetExhausted, Objective
 from rodbench.benchmark.problem import Problem
-from rodbench.defaults import NATURAL_BOX, SPACE_CURVATURE_MAX
+from rodbench.defaults import NATURAL_BOX, SPACE_CURVATURE_MAX, THICKNESS_RADIUS_RANGE
 from rodbench.errors import InputError
+from rodbench.inverse.thickness import (
+    edge_sections,
+    scene_of_sections,
+    section_jacobian,
+    sections_of_ratios,
+)
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
+from rodbench.model.parameters import gravity_weight
+from rodbench.model.scene import Scene
+from rodbench.model.sensitivity import residual_jacobian
 
 MAX_TURNING = math.pi - 1e-3
 """Largest natural turning angle of the ``turning`` space (the forward model needs ``< pi``)."""
-SPACE_KINDS = ("arcs", "spline", "turning")
-"""Names of the design spaces, as ``--space`` spells them (``arcs:K``, ``spline:K``)."""
+SPACE_KINDS = ("arcs", "spline", "turning", "thickness")
+"""Names of the design spaces, as ``--space`` spells them (``arcs:K``, ``spline:K``,
+``thickness`` or ``thickness:R_MIN:R_MAX``)."""
 FIT_TOL = 1e-14
 """``ftol``, ``xtol`` and ``gtol`` of the least-squares fit of a space to turning angles."""
 FIT_EVALS = 100
@@ -77,6 +90,8 @@ class DesignSpace:
     lower: np.ndarray
     upper: np.ndarray
     labels: tuple[str, ...]
+    designs_scene: bool = False
+    """The parameters set the rod's scene (:meth:`scene`), not its natural shape."""
 
     @property
     def dimension(self) -> int:
@@ -90,6 +105,27 @@ class DesignSpace:
     def jacobian(self, p: np.ndarray) -> np.ndarray:
         """Exact ``d dthbar_i / d p_j``, shape (N-2, d)."""
         raise NotImplementedError
+
+    def scene(self, p: np.ndarray) -> Scene | None:
+        """The scene of parameters ``p``; None: the problem's own (the space shapes only the
+        natural shape)."""
+        return None
+
+    def posed(self, problem: Problem, p: np.ndarray | None) -> Problem:
+        """``problem`` in the scene of parameters ``p`` (itself where the space sets no scene
+        or ``p`` is None): what a design of the space is scored in."""
+        return problem
+
+    def fit_problem(self, problem: Problem) -> np.ndarray:
+        """The space's projection of ``problem``'s target without a forward solve: the fit
+        (:meth:`fit`) of its own turning angles."""
+        return self.fit(problem.target_turning)
+
+    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray,
+                          dl_over_lgb: float) -> np.ndarray:
+        """Exact Jacobian of the node residuals with respect to ``p`` at the equilibrium
+        ``eq`` of ``p``, shape (2N, d): ``(dr / d dthbar)(d dthbar / dp)`` (section 12)."""
+        return residual_jacobian(eq, self.turning(p), dl_over_lgb) @ self.jacobian(p)
 
     def clip(self, p: np.ndarray) -> np.ndarray:
         """``p`` clipped into the bounds."""
@@ -329,22 +365,106 @@ class SplineSpace(DesignSpace):
         return {**super().describe(p, length), "points": points}
 
 
+class ThicknessSpace(DesignSpace):
+    """``thickness``: a given natural shape (straight by default) and the radius of each edge
+    free (docs/physics.md, section 12).
+
+    Parameters ``p = (rho_1 .. rho_{N-2})``, ``rho_e = r_e / r`` the radius of edge e over
+    the reference radius ``r`` whose ``dl / L_gb`` the problem gives, each in
+    ``[r_min, r_max]`` (default :data:`~rodbench.defaults.THICKNESS_RADIUS_RANGE`); edge 0
+    lies in the clamp, moves nothing and takes edge 1's radius. With ``x_e = rho_e^2`` the
+    scene is ``b_i = x_i^2`` and ``w_k m_k = (x_{k-1} + x_k) / 2``
+    (:func:`~rodbench.inverse.thickness.scene_of_sections`); the natural turning angles stay
+    the given ones. The exact Jacobian is
+    :func:`~rodbench.inverse.thickness.section_jacobian`.
+    """
+
+    designs_scene = True
+
+    def __init__(self, n_nodes: int, natural: np.ndarray | None = None,
+                 radius_range: tuple[float, float] = THICKNESS_RADIUS_RANGE) -> None:
+        low, high = map(float, radius_range)
+        if not 0.0 < low <= high or not math.isfinite(high):
+            raise InputError(f"the thickness space needs 0 < r_min <= r_max, got [{low:g}, "
+                             f"{high:g}]")
+        default = (low, high) == tuple(THICKNESS_RADIUS_RANGE)
+        self.name = "thickness" if default else f"thickness:{low:g}:{high:g}"
+        self.n_nodes, self.radius_range = n_nodes, (low, high)
+        self.natural = (np.zeros(n_nodes - 2) if natural is None
+                        else np.array(natural, dtype=float))
+        if self.natural.shape != (n_nodes - 2,):
+            raise InputError(f"the natural shape has {self.natural.size} turning angles; a "
+                             f"rod of {n_nodes} nodes needs {n_nodes - 2}")
+        self.lower = np.full(n_nodes - 2, low)
+        self.upper = np.full(n_nodes - 2, high)
+        self.labels = tuple(f"rho_{e}" for e in range(1, n_nodes - 1))
+
+    def turning(self, p: np.ndarray) -> np.ndarray:
+        return self.natural.copy()
+
+    def jacobian(self, p: np.ndarray) -> np.ndarray:
+        return np.zeros((self.n_nodes - 2, self.dimension))
+
+    def scene(self, p: np.ndarray) -> Scene:
+        return scene_of_sections(sections_of_ratios(self.clip(p)))
+
+    def posed(self, problem: Problem, p: np.ndarray | None) -> Problem:
+        return problem if p is None else replace(problem, scene=self.scene(p))
+
+    def fit(self, turning: np.ndarray) -> np.ndarray:
+        """The reference rod, ``rho = 1`` clipped into the bounds: turning angles alone fix no
+        radius (:meth:`fit_problem` sweeps the target's moment balance)."""
+        return self.clip(np.ones(self.dimension))
+
+    def fit_problem(self, problem: Problem) -> np.ndarray:
+        """The bottom-up moment balance of ``problem``'s target (docs/physics.md, section 12)
+        clipped into the bounds: its design where that lies inside them. Edges the sweep
+        left without a radius (it stopped at a node that none holds) take the reference
+        radius."""
+        x, _, _ = edge_sections(problem.target_turning, self.natural, problem.theta0,
+                                gravity_weight(problem.dl_over_lgb))
+        ratio = np.sqrt(x[1:])
+        return self.clip(np.where(np.isnan(ratio), 1.0, ratio))
+
+    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray,
+                          dl_over_lgb: float) -> np.ndarray:
+        return section_jacobian(eq, self.natural, dl_over_lgb, self.clip(p))
+
+    def describe(self, p: np.ndarray, length: float) -> dict[str, object]:
+        """Also ``radius_ratio``: ``r_e / r`` of every edge, edge 0 (in the clamp) first."""
+        ratio = np.sqrt(sections_of_ratios(self.clip(p)))
+        return {**super().describe(p, length), "radius_ratio": [float(v) for v in ratio]}
+
+
 _SPEC = re.compile(r"^(?P<kind>[a-z]+)(:(?P<count>\d+))?$")
+_THICKNESS_SPEC = re.compile(r"^thickness(:(?P<low>[0-9.eE+-]+):(?P<high>[0-9.eE+-]+))?$")
 
 
-def parse_space(spec: str, n_nodes: int) -> DesignSpace:
-    """The design space ``spec`` (``arcs:K``, ``spline:K`` or ``turning``) of an N-node rod.
+def parse_space(spec: str, n_nodes: int, natural: np.ndarray | None = None) -> DesignSpace:
+    """The design space ``spec`` (``arcs:K``, ``spline:K``, ``turning``, ``thickness`` or
+    ``thickness:R_MIN:R_MAX``) of an N-node rod; ``natural`` is the given natural shape of
+    the thickness space (straight when not given; the other spaces ignore it).
 
     Raises
     ------
     InputError
         For a name that is none of :data:`SPACE_KINDS`, a count missing or out of range
-        (``arcs:K`` needs 1 <= K <= N - 2, ``spline:K`` 2 <= K <= N - 2).
+        (``arcs:K`` needs 1 <= K <= N - 2, ``spline:K`` 2 <= K <= N - 2), a radius range
+        that is not ``0 < R_MIN <= R_MAX``.
     """
+    thickness = _THICKNESS_SPEC.match(str(spec).strip())
+    if thickness:
+        bounds = (THICKNESS_RADIUS_RANGE if thickness["low"] is None
+                  else (_number(thickness["low"], spec), _number(thickness["high"], spec)))
+        return ThicknessSpace(n_nodes, natural, bounds)
     match = _SPEC.match(str(spec).strip())
     kind = match["kind"] if match else None
     if kind not in SPACE_KINDS:
-        raise InputError(f"design spaces look like arcs:K, spline:K or turning, got {spec!r}")
+        raise InputError(f"design spaces look like arcs:K, spline:K, turning or thickness, got "
+                         f"{spec!r}")
+    if kind == "thickness":
+        raise InputError(f"the thickness space is thickness or thickness:R_MIN:R_MAX, got "
+                         f"{spec!r}")
     if kind == "turning":
         if match["count"] is not None:
             raise InputError(f"the turning space takes no count, got {spec!r}")
@@ -359,10 +479,19 @@ def parse_space(spec: str, n_nodes: int) -> DesignSpace:
     return ArcsSpace(count, n_nodes) if kind == "arcs" else SplineSpace(count, n_nodes)
 
 
+def _number(text: str, spec: str) -> float:
+    """A bound of ``thickness:R_MIN:R_MAX``, or one sentence why not."""
+    try:
+        return float(text)
+    except ValueError:
+        raise InputError(f"thickness:R_MIN:R_MAX needs two numbers, got {spec!r}") from None
+
+
 def space_of(problem: Problem) -> DesignSpace | None:
-    """The design space a problem is posed in (``tags["space"]``), or None."""
+    """The design space a problem is posed in (``tags["space"]``), or None; the thickness
+    space's natural shape is the problem's own (``problem.natural``, straight where None)."""
     spec = problem.tags.get("space")
-    return None if spec is None else parse_space(spec, problem.n_nodes)
+    return None if spec is None else parse_space(spec, problem.n_nodes, problem.natural)
 
 
 # -- the views a solver searches a space through -------------------------------------------
@@ -403,8 +532,9 @@ class SpaceProblem:
 
     @cached_property
     def target_turning(self) -> np.ndarray:
-        """Solver coordinates of :meth:`DesignSpace.fit` of the target's turning angles."""
-        return self.box.coordinates(self.space.fit(self.base.target_turning))
+        """Solver coordinates of :meth:`DesignSpace.fit_problem` of the target (the fit of
+        its turning angles; in the thickness space its moment balance)."""
+        return self.box.coordinates(self.space.fit_problem(self.base))
 
 
 class SpaceObjective:
@@ -424,21 +554,29 @@ class SpaceObjective:
     def evaluate_parameters(self, p: np.ndarray) -> tuple[Equilibrium, float]:
         """The forward solve of parameters ``p`` and its value (counts one)."""
         p = self.space.clip(p)
-        eq = self.base.equilibrium(self.space.turning(p))
-        value = self.base._value(eq)
+        if self.space.designs_scene:
+            eq, value = self.base.evaluate_in(self.space.turning(p), self.space.scene(p))
+        else:
+            eq = self.base.equilibrium(self.space.turning(p))
+            value = self.base._value(eq)
         self._keep(value, p)
         return eq, value
 
     def __call__(self, x: np.ndarray) -> float:
         """Value of one candidate in solver coordinates (counts one)."""
         p = self.box.parameters(x)
+        if self.space.designs_scene:
+            return self.evaluate_parameters(p)[1]
         value = self.base(self.space.turning(p))
         self._keep(value, p)
         return value
 
     def batch(self, x: np.ndarray) -> np.ndarray:
         """Values of P candidates in solver coordinates (counts P; see
-        :meth:`Objective.batch` for a budget that ends inside the batch)."""
+        :meth:`Objective.batch` for a budget that ends inside the batch). In a space that
+        sets the scene each candidate is its own scene, solved one after the other."""
+        if self.space.designs_scene:
+            return np.array([self(row) for row in np.atleast_2d(x)])
         ps = np.array([self.box.parameters(row) for row in np.atleast_2d(x)])
         turning = np.array([self.space.turning(p) for p in ps])
         try:

@@ -20,18 +20,19 @@ section 10); only solvers that claim their scenes (:attr:`rodbench.benchmark.sol
 scenes`) run on them."""
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
-    "unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces",
+    "unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces", "thickness",
 )
 """The built-in families, in the order the suites and listings show them."""
 
 Member = tuple[str, str, int]
 
-SMOKE_LEAVES_OUT = ("unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces")
+SMOKE_LEAVES_OUT = ("unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces",
+                    "thickness")
 """Built-in families without an instance in ``smoke`` (the main job's suite): no design reaches
 the targets of ``unreached``, so every solver but the exact ones spends its whole time limit
 on each, which would make the main job a sixth longer; the scene families have their own suite,
-``scenes``; ``arcs``, ``spline`` and ``paper-spaces`` are posed in design spaces, which only
-some solvers search (suite ``make``). ``full`` has them all."""
+``scenes``; ``arcs``, ``spline``, ``paper-spaces`` and ``thickness`` are posed in design
+spaces, which only some solvers search (suite ``make``). ``full`` has them all."""
 
 
 @dataclass(frozen=True)
@@ -78,9 +79,9 @@ _REFERENCE = (
     ("infeasible", "upright-3", 0),
 )
 
-_MAKE = (*_all("arcs"), *_all("spline"), *_all("paper-spaces"))
+_MAKE = (*_all("arcs"), *_all("spline"), *_all("paper-spaces"), *_all("thickness"))
 """Targets made in the design spaces a workshop can make, and the paper's curves designed in
-them (docs/physics.md, section 12)."""
+them, and targets held by the radius of each edge (docs/physics.md, section 12)."""
 
 _TRAIN = (
     *(("random-smooth", f"{i:02d}", 1) for i in range(4)),
@@ -107,10 +108,11 @@ SUITES: dict[str, Suite] = {
               "margin", _all("infeasible")),
         Suite("reference", 1, "the committed reference report: the paper suite plus a sample "
               "of hard, noisy and infeasible instances", _REFERENCE),
-        Suite("make", 1, "targets made from K circular arcs and K-point curvature splines, "
-              "and the paper's curves, designed in arcs:K and spline:K (heuristic and "
-              "model-based solvers and space-lm search the spaces)", _MAKE),
-        Suite("full", 6, "every instance of every family, seed 0",
+        Suite("make", 2, "targets made from K circular arcs and K-point curvature splines, "
+              "and the paper's curves, designed in arcs:K and spline:K, and targets held by "
+              "a radius per edge, designed in thickness (heuristic and model-based solvers "
+              "and space-lm search the spaces, statics the thickness space)", _MAKE),
+        Suite("full", 7, "every instance of every family, seed 0",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
         Suite("scenes", 2, "tip-loaded, tapered and buoyant rods and rods held at both ends "
               "(clamped-clamped, clamped-pinned), for the solvers that claim their scenes",

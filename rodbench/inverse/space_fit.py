@@ -7,7 +7,9 @@ Jacobian
     dr/dp = (dr/d dthbar) (d dthbar/dp),
 
 the first factor from the implicit function theorem at the equilibrium
-(:func:`rodbench.model.sensitivity.residual_jacobian`, section 3), the second the space's own.
+(:func:`rodbench.model.sensitivity.residual_jacobian`, section 3), the second the space's own;
+in the thickness space, whose parameters set the scene, the sensitivity to the radii
+(:func:`rodbench.inverse.thickness.section_jacobian`).
 :class:`SpaceLeastSquares` is that fit as :func:`~rodbench.inverse.levenberg_marquardt.
 levenberg_marquardt` iterates it: each evaluation one counted forward solve, Marquardt's
 damping (the parameters have different scales), steps projected into the bounds.
@@ -21,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.space import DesignSpace, SpaceObjective
+from rodbench.benchmark.space import DesignSpace, SpaceObjective, SpaceProblem
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.inverse.levenberg_marquardt import (
     MACHINE_RMS,
@@ -29,10 +31,15 @@ from rodbench.inverse.levenberg_marquardt import (
     LMIterate,
     levenberg_marquardt,
 )
+from rodbench.inverse.thickness import edge_sections
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
-from rodbench.model.sensitivity import residual_jacobian
+from rodbench.model.parameters import gravity_weight
 
+BOUND_RTOL = 1e-6
+"""Relative distance outside the radius bounds at which the moment balance's profile counts
+as needing clipping (a profile made on a bound meets it only to the forward solve's
+tolerance, about 1e-9)."""
 DAMPING_FLOOR = 1e-12
 """Smallest entry of Marquardt's damping scale ``diag(J^T J)``, relative to its largest: a
 parameter that moves no node (an arc of zero length) is still damped."""
@@ -75,10 +82,10 @@ class SpaceLeastSquares:
         return SpaceIterate(p, residuals, 0.0, alpha, eq.ok, eq)
 
     def jacobian(self, fit: SpaceIterate) -> np.ndarray:
-        """``dr/dp = residual_jacobian(eq) @ space.jacobian(p)``: no further forward solve."""
-        natural = self.space.turning(fit.x)
-        return residual_jacobian(fit.eq, natural, self.problem.dl_over_lgb) @ \
-            self.space.jacobian(fit.x)
+        """The space's exact ``dr/dp`` (:meth:`DesignSpace.residual_jacobian`: in a space of
+        the natural shape ``residual_jacobian(eq) @ space.jacobian(p)``, in the thickness
+        space the sensitivity to the radii): no further forward solve."""
+        return self.space.residual_jacobian(fit.eq, fit.x, self.problem.dl_over_lgb)
 
     def project(self, p: np.ndarray) -> np.ndarray:
         """``p`` clipped into the space's bounds."""
@@ -97,7 +104,11 @@ class SpaceLeastSquares:
 def default_starts(problem: Problem, space: DesignSpace) -> list[np.ndarray]:
     """The space's fits (:meth:`DesignSpace.fit`) of the closed-form design
     (docs/physics.md, section 4) and of the target's own turning angles: where a design of
-    the space holds the target exactly, the first is it."""
+    the space holds the target exactly, the first is it. In a space that sets the scene (the
+    thickness space) its projection of the target (the moment balance, clipped into the
+    bounds) and the reference rod."""
+    if space.designs_scene:
+        return [space.fit_problem(problem), space.clip(np.ones(space.dimension))]
     closed = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
     natural = np.clip(closed.natural, -math.pi + 1e-3, math.pi - 1e-3)
     return [space.fit(natural), space.fit(problem.target_turning)]
@@ -116,3 +127,30 @@ def fit_in_space(
         if lsq.objective.solved:
             break
     return best
+
+
+def moment_balance(problem: SpaceProblem) -> tuple[np.ndarray, str]:
+    """The closed form of the thickness space: the bottom-up moment balance of the target
+    (docs/physics.md, section 12, :func:`~rodbench.inverse.thickness.edge_sections`)
+    clipped into the radius bounds, in the solver coordinates of ``problem``, with why it is
+    not the balance's own profile (empty where it is). No forward solve.
+
+    Where the profile lies inside the bounds it holds the target exactly; where the sweep
+    needs radii outside them, or stops at a node that no radius holds (edges from there to
+    the clamp take the reference radius), the clipped profile is a design of the space but
+    not one that holds the target, and the message says so.
+    """
+    base, space = problem.base, problem.space
+    x, stopped, _ = edge_sections(base.target_turning, space.natural, base.theta0,
+                                  gravity_weight(base.dl_over_lgb))
+    ratio = np.sqrt(x[1:])
+    low, high = space.radius_range
+    if stopped is not None:
+        why = (f"no radius holds the target at node {stopped} (it bends against the weight "
+               "beyond it); edges from there to the clamp took the reference radius")
+    elif ratio.min() < low * (1.0 - BOUND_RTOL) or ratio.max() > high * (1.0 + BOUND_RTOL):
+        why = (f"the moment balance needs r / r_ref from {ratio.min():.4g} to "
+               f"{ratio.max():.4g}, outside [{low:g}, {high:g}]: clipped into the bounds")
+    else:
+        why = ""
+    return problem.box.coordinates(space.fit_problem(base)), why

@@ -20,6 +20,10 @@ and only the half of edge i lumped at node i+1 is not yet known, so the balance
 ``d_i = (kappa_i - kappabar_i) s_i``, ``R_i`` the weight beyond node i+1 plus the half of edge
 i+1 at it, ``S_{i+1}`` the moment of everything beyond edge i. It is solved exactly for its
 positive root. Edge 0 lies in the clamp and moves nothing; it takes edge 1's radius.
+
+:func:`section_jacobian` is the exact sensitivity of the equilibrium's nodes to the radius
+ratios ``rho_e = r_e / r`` by the implicit function theorem, for the ``thickness`` design
+space that the whole-vector solvers and ``space-lm`` search.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import check_shape, edge_angles, turning_to_xy, xy_to_turning
 from rodbench.model.metrics import error_eq7, rod_length
 from rodbench.model.parameters import Rod, gravity_weight
@@ -137,6 +142,55 @@ def scene_of_sections(x: np.ndarray) -> Scene:
     lumped[0] = x[0]
     lumped[-1] *= 2.0
     return Scene(stiffness=tuple(x[1:] ** 2), weight=tuple(lumped))
+
+
+def sections_of_ratios(ratio: np.ndarray) -> np.ndarray:
+    """Per-edge sections ``x_e = rho_e^2`` of the radius ratios ``rho_1 .. rho_{N-2}`` of
+    edges 1 to N-2, shape (N-1,): edge 0, in the clamp, takes edge 1's."""
+    x = np.asarray(ratio, dtype=float) ** 2
+    return np.concatenate(([x[0]], x))
+
+
+def section_jacobian(eq: Equilibrium, natural: np.ndarray, dl_over_lgb: float,
+                     ratio: np.ndarray) -> np.ndarray:
+    """Exact Jacobian of the node residuals ``(X_k - Xhat_k) / L`` with respect to the radius
+    ratios ``rho_e = r_e / r`` of edges 1 to N-2 (docs/physics.md, section 12), shape
+    (2N, N-2), at the stable equilibrium ``eq`` of the scene :func:`scene_of_sections` of
+    ``x_e = rho_e^2``.
+
+    The equilibrium ``g_j = tau_j - tau_{j+1} + V_j cos(theta_j) = 0`` (section 10) depends on
+    ``rho`` through ``b_i = rho_i^4`` and ``V_j = gamma sum_{k > j} (x_{k-1} + x_k) / 2``, so
+
+        dg_j / drho_e = 4 rho_e^3 (kappa_e - kappabar_e) s_e (delta_je - delta_{j+1,e})
+                        + cos(theta_j) gamma rho_e ([e > j] + [e >= j])
+        dtheta / drho = -H^{-1} dg / drho,   H = D^T diag(c) D - diag(V_j sin(theta_j)),
+
+    ``c_i = b_i s_i (s_i + (kappa_i - kappabar_i) kappa_i / 2)`` and ``D`` the difference of
+    neighbouring edge angles, and ``dX_k / dtheta_j = (-sin(theta_j), cos(theta_j))`` for
+    ``j < k``. Edge 0 moves nothing (nodes 0 and 1 are held by the clamp).
+    """
+    rho = np.asarray(ratio, dtype=float)
+    theta = edge_angles(eq.turning, eq.theta0)[1:]           # free edges 1 .. N-2
+    kappa = 2.0 * np.tan(0.5 * eq.turning)
+    change = kappa - 2.0 * np.tan(0.5 * np.asarray(natural, dtype=float))
+    s = 1.0 + 0.25 * kappa**2
+    x = rho**2
+    gamma = gravity_weight(dl_over_lgb)
+    weights = 0.5 * (x + np.concatenate((x[1:], [0.0])))    # W_k, nodes 2 .. N-1
+    vertical = gamma * np.cumsum(weights[::-1])[::-1]        # V_j, edges 1 .. N-2
+    c = x**2 * s * (s + 0.5 * change * kappa)
+    n = rho.size
+    d = np.eye(n) - np.eye(n, k=-1)
+    hessian = d.T @ (c[:, None] * d) - np.diag(vertical * np.sin(theta))
+    bend = 4.0 * rho**3 * change * s
+    j, e = np.indices((n, n))
+    dv = gamma * rho[None, :] * ((e > j).astype(float) + (e >= j))
+    dg = np.diag(bend) - np.diag(bend[1:], k=1) + np.cos(theta)[:, None] * dv
+    dtheta = -np.linalg.solve(hessian, dg)
+    step = np.stack((-np.sin(theta)[:, None] * dtheta, np.cos(theta)[:, None] * dtheta), axis=1)
+    nodes = np.zeros((n + 2, 2, n))
+    nodes[2:] = np.cumsum(step, axis=0)
+    return nodes.reshape(2 * (n + 2), n) / (n + 1)
 
 
 def thickness_from_turning(turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.0,

@@ -200,6 +200,7 @@ def make_tasks(
         for problem in problems
         for name in dict.fromkeys(solvers)
         if supports(classes[name], problem)
-        and ("space" not in problem.tags or registry[resolve_preset(name)[0]].in_spaces())
+        and ("space" not in problem.tags
+             or registry[resolve_preset(name)[0]].in_spaces(problem.tags["space"]))
         for repeat in range(seeds)
     ]
