@@ -36,8 +36,8 @@ from rodbench.problems._common import forward_target, rng_for
 
 FAMILY = "thickness"
 SPACE = "thickness"
-HOW = ("best of space-lm and cma-es, 5000 full-rod solves each, seed 0: "
-       "run_solver(name, problem, budget_evals=5000)")
+HOW = ("lowest of space-lm, cma-es and ng:NGOpt at 5000 full-rod solves each, seed 0 "
+       "(run_solver(name, problem, budget_evals=5000)): {solver}'s")
 
 
 def _smooth(low: float, high: float, knots: int) -> Callable[[np.random.Generator, int],
@@ -92,9 +92,13 @@ class ThicknessFamily(ProblemFamily):
     name = FAMILY
     description = ("targets a rod holds by its radius per edge, on a straight or arc natural "
                    "shape, designed in thickness (radii within [0.5, 2] of the reference)")
-    best_known: ClassVar[dict[str, tuple[float, str]]] = {}
+    best_known: ClassVar[dict[str, tuple[float, str]]] = {
+        "outside-thick-n61": (0.000225032, HOW.format(solver="space-lm")),
+        "outside-thin-n41": (2.64063e-07, HOW.format(solver="space-lm")),
+        "curl-up-n41": (0.502038, HOW.format(solver="cma-es")),
+    }
     """The lowest eq. (7) error known of the instances no design of the space holds, and how
-    it was found."""
+    it was found (AMD EPYC, 2 cores shared, load average 2.7 to 4.4; 10 to 52 s a run)."""
 
     def instances(self) -> list[str]:
         return list(INSTANCES)

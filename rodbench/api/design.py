@@ -688,6 +688,9 @@ def design(
         raise InputError("a design space is for a uniform rod under its own weight only: "
                          "give a space or a scene, not both")
     design_space = None if space is None else parse_space(space, problem.n_nodes)
+    if design_space is not None and design_space.designs_scene:
+        raise InputError(f"{space} sets a radius per edge, not a natural shape: design it "
+                         "with design --space thickness (design_thickness_profile)")
     if problem.scene is not None and options.solver is None:
         options = replace(options, solver=SCENE_SOLVER, label=SCENE_SOLVER)
     options = _resolve_solver(options, closed_form, design_space is not None)
