@@ -4,8 +4,11 @@ design space (docs/physics.md, section 12).
 Each instance is a given natural shape (straight, or one circular arc) and a radius profile
 ``r_e / r`` over edges 1 to N-2 (edge 0, in the clamp, takes edge 1's); the target is the
 forward solve of that rod in the scene of the profile, so the true radii are known
-(``tags["parameters"]``). Every solver that searches the space sees the N - 2 radius ratios
-in ``[0.5, 2]`` (:data:`~rodbench.defaults.THICKNESS_RADIUS_RANGE`).
+(``tags["parameters"]``, with ``tags["in_bounds"]`` where they lie in the space's bounds).
+The given natural shape is ``tags["natural"]``; ``Problem.natural`` is None, since no natural
+shape of the reference rod is the truth, and ``feasible`` is, as for every family, the
+closed-form certificate of the reference rod. Every solver that searches the space sees the
+N - 2 radius ratios in ``[0.5, 2]`` (:data:`~rodbench.defaults.THICKNESS_RADIUS_RANGE`).
 
 - ``smooth-*``: smooth random profiles inside the bounds; ``taper-n61`` a linear taper;
   ``curved-n61`` a smooth profile on a natural arc: the moment balance holds each exactly.
@@ -32,7 +35,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.space import parse_space
 from rodbench.defaults import THICKNESS_RADIUS_RANGE
 from rodbench.inverse.thickness import scene_of_sections, sections_of_ratios
-from rodbench.problems._common import forward_target, rng_for
+from rodbench.problems._common import certified_problem, forward_target, rng_for
 
 FAMILY = "thickness"
 SPACE = "thickness"
@@ -108,19 +111,18 @@ class ThicknessFamily(ProblemFamily):
         ratio = profile(rng_for(FAMILY, instance, seed), n_nodes - 2)
         natural = _arc(n_nodes, curvature)
         made = natural if made_on is None else _arc(n_nodes, made_on)
-        scene = scene_of_sections(sections_of_ratios(ratio))
-        target = forward_target(made, dl_over_lgb, 0.0, scene)
+        target = forward_target(made, dl_over_lgb, 0.0,
+                                scene_of_sections(sections_of_ratios(ratio)))
         space = parse_space(SPACE, n_nodes, natural)
         inside = made_on is None and bool(np.all((ratio >= space.lower[0] - 1e-12)
                                                  & (ratio <= space.upper[0] + 1e-12)))
         shape = "straight" if curvature == 0.0 else f"arc of k L = {curvature:g}"
-        return Problem(
-            family=FAMILY, instance=instance, seed=seed, target=target,
-            dl_over_lgb=dl_over_lgb, natural=natural, feasible=inside,
+        return certified_problem(
+            FAMILY, instance, seed, target, dl_over_lgb,
             description=(f"radius profile {ratio.min():.3g} to {ratio.max():.3g} of the "
                          f"reference on a {shape} natural shape, {n_nodes} nodes at dl/L_gb = "
                          f"{dl_over_lgb:g}"
                          + ("" if made_on is None else f", made on an arc of k L = {made_on:g}")),
             tags={"space": SPACE, "parameters": [float(v) for v in ratio],
-                  "in_bounds": inside},
+                  "natural": [float(v) for v in natural], "in_bounds": inside},
         )

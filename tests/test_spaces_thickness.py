@@ -34,8 +34,8 @@ def _problem(ratio: np.ndarray, dl_over_lgb: float, natural: np.ndarray | None =
     natural = np.zeros(n_nodes - 2) if natural is None else natural
     eq = solve_scene(natural, dl_over_lgb, theta0, scene_of_sections(sections_of_ratios(ratio)))
     assert eq.ok
-    return Problem("test", "thickness", 0, eq.xy, dl_over_lgb, natural=natural,
-                   tags={"space": "thickness"})
+    return Problem("test", "thickness", 0, eq.xy, dl_over_lgb,
+                   tags={"space": "thickness", "natural": list(natural)})
 
 
 def test_the_sensitivities_are_the_derivative_of_the_equilibrium_nodes():
@@ -99,7 +99,7 @@ def test_a_whole_vector_solver_searches_the_radii_within_the_bounds(solver):
 
 def test_a_profile_outside_the_bounds_is_clipped_and_the_best_lies_on_a_bound():
     problem = make_problem("thickness", "outside-thick-n61")  # needs r / r_ref up to 2.9
-    assert not problem.feasible and max(problem.tags["parameters"]) > 2.0
+    assert not problem.tags["in_bounds"] and max(problem.tags["parameters"]) > 2.0
     closed = run_solver("statics", problem)
     assert "outside [0.5, 2]: clipped" in closed.message and closed.score.error > 1e-3
     result = run_solver("space-lm", problem, budget_evals=300)
@@ -110,7 +110,7 @@ def test_a_profile_outside_the_bounds_is_clipped_and_the_best_lies_on_a_bound():
 def test_a_profile_on_the_bounds_is_recovered():
     problem = make_problem("thickness", "bounds-n61")
     truth = np.array(problem.tags["parameters"])
-    assert truth.min() == 0.5 and truth.max() == 2.0 and problem.feasible
+    assert truth.min() == 0.5 and truth.max() == 2.0 and problem.tags["in_bounds"]
     for solver in ("statics", "space-lm"):
         result = run_solver(solver, problem, budget_evals=200)
         assert result.score.error < 1e-9
@@ -136,13 +136,13 @@ def test_every_instance_of_the_family_builds_from_its_radii():
         ratio = np.array(problem.tags["parameters"])
         assert problem.tags["space"] == "thickness" and ratio.size == problem.n_nodes - 2
         inside = bool(np.all((ratio >= 0.5) & (ratio <= 2.0))) and instance != "curl-up-n41"
-        assert problem.feasible == inside
-        if problem.feasible:
-            eq = solve_scene(problem.natural, problem.dl_over_lgb, problem.theta0,
+        assert problem.tags["in_bounds"] == inside and problem.natural is None
+        if inside:
+            eq = solve_scene(problem.tags["natural"], problem.dl_over_lgb, problem.theta0,
                              scene_of_sections(sections_of_ratios(ratio)))
             assert error_eq7(eq.xy, problem.target) < 1e-9
     assert set(family.best_known) == {i for i in family.instances()
-                                      if not family.make(i).feasible}
+                                      if not family.make(i).tags["in_bounds"]}
 
 
 def test_the_runner_pairs_statics_with_the_thickness_space_only():

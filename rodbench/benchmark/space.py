@@ -489,9 +489,10 @@ def _number(text: str, spec: str) -> float:
 
 def space_of(problem: Problem) -> DesignSpace | None:
     """The design space a problem is posed in (``tags["space"]``), or None; the thickness
-    space's natural shape is the problem's own (``problem.natural``, straight where None)."""
+    space's given natural shape is ``tags["natural"]`` (straight where it has none)."""
     spec = problem.tags.get("space")
-    return None if spec is None else parse_space(spec, problem.n_nodes, problem.natural)
+    return None if spec is None else parse_space(spec, problem.n_nodes,
+                                                 problem.tags.get("natural"))
 
 
 # -- the views a solver searches a space through -------------------------------------------
