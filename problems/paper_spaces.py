@@ -45,7 +45,8 @@ class PaperSpaces(ProblemFamily):
         "parabola-arcs4": (0.000765402, HOW),
         "parabola-arcs8": (0.000116435, HOW),
         "parabola-spline8": (0.000121257, HOW),
-        "tendril-arcs4": (0.00736866, HOW),
+        "tendril-arcs4": (0.00515889, "space-lm, 1000 full-rod solves, seed 2915614153: its "
+                          "task of the make reference run (reports/reference-make, make@v2)"),
         "tendril-arcs8": (0.00048235, HOW),
         "tendril-spline8": (0.000841332, "space-lm, 1000 full-rod solves, seed 3493693240: "
                             "its task of the make reference run (reports/reference-make)"),

@@ -98,10 +98,11 @@ class ThicknessFamily(ProblemFamily):
     best_known: ClassVar[dict[str, tuple[float, str]]] = {
         "outside-thick-n61": (0.000225032, HOW.format(solver="space-lm")),
         "outside-thin-n41": (2.64063e-07, HOW.format(solver="space-lm")),
-        "curl-up-n41": (0.502038, HOW.format(solver="cma-es")),
+        "curl-up-n41": (0.502001, "sa:tuned, 1000 full-rod solves, seed 1831494519: its task "
+                        "of the make reference run (reports/reference-make)"),
     }
     """The lowest eq. (7) error known of the instances no design of the space holds, and how
-    it was found (AMD EPYC, 2 cores shared, load average 2.7 to 4.4; 10 to 52 s a run)."""
+    it was found (AMD EPYC, 2 cores shared, load average 2.7 to 5; 10 to 52 s a run)."""
 
     def instances(self) -> list[str]:
         return list(INSTANCES)
