@@ -17,6 +17,7 @@ from rodbench.errors import InputError
 from rodbench.inverse.space_fit import SpaceLeastSquares, fit_in_space
 from rodbench.inverse.thickness import scene_of_sections, sections_of_ratios
 from rodbench.model.metrics import error_eq7, node_residuals
+from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.runner.tasks import make_tasks
 
@@ -115,6 +116,14 @@ def test_a_profile_on_the_bounds_is_recovered():
         result = run_solver(solver, problem, budget_evals=200)
         assert result.score.error < 1e-9
         assert np.abs(result.parameters / truth - 1.0).max() < 1e-6
+
+
+def test_a_problem_in_a_scene_of_its_own_is_refused():
+    problem = _problem(_profile(21, 4), 0.1)
+    loaded = Problem("test", "loaded", 0, problem.target, 0.1, tags=problem.tags,
+                     scene=Scene(point_masses=[(-1, 0.2)]))
+    with pytest.raises(InputError, match="sets the rod's scene"):
+        run_solver("statics", loaded, budget_evals=10)
 
 
 def test_the_space_is_parsed_with_its_bounds_and_refuses_bad_ones():

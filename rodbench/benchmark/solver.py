@@ -202,7 +202,9 @@ def run_solver(
     In a design ``space`` (default: the problem's own, ``tags["space"]``, where it has one) the
     solver searches the space's parameters through :class:`~rodbench.benchmark.space.
     SpaceProblem` and :class:`~rodbench.benchmark.space.SpaceObjective`, in its box
-    ``[dth_min, dth_max]`` where it has one; the answer is their turning angles.
+    ``[dth_min, dth_max]`` where it has one; the answer is their turning angles, scored in
+    the scene of its parameters where the space sets one (the thickness space,
+    :meth:`~rodbench.benchmark.space.DesignSpace.posed`).
 
     ``status`` is ``"done"`` when the solver returned, ``"budget"`` when it ran out of budget
     (the best full-rod candidate it evaluated is then the answer). With no budget at all the

@@ -544,6 +544,10 @@ class SpaceObjective:
     turning angles stay ``base``'s). It keeps the best parameters it evaluated."""
 
     def __init__(self, base: Objective, box: SolverBox) -> None:
+        if box.space.designs_scene and base.problem.scene is not None:
+            raise InputError(f"the {box.space.name} space sets the rod's scene; a problem in a "
+                             f"scene of its own ({base.problem.scene.describe()}) cannot be "
+                             "posed in it")
         self.base, self.box, self.space = base, box, box.space
         self.best_parameters: np.ndarray | None = None
         self._best = math.inf
