@@ -426,3 +426,39 @@ def test_the_verdict_compares_solvers_only_on_the_targets_they_all_ran():
                             "closest (median error 1e-16")
     assert second == ("2 targets a rod holds (family b; 5 tasks), only `exact` ran: median "
                       "error 0.01 in 200 ms a task.")
+
+
+def test_designs_are_judged_in_their_own_scene():
+    from rodbench.benchmark.suites import make_problem
+    from rodbench.model.inextensible import solve_static
+    from rodbench.report.data import design_forward
+
+    tip = make_problem("tip-loaded", "mass-00")
+    solve = design_forward(tip, None)
+    reached = solve(tip.natural, tip.dl_over_lgb, tip.theta0).xy
+    # in its scene the true natural shape holds the target; without the tip mass it does not
+    assert np.abs(reached - tip.target).max() < 1e-9
+    assert np.abs(solve_static(tip.natural, tip.dl_over_lgb, tip.theta0).xy
+                  - tip.target).max() > 1e-2
+    thick = make_problem("thickness", "smooth-n41")
+    assert design_forward(thick, None) is None  # a row without its radii cannot be re-solved
+    solve = design_forward(thick, json.dumps(thick.tags["parameters"]))
+    natural = np.asarray(thick.tags["natural"], dtype=float) if "natural" in thick.tags \
+        else np.zeros(thick.n_nodes - 2)
+    xy = solve(natural, thick.dl_over_lgb, thick.theta0).xy
+    assert np.abs(xy - thick.target).max() < 1e-9
+
+
+def test_the_runner_records_a_design_space_answer_with_its_parameters(tmp_path):
+    from rodbench.benchmark.suites import make_problem
+    from rodbench.report.data import with_margin
+
+    problem = make_problem("thickness", "smooth-n41")
+    run_tasks(make_tasks([problem], ["statics"], seeds=1), tmp_path, workers=1, quiet=True)
+    frame = load_results(tmp_path)
+    parameters = json.loads(frame["parameters"].iloc[0])
+    assert np.allclose(parameters, problem.tags["parameters"], rtol=1e-6)
+    marked = with_margin(frame, {frame["problem"].iloc[0]: problem})
+    assert marked["holds_margin"].iloc[0] == 1.0  # a stiff rod, judged in its own scene
+    unrecorded = with_margin(frame.assign(parameters=None), {frame["problem"].iloc[0]: problem})
+    assert np.isnan(unrecorded["holds_margin"].iloc[0])

@@ -13,8 +13,10 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
+from rodbench.benchmark.objective import Forward
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
+from rodbench.model.inextensible import solve_static
 from rodbench.runner.merge import RunFolders, merge_frames
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
@@ -138,6 +140,26 @@ def order(frame: pd.DataFrame) -> list[str]:
     return sorted(medians.index, key=lambda label: (medians[label], label))
 
 
+def design_forward(problem: Problem, parameters: object) -> Forward | None:
+    """The static solve ``(natural, dl_over_lgb, theta0)`` a row's design is scored with: in
+    the problem's scene, or where its design space sets the scene (thickness), in the scene
+    of the row's ``parameters`` (JSON); None where those are not recorded (rows written
+    before the column existed), so the design cannot be judged again."""
+    from rodbench.benchmark.space import space_of
+    from rodbench.model.scene_static import solve_scene
+
+    space = space_of(problem)
+    if space is not None and space.designs_scene:
+        if not isinstance(parameters, str):
+            return None
+        problem = space.posed(problem, np.asarray(json.loads(parameters), dtype=float))
+    scene = problem.scene
+    if scene is None:
+        return solve_static
+    return lambda natural, dl_over_lgb, theta0: solve_scene(natural, dl_over_lgb, theta0,
+                                                            scene)
+
+
 def design_clamp(problem: Problem, clamp: object) -> tuple[np.ndarray, float]:
     """Clamp point and angle of a row's design: its own (the ``clamp`` column, JSON
     ``[x, y, angle]``) where it answered one, else the target's node 0 and first edge."""
@@ -152,21 +174,28 @@ REPORT_MARGIN = 0.01
 
 
 def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.DataFrame:
-    """``frame`` with ``holds_margin``: the row's design holds when E is
-    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.inverse.margin.check_margin`), for
-    rows with a solved design whose problem is recorded; false for the others."""
+    """``frame`` with ``holds_margin``: 1.0 where the row's design holds when E is
+    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.inverse.margin.check_margin`),
+    solved in its own scene (:func:`design_forward`), 0.0 where it does not or the row has no
+    solved design, NaN where the design cannot be solved again (its problem or its
+    parameters are not recorded)."""
     from rodbench.inverse.margin import check_margin
-    from rodbench.model.inextensible import solve_static
 
-    holds = np.zeros(len(frame), dtype=bool)
+    holds = np.zeros(len(frame))
     clamps = frame["clamp"] if "clamp" in frame else [None] * len(frame)
-    for i, (pid, solved, text, clamp) in enumerate(zip(
-            frame["problem"], frame["solved"], frame["natural"], clamps, strict=True)):
+    parameters = frame["parameters"] if "parameters" in frame else [None] * len(frame)
+    for i, (pid, solved, text, clamp, p) in enumerate(zip(
+            frame["problem"], frame["solved"], frame["natural"], clamps, parameters,
+            strict=True)):
         problem = problems.get(pid)
-        if not solved or problem is None or not isinstance(text, str):
+        if not solved or not isinstance(text, str):
+            continue
+        forward = None if problem is None else design_forward(problem, p)
+        if forward is None:
+            holds[i] = np.nan
             continue
         theta0 = design_clamp(problem, clamp)[1]
         check = check_margin(np.asarray(json.loads(text), dtype=float), problem.dl_over_lgb,
-                             REPORT_MARGIN, lambda x, r, t=theta0: solve_static(x, r, t))
-        holds[i] = check.holds
+                             REPORT_MARGIN, lambda x, r, t=theta0, f=forward: f(x, r, t))
+        holds[i] = float(check.holds)
     return frame.assign(holds_margin=holds)

@@ -2,7 +2,11 @@
 deformed design and natural shape, and the turning angles.
 
 The designs are the natural turning angles stored with each row; their deformed shapes are
-recomputed with the static forward model, and the targets come from ``problems.jsonl``.
+recomputed with the static forward model in the design's scene
+(:func:`~rodbench.report.data.design_forward`: the problem's, or that of the row's
+parameters where its design space sets the scene), and the targets come from
+``problems.jsonl``. A row whose scene cannot be rebuilt (parameters not recorded) is left
+out.
 """
 
 from __future__ import annotations
@@ -15,8 +19,7 @@ from matplotlib.figure import Figure
 
 from rodbench.benchmark.problem import Problem
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.inextensible import solve_static
-from rodbench.report.data import design_clamp, order
+from rodbench.report.data import design_clamp, design_forward, order
 
 GALLERY_SIZE = 4
 """Instances drawn."""
@@ -77,9 +80,12 @@ def gallery(problem: Problem, rows: pd.DataFrame, palette: dict[str, tuple]) -> 
                     linewidth=1.5, label="true natural")
         angles["true natural"] = (problem.natural, {"color": "black", "linestyle": "--"})
     for label, row in representative(rows).items():
+        forward = design_forward(problem, row.get("parameters"))
+        if forward is None:
+            continue
         natural = np.asarray(json.loads(row["natural"]), dtype=float)
         point, angle = design_clamp(problem, row.get("clamp"))
-        deformed = solve_static(natural, problem.dl_over_lgb, angle).xy + point
+        deformed = forward(natural, problem.dl_over_lgb, angle).xy + point
         style = {"color": palette[label], "linewidth": 1.2}
         ax_def.plot(*deformed.T, **style, label=f"{label} ({row['error']:.1e})")
         ax_nat.plot(*turning_to_xy(natural, angle, 1.0, tuple(point)).T, **style)

@@ -77,7 +77,7 @@ def _seconds(x: float) -> str:
 
 
 def _percent(x: float) -> str:
-    return f"{100 * x:.0f}%"
+    return f"{100 * x:.0f}%" if math.isfinite(x) else "—"
 
 
 def _p_value(p: float) -> str:
@@ -166,7 +166,7 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
             Cell(_seconds(stats["median_time"][i]), bold["median_time"][i]),
             Cell(_seconds(_iqr(times[label]))),
             *(Cell(_percent(stats[t][i]), bold[t][i]) for t in TARGETS),
-            Cell(_percent(float(np.mean(groups[label]["holds_margin"])))
+            Cell(_percent(float(groups[label]["holds_margin"].mean()))
                  if "holds_margin" in frame else "—"),
             Cell(p_texts[i]),
         ))
@@ -176,7 +176,8 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
     if "holds_margin" in frame:
         note += (" Holds 1% margin: the share of tasks whose design is still a converged, "
                  "stable equilibrium within 0.02 L of its shape when E is 1% lower and 1% "
-                 "higher.")
+                 "higher, solved in the design's scene; tasks whose scene is not recorded "
+                 "(design-space parameters of older rows) are left out of the share.")
     else:
         drop.add(MARGIN_COLUMN)
     if all(text in ("best", "—") for text in p_texts):
@@ -228,7 +229,9 @@ def _gap_cell(mine: pd.DataFrame, best: float) -> Cell:
     """Gap to the best known of the median score of the designs that hold the margin,
     ``error / best - 1``; "none holds" where none does. A design that does not hold is no
     answer to compare with one that does, however close it comes."""
-    holding = mine.loc[mine["holds_margin"].astype(bool), "score"].to_numpy(dtype=float)
+    holding = mine.loc[mine["holds_margin"] == 1.0, "score"].to_numpy(dtype=float)
+    if mine["holds_margin"].isna().all():
+        return Cell("—")
     if holding.size == 0:
         return Cell("none holds")
     gap = float(np.median(holding)) / best - 1.0

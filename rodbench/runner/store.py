@@ -88,6 +88,9 @@ SCHEMA: tuple[Column, ...] = (
     Column("natural", "json", "the design: natural turning angles, radians"),
     Column("clamp", "json", "the design's own clamp [x, y, angle] in the target's frame, where "
            "the problem's clamp was measured (null: the target's node 0 and first edge)"),
+    Column("parameters", "json", "the design's parameters in the problem's design space "
+           "(its tags['space']: arc fractions and curvatures, spline values, radius ratios); "
+           "null where the problem has no design space"),
     Column("started_at", "str", "UTC time the task started, ISO 8601"),
     Column("rodbench_version", "str", "rodbench version of the worker"),
     Column("versions", "json", "Python and dependency versions of the worker"),

@@ -138,6 +138,7 @@ def _solve(payload: Mapping[str, Any]) -> dict[str, Any]:
         "trace": dumps(trace),
         "natural": dumps(res.natural),
         "clamp": None if res.clamp is None else dumps([*res.clamp[0].tolist(), res.clamp[1]]),
+        "parameters": None if res.parameters is None else dumps(res.parameters),
     }
 
 
