@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._branch_kernels import BOX_ROWS, branch_certificate, load_certificate
+from rodbench.model._branch_kernels import BOX_ROWS, branch_certificate
 
 
 @njit(cache=True)
@@ -719,12 +719,6 @@ VERIFY_STEPS = 400
 """Equal load steps of the plain continuation (:func:`fixed_step_continuation`) that decides
 where the fast continuation stopped short of full load and the careful one did not: the
 careful one's longer steps can jump a fold onto another branch."""
-START_LOADS = (0.85, 0.25, 0.5, 0.7)
-"""Load fractions from which :func:`solve_one` starts the continuation where the branch
-certificate fails at full load: the first, the largest, if the certificate holds there; else
-the largest of the others at which it holds, tried in ascending order up to the first at
-which it fails (a soft rod pays for two checks, not four)."""
-
 CONVERGED = 0
 """Index in ``stats`` of :func:`solve_one`: 1 when the solve converged, else 0."""
 STABLE = 1
@@ -767,16 +761,17 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     The equilibrium wanted is the stable one that grows out of the natural shape as the load
     rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
     unique at every load up to the full one, a strict full-load Newton from the natural shape finds
-    it; otherwise (or if that Newton fails) :func:`continuation` follows the branch from the largest
-    load of :data:`START_LOADS` at which the certificate holds, as tried there (its equilibrium
-    found the same way), else from zero load, to a converged stable equilibrium at full load. Where
-    it ends in a fold, :func:`careful_continuation` follows the branch again from the same start and
-    decides; where that one reaches full load without a fold, its longer steps may have jumped the
-    fold the fast steps stopped at, and the plain continuation in :data:`VERIFY_STEPS` equal steps
-    (:func:`fixed_step_continuation`, the reference of ``bench branch``) decides: its fold is
-    flagged, or the careful answer stands. Where a fold is flagged, a damped Newton at full load
-    from where the branch ended. ``stats`` receives the entries named by :data:`CONVERGED` ...
-    :data:`FOLD_LOAD`.
+    it; otherwise (or if that Newton fails) :func:`continuation` follows the branch from the
+    natural shape at zero load to a converged stable equilibrium at full load (a start at a
+    smaller load fraction at which the certificate holds saves no time: the continuation takes
+    a handful of steps from zero, and the start's own Newton solve costs as much). Where it
+    ends in a fold, :func:`careful_continuation` follows the branch again from the natural
+    shape and decides; where that one reaches full load without a fold, its longer steps may
+    have jumped the fold the fast steps stopped at, and the plain continuation in
+    :data:`VERIFY_STEPS` equal steps (:func:`fixed_step_continuation`, the reference of
+    ``bench branch``) decides: its fold is flagged, or the careful answer stands. Where a fold
+    is flagged, a damped Newton at full load from where the branch ended. ``stats`` receives
+    the entries named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
     """
     n_edges = natural.size + 1
     w, kappabar, theta = natural_state(natural, theta0)
@@ -798,35 +793,14 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
         if certificate > 0.0:
             theta[:] = start
             edge_trig(theta, sin_t, cos_t)
-        lam0 = 0.0
-        for fraction in START_LOADS:
-            if load_certificate(kappabar, cos_t[1:], sin_t[1:], gamma, w, fraction,
-                                scratch[:BOX_ROWS]) <= 0.0:
-                if lam0 == 0.0 and fraction == START_LOADS[0]:
-                    continue  # the largest fails: try the others, smallest first
-                break
-            lam0 = fraction
-            if fraction == START_LOADS[0]:
-                break
-        if lam0 > 0.0:
-            ok, its0, _, pivot = newton_from_trig(
-                theta, kappabar, gamma * lam0, w, tol, max_iter, True, work
-            )
-            its += its0
-            if not (ok and pivot > stable_tol):
-                lam0 = 0.0
-                theta[:] = start
-                edge_trig(theta, sin_t, cos_t)
-        branch_start = theta.copy()
         ok, its2, steps, _, residual, pivot = continuation(
-            theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
+            theta, kappabar, gamma, w, 0.0, tol, max_iter, stable_tol, work
         )
         its += its2
         if not ok:  # a fold, or a turn too sharp for the fast checks
-            theta[:] = branch_start
-            ok = False
+            theta[:] = start
             reached, its4, steps4, fold_load = careful_continuation(
-                theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
+                theta, kappabar, gamma, w, 0.0, tol, max_iter, stable_tol, work
             )
             its += its4
             steps += steps4
