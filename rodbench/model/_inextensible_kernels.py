@@ -296,6 +296,39 @@ def newton_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     return False, max_iter, residual, -math.inf
 
 
+ROTATION_LIMIT = 0.0625
+"""Largest edge-angle correction, radians, after which :func:`apply_correction` updates the
+sines and cosines by the angle-addition formulas instead of calling sin and cos."""
+
+
+@njit(cache=True)
+def apply_correction(theta, step, smax, sin_t, cos_t):
+    """``theta[1:] += step``, with ``sin_t``, ``cos_t`` kept the sines and cosines of ``theta``.
+
+    For a correction of at most :data:`ROTATION_LIMIT` (``smax = max |step|``) the angle-addition
+    formulas ``sin(t + d) = sin t cos d + cos t sin d``, ``cos(t + d) = cos t cos d - sin t sin d``
+    are used, with ``sin d`` and ``cos d`` from their Taylor series to ``d^9`` and ``d^10``
+    (remainders below ``d^11 / 11! < 1e-21`` at the limit: round-off); a larger one calls
+    :func:`edge_trig`.
+    """
+    m = step.size
+    for i in range(m):
+        theta[i + 1] += step[i]
+    if smax > ROTATION_LIMIT:
+        edge_trig(theta, sin_t, cos_t)
+        return
+    for i in range(m):
+        d = step[i]
+        d2 = d * d
+        sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
+        cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (
+            1.0 - d2 / 90.0))))
+        s0 = sin_t[i + 1]
+        c0 = cos_t[i + 1]
+        sin_t[i + 1] = s0 * cos_d + c0 * sin_d
+        cos_t[i + 1] = c0 * cos_d - s0 * sin_d
+
+
 MAX_PREDICTOR = 2.0
 """Largest edge-angle change, radians, of one tangent predictor of :func:`continuation`."""
 MAX_CORRECTION = 2.0
@@ -408,11 +441,11 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
     residual = math.inf
     pivot = -math.inf
     n_iter = min(CORRECTOR_ITER, max_iter)
+    edge_trig(theta, sin_t, cos_t)
     for it in range(n_iter + 1):
         for i in range(m):
             if abs(theta[i + 1] - theta[i]) >= math.pi:
                 return False, False, it, first, contraction, residual, pivot
-        edge_trig(theta, sin_t, cos_t)
         tau_max = gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off)
         gmax = 0.0
         dmax = 1e-300
@@ -441,9 +474,7 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
                 return False, False, 2, first, contraction, residual, pivot
         if residual <= tol or (smax <= ROUNDOFF_STEP * tmax and residual <= ROUNDOFF_TOL):
             if step_tol == 0.0:  # the correction computed at the solution: one more digit
-                for i in range(m):
-                    theta[i + 1] += step[i]
-                edge_trig(theta, sin_t, cos_t)
+                apply_correction(theta, step, smax, sin_t, cos_t)
             return True, True, it + 1, first, contraction, residual, pivot
         if it >= 1 and smax <= step_tol:
             for i in range(m):
@@ -451,8 +482,7 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
             return True, True, it + 1, first, contraction, residual, pivot
         if it == n_iter:
             break
-        for i in range(m):
-            theta[i + 1] += step[i]
+        apply_correction(theta, step, smax, sin_t, cos_t)
     return True, False, n_iter + 1, first, contraction, residual, pivot
 
 
