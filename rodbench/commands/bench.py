@@ -108,6 +108,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     _common(d)
     d.set_defaults(func=_run_spaces)
 
+    u = benches.add_parser(
+        "bottom-up",
+        help="time the paper's bottom-up sweep to the paper's accuracy (beside a baseline)",
+        description="Run the paper's bottom-up sweep on its curves (N = 33 to 37 and the "
+        "N = 101 tendrils) and report when eq. (7) first reaches 5e-5 and the sweep's CPU "
+        "time, beside another checkout's (with its own .venv) with --baseline.",
+    )
+    u.add_argument("--repeats", type=argument_type(1), default=3, metavar="R",
+                   help="sweeps per target and checkout; medians reported (default 3)")
+    u.add_argument("--baseline", metavar="DIR",
+                   help="root of another rodbench checkout, with its environment in DIR/.venv")
+    _common(u)
+    u.set_defaults(func=_run_bottom_up)
+
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true",
@@ -173,3 +187,10 @@ def _run_measured(args: argparse.Namespace) -> int:
 
     data = run_measured(args.draws, quick=args.quick, out=args.out)
     return _report(data)
+
+
+def _run_bottom_up(args: argparse.Namespace) -> int:
+    from rodbench.studies.bottom_up import run_bottom_up
+
+    return _report(run_bottom_up(args.repeats, baseline=args.baseline, quick=args.quick,
+                                 out=args.out))
