@@ -714,10 +714,12 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     """Reference continuation in ``n_steps`` equal load steps (``theta`` in place).
 
     Each step predicts along the tangent and corrects by strict Newton at the next load. A
-    step whose corrector does not reach a stable equilibrium is halved (and the halves taken
-    in turn); after :data:`MAX_HALVINGS` halvings the stable branch has ended in a fold.
-    Returns ``(reached_full_load, iterations, last_stable_load)``; ``theta`` holds the
-    equilibrium at ``last_stable_load``.
+    step whose corrector does not reach a stable equilibrium is halved, and the two halves
+    are taken in turn, each whole where it can be (a binary subdivision: after the short steps
+    a sharp turn of the branch needs, the step grows back, half by half, to the equal step);
+    after :data:`MAX_HALVINGS` halvings the stable branch has ended in a fold. Returns
+    ``(reached_full_load, iterations, last_stable_load)``; ``theta`` holds the equilibrium at
+    ``last_stable_load``.
     """
     m = theta.size - 1
     _, _, off, piv, _ = work_views(work, m)
@@ -729,12 +731,14 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     tangent(theta, gamma, w, off, piv, slope)
     base = 1.0 / n_steps
     lam = 0.0
-    h = base
-    k = 1
-    while k <= n_steps:
-        end = k * base
-        last = lam + h >= end - 1e-12 * base
-        target = end if last else lam + h
+    k = 0  # equal steps done
+    level = 0  # the current step is base / 2^level
+    index = 0  # steps of that length done within equal step k
+    while k < n_steps:
+        if index + 1 == 1 << level:
+            target = (k + 1) * base
+        else:
+            target = (k + (index + 1) / (1 << level)) * base
         saved[:] = theta
         predict(theta, target - lam, slope, saved)
         ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
@@ -742,13 +746,18 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
         if ok and pivot > stable_tol:
             lam = target
             tangent(theta, gamma, w, off, piv, slope)
-            if last:
+            index += 1
+            while level > 0 and index % 2 == 0:  # a half done whole: back to its parent
+                index //= 2
+                level -= 1
+            if level == 0:
                 k += 1
-                h = base
+                index = 0
             continue
         theta[:] = saved
-        h = 0.5 * (target - lam)
-        if h < base * 0.5**MAX_HALVINGS:
+        level += 1
+        index *= 2
+        if level > MAX_HALVINGS:
             return False, iterations, lam
     return True, iterations, 1.0
 
