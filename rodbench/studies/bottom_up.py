@@ -127,8 +127,7 @@ def run_bottom_up(repeats: int = 3, *, baseline: str | None = None, quick: bool 
         "paper_accuracy": PAPER_ACCURACY, "machine": describe_machine(),
         "current": {"commit": _commit(None), "targets": _summary(runs["current"], targets)},
         "baseline": (None if root is None else
-                     {"root": str(root), "commit": _commit(root),
-                      "targets": _summary(runs["baseline"], targets)}),
+                     {"commit": _commit(root), "targets": _summary(runs["baseline"], targets)}),
     }
     data["wall_s"] = time.perf_counter() - start
     data["markdown"] = bottom_up_markdown(data)
@@ -166,8 +165,8 @@ def bottom_up_markdown(data: dict) -> str:
                     _ratio(c["cpu_s"], b["cpu_s"])]
         rows.append(row)
     against = ("" if baseline is None else
-               f" beside the baseline checkout {baseline['commit']} ({baseline['root']}), the two "
-               "alternating in fresh processes")
+               f" beside the baseline commit {baseline['commit']}, the two alternating in fresh "
+               "processes")
     lines = [
         "# rodbench bottom-up benchmark" + (" (--quick: not for numbers)" if data["quick"] else ""),
         "",
