@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._branch_kernels import BOX_ROWS, branch_certificate, load_certificate
+from rodbench.model._branch_kernels import BOX_ROWS, branch_certificate
 
 
 @njit(cache=True)
@@ -165,6 +165,26 @@ def ldlt_solve(off, piv, rhs, out):
         out[i] = out[i] / piv[i] - off[i] / piv[i] * out[i + 1]
 
 
+
+@njit(cache=True)
+def ldlt_solve_reciprocal(off, piv, inv, rhs, out):
+    """:func:`ldlt_solve` with one division per row: ``inv`` receives ``1 / piv`` first.
+
+    The divisions then run in one pass, independent of each other, and the two substitutions
+    are multiplications: ``out_i = rhs_i - off_{i-1} inv_{i-1} out_{i-1}`` forwards, ``out_i =
+    out_i inv_i - off_i inv_i out_{i+1}`` backwards. The same result to round-off, in about
+    half the time of :func:`ldlt_solve` at N = 1001.
+    """
+    n = piv.size
+    for i in range(n):
+        inv[i] = 1.0 / piv[i]
+    out[0] = rhs[0]
+    for i in range(1, n):
+        out[i] = rhs[i] - off[i - 1] * inv[i - 1] * out[i - 1]
+    out[n - 1] *= inv[n - 1]
+    for i in range(n - 2, -1, -1):
+        out[i] = out[i] * inv[i] - off[i] * inv[i] * out[i + 1]
+
 @njit(cache=True)
 def escape_saddle(theta, kappabar, gamma, w, e0, work):
     """Step from a saddle along a direction of negative curvature; True if the energy fell.
@@ -302,6 +322,39 @@ def newton_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work):
     return False, max_iter, residual, -math.inf
 
 
+ROTATION_LIMIT = 0.0625
+"""Largest edge-angle correction, radians, after which :func:`apply_correction` updates the
+sines and cosines by the angle-addition formulas instead of calling sin and cos."""
+
+
+@njit(cache=True)
+def apply_correction(theta, step, smax, sin_t, cos_t):
+    """``theta[1:] += step``, with ``sin_t``, ``cos_t`` kept the sines and cosines of ``theta``.
+
+    For a correction of at most :data:`ROTATION_LIMIT` (``smax = max |step|``) the angle-addition
+    formulas ``sin(t + d) = sin t cos d + cos t sin d``, ``cos(t + d) = cos t cos d - sin t sin d``
+    are used, with ``sin d`` and ``cos d`` from their Taylor series to ``d^9`` and ``d^10``
+    (remainders below ``d^11 / 11! < 1e-21`` at the limit: round-off); a larger one calls
+    :func:`edge_trig`.
+    """
+    m = step.size
+    for i in range(m):
+        theta[i + 1] += step[i]
+    if smax > ROTATION_LIMIT:
+        edge_trig(theta, sin_t, cos_t)
+        return
+    for i in range(m):
+        d = step[i]
+        d2 = d * d
+        sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
+        cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (
+            1.0 - d2 / 90.0))))
+        s0 = sin_t[i + 1]
+        c0 = cos_t[i + 1]
+        sin_t[i + 1] = s0 * cos_d + c0 * sin_d
+        cos_t[i + 1] = c0 * cos_d - s0 * sin_d
+
+
 MAX_PREDICTOR = 2.0
 """Largest edge-angle change, radians, of one tangent predictor of :func:`continuation`."""
 MAX_CORRECTION = 2.0
@@ -353,12 +406,13 @@ def tangent(theta, gamma, w, off, piv, out):
 
 
 @njit(cache=True)
-def tangent_from_trig(cos_t, gamma, w, off, piv, rhs, out):
-    """:func:`tangent` from the cosines ``cos_t`` of the edge angles; ``rhs`` is scratch."""
+def tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, out):
+    """:func:`tangent` from the cosines ``cos_t`` of the edge angles, solved by
+    :func:`ldlt_solve_reciprocal`; ``rhs`` and ``inv`` are scratch."""
     m = cos_t.size - 1
     for i in range(m):
         rhs[i] = -gamma * w[i + 1] * cos_t[i + 1]
-    ldlt_solve(off, piv, rhs, out)
+    ldlt_solve_reciprocal(off, piv, inv, rhs, out)
     smax = 0.0
     for i in range(m):
         smax = max(smax, abs(out[i]))
@@ -396,8 +450,10 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
     (full load), the correction computed at the converged iterate is applied too, so that an
     ill-conditioned rod (small pivots, N in the thousands) is not left with the error of a
     residual just below ``tol``; the residual returned, that of the iterate before it, bounds
-    the final one. Rows 6 and 7 of ``work`` hold the sines and cosines of ``theta`` on return,
-    the factorisation the Hessian of the last evaluated iterate.
+    the final one. On return rows 6 and 7 of ``work`` hold the sines and cosines of ``theta``
+    (of the last evaluated iterate where an intermediate load's last correction was applied
+    without a new evaluation), the factorisation the Hessian of that iterate; row 8 is scratch (the
+    reciprocal pivots of :func:`ldlt_solve_reciprocal`).
 
     Returns ``(accepted, converged, evaluations, first, contraction, residual, pivot)``:
     ``converged`` false with ``accepted`` true means the checks passed but ``tol`` was not
@@ -408,17 +464,17 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
     """
     m = theta.size - 1
     grad, diag, off, piv, step = work_views(work, m)
-    rhs, sin_t, cos_t = work[5], work[6], work[7]
+    rhs, sin_t, cos_t, inv = work[5], work[6], work[7], work[8, :m]
     first = 0.0
     contraction = 0.0
     residual = math.inf
     pivot = -math.inf
     n_iter = min(CORRECTOR_ITER, max_iter)
+    edge_trig(theta, sin_t, cos_t)
     for it in range(n_iter + 1):
         for i in range(m):
             if abs(theta[i + 1] - theta[i]) >= math.pi:
                 return False, False, it, first, contraction, residual, pivot
-        edge_trig(theta, sin_t, cos_t)
         tau_max = gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off)
         gmax = 0.0
         dmax = 1e-300
@@ -433,7 +489,7 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
             return False, False, it + 1, first, contraction, residual, pivot
         for i in range(m):
             rhs[i] = -grad[i]
-        ldlt_solve(off, piv, rhs[:m], step)
+        ldlt_solve_reciprocal(off, piv, inv, rhs[:m], step)
         smax = 0.0
         for i in range(m):
             smax = max(smax, abs(step[i]))
@@ -447,9 +503,7 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
                 return False, False, 2, first, contraction, residual, pivot
         if residual <= tol or (smax <= ROUNDOFF_STEP * tmax and residual <= ROUNDOFF_TOL):
             if step_tol == 0.0:  # the correction computed at the solution: one more digit
-                for i in range(m):
-                    theta[i + 1] += step[i]
-                edge_trig(theta, sin_t, cos_t)
+                apply_correction(theta, step, smax, sin_t, cos_t)
             return True, True, it + 1, first, contraction, residual, pivot
         if it >= 1 and smax <= step_tol:
             for i in range(m):
@@ -457,8 +511,7 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
             return True, True, it + 1, first, contraction, residual, pivot
         if it == n_iter:
             break
-        for i in range(m):
-            theta[i + 1] += step[i]
+        apply_correction(theta, step, smax, sin_t, cos_t)
     return True, False, n_iter + 1, first, contraction, residual, pivot
 
 
@@ -525,12 +578,13 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     slope = np.empty(m)
     previous = np.empty(m)
     rhs = np.empty(m)
+    inv = np.empty(m)
     saved = np.empty(theta.size)
     lam = lam0
     ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, gamma * lam0, w, tol,
                                                        max_iter, True, work)
     ok = ok and pivot > stable_tol
-    smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope) if ok else 0.0
+    smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, slope) if ok else 0.0
     lam_step = 1.0 - lam0
     retried = False
     steps = 0
@@ -557,7 +611,7 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
         accepted = accepted and converged
         if accepted:
             previous[:] = slope
-            new_smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, slope)
+            new_smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, slope)
             change = 0.0
             for i in range(m):
                 change = max(change, abs(slope[i] - previous[i]))
@@ -666,10 +720,12 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     """Reference continuation in ``n_steps`` equal load steps (``theta`` in place).
 
     Each step predicts along the tangent and corrects by strict Newton at the next load. A
-    step whose corrector does not reach a stable equilibrium is halved (and the halves taken
-    in turn); after :data:`MAX_HALVINGS` halvings the stable branch has ended in a fold.
-    Returns ``(reached_full_load, iterations, last_stable_load)``; ``theta`` holds the
-    equilibrium at ``last_stable_load``.
+    step whose corrector does not reach a stable equilibrium is halved, and the two halves
+    are taken in turn, each whole where it can be (a binary subdivision: after the short steps
+    a sharp turn of the branch needs, the step grows back, half by half, to the equal step);
+    after :data:`MAX_HALVINGS` halvings the stable branch has ended in a fold. Returns
+    ``(reached_full_load, iterations, last_stable_load)``; ``theta`` holds the equilibrium at
+    ``last_stable_load``.
     """
     m = theta.size - 1
     _, _, off, piv, _ = work_views(work, m)
@@ -681,12 +737,14 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     tangent(theta, gamma, w, off, piv, slope)
     base = 1.0 / n_steps
     lam = 0.0
-    h = base
-    k = 1
-    while k <= n_steps:
-        end = k * base
-        last = lam + h >= end - 1e-12 * base
-        target = end if last else lam + h
+    k = 0  # equal steps done
+    level = 0  # the current step is base / 2^level
+    index = 0  # steps of that length done within equal step k
+    while k < n_steps:
+        if index + 1 == 1 << level:
+            target = (k + 1) * base
+        else:
+            target = (k + (index + 1) / (1 << level)) * base
         saved[:] = theta
         predict(theta, target - lam, slope, saved)
         ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
@@ -694,13 +752,18 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
         if ok and pivot > stable_tol:
             lam = target
             tangent(theta, gamma, w, off, piv, slope)
-            if last:
+            index += 1
+            while level > 0 and index % 2 == 0:  # a half done whole: back to its parent
+                index //= 2
+                level -= 1
+            if level == 0:
                 k += 1
-                h = base
+                index = 0
             continue
         theta[:] = saved
-        h = 0.5 * (target - lam)
-        if h < base * 0.5**MAX_HALVINGS:
+        level += 1
+        index *= 2
+        if level > MAX_HALVINGS:
             return False, iterations, lam
     return True, iterations, 1.0
 
@@ -725,12 +788,6 @@ VERIFY_STEPS = 400
 """Equal load steps of the plain continuation (:func:`fixed_step_continuation`) that decides
 where the fast continuation stopped short of full load and the careful one did not: the
 careful one's longer steps can jump a fold onto another branch."""
-START_LOADS = (0.85, 0.25, 0.5, 0.7)
-"""Load fractions from which :func:`solve_one` starts the continuation where the branch
-certificate fails at full load: the first, the largest, if the certificate holds there; else
-the largest of the others at which it holds, tried in ascending order up to the first at
-which it fails (a soft rod pays for two checks, not four)."""
-
 CONVERGED = 0
 """Index in ``stats`` of :func:`solve_one`: 1 when the solve converged, else 0."""
 STABLE = 1
@@ -773,16 +830,17 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     The equilibrium wanted is the stable one that grows out of the natural shape as the load
     rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
     unique at every load up to the full one, a strict full-load Newton from the natural shape finds
-    it; otherwise (or if that Newton fails) :func:`continuation` follows the branch from the largest
-    load of :data:`START_LOADS` at which the certificate holds, as tried there (its equilibrium
-    found the same way), else from zero load, to a converged stable equilibrium at full load. Where
-    it ends in a fold, :func:`careful_continuation` follows the branch again from the same start and
-    decides; where that one reaches full load without a fold, its longer steps may have jumped the
-    fold the fast steps stopped at, and the plain continuation in :data:`VERIFY_STEPS` equal steps
-    (:func:`fixed_step_continuation`, the reference of ``bench branch``) decides: its fold is
-    flagged, or the careful answer stands. Where a fold is flagged, a damped Newton at full load
-    from where the branch ended. ``stats`` receives the entries named by :data:`CONVERGED` ...
-    :data:`FOLD_LOAD`.
+    it; otherwise (or if that Newton fails) :func:`continuation` follows the branch from the
+    natural shape at zero load to a converged stable equilibrium at full load (a start at a
+    smaller load fraction at which the certificate holds saves no time: the continuation takes
+    a handful of steps from zero, and the start's own Newton solve costs as much). Where it
+    ends in a fold, :func:`careful_continuation` follows the branch again from the natural
+    shape and decides; where that one reaches full load without a fold, its longer steps may
+    have jumped the fold the fast steps stopped at, and the plain continuation in
+    :data:`VERIFY_STEPS` equal steps (:func:`fixed_step_continuation`, the reference of
+    ``bench branch``) decides: its fold is flagged, or the careful answer stands. Where a fold
+    is flagged, a damped Newton at full load from where the branch ended. ``stats`` receives
+    the entries named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
     """
     n_edges = natural.size + 1
     w, kappabar, theta = natural_state(natural, theta0)
@@ -804,35 +862,14 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
         if certificate > 0.0:
             theta[:] = start
             edge_trig(theta, sin_t, cos_t)
-        lam0 = 0.0
-        for fraction in START_LOADS:
-            if load_certificate(kappabar, cos_t[1:], sin_t[1:], gamma, w, fraction,
-                                scratch[:BOX_ROWS]) <= 0.0:
-                if lam0 == 0.0 and fraction == START_LOADS[0]:
-                    continue  # the largest fails: try the others, smallest first
-                break
-            lam0 = fraction
-            if fraction == START_LOADS[0]:
-                break
-        if lam0 > 0.0:
-            ok, its0, _, pivot = newton_from_trig(
-                theta, kappabar, gamma * lam0, w, tol, max_iter, True, work
-            )
-            its += its0
-            if not (ok and pivot > stable_tol):
-                lam0 = 0.0
-                theta[:] = start
-                edge_trig(theta, sin_t, cos_t)
-        branch_start = theta.copy()
         ok, its2, steps, _, residual, pivot = continuation(
-            theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
+            theta, kappabar, gamma, w, 0.0, tol, max_iter, stable_tol, work
         )
         its += its2
         if not ok:  # a fold, or a turn too sharp for the fast checks
-            theta[:] = branch_start
-            ok = False
+            theta[:] = start
             reached, its4, steps4, fold_load = careful_continuation(
-                theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work
+                theta, kappabar, gamma, w, 0.0, tol, max_iter, stable_tol, work
             )
             its += its4
             steps += steps4
