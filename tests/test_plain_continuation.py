@@ -6,8 +6,6 @@ section 7), so the steps grow back after the short ones a sharp turn needs.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from rodbench.model.inextensible import follow_load, solve_static
@@ -50,10 +48,8 @@ def test_plain_continuation_grows_its_step_back_after_a_sharp_turn():
     eq = solve_static(SHARP_TURN_ROD, DL_OVER_LGB, THETA0)
     assert eq.ok and eq.stable and not eq.fold
     assert eq.info["continuation_steps"] > 900  # fast (500), careful and plain continuations
-    follow_load(np.zeros(3), 0.1, 0.0, steps=2)  # compiled before it is timed
-    start = time.process_time()
     plain = follow_load(SHARP_TURN_ROD, DL_OVER_LGB, THETA0, steps=400)
-    cpu = time.process_time() - start
     assert plain.converged and plain.fold_load is None
     np.testing.assert_allclose(plain.xy, eq.xy, atol=1e-8)
-    assert cpu < 1.0  # keeping the halved step to the end of its equal step took 5.7 s
+    # keeping a halved step to the end of its equal step took 3 s here (CPU) in tiny steps
+    assert plain.info["load_steps"] < 2 * 400

@@ -724,8 +724,9 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     are taken in turn, each whole where it can be (a binary subdivision: after the short steps
     a sharp turn of the branch needs, the step grows back, half by half, to the equal step);
     after :data:`MAX_HALVINGS` halvings the stable branch has ended in a fold. Returns
-    ``(reached_full_load, iterations, last_stable_load)``; ``theta`` holds the equilibrium at
-    ``last_stable_load``.
+    ``(reached_full_load, iterations, last_stable_load, steps_tried)``; ``theta`` holds the
+    equilibrium at ``last_stable_load``; ``steps_tried`` counts the load steps corrected,
+    halved ones and those refused included.
     """
     m = theta.size - 1
     _, _, off, piv, _ = work_views(work, m)
@@ -733,8 +734,9 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     saved = np.empty(theta.size)
     ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
     if not (ok and pivot > stable_tol):
-        return False, iterations, 0.0
+        return False, iterations, 0.0, 0
     tangent(theta, gamma, w, off, piv, slope)
+    tried = 0
     base = 1.0 / n_steps
     lam = 0.0
     k = 0  # equal steps done
@@ -749,6 +751,7 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
         predict(theta, target - lam, slope, saved)
         ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
         iterations += its
+        tried += 1
         if ok and pivot > stable_tol:
             lam = target
             tangent(theta, gamma, w, off, piv, slope)
@@ -764,8 +767,8 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
         level += 1
         index *= 2
         if level > MAX_HALVINGS:
-            return False, iterations, lam
-    return True, iterations, 1.0
+            return False, iterations, lam, tried
+    return True, iterations, 1.0, tried
 
 
 @njit(cache=True)
@@ -878,7 +881,7 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
                 # plain continuation in equal steps decides
                 careful = theta.copy()
                 theta[:] = start
-                plain, its5, last_stable = fixed_step_continuation(
+                plain, its5, last_stable, _ = fixed_step_continuation(
                     theta, kappabar, gamma, w, VERIFY_STEPS, tol, max_iter, stable_tol, work
                 )
                 its += its5
@@ -920,17 +923,17 @@ def solve_rows(natural, theta0, gamma, tol, max_iter, stable_tol, start, stop, t
 def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turning, xy):
     """:func:`fixed_step_continuation` from the natural shape; writes the shape it ends on.
 
-    Returns ``(reached_full_load, last_stable_load)``.
+    Returns ``(reached_full_load, newton_iterations, last_stable_load, steps_tried)``.
     """
     n_edges = natural.size + 1
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
-    reached, _, load = fixed_step_continuation(
+    reached, iterations, load, tried = fixed_step_continuation(
         theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work
     )
     edge_trig(theta, work[6], work[7])
     shape_from_trig(theta, work[6], work[7], turning, xy)
-    return reached, load
+    return reached, iterations, load, tried
 
 
 @njit(cache=True)

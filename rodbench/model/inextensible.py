@@ -227,6 +227,8 @@ def follow_load(
     Returns
     -------
     Equilibrium
+        Its ``iterations`` are the Newton iterations of every step, halved ones included;
+        ``info["load_steps"]`` the load steps corrected, halved and refused ones included.
     """
     natural = check_turning(natural_turning, 1)
     gamma = gravity_weight(check_scalar("dl_over_lgb", dl_over_lgb, True))
@@ -235,8 +237,9 @@ def follow_load(
         raise InputError(f"steps must be a positive integer, got {steps}")
     turning = np.empty(natural.size)
     xy = np.empty((natural.size + 2, 2))
-    reached, load = kernels.follow_load(natural, theta0, gamma, int(steps), tol, max_iter,
-                                        STABLE_TOL, turning, xy)
+    reached, iterations, load, tried = kernels.follow_load(
+        natural, theta0, gamma, int(steps), tol, max_iter, STABLE_TOL, turning, xy)
     return Equilibrium(turning=turning, xy=xy, converged=bool(reached), stable=bool(reached),
-                       iterations=int(steps), residual=math.nan, theta0=theta0,
-                       fold=not reached, fold_load=None if reached else float(load))
+                       iterations=int(iterations), residual=math.nan, theta0=theta0,
+                       fold=not reached, fold_load=None if reached else float(load),
+                       info={"load_steps": int(tried)})
