@@ -25,7 +25,7 @@ from rodbench.model._metrics_kernels import distance_sum
 from rodbench.model.der import paper_equilibrium, simulate_der
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inextensible import solve_static, solve_static_batch
-from rodbench.model.metrics import error_eq7, node_residuals, rod_length
+from rodbench.model.metrics import node_residuals, rod_length
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 
@@ -147,6 +147,7 @@ class Objective:
         self.budget_work = budget_work
         self._norm = problem.n_nodes * rod_length(problem.target)
         self._offset_target = np.ascontiguousarray(problem.target - problem.target[0], dtype=float)
+        self._tails: dict[int, tuple[np.ndarray, float, float]] = {}
         self._parent: Objective | None = None
         self._totals = _Totals(start=time.perf_counter())
 
@@ -416,19 +417,31 @@ class Objective:
         ``(N - first_edge) / N`` of a full solve.
         """
         target = self.problem.target
-        tail = target[first_edge:]
+        n_tail = target.shape[0] - first_edge
         natural = np.asarray(natural_tail, dtype=float)
-        if natural.shape != (tail.shape[0] - 2,):
-            raise ValueError(f"sub-rod from edge {first_edge} needs {tail.shape[0] - 2} angles")
-        self._charge(1, tail.shape[0])
-        d = tail[1] - tail[0]
+        if natural.shape != (n_tail - 2,):
+            raise ValueError(f"sub-rod from edge {first_edge} needs {n_tail - 2} angles")
+        self._charge(1, n_tail)
+        offset, norm, angle = self._tail(first_edge)
         solve = self._solve
         if self.problem.scene is not None:  # the sub-rod carries the loads beyond its clamp
             solve = _forward_model(self.model, self._der_options,
                                    self.problem.scene.tail(first_edge, target.shape[0]))[0]
-        eq = self._forward(solve, natural, self.problem.dl_over_lgb, math.atan2(d[1], d[0]))
-        error = error_eq7(eq.xy + tail[0], tail)
+        eq = self._forward(solve, natural, self.problem.dl_over_lgb, angle)
+        error = distance_sum(eq.xy, offset) / norm  # eq. (7) against the target's tail
         return error if eq.ok else error + PENALTY
+
+    def _tail(self, first_edge: int) -> tuple[np.ndarray, float, float]:
+        """The target's nodes from ``first_edge`` on, shifted to start at the origin, the
+        norm ``n L`` of eq. (7) over them, and the clamp angle of the sub-rod (the target's
+        edge ``first_edge``); computed once per edge."""
+        if first_edge not in self._tails:
+            tail = self.problem.target[first_edge:]
+            d = tail[1] - tail[0]
+            self._tails[first_edge] = (np.ascontiguousarray(tail - tail[0], dtype=float),
+                                       tail.shape[0] * rod_length(tail),
+                                       math.atan2(d[1], d[0]))
+        return self._tails[first_edge]
 
 
 # -- forward models -----------------------------------------------------------------------
