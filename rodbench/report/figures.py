@@ -67,6 +67,23 @@ def colors(labels: Sequence[str]) -> dict[str, tuple]:
     return {label: table[i % len(table)] for i, label in enumerate(sorted(labels))}
 
 
+LEGEND_COLUMN_IN = 1.9
+"""Width, inches, a legend column adds to a figure (a solver label at font size 8)."""
+
+
+def outside_legend(fig: Figure, handles: list, labels: list[str], fontsize: float = 8,
+                   **options) -> None:
+    """A legend right of the axes, in as many columns as its entries need to fit the figure's
+    height (about 1.75 font sizes an entry), the figure widened by a column's width for each
+    column past the first so that the axes keep theirs."""
+    rows = max(int((fig.get_figheight() * 72.0 - 36.0) // (1.75 * fontsize)), 1)
+    columns = -(-len(labels) // rows)
+    if columns > 1:
+        fig.set_figwidth(fig.get_figwidth() + (columns - 1) * LEGEND_COLUMN_IN)
+    fig.legend(handles, labels, fontsize=fontsize, loc="outside right upper",
+               ncols=max(columns, 1), **options)
+
+
 def save(fig: Figure, directory: Path, name: str) -> list[Path]:
     """Write ``directory/name.png`` (120 dpi) and ``.svg``; returns the paths."""
     return save_figure(fig, directory, name, dpi=120)
@@ -128,7 +145,7 @@ def speed_vs_error(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -
     _error_targets(ax)
     for axis in (ax.xaxis, ax.yaxis):
         readable_log_ticks(axis)
-    fig.legend(fontsize=8, loc="outside right upper")
+    outside_legend(fig, *ax.get_legend_handles_labels())
     fig.draw_without_rendering()
     shown = spread_markers(ax, medians, MEDIAN_MARKER_PT)
     for marker, true, place in zip(markers, medians, shown, strict=True):
@@ -216,7 +233,7 @@ def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Drawn:
         readable_log_ticks(ax.xaxis)
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("fraction of (task, target) pairs")
-    fig.legend(*axes[0].get_legend_handles_labels(), fontsize=8, loc="outside right upper")
+    outside_legend(fig, *axes[0].get_legend_handles_labels())
     fig.suptitle(f"{title}: {targets.size} error targets from {targets[0]:.0e} to "
                  f"{targets[-1]:.0e}")
     note = _panel_note([name for name, _, _ in panels], "would be empty (no task recorded "
@@ -267,7 +284,7 @@ def anytime(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Drawn
         readable_log_ticks(ax.xaxis)
     readable_log_ticks(axes[0].yaxis)
     axes[0].set_ylabel("best error so far")
-    fig.legend(*axes[0].get_legend_handles_labels(), fontsize=8, loc="outside right upper")
+    outside_legend(fig, *axes[0].get_legend_handles_labels())
     fig.suptitle(f"{title}: median and interquartile range")
     note = _panel_note([name for name, _ in panels], "would be empty (the traces of these "
                        "tasks do not record that count) and is left out")

@@ -20,6 +20,7 @@ from matplotlib.figure import Figure
 from rodbench.benchmark.problem import Problem
 from rodbench.model.geometry import turning_to_xy
 from rodbench.report.data import design_clamp, design_forward, order
+from rodbench.report.figures import outside_legend
 
 GALLERY_SIZE = 4
 """Instances drawn."""
@@ -97,8 +98,8 @@ def gallery(problem: Problem, rows: pd.DataFrame, palette: dict[str, tuple]) -> 
     handles, labels = ax_def.get_legend_handles_labels()
     handles += [h for h in ax_nat.get_lines() if h.get_label() == "true natural"]
     labels += ["true natural"] * (problem.natural is not None)
-    fig.legend(handles, labels, fontsize=7, loc="outside right upper",
-               title="solver (error of its design)", title_fontsize=7)
+    outside_legend(fig, handles, labels, fontsize=7, title="solver (error of its design)",
+                   title_fontsize=7)
     fig.suptitle(f"{problem.name} (seed {problem.seed}): N = {problem.n_nodes}, "
                  f"dl/L_gb = {problem.dl_over_lgb:.4g}")
     return fig

@@ -237,7 +237,7 @@ def _gap_cell(mine: pd.DataFrame, best: float) -> Cell:
     gap = float(np.median(holding)) / best - 1.0
     if not math.isfinite(gap):
         return Cell("—")
-    return Cell(f"{100 * gap:+.0f}%", gap <= 0)
+    return Cell(f"{100 * gap:+.0f}%" if abs(gap) >= 0.005 else "+0%", gap <= 0)
 
 
 def best_known_table(frame: pd.DataFrame, best_known: dict[str, tuple[float, str]]) -> Table:
