@@ -165,7 +165,6 @@ def ldlt_solve(off, piv, rhs, out):
         out[i] = out[i] / piv[i] - off[i] / piv[i] * out[i + 1]
 
 
-
 @njit(cache=True)
 def ldlt_solve_reciprocal(off, piv, inv, rhs, out):
     """:func:`ldlt_solve` with one division per row: ``inv`` receives ``1 / piv`` first.
@@ -184,6 +183,7 @@ def ldlt_solve_reciprocal(off, piv, inv, rhs, out):
     out[n - 1] *= inv[n - 1]
     for i in range(n - 2, -1, -1):
         out[i] = out[i] * inv[i] - off[i] * inv[i] * out[i + 1]
+
 
 @njit(cache=True)
 def escape_saddle(theta, kappabar, gamma, w, e0, work):
@@ -541,11 +541,11 @@ def next_load_step(lam_step, predicted, first, contraction, accepted):
 
 
 @njit(cache=True)
-def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work):
-    """Follow the stable equilibrium from load fraction ``lam0`` to 1 (``theta`` in place).
+def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
+    """Follow the stable equilibrium from zero load to full load (``theta`` in place).
 
-    ``theta`` is the branch's equilibrium at ``lam0`` (the natural shape for ``lam0 = 0``);
-    rows 6 and 7 of ``work`` hold its sines and cosines.
+    ``theta`` is the natural shape, the equilibrium at zero load; rows 6 and 7 of ``work``
+    hold its sines and cosines.
 
     Predictor-corrector continuation in the load fraction ``lam``: each step predicts along
     the tangent ``dtheta/dlam = -H^-1 gamma W cos(theta)`` (:func:`tangent_from_trig`, with
@@ -580,12 +580,12 @@ def continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, wor
     rhs = np.empty(m)
     inv = np.empty(m)
     saved = np.empty(theta.size)
-    lam = lam0
-    ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, gamma * lam0, w, tol,
-                                                       max_iter, True, work)
+    lam = 0.0
+    ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, 0.0, w, tol, max_iter,
+                                                       True, work)
     ok = ok and pivot > stable_tol
     smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, slope) if ok else 0.0
-    lam_step = 1.0 - lam0
+    lam_step = 1.0
     retried = False
     steps = 0
     while ok and lam < 1.0 and steps < MAX_STEPS:
@@ -645,10 +645,10 @@ may make to the predicted shape; a larger one rejects the step (it may have chan
 
 
 @njit(cache=True)
-def careful_continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_tol, work):
+def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     """:func:`continuation` in short steps, where that one ends in a fold (``theta`` in place).
 
-    ``theta`` is the branch's equilibrium at ``lam0`` (the natural shape for ``lam0 = 0``).
+    ``theta`` is the natural shape, the equilibrium at zero load.
     A fast continuation whose checks reject every step near a sharp turn of the branch (a
     near-bifurcation) would call it a fold; this one, the solver's continuation before the
     predictor-corrector, decides instead.
@@ -672,8 +672,8 @@ def careful_continuation(theta, kappabar, gamma, w, lam0, tol, max_iter, stable_
     saved = np.empty(theta.size)
     predicted = np.empty(theta.size)
     fold_load = math.nan
-    lam, dlam = lam0, CAREFUL_LOAD_STEP
-    ok, iterations, _, pivot = newton(theta, kappabar, gamma * lam0, w, tol, max_iter, True, work)
+    lam, dlam = 0.0, CAREFUL_LOAD_STEP
+    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
     smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
@@ -866,13 +866,13 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
             theta[:] = start
             edge_trig(theta, sin_t, cos_t)
         ok, its2, steps, _, residual, pivot = continuation(
-            theta, kappabar, gamma, w, 0.0, tol, max_iter, stable_tol, work
+            theta, kappabar, gamma, w, tol, max_iter, stable_tol, work
         )
         its += its2
         if not ok:  # a fold, or a turn too sharp for the fast checks
             theta[:] = start
             reached, its4, steps4, fold_load = careful_continuation(
-                theta, kappabar, gamma, w, 0.0, tol, max_iter, stable_tol, work
+                theta, kappabar, gamma, w, tol, max_iter, stable_tol, work
             )
             its += its4
             steps += steps4
