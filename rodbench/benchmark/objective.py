@@ -147,7 +147,7 @@ class Objective:
         self.budget_work = budget_work
         self._norm = problem.n_nodes * rod_length(problem.target)
         self._offset_target = np.ascontiguousarray(problem.target - problem.target[0], dtype=float)
-        self._tails: dict[int, tuple[np.ndarray, float, float]] = {}
+        self._tails: dict[int, tuple[np.ndarray, float, float, Forward]] = {}
         self._parent: Objective | None = None
         self._totals = _Totals(start=time.perf_counter())
 
@@ -357,10 +357,9 @@ class Objective:
         """Forward-solve one candidate in ``scene`` instead of the problem's (counts one) and
         return the equilibrium and its value, recorded as any full-rod candidate: for a
         design space whose parameters set the scene (the ``thickness`` space,
-        docs/physics.md, section 12). Static model only."""
-        if self.model != "static":
-            raise ValueError(f"the {self.model} model has no scenes yet; use the static model")
-        return self._evaluate(natural_turning, _scene_forward(scene)[0])
+        docs/physics.md, section 12)."""
+        return self._evaluate(natural_turning,
+                              _forward_model(self.model, self._der_options, scene)[0])
 
     def equilibrium(self, natural_turning: np.ndarray) -> Equilibrium:
         """Forward-solve one candidate (counts one evaluation) and return the equilibrium."""
@@ -422,25 +421,25 @@ class Objective:
         if natural.shape != (n_tail - 2,):
             raise ValueError(f"sub-rod from edge {first_edge} needs {n_tail - 2} angles")
         self._charge(1, n_tail)
-        offset, norm, angle = self._tail(first_edge)
-        solve = self._solve
-        if self.problem.scene is not None:  # the sub-rod carries the loads beyond its clamp
-            solve = _forward_model(self.model, self._der_options,
-                                   self.problem.scene.tail(first_edge, target.shape[0]))[0]
+        offset, norm, angle, solve = self._tail(first_edge)
         eq = self._forward(solve, natural, self.problem.dl_over_lgb, angle)
         error = distance_sum(eq.xy, offset) / norm  # eq. (7) against the target's tail
         return error if eq.ok else error + PENALTY
 
-    def _tail(self, first_edge: int) -> tuple[np.ndarray, float, float]:
+    def _tail(self, first_edge: int) -> tuple[np.ndarray, float, float, Forward]:
         """The target's nodes from ``first_edge`` on, shifted to start at the origin, the
-        norm ``n L`` of eq. (7) over them, and the clamp angle of the sub-rod (the target's
-        edge ``first_edge``); computed once per edge."""
+        norm ``n L`` of eq. (7) over them, the clamp angle of the sub-rod (the target's edge
+        ``first_edge``) and its forward solve (in a scene, the sub-rod carries the loads
+        beyond its clamp); computed once per edge."""
         if first_edge not in self._tails:
             tail = self.problem.target[first_edge:]
             d = tail[1] - tail[0]
+            scene = self.problem.scene
+            solve = self._solve if scene is None else _forward_model(
+                self.model, self._der_options, scene.tail(first_edge, self.problem.n_nodes))[0]
             self._tails[first_edge] = (np.ascontiguousarray(tail - tail[0], dtype=float),
                                        tail.shape[0] * rod_length(tail),
-                                       math.atan2(d[1], d[0]))
+                                       math.atan2(d[1], d[0]), solve)
         return self._tails[first_edge]
 
 
