@@ -562,8 +562,7 @@ class SpaceObjective:
         if self.space.designs_scene:
             eq, value = self.base.evaluate_in(self.space.turning(p), self.space.scene(p))
         else:
-            eq = self.base.equilibrium(self.space.turning(p))
-            value = self.base._value(eq)
+            eq, value = self.base._evaluate(self.space.turning(p))
         self._keep(value, p)
         return eq, value
 
