@@ -16,7 +16,9 @@ import pandas as pd
 from rodbench.benchmark.objective import Forward
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
+from rodbench.benchmark.space import space_of
 from rodbench.model.inextensible import solve_static
+from rodbench.model.scene_static import solve_scene
 from rodbench.runner.merge import RunFolders, merge_frames
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
@@ -145,9 +147,6 @@ def design_forward(problem: Problem, parameters: object) -> Forward | None:
     the problem's scene, or where its design space sets the scene (thickness), in the scene
     of the row's ``parameters`` (JSON); None where those are not recorded (rows written
     before the column existed), so the design cannot be judged again."""
-    from rodbench.benchmark.space import space_of
-    from rodbench.model.scene_static import solve_scene
-
     space = space_of(problem)
     if space is not None and space.designs_scene:
         if not isinstance(parameters, str):
