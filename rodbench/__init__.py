@@ -9,15 +9,16 @@ or as ``dl_over_lgb``), :func:`load_results` and :func:`write_report` for run fo
 
 from rodbench import interop
 from rodbench.api import (
+    Designability,
     DesignResult,
     ForwardResult,
     design,
+    designable,
     forward,
     load_results,
     write_report,
 )
-from rodbench.api.blackbox import BlackBox, blackbox
-from rodbench.api.designable import Designability, designable
+from rodbench.benchmark.blackbox import BlackBox, blackbox
 from rodbench.benchmark.objective import BudgetExhausted
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der

@@ -1,6 +1,6 @@
 """rodbench problems in the optimisation community's frameworks: IOHexperimenter (``ioh``).
 
-:func:`ioh_problem` wraps a problem's :class:`~rodbench.api.blackbox.BlackBox` as an ``ioh``
+:func:`ioh_problem` wraps a problem's :class:`~rodbench.benchmark.blackbox.BlackBox` as an ``ioh``
 real single-objective problem, so ``ioh``'s loggers (IOHanalyzer's format) and the
 optimisers written for ``ioh`` run on rodbench suites. The values it logs are the counted
 objective's: the eq. (7) error of each evaluated natural shape (docs/physics.md, section 6),
@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from rodbench.api.blackbox import BlackBox, blackbox
+from rodbench.benchmark.blackbox import BlackBox, blackbox
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
 

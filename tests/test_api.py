@@ -116,7 +116,7 @@ def test_design_gives_what_the_command_writes(target, tmp_path, capsys):
     ratio = dl_over_lgb_from_physical(1e9, 1e-3, 1000.0, 0.01)
     assert result.dl_over_lgb == pytest.approx(ratio, rel=1e-9)
     assert np.abs(result.deformed - result.target).max() < 1e-12
-    assert result.stable_target and result.margin_held
+    assert result.stable_target and result.holds_margin
     exact = rodbench.design(target, dl_over_lgb=RATIO)
     assert np.abs(exact.natural_xy - truth).max() < 1e-12
 
@@ -167,13 +167,13 @@ def test_noise_and_margin_options(tmp_path):
     critical = lo
     below = critical * (1 - 2e-3)
     held = rodbench.design(upright, dl_over_lgb=below, solver="statics", margin=0.0)
-    assert held.stable_target and held.margin_held and held.margin == 0.0
+    assert held.stable_target and held.holds_margin and held.margin == 0.0
     assert held.margin_error == held.error < 1e-15
     lost = rodbench.design(upright, dl_over_lgb=below, solver="statics", margin=0.05)
     assert lost.error == held.error and lost.margin_error > 0.1  # 5% softer: it buckles
-    assert not lost.margin_held
+    assert not lost.holds_margin
     kept = rodbench.design(upright, dl_over_lgb=0.5 * critical, solver="statics", margin=0.05)
-    assert kept.margin_held and kept.margin_error < 1e-12  # the straight column stays up
+    assert kept.holds_margin and kept.margin_error < 1e-12  # the straight column stays up
     assert rodbench.design(upright, dl_over_lgb=0.5 * critical).margin == 0.01  # the default
     with pytest.raises(InputError, match="noise must be"):
         rodbench.design(upright, dl_over_lgb=0.1, noise=-0.01)
@@ -205,7 +205,7 @@ def test_design_plot_draws_both_panels(target):
 
 
 def test_an_unconverged_solve_is_the_same_error_and_never_ok(tmp_path, capsys, monkeypatch):
-    module = importlib.import_module("rodbench.api.forward")
+    module = importlib.import_module("rodbench.api.deformed")
 
     def no_convergence(turning, ratio, theta0):
         return rodbench.solve_static(turning, ratio, theta0, max_iter=0)
@@ -221,3 +221,12 @@ def test_an_unconverged_solve_is_the_same_error_and_never_ok(tmp_path, capsys, m
     assert str(exc.value) == sentence and "did not converge" in sentence
     flagged = rodbench.forward(path, dl_over_lgb=0.5, check=False)
     assert not flagged.ok and not flagged.converged and flagged.message == sentence
+
+
+def test_the_old_margin_name_still_answers_with_a_warning():
+    natural = rodbench.turning_to_xy(0.2 * np.sin(np.linspace(0.0, 2.0, 10)), theta0=0.2,
+                                     dl=0.01)
+    result = rodbench.design(rodbench.forward(natural, dl_over_lgb=0.1).xy, dl_over_lgb=0.1)
+    with pytest.warns(DeprecationWarning, match="holds_margin"):
+        assert result.margin_held is result.holds_margin is True
+    assert result.to_dict()["margin_held"] is result.to_dict()["holds_margin"] is True

@@ -1,4 +1,4 @@
-"""``design`` and self-contact (rodbench/api/self_contact.py, docs/physics.md, section 11)."""
+"""``design`` and self-contact (rodbench/pipeline/contact.py, docs/physics.md, section 11)."""
 
 from __future__ import annotations
 
@@ -50,7 +50,7 @@ def test_a_known_radius_answers_a_design_clear_of_itself(coil):
     assert not result.natural_self_contact and not result.deformed_self_contact
     assert not self_contact(result.natural_xy, 0.1).found
     assert not self_contact(result.deformed, 0.1).found
-    assert result.margin_held and not result.reached
+    assert result.holds_margin and not result.reached
     assert "answered instead the closest design found free of self-contact" in result.verdict
     exact = design(coil.target, dl_over_lgb=coil.dl_over_lgb)
     assert result.error > exact.error  # clear of itself costs accuracy: the exact one loops

@@ -1,4 +1,4 @@
-"""``rodbench designable`` (rodbench/api/designable.py, docs/physics.md, section 11)."""
+"""``rodbench designable`` (rodbench/pipeline/designability.py, docs/physics.md, section 11)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from rodbench import cli, designable
-from rodbench.api.designable import evaluate
 from rodbench.benchmark.family import get_family
 from rodbench.errors import InputError
 from rodbench.model.geometry import turning_to_xy, write_shape_csv
@@ -16,6 +15,7 @@ from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import dl_over_lgb_from_physical
 from rodbench.paper.curves import curve_target
 from rodbench.paper.rods import PAPER_DENSITY, PAPER_DL, PAPER_RADIUS
+from rodbench.pipeline.designability import evaluate
 
 BOUNDS = (0.01, 0.5)
 TOLERANCE = 1e-3
@@ -61,7 +61,7 @@ def test_the_coil_stops_being_designable_where_its_design_touches_itself():
     target = TARGETS["coil"]
     ((_, high),) = designable(target, bounds=BOUNDS).intervals
     beyond = evaluate(target, high * 1.01, 0.1)
-    assert beyond.stable and beyond.reached and beyond.margin_held and not beyond.clear
+    assert beyond.stable and beyond.reached and beyond.holds_margin and not beyond.clear
     thin = designable(target, bounds=BOUNDS, radius_over_dl=0.01).dl_over_lgb_range
     assert thin[1] > high  # a thinner rod loops further before it touches
 

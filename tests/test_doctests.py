@@ -38,7 +38,7 @@ MODULES_WITH_EXAMPLES = [name for name in _modules()
 
 
 def test_the_public_api_carries_examples():
-    assert {"rodbench.api.design", "rodbench.api.forward", "rodbench.api.results",
+    assert {"rodbench.api.natural", "rodbench.api.deformed", "rodbench.api.results",
             "rodbench.model.parameters"} <= set(MODULES_WITH_EXAMPLES)
     for name in PUBLIC_WITH_EXAMPLES:
         assert "Examples\n" in getattr(rodbench, name).__doc__, name

@@ -1,4 +1,4 @@
-"""Exports of a design (rodbench/api/export.py): a 1:1 SVG and a watertight STL tube."""
+"""Exports of a design (rodbench/pipeline/export.py): a 1:1 SVG and a watertight STL tube."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from rodbench import cli, read_shape_csv, turning_to_xy, write_shape_csv
-from rodbench.api.export import MM_PER_UNIT, TUBE_SIDES, read_stl, svg_text, write_stl
 from rodbench.model.inextensible import solve_static
+from rodbench.pipeline.export import MM_PER_UNIT, TUBE_SIDES, read_stl, svg_text, write_stl
 
 RADIUS = 1e-3
 NATURAL = turning_to_xy(0.25 * np.sin(np.linspace(0.0, 4.0, 38)), theta0=0.6, dl=0.01,

@@ -120,7 +120,7 @@ def test_bad_input_gives_one_sentence_and_nonzero_exit(case, tmp_path, capsys):
 
 
 def test_unconverged_solve_says_what_was_tried(tmp_path, capsys, monkeypatch):
-    forward = importlib.import_module("rodbench.api.forward")
+    forward = importlib.import_module("rodbench.api.deformed")
 
     def no_convergence(turning, ratio, theta0):
         return rodbench.solve_static(turning, ratio, theta0, max_iter=0)

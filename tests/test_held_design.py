@@ -101,7 +101,7 @@ def test_design_of_a_held_target_in_its_units_and_frame():
         for criterion in ("least-stress", "straightest"):
             result = design(target, dl_over_lgb=0.1, scene={"far_end": far},
                             criterion=criterion)
-            assert result.solver == "statics" and result.reached and result.margin_held
+            assert result.solver == "statics" and result.reached and result.holds_margin
             assert result.error < 1e-9 and result.verdict == ""
             held = result.to_dict()["held"]
             assert held["family_dimension"] == len(far)

@@ -58,4 +58,4 @@ def test_design_says_the_straight_target_is_not_reached_and_answers_a_reached_de
     result = design(TARGET, dl_over_lgb=0.3, budget_evals=2000, seed=0)
     assert result.solver == "closest-stable" and result.stable_target and not result.reached
     assert "not reached" in result.verdict and result.error > 1e-3
-    assert result.margin_held
+    assert result.holds_margin

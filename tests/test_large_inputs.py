@@ -90,7 +90,7 @@ def test_design_answers_a_10_5_point_trace_from_the_command_line(hook, tmp_path,
     out, err = capsys.readouterr()
     assert status == 0, err
     summary = json.loads(out)
-    assert summary["n_nodes"] == 51 and summary["stable_target"] and summary["margin_held"]
+    assert summary["n_nodes"] == 51 and summary["stable_target"] and summary["holds_margin"]
     assert summary["noise"] == pytest.approx(5e-4, rel=0.05)
 
 

@@ -135,7 +135,7 @@ def _cycle_through(component: list[str]) -> list[str]:
 
 
 def test_the_scan_sees_the_package():
-    assert {"rodbench", "rodbench.api.design", "rodbench.benchmark.registry",
+    assert {"rodbench", "rodbench.api.natural", "rodbench.benchmark.registry",
             "rodbench.solvers.cma_es", "rodbench.problems.random_smooth"} <= set(GRAPH)
     assert "rodbench.benchmark.problem" in GRAPH["rodbench.problems.random_smooth"]
 

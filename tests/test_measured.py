@@ -73,7 +73,7 @@ def test_design_cli_fits_noisy_points_and_reports_the_clamp(tmp_path, tendril, c
     assert status == 0, err
     summary = json.loads(out)
     assert summary["clamp_fitted"] is True and summary["noise_estimated"] is True
-    assert summary["noise"] == pytest.approx(0.1, rel=0.3) and summary["margin_held"] is True
+    assert summary["noise"] == pytest.approx(0.1, rel=0.3) and summary["holds_margin"] is True
     natural_xy = read_shape_csv(out_csv)
     assert natural_xy.shape == clean.shape
     assert np.allclose(natural_xy[0], summary["clamp_point"])

@@ -120,7 +120,7 @@ def test_forward_holds_the_far_end_where_told_and_design_refuses_a_target_off_it
                    "--dl-over-lgb", "0.05", "--json", "--far-end"]
     assert main([*design_args, f"{far[0]!r},{far[1]!r},-0.5", "--criterion", "straightest"]) == 0
     summary = json.loads(capsys.readouterr().out)
-    assert summary["error"] < 1e-9 and summary["reached"] and summary["margin_held"]
+    assert summary["error"] < 1e-9 and summary["reached"] and summary["holds_margin"]
     assert summary["held"]["family_dimension"] == 3
     assert summary["held"]["criterion"] == "straightest"
     assert main([*design_args, f"{far[0] + 0.01!r},{far[1]!r},-0.5"]) == 2

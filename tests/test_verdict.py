@@ -15,10 +15,12 @@ import pytest
 
 import rodbench
 from rodbench import cli
-from rodbench.api.design import EXACT_TOLERANCE, NOISE_TOLERANCE, ClosedForm, _verdict
 from rodbench.benchmark.suites import make_problem
 from rodbench.model.geometry import turning_to_xy, write_shape_csv
 from rodbench.model.inextensible import solve_static
+from rodbench.pipeline.closed_form import ClosedForm
+from rodbench.pipeline.options import EXACT_TOLERANCE, NOISE_TOLERANCE
+from rodbench.pipeline.verdict import verdict_of
 from rodbench.problems.unreached import DL, physical
 
 SILICONE = rodbench.Rod(2e6, 2e-3, 1100.0)
@@ -68,7 +70,7 @@ def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reac
         f"natural shape it settles {closed['distance_units']:.3g} away in the target's units "
         f"({closed['distance']:.3g} L)")
     # the search reaches a shape much closer than the closed form's branch, and it holds
-    assert summary["reached"] is False and summary["margin_held"] is True
+    assert summary["reached"] is False and summary["holds_margin"] is True
     assert summary["reach_distance"] == summary["max_deviation"] < 0.5 * closed["distance"]
     assert summary["reach_distance_units"] == pytest.approx(
         summary["max_deviation"] * 0.195, rel=1e-12)
@@ -150,8 +152,8 @@ def test_a_solver_that_stops_short_of_a_reached_target_says_so():
     closed = ClosedForm(natural_xy=np.zeros((3, 2)), stable=True, smallest_pivot=0.1,
                         reached=True, distance=0.0, length=2.0)
     stopped = SimpleNamespace(status="done", message="stopped at a stationary point")
-    assert _verdict(1e-10, 1e-9, EXACT_TOLERANCE, closed, stopped, 0.1) == ""
-    assert _verdict(0.01, 0.02, EXACT_TOLERANCE, closed, stopped, 0.1) == (
+    assert verdict_of(1e-10, 1e-9, EXACT_TOLERANCE, closed, stopped, 0.1) == ""
+    assert verdict_of(0.01, 0.02, EXACT_TOLERANCE, closed, stopped, 0.1) == (
         "misses the target by 0.04 in its units (0.02 L; eq. 7 error 0.01, tolerance 1e-09): "
         "the solver stopped short (stopped at a stationary point)")
 

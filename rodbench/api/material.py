@@ -1,4 +1,5 @@
-"""The governing number ``dl_over_lgb`` of a shape, given directly or by the rod's material.
+"""The governing number ``dl_over_lgb`` of a shape, given directly or by the rod's material,
+and the rod's radius for the self-contact check.
 
 Every user-facing function takes either ``dl_over_lgb`` or ``rod=Rod(...)``; with a rod, the
 edge length ``dl`` is read from the shape, in metres (paper eq. 5, docs/physics.md, section 2).
@@ -9,8 +10,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import fields
 
+from rodbench.defaults import RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.model.parameters import STANDARD_GRAVITY, Rod
+from rodbench.pipeline.contact import ContactRadius
 from rodbench.validation import check_real
 
 RodLike = Rod | Mapping[str, float | None]
@@ -66,3 +69,22 @@ def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: RodLike | None, dl: floa
     if dl_over_lgb is None:
         raise InputError(NO_MATERIAL)
     return check_real("dl_over_lgb", dl_over_lgb, "positive")
+
+
+def contact_radius(rod: RodLike | None, radius_over_dl: float | None, dl: float) -> ContactRadius:
+    """The radius of the check: the rod's, else ``radius_over_dl * dl``, else the assumed one.
+
+    Raises
+    ------
+    InputError
+        When both a rod and ``radius_over_dl`` are given, or it is not positive.
+    """
+    if rod is not None and radius_over_dl is not None:
+        raise InputError("give the radius once: the rod's material has one, so leave out "
+                         "radius_over_dl (--radius-over-dl)")
+    if rod is not None:
+        return ContactRadius(as_rod(rod).radius, "rod")
+    if radius_over_dl is not None:
+        return ContactRadius(check_real("radius_over_dl", radius_over_dl, "positive") * dl,
+                             "radius_over_dl")
+    return ContactRadius(RADIUS_OVER_DL * dl, "assumed")

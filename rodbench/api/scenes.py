@@ -30,17 +30,13 @@ from typing import Any
 
 import numpy as np
 
-from rodbench.api.shapes import Shape
 from rodbench.errors import InputError
 from rodbench.model.parameters import Rod
 from rodbench.model.scene import Scene
+from rodbench.pipeline.frame import Shape
 
 SceneLike = Scene | Mapping[str, Any]
 """A :class:`~rodbench.Scene`, or a mapping of the keys of this module's table."""
-
-SCENE_SOLVER = "statics"
-"""What ``solver="auto"`` of :func:`rodbench.design` runs in a scene: the closed form of
-docs/physics.md, section 10, with its stability certificate."""
 
 KEYS = ("tip_mass", "buoyancy", "radius_profile", "point_masses", "point_forces", "stiffness",
         "weight", "gravity_scale", "far_end")

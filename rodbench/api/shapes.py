@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
 from typing import Union
 
 import numpy as np
@@ -19,55 +18,10 @@ from numpy.typing import ArrayLike
 from rodbench.errors import InputError
 from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
+from rodbench.pipeline.frame import Shape
 
 ShapeSource = Union[str, os.PathLike, ArrayLike]  # noqa: UP007 (ArrayLike is not a class)
 """A shape: a CSV path (header ``x,y``, node 0 first) or an (N, 2) array of node coordinates."""
-
-
-@dataclass(frozen=True)
-class Shape:
-    """A rod shape and its frame.
-
-    Attributes
-    ----------
-    xy : ndarray, shape (N, 2)
-        Node coordinates in the user's units and frame, node 0 (the clamped one) first.
-    origin : ndarray, shape (2,)
-        Node 0.
-    theta0 : float
-        Orientation of the clamped first edge, radians from the x axis.
-    turning : ndarray, shape (N-2,)
-        Turning angles at the interior nodes (paper eq. 11), radians.
-    dl : float
-        Edge length, in the user's units.
-    name : str
-        The file's stem, or ``"shape"`` for an array.
-    """
-
-    xy: np.ndarray
-    origin: np.ndarray
-    theta0: float
-    turning: np.ndarray
-    dl: float
-    name: str = "shape"
-
-    @property
-    def n_nodes(self) -> int:
-        return self.xy.shape[0]
-
-    @property
-    def length(self) -> float:
-        """Rod length ``(N - 1) dl``, in the user's units."""
-        return (self.n_nodes - 1) * self.dl
-
-    @property
-    def in_dl(self) -> np.ndarray:
-        """Node coordinates in units of ``dl`` with node 0 at the origin (the models' frame)."""
-        return (self.xy - self.origin) / self.dl
-
-    def to_frame(self, xy_in_dl: np.ndarray) -> np.ndarray:
-        """Coordinates in units of ``dl`` with node 0 at the origin -> this shape's frame."""
-        return self.origin + self.dl * np.asarray(xy_in_dl)
 
 
 def load_shape(source: ShapeSource, resample: int | None = None) -> Shape:

@@ -11,14 +11,7 @@ import argparse
 import json
 import sys
 
-from rodbench.api.design import AUTO_SOLVER, INFEASIBLE_SOLVER, design
-from rodbench.api.export import check_export, export_shape
-from rodbench.api.space_design import SPACE_SOLVER, arc_lines, write_arcs_csv
-from rodbench.api.thickness_design import (
-    THICKNESS_SOLVER,
-    THICKNESS_SPACE,
-    design_thickness_profile,
-)
+from rodbench.api import design
 from rodbench.commands._common import (
     add_material_arguments,
     check_output_folder,
@@ -30,6 +23,10 @@ from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
 from rodbench.model.geometry import write_shape_csv
+from rodbench.pipeline.export import check_export, export_shape
+from rodbench.pipeline.solver_choice import AUTO_SOLVER, INFEASIBLE_SOLVER, SPACE_SOLVER
+from rodbench.pipeline.space import arc_lines, write_arcs_csv
+from rodbench.pipeline.thickness import THICKNESS_SOLVER, THICKNESS_SPACE
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -143,10 +140,11 @@ def run_thickness(args: argparse.Namespace) -> int:
                          f"target for --youngs-modulus and --density alone; drop {given[0]}")
     if args.youngs_modulus is None or args.density is None:
         raise InputError("--space thickness needs the material: --youngs-modulus and --density")
-    made = design_thickness_profile(args.target, youngs_modulus=args.youngs_modulus,
-                                    density=args.density, gravity=args.gravity,
-                                    natural=args.natural, resample=args.resample,
-                                    radius_range=_radius_range(args.radius_range))
+    made = design(args.target, space=THICKNESS_SPACE,
+                  rod={"youngs_modulus": args.youngs_modulus, "density": args.density,
+                       "gravity": args.gravity},
+                  natural=args.natural, resample=args.resample,
+                  radius_range=_radius_range(args.radius_range))
     write_shape_csv(args.output, made.natural_xy)
     print(json.dumps(made.to_dict()) if args.json else f"wrote {args.output}: {made}")
     for what, found in (("natural", made.natural_self_contact),

@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from rodbench.api.designable import designable
+from rodbench.api import designable
 from rodbench.commands._common import check_output_folder, save_plot
 from rodbench.defaults import DESIGNABLE_RADIUS_BOUNDS, MARGIN, RADIUS_OVER_DL
 from rodbench.model.parameters import STANDARD_GRAVITY

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import argparse
 
-from rodbench.api.forward import MODELS, forward
+from rodbench.api import forward
+from rodbench.api.deformed import MODELS
 from rodbench.commands._common import add_material_arguments, material_keywords
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DER_RADIUS_OVER_DL

@@ -1,4 +1,5 @@
-"""``rodbench.designable``: the materials that can make a target (docs/physics.md, section 11).
+"""Designability: the range of ``dl/L_gb`` and the materials that make a target (docs/physics.md,
+section 11), the search behind :func:`rodbench.designable`.
 
 A target is *designable* at ``dl/L_gb = x`` when its closed-form design (docs/physics.md,
 section 4) is a certified stable equilibrium, the rod loaded slowly from that natural shape
@@ -14,20 +15,16 @@ the smallest radius of a material or the smallest Young's modulus at a radius.
 
 from __future__ import annotations
 
-import csv
 import math
-import os
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cache
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from rodbench.api.shapes import Shape, ShapeSource, load_shape
 from rodbench.defaults import (
-    DESIGNABLE_BOUNDS,
     DESIGNABLE_RADIUS_BOUNDS,
     DESIGNABLE_REACH,
     DESIGNABLE_SCAN,
@@ -42,8 +39,8 @@ from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7
-from rodbench.model.parameters import STANDARD_GRAVITY, dl_over_lgb_from_physical
-from rodbench.validation import check_real
+from rodbench.model.parameters import dl_over_lgb_from_physical
+from rodbench.pipeline.frame import Shape
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -61,7 +58,7 @@ class Point:
     reached : bool
         Its slowly loaded rod reaches the target (eq. 7 within
         :data:`~rodbench.defaults.DESIGNABLE_REACH`).
-    margin_held : bool
+    holds_margin : bool
         It holds with the stiffness margin.
     clear : bool
         Neither the natural shape nor the target passes through itself.
@@ -73,13 +70,20 @@ class Point:
     dl_over_lgb: float
     stable: bool
     reached: bool
-    margin_held: bool
+    holds_margin: bool
     clear: bool
     error: float
 
     @property
+    def margin_held(self) -> bool:
+        """Deprecated name of :attr:`holds_margin`."""
+        warnings.warn("Point.margin_held is deprecated; use holds_margin", DeprecationWarning,
+                      stacklevel=2)
+        return self.holds_margin
+
+    @property
     def designable(self) -> bool:
-        return self.stable and self.reached and self.margin_held and self.clear
+        return self.stable and self.reached and self.holds_margin and self.clear
 
 
 def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
@@ -174,7 +178,7 @@ class MaterialAnswer:
 
 @dataclass(frozen=True)
 class Designability:
-    """Where a target is designable (:func:`designable`).
+    """Where a target is designable (:func:`rodbench.designable`).
 
     Attributes
     ----------
@@ -245,7 +249,7 @@ class Designability:
 
 def _material_answers(shape: Shape, radius_over_dl: Callable[[float | None], float],
                       range_at: Callable[[float], tuple[float, float] | None],
-                      materials: Sequence[tuple[str, float | None, float | None, float | None]],
+                      materials: Sequence[MaterialQuestion],
                       gravity: float, margin: float, tolerance: float) -> list[MaterialAnswer]:
     """Each ``(name, E, density, radius)``: designable at the radius, or the smallest radius
     (E given), or the smallest E (radius given)."""
@@ -290,117 +294,19 @@ def _smallest_radius(name: str, e: float, rho: float, shape: Shape, target: np.n
                           dl_over_lgb_from_physical(e, radius, rho, shape.dl, gravity))
 
 
-MATERIAL_COLUMNS = {"youngs_modulus": ("youngs_modulus", "E"), "density": ("density", "rho")}
-"""The columns of a materials CSV beside ``name``, each by its name or its symbol."""
+MaterialQuestion = tuple[str, float | None, float | None, float | None]
+"""``(name, youngs_modulus, density, radius)``: one material asked about, ``None`` where the
+answer is to find it (the smallest radius, or the smallest Young's modulus)."""
 
 
-def read_materials(path: str | os.PathLike[str]) -> list[tuple[str, float, float]]:
-    """A CSV of materials with header ``name,youngs_modulus,density`` (or ``name,E,rho``; SI
-    units), one material a row."""
-    try:
-        with Path(path).open(newline="") as handle:
-            rows = list(csv.DictReader(handle))
-    except OSError as exc:
-        raise InputError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
-    header = set(rows[0]) if rows else set()
-    columns = {key: next((c for c in names if c in header), None)
-               for key, names in MATERIAL_COLUMNS.items()}
-    if "name" not in header or None in columns.values():
-        raise InputError(f"{path}: the header must be 'name,youngs_modulus,density' "
-                         "(or 'name,E,rho')")
-    materials = []
-    for line, row in enumerate(rows, start=2):
-        try:
-            materials.append((row["name"],
-                              check_real("youngs_modulus", row[columns["youngs_modulus"]],
-                                         "positive"),
-                              check_real("density", row[columns["density"]], "positive")))
-        except InputError as exc:
-            raise InputError(f"{path}, line {line}: {exc}") from None
-    return materials
-
-
-def designable(
-    target: ShapeSource,
-    *,
-    radius_over_dl: float | None = None,
-    radius: float | None = None,
-    youngs_modulus: float | None = None,
-    density: float | None = None,
-    gravity: float = STANDARD_GRAVITY,
-    materials: str | os.PathLike[str] | Sequence[tuple[str, float, float]] | None = None,
-    margin: float = MARGIN,
-    bounds: tuple[float, float] = DESIGNABLE_BOUNDS,
-    tolerance: float = DESIGNABLE_TOLERANCE,
-    resample: int | None = None,
-) -> Designability:
-    """The range of dl/L_gb in which the target is designable, and what materials make it.
-
-    Designable means: the closed-form design is certified stable, the slowly loaded rod
-    reaches the target, the design holds with the stiffness ``margin`` and neither it nor the
-    target passes through itself (docs/physics.md, section 11).
-
-    Parameters
-    ----------
-    target : path or array_like, shape (N, 2)
-        Target shape, equally spaced nodes from the clamp (``resample`` otherwise); in metres
-        for the material answers.
-    radius_over_dl : float, optional
-        Radius of the self-contact check over the edge length; default ``radius / dl`` where a
-        radius is given, else :data:`~rodbench.defaults.RADIUS_OVER_DL`.
-    radius : float, optional
-        Rod radius, m. With ``density`` alone: the smallest Young's modulus.
-    youngs_modulus : float, optional
-        Pa. With ``density`` alone: the smallest radius; with both: designable or not.
-    density : float, optional
-        kg/m^3, for the material answers.
-    gravity : float, default 9.8
-    materials : path or sequence of (name, E, density), optional
-        Materials (a CSV ``name,youngs_modulus,density``): each one's smallest radius.
-    margin : float, default 0.01
-        The stiffness margin (docs/physics.md, section 9).
-    bounds : (float, float)
-        The dl/L_gb scanned.
-    tolerance : float
-        Relative tolerance of each end of the range.
-    resample : int, optional
-        Resample the target to this many equally spaced nodes first.
-
-    Returns
-    -------
-    Designability
-        ``dl_over_lgb_range``, the material answers, ``to_dict()`` and ``plot()``.
-
-    Examples
-    --------
-    A gentle hook: designable up to a critical dl/L_gb where the loaded rod stops reaching it.
-
-    >>> import numpy as np
-    >>> from rodbench import designable, turning_to_xy
-    >>> hook = turning_to_xy(np.linspace(0.0, 0.2, 28), theta0=0.3)
-    >>> answer = designable(hook)
-    >>> low, high = answer.dl_over_lgb_range
-    >>> bool(low == answer.bounds[0] and 0.05 < high < 1.0)
-    True
-    """
-    shape = load_shape(target, resample)
+def designability(shape: Shape, rod_radius_dl: float, radius_source: str,
+                  asked: Sequence[MaterialQuestion], gravity: float, margin: float,
+                  bounds: tuple[float, float], tolerance: float) -> Designability:
+    """Where the target ``shape`` is designable: the scan and bisection of :func:`intervals`
+    over ``bounds`` at the radius ``rod_radius_dl`` (units of ``dl``; ``radius_source`` says
+    where it comes from), and the answer to each material question of ``asked``. Each
+    ``(dl/L_gb, radius)`` is evaluated once."""
     target_dl = shape.in_dl
-    bounds = (check_real("bounds", bounds[0], "positive"), check_real("bounds", bounds[1],
-                                                                       "positive"))
-    if bounds[0] >= bounds[1]:
-        raise InputError(f"bounds must rise, got {bounds}")
-    tolerance = check_real("tolerance", tolerance, "positive")
-
-    def radius_dl(r: float | None) -> float:
-        return RADIUS_OVER_DL if r is None else check_real("radius", r, "positive") / shape.dl
-
-    if radius_over_dl is not None:
-        rod_radius_dl, source = check_real("radius_over_dl", radius_over_dl, "positive"), \
-            "radius_over_dl"
-    elif radius is not None:
-        rod_radius_dl, source = radius_dl(radius), "radius"
-    else:
-        rod_radius_dl, source = RADIUS_OVER_DL, "assumed"
     points: dict[tuple[float, float], Point] = {}
 
     def at(x: float, r_dl: float) -> Point:
@@ -408,12 +314,14 @@ def designable(
             points[(x, r_dl)] = evaluate(target_dl, x, r_dl, margin)
         return points[(x, r_dl)]
 
+    def radius_dl(r: float | None) -> float:
+        return RADIUS_OVER_DL if r is None else r / shape.dl
+
     def range_at(r: float) -> tuple[float, float] | None:
         found = intervals(lambda x: at(x, radius_dl(r)).designable, bounds, tolerance=tolerance)
         return found[0] if found else None
 
     found = intervals(lambda x: at(x, rod_radius_dl).designable, bounds, tolerance=tolerance)
-    asked = _asked(youngs_modulus, density, radius, materials)
     answers = _material_answers(shape, radius_dl, range_at, asked, gravity, margin, tolerance)
     scan = sorted((p for (x, r), p in points.items() if r == rod_radius_dl),
                   key=lambda p: p.dl_over_lgb)
@@ -421,7 +329,7 @@ def designable(
         dl_over_lgb_range=found[0] if found else None,
         intervals=found,
         radius_over_dl=rod_radius_dl,
-        radius_source=source,
+        radius_source=radius_source,
         target_self_contact=self_contact(target_dl, rod_radius_dl).found,
         bounds=bounds,
         tolerance=tolerance,
@@ -429,30 +337,6 @@ def designable(
         points=scan,
         materials=answers,
     )
-
-
-def _asked(youngs_modulus: float | None, density: float | None, radius: float | None,
-           materials: str | os.PathLike[str] | Sequence[tuple[str, float, float]] | None,
-           ) -> list[tuple[str, float | None, float | None, float | None]]:
-    """The material questions: the one given by its numbers, then the list's."""
-    asked: list[tuple[str, float | None, float | None, float | None]] = []
-    if youngs_modulus is not None or density is not None:
-        if density is None:
-            raise InputError("give the density with the Young's modulus or the radius")
-        if youngs_modulus is None and radius is None:
-            raise InputError("give the Young's modulus or the radius with the density")
-        numbers = [f"E = {youngs_modulus:g} Pa"] if youngs_modulus is not None else []
-        numbers.append(f"{density:g} kg/m^3")
-        if radius is not None:
-            numbers.append(f"r = {radius:g} m")
-        asked.append(("the given material (" + ", ".join(numbers) + ")",
-                      youngs_modulus, density, radius))
-    if materials is not None:
-        rows = read_materials(materials) if isinstance(materials, str | os.PathLike) \
-            else materials
-        asked.extend((str(n), check_real("youngs_modulus", e, "positive"),
-                      check_real("density", rho, "positive"), None) for n, e, rho in rows)
-    return asked
 
 
 def designable_figure(answer: Designability) -> Figure:

@@ -13,9 +13,6 @@ import numpy as np
 from rodbench.benchmark.space import ArcsSpace, DesignSpace
 from rodbench.errors import InputError
 
-SPACE_SOLVER = "space-lm"
-"""What ``solver="auto"`` runs in a design space: Levenberg-Marquardt over the space's
-parameters with exact sensitivities, from the space's fit of the closed-form design."""
 ARC_COLUMNS = ("arc", "start", "length", "radius", "curvature", "turns")
 """Columns of the arc table, lengths and radii in the shape's units."""
 

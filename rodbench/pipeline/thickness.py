@@ -1,4 +1,4 @@
-"""A design in the ``thickness`` space (``design --space thickness``): a rod of one material
+"""A design in the ``thickness`` space (``design(..., space="thickness")``): a rod of one material
 with a given natural shape (straight by default) whose radius per edge holds the target, by
 the bottom-up moment balance (docs/physics.md, section 12; docs/guide/making.md)."""
 
@@ -9,11 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from rodbench.api.shapes import ShapeSource, load_shape
-from rodbench.errors import InputError
 from rodbench.inverse.thickness import ThicknessResult, radius_profile
 from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
+from rodbench.pipeline.frame import Shape
 
 THICKNESS_SPACE = "thickness"
 """The name ``--space`` gives the space of a radius per edge."""
@@ -58,45 +57,21 @@ class ThicknessDesign:
                 f"over {self.radius.size} edges, eq. 7 error {self.result.error:.3g}")
 
 
-def design_thickness_profile(
-    target: ShapeSource, *, youngs_modulus: float, density: float,
-    gravity: float | None = None, natural: ShapeSource | None = None,
-    radius_range: tuple[float, float] | None = None, resample: int | None = None,
-) -> ThicknessDesign:
-    """The radius per edge of a rod of one material that sags into ``target``.
-
-    Parameters
-    ----------
-    target : path or array_like, shape (N, 2)
-        The target in m, equally spaced (or ``resample`` it).
-    youngs_modulus, density : float
-        ``E`` in Pa and ``rho`` in kg/m^3.
-    gravity : float, optional
-        ``g`` in m/s^2.
-    natural : path or array_like, shape (N, 2), optional
-        The natural shape (only its turning angles count); straight when not given.
-    radius_range : (r_min, r_max), optional
-        Bounds on every radius in m.
-    resample : int, optional
-        Resample both shapes to this many equally spaced nodes first.
+def thickness_design(shape: Shape, natural_turning: np.ndarray | None, youngs_modulus: float,
+                     density: float, gravity: float | None,
+                     radius_range: tuple[float, float] | None) -> ThicknessDesign:
+    """The radius per edge of a rod of one material that sags into the target ``shape`` (its
+    units read as metres), on the natural turning angles given (straight when None).
 
     Raises
     ------
     InputError
-        A natural shape of another number of nodes, and every refusal of
-        :func:`~rodbench.inverse.thickness.radius_profile`; one sentence.
+        Every refusal of :func:`~rodbench.inverse.thickness.radius_profile`; one sentence.
     """
-    shape = load_shape(target, resample)
-    turning = None
-    if natural is not None:
-        turning = load_shape(natural, resample).turning
-        if turning.size != shape.turning.size:
-            raise InputError(f"the natural shape has {turning.size + 2} nodes and the target "
-                             f"{shape.n_nodes}; give both with one number of nodes")
-    radius, result = radius_profile(shape.xy, youngs_modulus, density, natural=turning,
+    radius, result = radius_profile(shape.xy, youngs_modulus, density, natural=natural_turning,
                                     radius_range=radius_range, gravity=gravity)
-    natural_turning = np.zeros_like(shape.turning) if turning is None else turning
-    natural_xy = turning_to_xy(natural_turning, shape.theta0, shape.dl,
+    turning = np.zeros_like(shape.turning) if natural_turning is None else natural_turning
+    natural_xy = turning_to_xy(turning, shape.theta0, shape.dl,
                                (float(shape.origin[0]), float(shape.origin[1])))
     widest = float(radius.max())
     return ThicknessDesign(radius, natural_xy, result,

@@ -14,7 +14,7 @@ import numpy as np
 
 from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
 from rodbench.api.scenes import SceneLike, resolve_scene
-from rodbench.api.shapes import Shape, ShapeSource, load_shape
+from rodbench.api.shapes import ShapeSource, load_shape
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
@@ -23,6 +23,7 @@ from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import Rod
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
+from rodbench.pipeline.frame import Shape
 from rodbench.validation import check_real
 
 MODELS = ("static", "der")

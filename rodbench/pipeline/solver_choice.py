@@ -1,0 +1,69 @@
+"""Which solver a design runs, and with which hyperparameters.
+
+``solver="auto"`` is made concrete from what the closed form found (docs/physics.md, sections
+4 and 7): Gauss-Newton where its design holds the target and the rod loaded slowly from it
+reaches it, ``closest-stable`` elsewhere, the closed form of the scene in a scene, and
+Levenberg-Marquardt over the parameters in a design space.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+from rodbench.benchmark.solver import available_solver, registry
+from rodbench.pipeline.closed_form import ClosedForm
+from rodbench.pipeline.options import DesignOptions
+
+AUTO_SOLVER = "gauss-newton"
+"""What ``solver="auto"`` runs where the closed-form design holds the (fitted) target and the
+rod loaded slowly from it reaches the target: Levenberg-Marquardt with the exact Jacobian from
+the closed-form start, round-off accuracy in a few forward solves (on a resampled polyline it
+also smooths to the noise level it estimates). Elsewhere ``auto`` runs
+:data:`INFEASIBLE_SOLVER`."""
+INFEASIBLE_SOLVER = "closest-stable"
+"""What ``solver="auto"`` runs where no rod holds the target, or where the closed-form design
+holds it but the loaded rod settles on another branch (docs/physics.md, section 7): the
+closest design whose loaded path reaches a stable shape with the stiffness margin."""
+SCENE_SOLVER = "statics"
+"""What ``solver="auto"`` runs in a scene: the closed form of docs/physics.md, section 10,
+with its stability certificate."""
+SPACE_SOLVER = "space-lm"
+"""What ``solver="auto"`` runs in a design space: Levenberg-Marquardt over the space's
+parameters with exact sensitivities, from the space's fit of the closed-form design."""
+
+
+def choose_solver(options: DesignOptions, closed_form: ClosedForm, in_scene: bool,
+                  in_space: bool) -> DesignOptions:
+    """``auto`` made concrete: :data:`SCENE_SOLVER` in a scene, :data:`SPACE_SOLVER` in a
+    design space, else :data:`AUTO_SOLVER` where the closed-form design holds the target and
+    its loaded rod reaches it, else :data:`INFEASIBLE_SOLVER`. A named solver stays."""
+    if options.solver is not None:
+        return options
+    if in_scene:
+        name = SCENE_SOLVER
+    elif in_space:
+        name = SPACE_SOLVER
+    else:
+        name = AUTO_SOLVER if closed_form.stable and closed_form.reached else INFEASIBLE_SOLVER
+    available_solver(name)
+    return replace(options, solver=name, label=name)
+
+
+def solver_params(options: DesignOptions, resampled: bool, length: float,
+                  criterion: str | None) -> dict[str, Any]:
+    """Hyperparameters for the solver: a preset's, the margin, a held rod's ``criterion``
+    where the solver takes one, and for a resampled polyline the noise level over the rod
+    ``length`` (``"auto"``: the solver estimates it). A fitted target is already smooth: its
+    noise went into the fit."""
+    parameters = registry[options.solver].parameters
+    params = dict(options.preset)
+    if "margin" in parameters:
+        params["margin"] = options.margin
+    if criterion is not None and "criterion" in parameters:
+        params["criterion"] = criterion
+    if "noise" not in parameters or not resampled:
+        return params
+    if options.noise is None or options.noise == "auto":
+        return {**params, "noise": "auto"}
+    return {**params, "noise": float(options.noise) / length}

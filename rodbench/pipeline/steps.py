@@ -1,0 +1,182 @@
+"""The design pipeline: a target in units of ``dl`` to a :class:`DesignResult`, step by step.
+
+:func:`run_design` is what :func:`rodbench.design` calls once its inputs are read, checked and
+put in the models' frame (:class:`DesignRequest`). Its steps, each a small function of this
+package with a typed result:
+
+1. the tolerance rule (:func:`rodbench.pipeline.options.tolerance`);
+2. the closed form and its branch check (:mod:`rodbench.pipeline.closed_form`), or for a rod
+   held at both ends the family of exact designs;
+3. the choice of solver and its hyperparameters (:mod:`rodbench.pipeline.solver_choice`);
+4. the search (:func:`rodbench.benchmark.solver.run_solver`, the counted objective);
+5. the measurement: the loaded rod, the stiffness margin and the verdict
+   (:func:`rodbench.pipeline.result.measure`, :mod:`rodbench.pipeline.verdict`);
+6. self-contact, and where the radius is known the closest design clear of itself
+   (:func:`settle_contact`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from rodbench.benchmark.problem import Problem
+from rodbench.benchmark.solver import run_solver
+from rodbench.benchmark.space import parse_space
+from rodbench.errors import InputError
+from rodbench.inverse.contact_free import contact_free_design
+from rodbench.inverse.measured import MeasuredFit
+from rodbench.model.scene import Scene
+from rodbench.pipeline.closed_form import closed_form, held_closed_form
+from rodbench.pipeline.contact import ContactRadius, DesignContact, find_contact
+from rodbench.pipeline.frame import Shape
+from rodbench.pipeline.options import DesignOptions, tolerance
+from rodbench.pipeline.result import DesignResult, measure
+from rodbench.pipeline.solver_choice import choose_solver, solver_params
+from rodbench.pipeline.space import space_summary
+from rodbench.pipeline.verdict import joined
+
+
+@dataclass(frozen=True)
+class DesignRequest:
+    """What the pipeline designs: a target in its frame and the rod it is made of.
+
+    Attributes
+    ----------
+    shape : Shape
+        The target (fitted or resampled) with its frame: the pipeline works in units of
+        ``shape.dl`` and answers in the shape's units.
+    dl_over_lgb : float
+        Edge length over the gravito-bending length (paper eq. 5).
+    scene : Scene or None
+        Loads and profiles beyond the rod's own weight, nondimensional; None for the default.
+    radius : ContactRadius
+        The radius of the self-contact check, the target's units.
+    fit : MeasuredFit or None
+        How the points were fitted as measurements; None for a resampled polyline.
+    criterion : str
+        How a rod held at both ends picks its design in the family of exact ones.
+    space : str or None
+        A design space the natural shape must lie in (``"arcs:K"``, ``"spline:K"``).
+    """
+
+    shape: Shape
+    dl_over_lgb: float
+    scene: Scene | None
+    radius: ContactRadius
+    fit: MeasuredFit | None
+    criterion: str
+    space: str | None
+
+    @property
+    def held(self) -> bool:
+        """The rod is held at both ends (its far end pinned or clamped)."""
+        return self.scene is not None and self.scene.support != "clamped-free"
+
+    def problem(self, seed: int) -> Problem:
+        """The request as a benchmark :class:`~rodbench.benchmark.problem.Problem` (units of
+        ``dl``), the form a solver takes."""
+        return Problem(family="design", instance=self.shape.name, seed=seed,
+                       target=self.shape.in_dl, dl_over_lgb=self.dl_over_lgb, scene=self.scene)
+
+
+def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
+    """The design of ``request`` under ``options``: the six steps of this module's docstring.
+
+    Raises
+    ------
+    InputError
+        A design space with a scene, or a space that is not one of natural shapes; a held
+        target whose far end is not at the far support.
+    """
+    shape, fit = request.shape, request.fit
+    problem = request.problem(options.seed)
+    if request.space is not None and request.scene is not None:
+        raise InputError("a design space is for a uniform rod under its own weight only: "
+                         "give a space or a scene, not both")
+    design_space = None if request.space is None else parse_space(request.space,
+                                                                  problem.n_nodes)
+    if design_space is not None and design_space.designs_scene:
+        raise InputError(f"{request.space} sets a radius per edge, not a natural shape: "
+                         "design it with space='thickness' (design --space thickness)")
+    limit = tolerance(options, problem.target, shape.length,
+                      None if fit is None else fit.noise)
+    family = None
+    if request.held:
+        form, family = held_closed_form(shape, problem, limit, request.criterion,
+                                        options.margin)
+    else:
+        form = closed_form(shape, problem, limit)
+    options = choose_solver(options, form, request.scene is not None, design_space is not None)
+    params = solver_params(options, resampled=fit is None, length=shape.length,
+                           criterion=request.criterion if request.held else None)
+    solved = run_solver(options.solver, problem, params=params, seed=options.seed,
+                        budget_evals=options.budget_evals, budget_work=options.budget_work,
+                        time_limit=options.time_limit, space=design_space)
+    result = measure(shape, problem, solved, options, form, limit, fit)
+    if family is not None:
+        result = replace(result, held=family.to_dict())
+    if design_space is not None:
+        result = replace(result, space=space_summary(design_space, solved.parameters,
+                                                     shape.length))
+
+    def remeasure(natural: np.ndarray) -> DesignResult:
+        return measure(shape, problem, replace(solved, natural=natural,
+                                               score=problem.score(natural)),
+                       options, form, limit, fit)
+
+    return settle_contact(result, problem, request.radius, options.margin, remeasure,
+                          avoid=design_space is None)
+
+
+def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:
+    return replace(result, contact=contact, verdict=verdict)
+
+
+def settle_contact(result: DesignResult, problem: Problem, radius: ContactRadius,
+                   margin: float, remeasure: Callable[[np.ndarray], DesignResult],
+                   avoid: bool = True) -> DesignResult:
+    """The design with its :class:`~rodbench.pipeline.contact.DesignContact` and a verdict
+    that says where it passes through itself. Where the radius is known and it does, the
+    closest clear design instead (:func:`rodbench.inverse.contact_free.contact_free_design`,
+    measured by ``remeasure(natural_turning)``), or the design with the sentence that none was
+    found. ``problem`` is the design's problem (units of ``dl``); ``avoid`` false keeps the
+    design as it is (a design space keeps its design) and only reports.
+    """
+    dl = result.length / (result.n_nodes - 1)
+    contact = find_contact(result.natural_xy, result.deformed, result.target, radius)
+    sentence = contact.sentence(dl)
+    if not contact.found:
+        return _with(result, contact, result.verdict)
+    if not radius.known or not avoid:
+        return _with(result, contact, joined(result.verdict, sentence))
+    if contact.target.found:
+        note = f"{sentence}; the target itself passes through itself: no rod reaches it"
+        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+    if problem.scene is not None:
+        note = (f"{sentence}; the search for a design free of self-contact models the rod's "
+                "own weight only, not this scene, so this is the plain design")
+        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+    found = contact_free_design(problem.target, problem.dl_over_lgb, problem.theta0,
+                                radius.radius / dl, margin, result.natural_turning,
+                                result.target_turning)
+    if found is None:
+        note = (f"{sentence}; no design free of self-contact was found between it and the "
+                "target's own shape, so this is the closest design")
+        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+    clear = remeasure(found.natural)
+    note = (f"in the plain design {sentence}; answered instead the closest "
+            "design found free of self-contact (a line search from that design towards the "
+            "target's own shape, then Levenberg-Marquardt with a clearance penalty), holding "
+            f"the {margin:.0%} stiffness margin")
+    if result.verdict:  # the plain design missed too: the clear one's miss and why come first
+        verdict = joined(clear.verdict, note)
+    else:
+        verdict = (f"{note}, which misses the target by "
+                   f"{clear.max_deviation * clear.length:.3g} in its units "
+                   f"({clear.max_deviation:.3g} L; eq. 7 error {clear.error:.3g})")
+    clear_contact = replace(find_contact(clear.natural_xy, clear.deformed, clear.target,
+                                         radius), note=note)
+    return _with(clear, clear_contact, verdict)
