@@ -9,6 +9,10 @@ inside functions alike) of ``rodbench/``, ``solvers/`` and ``problems/``:
    and the private ``_`` helpers of its own folder only, so deleting one plug-in never breaks
    another.
 3. No two modules import each other, directly or through others.
+4. Imports go one way between the layers of docs/guide/layout.md: a sub-package (or a root
+   module such as ``rodbench.defaults``) imports only units of a lower layer, so no two
+   sub-packages import each other, directly or through others. The registry finds the
+   plug-ins at run time, which is not an import.
 
 Only imports named in the source count: ``import a.b.c`` and ``from a.b import c`` (``c`` a
 module) are edges to ``a.b.c``; ``from a.b import name`` is an edge to ``a.b``. The package
@@ -183,3 +187,122 @@ def test_no_import_cycles():
     cycles = [" -> ".join(_cycle_through(component))
               for component in _strongly_connected(GRAPH)]
     assert not cycles, "modules import each other:\n" + "\n".join(cycles)
+
+
+LAYERS: dict[str, int] = {
+    "rodbench.errors": 0,
+    "rodbench.version": 0,
+    "rodbench.defaults": 0,
+    "rodbench.jsonable": 0,
+    "rodbench.machine": 0,
+    "rodbench.plotting": 0,
+    "rodbench.validation": 1,
+    "rodbench.model": 2,
+    "rodbench.inverse": 3,
+    "rodbench.benchmark": 4,
+    "rodbench.pipeline": 5,
+    "rodbench.paper": 5,
+    "rodbench.runner": 5,
+    "rodbench.interop": 5,
+    "rodbench.solvers": 6,
+    "rodbench.problems": 6,
+    "rodbench.report": 6,
+    "rodbench.api": 7,
+    "rodbench": 8,
+    "rodbench.studies": 9,
+    "rodbench.commands": 10,
+    "rodbench.cli": 11,
+    "rodbench.__main__": 12,
+}
+"""The layer of each unit (a sub-package, or a module at the package's root), lowest first:
+the order docs/guide/layout.md draws. A unit imports only units of lower layers."""
+
+
+def _unit(module: str) -> str:
+    """The unit ``module`` belongs to: ``rodbench.X`` for a sub-package's module or a root
+    module ``rodbench/X.py``, ``rodbench`` for the package's ``__init__``."""
+    return ".".join(module.split(".")[:2])
+
+
+def _unit_graph() -> dict[str, set[str]]:
+    units: dict[str, set[str]] = {}
+    for module, imported in GRAPH.items():
+        units.setdefault(_unit(module), set()).update(
+            _unit(other) for other in imported if _unit(other) != _unit(module))
+    return units
+
+
+UNIT_GRAPH = _unit_graph()
+
+
+def test_every_unit_has_a_layer():
+    assert set(UNIT_GRAPH) == set(LAYERS), (
+        f"place {sorted(set(UNIT_GRAPH) - set(LAYERS))} in LAYERS and docs/guide/layout.md; "
+        f"drop {sorted(set(LAYERS) - set(UNIT_GRAPH))}")
+
+
+@pytest.mark.parametrize("unit", sorted(LAYERS))
+def test_imports_go_down_the_layers(unit):
+    upward = sorted(
+        f"{module} imports {other}" for module, imported in GRAPH.items()
+        if _unit(module) == unit for other in imported
+        if _unit(other) != unit and LAYERS[_unit(other)] >= LAYERS[unit])
+    assert not upward, f"{unit} (layer {LAYERS[unit]}) imports its own layer or above: {upward}"
+
+
+def test_no_cycle_between_sub_packages():
+    assert not _strongly_connected(UNIT_GRAPH)
+
+
+def test_the_layer_check_sees_an_upward_import():
+    graph = {"rodbench.model": {"rodbench.api"}, "rodbench.api": {"rodbench.model"}}
+    assert _strongly_connected(graph) == [["rodbench.api", "rodbench.model"]]
+    assert LAYERS["rodbench.api"] > LAYERS["rodbench.model"]
+
+
+def test_the_layout_page_places_every_unit_and_module():
+    page = (ROOT / "docs" / "guide" / "layout.md").read_text()
+    missing = sorted(unit for unit in LAYERS if unit != "rodbench"
+                     and f"`{unit.replace('rodbench.', '')}`" not in page)
+    assert not missing, f"docs/guide/layout.md does not place {missing}"
+    modules = sorted(name.rpartition(".")[2] for name, path in _sources().items()
+                     if not _is_package(path) and _unit(name) in LAYERS
+                     and f"`{name.rpartition('.')[2]}`" not in page
+                     and f"`{name.rpartition('.')[2]}.py`" not in page)
+    assert not modules, f"docs/guide/layout.md does not show the modules {modules}"
+
+
+def test_a_design_never_comes_back_up_into_the_api():
+    """Followed call by call, ``rodbench.design`` goes down from the API into the pipeline and
+    below, and no function of a lower layer calls back into ``rodbench.api``."""
+    import sys
+
+    import numpy as np
+
+    import rodbench
+
+    def unit(frame) -> str | None:
+        name = frame.f_globals.get("__name__", "")
+        return _unit(name) if name.startswith("rodbench") else None
+
+    natural = rodbench.turning_to_xy(0.3 * np.sin(np.linspace(0.0, 3.0, 18)), theta0=0.4,
+                                     dl=0.01)
+    target = rodbench.forward(natural, dl_over_lgb=0.15).xy
+    crossings: set[tuple[str, str]] = set()
+
+    def profile(frame, event, arg) -> None:
+        if event == "call" and frame.f_back is not None:
+            callee, caller = unit(frame), unit(frame.f_back)
+            if callee and caller and callee != caller:
+                crossings.add((caller, callee))
+
+    sys.setprofile(profile)
+    try:
+        result = rodbench.design(target, dl_over_lgb=0.15)
+    finally:
+        sys.setprofile(None)
+    assert result.reached
+    assert ("rodbench.api", "rodbench.pipeline") in crossings
+    assert ("rodbench.pipeline", "rodbench.benchmark") in crossings
+    upward = sorted((a, b) for a, b in crossings if b == "rodbench.api" and a != "rodbench")
+    assert not upward, f"called back into the API from below: {upward}"
