@@ -69,7 +69,7 @@ def test_paper_writes_outside_the_tracked_files_unless_told():
     parser = _Parser(prog="rodbench")
     paper_command.register(parser.add_subparsers(dest="command", parser_class=_Parser))
     args = parser.parse_args(["paper"])
-    assert args.out == "results/paper" and not args.full
+    assert args.output == "results/paper" and not args.full
     assert parser.parse_args(["paper", "-o", "reports/paper", "--full"]).full
 
 

@@ -54,9 +54,9 @@ def local_run(tmp_path_factory, quick_tasks) -> Path:
 @pytest.fixture
 def rodbench_cli(monkeypatch):
     """``rodbench.cli.main`` with the test problems as the suite."""
-    from rodbench.commands import run as run_command
+    from rodbench.runner import suite_run
 
-    monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(2))
+    monkeypatch.setattr(suite_run, "load_suite", lambda name: make_problems(2))
     return cli.main
 
 
@@ -264,11 +264,12 @@ def test_run_command_writes_results_and_says_where(tmp_path, rodbench_cli, capsy
 def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
         tmp_path, rodbench_cli, monkeypatch, capsys):
     from rodbench.commands import run as run_command
+    from rodbench.runner import suite_run
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(run_command, "RUN_SOLVERS", ("test-exact",))
     monkeypatch.setattr(run_command, "RUN_SEEDS", 1)
-    monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(1))
+    monkeypatch.setattr(suite_run, "load_suite", lambda name: make_problems(1))
     assert rodbench_cli(["run"]) == 0
     printed = capsys.readouterr().out
     folder = Path("results") / run_command.RUN_SUITE
@@ -281,10 +282,11 @@ def test_run_with_no_arguments_runs_the_main_job_and_writes_the_report(
 def test_where_to_write_how_loud_and_how_many_workers_keep_the_main_job(
         tmp_path, rodbench_cli, monkeypatch, capsys):
     from rodbench.commands import run as run_command
+    from rodbench.runner import suite_run
 
     monkeypatch.setattr(run_command, "RUN_SOLVERS", ("test-exact",))
     monkeypatch.setattr(run_command, "RUN_SEEDS", 1)
-    monkeypatch.setattr(run_command, "load_suite", lambda name: make_problems(1))
+    monkeypatch.setattr(suite_run, "load_suite", lambda name: make_problems(1))
     out = tmp_path / "elsewhere"
     assert rodbench_cli(["run", "--out", str(out), "--quiet", "--workers", "1"]) == 0
     printed = capsys.readouterr().out

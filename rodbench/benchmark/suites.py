@@ -156,3 +156,37 @@ def get_problem(name: str) -> Problem:
                          f"got {name!r}")
     seed = int(match["seed"]) if match["seed"] is not None else 0
     return make_problem(match["family"], match["instance"], seed)
+
+
+def load_suite(name: str) -> list[Problem]:
+    """The problems of suite ``name``, every failure to make them an :class:`InputError`.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SUITES` (``smoke``, ``train``, ...).
+
+    Returns
+    -------
+    list of Problem
+        The suite's problems, generated in order.
+
+    Raises
+    ------
+    InputError
+        When there is no such suite, or a member's family cannot make its instance (a
+        plug-in's ``KeyError`` or ``ValueError`` is said in one sentence too).
+    """
+    try:
+        return suite(name)
+    except InputError:
+        raise
+    except (KeyError, ValueError) as exc:
+        detail = exc.args[0] if exc.args else name
+        raise InputError(f"there is no suite {name!r} ({detail})") from None
+
+
+def suite_label(name: str) -> str:
+    """``NAME@vVERSION`` of a named suite (what rows record, so versions stay apart), else
+    ``name`` itself."""
+    return SUITES[name].label if name in SUITES else name

@@ -11,19 +11,32 @@ The solves run in this process on one numba thread, as the runner's workers run 
 from __future__ import annotations
 
 import math
+import os
 import time
-from collections.abc import Iterator, Mapping, Sequence
+import warnings
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numba
 
 from rodbench.benchmark.objective import PENALTY
+from rodbench.benchmark.presets import save_preset
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Range
-from rodbench.benchmark.solver import registry, run_solver
+from rodbench.benchmark.solver import available_solver, registry, run_solver
+from rodbench.benchmark.suites import TEST_SUITES, load_suite
+from rodbench.defaults import (
+    TUNE_BUDGET_WORK,
+    TUNE_PRESET_NAME,
+    TUNE_SUITE,
+    TUNE_TIME_LIMIT_S,
+    TUNE_TRIALS,
+)
 from rodbench.errors import InputError
+from rodbench.validation import check_budgets
 
 
 @contextmanager
@@ -134,3 +147,107 @@ def _study(
                 default_score = value
             study.tell(trial, value)
         return study.best_trial, default_score
+
+
+@dataclass(frozen=True)
+class TunedPreset:
+    """A preset written by :func:`tune_preset`: where it is, and how it was found."""
+
+    path: Path
+    solver: str
+    name: str
+    suite: str
+    n_problems: int
+    budget: str
+    seed: int
+    result: TuneResult
+
+    @property
+    def label(self) -> str:
+        """``SOLVER:NAME``, the label ``run`` and ``design`` accept for this preset."""
+        return f"{self.solver}:{self.name}"
+
+
+def budget_text(budget_evals: int | None, budget_work: float | None, time_limit: float) -> str:
+    """The budget of each solve in words, as a preset records it (``120 evals, 10 s``)."""
+    parts = [f"{budget_evals} evals" if budget_evals is not None else "",
+             f"{budget_work:g} work" if budget_work else ""]
+    return ", ".join([*(part for part in parts if part), f"{time_limit:g} s"])
+
+
+def tune_preset(
+    solver: str,
+    suite: str = TUNE_SUITE,
+    *,
+    name: str = TUNE_PRESET_NAME,
+    trials: int = TUNE_TRIALS,
+    seed: int = 0,
+    budget_evals: int | None = None,
+    budget_work: float | None = None,
+    time_limit: float = TUNE_TIME_LIMIT_S,
+    presets: str | os.PathLike[str] | None = None,
+    warn: Callable[[str], None] | None = None,
+) -> TunedPreset:
+    """Tune a solver on a named suite (:func:`tune`) and save the best as a preset.
+
+    Parameters
+    ----------
+    solver : str
+        A registered solver that declares a search space.
+    suite : str
+        The training suite; default ``train``, which shares no instance with the test suites.
+    name : str
+        The preset's name (letters, digits and ``_``): the solver runs with it as
+        ``SOLVER:NAME``.
+    trials : int
+        Optuna trials; the first is the solver's defaults.
+    seed : int
+        Seed of the sampler and of the solves.
+    budget_evals, budget_work, time_limit : optional
+        The budget of each solve; with neither of the first two given,
+        :data:`rodbench.defaults.TUNE_BUDGET_WORK` of work.
+    presets : path-like, optional
+        The preset folder (default ``$RODBENCH_PRESETS``, else ``./presets``).
+    warn : callable, optional
+        Called with one sentence when ``suite`` is a test suite, on which a preset is not a
+        fair test; default :func:`warnings.warn`.
+
+    Returns
+    -------
+    TunedPreset
+        The preset's path and label, and the tuning's scores, trials and time.
+
+    Raises
+    ------
+    InputError
+        For an unknown or unavailable solver, one with no search space, a bad budget or
+        preset name, an unknown suite, or a preset folder that cannot be written.
+    """
+    available_solver(solver)
+    check_budgets(budget_evals, budget_work, time_limit)
+    if not name.isidentifier():
+        raise InputError(f"preset name {name!r}: a preset name is letters, digits and _")
+    if budget_work is None and budget_evals is None:
+        budget_work = TUNE_BUDGET_WORK
+    problems = load_suite(suite)
+    if suite in TEST_SUITES:
+        message = (f"suite {suite} is a test suite; a preset tuned on it is not a fair test "
+                   "there.")
+        if warn is None:
+            warnings.warn(message, UserWarning, stacklevel=2)
+        else:
+            warn(message)
+    result = tune(solver, problems, trials=trials, seed=seed, budget_evals=budget_evals,
+                  budget_work=budget_work, time_limit=time_limit)
+    budget = budget_text(budget_evals, budget_work, time_limit)
+    path = save_preset(solver, name, result.params, {
+        "suite": suite,
+        "n_problems": len(problems),
+        "trials": result.trials,
+        "budget": budget,
+        "seconds": result.seconds,
+        "score": result.score,
+        "default_score": result.default_score,
+        "seed": seed,
+    }, presets)
+    return TunedPreset(path, solver, name, suite, len(problems), budget, seed, result)

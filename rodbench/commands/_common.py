@@ -1,7 +1,8 @@
-"""Options shared by the commands that read a rod shape: the material and resampling.
+"""Options shared by the commands: the material and resampling of the commands that read a
+rod shape, the output option of every command that writes, and writing a figure.
 
-The commands pass them on to :func:`rodbench.design` and :func:`rodbench.forward`, which do
-every check, so that the command line and Python give the same error sentences.
+The commands pass the material on to :func:`rodbench.design` and :func:`rodbench.forward`,
+which do every check, so that the command line and Python give the same error sentences.
 """
 
 from __future__ import annotations
@@ -45,15 +46,35 @@ def material_keywords(args: argparse.Namespace) -> dict[str, Any]:
     return {"dl_over_lgb": args.dl_over_lgb, "rod": given or None}
 
 
+OLD_OUTPUT_SPELLING = "--out"
+"""The output option's former spelling in ``run``, ``bench`` and ``paper``: still accepted,
+hidden from ``--help`` (deprecated; docs/guide/command-line.md)."""
+
+
+def add_output_argument(parser: argparse.ArgumentParser, *, metavar: str, help: str,
+                        default: str | None = None, required: bool = False,
+                        old_spelling: bool = False) -> None:
+    """``-o/--output``, the one spelling of where a command writes (``args.output``).
+
+    With ``old_spelling``, :data:`OLD_OUTPUT_SPELLING` is accepted too, as a hidden alias.
+    """
+    parser.add_argument("-o", "--output", metavar=metavar, default=default, required=required,
+                        help=help)
+    if old_spelling:
+        parser.add_argument(OLD_OUTPUT_SPELLING, dest="output", metavar=metavar,
+                            default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
+
 def check_output_folder(option: str, path: str | None) -> None:
     """A file the command will write must go to a folder that exists."""
     if path is not None and not Path(path).resolve().parent.is_dir():
         raise InputError(f"{option} {path}: its folder does not exist")
 
 
-def save_plot(path: str, figure: Figure) -> None:
-    """Write ``--plot PATH``; a file that cannot be written is one sentence."""
+def save_plot(path: str | Path, figure: Figure, option: str = "--plot") -> None:
+    """Write the figure that ``option PATH`` asks for; a file that cannot be written is one
+    sentence."""
     try:
         figure.savefig(path, dpi=120)
     except (OSError, ValueError) as exc:
-        raise InputError(f"--plot {path}: cannot write the plot ({exc})") from None
+        raise InputError(f"{option} {path}: cannot write the plot ({exc})") from None

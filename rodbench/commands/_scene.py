@@ -1,16 +1,12 @@
 """The scene flags of ``design`` and ``forward``: ``--scene``, ``--tip-mass``, ``--buoyancy``,
-``--radius-profile``, ``--far-end`` (docs/physics.md, section 10; :mod:`rodbench.api.scenes`),
-and how ``show`` draws a scene."""
+``--radius-profile``, ``--far-end`` (docs/physics.md, section 10; :mod:`rodbench.api.scenes`)."""
 
 from __future__ import annotations
 
 import argparse
 from typing import Any
 
-import numpy as np
-
 from rodbench.api.scenes import scene_arguments
-from rodbench.model.scene import Scene
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
@@ -42,24 +38,3 @@ def scene_keyword(args: argparse.Namespace) -> dict[str, Any]:
     return {"scene": scene_arguments(args.scene, args.tip_mass, args.buoyancy,
                                      args.radius_profile, args.far_end)}
 
-
-def draw_scene(ax: Any, scene: Scene | None, xy: np.ndarray) -> None:
-    """Draw a scene's point masses (discs, area by mass), point forces (arrows, a tenth of the
-    rod's length per unit of its own weight) and a held far end on the deformed nodes ``xy``
-    (docs/physics.md, section 10); nothing for the default scene."""
-    if scene is None:
-        return
-    n = xy.shape[0]
-    for i, (node, mass) in enumerate(scene.point_masses):
-        ax.plot(*xy[node % n], "o", color="k", ms=4 + 8 * min(mass, 2.0) ** 0.5,
-                label="point mass" if i == 0 else None)
-    scale = 0.1 * (n - 1)
-    for i, (node, fx, fy) in enumerate(scene.point_forces):
-        x, y = xy[node % n]
-        ax.annotate("", xy=(x + scale * fx, y + scale * fy), xytext=(x, y),
-                    arrowprops={"arrowstyle": "->", "color": "tab:red"})
-        if i == 0:
-            ax.plot([], [], "-", color="tab:red", label="point force")
-    if scene.support != "clamped-free":
-        ax.plot(*xy[-1], "^" if scene.support == "clamped-pinned" else "s", color="k", ms=8,
-                label=scene.support.replace("clamped-", "far end "))

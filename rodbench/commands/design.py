@@ -21,6 +21,7 @@ from rodbench.api.thickness_design import (
 )
 from rodbench.commands._common import (
     add_material_arguments,
+    add_output_argument,
     check_output_folder,
     material_keywords,
     save_plot,
@@ -48,8 +49,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "resampled instead, and the default solver smooths to the noise it estimates.",
     )
     p.add_argument("target", metavar="TARGET.csv", help="target deformed shape")
-    p.add_argument("-o", "--output", metavar="NATURAL.csv", required=True,
-                   help="where to write the natural shape")
+    add_output_argument(p, metavar="NATURAL.csv", required=True,
+                        help="where to write the natural shape")
     add_material_arguments(p)
     p.add_argument("--solver", metavar="NAME", default="auto",
                    help=f"solver (default auto: {AUTO_SOLVER} where a rod holds the target and "

@@ -9,7 +9,11 @@ from __future__ import annotations
 import argparse
 
 from rodbench.api.forward import MODELS, forward
-from rodbench.commands._common import add_material_arguments, material_keywords
+from rodbench.commands._common import (
+    add_material_arguments,
+    add_output_argument,
+    material_keywords,
+)
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.model.geometry import write_shape_csv
@@ -24,8 +28,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "and frame.",
     )
     p.add_argument("natural", metavar="NATURAL.csv", help="natural shape")
-    p.add_argument("-o", "--output", metavar="DEFORMED.csv", required=True,
-                   help="where to write the deformed shape")
+    add_output_argument(p, metavar="DEFORMED.csv", required=True,
+                        help="where to write the deformed shape")
     add_material_arguments(p)
     add_scene_arguments(p)
     p.add_argument("--model", choices=MODELS, default="static",

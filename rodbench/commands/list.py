@@ -1,8 +1,24 @@
-"""``rodbench list problems|solvers|instances FAMILY``: what the benchmark holds."""
+"""``rodbench list problems|solvers|instances FAMILY``: what the benchmark holds.
+
+The rows are :func:`rodbench.list_families`, :func:`rodbench.list_suites`,
+:func:`rodbench.list_instances` and :func:`rodbench.list_solvers`; this module lays them out.
+"""
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Mapping
+from typing import Any
+
+from rodbench.benchmark.catalogue import (
+    SolverEntry,
+    list_families,
+    list_instances,
+    list_solvers,
+    list_suites,
+)
+from rodbench.benchmark.suites import family_names
+from rodbench.errors import InputError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -20,64 +36,48 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _problems() -> list[str]:
-    from rodbench.benchmark.family import get_family
-    from rodbench.benchmark.suites import SUITES, family_names
-
     lines = ["families (instances: 'rodbench list instances FAMILY'):"]
-    for name in family_names():
-        family = get_family(name)
-        lines.append(f"  {name:<15} {len(family.instances()):>3}  {family.description}")
+    lines.extend(f"  {f.name:<15} {f.n_instances:>3}  {f.description}" for f in list_families())
     lines.append("suites:")
-    for s in SUITES.values():
-        lines.append(f"  {s.label:<15} {len(s.members):>3}  {s.description}")
+    lines.extend(f"  {s.label:<15} {len(s.members):>3}  {s.description}" for s in list_suites())
     return lines
 
 
-def _instances(name: str | None) -> list[str]:
-    from rodbench.benchmark.family import get_family
-    from rodbench.benchmark.suites import family_names
-    from rodbench.errors import InputError
-
-    if name is None:
+def _instances(family: str | None) -> list[str]:
+    if family is None:
         raise InputError(f"name the family whose instances to list: {', '.join(family_names())}")
-    family = get_family(name)
-    lines = [f"{'problem':<34} {'N':>4}  description"]
-    for instance in family.instances():
-        problem = family.make(instance)
-        lines.append(f"{problem.name:<34} {problem.n_nodes:>4}  {problem.description}")
+    return [f"{'problem':<34} {'N':>4}  description",
+            *(f"{i.name:<34} {i.n_nodes:>4}  {i.description}" for i in list_instances(family))]
+
+
+def _parameters(parameters: Mapping[str, Any]) -> str:
+    return ", ".join(f"{k}={v!r}" for k, v in parameters.items()) or "-"
+
+
+def _solver_lines(entry: SolverEntry) -> list[str]:
+    """A solver's line; a namespace's (``ng:NAME``) with a second saying which names it takes."""
+    available = "yes" if entry.available else f"no (needs {', '.join(entry.requires)})"
+    lines = [f"{entry.name:<20} {entry.family:<14} {available:<9}  "
+             f"{_parameters(entry.parameters)}"]
+    if entry.names is not None:
+        lines.append(f"  {entry.name}: {entry.names}")
     return lines
 
 
 def _solvers() -> list[str]:
-    from rodbench.benchmark.solver import registry
-
-    if not len(registry):
+    entries = list_solvers()
+    if not entries:
         return ["no solvers registered"]
     lines = [f"{'name':<20} {'family':<14} {'available':<9}  default parameters"]
-    for name in registry:
-        cls = registry[name]
-        params = ", ".join(f"{k}={v!r}" for k, v in cls.parameters.items()) or "-"
-        available = "yes" if cls.available() else f"no (needs {', '.join(cls.requires)})"
-        lines.append(f"{name:<20} {cls.family:<14} {available:<9}  {params}")
-    for prefix, base in registry.namespaces.items():
-        lines.extend(_namespace(prefix, base))
+    for entry in entries:
+        lines.extend(_solver_lines(entry))
     return lines
-
-
-def _namespace(prefix: str, base: type) -> list[str]:
-    """The line of a solver namespace (``ng:NAME``) and its ``names``: how to see them."""
-    params = ", ".join(f"{k}={v!r}" for k, v in base.parameters.items()) or "-"
-    available = "yes" if base.available() else f"no (needs {', '.join(base.requires)})"
-    return [f"{prefix + ':NAME':<20} {base.family:<14} {available:<9}  {params}",
-            f"  {prefix}:NAME: {base.names}"]
 
 
 def run(args: argparse.Namespace) -> int:
     if args.what == "instances":
         lines = _instances(args.family)
     elif args.family is not None:
-        from rodbench.errors import InputError
-
         raise InputError(f"'list {args.what}' takes no FAMILY; did you mean 'list instances "
                          f"{args.family}'?")
     else:

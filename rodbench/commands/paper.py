@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rodbench.commands._common import add_output_argument
 from rodbench.defaults import PAPER_OUT
 from rodbench.errors import InputError
 from rodbench.paper._plot import FigureResult
@@ -24,9 +25,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "with the paper's figure into the output folder, with a line on stderr per figure as "
         "it is done.",
     )
-    p.add_argument("-o", "--out", default=PAPER_OUT, metavar="DIR",
-                   help=f"output folder (default: {PAPER_OUT}, outside the tracked files; "
-                   "reports/paper is the committed one)")
+    add_output_argument(p, default=PAPER_OUT, metavar="DIR", old_spelling=True,
+                        help=f"output folder (default: {PAPER_OUT}, outside the tracked files; "
+                        "reports/paper is the committed one)")
     p.add_argument("--figures", nargs="+", metavar="NAME",
                    help="only these figures (fig2, fig3, fig6, ...; default all); the README "
                    "keeps the sections of figures made earlier")
@@ -45,12 +46,12 @@ def run(args: argparse.Namespace) -> int:
     from rodbench.paper.figures import FIGURES, make_figures
 
     names = args.figures or list(FIGURES)
-    print(f"paper: {len(names)} figure{'s' * (len(names) > 1)} into {args.out}"
+    print(f"paper: {len(names)} figure{'s' * (len(names) > 1)} into {args.output}"
           f"{'' if args.full else ' (Fig. 9 without its DER-in-the-loop searches: --full)'}",
           file=sys.stderr, flush=True)
     try:
-        make_figures(args.out, args.figures, progress=_report, full=args.full)
+        make_figures(args.output, args.figures, progress=_report, full=args.full)
     except OSError as exc:
-        raise InputError(f"{args.out}: cannot write the report ({exc.strerror})") from None
-    print(f"wrote {args.out}/README.md")
+        raise InputError(f"{args.output}: cannot write the report ({exc.strerror})") from None
+    print(f"wrote {args.output}/README.md")
     return 0

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 
 from rodbench.api.results import write_report
+from rodbench.commands._common import add_output_argument
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -22,8 +23,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("directories", nargs="+", metavar="DIR",
                    help="run folder written by `rodbench run`")
-    p.add_argument("-o", "--output", metavar="OUT",
-                   help="report folder (default DIR/report; required for several folders)")
+    add_output_argument(p, metavar="OUT",
+                        help="report folder (default DIR/report; required for several folders)")
     p.set_defaults(func=run)
 
 

@@ -3,7 +3,7 @@
 With no arguments it runs the main job (:data:`~rodbench.defaults.RUN_SUITE` with
 :data:`~rodbench.defaults.RUN_SOLVERS` under :data:`~rodbench.defaults.MAIN_JOB_BUDGET_WORK`
 and :data:`~rodbench.defaults.MAIN_JOB_TIME_LIMIT_S`, minutes on two cores),
-prints its budget and then writes its report.
+prints its budget and then writes its report. The run itself is :func:`rodbench.run_suite`.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from rodbench.benchmark.presets import split_label
-from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
+from rodbench.commands._common import add_output_argument
 from rodbench.defaults import (
     BUDGET_WORK,
     MAIN_JOB_BUDGET_WORK,
@@ -29,13 +29,14 @@ from rodbench.defaults import (
     RUN_TIME_LIMIT_S,
 )
 from rodbench.errors import InputError
-from rodbench.runner import EXECUTORS, RunSummary, import_plugins, make_tasks, run_tasks
+from rodbench.runner import EXECUTORS, RunSummary
+from rodbench.runner.suite_run import check_solver_labels, run_suite
 from rodbench.validation import argument_type
 
 WHAT_TO_RUN = ("suite", "solvers", "seeds", "budget_evals", "budget_work", "time_limit",
                "settings")
 """Options that change what runs; with none of them ``run`` is the main job. Where to write
-(``--out``, ``--force``), how loud to be and how to run (``--quiet``, ``--workers``,
+(``-o/--output``, ``--force``), how loud to be and how to run (``--quiet``, ``--workers``,
 ``--executor``, ``--scheduler``) keep the main job's budgets."""
 _TRUE = {"true", "1", "yes", "on"}
 _FALSE = {"false", "0", "no", "off"}
@@ -76,31 +77,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="local worker processes (default) or a Dask distributed cluster")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="Dask scheduler address (default: start a LocalCluster)")
-    p.add_argument("--out", metavar="DIR", help=f"run folder (default {RUN_OUT}/SUITE)")
+    add_output_argument(p, metavar="DIR", help=f"run folder (default {RUN_OUT}/SUITE)",
+                        old_spelling=True)
     p.add_argument("--force", action="store_true",
                    help="rerun tasks already in DIR (their old rows are dropped first)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     p.set_defaults(func=run)
-
-
-def load_suite(name: str) -> list[Problem]:
-    """The problems of a named suite; an unknown name is an :class:`InputError`."""
-    from rodbench.benchmark.suites import suite
-
-    try:
-        return list(suite(name))
-    except InputError:
-        raise
-    except (KeyError, ValueError) as exc:
-        detail = exc.args[0] if exc.args else name
-        raise InputError(f"there is no suite {name!r} ({detail})") from None
-
-
-def suite_label(name: str) -> str:
-    """``NAME@vVERSION``, what the rows record, so that results of versions stay apart."""
-    from rodbench.benchmark.suites import SUITES
-
-    return SUITES[name].label if name in SUITES else name
 
 
 def _coerce(text: str, default: Any, item: str) -> Any:
@@ -142,17 +124,13 @@ def parse_settings(items: Sequence[str], solvers: Sequence[str]) -> dict[str, di
 
 
 def _solver_names(text: str | None) -> list[str]:
+    """``--solvers A,B,...`` as checked labels (the main job's solvers when not given)."""
     if text is None:
-        return list(RUN_SOLVERS)
+        return check_solver_labels(RUN_SOLVERS)
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
         raise InputError("--solvers names no solver")
-    unknown = [n for n in names if split_label(n)[0] not in registry]
-    if unknown:
-        raise InputError(
-            f"no solver named {', '.join(unknown)}; known solvers: {', '.join(registry)}"
-        )
-    return names
+    return check_solver_labels(names)
 
 
 def _budget_line(main_job: bool, suite: str, solvers: Sequence[str], seeds: int,
@@ -176,15 +154,14 @@ def _summary(summary: RunSummary) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Build the tasks, run the missing ones, say where the results went (and the report)."""
+    """Say the budget, run the missing tasks, say where the results went (and the report)."""
     main_job = not any(getattr(args, name) for name in WHAT_TO_RUN)
     if args.scheduler is not None and args.executor != "dask":
         raise InputError("--scheduler needs --executor dask")
-    import_plugins()
     solvers = _solver_names(args.solvers)
     settings = parse_settings(args.settings or [], solvers)
     suite = args.suite or RUN_SUITE
-    out = Path(args.out) if args.out else Path(RUN_OUT) / suite
+    out = Path(args.output) if args.output else Path(RUN_OUT) / suite
     budget_work = args.budget_work
     if budget_work is None and args.budget_evals is None:
         budget_work = MAIN_JOB_BUDGET_WORK if main_job else BUDGET_WORK
@@ -194,19 +171,15 @@ def run(args: argparse.Namespace) -> int:
     seeds = RUN_SEEDS if args.seeds is None else args.seeds
     print(_budget_line(main_job, suite, solvers, seeds, args.budget_evals, budget_work,
                        time_limit))
-    tasks = make_tasks(
-        load_suite(suite),
+    summary = run_suite(
+        suite,
         solvers,
+        out,
         params=settings,
         seeds=seeds,
         budget_evals=args.budget_evals,
         budget_work=budget_work,
         time_limit=time_limit,
-        suite=suite_label(suite),
-    )
-    summary = run_tasks(
-        tasks,
-        out,
         workers=args.workers,
         executor=args.executor or "local",
         scheduler=args.scheduler,

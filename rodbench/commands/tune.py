@@ -1,15 +1,14 @@
-"""``rodbench tune``: tune a solver's hyperparameters on the training suite into a preset."""
+"""``rodbench tune``: tune a solver's hyperparameters on the training suite into a preset.
+
+A wrapper of :func:`rodbench.tune_preset`.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from rodbench.benchmark.presets import save_preset
-from rodbench.benchmark.solver import available_solver
-from rodbench.benchmark.suites import TEST_SUITES
-from rodbench.benchmark.tuning import tune
-from rodbench.commands.run import load_suite
+from rodbench.benchmark.tuning import tune_preset
 from rodbench.defaults import (
     TUNE_BUDGET_WORK,
     TUNE_PRESET_NAME,
@@ -17,8 +16,6 @@ from rodbench.defaults import (
     TUNE_TIME_LIMIT_S,
     TUNE_TRIALS,
 )
-from rodbench.errors import InputError
-from rodbench.validation import check_budgets
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -51,40 +48,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _budget_text(evals: int | None, work: float | None, limit: float) -> str:
-    parts = [f"{evals} evals" if evals is not None else "", f"{work:g} work" if work else ""]
-    return ", ".join([*(x for x in parts if x), f"{limit:g} s"])
+def _warn(message: str) -> None:
+    print(f"rodbench tune: {message}", file=sys.stderr)
 
 
 def run(args: argparse.Namespace) -> int:
-    available_solver(args.solver)
-    check_budgets(args.budget_evals, args.budget_work, args.time_limit)
-    if not args.name.isidentifier():
-        raise InputError(f"--name {args.name!r}: a preset name is letters, digits and _")
-    work = args.budget_work
-    if work is None and args.budget_evals is None:
-        work = TUNE_BUDGET_WORK
-    problems = load_suite(args.suite)
-    if args.suite in TEST_SUITES:
-        print(f"rodbench tune: suite {args.suite} is a test suite; a preset tuned on it is not "
-              "a fair test there.", file=sys.stderr)
-    result = tune(args.solver, problems, trials=args.trials, seed=args.seed,
-                  budget_evals=args.budget_evals, budget_work=work, time_limit=args.time_limit)
-    budget = _budget_text(args.budget_evals, work, args.time_limit)
-    path = save_preset(args.solver, args.name, result.params, {
-        "suite": args.suite,
-        "n_problems": len(problems),
-        "trials": result.trials,
-        "budget": budget,
-        "seconds": result.seconds,
-        "score": result.score,
-        "default_score": result.default_score,
-        "seed": args.seed,
-    }, args.presets)
+    tuned = tune_preset(args.solver, args.suite, name=args.name, trials=args.trials,
+                        seed=args.seed, budget_evals=args.budget_evals,
+                        budget_work=args.budget_work, time_limit=args.time_limit,
+                        presets=args.presets, warn=_warn)
+    result = tuned.result
     print(
-        f"tuned {args.solver} on suite {args.suite} ({len(problems)} problems): "
-        f"{result.trials} trials of {budget} per solve in {result.seconds:.0f} s; mean log10 "
-        f"error {result.score:.3f} (defaults {result.default_score:.3f}).\n"
-        f"preset: {path} (use it as {args.solver}:{args.name})"
+        f"tuned {tuned.solver} on suite {tuned.suite} ({tuned.n_problems} problems): "
+        f"{result.trials} trials of {tuned.budget} per solve in {result.seconds:.0f} s; mean "
+        f"log10 error {result.score:.3f} (defaults {result.default_score:.3f}).\n"
+        f"preset: {tuned.path} (use it as {tuned.label})"
     )
     return 0

@@ -26,6 +26,8 @@ from pathlib import Path
 from rodbench.errors import InputError
 from rodbench.machine import describe_machine, machine_markdown
 from rodbench.studies import fmt_time, markdown_table, write_study
+from rodbench.studies.study import Option, Study
+from rodbench.validation import argument_type
 
 TARGETS = (
     "random-smooth/fig3-n33", "random-smooth/02", "random-smooth/05",
@@ -186,3 +188,20 @@ def bottom_up_markdown(data: dict) -> str:
         f"Benchmark wall time: {data['wall_s']:.1f} s.",
     ]
     return "\n".join(lines)
+
+
+STUDY = Study(
+    name="bottom-up",
+    help="time the paper's bottom-up sweep to the paper's accuracy (beside a baseline)",
+    description="Run the paper's bottom-up sweep on its curves (N = 33 to 37 and the "
+    "N = 101 tendrils) and report when eq. (7) first reaches 5e-5 and the sweep's CPU "
+    "time, beside another checkout's (with its own .venv) with --baseline.",
+    run=run_bottom_up,
+    options=(
+        Option("--repeats", "sweeps per target and checkout; medians reported (default 3)",
+               type=argument_type(1), default=3, metavar="R"),
+        Option("--baseline", "root of another rodbench checkout, with its environment in "
+               "DIR/.venv", metavar="DIR"),
+    ),
+)
+"""``rodbench bench bottom-up``."""

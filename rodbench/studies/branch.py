@@ -65,6 +65,8 @@ from rodbench.studies.branch_edge import (
     save_edge_rods,
     search_rods,
 )
+from rodbench.studies.study import Option, Study
+from rodbench.validation import argument_type
 
 LENGTH_RANGE = (1.0, 50.0)
 """Range of L/L_gb of the sampled rods (log-uniform)."""
@@ -514,3 +516,25 @@ def _edge_markdown(edge: dict) -> list[str]:
             rows = _edge_rows([edge["rods"][i] for i in edge[key]])
             lines += [f"### {title}", "", markdown_table(headers, rows), ""]
     return lines
+
+
+STUDY = Study(
+    name="branch",
+    help="does solve_static land on the slowly-loaded branch? (and its time per solve)",
+    description="Solve random soft natural rods (L/L_gb 1 to 50, several clamp angles) "
+    "and the natural shapes solvers answer at the stability edge (the reference run "
+    "folders, fresh short runs of every solver on tendril-sweep and unreached, long "
+    "cma-es searches on soft targets no rod holds), and compare each with plain "
+    "continuations in 400 and 4000 load steps; count disagreements, folds and missed "
+    "folds, and time solve_static on stiff and soft rods, beside another checkout's with "
+    "--baseline.",
+    run=run_branch,
+    options=(
+        Option("--samples", "random rods (default 1000)", type=argument_type(1), default=1000,
+               metavar="S"),
+        Option("--seed", "random seed (default 0)", type=int, default=0),
+        Option("--baseline", "root of another rodbench checkout to time beside this one",
+               metavar="DIR"),
+    ),
+)
+"""``rodbench bench branch``."""

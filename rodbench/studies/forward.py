@@ -45,7 +45,8 @@ from rodbench.studies import (
     spline_turning,
     write_study,
 )
-from rodbench.validation import check_scalar, check_turning
+from rodbench.studies.study import Option, Study
+from rodbench.validation import argument_type, check_scalar, check_turning
 
 NODES = (31, 101, 301, 1001)
 """Node counts of the per-solve timings."""
@@ -455,3 +456,18 @@ def forward_markdown(data: dict) -> str:
               f"Benchmark wall time: {data['wall_s']:.1f} s."]
     return "\n".join(lines)
 
+
+STUDY = Study(
+    name="forward",
+    help="time solve_static, solve_static_batch, simulate_der (and PyElastica)",
+    description="Time the forward models on the paper's cantilever (E = 1e9 Pa, L = 0.6 m, "
+    "r = 1 mm, rho = 1000 kg/m^3) and on random smooth natural shapes of the same rod.",
+    run=run_forward,
+    options=(
+        Option("--repeats", "repeats per timing; the median is reported (default 7)",
+               type=argument_type(1), default=7, metavar="R"),
+        Option("--peers", "also relax the cantilever in PyElastica (pip install -e \".[peers]\")",
+               switch=True),
+    ),
+)
+"""``rodbench bench forward``."""

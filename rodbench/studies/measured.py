@@ -26,6 +26,8 @@ from rodbench.model.geometry import clamp_angle
 from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7
 from rodbench.studies import markdown_table, write_study
+from rodbench.studies.study import Option, Study
+from rodbench.validation import argument_type
 
 LEVELS = ("1e-4", "1e-3", "3e-3")
 """Noise levels, standard deviation per coordinate as a fraction of the rod length L."""
@@ -137,3 +139,18 @@ def run_measured(draws: int = DRAWS, *, quick: bool = False, out: str = "reports
             "machine": machine}
     files = write_study(out, "measured", data, markdown)
     return {"markdown": markdown, "files": [str(p) for p in files], "results": records}
+
+
+STUDY = Study(
+    name="measured",
+    help="designs from noisy measured shapes against the clean shape",
+    description="Fit the noisy family's measured tendrils and random smooth rods (noise "
+    "of 1e-4, 1e-3 and 3e-3 L on every point), clamp fitted or stated, and report the "
+    "design's eq. (7) error from the clean shape over the noisy points' own.",
+    run=run_measured,
+    options=(
+        Option("--draws", "seeds per noise level and shape (default 8)",
+               type=argument_type(1), default=8, metavar="D"),
+    ),
+)
+"""``rodbench bench measured``."""

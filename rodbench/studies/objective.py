@@ -32,6 +32,8 @@ from rodbench.studies import (
     spline_turning,
     write_study,
 )
+from rodbench.studies.study import Option, Study
+from rodbench.validation import argument_type
 
 NODES = (64, 101)
 GENERATION = 40
@@ -137,3 +139,18 @@ def objective_markdown(data: dict) -> str:
         machine_markdown(data["machine"]),
     ]
     return "\n".join(lines)
+
+
+STUDY = Study(
+    name="objective",
+    help="the counted objective's overhead over the bare forward solve",
+    description="Time objective(x) against solve_static and objective.batch (one "
+    "generation of 40 candidates) against the same candidates one by one, at N = 64 "
+    "and 101.",
+    run=run_objective,
+    options=(
+        Option("--repeats", "repeats per timing; the median is reported (default 7)",
+               type=argument_type(1), default=7, metavar="R"),
+    ),
+)
+"""``rodbench bench objective``."""

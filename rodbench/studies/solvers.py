@@ -16,6 +16,8 @@ from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.suites import get_problem
 from rodbench.machine import describe_machine, machine_markdown
 from rodbench.studies import fmt_time, markdown_table, write_study
+from rodbench.studies.study import Option, Study
+from rodbench.validation import argument_type
 
 PROBLEMS = ("tendril-sweep/E5", "noisy/tendril-1e-3")
 SOLVERS = ("statics", "gauss-newton", "bottom-up")
@@ -80,3 +82,17 @@ def run_solvers(repeats: int, *, quick: bool = False, out: str = "reports/bench"
     ])
     files = write_study(out, "solvers", {"results": records, "machine": machine}, markdown)
     return {"markdown": markdown, "files": [str(p) for p in files], "results": records}
+
+
+STUDY = Study(
+    name="solvers",
+    help="time statics, gauss-newton and bottom-up on the paper's tendril",
+    description="Wall time and error of the fast solvers on the tendril of paper Fig. 9 "
+    "(N = 101, dl/L_gb = 0.0418), clean and with noise of 1e-3 L, on one thread.",
+    run=run_solvers,
+    options=(
+        Option("--repeats", "repeats of bottom-up (the fast solvers get 11); median reported",
+               type=argument_type(1), default=3, metavar="R"),
+    ),
+)
+"""``rodbench bench solvers``."""

@@ -17,6 +17,7 @@ from rodbench.benchmark.solver import run_solver
 from rodbench.benchmark.space import parse_space
 from rodbench.machine import describe_machine, machine_markdown
 from rodbench.studies import write_study
+from rodbench.studies.study import Study
 
 KS = (1, 2, 4, 8)
 """Numbers of arcs and of spline points in the sweep (``spline:1`` does not exist: 2)."""
@@ -89,3 +90,13 @@ def run_spaces(*, quick: bool = False, out: str = "reports/bench") -> dict:
     data = {"budget_evals": budget, "results": rows, "wall_time_s": wall, "machine": machine}
     files = write_study(out, "spaces", data, markdown)
     return {"markdown": markdown, "files": [str(p) for p in files], "results": rows}
+
+
+STUDY = Study(
+    name="spaces",
+    help="how the design's error falls with K in arcs:K and spline:K",
+    description="Design the paper's four curves in arcs:K and spline:K (K = 1, 2, 4, 8) "
+    "with space-lm and cma-es, 1000 full-rod solves a run, and report the eq. (7) error.",
+    run=run_spaces,
+)
+"""``rodbench bench spaces``."""

@@ -39,6 +39,8 @@ from rodbench.model.geometry import edge_angles
 from rodbench.model.inextensible import solve_static_batch
 from rodbench.model.parameters import gravity_weight
 from rodbench.studies import SampledRod, fmt_time, markdown_table, spline_turning, write_study
+from rodbench.studies.study import Option, Study
+from rodbench.validation import argument_type
 
 RESIDUAL_TOL = 1e-8
 """Largest independent gradient, relative to the moment scale, accepted as an equilibrium
@@ -427,3 +429,19 @@ def stability_markdown(data: dict) -> str:
                   markdown_table(HEAD, [_row(r) for r in data["flagged"][:20]]), ""]
     lines += ["## Machine", "", machine_markdown(data["machine"])]
     return "\n".join(lines)
+
+
+STUDY = Study(
+    name="stability",
+    help="stress sweep of solve_static against an independent check",
+    description="Solve random natural shapes over dl/L_gb in [1e-3, 1] and N in [3, 1001] "
+    "and count converged-stable, flagged, and silent failures (reported ok but refuted "
+    "by a plain-NumPy gradient and Hessian check).",
+    run=run_stability,
+    options=(
+        Option("--samples", "random cases (default 10000)", type=argument_type(1),
+               default=10000, metavar="S"),
+        Option("--seed", "random seed (default 0)", type=int, default=0),
+    ),
+)
+"""``rodbench bench stability``."""

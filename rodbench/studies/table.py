@@ -1,0 +1,31 @@
+"""The studies that ``rodbench bench`` runs, one row each, in the order ``--help`` lists them.
+
+Adding a study is a module that defines its ``STUDY`` (:class:`~rodbench.studies.study.Study`)
+and a row here.
+"""
+
+from __future__ import annotations
+
+from rodbench.studies import (
+    bottom_up,
+    branch,
+    forward,
+    measured,
+    objective,
+    solvers,
+    spaces,
+    stability,
+)
+from rodbench.studies.study import Study
+
+STUDIES: tuple[Study, ...] = (
+    forward.STUDY,
+    stability.STUDY,
+    solvers.STUDY,
+    branch.STUDY,
+    objective.STUDY,
+    measured.STUDY,
+    spaces.STUDY,
+    bottom_up.STUDY,
+)
+"""Every study of ``rodbench bench``; each row's ``name`` is its sub-command."""
