@@ -18,7 +18,10 @@ from rodbench.api import (
 )
 from rodbench.api.blackbox import BlackBox, blackbox
 from rodbench.api.designable import Designability, designable
+from rodbench.benchmark.catalogue import list_families, list_instances, list_solvers, list_suites
+from rodbench.benchmark.drawing import problem_figure
 from rodbench.benchmark.objective import BudgetExhausted
+from rodbench.benchmark.tuning import tune_preset
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
 from rodbench.model.elastica import cantilever_elastica
@@ -37,6 +40,7 @@ from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
 from rodbench.model.parameters import Rod, dl_over_lgb_from_physical, gravito_bending_length
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
+from rodbench.runner.suite_run import run_suite
 from rodbench.version import __version__
 
 __all__ = [
@@ -62,14 +66,21 @@ __all__ = [
     "forward",
     "gravito_bending_length",
     "interop",
+    "list_families",
+    "list_instances",
+    "list_solvers",
+    "list_suites",
     "load_results",
     "max_deviation",
+    "problem_figure",
     "read_shape_csv",
     "resample_polyline",
+    "run_suite",
     "simulate_der",
     "solve_scene",
     "solve_static",
     "solve_static_batch",
+    "tune_preset",
     "turning_rms_error",
     "turning_to_xy",
     "write_report",

@@ -50,7 +50,7 @@ RUN_TIME_LIMIT_S = 60.0
 and recorded as ``timeout``. The work budget is what ends a task as designed; the limit
 catches one that does not."""
 RUN_OUT = "results"
-"""Run folders of ``rodbench run`` go to ``results/SUITE`` unless ``--out`` says otherwise."""
+"""Run folders of ``rodbench run`` go to ``results/SUITE`` unless ``-o/--output`` says otherwise."""
 BENCH_OUT = "reports/bench"
 """Report folder of ``rodbench bench``: the committed timing and robustness reports."""
 PAPER_OUT = "results/paper"
