@@ -190,6 +190,16 @@ def test_a_study_gets_its_options_quick_and_the_folder_and_its_summary_is_printe
         assert capsys.readouterr().out == f"| a |\n\nwrote {tmp_path}/toy.md, {tmp_path}/toy.json\n"
 
 
+def test_a_report_folder_that_cannot_be_made_is_one_sentence_before_the_study_runs(
+        tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    assert cli.main(["bench", "spaces", "--quick", "-o", str(blocker / "bench")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "cannot write to it" in err
+    assert "Traceback" not in err
+
+
 # -- the output option -----------------------------------------------------------------
 WRITERS = {
     "run": ["run"],

@@ -226,7 +226,7 @@ def tune_preset(
     available_solver(solver)
     check_budgets(budget_evals, budget_work, time_limit)
     if not name.isidentifier():
-        raise InputError(f"preset name {name!r}: a preset name is letters, digits and _")
+        raise InputError(f"{name!r} is not a preset name: a preset name is letters, digits and _")
     if budget_work is None and budget_evals is None:
         budget_work = TUNE_BUDGET_WORK
     problems = load_suite(suite)

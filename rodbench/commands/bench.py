@@ -9,9 +9,12 @@ options, ``--quick`` and ``-o/--output``.
 from __future__ import annotations
 
 import argparse
+import functools
+from pathlib import Path
 
 from rodbench.commands._common import add_output_argument
 from rodbench.defaults import BENCH_OUT
+from rodbench.errors import InputError
 from rodbench.studies.study import Study
 from rodbench.studies.table import STUDIES
 
@@ -39,4 +42,13 @@ def _register_study(benches: argparse._SubParsersAction, study: Study) -> None:
                         "numbers)")
     add_output_argument(parser, default=BENCH_OUT, metavar="DIR", old_spelling=True,
                         help=f"report folder (default {BENCH_OUT})")
-    parser.set_defaults(func=study)
+    parser.set_defaults(func=functools.partial(_run, study))
+
+
+def _run(study: Study, args: argparse.Namespace) -> int:
+    """Make the report folder (a folder that cannot be made is one sentence), run the study."""
+    try:
+        Path(args.output).mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"-o {args.output}: cannot write to it ({exc.strerror})") from None
+    return study(args)
