@@ -12,7 +12,6 @@ import argparse
 import json
 import os
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 from rodbench.benchmark.presets import split_label
@@ -161,7 +160,6 @@ def run(args: argparse.Namespace) -> int:
     solvers = _solver_names(args.solvers)
     settings = parse_settings(args.settings or [], solvers)
     suite = args.suite or RUN_SUITE
-    out = Path(args.output) if args.output else Path(RUN_OUT) / suite
     budget_work = args.budget_work
     if budget_work is None and args.budget_evals is None:
         budget_work = MAIN_JOB_BUDGET_WORK if main_job else BUDGET_WORK
@@ -174,7 +172,7 @@ def run(args: argparse.Namespace) -> int:
     summary = run_suite(
         suite,
         solvers,
-        out,
+        args.output or None,
         params=settings,
         seeds=seeds,
         budget_evals=args.budget_evals,
@@ -191,7 +189,7 @@ def run(args: argparse.Namespace) -> int:
     if main_job:
         from rodbench.report import build_report
 
-        print(f"report: {build_report(out)}")
+        print(f"report: {build_report(summary.directory)}")
     elif not args.quiet:
-        print(f"report: rodbench report {os.fspath(out)}")
+        print(f"report: rodbench report {os.fspath(summary.directory)}")
     return 0
