@@ -19,7 +19,7 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.inverse.closed_form import natural_from_turning
-from rodbench.inverse.closest import closest_held_shape
+from rodbench.inverse.closest import closest_holding_shape
 from rodbench.inverse.ipop_cmaes import Generation, ipop_cmaes
 from rodbench.inverse.levenberg_marquardt import (
     MAX_NATURAL_TURNING,
@@ -44,7 +44,7 @@ under an evaluation or work budget the stage ends in proportion to it, as the ot
 
 
 @dataclass(frozen=True)
-class Design:
+class MarginDesign:
     """A natural shape that holds with the margin, its deformed turning angles and its eq. (7)
     error."""
 
@@ -91,7 +91,7 @@ class Allowance:
     @classmethod
     def of(cls, objective: Objective) -> Allowance:
         """:data:`SLSQP_EVALUATIONS_PER_SOLVE` per full-rod solve ``objective`` has left."""
-        solves = objective.evals_left()
+        solves = objective.budget.evals_left()
         return cls(None if solves is None else SLSQP_EVALUATIONS_PER_SOLVE * solves)
 
     @property
@@ -103,7 +103,7 @@ class Allowance:
             self.left -= evaluations
 
 
-def closer(design: Design | None, best: Design | None) -> bool:
+def closer(design: MarginDesign | None, best: MarginDesign | None) -> bool:
     """``design`` exists and is closer to the target than ``best`` (or there is no best)."""
     return design is not None and (best is None or design.error < best.error)
 
@@ -121,16 +121,16 @@ class DesignCheck:
             return self.objective.equilibrium(natural)
         return self.objective.equilibrium_at(natural, dl_over_lgb)
 
-    def if_holds(self, natural: np.ndarray) -> Design | None:
+    def if_holds(self, natural: np.ndarray) -> MarginDesign | None:
         """``natural`` as a design if it holds with the margin (three solves)."""
         check = check_margin(natural, self.problem.dl_over_lgb, self.margin, self._solve)
         if not check.holds:
             return None
         target = self.problem.target
-        return Design(np.asarray(natural, dtype=float), check.nominal.turning,
+        return MarginDesign(np.asarray(natural, dtype=float), check.nominal.turning,
                       error_eq7(check.nominal.xy + target[0], target))
 
-    def if_reached(self, turning: np.ndarray) -> Design | None:
+    def if_reached(self, turning: np.ndarray) -> MarginDesign | None:
         """The closed-form design of the deformed ``turning`` if the forward model reaches it
         (within :data:`REACH_TOL`) and it holds with the margin."""
         problem = self.problem
@@ -141,8 +141,8 @@ class DesignCheck:
             return None
         return self.if_holds(natural)
 
-    def furthest_along(self, start: np.ndarray, shape: np.ndarray) -> Design | None:
-        """Design of the furthest point from ``start`` toward ``shape`` that is reached and
+    def furthest_along(self, start: np.ndarray, shape: np.ndarray) -> MarginDesign | None:
+        """MarginDesign of the furthest point from ``start`` toward ``shape`` that is reached and
         holds: :data:`PATH_STEPS` bisection steps on the straight path
         ``(1 - t) start + t shape`` in deformed coordinates."""
         design, low, high = None, 0.0, 1.0
@@ -157,7 +157,7 @@ class DesignCheck:
 
 
 def _closer_generations(generations: Iterable[Generation], check: DesignCheck,
-                        best: Design | None) -> Iterator[Design]:
+                        best: MarginDesign | None) -> Iterator[MarginDesign]:
     """Each generation's best candidate, as a design, when it is closer than the closest so
     far and holds with the margin (only then is the margin tested)."""
     for generation in generations:
@@ -170,14 +170,14 @@ def _closer_generations(generations: Iterable[Generation], check: DesignCheck,
 
 
 def global_search(problem: Problem, objective: Objective, rng: np.random.Generator,
-                  best: Design | None, settings: Settings) -> Iterator[Design]:
+                  best: MarginDesign | None, settings: Settings) -> Iterator[MarginDesign]:
     """Stage 1: IPOP-CMA-ES over the natural turning angles in the box :data:`BOX`.
 
     The first run starts at the straight rod with ``global_population``, each restart at a
     random point of the box with twice the population; candidates are clipped to the box and
     told clipped. A 3-node rod is left to the polish's scan.
     """
-    m = problem.n_nodes - 2
+    m = objective.dimension
     if m < 2:
         return
     generations = ipop_cmaes(objective.batch, np.zeros(m), settings.global_sigma, rng,
@@ -188,8 +188,8 @@ def global_search(problem: Problem, objective: Objective, rng: np.random.Generat
 
 
 def local_search(problem: Problem, objective: Objective, rng: np.random.Generator,
-                 best: Design | None, settings: Settings,
-                 closed_form: np.ndarray) -> Iterator[Design]:
+                 best: MarginDesign | None, settings: Settings,
+                 closed_form: np.ndarray) -> Iterator[MarginDesign]:
     """Stage 2: the path from the best design's deformed shape toward the target, then the
     deformed-coordinate search from each start in turn until ``objective`` is spent, or the
     search's :class:`Allowance` (fixed from the solves ``objective`` has at the start).
@@ -199,14 +199,15 @@ def local_search(problem: Problem, objective: Objective, rng: np.random.Generato
     """
     check = DesignCheck(problem, objective, settings.margin)
     allowance = Allowance.of(objective)
-    naturals = _start_naturals(problem, closed_form, settings.n_random, rng)
+    naturals = _start_naturals(problem, objective.dimension, closed_form, settings.n_random,
+                               rng)
     if best is not None:
         design = check.furthest_along(best.turning, problem.target_turning)
         if closer(design, best):
             best = design
             yield design
     for start in _starts(objective, naturals):
-        if objective.spent or allowance.spent:
+        if objective.budget.spent or allowance.spent:
             return
         design = _design_from(check, start, settings.floors, allowance)
         if closer(design, best):
@@ -214,12 +215,11 @@ def local_search(problem: Problem, objective: Objective, rng: np.random.Generato
             yield design
 
 
-def _start_naturals(problem: Problem, closed_form: np.ndarray, n_random: int,
+def _start_naturals(problem: Problem, m: int, closed_form: np.ndarray, n_random: int,
                     rng: np.random.Generator) -> list[np.ndarray]:
     """Natural shapes whose equilibria start the local search: the closed form, the target's
     turning angles, the straight rod, constant curvatures ``+-2/N`` and ``n_random`` random
-    smooth shapes."""
-    m = problem.n_nodes - 2
+    smooth shapes, each of ``m`` angles."""
     curvature = 2.0 / problem.n_nodes
     naturals = [closed_form, problem.target_turning, np.zeros(m),
                 np.full(m, curvature), np.full(m, -curvature)]
@@ -239,7 +239,7 @@ def _starts(objective: Objective, naturals: list[np.ndarray]) -> list[np.ndarray
 
 
 def _design_from(check: DesignCheck, start: np.ndarray, floors: tuple[float, ...],
-                 allowance: Allowance) -> Design | None:
+                 allowance: Allowance) -> MarginDesign | None:
     """The design from ``start`` at the lowest floor that the forward model reaches and holds.
 
     Floors are tried from the middle of ``floors``: down while the design holds, up until
@@ -252,14 +252,15 @@ def _design_from(check: DesignCheck, start: np.ndarray, floors: tuple[float, ...
     middle = len(floors) // 2
     shapes, found = [], None
     for index in [*range(middle, len(floors)), *range(middle - 1, -1, -1)]:
-        if objective.spent or allowance.spent:
+        if objective.budget.spent or allowance.spent:
             break
         if found is not None and index > middle:
             continue
-        held = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
-                                  start, floors[index], objective.deadline, allowance.left)
-        allowance.spend(held.evaluations)
-        shape = held.turning
+        holding = closest_holding_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+                                        start, floors[index], objective.budget.deadline,
+                                        allowance.left)
+        allowance.spend(holding.evaluations)
+        shape = holding.turning
         design = check.if_reached(shape)
         if design is None:
             shapes.append(shape)
@@ -276,13 +277,14 @@ def _design_from(check: DesignCheck, start: np.ndarray, floors: tuple[float, ...
 
 
 def polish(problem: Problem, objective: Objective, rng: np.random.Generator,
-           best: Design, settings: Settings) -> Iterator[Design]:
+           best: MarginDesign, settings: Settings) -> Iterator[MarginDesign]:
     """Stage 3: Levenberg-Marquardt on the node residuals from ``best``, then CMA-ES with the
     step ``cma_sigma`` around the closest design, ``cma_evals`` solves a run, restarted from
     the closest design with the same population until the budget is spent (on a 3-node rod
     one scan of its natural angle instead)."""
     check = DesignCheck(problem, objective, settings.margin)
-    lm = LevenbergMarquardt(problem, objective, settings.refine_iter)
+    lm = LevenbergMarquardt(objective, problem.target, problem.dl_over_lgb,
+                            settings.refine_iter)
     fit = lm.run(lm.evaluate(best.natural, 0.0), 0.0)
     if math.isfinite(fit.cost):
         design = check.if_holds(fit.natural)
@@ -305,7 +307,7 @@ def polish(problem: Problem, objective: Objective, rng: np.random.Generator,
         yield design
 
 
-def _scan(check: DesignCheck, evals: int, best: Design) -> Design | None:
+def _scan(check: DesignCheck, evals: int, best: MarginDesign) -> MarginDesign | None:
     """A 3-node rod has one natural angle: ``evals`` of them equally spaced in
     ``[-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING]``, evaluated in one batch; the closest that
     holds with the margin, if it is closer than ``best``."""

@@ -60,7 +60,7 @@ class OptunaSampler(Solver):
         with quiet_optuna() as optuna:
             space = {
                 f"dth{i}": optuna.distributions.FloatDistribution(low, high)
-                for i in range(1, problem.n_nodes - 1)
+                for i in range(1, objective.dimension + 1)
             }
             trials, stalled, study = 0, 0, None
             while not objective.solved and (n_trials is None or trials < n_trials):
@@ -73,5 +73,5 @@ class OptunaSampler(Solver):
                 study.tell(trial, objective(np.array(list(trial.params.values()))))
                 stalled = 0 if objective.best_error < best else stalled + 1
                 trials += 1
-        return objective.best_natural
+        return objective.best
 

@@ -106,7 +106,7 @@ class BottomUp(Solver):
             if objective.best_error <= p["e_tol"]:
                 break
             n_seed, e_tol = 2 * n_seed, e_tol / 10.0
-        return objective.best_natural
+        return objective.best
 
     def _sweep(
         self,
@@ -118,7 +118,7 @@ class BottomUp(Solver):
     ) -> None:
         """One sweep from the free end (the paper's method) with a grid and a tolerance; its
         last step evaluates the whole rod, which the objective keeps if it is the best."""
-        m = problem.n_nodes - 2
+        m = objective.dimension
         natural = np.zeros(m)
         count = int(self.params["checkpoints"])
         marks = set(np.linspace(m - 1, 0, count + 1, endpoint=False).astype(int)[1:])

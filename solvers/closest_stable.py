@@ -47,8 +47,8 @@ from rodbench.benchmark.solver import Solver, register
 from rodbench.defaults import MARGIN
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.solvers._closest_stages import (
-    Design,
     DesignCheck,
+    MarginDesign,
     Settings,
     global_search,
     local_search,
@@ -132,7 +132,7 @@ class ClosestStable(Solver):
     ) -> np.ndarray:
         settings = Settings.of(self.params)
         inverse = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
-        best: Design | None = None
+        best: MarginDesign | None = None
         try:
             if inverse.stable:
                 best = DesignCheck(problem, objective, settings.margin).if_holds(inverse.natural)
@@ -154,5 +154,5 @@ class ClosestStable(Solver):
                 raise
         if best is None:
             self.message = "no start reached a design that holds with the margin"
-            return np.zeros(problem.n_nodes - 2)
+            return np.zeros(objective.dimension)
         return best.natural

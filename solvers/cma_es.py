@@ -67,7 +67,7 @@ class CMAES(Solver):
         if p["start"] not in ("straight", "random"):
             raise ValueError(f"start must be 'straight' or 'random', got {p['start']!r}")
         low, high = box_bounds(p)
-        m = problem.n_nodes - 2
+        m = objective.dimension
         if p["start"] == "straight":
             mean = np.clip(np.zeros(m), low, high)
         else:
@@ -79,4 +79,4 @@ class CMAES(Solver):
         for _ in generations:
             if objective.solved:
                 break
-        return objective.best_natural
+        return objective.best

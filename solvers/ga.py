@@ -109,7 +109,7 @@ class GeneticAlgorithm(Solver):
         from deap import algorithms, base, tools
 
         p = self.params
-        m = problem.n_nodes - 2
+        m = objective.dimension
         low, up = box_bounds(p)
         individual = _individual_class()
         toolbox = base.Toolbox()
@@ -148,4 +148,4 @@ class GeneticAlgorithm(Solver):
                 best = objective.best_error
                 if stalled >= p["stall"]:
                     population, stalled = new_population(), 0
-        return objective.best_natural
+        return objective.best

@@ -94,9 +94,10 @@ class GaussNewton(Solver):
         p = self.params
         if p["start"] not in ("statics", "straight"):
             raise ValueError(f"start must be 'statics' or 'straight', got {p['start']!r}")
-        lm = LevenbergMarquardt(problem, objective, int(p["max_iter"]))
+        lm = LevenbergMarquardt(objective, problem.target, problem.dl_over_lgb,
+                                int(p["max_iter"]))
         if p["start"] == "straight":
-            fit = lm.run(lm.evaluate(np.zeros(problem.n_nodes - 2), 0.0), 0.0)
+            fit = lm.run(lm.evaluate(np.zeros(objective.dimension), 0.0), 0.0)
         else:
             fit = fit_from_closed_form(lm)
         level = p["discrepancy"] * self._noise(problem)

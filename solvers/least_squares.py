@@ -20,7 +20,6 @@ from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
 from rodbench.benchmark.solver import Solver, register
-from rodbench.inverse.levenberg_marquardt import MAX_NATURAL_TURNING
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
 from rodbench.model.sensitivity import residual_jacobian
@@ -77,9 +76,10 @@ class LeastSquares(Solver):
                              "jac='2-point'")
         if p["start"] not in ("target", "straight"):
             raise ValueError(f"start must be 'target' or 'straight', got {p['start']!r}")
-        m = problem.n_nodes - 2
+        m = objective.dimension
+        low, high = objective.bounds
         x0 = problem.target_turning if p["start"] == "target" else np.zeros(m)
-        x0 = np.clip(x0, -0.999 * MAX_NATURAL_TURNING, 0.999 * MAX_NATURAL_TURNING)
+        x0 = np.clip(x0, 0.999 * low, 0.999 * high)
         if p["jac"] == "2-point":
             fun, jac = objective.residuals, "2-point"
         else:
@@ -89,20 +89,20 @@ class LeastSquares(Solver):
         fits = 0
         while True:
             result = least_squares(
-                fun, x0, jac=jac, bounds=(-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING), method="trf",
+                fun, x0, jac=jac, bounds=(low, high), method="trf",
                 ftol=p["tol"], xtol=p["tol"], gtol=p["tol"], max_nfev=max_nfev,
             )
             fits += 1
             if objective.solved:
-                return objective.best_natural
+                return objective.best
             if p["starts"] is not None and fits >= p["starts"]:
                 self.message = (
                     f"stopped at a stationary point of the node residuals after {fits} fits "
                     f"(scipy: {result.message})"
                 )
-                return objective.best_natural
-            x0 = np.clip(objective.best_natural + rng.normal(0.0, p["spread"], m),
-                         -0.999 * MAX_NATURAL_TURNING, 0.999 * MAX_NATURAL_TURNING)
+                return objective.best
+            x0 = np.clip(objective.best + rng.normal(0.0, p["spread"], m),
+                         0.999 * low, 0.999 * high)
 
 
 class ExactResiduals:

@@ -50,7 +50,7 @@ class Measured(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray | ClampedDesign:
         points = problem.tags.get("polyline")
-        target = closed_form(problem)
+        target = closed_form(problem.target, problem.dl_over_lgb, problem.scene)
         if points is None:
             return _statics_design(problem, objective, rng, target)
         objective(target.natural)  # the answer if time runs out
@@ -86,4 +86,6 @@ def _statics_design(
 ) -> np.ndarray:
     """What ``statics`` answers: the target's closed form ``target`` where a rod holds it,
     else its refinement (:func:`rodbench.inverse.refinement.refine`)."""
-    return target.natural if target.stable else refine(problem, objective, rng)
+    if target.stable:
+        return target.natural
+    return refine(objective, problem.target, problem.dl_over_lgb, rng, scene=problem.scene)

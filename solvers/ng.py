@@ -92,17 +92,17 @@ class Nevergrad(Solver):
             self._note_choice(optimizer)
             values = objective.batch(np.array([c.value for c in asked]))
             self._library(self._tell, optimizer, asked, values)
-        return objective.best_natural
+        return objective.best
 
     def _make(self, nevergrad: Any, problem: Problem, objective: Objective,
               rng: np.random.Generator, workers: int) -> Any:
         """The optimiser on the box, seeded from ``rng``, told the budget and the workers."""
         low, high = box_bounds(self.params)
-        m = problem.n_nodes - 2
+        m = objective.dimension
         space = nevergrad.p.Array(init=np.clip(np.zeros(m), low, high), lower=low, upper=high)
         space.random_state = np.random.RandomState(int(rng.integers(2**32)))
         return nevergrad.optimizers.registry[self.optimizer](
-            parametrization=space, budget=objective.evals_left(), num_workers=workers)
+            parametrization=space, budget=objective.budget.evals_left(), num_workers=workers)
 
     @staticmethod
     def _tell(optimizer: Any, asked: list[Any], values: np.ndarray) -> None:

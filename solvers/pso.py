@@ -95,7 +95,7 @@ class ParticleSwarm(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         p = self.params
-        m = problem.n_nodes - 2
+        m = objective.dimension
         low, high = box_bounds(p)
         n_particles = int(p["n_particles"])
         iters_left = p["iters"]
@@ -111,11 +111,11 @@ class ParticleSwarm(Solver):
                     ftol=float(p["ftol"]),
                     ftol_iter=int(p["stall"]),
                 )
-                left = objective.evals_left()
+                left = objective.budget.evals_left()
                 iters = -(-left // n_particles) if left is not None else UNBOUNDED
                 if iters_left is not None:
                     iters = min(iters, iters_left)
                 optimizer.optimize(objective.batch, iters=max(iters, 1), verbose=False)
                 if iters_left is not None:
                     iters_left -= len(optimizer.cost_history)
-        return objective.best_natural
+        return objective.best

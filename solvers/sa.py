@@ -62,10 +62,10 @@ class SimulatedAnnealing(Solver):
     ) -> np.ndarray:
         p = self.params
         low, high = box_bounds(p)
-        m = problem.n_nodes - 2
+        m = objective.dimension
         x0 = None
         while not objective.solved:
-            left = objective.evals_left()
+            left = objective.budget.evals_left()
             dual_annealing(
                 objective,
                 [(low, high)] * m,
@@ -80,4 +80,4 @@ class SimulatedAnnealing(Solver):
                 rng=rng,
             )
             x0 = rng.uniform(low, high, m)
-        return objective.best_natural
+        return objective.best

@@ -48,11 +48,12 @@ class SpaceLM(Solver):
               rng: np.random.Generator) -> np.ndarray:
         view = objective
         if not isinstance(objective, SpaceObjective):
-            view = SpaceObjective(objective, SolverBox(TurningSpace(problem.n_nodes)))
+            view = SpaceObjective(objective, SolverBox(TurningSpace(objective.dimension + 2)))
         base = problem.base if isinstance(problem, SpaceProblem) else problem
         space, p = view.space, self.params
-        lsq = SpaceLeastSquares(base, view, int(p["max_iter"]))
-        fit = fit_in_space(base, lsq, default_starts(base, space))
+        lsq = SpaceLeastSquares(view, base.target, base.dl_over_lgb, int(p["max_iter"]))
+        fit = fit_in_space(lsq, default_starts(space, base.target_turning, base.theta0,
+                                               base.dl_over_lgb))
         runs = 0
         span = space.upper - space.lower
         while not view.solved and (p["starts"] is None or runs < p["starts"]):

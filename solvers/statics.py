@@ -57,11 +57,13 @@ class Statics(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         if isinstance(problem, SpaceProblem):  # the thickness space: the moment balance
-            answer, self.message = moment_balance(problem)
-            return answer
+            base = problem.base
+            parameters, self.message = moment_balance(problem.space, base.target_turning,
+                                                      base.theta0, base.dl_over_lgb)
+            return problem.box.coordinates(parameters)
         if problem.scene is not None and problem.scene.support != "clamped-free":
             return self._held(problem)
-        inverse = closed_form(problem)
+        inverse = closed_form(problem.target, problem.dl_over_lgb, problem.scene)
         if inverse.stable:
             return inverse.natural
         if problem.scene is not None:
@@ -71,7 +73,8 @@ class Statics(Solver):
                             "scene has no refinement yet")
             return inverse.natural
         self.message = unheld_message(inverse)
-        return refine(problem, objective, rng, int(self.params["max_iter"]))
+        return refine(objective, problem.target, problem.dl_over_lgb, rng,
+                      int(self.params["max_iter"]), problem.scene)
 
     def _held(self, problem: Problem) -> np.ndarray:
         """The member of a held target's family the criterion picks (class notes)."""

@@ -8,7 +8,7 @@ import pytest
 from rodbench.benchmark.family import get_family
 from rodbench.benchmark.solver import run_solver
 from rodbench.inverse.closed_form import natural_from_turning
-from rodbench.inverse.closest import closest_held_shape
+from rodbench.inverse.closest import closest_holding_shape
 from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
 from rodbench.inverse.stable_set import smallest_eigenvalue, stability_margin
 from rodbench.model.inextensible import solve_static
@@ -130,11 +130,11 @@ def test_closest_stable_keeps_to_an_evaluation_budget_without_a_clock(monkeypatc
     spent = []
 
     def counted(*args, **kwargs):
-        held = closest_held_shape(*args, **kwargs)
+        held = closest_holding_shape(*args, **kwargs)
         spent.append(held.evaluations)
         return held
 
-    monkeypatch.setattr(stages, "closest_held_shape", counted)
+    monkeypatch.setattr(stages, "closest_holding_shape", counted)
     problem = get_family("unreached").make("hook", 0)
     budget = 300
     result = run_solver("closest-stable", problem, budget_evals=budget, seed=0)
@@ -146,9 +146,9 @@ def test_closest_stable_keeps_to_an_evaluation_budget_without_a_clock(monkeypatc
 def test_closest_held_shape_stops_after_its_evaluations():
     problem = get_family("unreached").make("hook", 0)
     start = solve_static(np.zeros(problem.n_nodes - 2), problem.dl_over_lgb, problem.theta0)
-    held = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+    held = closest_holding_shape(problem.target, problem.dl_over_lgb, problem.theta0,
                               start.turning, 1e-4, max_evaluations=5)
     assert held.evaluations == 5 and held.turning.shape == (problem.n_nodes - 2,)
-    free = closest_held_shape(problem.target, problem.dl_over_lgb, problem.theta0,
+    free = closest_holding_shape(problem.target, problem.dl_over_lgb, problem.theta0,
                               start.turning, 1e-4)
     assert free.evaluations > 5

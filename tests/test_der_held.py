@@ -102,7 +102,7 @@ def test_the_counted_objective_runs_the_der_model_in_a_held_scene():
     objective = Objective(problem, budget_evals=5, model="der",
                           der_options={"radius_over_dl": 0.01})
     error = objective(problem.natural)
-    assert objective.n_evals == 1 and 0.0 < error < 1e-6
+    assert objective.budget.n_evals == 1 and 0.0 < error < 1e-6
 
 
 @pytest.mark.parametrize(("n_nodes", "support", "far_end", "match"), [

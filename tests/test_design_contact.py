@@ -99,9 +99,9 @@ def test_no_false_alarm_on_the_designs_of_the_paper_curves():
 
 
 def test_the_polish_brings_the_clear_design_closer(coil):
-    from rodbench.inverse.contact_free import Rod, line_search, polish
+    from rodbench.inverse.contact_free import ContactFreeRod, line_search, polish
 
-    rod = Rod(coil.target, coil.dl_over_lgb, coil.theta0, 0.1, 0.01)
+    rod = ContactFreeRod(coil.target, coil.dl_over_lgb, coil.theta0, 0.1, 0.01)
     start = line_search(rod, coil.natural, coil.target_turning)
     assert start is not None and start.clear
     polished = polish(rod, start)

@@ -30,10 +30,10 @@ def test_blackbox_counts_as_the_runner_does():
     for x in points[:4]:
         assert box(x) == run(x)
     np.testing.assert_array_equal(box.batch(points[4:]), run.batch(points[4:]))
-    assert box.n_evals == run.n_evals == 9
+    assert box.n_evals == run.budget.n_evals == 9
     assert box.best_value == run.best_error
     np.testing.assert_array_equal(box.best_x, run.best_natural)
-    assert box.objective.work == run.work
+    assert box.objective.budget.work == run.budget.work
 
 
 def test_blackbox_describes_the_problem():

@@ -29,24 +29,24 @@ def test_a_share_counts_on_its_parent_and_improves_its_best():
     part = objective.share(0.5)
     part.batch(shapes(5))
     part.equilibrium(problem.natural)
-    assert objective.n_evals == part.n_evals == 16
-    assert objective.work == pytest.approx(16.0)
+    assert objective.budget.n_evals == part.budget.n_evals == 16
+    assert objective.budget.work == pytest.approx(16.0)
     assert objective.best_error == part.best_error < 1e-12  # the truth, met through the share
-    assert objective.trace is part.trace and objective.trace[-1].n_evals == 16
+    assert objective.budget.trace is part.budget.trace and objective.budget.trace[-1].n_evals == 16
 
 
 def test_a_share_stops_at_its_part_of_what_is_left():
     objective = Objective(small_problem(), budget_evals=100)
     objective.batch(shapes(20))
     part = objective.share(0.25)  # a quarter of the 80 left
-    assert part.budget_evals == 40 and part.evals_left() == 20
+    assert part.budget.budget_evals == 40 and part.budget.evals_left() == 20
     with pytest.raises(ShareSpent):
         part.batch(shapes(30))  # the 20 that fit are solved, then the share is spent
-    assert objective.n_evals == 40 and part.spent and not objective.spent
+    assert objective.budget.n_evals == 40 and part.budget.spent and not objective.budget.spent
     with pytest.raises(ShareSpent):
         part(shapes(1)[0])
     objective.batch(shapes(60))  # the parent still has its 60
-    assert objective.n_evals == 100
+    assert objective.budget.n_evals == 100
 
 
 def test_the_block_of_a_share_ends_quietly_and_the_parent_goes_on():
@@ -54,18 +54,18 @@ def test_the_block_of_a_share_ends_quietly_and_the_parent_goes_on():
     with objective.share(0.2) as part:
         while True:
             part.batch(shapes(3))
-    assert objective.n_evals == 10
+    assert objective.budget.n_evals == 10
     assert objective.batch(shapes(3)).shape == (3,)
 
 
 def test_the_parents_limits_still_bind():
     objective = Objective(small_problem(), budget_evals=30, budget_work=20.0)
     part = objective.share(1.0)
-    assert part.budget_evals == 30 and part.budget_work == pytest.approx(20.0)
+    assert part.budget.budget_evals == 30 and part.budget.budget_work == pytest.approx(20.0)
     with pytest.raises(BudgetExhausted) as raised, part:  # the parent's: the block re-raises
         part.batch(shapes(25))
     assert not isinstance(raised.value, ShareSpent)
-    assert objective.n_evals == 20 and objective.spent
+    assert objective.budget.n_evals == 20 and objective.budget.spent
     nested = objective.share(1.0).share(1.0)
     with pytest.raises(BudgetExhausted) as raised:
         nested.equilibrium(np.zeros(4))
@@ -81,7 +81,7 @@ def test_a_share_of_the_work_counts_sub_rods_by_their_nodes():
         part.subrod(tail, 2)
     with pytest.raises(ShareSpent):
         part.subrod(tail, 2)
-    assert objective.work == pytest.approx(2.0) and objective.n_evals == 3
+    assert objective.budget.work == pytest.approx(2.0) and objective.budget.n_evals == 3
 
 
 def test_a_share_of_a_share_ends_inside_it():
@@ -90,20 +90,20 @@ def test_a_share_of_a_share_ends_inside_it():
         with outer.share(0.2) as inner:  # a fifth of the 50 of the outer share
             while True:
                 inner.batch(shapes(4))
-        assert objective.n_evals == 10 and not outer.spent
+        assert objective.budget.n_evals == 10 and not outer.budget.spent
         while True:
             outer.batch(shapes(7))
-    assert objective.n_evals == 50
+    assert objective.budget.n_evals == 50
 
 
 def test_a_share_of_the_time_ends_at_its_part_of_the_time_left():
     objective = Objective(small_problem(), time_limit=10.0)
     part = objective.share(0.5, time_fraction=0.01)
-    assert part.budget_evals is None and part.budget_work is None
-    assert part.time_limit == pytest.approx(objective.elapsed + 0.1, abs=0.05)
-    assert part.deadline == pytest.approx(time.perf_counter() + 0.1, abs=0.05)
+    assert part.budget.budget_evals is None and part.budget.budget_work is None
+    assert part.budget.time_limit == pytest.approx(objective.budget.elapsed + 0.1, abs=0.05)
+    assert part.budget.deadline == pytest.approx(time.perf_counter() + 0.1, abs=0.05)
     time.sleep(0.15)
-    assert part.spent and not objective.spent
+    assert part.budget.spent and not objective.budget.spent
     with pytest.raises(ShareSpent, match="time limit"):
         part.batch(shapes(2))
 

@@ -25,12 +25,12 @@ def test_objective_der_model_runs_the_paper_forward_model_and_static_stays_the_d
     problem = get_problem("paper-special/parabola")
     static = Objective(problem)
     der = Objective(problem, model="der", der_options=fig9.der_options(problem))
-    assert static.model == "static" and static(problem.natural) < 1e-12
+    assert static.model.name == "static" and static(problem.natural) < 1e-12
     value = der(problem.natural)
     assert 1e-6 < value < 1e-4  # stretching at r/dl = 0.1 on a soft rod, no penalty
-    assert der.n_evals == 1 and der.best_error == value
+    assert der.budget.n_evals == 1 and der.best_error == value
     tail = problem.n_nodes - 5
-    assert der.subrod(problem.natural[tail:], tail) < 1e-4 and der.n_evals == 2
+    assert der.subrod(problem.natural[tail:], tail) < 1e-4 and der.budget.n_evals == 2
     with pytest.raises(ValueError, match="forward model"):
         Objective(problem, model="elastica")
 

@@ -135,9 +135,9 @@ def test_bottom_up_simulates_only_sub_rods():
     from rodbench.solvers.bottom_up import BottomUp
 
     BottomUp(sweeps=1, checkpoints=0).solve(problem, objective, np.random.default_rng(0))
-    n_full = objective.trace[-1].n_evals - objective.trace[0].n_evals
-    assert objective.n_node_evals < objective.n_evals * problem.n_nodes
-    assert 0 < n_full <= objective.n_evals // (problem.n_nodes - 2) + 31 * 30
+    n_full = objective.budget.trace[-1].n_evals - objective.budget.trace[0].n_evals
+    assert objective.budget.n_node_evals < objective.budget.n_evals * problem.n_nodes
+    assert 0 < n_full <= objective.budget.n_evals // (problem.n_nodes - 2) + 31 * 30
 
 
 @pytest.mark.parametrize("jac", ["2-point", "exact"])
@@ -219,7 +219,7 @@ def test_objective_values_are_eq7_plus_the_penalty_and_budgets_cut_batches():
     objective = Objective(problem, budget_work=4.5)
     with pytest.raises(BudgetExhausted, match=r"work budget of 4\.5"):
         objective.batch(shapes)
-    assert objective.n_evals == 4 and objective.work == 4.0
+    assert objective.budget.n_evals == 4 and objective.budget.work == 4.0
     for x in shapes[:4]:
         eq = solve_static(x, problem.dl_over_lgb, problem.theta0)
         value = error_eq7(eq.xy + problem.target[0], problem.target) + (0 if eq.ok else PENALTY)

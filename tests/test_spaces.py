@@ -94,7 +94,7 @@ def test_the_view_counts_full_rod_solves_and_maps_the_box_onto_the_bounds():
     view = SpaceObjective(base, box)
     view.batch(np.zeros((3, 7)))
     view(box.coordinates(ARCS))
-    assert base.n_evals == 4 and view.best_error < 1e-9
+    assert base.budget.n_evals == 4 and view.best_error < 1e-9
     assert np.allclose(view.best_parameters, ARCS)
 
 
@@ -109,7 +109,7 @@ def test_the_gradient_solver_recovers_the_arcs_from_a_nearby_start():
     start = ARCS + np.array([0.02, -0.02, 0.03, 0.3, 0.2, -0.3, 0.2])
     space = parse_space("arcs:4", 61)
     view = SpaceObjective(Objective(problem, budget_evals=200), SolverBox(space))
-    lsq = SpaceLeastSquares(problem, view, 100)
+    lsq = SpaceLeastSquares(view, problem.target, problem.dl_over_lgb, 100)
     fit = lsq.run(lsq.evaluate(start))
     assert problem.score(space.turning(fit.x)).error < 1e-9
     assert np.allclose(fit.x, ARCS, atol=1e-6)

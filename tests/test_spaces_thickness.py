@@ -66,8 +66,9 @@ def test_the_gradient_solver_recovers_a_radius_profile_from_a_perturbed_start(
     space = ThicknessSpace(n_nodes)
     objective = SpaceObjective(Objective(problem, budget_evals=400), SolverBox(space))
     start = ratio * (1.0 + 0.03 * np.random.default_rng(seed).uniform(-1.0, 1.0, ratio.size))
-    fit = fit_in_space(problem, SpaceLeastSquares(problem, objective, 400), [start])
-    assert objective.n_evals > 20  # it searched: each radius starts up to 3% off
+    lsq = SpaceLeastSquares(objective, problem.target, problem.dl_over_lgb, 400)
+    fit = fit_in_space(lsq, [start])
+    assert objective.budget.n_evals > 20  # it searched: each radius starts up to 3% off
     error = error_eq7(solve_scene(np.zeros(n_nodes - 2), dl_over_lgb, 0.0,
                                   space.scene(fit.x)).xy, problem.target)
     assert error < 1e-9

@@ -83,7 +83,7 @@ class BlackBox:
     @property
     def n_evals(self) -> int:
         """Evaluations so far, a batch of P counting P."""
-        return self.objective.n_evals
+        return self.objective.budget.n_evals
 
     @property
     def best_value(self) -> float:

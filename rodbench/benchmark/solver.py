@@ -64,8 +64,8 @@ class Solver:
     searches_spaces : bool or None
         The solver can search a design space (:mod:`rodbench.benchmark.space`) through its
         views; ``None``: exactly where its ``family`` is ``"heuristic"`` or
-        ``"model-based"`` (whole-vector searches that read only ``n_nodes - 2`` unknowns in
-        their box and the objective's values, :meth:`in_spaces`).
+        ``"model-based"`` (whole-vector searches that read only the objective's
+        ``dimension`` unknowns in their box and its values, :meth:`in_spaces`).
     spaces : tuple of str or None
         The kinds of design space it searches, where :attr:`searches_spaces` (``statics``:
         ``("thickness",)``); None: every one.
@@ -266,13 +266,13 @@ def run_solver(
         score=scored.score(natural, clamp),
         clamp=clamp,
         status=status,
-        n_evals=objective.n_evals,
-        n_node_evals=objective.n_node_evals,
+        n_evals=objective.budget.n_evals,
+        n_node_evals=objective.budget.n_node_evals,
         wall_time_s=wall,
-        trace=list(objective.trace),
+        trace=list(objective.budget.trace),
         message=message,
-        work=objective.work,
-        forward_time_s=objective.forward_seconds,
+        work=objective.budget.work,
+        forward_time_s=objective.budget.forward_seconds,
         space=space,
         parameters=parameters,
     )

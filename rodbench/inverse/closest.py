@@ -1,7 +1,7 @@
 """The deformed shape closest to a target among those a rod holds with a stability floor.
 
-A deformed shape fixes its natural shape by the closed form (docs/physics.md, section 4), and is
-held by a rod exactly when the Hessian there is positive definite
+A deformed shape fixes its natural shape by the closed form (docs/physics.md, section 4), and a
+rod holds it exactly when the Hessian there is positive definite
 (:mod:`rodbench.inverse.stable_set`). So the closest stable design is a problem in the deformed
 turning angles ``phi`` alone, with no forward solve:
 
@@ -65,7 +65,7 @@ SLSQP_ITERATIONS = 200
 
 
 @dataclass(frozen=True)
-class HeldShape:
+class HoldingShape:
     """What one SLSQP run answers: deformed turning angles and the evaluations of the error
     (with its gradient) it spent."""
 
@@ -77,7 +77,7 @@ class _Stop(Exception):
     """Raised inside SLSQP's objective at the deadline or once its evaluations are spent."""
 
 
-def closest_held_shape(
+def closest_holding_shape(
     target: np.ndarray,
     dl_over_lgb: float,
     theta0: float,
@@ -85,7 +85,7 @@ def closest_held_shape(
     floor: float,
     deadline: float = math.inf,
     max_evaluations: int | None = None,
-) -> HeldShape:
+) -> HoldingShape:
     """Deformed turning angles near ``start`` closest to ``target`` with the stability floor.
 
     Parameters
@@ -109,7 +109,7 @@ def closest_held_shape(
 
     Returns
     -------
-    HeldShape
+    HoldingShape
         ``turning``, shape (N-2,): the local optimum SLSQP reaches, or its last iterate at the
         deadline or the last evaluation allowed; it satisfies the floor only to SLSQP's
         tolerance, so the caller confirms it by a forward solve. ``evaluations``: how many it
@@ -153,5 +153,5 @@ def closest_held_shape(
                 options={"maxiter": SLSQP_ITERATIONS, "ftol": 1e-12},
             )
     except _Stop:
-        return HeldShape(last[0], evaluations[0])
-    return HeldShape(np.asarray(result.x, dtype=float), evaluations[0])
+        return HoldingShape(last[0], evaluations[0])
+    return HoldingShape(np.asarray(result.x, dtype=float), evaluations[0])

@@ -56,7 +56,7 @@ class Candidate:
 
 
 @dataclass(frozen=True)
-class Rod:
+class ContactFreeRod:
     """The problem in units of ``dl``: target, ``dl/L_gb``, clamp angle, radius, margin."""
 
     target: np.ndarray
@@ -81,7 +81,7 @@ class Rod:
         return Candidate(natural, clear, error, t)
 
 
-def line_search(rod: Rod, start: np.ndarray, end: np.ndarray) -> Candidate | None:
+def line_search(rod: ContactFreeRod, start: np.ndarray, end: np.ndarray) -> Candidate | None:
     """The first clear ``t`` of :data:`~rodbench.defaults.CONTACT_FREE_STEPS` steps from
     ``start`` towards ``end``, bisected :data:`~rodbench.defaults.CONTACT_FREE_BISECTIONS`
     times towards the last step that was not; None when no step is clear."""
@@ -106,7 +106,7 @@ def line_search(rod: Rod, start: np.ndarray, end: np.ndarray) -> Candidate | Non
     return found
 
 
-def _penalty(rod: Rod, natural: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _penalty(rod: ContactFreeRod, natural: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Penalty residuals ``w (D - d_ij)`` of the natural edge pairs closer than ``D`` and
     their Jacobian: ``d d_ij = u . (dp - dq)`` at the closest points ``p``, ``q`` (``u`` the
     unit vector from ``q`` to ``p``; the closest parameters are stationary)."""
@@ -128,7 +128,8 @@ def _penalty(rod: Rod, natural: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array(values).reshape(-1), np.array(rows).reshape(-1, n)
 
 
-def _system(rod: Rod, natural: np.ndarray, eq: Equilibrium) -> tuple[np.ndarray, np.ndarray]:
+def _system(rod: ContactFreeRod, natural: np.ndarray,
+            eq: Equilibrium) -> tuple[np.ndarray, np.ndarray]:
     """Residuals (eq. 7's node residuals, then the penalty) and their Jacobian."""
     values, rows = _penalty(rod, natural)
     residual = np.concatenate([node_residuals(eq.xy, rod.target), values])
@@ -136,7 +137,7 @@ def _system(rod: Rod, natural: np.ndarray, eq: Equilibrium) -> tuple[np.ndarray,
     return residual, jacobian
 
 
-def polish(rod: Rod, start: Candidate) -> Candidate:
+def polish(rod: ContactFreeRod, start: Candidate) -> Candidate:
     """Levenberg-Marquardt from a clear ``start`` on eq. (7)'s residuals and the clearance
     penalty, each step kept only where the design stays clear of contact with a stable forward
     solve and the sum of squares falls; the result is judged again (the margin) and returned
@@ -169,6 +170,6 @@ def contact_free_design(target: np.ndarray, dl_over_lgb: float, theta0: float, r
                         target_turning: np.ndarray) -> Candidate | None:
     """The closest clear design found: :func:`line_search` from ``natural`` to
     ``target_turning``, then :func:`polish`; None when the line search finds none."""
-    rod = Rod(target, dl_over_lgb, theta0, radius, margin)
+    rod = ContactFreeRod(target, dl_over_lgb, theta0, radius, margin)
     found = line_search(rod, np.asarray(natural, float), np.asarray(target_turning, float))
     return None if found is None else polish(rod, found)

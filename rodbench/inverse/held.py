@@ -53,7 +53,7 @@ difference of its last edge's angle, radians) for a target that meets the suppor
 
 
 @dataclass(frozen=True)
-class HeldFamily:
+class ReactionFamily:
     """The affine family ``tau = base + G p`` of a target held at both ends (module docstring).
 
     Attributes
@@ -94,7 +94,7 @@ class HeldFamily:
 
 
 def held_family(turning: np.ndarray, theta0: float, dl_over_lgb: float,
-                scene: Scene) -> HeldFamily:
+                scene: Scene) -> ReactionFamily:
     """The family of exact designs of the target ``turning`` (clamp angle ``theta0``) held
     by ``scene``'s far support (module docstring)."""
     turning = np.asarray(turning, dtype=float)
@@ -115,7 +115,7 @@ def held_family(turning: np.ndarray, theta0: float, dl_over_lgb: float,
     if clamped:
         columns.append(np.ones(turning.size))
     kappa = 2.0 * np.tan(0.5 * turning)
-    return HeldFamily(theta, kappa, 1.0 + 0.25 * kappa**2, np.asarray(loads.stiffness, float),
+    return ReactionFamily(theta, kappa, 1.0 + 0.25 * kappa**2, np.asarray(loads.stiffness, float),
                       base, np.column_stack(columns))
 
 
@@ -211,7 +211,7 @@ def _candidates(c: np.ndarray, d: np.ndarray, seed: int = 0) -> list[np.ndarray]
     return out
 
 
-def _examine(family: HeldFamily, name: str, p: np.ndarray, value: float, target: np.ndarray,
+def _examine(family: ReactionFamily, name: str, p: np.ndarray, value: float, target: np.ndarray,
              dl_over_lgb: float, scene: Scene, margin: float, tolerance: float) -> HeldMember:
     """A member with its stability, its reach and its margin (forward solves only where the
     previous test passed)."""
@@ -232,7 +232,7 @@ def _examine(family: HeldFamily, name: str, p: np.ndarray, value: float, target:
     return HeldMember(name, p, value, natural, stable, reached, held, float(error))
 
 
-def choose(family: HeldFamily, name: str, target: np.ndarray, dl_over_lgb: float,
+def choose(family: ReactionFamily, name: str, target: np.ndarray, dl_over_lgb: float,
            scene: Scene, margin: float, tolerance: float,
            keep: Callable[[HeldMember], bool] = lambda m: m.kept) -> tuple[HeldMember, int]:
     """The best member by criterion ``name`` that ``keep`` accepts, trying the shells of

@@ -16,7 +16,7 @@ call (one batch of forward solves), then told back. The restart rule is that of 
   seed, [run], ...;
 - the search ends when a run evaluates no generation (``run_evals`` smaller than its
   population); otherwise it lasts until the caller stops iterating or the evaluation raises
-  (the objective's :class:`~rodbench.benchmark.objective.BudgetExhausted`).
+  (the objective's :class:`~rodbench.benchmark.budget.BudgetExhausted`).
 
 Lives in the library because three searches share it: the ``cma-es`` solver and the global
 and polish stages of ``closest-stable``.

@@ -6,7 +6,7 @@ One iteration serves every fit in :mod:`rodbench.inverse`: it minimises
 
 over unknowns ``x`` by damped Gauss-Newton steps ``(J^T J + alpha R^T R + mu D) h = -g``,
 ``g = J^T r + alpha R^T R x``, with Nielsen's update of the damping ``mu``
-(:func:`levenberg_marquardt`); the problem (:class:`LeastSquares`) supplies ``r``, ``J``,
+(:func:`levenberg_marquardt`); the problem (:class:`LeastSquaresProblem`) supplies ``r``, ``J``,
 ``R``, the damping scale ``D`` and the set of admissible ``x``.
 
 :class:`LevenbergMarquardt` is the problem of a target's nodes: ``x`` the natural turning
@@ -26,8 +26,7 @@ from typing import Protocol, TypeVar
 
 import numpy as np
 
-from rodbench.benchmark.objective import Objective
-from rodbench.benchmark.problem import Problem
+from rodbench.inverse.protocol import TurningObjective
 from rodbench.inverse.regularisation import discrepancy_principle, second_differences
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
@@ -103,7 +102,7 @@ class LMIterate:
 Iterate = TypeVar("Iterate", bound=LMIterate)
 
 
-class LeastSquares(Protocol[Iterate]):
+class LeastSquaresProblem(Protocol[Iterate]):
     """A least-squares problem as :func:`levenberg_marquardt` iterates it.
 
     Attributes
@@ -137,7 +136,8 @@ class LeastSquares(Protocol[Iterate]):
         ...
 
 
-def levenberg_marquardt(problem: LeastSquares[Iterate], fit: Iterate, max_iter: int) -> Iterate:
+def levenberg_marquardt(problem: LeastSquaresProblem[Iterate], fit: Iterate,
+                        max_iter: int) -> Iterate:
     """Levenberg-Marquardt from ``fit`` on ``Phi`` at ``fit.alpha`` until converged.
 
     A step solves ``(A + mu D) h = -g`` with ``A = J^T J + alpha R^T R`` and
@@ -146,8 +146,8 @@ def levenberg_marquardt(problem: LeastSquares[Iterate], fit: Iterate, max_iter: 
     ``max(1/3, 1 - (2 rho - 1)^3)``, ``rho`` the decrease over the predicted one
     ``h^T A h + 2 mu h^T D h``, else ``mu`` grows by ``nu = 2, 4, 8, ...`` (Nielsen 1999).
     Iterations stop after ``max_iter`` trial steps, at an exact unregularised fit
-    (:attr:`LeastSquares.exact_rms`), when an accepted step lowers ``Phi`` by less than
-    :attr:`LeastSquares.gain_rtol` of it, or when a step no longer changes ``x``
+    (:attr:`LeastSquaresProblem.exact_rms`), when an accepted step lowers ``Phi`` by less than
+    :attr:`LeastSquaresProblem.gain_rtol` of it, or when a step no longer changes ``x``
     (:data:`SMALL_STEP`).
     """
     if not math.isfinite(fit.cost):
@@ -204,25 +204,39 @@ class NaturalFit(LMIterate):
 
 class LevenbergMarquardt:
     """The fit of a target's nodes, ``Phi = ||r||^2 + alpha ||D2 x||^2`` over the natural
-    turning angles ``x`` (:class:`LeastSquares`), each evaluation a counted forward solve.
+    turning angles ``x`` (:class:`LeastSquaresProblem`), each evaluation a counted forward
+    solve.
 
     The damping is ``mu I``: all unknowns are angles. An evaluation whose forward solve is not
     converged and stable is not admissible, so iterates stay on stable equilibria.
+
+    Parameters
+    ----------
+    objective : TurningObjective
+        The counted objective; its ``dimension`` is the number of unknowns.
+    target : ndarray, shape (N, 2)
+        The target's nodes, units of ``dl``, node 0 at the origin.
+    dl_over_lgb : float
+        Edge length over the gravito-bending length (for the Jacobian).
+    max_iter : int
+        Iterations of one run.
     """
 
     gain_rtol = NATURAL_GAIN_RTOL
     exact_rms = MACHINE_RMS
 
-    def __init__(self, problem: Problem, objective: Objective, max_iter: int) -> None:
-        self.problem = problem
+    def __init__(self, objective: TurningObjective, target: np.ndarray, dl_over_lgb: float,
+                 max_iter: int) -> None:
         self.objective = objective
+        self.target = target
+        self.dl_over_lgb = dl_over_lgb
         self.max_iter = max_iter
-        self.reg = second_differences(problem.n_nodes - 2)
+        self.reg = second_differences(objective.dimension)
 
     def evaluate(self, natural: np.ndarray, alpha: float) -> NaturalFit:
         """Forward-solve ``natural`` (one counted evaluation) and form its residuals."""
         eq = self.objective.equilibrium(natural)
-        residuals = node_residuals(eq.xy, self.problem.target)
+        residuals = node_residuals(eq.xy, self.target)
         penalty = float(np.sum((self.reg @ natural) ** 2))
         return NaturalFit(natural, residuals, penalty, alpha, eq.ok, eq)
 
@@ -232,7 +246,7 @@ class LevenbergMarquardt:
 
     def jacobian(self, fit: NaturalFit) -> np.ndarray:
         """``dr/dx`` from the equilibrium of ``fit``: no further forward solve."""
-        return residual_jacobian(fit.eq, fit.natural, self.problem.dl_over_lgb)
+        return residual_jacobian(fit.eq, fit.natural, self.dl_over_lgb)
 
     def project(self, natural: np.ndarray) -> np.ndarray:
         """:func:`clip_natural`: the forward model needs turning angles below ``pi``."""

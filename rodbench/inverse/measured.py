@@ -208,7 +208,7 @@ def _catmull_rom(f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 class _MeasuredLeastSquares:
     """The fit of a rod to measured points as a least-squares problem
-    (:class:`~rodbench.inverse.levenberg_marquardt.LeastSquares`): over the rod's free
+    (:class:`~rodbench.inverse.levenberg_marquardt.LeastSquaresProblem`): over the rod's free
     parameters and, on a curve, the places ``s_i`` of the interior points (orthogonal
     distance regression).
 

@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from rodbench.benchmark.objective import Objective
-from rodbench.benchmark.problem import Problem
 from rodbench.inverse.closed_form import InverseResult, natural_from_turning
 from rodbench.inverse.levenberg_marquardt import (
     LM_ITERATIONS,
@@ -22,6 +20,9 @@ from rodbench.inverse.levenberg_marquardt import (
     NaturalFit,
     clip_natural,
 )
+from rodbench.inverse.protocol import TurningObjective
+from rodbench.model.geometry import clamp_angle, xy_to_turning
+from rodbench.model.scene import Scene
 
 EXACT_RMS = 1e-9
 """RMS node residual over ``L`` above which the closed-form start did not reproduce the target."""
@@ -29,10 +30,12 @@ RESTART_SPREAD = 0.1
 """Standard deviation of the perturbation of a further start, radians."""
 
 
-def closed_form(problem: Problem) -> InverseResult:
-    """The closed-form natural shape of ``problem``'s target and its stability certificate."""
-    return natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0,
-                                scene=problem.scene)
+def closed_form(target: np.ndarray, dl_over_lgb: float,
+                scene: Scene | None = None) -> InverseResult:
+    """The closed-form natural shape of the target's nodes ``target`` (units of ``dl``, the
+    first edge the clamp) and its stability certificate, in ``scene`` (None: the default)."""
+    return natural_from_turning(xy_to_turning(target)[1], dl_over_lgb, clamp_angle(target),
+                                scene=scene)
 
 
 def unheld_message(inverse: InverseResult) -> str:
@@ -44,14 +47,13 @@ def unheld_message(inverse: InverseResult) -> str:
     )
 
 
-def fit_from_closed_form(lm: LevenbergMarquardt) -> NaturalFit:
-    """Unregularised fit from the closed form; where it misses the target (RMS above
-    :data:`EXACT_RMS`), also from the target's turning angles, the better of the two."""
-    problem = lm.problem
-    turning = problem.target_turning
-    fit = lm.run(lm.evaluate(clip_natural(closed_form(problem).natural), 0.0), 0.0)
+def fit_from_closed_form(lm: LevenbergMarquardt, scene: Scene | None = None) -> NaturalFit:
+    """Unregularised fit from the closed form (in ``scene``); where it misses the target (RMS
+    above :data:`EXACT_RMS`), also from the target's turning angles, the better of the two."""
+    inverse = closed_form(lm.target, lm.dl_over_lgb, scene)
+    fit = lm.run(lm.evaluate(clip_natural(inverse.natural), 0.0), 0.0)
     if fit.rms > EXACT_RMS:
-        other = lm.run(lm.evaluate(clip_natural(turning), 0.0), 0.0)
+        other = lm.run(lm.evaluate(clip_natural(xy_to_turning(lm.target)[1]), 0.0), 0.0)
         fit = min(fit, other, key=_cost)
     return fit
 
@@ -75,15 +77,18 @@ def restart(
 
 
 def refine(
-    problem: Problem,
-    objective: Objective,
+    objective: TurningObjective,
+    target: np.ndarray,
+    dl_over_lgb: float,
     rng: np.random.Generator,
     max_iter: int = LM_ITERATIONS,
+    scene: Scene | None = None,
 ) -> np.ndarray:
-    """The closest stable design the refinement reaches: :func:`fit_from_closed_form`, then
-    :func:`restart` until the target is met or the budget ends it."""
-    lm = LevenbergMarquardt(problem, objective, max_iter)
-    return restart(lm, fit_from_closed_form(lm), rng)[0].natural
+    """The closest stable design the refinement of the target's nodes ``target`` reaches:
+    :func:`fit_from_closed_form`, then :func:`restart` until the target is met or the budget
+    ends it."""
+    lm = LevenbergMarquardt(objective, target, dl_over_lgb, max_iter)
+    return restart(lm, fit_from_closed_form(lm, scene), rng)[0].natural
 
 
 def _cost(fit: NaturalFit) -> float:

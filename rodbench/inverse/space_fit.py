@@ -1,6 +1,6 @@
 """Levenberg-Marquardt in a design space, with exact sensitivities by the chain rule.
 
-In a design space (:mod:`rodbench.benchmark.space`, docs/physics.md, section 12) the natural
+In a design space (:mod:`rodbench.model.design_space`, docs/physics.md, section 12) the natural
 turning angles are ``dthbar(p)``; the node residuals ``r = (X(dthbar(p)) - Xhat) / L`` have the
 Jacobian
 
@@ -9,7 +9,7 @@ Jacobian
 the first factor from the implicit function theorem at the equilibrium
 (:func:`rodbench.model.sensitivity.residual_jacobian`, section 3), the second the space's own;
 in the thickness space, whose parameters set the scene, the sensitivity to the radii
-(:func:`rodbench.inverse.thickness.section_jacobian`).
+(:func:`rodbench.model.profile.section_jacobian`).
 :class:`SpaceLeastSquares` is that fit as :func:`~rodbench.inverse.levenberg_marquardt.
 levenberg_marquardt` iterates it: each evaluation one counted forward solve, Marquardt's
 damping (the parameters have different scales), steps projected into the bounds.
@@ -22,8 +22,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.space import DesignSpace, SpaceObjective, SpaceProblem
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.inverse.levenberg_marquardt import (
     MACHINE_RMS,
@@ -31,10 +29,12 @@ from rodbench.inverse.levenberg_marquardt import (
     LMIterate,
     levenberg_marquardt,
 )
-from rodbench.inverse.thickness import edge_sections
+from rodbench.inverse.protocol import ParameterObjective
+from rodbench.model.design_space import DesignSpace, ThicknessSpace
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
 from rodbench.model.parameters import gravity_weight
+from rodbench.model.profile import edge_sections
 
 BOUND_RTOL = 1e-6
 """Relative distance outside the radius bounds at which the moment balance's profile counts
@@ -60,7 +60,9 @@ class SpaceIterate(LMIterate):
 
 class SpaceLeastSquares:
     """``Phi(p) = ||r(p)||^2`` over a space's parameters ``p``, each evaluation a counted
-    forward solve through ``objective`` (a :class:`~rodbench.benchmark.space.SpaceObjective`).
+    forward solve through ``objective`` (the view of the space,
+    :class:`~rodbench.inverse.protocol.ParameterObjective`), against the target's nodes
+    ``target`` (units of ``dl``) at ``dl_over_lgb``.
 
     An evaluation whose forward solve is not converged and stable is not admissible, so
     iterates stay on stable equilibria, where the Jacobian is exact.
@@ -69,8 +71,10 @@ class SpaceLeastSquares:
     gain_rtol = NATURAL_GAIN_RTOL
     exact_rms = MACHINE_RMS
 
-    def __init__(self, problem: Problem, objective: SpaceObjective, max_iter: int) -> None:
-        self.problem, self.objective, self.max_iter = problem, objective, max_iter
+    def __init__(self, objective: ParameterObjective, target: np.ndarray, dl_over_lgb: float,
+                 max_iter: int) -> None:
+        self.objective, self.max_iter = objective, max_iter
+        self.target, self.dl_over_lgb = target, dl_over_lgb
         self.space: DesignSpace = objective.space
         self.reg = np.zeros((0, self.space.dimension))
 
@@ -78,14 +82,14 @@ class SpaceLeastSquares:
         """Forward-solve the turning angles of ``p`` (counts one) and form the residuals."""
         p = self.space.clip(p)
         eq, _ = self.objective.evaluate_parameters(p)
-        residuals = node_residuals(eq.xy, self.problem.target)
+        residuals = node_residuals(eq.xy, self.target)
         return SpaceIterate(p, residuals, 0.0, alpha, eq.ok, eq)
 
     def jacobian(self, fit: SpaceIterate) -> np.ndarray:
         """The space's exact ``dr/dp`` (:meth:`DesignSpace.residual_jacobian`: in a space of
         the natural shape ``residual_jacobian(eq) @ space.jacobian(p)``, in the thickness
         space the sensitivity to the radii): no further forward solve."""
-        return self.space.residual_jacobian(fit.eq, fit.x, self.problem.dl_over_lgb)
+        return self.space.residual_jacobian(fit.eq, fit.x, self.dl_over_lgb)
 
     def project(self, p: np.ndarray) -> np.ndarray:
         """``p`` clipped into the space's bounds."""
@@ -101,22 +105,23 @@ class SpaceLeastSquares:
         return levenberg_marquardt(self, fit, self.max_iter)
 
 
-def default_starts(problem: Problem, space: DesignSpace) -> list[np.ndarray]:
+def default_starts(space: DesignSpace, turning: np.ndarray, theta0: float,
+                   dl_over_lgb: float) -> list[np.ndarray]:
     """The space's fits (:meth:`DesignSpace.fit`) of the closed-form design
-    (docs/physics.md, section 4) and of the target's own turning angles: where a design of
-    the space holds the target exactly, the first is it. In a space that sets the scene (the
-    thickness space) its projection of the target (the moment balance, clipped into the
-    bounds) and the reference rod."""
+    (docs/physics.md, section 4) of the target's turning angles ``turning`` and of those
+    angles themselves: where a design of the space holds the target exactly, the first is it.
+    In a space that sets the scene (the thickness space) its projection of the target
+    (:meth:`DesignSpace.fit_target`: the moment balance, clipped into the bounds) and the
+    reference rod."""
     if space.designs_scene:
-        return [space.fit_problem(problem), space.clip(np.ones(space.dimension))]
-    closed = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
+        return [space.fit_target(turning, theta0, dl_over_lgb),
+                space.clip(np.ones(space.dimension))]
+    closed = natural_from_turning(turning, dl_over_lgb, theta0)
     natural = np.clip(closed.natural, -math.pi + 1e-3, math.pi - 1e-3)
-    return [space.fit(natural), space.fit(problem.target_turning)]
+    return [space.fit(natural), space.fit(turning)]
 
 
-def fit_in_space(
-    problem: Problem, lsq: SpaceLeastSquares, starts: list[np.ndarray]
-) -> SpaceIterate:
+def fit_in_space(lsq: SpaceLeastSquares, starts: list[np.ndarray]) -> SpaceIterate:
     """The best of the Levenberg-Marquardt runs from ``starts`` (stopping once one reaches
     the target to round-off)."""
     best = None
@@ -129,20 +134,20 @@ def fit_in_space(
     return best
 
 
-def moment_balance(problem: SpaceProblem) -> tuple[np.ndarray, str]:
-    """The closed form of the thickness space: the bottom-up moment balance of the target
-    (docs/physics.md, section 12, :func:`~rodbench.inverse.thickness.edge_sections`)
-    clipped into the radius bounds, in the solver coordinates of ``problem``, with why it is
-    not the balance's own profile (empty where it is). No forward solve.
+def moment_balance(space: ThicknessSpace, turning: np.ndarray, theta0: float,
+                   dl_over_lgb: float) -> tuple[np.ndarray, str]:
+    """The closed form of the thickness space: the bottom-up moment balance of the target's
+    turning angles ``turning`` (docs/physics.md, section 12,
+    :func:`~rodbench.model.profile.edge_sections`) clipped into the radius bounds, as the
+    space's parameters, with why it is not the balance's own profile (empty where it is). No
+    forward solve.
 
     Where the profile lies inside the bounds it holds the target exactly; where the sweep
     needs radii outside them, or stops at a node that no radius holds (edges from there to
     the clamp take the reference radius), the clipped profile is a design of the space but
     not one that holds the target, and the message says so.
     """
-    base, space = problem.base, problem.space
-    x, stopped, _ = edge_sections(base.target_turning, space.natural, base.theta0,
-                                  gravity_weight(base.dl_over_lgb))
+    x, stopped, _ = edge_sections(turning, space.natural, theta0, gravity_weight(dl_over_lgb))
     ratio = np.sqrt(x[1:])
     low, high = space.radius_range
     if stopped is not None:
@@ -153,4 +158,4 @@ def moment_balance(problem: SpaceProblem) -> tuple[np.ndarray, str]:
                f"{ratio.max():.4g}, outside [{low:g}, {high:g}]: clipped into the bounds")
     else:
         why = ""
-    return problem.box.coordinates(space.fit_problem(base)), why
+    return space.fit_target(turning, theta0, dl_over_lgb), why

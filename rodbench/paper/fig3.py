@@ -45,7 +45,7 @@ class Replacement:
 
 def replacement_errors(problem: Problem, rng: np.random.Generator) -> Replacement:
     """Errors (eq. 7) of a random guess with its first n angles replaced by the true ones."""
-    m = problem.n_nodes - 2
+    m = problem.natural.size
     guess = rng.uniform(-GUESS_BOUND, GUESS_BOUND, m)
     rows = np.tile(guess, (m + 1, 1))
     for n in range(1, m + 1):

@@ -128,7 +128,7 @@ def run_variant(problem: Problem, variant: Variant) -> Run:
     objective = Objective(problem, model=variant.model, der_options=der_options(problem))
     start = time.perf_counter()
     natural = np.asarray(solver.solve(problem, objective, np.random.default_rng(SEED)))
-    wall, n_evals = time.perf_counter() - start, objective.n_evals
+    wall, n_evals = time.perf_counter() - start, objective.budget.n_evals
     return Run(natural, problem.score(natural).error, der_error(problem, natural), wall, n_evals)
 
 
