@@ -24,10 +24,10 @@ class RandomSearch(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         p = self.params
-        best, best_value, done = np.zeros(problem.n_nodes - 2), np.inf, 0
+        best, best_value, done = np.zeros(objective.dimension), np.inf, 0
         while p["n_samples"] is None or done < p["n_samples"]:
             size = p["batch"] if p["n_samples"] is None else min(p["batch"], p["n_samples"] - done)
-            candidates = rng.uniform(-p["bound"], p["bound"], (size, problem.n_nodes - 2))
+            candidates = rng.uniform(-p["bound"], p["bound"], (size, objective.dimension))
             values = objective.batch(candidates)
             if values.min() < best_value:
                 best, best_value = candidates[np.argmin(values)], values.min()
