@@ -1,2 +1,3 @@
-"""The benchmark contract: problems and their families, the counted objective, solvers and
-their registry, and the named suites."""
+"""The benchmark contract: problems and their families, the counted objective (a budget and a
+forward model composed), solvers and their registry, the views of design spaces, and the named
+suites."""

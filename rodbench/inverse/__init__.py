@@ -10,7 +10,11 @@
 - :mod:`~rodbench.inverse.stable_set` and :mod:`~rodbench.inverse.closest`: the stable set and
   the closest design on it;
 - :mod:`~rodbench.inverse.margin`: the stiffness margin;
-- :mod:`~rodbench.inverse.ipop_cmaes`: the IPOP-CMA-ES driver the CMA-ES searches share.
+- :mod:`~rodbench.inverse.ipop_cmaes`: the IPOP-CMA-ES driver the CMA-ES searches share;
+- :mod:`~rodbench.inverse.space_fit`: Levenberg-Marquardt in a design space;
+- :mod:`~rodbench.inverse.protocol`: the few members of a counted objective the fits read.
 
-Everything here calls the forward model in :mod:`rodbench.model`; nothing there calls back.
+Everything here calls the forward model in :mod:`rodbench.model`; nothing there calls back, and
+nothing here imports :mod:`rodbench.benchmark`: the fits take plain arrays and a counted
+objective that meets :mod:`~rodbench.inverse.protocol`.
 """
