@@ -101,7 +101,7 @@ class GaussNewton(Solver):
         else:
             fit = fit_from_closed_form(lm)
         level = p["discrepancy"] * self._noise(problem)
-        if problem.n_nodes >= 5 and fit.rms < level:
+        if objective.dimension >= 3 and fit.rms < level:
             self.message = (
                 "stopped at a stationary point of the regularised least-squares problem "
                 "(discrepancy principle)"
