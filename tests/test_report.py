@@ -20,6 +20,8 @@ from rodbench.report.figures import anytime, colors, pareto_front
 from rodbench.report.markup import inline_html, plain_text
 from rodbench.report.tables import summary_table
 from rodbench.runner import make_tasks, run_tasks
+from rodbench.runner.margins import design_margin
+from rodbench.runner.merge import merge_problems
 
 FIGURE_KINDS = ("speed-error", "ecdf", "anytime")
 
@@ -458,7 +460,62 @@ def test_the_runner_records_a_design_space_answer_with_its_parameters(tmp_path):
     frame = load_results(tmp_path)
     parameters = json.loads(frame["parameters"].iloc[0])
     assert np.allclose(parameters, problem.tags["parameters"], rtol=1e-6)
+    assert bool(frame["holds_margin"].iloc[0])  # the worker judged it in its own scene
     marked = with_margin(frame, {frame["problem"].iloc[0]: problem})
     assert marked["holds_margin"].iloc[0] == 1.0  # a stiff rod, judged in its own scene
-    unrecorded = with_margin(frame.assign(parameters=None), {frame["problem"].iloc[0]: problem})
+    old = frame.assign(margin=np.nan, holds_margin=pd.NA, margin_deviation=np.nan)
+    assert with_margin(old, {frame["problem"].iloc[0]: problem})["holds_margin"].iloc[0] == 1.0
+    unrecorded = with_margin(old.assign(parameters=None), {frame["problem"].iloc[0]: problem})
     assert np.isnan(unrecorded["holds_margin"].iloc[0])
+
+
+def test_a_worker_row_records_the_margin_of_its_design(run_folder):
+    from rodbench.defaults import MARGIN
+
+    frame = load_results(run_folder)
+    tested = frame[frame["status"].isin(["done", "budget"])]
+    untested = frame[~frame["status"].isin(["done", "budget"])]
+    assert len(tested) and len(untested)
+    assert (tested["margin"] == MARGIN).all()
+    assert tested["holds_margin"].notna().all()
+    solved = tested[tested["solved"]]
+    # the test problems are stiff cantilevers: every solved design holds, near its own shape
+    assert solved["holds_margin"].all()
+    assert (solved["margin_deviation"] < 0.02).all()
+    assert untested[["margin", "holds_margin", "margin_deviation"]].isna().all().all()
+
+
+def test_the_report_reads_recorded_margins_without_solving(run_folder, tmp_path, monkeypatch):
+    import rodbench.report.data as data
+
+    def no_solve(*args, **kwargs):
+        raise AssertionError("the report solved a design whose margin the row records")
+
+    monkeypatch.setattr(data, "design_margin", no_solve)
+    frame = load_results(run_folder)
+    marked = data.with_margin(frame, merge_problems(run_folder))
+    expected = np.where(frame["solved"], frame["holds_margin"].fillna(False).astype(float), 0.0)
+    assert marked["holds_margin"].tolist() == expected.tolist()
+    assert build_report(run_folder, out=tmp_path) == tmp_path / "index.html"
+
+
+def test_a_row_written_before_the_margin_columns_is_solved_again(run_folder, monkeypatch):
+    import rodbench.report.data as data
+
+    calls = []
+
+    def counted(*args, **kwargs):
+        calls.append(args)
+        return design_margin(*args, **kwargs)
+
+    monkeypatch.setattr(data, "design_margin", counted)
+    frame = load_results(run_folder)
+    old = frame.assign(margin=np.nan, holds_margin=pd.NA, margin_deviation=np.nan)
+    again = data.with_margin(old, merge_problems(run_folder))["holds_margin"]
+    recorded = data.with_margin(frame, merge_problems(run_folder))["holds_margin"]
+    assert len(calls) == int(frame["solved"].sum()) > 0  # one check per solved design
+    assert again.tolist() == recorded.tolist()  # the fallback agrees with the worker
+    # a row tested for another margin than today's is solved again too
+    calls.clear()
+    data.with_margin(frame.assign(margin=0.05), merge_problems(run_folder))
+    assert len(calls) == int(frame["solved"].sum())

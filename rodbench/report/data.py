@@ -17,8 +17,10 @@ from rodbench.benchmark.objective import Forward
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import registry
 from rodbench.benchmark.space import space_of
+from rodbench.defaults import MARGIN
 from rodbench.model.inextensible import solve_static
 from rodbench.model.scene_static import solve_scene
+from rodbench.runner.margins import design_margin
 from rodbench.runner.merge import RunFolders, merge_frames
 
 TARGETS = (1e-3, 1e-4, 1e-6, 1e-9)
@@ -142,17 +144,26 @@ def order(frame: pd.DataFrame) -> list[str]:
     return sorted(medians.index, key=lambda label: (medians[label], label))
 
 
-def design_forward(problem: Problem, parameters: object) -> Forward | None:
-    """The static solve ``(natural, dl_over_lgb, theta0)`` a row's design is scored with: in
-    the problem's scene, or where its design space sets the scene (thickness), in the scene
-    of the row's ``parameters`` (JSON); None where those are not recorded (rows written
-    before the column existed), so the design cannot be judged again."""
+def design_problem(problem: Problem, parameters: object) -> Problem | None:
+    """The problem a row's design is scored in: ``problem`` itself, or where its design space
+    sets the scene (thickness), ``problem`` posed in the scene of the row's ``parameters``
+    (JSON); None where those are not recorded (rows written before the column existed)."""
     space = space_of(problem)
-    if space is not None and space.designs_scene:
-        if not isinstance(parameters, str):
-            return None
-        problem = space.posed(problem, np.asarray(json.loads(parameters), dtype=float))
-    scene = problem.scene
+    if space is None or not space.designs_scene:
+        return problem
+    if not isinstance(parameters, str):
+        return None
+    return space.posed(problem, np.asarray(json.loads(parameters), dtype=float))
+
+
+def design_forward(problem: Problem, parameters: object) -> Forward | None:
+    """The static solve ``(natural, dl_over_lgb, theta0)`` a row's design is scored with, in
+    the scene of :func:`design_problem`; None where that cannot be rebuilt, so the design
+    cannot be judged again."""
+    posed = design_problem(problem, parameters)
+    if posed is None:
+        return None
+    scene = posed.scene
     if scene is None:
         return solve_static
     return lambda natural, dl_over_lgb, theta0: solve_scene(natural, dl_over_lgb, theta0,
@@ -168,33 +179,49 @@ def design_clamp(problem: Problem, clamp: object) -> tuple[np.ndarray, float]:
     return problem.target[0], problem.theta0
 
 
-REPORT_MARGIN = 0.01
-"""Stiffness margin the report tests every design for (as ``closest-stable`` keeps it)."""
+def _recorded_margin(frame: pd.DataFrame) -> np.ndarray:
+    """Per row, 1.0 or 0.0 where the worker recorded whether the design holds
+    :data:`~rodbench.defaults.MARGIN` (the ``holds_margin`` column of a row tested for that
+    margin), NaN where it did not (rows written before the column, or tested for another
+    margin)."""
+    recorded = np.full(len(frame), np.nan)
+    if "holds_margin" not in frame or "margin" not in frame:
+        return recorded
+    holds = frame["holds_margin"].astype("boolean")
+    known = (holds.notna() & (frame["margin"] == MARGIN)).fillna(False).to_numpy(dtype=bool)
+    recorded[known] = holds[known].to_numpy(dtype=float)
+    return recorded
 
 
 def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.DataFrame:
-    """``frame`` with ``holds_margin``: 1.0 where the row's design holds when E is
-    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.inverse.margin.check_margin`),
-    solved in its own scene (:func:`design_forward`), 0.0 where it does not or the row has no
-    solved design, NaN where the design cannot be solved again (its problem or its
-    parameters are not recorded)."""
-    from rodbench.inverse.margin import check_margin
+    """``frame`` with ``holds_margin`` as a number: 1.0 where the row's design holds when E
+    is :data:`~rodbench.defaults.MARGIN` lower and higher, 0.0 where it does not or the row
+    has no solved design, NaN where that is not recorded and the design cannot be solved
+    again (its problem or its parameters are not recorded).
 
+    A row the worker tested for the margin (:mod:`rodbench.runner.margins`) is read as it
+    stands; only a row written before (no ``holds_margin``) is solved again, three forward
+    solves in its own scene (:func:`design_problem`,
+    :func:`~rodbench.runner.margins.design_margin`).
+    """
     holds = np.zeros(len(frame))
+    recorded = _recorded_margin(frame)
     clamps = frame["clamp"] if "clamp" in frame else [None] * len(frame)
     parameters = frame["parameters"] if "parameters" in frame else [None] * len(frame)
     for i, (pid, solved, text, clamp, p) in enumerate(zip(
             frame["problem"], frame["solved"], frame["natural"], clamps, parameters,
             strict=True)):
-        problem = problems.get(pid)
         if not solved or not isinstance(text, str):
             continue
-        forward = None if problem is None else design_forward(problem, p)
-        if forward is None:
+        if not np.isnan(recorded[i]):
+            holds[i] = recorded[i]
+            continue
+        problem = problems.get(pid)
+        posed = None if problem is None else design_problem(problem, p)
+        if posed is None:
             holds[i] = np.nan
             continue
         theta0 = design_clamp(problem, clamp)[1]
-        check = check_margin(np.asarray(json.loads(text), dtype=float), problem.dl_over_lgb,
-                             REPORT_MARGIN, lambda x, r, t=theta0, f=forward: f(x, r, t))
-        holds[i] = float(check.holds)
+        holds[i] = float(design_margin(posed, np.asarray(json.loads(text), dtype=float),
+                                       theta0).holds)
     return frame.assign(holds_margin=holds)

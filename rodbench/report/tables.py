@@ -14,6 +14,8 @@ import numpy as np
 import pandas as pd
 from scipy.stats import ranksums
 
+from rodbench.defaults import MARGIN
+from rodbench.inverse.margin import SHAPE_TOL
 from rodbench.report.data import TARGETS, order
 from rodbench.report.markup import inline_html
 
@@ -103,7 +105,7 @@ MIN_RANK_SUM_TASKS = 5
 which no solver has that many leaves the column out)."""
 SUMMARY_HEADER = (
     "Solver", "Tasks", "Median error", "IQR error", "Median time (s)", "IQR time (s)",
-    *(f"Error ≤ {t:.0e}" for t in TARGETS), "Holds 1% margin", "Rank-sum p vs best",
+    *(f"Error ≤ {t:.0e}" for t in TARGETS), f"Holds {MARGIN:.0%} margin", "Rank-sum p vs best",
 )
 MARGIN_COLUMN, RANK_SUM_COLUMN = SUMMARY_HEADER[-2:]
 
@@ -174,10 +176,11 @@ def summary_table(frame: pd.DataFrame, name: str, title: str) -> Table:
             "infinite error (shown as —).")
     drop = set()
     if "holds_margin" in frame:
-        note += (" Holds 1% margin: the share of tasks whose design is still a converged, "
-                 "stable equilibrium within 0.02 L of its shape when E is 1% lower and 1% "
-                 "higher, solved in the design's scene; tasks whose scene is not recorded "
-                 "(design-space parameters of older rows) are left out of the share.")
+        note += (f" Holds {MARGIN:.0%} margin: the share of tasks whose design is still a "
+                 f"converged, stable equilibrium within {SHAPE_TOL:g} L of its shape when E is "
+                 f"{MARGIN:.0%} lower and {MARGIN:.0%} higher, solved in the design's scene; "
+                 "tasks whose scene is not recorded (design-space parameters of older rows) are "
+                 "left out of the share.")
     else:
         drop.add(MARGIN_COLUMN)
     if all(text in ("best", "—") for text in p_texts):
@@ -222,7 +225,7 @@ def stability_table(frame: pd.DataFrame) -> Table:
 
 
 BEST_KNOWN_HEADER = ("Problem", "Best known", "Found by", "Solver", "Error",
-                     "Gap (designs that hold)", "Holds 1% margin")
+                     "Gap (designs that hold)", f"Holds {MARGIN:.0%} margin")
 
 
 def _gap_cell(mine: pd.DataFrame, best: float) -> Cell:

@@ -18,7 +18,8 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
-from rodbench.report.data import REPORT_MARGIN, order
+from rodbench.defaults import MARGIN
+from rodbench.report.data import order
 from rodbench.report.figures import pareto_front
 
 Kind = tuple[tuple[str, str], Callable[[pd.DataFrame], pd.Series], str]
@@ -71,7 +72,7 @@ def _at(medians: pd.DataFrame, label: str, margin: bool) -> str:
     m = medians.loc[label]
     text = f"median error {m['error']:.2g} in {seconds_text(m['time'])} a task"
     if margin and math.isfinite(m["holds"]):
-        text += f", {m['holds']:.0%} of its designs holding the {REPORT_MARGIN:.0%} margin"
+        text += f", {m['holds']:.0%} of its designs holding the {MARGIN:.0%} margin"
     return text
 
 
@@ -120,10 +121,10 @@ def _holding_clause(finite: pd.DataFrame, closest: str) -> str:
         return ""
     holding = finite[finite["holds"] == 1.0]
     if holding.empty:
-        return f"; no solver's designs all hold the {REPORT_MARGIN:.0%} margin"
+        return f"; no solver's designs all hold the {MARGIN:.0%} margin"
     best = holding["error"].idxmin()
     m = holding.loc[best]
-    return (f"; of the solvers whose designs all hold the {REPORT_MARGIN:.0%} margin, "
+    return (f"; of the solvers whose designs all hold the {MARGIN:.0%} margin, "
             f"`{best}` comes closest (median error {m['error']:.2g} in "
             f"{seconds_text(m['time'])} a task)")
 

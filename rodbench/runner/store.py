@@ -75,6 +75,15 @@ SCHEMA: tuple[Column, ...] = (
     Column("clean_error", "float", "eq. (7) error against the clean target (noisy instances)"),
     Column("design_converged", "bool", "the design's forward solve converged"),
     Column("design_stable", "bool", "the design's forward solve is a stable equilibrium"),
+    Column("margin", "float", "relative change of Young's modulus the design was tested for "
+           "at task time (`rodbench.defaults.MARGIN`; null in rows written before the margin "
+           "was recorded, which the report checks again)"),
+    Column("holds_margin", "bool", "the design holds with that margin: converged and stable "
+           "with E that much lower and higher, near the same shape (false where the design is "
+           "not a converged, stable equilibrium)"),
+    Column("margin_deviation", "float", "largest node distance over the rod length between "
+           "the design's shape and its shape at the perturbed E (null: a solve failed or the "
+           "design was not tested)"),
     Column("n_evals", "int", "forward solves the solver used"),
     Column("n_node_evals", "int", "forward solves weighted by their number of nodes"),
     Column("work", "float", "work the solver used: n_node_evals / N, in full-rod solves"),

@@ -41,6 +41,7 @@ from rodbench.benchmark.objective import PENALTY
 from rodbench.benchmark.solver import registry, run_solver
 from rodbench.errors import WorkerError
 from rodbench.machine import machine_line, package_versions
+from rodbench.runner.margins import margin_columns
 from rodbench.runner.plugins import import_plugins
 from rodbench.runner.store import dumps
 from rodbench.version import __version__
@@ -98,7 +99,11 @@ def _versions() -> dict[str, str]:
 
 
 def _solve(payload: Mapping[str, Any]) -> dict[str, Any]:
-    """Run one task in this process; the outcome's keys are row columns."""
+    """Run one task in this process; the outcome's keys are row columns.
+
+    A returned design is tested for the stiffness margin here, at task time
+    (:func:`~rodbench.runner.margins.margin_columns`), so the report need not solve it again.
+    """
     start = time.perf_counter()
     try:
         importlib.import_module(payload["solver_module"])
@@ -129,6 +134,7 @@ def _solve(payload: Mapping[str, Any]) -> dict[str, Any]:
         "clean_error": score.clean_error,
         "design_converged": score.converged,
         "design_stable": score.stable,
+        **margin_columns(payload["problem"], res),
         "n_evals": res.n_evals,
         "n_node_evals": res.n_node_evals,
         "work": res.work,
