@@ -460,10 +460,10 @@ def test_the_runner_records_a_design_space_answer_with_its_parameters(tmp_path):
     frame = load_results(tmp_path)
     parameters = json.loads(frame["parameters"].iloc[0])
     assert np.allclose(parameters, problem.tags["parameters"], rtol=1e-6)
-    assert bool(frame["holds_margin"].iloc[0])  # the worker judged it in its own scene
+    assert bool(frame["margin_holds"].iloc[0])  # the worker judged it in its own scene
     marked = with_margin(frame, {frame["problem"].iloc[0]: problem})
     assert marked["holds_margin"].iloc[0] == 1.0  # a stiff rod, judged in its own scene
-    old = frame.assign(margin=np.nan, holds_margin=pd.NA, margin_deviation=np.nan)
+    old = frame.assign(margin=np.nan, margin_holds=pd.NA, margin_deviation=np.nan)
     assert with_margin(old, {frame["problem"].iloc[0]: problem})["holds_margin"].iloc[0] == 1.0
     unrecorded = with_margin(old.assign(parameters=None), {frame["problem"].iloc[0]: problem})
     assert np.isnan(unrecorded["holds_margin"].iloc[0])
@@ -477,12 +477,12 @@ def test_a_worker_row_records_the_margin_of_its_design(run_folder):
     untested = frame[~frame["status"].isin(["done", "budget"])]
     assert len(tested) and len(untested)
     assert (tested["margin"] == MARGIN).all()
-    assert tested["holds_margin"].notna().all()
+    assert tested["margin_holds"].notna().all()
     solved = tested[tested["solved"]]
     # the test problems are stiff cantilevers: every solved design holds, near its own shape
-    assert solved["holds_margin"].all()
+    assert solved["margin_holds"].all()
     assert (solved["margin_deviation"] < 0.02).all()
-    assert untested[["margin", "holds_margin", "margin_deviation"]].isna().all().all()
+    assert untested[["margin", "margin_holds", "margin_deviation"]].isna().all().all()
 
 
 def test_the_report_reads_recorded_margins_without_solving(run_folder, tmp_path, monkeypatch):
@@ -494,7 +494,7 @@ def test_the_report_reads_recorded_margins_without_solving(run_folder, tmp_path,
     monkeypatch.setattr(data, "design_margin", no_solve)
     frame = load_results(run_folder)
     marked = data.with_margin(frame, merge_problems(run_folder))
-    expected = np.where(frame["solved"], frame["holds_margin"].fillna(False).astype(float), 0.0)
+    expected = np.where(frame["solved"], frame["margin_holds"].fillna(False).astype(float), 0.0)
     assert marked["holds_margin"].tolist() == expected.tolist()
     assert build_report(run_folder, out=tmp_path) == tmp_path / "index.html"
 
@@ -510,7 +510,7 @@ def test_a_row_written_before_the_margin_columns_is_solved_again(run_folder, mon
 
     monkeypatch.setattr(data, "design_margin", counted)
     frame = load_results(run_folder)
-    old = frame.assign(margin=np.nan, holds_margin=pd.NA, margin_deviation=np.nan)
+    old = frame.assign(margin=np.nan, margin_holds=pd.NA, margin_deviation=np.nan)
     again = data.with_margin(old, merge_problems(run_folder))["holds_margin"]
     recorded = data.with_margin(frame, merge_problems(run_folder))["holds_margin"]
     assert len(calls) == int(frame["solved"].sum()) > 0  # one check per solved design

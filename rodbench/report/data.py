@@ -181,13 +181,13 @@ def design_clamp(problem: Problem, clamp: object) -> tuple[np.ndarray, float]:
 
 def _recorded_margin(frame: pd.DataFrame) -> np.ndarray:
     """Per row, 1.0 or 0.0 where the worker recorded whether the design holds
-    :data:`~rodbench.defaults.MARGIN` (the ``holds_margin`` column of a row tested for that
+    :data:`~rodbench.defaults.MARGIN` (the ``margin_holds`` column of a row tested for that
     margin), NaN where it did not (rows written before the column, or tested for another
     margin)."""
     recorded = np.full(len(frame), np.nan)
-    if "holds_margin" not in frame or "margin" not in frame:
+    if "margin_holds" not in frame or "margin" not in frame:
         return recorded
-    holds = frame["holds_margin"].astype("boolean")
+    holds = frame["margin_holds"].astype("boolean")
     known = (holds.notna() & (frame["margin"] == MARGIN)).fillna(False).to_numpy(dtype=bool)
     recorded[known] = holds[known].to_numpy(dtype=float)
     return recorded
@@ -200,7 +200,7 @@ def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.Data
     again (its problem or its parameters are not recorded).
 
     A row the worker tested for the margin (:mod:`rodbench.runner.margins`) is read as it
-    stands; only a row written before (no ``holds_margin``) is solved again, three forward
+    stands; only a row written before (no ``margin_holds``) is solved again, three forward
     solves in its own scene (:func:`design_problem`,
     :func:`~rodbench.runner.margins.design_margin`).
     """

@@ -18,7 +18,7 @@ from rodbench.defaults import MARGIN
 from rodbench.inverse.margin import MarginCheck, check_margin
 from rodbench.model.scene_static import solve_scene
 
-MARGIN_COLUMNS = ("margin", "holds_margin", "margin_deviation")
+MARGIN_COLUMNS = ("margin", "margin_holds", "margin_deviation")
 """The row columns of the margin check, in :data:`rodbench.runner.store.SCHEMA` order."""
 
 
@@ -56,10 +56,10 @@ def margin_columns(problem: Problem, result: SolveResult) -> dict[str, Any]:
     """
     score = result.score
     if not (score.converged and score.stable):
-        return {"margin": MARGIN, "holds_margin": False, "margin_deviation": None}
+        return {"margin": MARGIN, "margin_holds": False, "margin_deviation": None}
     scored = problem if result.space is None else result.space.posed(problem,
                                                                      result.parameters)
     theta0 = scored.theta0 if result.clamp is None else result.clamp[1]
     check = design_margin(scored, result.natural, theta0)
-    return {"margin": check.margin, "holds_margin": check.holds,
+    return {"margin": check.margin, "margin_holds": check.holds,
             "margin_deviation": check.deviation}

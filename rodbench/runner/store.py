@@ -78,7 +78,7 @@ SCHEMA: tuple[Column, ...] = (
     Column("margin", "float", "relative change of Young's modulus the design was tested for "
            "at task time (`rodbench.defaults.MARGIN`; null in rows written before the margin "
            "was recorded, which the report checks again)"),
-    Column("holds_margin", "bool", "the design holds with that margin: converged and stable "
+    Column("margin_holds", "bool", "the design holds with that margin: converged and stable "
            "with E that much lower and higher, near the same shape (false where the design is "
            "not a converged, stable equilibrium)"),
     Column("margin_deviation", "float", "largest node distance over the rod length between "
