@@ -519,3 +519,14 @@ def test_a_row_written_before_the_margin_columns_is_solved_again(run_folder, mon
     calls.clear()
     data.with_margin(frame.assign(margin=0.05), merge_problems(run_folder))
     assert len(calls) == int(frame["solved"].sum())
+
+
+def test_the_worker_judges_the_margin_in_the_problems_scene(tmp_path):
+    from rodbench.benchmark.suites import make_problem
+
+    tip = make_problem("tip-loaded", "mass-00")
+    run_tasks(make_tasks([tip], ["statics"], seeds=1), tmp_path, workers=1, quiet=True)
+    row = load_results(tmp_path).iloc[0]
+    check = design_margin(tip, np.asarray(json.loads(row["natural"])), tip.theta0)
+    assert check.perturbed and bool(row["margin_holds"]) == check.holds
+    assert row["margin_deviation"] == pytest.approx(check.deviation, rel=1e-9)
