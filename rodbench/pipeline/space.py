@@ -10,8 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from rodbench.benchmark.space import ArcsSpace, DesignSpace
 from rodbench.errors import InputError
+from rodbench.model.design_space import ArcsSpace, DesignSpace
 
 ARC_COLUMNS = ("arc", "start", "length", "radius", "curvature", "turns")
 """Columns of the arc table, lengths and radii in the shape's units."""

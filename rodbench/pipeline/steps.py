@@ -24,10 +24,10 @@ import numpy as np
 
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import run_solver
-from rodbench.benchmark.space import parse_space
 from rodbench.errors import InputError
 from rodbench.inverse.contact_free import contact_free_design
 from rodbench.inverse.measured import MeasuredFit
+from rodbench.model.design_space import parse_space
 from rodbench.model.scene import Scene
 from rodbench.pipeline.closed_form import closed_form, held_closed_form
 from rodbench.pipeline.contact import ContactRadius, DesignContact, find_contact
