@@ -262,8 +262,11 @@ def test_the_layer_check_sees_an_upward_import():
 
 def test_the_layout_page_places_every_unit_and_module():
     page = (ROOT / "docs" / "guide" / "layout.md").read_text()
-    missing = sorted(unit for unit in LAYERS if unit != "rodbench"
-                     and f"`{unit.replace('rodbench.', '')}`" not in page)
+    def placed(unit: str) -> bool:
+        name = unit.replace("rodbench.", "")
+        return any(form in page for form in (f"`rodbench/{name}/`", f"`{name}/`", f"`{name}.py`"))
+
+    missing = sorted(unit for unit in LAYERS if unit != "rodbench" and not placed(unit))
     assert not missing, f"docs/guide/layout.md does not place {missing}"
     modules = sorted(name.rpartition(".")[2] for name, path in _sources().items()
                      if not _is_package(path) and _unit(name) in LAYERS
