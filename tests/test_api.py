@@ -12,9 +12,7 @@ import json
 
 import numpy as np
 import pytest
-from test_design import NATURAL, ORIGIN, RATIO, THETA0
-from test_design import target as target
-from test_forward_cli import BAD as FORWARD_BAD
+from shared_inputs import FORWARD_BAD, NATURAL, ORIGIN, RATIO, THETA0
 
 import rodbench
 from rodbench import InputError, Rod, cli

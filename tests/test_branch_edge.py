@@ -3,10 +3,9 @@ where branches part, and ``solve_static`` against plain continuations on them.""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from shared_inputs import ROOT
 
 from rodbench.benchmark.suites import get_problem
 from rodbench.inverse.closed_form import natural_from_target
@@ -20,8 +19,6 @@ from rodbench.studies.branch_edge import (
     save_edge_rods,
     search_problem,
 )
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_reference_rods_are_the_committed_answers_on_their_problems():

@@ -7,6 +7,7 @@ import pytest
 
 from rodbench.benchmark.family import get_family
 from rodbench.benchmark.solver import run_solver
+from rodbench.inverse import closest
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.inverse.closest import closest_held_shape
 from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
@@ -111,13 +112,19 @@ def test_closest_stable_searches_globally_where_the_local_search_stalls():
     assert check.holds
 
 
-def test_closest_stable_keeps_to_its_time_limit():
+def test_closest_stable_keeps_to_its_time_limit(step_clock, monkeypatch):
     """The deformed-coordinate search runs no forward solve, so no solve's budget check stops
     it: it must stop at its own deadline (on the tendril of ``E4``, N = 101, one SLSQP run
-    takes seconds)."""
+    takes seconds).
+
+    The clock moves a millisecond at each read and at each evaluation of SLSQP's error, so the
+    second of the time limit is a thousand steps: the search ends within ten steps of it
+    (three here; a search that ignored its deadline ran 120 past it)."""
     problem = get_family("tendril-sweep").make("E4", 0)
+    clock = step_clock(1e-3)
+    monkeypatch.setattr(closest, "eq7_and_gradient", clock.counting(closest.eq7_and_gradient))
     result = run_solver("closest-stable", problem, time_limit=1.0, seed=0)
-    assert result.wall_time_s < 1.5
+    assert result.wall_time_s <= 1.0 + 10 * clock.tick
     assert result.score.converged and result.score.stable
 
 

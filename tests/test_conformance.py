@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from plugin_install import installed_example
+from shared_inputs import ROOT, tiny_problem, unreachable_problem
 
 import rodbench
 from rodbench.benchmark.objective import SOLVED
@@ -24,10 +24,8 @@ from rodbench.benchmark.registry import Registry
 from rodbench.benchmark.solver import ENTRY_POINT_GROUP, Solver, registry, run_solver
 from rodbench.errors import InputError
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.inextensible import solve_static
 from rodbench.runner.tasks import resolve_params
 
-ROOT = Path(__file__).resolve().parents[1]
 PLUGIN = ROOT / "examples" / "plugin"
 BUDGET = 120
 FAST = {
@@ -47,18 +45,6 @@ scalars"; a failed task, see tests/test_nevergrad.py) and does not start to fit 
 SPEND_BUDGET = 400
 SPEND_TIME_S = 3.0
 """Budgets of the check that a solver spends what it is given (on a target no rod holds)."""
-
-
-def tiny_problem(n_nodes: int = 6):
-    """A reachable target: the equilibrium of a known natural shape of ``n_nodes`` nodes."""
-    from rodbench.benchmark.problem import Problem
-
-    if n_nodes == 6:
-        natural = np.array([0.3, -0.2, 0.25, 0.1])
-    else:
-        natural = 0.3 * np.sin(np.linspace(0.0, 3.0, n_nodes - 2))
-    eq = solve_static(natural, 0.3, 0.2)
-    return Problem("conformance", "tiny", 0, eq.xy, 0.3, natural=natural)
 
 
 SCENE_KINDS = ("clamped-free", "clamped-clamped", "clamped-pinned")
@@ -84,15 +70,6 @@ def scene_problem(n_nodes: int = 6, support: str = "clamped-free"):
     eq = rodbench.solve_scene(natural, 0.3, 0.2, scene)
     assert eq.ok
     return Problem("conformance", support, 0, eq.xy, 0.3, natural=natural, scene=scene)
-
-
-def unreachable_problem(n_nodes: int = 8):
-    """A soft rod asked to curl upwards: no natural shape holds it (paper Fig. 6)."""
-    from rodbench.benchmark.problem import Problem
-    from rodbench.model.geometry import turning_to_xy
-
-    return Problem("conformance", "unreachable", 0, turning_to_xy(np.full(n_nodes - 2, 0.25)),
-                   0.6, feasible=False)
 
 
 def check_spends_budget(name: str) -> None:
@@ -248,9 +225,9 @@ def test_budget_exhaustion_is_not_caught_by_solvers():
 
 
 @pytest.fixture
-def installed_plugin(tmp_path, monkeypatch):
+def installed_plugin(install_example):
     """The example solver plug-in installed, with its entry point."""
-    with installed_example("plugin", registry, tmp_path, monkeypatch) as entry_points:
+    with install_example("plugin", registry) as entry_points:
         yield entry_points
 
 

@@ -6,37 +6,16 @@ import json
 
 import numpy as np
 import pytest
+from shared_inputs import DL, NATURAL, ORIGIN, RATIO, THETA0
 
 from rodbench import cli
 from rodbench.model.geometry import read_shape_csv, turning_to_xy, write_shape_csv
-from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import dl_over_lgb_from_physical
 
-DL = 0.01
-ORIGIN = (0.3, -0.2)
-THETA0 = 0.4
-RATIO = 0.15
-NATURAL = 0.3 * np.sin(np.linspace(0.0, 3.0, 18))
 
-
-@pytest.fixture
-def target(tmp_path):
-    """A feasible target in metres, off the origin and with a tilted clamp."""
-    eq = solve_static(NATURAL, RATIO, THETA0)
-    path = tmp_path / "target.csv"
-    write_shape_csv(path, np.asarray(ORIGIN) + DL * eq.xy)
-    return path
-
-
-def design(capsys, *argv):
-    status = cli.main(["design", *map(str, argv)])
-    out, err = capsys.readouterr()
-    return status, out, err
-
-
-def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
+def test_design_recovers_the_natural_shape(tmp_path, target, run_cli):
     out_csv = tmp_path / "natural.csv"
-    status, out, err = design(capsys, target, "-o", out_csv, "--dl-over-lgb", RATIO, "--json")
+    status, out, err = run_cli("design", target, "-o", out_csv, "--dl-over-lgb", RATIO, "--json")
     assert status == 0 and err == ""
     summary = json.loads(out)
     assert set(summary) == {"solver", "status", "n_nodes", "dl_over_lgb", "error",
@@ -60,24 +39,24 @@ def test_design_recovers_the_natural_shape(tmp_path, target, capsys):
     assert np.allclose(read_shape_csv(out_csv), expected, rtol=0, atol=1e-12)
 
 
-def test_physical_inputs_and_other_solvers(tmp_path, target, capsys):
+def test_physical_inputs_and_other_solvers(tmp_path, target, run_cli):
     youngs = 1e9
     ratio = dl_over_lgb_from_physical(youngs, 1e-3, 1000.0, DL)
-    status, out, _ = design(capsys, target, "-o", tmp_path / "n.csv", "--youngs-modulus", youngs,
-                            "--radius", 1e-3, "--density", 1000, "--solver", "statics")
+    status, out, _ = run_cli("design", target, "-o", tmp_path / "n.csv", "--youngs-modulus", youngs,
+                             "--radius", 1e-3, "--density", 1000, "--solver", "statics")
     assert status == 0
     assert f"dl/L_gb = {ratio:.4g}" in out and "solver statics" in out
-    status, out, _ = design(capsys, target, "-o", tmp_path / "b.csv", "--dl-over-lgb", RATIO,
-                            "--solver", "bottom-up", "--budget-evals", 50, "--json")
+    status, out, _ = run_cli("design", target, "-o", tmp_path / "b.csv", "--dl-over-lgb", RATIO,
+                             "--solver", "bottom-up", "--budget-evals", 50, "--json")
     assert status == 0 and json.loads(out)["n_evals"] <= 50
 
 
-def test_infeasible_target_says_so_and_still_writes(tmp_path, capsys):
+def test_infeasible_target_says_so_and_still_writes(tmp_path, run_cli):
     path = tmp_path / "curl.csv"
     write_shape_csv(path, DL * turning_to_xy(np.full(6, 0.25)))
     out_csv = tmp_path / "natural.csv"
-    status, out, err = design(capsys, path, "-o", out_csv, "--dl-over-lgb", 0.6, "--json",
-                              "--budget-evals", 1000)
+    status, out, err = run_cli("design", path, "-o", out_csv, "--dl-over-lgb", 0.6, "--json",
+                               "--budget-evals", 1000)
     assert status == 0
     summary = json.loads(out)
     assert summary["stable_target"] is False and 0 < summary["error"] < 0.3
@@ -86,20 +65,20 @@ def test_infeasible_target_says_so_and_still_writes(tmp_path, capsys):
     assert read_shape_csv(out_csv).shape == (8, 2)
 
 
-def test_resample_and_plot(tmp_path, target, capsys):
+def test_resample_and_plot(tmp_path, target, run_cli):
     rng = np.random.default_rng(0)
     irregular = read_shape_csv(target)[::2] + rng.normal(0.0, 1e-4, (10, 2))
     irregular[0] = ORIGIN
     path = tmp_path / "measured.csv"
     write_shape_csv(path, irregular)
     plot = tmp_path / "design.png"
-    status, _, err = design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", RATIO,
-                            "--resample", 15, "--plot", plot)
+    status, _, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--dl-over-lgb", RATIO,
+                             "--resample", 15, "--plot", plot)
     assert status == 0, err
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert read_shape_csv(tmp_path / "n.csv").shape == (15, 2)
-    status, out, err = design(capsys, path, "-o", tmp_path / "m.csv", "--dl-over-lgb", RATIO,
-                              "--n-nodes", 19, "--json")
+    status, out, err = run_cli("design", path, "-o", tmp_path / "m.csv", "--dl-over-lgb", RATIO,
+                               "--n-nodes", 19, "--json")
     assert status == 0, err
     assert json.loads(out)["node_to_node"] is False
     assert read_shape_csv(tmp_path / "m.csv").shape == (19, 2)
@@ -121,9 +100,9 @@ def test_resample_and_plot(tmp_path, target, capsys):
         (["--dl-over-lgb", "0.1", "--n-nodes", "2"], "n_nodes must be"),
     ],
 )
-def test_bad_options(tmp_path, target, capsys, options, message):
+def test_bad_options(tmp_path, target, run_cli, options, message):
     out_csv = tmp_path / "natural.csv"
-    status, out, err = design(capsys, target, "-o", out_csv, *options)
+    status, out, err = run_cli("design", target, "-o", out_csv, *options)
     assert status == 2 and out == ""
     assert err.startswith("rodbench design: error: ") and message in err
     assert err.count("\n") == 1
@@ -139,11 +118,11 @@ def test_bad_options(tmp_path, target, capsys, options, message):
         ("x,y\n0,0\n1,0\nfoo,1\n", "not two numbers"),
     ],
 )
-def test_bad_target_files(tmp_path, capsys, content, message):
+def test_bad_target_files(tmp_path, run_cli, content, message):
     path = tmp_path / "target.csv"
     if content is not None:
         path.write_text(content)
-    status, _, err = design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.1)
+    status, _, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.1)
     assert status == 2 and message in err and err.count("\n") == 1
 
 

@@ -20,12 +20,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_inputs import ROOT
 
 import rodbench
 from rodbench import cli
 from rodbench.runner.store import schema_markdown
 
-ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 PAGES = sorted(DOCS.rglob("*.md")) if DOCS.is_dir() else []
 EXAMPLE_SOURCES = [p.read_text() for p in sorted((ROOT / "examples").rglob("*.py"))]

@@ -5,14 +5,14 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_inputs import EXAMPLES
 
 import rodbench
 
-TRACED = Path(__file__).resolve().parents[1] / "examples" / "traced_rod"
+TRACED = EXAMPLES / "traced_rod"
 
 pytestmark = pytest.mark.skipif(not TRACED.is_dir(), reason="needs the repository's examples/")
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from plugin_install import installed_example
+from shared_inputs import EXAMPLES
 
 from rodbench.benchmark.family import ProblemFamily, family_registry, get_family
 from rodbench.benchmark.suites import get_problem
@@ -68,8 +68,8 @@ def test_family_conforms(name):
     check_family(name)
 
 
-def test_example_family_is_found_through_its_entry_point(tmp_path, monkeypatch):
-    with installed_example("family", family_registry, tmp_path, monkeypatch) as entry_points:
+def test_example_family_is_found_through_its_entry_point(install_example):
+    with install_example("family", family_registry) as entry_points:
         for name, target in entry_points.items():
             cls = family_registry[name]
             assert f"{cls.__module__}:{cls.__qualname__}" == target
@@ -100,8 +100,6 @@ def test_a_family_with_a_false_claim_fails_the_check():
 def test_readme_section_shows_the_example_family():
     """The "Adding a problem family" example is the plug-in the test above installs."""
     import re
-
-    from plugin_install import EXAMPLES
 
     readme = EXAMPLES.parent / "docs" / "guide" / "extending.md"
     if not readme.exists():

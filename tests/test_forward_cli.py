@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+from shared_inputs import FORWARD_BAD, write_text
 
 import rodbench
 from rodbench.cli import main
@@ -64,51 +65,9 @@ def test_resample_option_accepts_irregular_input(tmp_path):
     assert rodbench.read_shape_csv(tmp_path / "d.csv").shape == (25, 2)
 
 
-def _write(tmp_path, text, name="bad.csv"):
-    path = tmp_path / name
-    path.write_text(text)
-    return str(path)
-
-
-BAD = {
-    "missing file": (lambda p: str(p / "nope.csv"), ["--dl-over-lgb", "0.1"], "no such file"),
-    "directory": (lambda p: str(p), ["--dl-over-lgb", "0.1"], "is a directory"),
-    "no header": (lambda p: _write(p, "0,0\n1,0\n2,0\n"), ["--dl-over-lgb", "0.1"],
-                  "header 'x,y'"),
-    "not numeric": (lambda p: _write(p, "x,y\n0,0\n1,a\n2,0\n"), ["--dl-over-lgb", "0.1"],
-                    "not two numbers"),
-    "nan": (lambda p: _write(p, "x,y\n0,0\n1,nan\n2,0\n"), ["--dl-over-lgb", "0.1"],
-            "NaN or infinite"),
-    "inf": (lambda p: _write(p, "x,y\n0,0\n1,0\ninf,0\n"), ["--dl-over-lgb", "0.1"],
-            "NaN or infinite"),
-    "two nodes": (lambda p: _write(p, "x,y\n0,0\n1,0\n"), ["--dl-over-lgb", "0.1"],
-                  "at least 3 nodes"),
-    "repeated": (lambda p: _write(p, "x,y\n0,0\n1,0\n1,0\n2,0\n"), ["--dl-over-lgb", "0.1"],
-                 "repeated"),
-    "unequal": (lambda p: _write(p, "x,y\n0,0\n1,0\n3,0\n"), ["--dl-over-lgb", "0.1"],
-                "--resample N"),
-    "zero ratio": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), ["--dl-over-lgb", "0"],
-                   "positive and finite"),
-    "nan ratio": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), ["--dl-over-lgb", "nan"],
-                  "positive and finite"),
-    "negative modulus": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"),
-                         ["--youngs-modulus", "-1", "--radius", "1e-3", "--density", "1000"],
-                         "positive and finite"),
-    "negative radius in scientific notation": (
-        lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"),
-        ["--youngs-modulus", "1e9", "--radius", "-2e-3", "--density", "1000"],
-        "radius must be positive and finite, got -0.002"),
-    "negative ratio": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), ["--dl-over-lgb", "-.1"],
-                       "dl_over_lgb must be positive and finite"),
-    "partial physical": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"),
-                         ["--youngs-modulus", "1e9"], "as well"),
-    "no material": (lambda p: _write(p, "x,y\n0,0\n1,0\n2,0\n"), [], "give dl_over_lgb"),
-}
-
-
-@pytest.mark.parametrize("case", sorted(BAD))
+@pytest.mark.parametrize("case", sorted(FORWARD_BAD))
 def test_bad_input_gives_one_sentence_and_nonzero_exit(case, tmp_path, capsys):
-    make, extra, message = BAD[case]
+    make, extra, message = FORWARD_BAD[case]
     out = tmp_path / "out.csv"
     out.write_text("keep me")
     status = main(["forward", make(tmp_path), "-o", str(out), *extra])
@@ -126,7 +85,7 @@ def test_unconverged_solve_says_what_was_tried(tmp_path, capsys, monkeypatch):
         return rodbench.solve_static(turning, ratio, theta0, max_iter=0)
 
     monkeypatch.setattr(forward, "solve_static", no_convergence)
-    path = _write(tmp_path, "x,y\n0,0\n1,0\n2,0\n3,0\n4,0\n")
+    path = write_text(tmp_path, "x,y\n0,0\n1,0\n2,0\n3,0\n4,0\n")
     status = main(["forward", path, "-o", str(tmp_path / "o.csv"), "--dl-over-lgb", "0.5"])
     err = capsys.readouterr().err
     assert status == 3

@@ -8,7 +8,7 @@ import json
 
 import numpy as np
 import pytest
-from test_conformance import tiny_problem, unreachable_problem
+from shared_inputs import tiny_problem, unreachable_problem
 
 import rodbench
 from rodbench.benchmark.objective import PENALTY, Objective

@@ -1,22 +1,24 @@
 """Large inputs: a dense trace of 10^5 points is resampled and fitted in O(M), and degenerate
 polylines end in one sentence or an answer, never a traceback.
 
-No assertion here is on wall time: the resample's complexity is checked as a ratio of
-10^5 to 10^4 points with generous slack, the fit by its answer; docs/guide/performance.md
-states the times measured with the commands."""
+No assertion here is on wall time: the resample's complexity is checked by counting its
+passes over the vertices (each one compiled sweep, about as many for 10^5 points as for
+10^4), the fit by its answer; docs/guide/performance.md states the times measured with the
+commands."""
 
 from __future__ import annotations
 
 import json
-import time
 from importlib.resources import files
 
 import numpy as np
 import pytest
+from numba.core.dispatcher import Dispatcher
 from scipy.interpolate import CubicSpline
 
 from rodbench import InputError, Rod, cli, forward
 from rodbench.inverse.measured import DENSE_DEFAULT_NODES, MAX_NODES, fit_measured
+from rodbench.model import geometry
 from rodbench.model.geometry import edge_lengths, resample_polyline, write_shape_csv
 from rodbench.model.metrics import error_eq7
 
@@ -37,16 +39,7 @@ def _trace(clean: np.ndarray, m: int, sigma: float, seed: int = 0) -> np.ndarray
     return on_curve + np.random.default_rng(seed).normal(0.0, sigma, on_curve.shape)
 
 
-def _best_time(call, repeats: int = 3) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        best = min(best, time.perf_counter() - start)
-    return best
-
-
-def test_resampling_10_5_points_is_linear_and_exact(hook):
+def test_resampling_10_5_points_is_linear_and_exact(hook, monkeypatch):
     small, large = _trace(hook, 10**4, 5e-4), _trace(hook, 10**5, 5e-4)
     nodes = resample_polyline(large, 200)
     lengths = edge_lengths(nodes)
@@ -54,10 +47,21 @@ def test_resampling_10_5_points_is_linear_and_exact(hook):
     np.testing.assert_array_equal(nodes[0], large[0])
     # on a noisy zigzag the last chord ends where the trace last leaves its circle
     assert np.hypot(*(nodes[-1] - large[-1])) < 5 * 5e-4
-    resample_polyline(small, 200)  # compiled before timing
-    ratio = _best_time(lambda: resample_polyline(large, 200)) / _best_time(
-        lambda: resample_polyline(small, 200))
-    assert ratio < 40.0  # 10x for O(M); the former Python loop was the same 10x, at 60 s
+    # O(M): compiled sweeps over all the vertices, about 50 of bisection and a few halvings
+    # of the chord before them (60 for 10^4 points, 67 for 10^5), not a number that grows with M
+    assert isinstance(geometry.chord_points, Dispatcher)
+    sweep = geometry._chord_points
+    swept: dict[int, list[int]] = {10**4: [], 10**5: []}
+
+    def counted(xy, *rest):
+        swept[len(trace)].append(len(xy))
+        return sweep(xy, *rest)
+
+    monkeypatch.setattr(geometry, "_chord_points", counted)
+    for trace in (small, large):
+        resample_polyline(trace, 200)
+    assert set(swept[10**5]) == {10**5} and set(swept[10**4]) == {10**4}
+    assert len(swept[10**5]) <= min(len(swept[10**4]) + 10, 80)
 
 
 def test_a_dense_noisy_trace_is_averaged_well_below_its_noise(hook):

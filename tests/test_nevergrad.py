@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from test_conformance import tiny_problem
+from shared_inputs import tiny_problem
 
 import rodbench
 from rodbench import cli

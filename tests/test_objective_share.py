@@ -2,20 +2,11 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
+from shared_inputs import tiny_problem
 
 from rodbench.benchmark.objective import BudgetExhausted, Objective, ShareSpent
-from rodbench.benchmark.problem import Problem
-from rodbench.model.inextensible import solve_static
-
-
-def small_problem() -> Problem:
-    natural = np.array([0.3, -0.2, 0.25, 0.1])
-    eq = solve_static(natural, 0.3, 0.2)
-    return Problem("objective", "share", 0, eq.xy, 0.3, natural=natural)
 
 
 def shapes(count: int) -> np.ndarray:
@@ -23,7 +14,7 @@ def shapes(count: int) -> np.ndarray:
 
 
 def test_a_share_counts_on_its_parent_and_improves_its_best():
-    problem = small_problem()
+    problem = tiny_problem()
     objective = Objective(problem, budget_evals=100)
     objective.batch(shapes(10))
     part = objective.share(0.5)
@@ -36,7 +27,7 @@ def test_a_share_counts_on_its_parent_and_improves_its_best():
 
 
 def test_a_share_stops_at_its_part_of_what_is_left():
-    objective = Objective(small_problem(), budget_evals=100)
+    objective = Objective(tiny_problem(), budget_evals=100)
     objective.batch(shapes(20))
     part = objective.share(0.25)  # a quarter of the 80 left
     assert part.budget_evals == 40 and part.evals_left() == 20
@@ -50,7 +41,7 @@ def test_a_share_stops_at_its_part_of_what_is_left():
 
 
 def test_the_block_of_a_share_ends_quietly_and_the_parent_goes_on():
-    objective = Objective(small_problem(), budget_evals=50)
+    objective = Objective(tiny_problem(), budget_evals=50)
     with objective.share(0.2) as part:
         while True:
             part.batch(shapes(3))
@@ -59,7 +50,7 @@ def test_the_block_of_a_share_ends_quietly_and_the_parent_goes_on():
 
 
 def test_the_parents_limits_still_bind():
-    objective = Objective(small_problem(), budget_evals=30, budget_work=20.0)
+    objective = Objective(tiny_problem(), budget_evals=30, budget_work=20.0)
     part = objective.share(1.0)
     assert part.budget_evals == 30 and part.budget_work == pytest.approx(20.0)
     with pytest.raises(BudgetExhausted) as raised, part:  # the parent's: the block re-raises
@@ -73,7 +64,7 @@ def test_the_parents_limits_still_bind():
 
 
 def test_a_share_of_the_work_counts_sub_rods_by_their_nodes():
-    problem = small_problem()  # 6 nodes
+    problem = tiny_problem()  # 6 nodes
     objective = Objective(problem, budget_work=4.0)
     part = objective.share(0.5)  # two full-rod solves of work
     tail = problem.natural[2:]  # the sub-rod from edge 2 has 4 nodes: 2/3 of a full solve
@@ -85,7 +76,7 @@ def test_a_share_of_the_work_counts_sub_rods_by_their_nodes():
 
 
 def test_a_share_of_a_share_ends_inside_it():
-    objective = Objective(small_problem(), budget_evals=100)
+    objective = Objective(tiny_problem(), budget_evals=100)
     with objective.share(0.5) as outer:
         with outer.share(0.2) as inner:  # a fifth of the 50 of the outer share
             while True:
@@ -96,13 +87,17 @@ def test_a_share_of_a_share_ends_inside_it():
     assert objective.n_evals == 50
 
 
-def test_a_share_of_the_time_ends_at_its_part_of_the_time_left():
-    objective = Objective(small_problem(), time_limit=10.0)
+def test_a_share_of_the_time_ends_at_its_part_of_the_time_left(step_clock):
+    clock = step_clock(0.0)  # stands still but where the test moves it
+    objective = Objective(tiny_problem(), time_limit=10.0)
+    clock.advance(2.0)
     part = objective.share(0.5, time_fraction=0.01)
     assert part.budget_evals is None and part.budget_work is None
-    assert part.time_limit == pytest.approx(objective.elapsed + 0.1, abs=0.05)
-    assert part.deadline == pytest.approx(time.perf_counter() + 0.1, abs=0.05)
-    time.sleep(0.15)
+    assert part.time_limit == pytest.approx(2.0 + 0.01 * 8.0)  # 1% of the 8 s left
+    assert part.deadline == pytest.approx(clock.now + 0.08)
+    clock.advance(0.07)
+    assert not part.spent
+    clock.advance(0.02)
     assert part.spent and not objective.spent
     with pytest.raises(ShareSpent, match="time limit"):
         part.batch(shapes(2))
@@ -111,4 +106,4 @@ def test_a_share_of_the_time_ends_at_its_part_of_the_time_left():
 @pytest.mark.parametrize(("fraction", "time_fraction"), [(-0.1, None), (1.5, None), (0.5, 2.0)])
 def test_a_share_is_a_fraction(fraction, time_fraction):
     with pytest.raises(ValueError, match="in \\[0, 1\\]"):
-        Objective(small_problem()).share(fraction, time_fraction)
+        Objective(tiny_problem()).share(fraction, time_fraction)

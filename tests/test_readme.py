@@ -8,13 +8,12 @@ links point at files of the repository. The manual's own code is tested in ``tes
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
+from shared_inputs import ROOT
 
 from rodbench import cli
 
-ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 FRONT_PAGE_LINES = 200
 """The most lines of a front page; the rest belongs in ``docs/``."""

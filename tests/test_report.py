@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from runner_helpers import make_problems, plugin_solvers
+from runner_helpers import make_problems
 
 from rodbench import cli
 from rodbench.report import build_report
@@ -24,10 +24,7 @@ from rodbench.runner import make_tasks, run_tasks
 FIGURE_KINDS = ("speed-error", "ecdf", "anytime")
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _test_solvers():
-    with plugin_solvers():
-        yield
+pytestmark = pytest.mark.usefixtures("registered_test_solvers")
 
 
 @pytest.fixture(scope="module")

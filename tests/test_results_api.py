@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from runner_helpers import make_problems, plugin_solvers
+from runner_helpers import make_problems
 
 import rodbench
 from rodbench import InputError, cli
@@ -18,10 +18,7 @@ from rodbench.runner.store import COLUMNS, SCHEMA, load_rows, to_frame
 DTYPES = {"str": "str", "json": "str", "int": "Int64", "float": "float64", "bool": "boolean"}
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _test_solvers():
-    with plugin_solvers():
-        yield
+pytestmark = pytest.mark.usefixtures("registered_test_solvers")
 
 
 def _run(directory: Path, solver: str, suite: str, problem: int) -> Path:

@@ -11,23 +11,20 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from runner_helpers import make_problems, plugin_solvers
+from runner_helpers import make_problems
 
 from rodbench import cli
 from rodbench.errors import InputError
 from rodbench.runner import make_tasks, run_tasks
 from rodbench.runner.store import COLUMNS, SCHEMA, ResultStore, load_rows, schema_markdown
-from rodbench.runner.worker import THREAD_ENV, worker_env
+from rodbench.runner.worker import THREAD_ENV, Worker, worker_env
 
 TESTS = Path(__file__).parent
 ERROR_COLUMNS = ["status", "error", "max_deviation", "natural_error", "design_converged",
                  "design_stable", "n_evals", "seed"]
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _test_solvers():
-    with plugin_solvers():
-        yield
+pytestmark = pytest.mark.usefixtures("registered_test_solvers")
 
 
 def _by_key(directory: Path) -> pd.DataFrame:
@@ -124,14 +121,24 @@ def test_a_worker_that_cannot_start_is_one_sentence(tmp_path, monkeypatch, rodbe
 
 
 # -- isolation -------------------------------------------------------------------------
-def test_an_erroring_and_a_hanging_solver_are_recorded_and_the_rest_completes(tmp_path):
+def test_an_erroring_and_a_hanging_solver_are_recorded_and_the_rest_completes(tmp_path,
+                                                                              monkeypatch):
+    """Each hanging task is killed at its own time limit and grace, and a worker process is
+    started again only after a kill or a crash: two starts and at most three restarts."""
+    starts = []
+    start_worker = Worker._start
+
+    def counted_start(worker: Worker) -> None:
+        starts.append(worker)
+        start_worker(worker)
+
+    monkeypatch.setattr(Worker, "_start", counted_start)
     tasks = make_tasks(make_problems(2), ["test-raise", "test-hang", "test-exact"],
                        time_limit=1.0)
     tasks += make_tasks(make_problems(1), ["test-crash"])
-    start = time.perf_counter()
     summary = run_tasks(tasks, tmp_path, workers=2, kill_grace=0.5)
-    assert time.perf_counter() - start < 40
     assert summary.counts == {"error": 3, "timeout": 2, "done": 2}
+    assert 2 <= len(starts) <= 5 and len(set(starts)) == 2
     rows = {(r["problem"], r["solver"]): r for r in load_rows(tmp_path)}
     assert len(rows) == 7
     for (_, solver), row in rows.items():
@@ -143,7 +150,8 @@ def test_an_erroring_and_a_hanging_solver_are_recorded_and_the_rest_completes(tm
             assert "worker process died (exit code 7" in row["message"]
         elif solver == "test-hang":
             assert row["status"] == "timeout" and row["wall_time_s"] >= 1.0
-            assert row["error"] is None and "killed" in row["message"]
+            assert row["error"] is None
+            assert row["message"] == "killed after 1.5 s, past its time limit"
         else:
             assert row["status"] == "done" and row["error"] < 1e-10
             assert row["design_converged"] and row["design_stable"]

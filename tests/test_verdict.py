@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 
 import rodbench
-from rodbench import cli
 from rodbench.api.design import EXACT_TOLERANCE, NOISE_TOLERANCE, ClosedForm, _verdict
 from rodbench.benchmark.suites import make_problem
 from rodbench.model.geometry import turning_to_xy, write_shape_csv
@@ -23,12 +22,6 @@ from rodbench.problems.unreached import DL, physical
 
 SILICONE = rodbench.Rod(2e6, 2e-3, 1100.0)
 NATURAL = 0.3 * np.sin(np.linspace(0.0, 3.0, 18))
-
-
-def _design(capsys, *argv):
-    status = cli.main(["design", *map(str, argv)])
-    out, err = capsys.readouterr()
-    return status, out, err
 
 
 @pytest.fixture(scope="module")
@@ -48,10 +41,10 @@ def test_the_hook_is_stable_but_its_closed_form_design_is_not_reached(hook):
 
 
 def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reached(
-        hook, tmp_path, capsys):
+        hook, tmp_path, run_cli):
     path = tmp_path / "hook.csv"
     write_shape_csv(path, hook)
-    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--youngs-modulus", 2e6,
+    status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--youngs-modulus", 2e6,
                                "--radius", 2e-3, "--density", 1100, "--budget-evals", 3000,
                                "--time-limit", 120, "--json")
     assert status == 0
@@ -88,10 +81,10 @@ def test_the_closed_form_design_is_reported_as_placed_by_hand(hook):
     assert result.verdict.endswith("not reached: " + closed.note)
 
 
-def test_an_exact_reached_target_has_no_verdict(capsys, tmp_path):
+def test_an_exact_reached_target_has_no_verdict(run_cli, tmp_path):
     path = tmp_path / "exact.csv"
     write_shape_csv(path, 0.01 * solve_static(NATURAL, 0.15, 0.4).xy)
-    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.15,
+    status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.15,
                                "--json")
     summary = json.loads(out)
     assert status == 0 and err == ""
@@ -109,10 +102,10 @@ def test_a_measured_target_is_judged_against_its_noise():
     assert result.error <= result.tolerance and result.reached and result.verdict == ""
 
 
-def test_the_budget_spent_line(capsys, tmp_path):
+def test_the_budget_spent_line(run_cli, tmp_path):
     path = tmp_path / "exact.csv"
     write_shape_csv(path, 0.01 * solve_static(NATURAL, 0.15, 0.4).xy)
-    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.15,
+    status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.15,
                                "--solver", "sa", "--budget-evals", 50, "--json")
     summary = json.loads(out)
     assert status == 0 and summary["status"] == "budget" and summary["error"] > 1e-3
@@ -122,10 +115,10 @@ def test_the_budget_spent_line(capsys, tmp_path):
     assert f"({miss:.3g} L; eq. 7 error {summary['error']:.3g}, tolerance 1e-09)" in err
 
 
-def test_the_no_rod_holds_it_line(capsys, tmp_path):
+def test_the_no_rod_holds_it_line(run_cli, tmp_path):
     path = tmp_path / "curl.csv"
     write_shape_csv(path, 0.01 * turning_to_xy(np.full(6, 0.25)))
-    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.6,
+    status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.6,
                                "--budget-evals", 300, "--time-limit", 2, "--json")
     summary = json.loads(out)
     assert status == 0 and summary["stable_target"] is False and not summary["reached"]
@@ -134,10 +127,10 @@ def test_the_no_rod_holds_it_line(capsys, tmp_path):
     assert "material" not in err
 
 
-def test_a_shape_in_millimetres_with_an_si_material_asks_about_units(capsys, tmp_path):
+def test_a_shape_in_millimetres_with_an_si_material_asks_about_units(run_cli, tmp_path):
     path = tmp_path / "mm.csv"
     write_shape_csv(path, 10.0 * solve_static(NATURAL, 0.15, 0.4).xy)  # 10 "m" edges: mm
-    status, out, err = _design(capsys, path, "-o", tmp_path / "n.csv", "--youngs-modulus", 1e9,
+    status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--youngs-modulus", 1e9,
                                "--radius", 1e-3, "--density", 1000, "--budget-evals", 200,
                                "--time-limit", 2, "--json")
     summary = json.loads(out)
