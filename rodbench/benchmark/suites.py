@@ -22,17 +22,22 @@ BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
     "unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces", "thickness",
 )
-"""The built-in families, in the order the suites and listings show them."""
+"""The families the suites draw on, in the order the suites and listings show them: every
+shipped family but those of :data:`IN_NO_SUITE`."""
 
 Member = tuple[str, str, int]
 
+IN_NO_SUITE = ("self-contact",)
+"""Shipped families in no suite: the targets of ``self-contact`` are for the self-contact check
+of :func:`rodbench.design` (docs/physics.md, section 11), which no solver of the benchmark runs."""
 SMOKE_LEAVES_OUT = ("unreached", *SCENE_FAMILIES, "arcs", "spline", "paper-spaces",
-                    "thickness")
-"""Built-in families without an instance in ``smoke`` (the main job's suite): no design reaches
+                    "thickness", *IN_NO_SUITE)
+"""Shipped families without an instance in ``smoke`` (the main job's suite): no design reaches
 the targets of ``unreached``, so every solver but the exact ones spends its whole time limit
 on each, which would make the main job a sixth longer; the scene families have their own suite,
 ``scenes``; ``arcs``, ``spline``, ``paper-spaces`` and ``thickness`` are posed in design
-spaces, which only some solvers search (suite ``make``). ``full`` has them all."""
+spaces, which only some solvers search (suite ``make``); ``self-contact`` is in no suite
+(:data:`IN_NO_SUITE`). ``full`` has all but ``self-contact``."""
 
 
 @dataclass(frozen=True)
@@ -97,8 +102,9 @@ TEST_SUITES = ("smoke", "paper", "hard", "noisy", "reference", "make", "full", "
 SUITES: dict[str, Suite] = {
     suite.name: suite
     for suite in (
-        Suite("smoke", 1, "a small instance of every family but unreached, seconds in all (tests, "
-              "CI)", _SMOKE),
+        Suite("smoke", 1, "small instances of seven families, seconds in all (tests, CI); it "
+              "leaves out unreached, tip-loaded, tapered, buoyant, clamped-clamped, "
+              "clamped-pinned, arcs, spline, paper-spaces, thickness and self-contact", _SMOKE),
         Suite("paper", 1, "the paper's cases: random smooth rods (Fig. 3, 7), the four special "
               "curves (Fig. 8) and the tendril sweep (Fig. 9)", _PAPER),
         Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
@@ -112,7 +118,8 @@ SUITES: dict[str, Suite] = {
               "and the paper's curves, designed in arcs:K and spline:K, and targets held by "
               "a radius per edge, designed in thickness (heuristic and model-based solvers "
               "and space-lm search the spaces, statics the thickness space)", _MAKE),
-        Suite("full", 7, "every instance of every family, seed 0",
+        Suite("full", 7, "every instance of every family but one, seed 0; it leaves out "
+              "self-contact",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
         Suite("scenes", 2, "tip-loaded, tapered and buoyant rods and rods held at both ends "
               "(clamped-clamped, clamped-pinned), for the solvers that claim their scenes",
