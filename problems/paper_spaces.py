@@ -51,8 +51,7 @@ class PaperSpaces(ProblemFamily):
         "tendril-spline8": (0.000841332, "space-lm, 1000 full-rod solves, seed 3493693240: "
                             "its task of the make reference run (reports/reference-make)"),
     }
-    """The lowest eq. (7) error known of each instance and how it was found (AMD EPYC, 2 cores
-    shared, load average 2.6; 1.9 to 9.8 s a run)."""
+    """The lowest eq. (7) error known of each instance and how it was found."""
 
     def instances(self) -> list[str]:
         return [_instance(curve, space) for curve in CURVES for space in SPACES]

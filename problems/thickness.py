@@ -102,7 +102,7 @@ class ThicknessFamily(ProblemFamily):
                         "of the make reference run (reports/reference-make)"),
     }
     """The lowest eq. (7) error known of the instances no design of the space holds, and how
-    it was found (AMD EPYC, 2 cores shared, load average 2.7 to 5; 10 to 52 s a run)."""
+    it was found."""
 
     def instances(self) -> list[str]:
         return list(INSTANCES)

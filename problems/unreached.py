@@ -11,7 +11,7 @@ that a loaded rod reaches and holds, as on ``infeasible``.
 
 Every target is a hook on a soft silicone rod (E = 2 MPa, radius 2 mm, density 1100 kg/m^3):
 a straight run from the clamp, then a curl of constant curvature. ``hook`` is the target a new
-user drew (issue 16): 40 points 5 mm apart, 195 mm long, L/L_gb = 4.3, curling down by 4 rad.
+user drew: 40 points 5 mm apart, 195 mm long, L/L_gb = 4.3, curling down by 4 rad.
 """
 
 from __future__ import annotations

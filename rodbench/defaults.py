@@ -88,7 +88,7 @@ BLAS_THREADS = 1
 """BLAS threads of every command, of the paper's figures and of closest-stable's SLSQP, as of
 the runner's workers: the dense algebra here is small (about 100 x 100, Levenberg-Marquardt
 steps and SLSQP), which a multi-threaded BLAS makes slower, by 3x on ``statics``' run on a
-soft tendril and 13x on one SLSQP run at a load of 7 on two cores."""
+soft tendril and 13x on one SLSQP run on two cores."""
 
 RADIUS_OVER_DL = DER_RADIUS_OVER_DL
 """Rod radius over edge length assumed by the self-contact check of :func:`rodbench.design`

@@ -57,7 +57,7 @@ def test_saved_edge_rods_pad_with_nan_and_keep_the_provenance(tmp_path):
     assert list(data["problem"]) == ["unreached/x4@0", "unreached/x6@0"]
 
 
-# issue 16, the branch at the stability edge. Two designs of the edge sample of `bench branch`
+# The branch at the stability edge. Two designs of the edge sample of `bench branch`
 # on which plain continuations in 400 and 4000 load steps both end in a fold at the same load
 # fraction (to 1e-8), while `solve_static`'s careful continuation (run where the fast one stops
 # short of full load) stepped over the fold onto another branch and said nothing; the plain

@@ -1,8 +1,8 @@
 """``design``'s verdict: reached or only stable, and one line on every answer that misses.
 
-The hook of ``unreached/hook`` (issue 16) is a stable equilibrium of its closed-form design that
-the rod loaded from its natural shape does not reach; the other lines are the target no rod
-holds, the budget spent, and a shape whose units are not the material's.
+The hook of ``unreached/hook``, a new user's drawing, is a stable equilibrium of its
+closed-form design that the rod loaded from its natural shape does not reach; the other lines
+are the target no rod holds, the budget spent, and a shape whose units are not the material's.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reac
                                "--time-limit", 120, "--json")
     assert status == 0
     summary = json.loads(out)
-    # a budget of forward solves, not of seconds: the search answers the same design under load
+    # a budget of forward solves, not of seconds: the same design on a fast or a slow machine
     assert summary["n_evals"] == 3000
     assert summary["solver"] == "closest-stable" and summary["stable_target"] is True
     closed = summary["closed_form"]

@@ -9,7 +9,7 @@ figures made by earlier runs. A new figure registers by adding an entry to :data
 The figures run with one BLAS thread (:data:`rodbench.defaults.BLAS_THREADS`), as the runner's
 workers do: the Levenberg-Marquardt steps of the refinements solve small dense systems (about
 100 x 100), which a multi-threaded BLAS makes slower on a shared machine, by 3x on the whole of
-``statics``' run on a soft tendril at a load of 7 on two cores.
+``statics``' run on a soft tendril on two cores.
 """
 
 from __future__ import annotations

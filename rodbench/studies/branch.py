@@ -14,7 +14,7 @@ are counted, from :func:`solve_static`'s flag and from the continuations.
 A second sample, the *edge sample* (:func:`run_edge`, :mod:`rodbench.studies.branch_edge`),
 holds the natural shapes that solvers answer on the ``infeasible``, ``tendril-sweep`` and
 ``unreached`` families and long ``cma-es`` searches for soft targets no rod holds: designs at
-the edge of the stable set, where branches part (issue 16). It is compared by the same rule,
+the edge of the stable set, where branches part. It is compared by the same rule,
 per source.
 
 The time per solve is measured on stiff rods (the benchmark cantilever and random smooth

@@ -2,7 +2,7 @@
 
 Random rods (:func:`rodbench.studies.branch.sample_rods`) rarely sit at the edge of the
 stable set; the designs that solvers answer for targets no rod holds, or holds but does not
-reach, often do (issue 16). Three sources, each rod recorded with the solver, problem and seed
+reach, often do. Three sources, each rod recorded with the solver, problem and seed
 it came from:
 
 - ``reference``: the ``natural`` answer of every row of the committed run folders
