@@ -72,6 +72,8 @@ plugins:
       handlers:
         python:
           options:
+            extensions:
+              - docs/griffe_imports.py:InspectedImports
             docstring_style: numpy
             show_root_heading: true
             show_root_full_path: false

@@ -12,6 +12,7 @@ command-line example give the same numbers; the API reference names every public
 from __future__ import annotations
 
 import doctest
+import importlib
 import json
 import re
 import shlex
@@ -37,6 +38,16 @@ NEEDS = {"guide/interop.md": "ioh"}
 CHEAP_COMMANDS = {"forward", "design", "list"}
 """Commands that a shell block's line runs in the tests (seconds each); the others parse only."""
 SHIPPED = "rodbench/data/"
+PLUGIN_CONTRACT = (
+    "rodbench.benchmark.solver.Solver",
+    "rodbench.benchmark.solver.SolveResult",
+    "rodbench.benchmark.solver.run_solver",
+    "rodbench.benchmark.objective",
+    "rodbench.benchmark.problem.Problem",
+    "rodbench.benchmark.family.ProblemFamily",
+    "rodbench.benchmark.registry.Registry",
+)
+"""What the API reference's section on the plug-in contract shows."""
 """Shell blocks name the shipped shapes by their path in a clone; tests use the installed ones
 (and their own folder for the blocks' ``/tmp/`` files)."""
 
@@ -193,6 +204,19 @@ def test_it_gives_the_numbers_of_the_command_line(python_api, tmp_path, capsys, 
 def test_the_api_reference_names_every_public_name():
     named = re.findall(r"^::: rodbench\.(\w+)$", (DOCS / "api.md").read_text(), flags=re.M)
     assert sorted(named) == sorted(rodbench.__all__)
+
+
+def test_the_api_reference_shows_the_plugin_contract_and_every_entry_exists():
+    """The solver base, its result and runner, the counted objective's module (its budget
+    too), problems, families and the registry; each entry imports."""
+    named = re.findall(r"^::: ([\w.]+)$", (DOCS / "api.md").read_text(), flags=re.M)
+    assert set(PLUGIN_CONTRACT) <= set(named)
+    for name in named:
+        module, _, attribute = name.rpartition(".")
+        try:
+            importlib.import_module(name)
+        except ModuleNotFoundError:
+            assert hasattr(importlib.import_module(module), attribute), name
 
 
 def test_the_results_schema_page_is_the_schema():
