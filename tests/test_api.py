@@ -119,6 +119,7 @@ def test_design_gives_what_the_command_writes(target, tmp_path, capsys):
     assert np.abs(exact.natural_xy - truth).max() < 1e-12
 
 
+@pytest.mark.slow
 def test_forward_gives_what_the_command_writes(tmp_path, capsys):
     natural = rodbench.turning_to_xy(np.linspace(0.0, 0.3, 28), theta0=0.4, dl=0.01,
                                      origin=(2, 3))

@@ -176,6 +176,7 @@ def test_independent_check_refutes_an_unstable_equilibrium():
     assert check["residual"] < 1e-12 and check["eig_min_rel"] < 0 and check["refuted"]
 
 
+@pytest.mark.slow
 def test_bench_branch_quick_writes_the_report(tmp_path, capsys, monkeypatch):
     checkout = Path(rodbench.__file__).resolve().parents[1]
     monkeypatch.chdir(checkout)  # the edge sample's reference answers are under ./reports

@@ -46,6 +46,7 @@ def test_margin_scales_dl_over_lgb_as_e_to_the_minus_third():
     assert stiffer == pytest.approx(0.1 * 1.01 ** (-1 / 3)) and stiffer < 0.1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("instance", ["upright-3", "upright-4"])
 def test_closest_stable_beats_ga_at_equal_budget(instance):
     problem = get_family("infeasible").make(instance, 0)
@@ -99,6 +100,7 @@ def test_a_stable_target_the_loaded_rod_misses_is_searched_not_answered_by_the_c
     assert searched.score.error < 0.95 * closed_form.score.error
 
 
+@pytest.mark.slow
 def test_closest_stable_searches_globally_where_the_local_search_stalls():
     """On the tendril of ``E2`` no rod holds the target and the deformed-coordinate search from
     starts near it ends at designs 0.45 away; the global stage finds a much closer one."""
@@ -112,6 +114,7 @@ def test_closest_stable_searches_globally_where_the_local_search_stalls():
     assert check.holds
 
 
+@pytest.mark.slow
 def test_closest_stable_keeps_to_its_time_limit(step_clock, monkeypatch):
     """The deformed-coordinate search runs no forward solve, so no solve's budget check stops
     it: it must stop at its own deadline (on the tendril of ``E4``, N = 101, one SLSQP run

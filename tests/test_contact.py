@@ -77,6 +77,7 @@ def test_a_bend_is_no_contact_but_its_legs_within_the_diameter_are():
     assert self_contact(hairpin, 1.01).found
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(6))
 def test_the_grid_finds_what_every_pair_finds(seed):
     rng = np.random.default_rng(seed)

@@ -112,6 +112,7 @@ def doctested(tmp_path_factory):
     return run
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("page", _pages_with("python"), ids=_name)
 def test_python_blocks_run(page, doctested, tmp_path, monkeypatch):
     if _name(page) in NEEDS:

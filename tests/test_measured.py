@@ -31,6 +31,7 @@ def _design_shape(fit, dl_over_lgb):
     return fit.clamp_point + fit.dl * eq.xy
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("level", [1e-3, 3e-3])
 def test_noisy_design_is_within_half_the_noise_of_the_clean_shape(tendril, level):
     clean = tendril.target
@@ -93,6 +94,7 @@ def test_measured_clamp_instance_is_noisy_everywhere_and_scores_a_fitted_clamp()
         make_problem("noisy", "tendril-1e-3", 0).score(natural, (np.zeros(2), 0.0))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("instance", ["tendril-all-1e-3", "tendril-all-3e-3", "smooth-all-1e-3"])
 def test_measured_solver_fits_the_clamp_and_halves_the_noise(instance):
     problem = make_problem("noisy", instance, 0)
@@ -103,6 +105,7 @@ def test_measured_solver_fits_the_clamp_and_halves_the_noise(instance):
     assert result.score.clean_error < 0.5 * run_solver("statics", problem).score.clean_error
 
 
+@pytest.mark.slow
 def test_irregular_noisy_polyline_is_fitted_to_the_curve(tendril):
     """2N points at random places on the clean curve (a cubic through the nodes), noise of
     1e-3 L on each coordinate of every point, fitted with the rod's length and clamp given."""

@@ -425,6 +425,7 @@ def test_the_verdict_compares_solvers_only_on_the_targets_they_all_ran():
                       "error 0.01 in 200 ms a task.")
 
 
+@pytest.mark.slow
 def test_designs_are_judged_in_their_own_scene():
     from rodbench.benchmark.suites import make_problem
     from rodbench.model.inextensible import solve_static

@@ -160,6 +160,7 @@ def test_an_erroring_and_a_hanging_solver_are_recorded_and_the_rest_completes(tm
 
 
 # -- resume ----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_a_run_killed_midway_resumes_without_lost_or_duplicated_rows(tmp_path):
     script = "import sys, runner_helpers; runner_helpers.slow_run(sys.argv[1])"
     command = [sys.executable, "-c", script, str(tmp_path)]
@@ -218,6 +219,7 @@ def test_two_runs_give_the_same_error_columns(tmp_path, local_run, quick_tasks):
                                   _by_key(local_run)[ERROR_COLUMNS])
 
 
+@pytest.mark.slow
 def test_the_dask_executor_gives_the_same_rows_as_the_local_pool(tmp_path, local_run,
                                                                  quick_tasks):
     summary = run_tasks(quick_tasks, tmp_path, workers=2, executor="dask")

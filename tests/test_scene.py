@@ -263,6 +263,7 @@ def test_the_der_model_agrees_with_the_statics_on_every_scene_family(family):
         assert gap < 2e-4, (problem.name, gap)
 
 
+@pytest.mark.slow
 def test_the_certified_full_load_newton_lands_where_the_continuation_does():
     # the branch certificate of docs/physics.md, section 7, generalised (section 10): where
     # it holds, the full-load Newton's answer is the end of the loading branch

@@ -76,6 +76,7 @@ def test_gauss_newton_from_a_straight_rod():
     assert result.n_evals <= 30
 
 
+@pytest.mark.slow
 def test_infeasible_target_is_flagged_and_refined():
     problem = infeasible_problem()
     closed_form = natural_from_target(problem.target, problem.dl_over_lgb).natural
