@@ -1,7 +1,8 @@
 """The problem-family contract, checked on every registered family, plug-ins included.
 
-Run it on one family with ``python -m pytest tests/test_family_conformance.py -k NAME``. The
-example family of ``examples/family`` is made installed through its entry point, as
+Run it on one family with
+``python -m pytest tests/problems/test_family_conformance.py -k NAME``. The example family of
+``examples/family`` is made installed through its entry point, as
 ``pip install ./examples/family`` would.
 """
 

@@ -1,9 +1,9 @@
 """The solver contract, checked on every registered solver, plug-ins included.
 
-Run it on one solver with ``python -m pytest tests/test_conformance.py -k NAME``. The example
-plug-in of ``examples/plugin`` is made installed here through a dist-info folder generated from
-its own ``pyproject.toml``, so that the registry finds it through ``importlib.metadata`` entry
-points exactly as it finds a pip-installed package.
+Run it on one solver with ``python -m pytest tests/solvers/test_conformance.py -k NAME``.
+The example plug-in of ``examples/plugin`` is made installed here through a dist-info folder
+generated from its own ``pyproject.toml``, so that the registry finds it through
+``importlib.metadata`` entry points exactly as it finds a pip-installed package.
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ NODES = {"ng:NGOpt": (33, 33)}
 """Rod nodes of the two check problems where a solver needs more than (6, 8): Nevergrad
 1.0.12's NGOpt picks its metamodel at these budgets, which fails inside the library on NumPy
 2.4 below about 20 variables ("TypeError: only 0-dimensional arrays can be converted to Python
-scalars"; a failed task, see tests/test_nevergrad.py) and does not start to fit at 31."""
+scalars"; a failed task, see tests/solvers/test_nevergrad.py) and does not start to fit at 31."""
 SPEND_BUDGET = 400
 SPEND_TIME_S = 3.0
 """Budgets of the check that a solver spends what it is given (on a target no rod holds)."""

@@ -76,8 +76,8 @@ DESIGN_BAD_OPTIONS = [
     ["--youngs-modulus", "1e9", "--radius", "1e-3"],
     ["--youngs-modulus", "1e9", "--radius", "1e-3", "--density", "0"],
 ]
-"""The bad options of ``tests/test_design.py`` (its ``--plot`` folder case is about a file the
-command writes, which the function does not), and two of the material."""
+"""The bad options of ``tests/commands/test_design.py`` (its ``--plot`` folder case is about a
+file the command writes, which the function does not), and two of the material."""
 
 
 @pytest.mark.parametrize("options", DESIGN_BAD_OPTIONS, ids=" ".join)

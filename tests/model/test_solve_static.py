@@ -1,6 +1,7 @@
 """The forward solver ``solve_static`` (inextensible statics) against independent references.
 
-Not the ``statics`` solver plug-in (the closed-form inverse): ``tests/test_solvers.py`` checks that.
+Not the ``statics`` solver plug-in (the closed-form inverse): ``tests/solvers/test_solvers.py``
+checks that.
 """
 
 from __future__ import annotations

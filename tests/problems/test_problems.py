@@ -125,7 +125,7 @@ def test_noisy_targets_differ_from_the_clean_one_by_about_the_stated_noise(probl
 def test_feasibility_is_the_stability_certificate(problems):
     for name, p in problems.items():
         if p.scene is not None and p.scene.support != "clamped-free":
-            continue  # held at both ends: tests/test_held_design.py
+            continue  # held at both ends: tests/inverse/test_held_design.py
         certificate = natural_from_target(p.target, p.dl_over_lgb, scene=p.scene)
         assert p.feasible is certificate.stable, name
         if p.family == "infeasible":

@@ -19,7 +19,7 @@ from rodbench.runner import make_tasks, run_tasks
 from rodbench.runner.store import COLUMNS, SCHEMA, ResultStore, load_rows, schema_markdown
 from rodbench.runner.worker import THREAD_ENV, Worker, worker_env
 
-TESTS = Path(__file__).parent
+TESTS = Path(__file__).parents[1]
 ERROR_COLUMNS = ["status", "error", "max_deviation", "natural_error", "design_converged",
                  "design_stable", "n_evals", "seed"]
 

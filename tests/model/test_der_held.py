@@ -20,7 +20,7 @@ COLUMN_NODES = 41
 
 def column(n_nodes: int = COLUMN_NODES) -> np.ndarray:
     """A nearly straight natural shape, curvature ``-0.01 cos(2 pi s)`` per L (as in
-    tests/test_supported.py): the imperfection that picks the way the column buckles."""
+    tests/model/test_supported.py): the imperfection that picks the way the column buckles."""
     s = np.linspace(0.0, 1.0, n_nodes - 2)
     bump = -0.01 / (n_nodes - 1) * np.cos(2.0 * np.pi * s)
     return bump - bump.mean()
