@@ -23,6 +23,7 @@ would then import the top-level package.
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -309,3 +310,28 @@ def test_a_design_never_comes_back_up_into_the_api():
     assert ("rodbench.pipeline", "rodbench.benchmark") in crossings
     upward = sorted((a, b) for a, b in crossings if b == "rodbench.api" and a != "rodbench")
     assert not upward, f"called back into the API from below: {upward}"
+
+
+def test_no_class_name_is_defined_twice():
+    """One name, one meaning: a class name is defined once in the package and its plug-ins."""
+    where: dict[str, list[str]] = {}
+    for name, path in _sources().items():
+        for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+            if isinstance(node, ast.ClassDef):
+                where.setdefault(node.name, []).append(name)
+    twice = {cls: modules for cls, modules in where.items() if len(modules) > 1}
+    assert not twice, f"class names defined more than once: {twice}"
+
+
+ISSUE_NUMBER = re.compile(r"\bissues? ?#?\d+", re.IGNORECASE)
+
+
+def test_no_file_cites_an_issue_number():
+    """A reader of the repository cannot follow an issue number: code, tests and docs name the
+    thing itself."""
+    files = [path for folder in ("rodbench", "solvers", "problems", "tests", "docs", "examples")
+             for path in (ROOT / folder).rglob("*") if path.suffix in (".py", ".md", ".toml")]
+    files.append(ROOT / "README.md")
+    cited = sorted(str(path.relative_to(ROOT)) for path in files
+                   if ISSUE_NUMBER.search(path.read_text(errors="replace")))
+    assert not cited, f"files citing an issue number: {cited}"
