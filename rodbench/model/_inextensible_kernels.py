@@ -225,16 +225,17 @@ def escape_saddle(theta, kappabar, gamma, w, e0, work):
 
 
 @njit(cache=True)
-def newton(theta, kappabar, gamma, w, tol, max_iter, strict, work):
-    """Minimise the energy from ``theta`` (updated in place): :func:`newton_from_trig`
-    after the sines and cosines of ``theta`` are put in the work array."""
+def newton_default(theta, kappabar, gamma, w, tol, max_iter, strict, work):
+    """Minimise the default scene's energy (uniform rod, gravity ``gamma W``) from ``theta``
+    (updated in place): :func:`newton_default_from_trig` after the sines and cosines of
+    ``theta`` are put in the work array."""
     edge_trig(theta, work[6], work[7])
-    return newton_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work)
+    return newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work)
 
 
 @njit(cache=True)
-def newton_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work):
-    """Minimise the energy from ``theta`` (updated in place) by damped Newton.
+def newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work):
+    """Minimise the default scene's energy from ``theta`` (updated in place) by damped Newton.
 
     Rows 6 and 7 of ``work`` must hold the sines and cosines of ``theta`` on entry.
 
@@ -355,11 +356,15 @@ def apply_correction(theta, step, smax, sin_t, cos_t):
         cos_t[i + 1] = c0 * cos_d - s0 * sin_d
 
 
-MAX_PREDICTOR = 2.0
-"""Largest edge-angle change, radians, of one tangent predictor of :func:`continuation`."""
-MAX_CORRECTION = 2.0
+MAX_ADAPTIVE_PREDICTOR = 2.0
+"""Largest edge-angle change, radians, of one tangent predictor of the adaptive
+:func:`continuation`: a loose cap, since the corrector's checks (:data:`MAX_FIRST_CORRECTION`,
+:data:`MAX_BEND`, :data:`MAX_CONTRACTION`) size its steps; :data:`CAREFUL_PREDICTOR` is the
+tighter one of :func:`careful_continuation`."""
+MAX_FIRST_CORRECTION = 2.0
 """Largest first Newton correction, radians of edge angle, that :func:`continuation` accepts
-at a predicted shape; a larger one rejects the step."""
+at a predicted shape; a larger one rejects the step (:data:`CAREFUL_CORRECTION` bounds instead
+the whole correction of :func:`careful_continuation`)."""
 MAX_BEND = 2.0
 """Largest first Newton correction at a predicted shape, relative to the length of the
 prediction (plus :data:`CORRECTOR_STEP`), that :func:`continuation` accepts: the branch may
@@ -437,30 +442,30 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
 
     Each iteration evaluates the gradient and Hessian, and computes the Newton correction
     ``delta_k = -H^-1 g``. The corrector gives up (returns ``accepted`` false) as soon as an
-    iterate's Hessian has an LDL^T pivot at or below ``stable_tol`` of its largest diagonal
-    (not a stable state), a turning angle reaches +-pi, the first correction exceeds
-    :data:`MAX_CORRECTION` or :data:`MAX_BEND` times ``predicted`` (the length of the
-    prediction, radians) plus :data:`CORRECTOR_STEP`, the contraction
-    ``|delta_1| / |delta_0|`` exceeds :data:`MAX_CONTRACTION`, or :data:`CORRECTOR_ITER`
-    corrections (at most ``max_iter``) do not converge. It has converged when the relative
-    residual (as in :func:`newton_from_trig`) is at most ``tol`` (or at the round-off level of
-    :func:`newton_from_trig`), or, with ``step_tol`` positive, when a correction after the
-    first (so that the contraction was checked) is at most ``step_tol`` radians: that last
-    correction is then applied without a new evaluation. Converged with ``step_tol`` zero
-    (full load), the correction computed at the converged iterate is applied too, so that an
+    iterate's Hessian has an LDL^T pivot at or below ``stable_tol`` of its largest diagonal (not
+    a stable state), a turning angle reaches +-pi, the first correction exceeds
+    :data:`MAX_FIRST_CORRECTION` or :data:`MAX_BEND` times ``predicted`` (the length of the
+    prediction, radians) plus :data:`CORRECTOR_STEP`, the contraction ``|delta_1| / |delta_0|``
+    exceeds :data:`MAX_CONTRACTION`, or :data:`CORRECTOR_ITER` corrections (at most
+    ``max_iter``) do not converge. It has converged when the relative residual (as in
+    :func:`newton_default_from_trig`) is at most ``tol`` (or at the round-off level of
+    :func:`newton_default_from_trig`), or, with ``step_tol`` positive, when a correction after
+    the first (so that the contraction was checked) is at most ``step_tol`` radians: that last
+    correction is then applied without a new evaluation. Converged with ``step_tol`` zero (full
+    load), the correction computed at the converged iterate is applied too, so that an
     ill-conditioned rod (small pivots, N in the thousands) is not left with the error of a
     residual just below ``tol``; the residual returned, that of the iterate before it, bounds
     the final one. On return rows 6 and 7 of ``work`` hold the sines and cosines of ``theta``
     (of the last evaluated iterate where an intermediate load's last correction was applied
-    without a new evaluation), the factorisation the Hessian of that iterate; row 8 is scratch (the
-    reciprocal pivots of :func:`ldlt_solve_reciprocal`).
+    without a new evaluation), the factorisation the Hessian of that iterate; row 8 is scratch
+    (the reciprocal pivots of :func:`ldlt_solve_reciprocal`).
 
     Returns ``(accepted, converged, evaluations, first, contraction, residual, pivot)``:
     ``converged`` false with ``accepted`` true means the checks passed but ``tol`` was not
     reached in the corrections allowed; ``first`` is ``|delta_0|`` and
     ``contraction`` ``|delta_1| / |delta_0|`` (0 when it converged at the prediction), both
-    max-norms in radians; ``residual`` and ``pivot`` (relative, as :func:`newton_from_trig`
-    returns them) are those of the last evaluated iterate.
+    max-norms in radians; ``residual`` and ``pivot`` (relative, as
+    :func:`newton_default_from_trig` returns them) are those of the last evaluated iterate.
     """
     m = theta.size - 1
     grad, diag, off, piv, step = work_views(work, m)
@@ -495,7 +500,7 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
             smax = max(smax, abs(step[i]))
         if it == 0:
             first = smax
-            if first > MAX_CORRECTION or first > MAX_BEND * predicted + CORRECTOR_STEP:
+            if first > MAX_FIRST_CORRECTION or first > MAX_BEND * predicted + CORRECTOR_STEP:
                 return False, False, 1, first, contraction, residual, pivot
         elif it == 1:
             contraction = smax / max(first, 1e-300)
@@ -523,7 +528,7 @@ def next_load_step(lam_step, predicted, first, contraction, accepted):
     The first correction and the contraction grow like ``lam_step^2`` for a tangent
     predictor (its error is second order), the bend (first correction over ``predicted``)
     like ``lam_step``; the step that would give :data:`TARGET_CONTRACTION`, half of
-    :data:`MAX_CORRECTION` and half of :data:`MAX_BEND` is ``lam_step`` times the smallest of
+    :data:`MAX_FIRST_CORRECTION` and half of :data:`MAX_BEND` is ``lam_step`` times the smallest of
     these factors; an accepted step grows at most :data:`MAX_GROWTH` times, a rejected one
     shrinks at least by half.
     """
@@ -531,7 +536,7 @@ def next_load_step(lam_step, predicted, first, contraction, accepted):
     if contraction > 0.0:
         factor = min(factor, TARGET_CONTRACTION / contraction)
     if first > 0.0:
-        factor = min(factor, 0.5 * MAX_CORRECTION / first)
+        factor = min(factor, 0.5 * MAX_FIRST_CORRECTION / first)
         bend = 0.5 * MAX_BEND * predicted / first
         factor = min(factor, bend * bend)
     factor = math.sqrt(factor)
@@ -549,10 +554,10 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
 
     Predictor-corrector continuation in the load fraction ``lam``: each step predicts along
     the tangent ``dtheta/dlam = -H^-1 gamma W cos(theta)`` (:func:`tangent_from_trig`, with
-    the LDL^T of the last corrector iterate), at most :data:`MAX_PREDICTOR` radians of
+    the LDL^T of the last corrector iterate), at most :data:`MAX_ADAPTIVE_PREDICTOR` radians of
     edge-angle change, and corrects by pure Newton (:func:`corrector`). A step is accepted
     only when every corrector iterate is a stable state, the first correction is at most
-    :data:`MAX_CORRECTION` radians and the first two contract by :data:`MAX_CONTRACTION` or
+    :data:`MAX_FIRST_CORRECTION` radians and the first two contract by :data:`MAX_CONTRACTION` or
     better: Newton then converges from the prediction to the one equilibrium in a
     neighbourhood of it that is several first corrections wide, and the branch, which starts
     within the prediction error of the prediction, is that equilibrium (docs/physics.md,
@@ -569,7 +574,7 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     checks follow, which :func:`careful_continuation` decides. Returns ``(reached_full_load,
     iterations, steps, stop_load, residual, pivot)``, ``stop_load`` NaN when full load was
     reached, else the load fraction of the last state (``theta``); ``residual`` and ``pivot``
-    (relative, as :func:`newton_from_trig`) those of the full-load equilibrium. Iterations
+    (relative, as :func:`newton_default_from_trig`) those of the full-load equilibrium. Iterations
     count the corrector's evaluations and the Newton iterations.
     """
     m = theta.size - 1
@@ -581,8 +586,8 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     inv = np.empty(m)
     saved = np.empty(theta.size)
     lam = 0.0
-    ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, 0.0, w, tol, max_iter,
-                                                       True, work)
+    ok, iterations, residual, pivot = newton_default_from_trig(theta, kappabar, 0.0, w, tol,
+                                                               max_iter, True, work)
     ok = ok and pivot > stable_tol
     smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, slope) if ok else 0.0
     lam_step = 1.0
@@ -591,7 +596,7 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     while ok and lam < 1.0 and steps < MAX_STEPS:
         steps += 1
         saved[:] = theta
-        lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
+        lam_step = min(lam_step, MAX_ADAPTIVE_PREDICTOR / max(smax, 1e-300))
         if not retried and lam + STRETCH * lam_step >= 1.0:
             lam_step = 1.0 - lam
         predict(theta, lam_step, slope, saved)
@@ -604,8 +609,8 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
         )
         iterations += its
         if accepted and last and not converged:  # round-off: polish by strict damped Newton
-            converged, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter,
-                                                     True, work)
+            converged, its, residual, pivot = newton_default(theta, kappabar, gamma, w, tol,
+                                                             max_iter, True, work)
             iterations += its
             converged = converged and pivot > stable_tol
         accepted = accepted and converged
@@ -623,7 +628,7 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
                 retried = False
                 continue
             slope[:] = previous  # the branch turned within the step: too long to follow it
-            first = 2.0 * MAX_CORRECTION
+            first = 2.0 * MAX_FIRST_CORRECTION
         theta[:] = saved
         lam_step = next_load_step(lam_step, predicted, first, contraction, False)
         retried = True
@@ -656,7 +661,7 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
     Natural-parameter continuation in the load fraction ``lam``: each step
     predicts along the tangent (:func:`tangent`), at most :data:`CAREFUL_PREDICTOR` radians of
     edge-angle change and :data:`CAREFUL_LOAD_STEP` of load, and corrects by strict Newton
-    (:func:`newton`). A step is accepted when the corrector converges to a stable
+    (:func:`newton_default`). A step is accepted when the corrector converges to a stable
     equilibrium within :data:`CAREFUL_CORRECTION` radians of the prediction; the step then
     grows by 1.5, else it halves. The branch is followed as a fine continuation follows it.
 
@@ -673,7 +678,7 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
     predicted = np.empty(theta.size)
     fold_load = math.nan
     lam, dlam = 0.0, CAREFUL_LOAD_STEP
-    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
+    ok, iterations, _, pivot = newton_default(theta, kappabar, 0.0, w, tol, max_iter, True, work)
     smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
@@ -685,7 +690,8 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
             predict(theta, lam_step, slope, saved)
         predicted[:] = theta
         target = 1.0 if lam + lam_step >= 1.0 - 1e-12 else lam + lam_step
-        ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
+        ok, its, _, pivot = newton_default(theta, kappabar, gamma * target, w, tol, max_iter,
+                                           True, work)
         iterations += its
         correction = 0.0
         for i in range(1, theta.size):
@@ -703,7 +709,7 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
                 fold_load = lam
             lam = min(1.0, lam + 1e-3)
             dlam = CAREFUL_LOAD_STEP
-            ok, its, _, pivot = newton(
+            ok, its, _, pivot = newton_default(
                 theta, kappabar, gamma * lam, w, tol, 20 * max_iter, False, work
             )
             iterations += its
@@ -732,7 +738,7 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     _, _, off, piv, _ = work_views(work, m)
     slope = np.empty(m)
     saved = np.empty(theta.size)
-    ok, iterations, _, pivot = newton(theta, kappabar, 0.0, w, tol, max_iter, True, work)
+    ok, iterations, _, pivot = newton_default(theta, kappabar, 0.0, w, tol, max_iter, True, work)
     if not (ok and pivot > stable_tol):
         return False, iterations, 0.0, 0
     tangent(theta, gamma, w, off, piv, slope)
@@ -749,7 +755,8 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
             target = (k + (index + 1) / (1 << level)) * base
         saved[:] = theta
         predict(theta, target - lam, slope, saved)
-        ok, its, _, pivot = newton(theta, kappabar, gamma * target, w, tol, max_iter, True, work)
+        ok, its, _, pivot = newton_default(theta, kappabar, gamma * target, w, tol, max_iter,
+                                           True, work)
         iterations += its
         tried += 1
         if ok and pivot > stable_tol:
@@ -775,7 +782,7 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
 def shape_from_trig(theta, sin_t, cos_t, turning, xy):
     """Deformed turning angles and node coordinates (units of ``dl``) from edge angles.
 
-    ``sin_t``, ``cos_t`` are the sines and cosines of ``theta`` (as :func:`newton` leaves
+    ``sin_t``, ``cos_t`` are the sines and cosines of ``theta`` (as :func:`newton_default` leaves
     them in rows 6 and 7 of its work array).
     """
     xy[0, 0] = 0.0
@@ -856,7 +863,7 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     start = theta.copy()
     ok, its, residual, pivot = False, 0, math.inf, -math.inf
     if certificate > 0.0:
-        ok, its, residual, pivot = newton_from_trig(
+        ok, its, residual, pivot = newton_default_from_trig(
             theta, kappabar, gamma, w, tol, max_iter, True, work
         )
     steps = 0
@@ -891,8 +898,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
                 else:
                     fold_load = last_stable
         if not ok:  # a fold: descend at full load from the last state
-            ok, its3, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False,
-                                               work)
+            ok, its3, residual, pivot = newton_default(theta, kappabar, gamma, w, tol, max_iter,
+                                                       False, work)
             its += its3
     # every path ends in an evaluation at the final angles, which leaves their sines and cosines
     shape_from_trig(theta, sin_t, cos_t, turning, xy)
@@ -940,7 +947,7 @@ def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turn
 def equilibrium_check(theta, kappabar, gamma):
     """``(relative residual, smallest relative pivot)`` of the energy at edge angles ``theta``.
 
-    The residual is as in :func:`newton`; the pivot is that of the unshifted Hessian over
+    The residual is as in :func:`newton_default`; the pivot is that of the unshifted Hessian over
     its largest diagonal entry, positive exactly when ``theta`` is a strict local minimum.
     """
     m = theta.size - 1
@@ -964,10 +971,10 @@ def full_load_newton(natural, theta0, gamma, tol, max_iter, turning, xy):
 
     It may land on any stable equilibrium (or a saddle it could not leave): the cost of one
     solve without the loading-branch promise. Returns ``(converged, iterations, residual,
-    pivot)`` as :func:`newton_from_trig` does.
+    pivot)`` as :func:`newton_default_from_trig` does.
     """
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, natural.size + 1))
-    ok, its, residual, pivot = newton(theta, kappabar, gamma, w, tol, max_iter, False, work)
+    ok, its, residual, pivot = newton_default(theta, kappabar, gamma, w, tol, max_iter, False, work)
     shape_from_trig(theta, work[6], work[7], turning, xy)
     return ok, its, residual, pivot

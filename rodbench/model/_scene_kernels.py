@@ -39,8 +39,11 @@ MAX_ESCAPES = 8
 """Saddle escapes of one non-strict Newton solve."""
 MAX_LOAD_STEP = 0.25
 """Largest load step of :func:`continuation`, a fraction of the full load."""
-MAX_PREDICTOR = 0.3
-"""Largest edge-angle change, radians, of one tangent predictor."""
+MAX_SCENE_PREDICTOR = 0.3
+"""Largest edge-angle change, radians, of one tangent predictor of the scene's
+:func:`continuation`; with :data:`MAX_CORRECTION` it keeps a step on its branch (the
+default scene's adaptive continuation has the looser
+:data:`~rodbench.model._inextensible_kernels.MAX_ADAPTIVE_PREDICTOR`)."""
 MAX_CORRECTION = 0.1
 """Largest edge-angle change, radians, the corrector may make to the prediction."""
 FOLD_STEP = 1e-6
@@ -48,7 +51,7 @@ FOLD_STEP = 1e-6
 
 (CONVERGED, STABLE, ITERATIONS, RESIDUAL, CONTINUATION_STEPS, SMALLEST_PIVOT, FOLD_LOAD,
  CERTIFICATE) = range(8)
-"""Indices of ``stats`` of :func:`solve_scene`."""
+"""Indices of ``stats`` of :func:`solve_one_scene`."""
 N_STATS = 8
 """Entries of ``stats``."""
 N_WORK = 11
@@ -142,8 +145,9 @@ def escape_saddle(theta, kappabar, b, v, h, lam, e0, work):
 
 
 @njit(cache=True)
-def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol, work):
-    """Minimise the energy at load fraction ``lam`` from ``theta`` (in place), damped Newton.
+def newton_scene(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol, work):
+    """Minimise the scene's energy at load fraction ``lam`` from ``theta`` (in place), damped
+    Newton.
 
     Rows 6 and 7 of ``work`` must hold the sines and cosines of ``theta`` on entry, and hold
     those of the final iterate on return, with the gradient, the Hessian and (on convergence)
@@ -227,7 +231,7 @@ def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, stable_tol, wor
 @njit(cache=True)
 def tangent(v, h, work, out):
     """The branch tangent ``dtheta / dlam = -H^-1 (V cos(theta) + H sin(theta))`` with the
-    Hessian's factors and the angles' trig that a converged :func:`newton` left in ``work``;
+    Hessian's factors and the angles' trig that a converged :func:`newton_scene` left in ``work``;
     returns the largest ``|out|``."""
     m = out.size
     off, piv, rhs = work[2, : max(m - 1, 0)], work[3, :m], work[10, :m]
@@ -246,7 +250,7 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol, work):
     """Follow the stable equilibrium from the natural shape (``lam = 0``) to full load.
 
     Natural-parameter continuation in ``lam``: a tangent predictor (at most
-    :data:`MAX_PREDICTOR` radians and :data:`MAX_LOAD_STEP` of load), a strict Newton
+    :data:`MAX_SCENE_PREDICTOR` radians and :data:`MAX_LOAD_STEP` of load), a strict Newton
     corrector; a step is accepted when the corrector converges to a stable equilibrium
     within :data:`MAX_CORRECTION` of the prediction (the step then grows by 1.5), else it
     halves. Below :data:`FOLD_STEP` the stable branch has ended in a fold: the load fraction
@@ -261,8 +265,8 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol, work):
     fold_load = math.nan
     lam, dlam = 0.0, MAX_LOAD_STEP
     edge_trig(theta, work[6], work[7])
-    ok, iterations, _, pivot = newton(theta, kappabar, b, v, h, 0.0, tol, max_iter, True,
-                                      stable_tol, work)
+    ok, iterations, _, pivot = newton_scene(theta, kappabar, b, v, h, 0.0, tol, max_iter, True,
+                                            stable_tol, work)
     smax = tangent(v, h, work, slope) if ok and pivot > stable_tol else -1.0
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
@@ -270,14 +274,14 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol, work):
         saved[:] = theta
         lam_step = min(dlam, 1.0 - lam)
         if smax >= 0.0:
-            lam_step = min(lam_step, MAX_PREDICTOR / max(smax, 1e-300))
+            lam_step = min(lam_step, MAX_SCENE_PREDICTOR / max(smax, 1e-300))
             for i in range(m):
                 theta[i + 1] = saved[i + 1] + lam_step * slope[i]
         predicted[:] = theta
         target = 1.0 if lam + lam_step >= 1.0 - 1e-12 else lam + lam_step
         edge_trig(theta, work[6], work[7])
-        ok, its, _, pivot = newton(theta, kappabar, b, v, h, target, tol, max_iter, True,
-                                   stable_tol, work)
+        ok, its, _, pivot = newton_scene(theta, kappabar, b, v, h, target, tol, max_iter,
+                                         True, stable_tol, work)
         iterations += its
         correction = 0.0
         for i in range(1, theta.size):
@@ -296,16 +300,16 @@ def continuation(theta, kappabar, b, v, h, tol, max_iter, stable_tol, work):
             lam = min(1.0, lam + 1e-3)
             dlam = MAX_LOAD_STEP
             edge_trig(theta, work[6], work[7])
-            ok, its, _, pivot = newton(theta, kappabar, b, v, h, lam, tol, 20 * max_iter,
-                                       False, stable_tol, work)
+            ok, its, _, pivot = newton_scene(theta, kappabar, b, v, h, lam, tol,
+                                             20 * max_iter, False, stable_tol, work)
             iterations += its
             smax = tangent(v, h, work, slope) if ok and pivot > stable_tol else -1.0
     return ok and lam >= 1.0, iterations, steps, fold_load
 
 
 @njit(cache=True, nogil=True)
-def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, certify, turning, xy,
-                stats):
+def solve_one_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, certify, turning,
+                    xy, stats):
     """Static equilibrium of one clamped-free scene into ``turning`` (N-2) and ``xy`` (N, 2).
 
     The equilibrium is the stable one the loads reach when raised together from zero. Where
@@ -333,8 +337,8 @@ def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, certify, tu
     if certificate > 0.0:
         start = theta.copy()
         edge_trig(theta, work[6], work[7])
-        ok, its, _, pivot = newton(theta, kappabar, b, v, h, 1.0, tol, max_iter, True,
-                                   stable_tol, work)
+        ok, its, _, pivot = newton_scene(theta, kappabar, b, v, h, 1.0, tol, max_iter, True,
+                                         stable_tol, work)
         ok = ok and pivot > stable_tol
         if not ok:
             theta[:] = start
@@ -343,8 +347,8 @@ def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, certify, tu
                                                  stable_tol, work)
         its += its2
     edge_trig(theta, work[6], work[7])
-    ok, its2, residual, pivot = newton(theta, kappabar, b, v, h, 1.0, tol, max_iter, False,
-                                       stable_tol, work)
+    ok, its2, residual, pivot = newton_scene(theta, kappabar, b, v, h, 1.0, tol, max_iter,
+                                             False, stable_tol, work)
     sin_t, cos_t = work[6], work[7]
     xy[0, 0] = 0.0
     xy[0, 1] = 0.0
@@ -366,7 +370,7 @@ def solve_scene(natural, theta0, b, v, h, tol, max_iter, stable_tol, certify, tu
 @njit(cache=True)
 def equilibrium_check(theta, kappabar, b, v, h):
     """``(relative residual, smallest relative pivot)`` of the full-load energy at ``theta``,
-    as in :func:`newton`: the pivot is positive exactly when ``theta`` is a strict minimum."""
+    as in :func:`newton_scene`: the pivot is positive exactly when ``theta`` is a strict minimum."""
     m = theta.size - 1
     work = np.zeros((N_WORK, theta.size))
     grad, diag, off, piv = work[0, :m], work[1, :m], work[2, : max(m - 1, 0)], work[3, :m]

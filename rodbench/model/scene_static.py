@@ -62,8 +62,8 @@ def solve_scene_loads(
     turning = np.empty(natural.size)
     xy = np.empty((natural.size + 2, 2))
     stats = np.empty(kernels.N_STATS)
-    kernels.solve_scene(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal,
-                        tol, max_iter, STABLE_TOL, certify, turning, xy, stats)
+    kernels.solve_one_scene(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal,
+                            tol, max_iter, STABLE_TOL, certify, turning, xy, stats)
     values = stats.tolist()
     converged = values[kernels.CONVERGED] != 0.0
     fold_load = values[kernels.FOLD_LOAD]
