@@ -11,8 +11,8 @@ from rodbench.benchmark.objective import Objective
 from rodbench.errors import InputError
 from rodbench.model import _der_kernels as kernels
 from rodbench.model.der import simulate_der
+from rodbench.model.held import solve_held
 from rodbench.model.scene import Scene
-from rodbench.model.supported import solve_supported
 
 COLUMN_NODES = 41
 """Nodes of the compressed column of the buckling check."""
@@ -20,7 +20,7 @@ COLUMN_NODES = 41
 
 def column(n_nodes: int = COLUMN_NODES) -> np.ndarray:
     """A nearly straight natural shape, curvature ``-0.01 cos(2 pi s)`` per L (as in
-    tests/test_supported.py): the imperfection that picks the way the column buckles."""
+    tests/test_held.py): the imperfection that picks the way the column buckles."""
     s = np.linspace(0.0, 1.0, n_nodes - 2)
     bump = -0.01 / (n_nodes - 1) * np.cos(2.0 * np.pi * s)
     return bump - bump.mean()
@@ -62,8 +62,8 @@ def test_the_der_model_agrees_with_the_statics_on_the_held_families(family):
     # reaction within 1e-4 relative (1.7e-8 to 1.2e-5)
     for instance in get_family(family).instances():
         problem = get_family(family).make(instance)
-        static = solve_supported(problem.natural, problem.dl_over_lgb, problem.theta0,
-                                 problem.scene)
+        static = solve_held(problem.natural, problem.dl_over_lgb, problem.theta0,
+                            problem.scene)
         der = simulate_der(problem.natural, problem.dl_over_lgb, problem.theta0,
                            radius_over_dl=0.01, scene=problem.scene)
         assert der.converged and der.stable, problem.name
@@ -84,7 +84,7 @@ def test_a_buckled_column_tends_to_the_static_one_as_the_rod_stiffens_in_stretch
     # reaction within 3e-6 relative
     natural = column()
     scene = Scene(support=support, far_end=far_end, gravity_scale=0.0)
-    static = solve_supported(natural, 0.05, 0.0, scene)
+    static = solve_held(natural, 0.05, 0.0, scene)
     assert static.ok and static.xy[COLUMN_NODES // 2, 1] < -5.0  # buckled, down by 0.17 L
     gaps = []
     for radius in (0.03, 0.01, 0.003):

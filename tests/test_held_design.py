@@ -8,8 +8,8 @@ import pytest
 
 from rodbench import Scene, design, forward, turning_to_xy
 from rodbench.inverse.held import design_held, held_family
-from rodbench.model import _supported_kernels as kernels
-from rodbench.model import supported
+from rodbench.model import _held_kernels as kernels
+from rodbench.model.held import _system, held_stability
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene_static import solve_scene
 
@@ -31,7 +31,7 @@ def _target(scene: Scene, dl_over_lgb: float = 0.1, theta0: float = 0.2):
 
 
 def _lagrangian_residual(theta, natural, reaction, dl_over_lgb, scene):
-    system = supported._system(natural, theta[0], scene, dl_over_lgb)
+    system = _system(natural, theta[0], scene, dl_over_lgb)
     work, miss = np.zeros((kernels.N_WORK, theta.size + 1)), np.empty(2)
     kernels.assemble(theta, np.asarray(reaction, float), 2.0, system.kappabar, system.b,
                      system.v, system.h, system.path, system.clamped, system.free,
@@ -90,8 +90,8 @@ def test_design_held_reproduces_the_target_with_every_member_it_reports(scene, c
         assert member.kept
         again = solve_scene(member.natural, 0.1, 0.2, scene)
         assert again.ok and error_eq7(again.xy, eq.xy) < 1e-9
-        assert supported.held_stability(theta, member.natural, member.parameters[:2], 0.1,
-                                        scene)[0]
+        assert held_stability(theta, member.natural, member.parameters[:2], 0.1,
+                              scene)[0]
 
 
 def test_design_of_a_held_target_in_its_units_and_frame():

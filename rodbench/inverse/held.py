@@ -21,7 +21,7 @@ M])``. A criterion picks one member:
 
 Both are linear least-squares problems in ``p``, solved exactly. A member is kept when it is
 stable (the inertia of the bordered Hessian at the target), reached (the forward solve of
-:func:`rodbench.model.supported.solve_supported` lands on the target within the tolerance of
+:func:`rodbench.model.held.solve_held` lands on the target within the tolerance of
 eq. 7) and holds the stiffness margin (docs/physics.md, section 9); otherwise the members on
 growing shells of the criterion around its optimum are tried, best first.
 """
@@ -34,10 +34,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from rodbench.inverse.margin import check_margin
+from rodbench.model.held import held_stability
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
-from rodbench.model.supported import held_stability
 
 CRITERIA = ("least-stress", "straightest")
 """The criteria that choose a member of the family."""

@@ -39,9 +39,9 @@ import numpy as np
 from rodbench.errors import InputError
 from rodbench.model import _der_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.held import check_reach, far_end_path
 from rodbench.model.parameters import gravity_weight
 from rodbench.model.scene import NodeLoads, Scene
-from rodbench.model.supported import check_reach, far_end_path
 from rodbench.validation import check_scalar, check_turning
 
 CANTILEVER_EIGENVALUE = 3.516
@@ -159,7 +159,7 @@ def simulate_der(
         ``tip_speed`` is the speed of the fastest free node (the rule stops once it is below
         ``tip_speed_tol``, after the path), and ``info["reaction"]`` the force the support
         exerts on the rod, ``sum_k dE/dX_k`` over the held nodes (units ``EI / dl^2``, as
-        :func:`~rodbench.model.supported.solve_supported`'s).
+        :func:`~rodbench.model.held.solve_held`'s).
 
     Raises
     ------
@@ -256,7 +256,7 @@ def _scene_nodes(scene: Scene, n_nodes: int, dl_over_lgb: float) -> NodeLoads:
 
 def _far_end(natural: np.ndarray, theta0: float, scene: Scene) -> tuple[int, np.ndarray]:
     """The first held node ``F`` and the far end's path of
-    :func:`~rodbench.model.supported.far_end_path` (zeros for a free far end, ``F = N``).
+    :func:`~rodbench.model.held.far_end_path` (zeros for a free far end, ``F = N``).
 
     Pinned, ``F = N - 1``; clamped, ``F = N - 2``: the whole last edge is held. At least one
     node (node 2) must stay free.

@@ -13,7 +13,7 @@ loaded by its own weight. A :class:`Scene` generalises it (docs/physics.md, sect
 - the supports: clamped at node 0 and free (the default), clamped at both ends (the far end's
   point and angle) or clamped and pinned (the far end's point). Every support has a static
   solver (:mod:`rodbench.model.scene_static` for the clamped-free scenes,
-  :mod:`rodbench.model.supported` for the held ones) and a dynamic DER one
+  :mod:`rodbench.model.held` for the held ones) and a dynamic DER one
   (:mod:`rodbench.model.der`).
 
 Masses and forces in these units do not depend on the number of nodes; the profiles are per

@@ -7,7 +7,7 @@ section 10 (O(N) a step), on the branch that every load reaches when all of them
 together from zero: a full-load Newton where the scene's branch certificate proves that branch
 unique, else a step-controlled continuation; folds are flagged and stability is the sign of
 every LDL^T pivot, as for the default scene (section 7). Rods held at both ends go to
-:mod:`rodbench.model.supported`.
+:mod:`rodbench.model.held`.
 """
 
 from __future__ import annotations
@@ -20,9 +20,9 @@ import numpy as np
 from rodbench.errors import InputError
 from rodbench.model import _scene_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.held import solve_held
 from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
 from rodbench.model.scene import Scene, SceneLoads
-from rodbench.model.supported import solve_supported
 from rodbench.validation import check_real, check_scalar, check_turning
 
 LOADS_CACHE = 64
@@ -103,7 +103,7 @@ def solve_scene(
     scene : Scene, optional
         The scene; the default (None or ``Scene()``) is :func:`~rodbench.solve_static`'s. A
         rod held at both ends (``clamped-clamped``, ``clamped-pinned``) goes to
-        :func:`rodbench.model.supported.solve_supported` (``tol`` and ``max_iter`` are its
+        :func:`rodbench.model.held.solve_held` (``tol`` and ``max_iter`` are its
         own there).
     tol, max_iter
         As for :func:`~rodbench.solve_static`.
@@ -132,7 +132,7 @@ def solve_scene(
     if scene is None or check_scene(scene, held=True).is_default:
         return solve_static(natural_turning, dl_over_lgb, theta0, tol=tol, max_iter=max_iter)
     if scene.support != "clamped-free":
-        return solve_supported(natural_turning, dl_over_lgb, theta0, scene)
+        return solve_held(natural_turning, dl_over_lgb, theta0, scene)
     natural = check_turning(natural_turning, 1)
     theta0 = check_scalar("theta0", theta0, False)
     check_real("dl_over_lgb", dl_over_lgb, "positive")

@@ -1,5 +1,7 @@
-"""Numba kernels of the static solver for rods held at both ends (docs/physics.md, section 10;
-:mod:`rodbench.model.supported`, whose module docstring states the equations and the path).
+"""Numba kernels of the static solver for rods held at both ends, "held" rods (a
+``clamped-clamped`` or ``clamped-pinned`` :attr:`~rodbench.model.scene.Scene.support`;
+docs/physics.md, section 10; :mod:`rodbench.model.held`, whose module docstring states the
+equations and the path).
 
 The unknowns are the free edge angles ``theta_1..theta_n`` (``n = N-2`` pinned, ``N-3``
 clamped: the last edge is the far clamp's) and the reaction ``R``. A Newton step solves the
@@ -46,7 +48,7 @@ def turned_back(theta, sin_t, cos_t):
 def assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work, miss):
     """Gradient of the Lagrangian, the free block of ``H_L`` and ``A`` at ``(theta, R, t)``
     into ``work``, the far end's miss into ``miss``; returns the moment scale of the
-    convergence test (module docstring of :mod:`rodbench.model.supported`), or -1 where an
+    convergence test (module docstring of :mod:`rodbench.model.held`), or -1 where an
     edge turns back on the one before (:func:`turned_back`: the bending energy is infinite
     there, and nothing is assembled)."""
     move = min(t, 1.0)
@@ -121,11 +123,11 @@ def inertia(free, work):
 
 
 @njit(cache=True)
-def newton(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, tol, max_iter,
-           max_step, work):
-    """The bordered Newton of the module docstring at ``t``, in place on ``theta[1:free+1]``
-    and ``r``; returns ``(converged, iterations)``. A step longer than ``max_step`` radians is
-    scaled down."""
+def newton_held(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, tol, max_iter,
+                max_step, work):
+    """Equilibrium of a held rod at path parameter ``t``: the bordered Newton of the module
+    docstring, in place on ``theta[1:free+1]`` and the reaction ``r``; returns ``(converged,
+    iterations)``. A step longer than ``max_step`` radians is scaled down."""
     miss = np.empty(2)
     n_edges = theta.size
     for it in range(max_iter + 1):
@@ -181,7 +183,7 @@ def stable(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work
 @njit(cache=True)
 def follow(theta, r, kappabar, b, v, h, path, clamped, free, load_scale, tol, max_iter,
            max_step, max_path_step, max_correction, fold_step, stats):
-    """The continuation of :mod:`rodbench.model.supported` from ``t = 0`` to ``t = 2``, in
+    """The continuation of :mod:`rodbench.model.held` from ``t = 0`` to ``t = 2``, in
     place on ``theta`` and ``r`` (the last stable state accepted): a secant predictor, the
     bordered Newton as corrector, a step accepted only where the correction stays within
     ``max_correction`` radians and the equilibrium is stable; the step grows by 1.5 up to
@@ -210,8 +212,8 @@ def follow(theta, r, kappabar, b, v, h, path, clamped, free, load_scale, tol, ma
         trial_r[0] = r[0] + ratio * (r[0] - prev_r[0])
         trial_r[1] = r[1] + ratio * (r[1] - prev_r[1])
         predicted = trial.copy()
-        ok, its = newton(trial, trial_r, target, kappabar, b, v, h, path, clamped, free,
-                         load_scale, tol, max_iter, max_step, work)
+        ok, its = newton_held(trial, trial_r, target, kappabar, b, v, h, path, clamped, free,
+                              load_scale, tol, max_iter, max_step, work)
         iterations += its
         if ok and np.abs(trial - predicted).max() <= max_correction:
             negative, _ = stable(trial, trial_r, target, kappabar, b, v, h, path, clamped,

@@ -1,4 +1,4 @@
-"""Rods held at both ends (rodbench.model.supported, docs/physics.md, section 10): the bordered
+"""Rods held at both ends (rodbench.model.held, docs/physics.md, section 10): the bordered
 Newton against the continuum elastica, and stability by the inertia of the bordered system."""
 
 from __future__ import annotations
@@ -8,14 +8,14 @@ import pytest
 from scipy.integrate import solve_bvp
 
 from rodbench import InputError, Scene, solve_scene
-from rodbench.model import _supported_kernels as kernels
-from rodbench.model.supported import (
+from rodbench.model import _held_kernels as kernels
+from rodbench.model.held import (
     MAX_ITER,
     MAX_NEWTON_STEP,
     TOL,
     _system,
     held_stability,
-    solve_supported,
+    solve_held,
 )
 
 IMPERFECTION = -0.01
@@ -91,10 +91,10 @@ def test_only_the_first_buckling_mode_of_a_clamped_column_is_stable():
     theta = -0.3 * np.sin(4.0 * np.pi * s[:-1])
     theta -= theta.mean()
     reaction = np.array([-160.0, 0.0]) / (n - 1) ** 2
-    converged, _ = kernels.newton(theta, reaction, 2.0, system.kappabar, system.b, system.v,
-                                  system.h, system.path, system.clamped, system.free,
-                                  system.scale, TOL, MAX_ITER, MAX_NEWTON_STEP,
-                                  np.zeros((kernels.N_WORK, n)))
+    converged, _ = kernels.newton_held(theta, reaction, 2.0, system.kappabar, system.b,
+                                       system.v, system.h, system.path, system.clamped,
+                                       system.free, system.scale, TOL, MAX_ITER,
+                                       MAX_NEWTON_STEP, np.zeros((kernels.N_WORK, n)))
     assert converged and not held_stability(theta, natural(n), reaction, 0.01, scene)[0]
     elastica = [held_elastica(d, 0.0, mode=m).p[0] for m in (1, 2)]
     assert elastica[1] / elastica[0] == pytest.approx(4.0, rel=0.1)
@@ -122,4 +122,4 @@ def test_a_pinned_far_end_turns_freely_and_holds_its_point():
 def test_a_far_end_out_of_reach_of_a_clamped_last_edge_is_an_input_error():
     scene = Scene(support="clamped-clamped", far_end=(1.0, 0.0, np.pi))
     with pytest.raises(InputError, match="further from the clamp"):
-        solve_supported(natural(21), 0.05, 0.0, scene)
+        solve_held(natural(21), 0.05, 0.0, scene)

@@ -1,5 +1,10 @@
 """Static equilibrium of a rod held at both ends: clamped-clamped and clamped-pinned scenes.
 
+"Held" means held at both ends throughout rodbench: a scene whose
+:attr:`~rodbench.model.scene.Scene.support` is ``clamped-clamped`` or ``clamped-pinned``. This
+module solves such a rod forward (natural shape in, equilibrium out);
+:mod:`rodbench.inverse.held` designs one (target in, natural shape out).
+
 Node 0 and the first edge are clamped as always. The far end's node ``N-1`` is held at a point
 ``P`` (pinned), and for a clamped far end its last edge too, at the angle ``alpha`` (the whole
 edge clamped, as at node 0: docs/physics.md, section 1). The support's reaction ``R`` at the
@@ -20,7 +25,7 @@ shape puts it to its support along a straight line (and, clamped, its angle turn
 then every load rises from zero together; a step-controlled continuation with a secant
 predictor follows that path, accepting only stable equilibria, and flags a fold where the
 step falls below :data:`FOLD_STEP`. The loop runs in the Numba kernels of
-:mod:`rodbench.model._supported_kernels`; this module checks the input and builds their data.
+:mod:`rodbench.model._held_kernels`; this module checks the input and builds their data.
 """
 
 from __future__ import annotations
@@ -31,8 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.errors import InputError
+from rodbench.model import _held_kernels as kernels
 from rodbench.model import _scene_kernels
-from rodbench.model import _supported_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.scene import Scene
 from rodbench.validation import check_real, check_turning
@@ -55,7 +60,7 @@ FOLD_STEP = 1e-6
 
 @dataclass(frozen=True)
 class _System:
-    """One supported rod's data for the kernels of :mod:`rodbench.model._supported_kernels`."""
+    """One held rod's data for the kernels of :mod:`rodbench.model._held_kernels`."""
 
     kappabar: np.ndarray
     b: np.ndarray
@@ -112,7 +117,7 @@ def _system(natural: np.ndarray, theta0: float, scene: Scene, dl_over_lgb: float
                    1.0 + _scene_kernels.load_scale(loads.vertical, loads.horizontal), start)
 
 
-def solve_supported(
+def solve_held(
     natural_turning: np.ndarray, dl_over_lgb: float, theta0: float, scene: Scene
 ) -> Equilibrium:
     """Static equilibrium of a rod clamped at node 0 and clamped or pinned at its far end.
@@ -148,7 +153,7 @@ def solve_supported(
     check_real("dl_over_lgb", dl_over_lgb, "positive")
     theta0 = check_real("theta0", theta0)
     if not isinstance(scene, Scene) or scene.support == "clamped-free":
-        raise InputError("solve_supported needs a clamped-clamped or clamped-pinned scene")
+        raise InputError("solve_held needs a clamped-clamped or clamped-pinned scene")
     system = _system(natural, theta0, scene, dl_over_lgb)
     check_reach(system.path, natural, system.clamped)
     theta, reaction = system.start.copy(), np.zeros(2)
