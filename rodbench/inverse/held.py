@@ -1,5 +1,8 @@
 """Designs for a rod held at both ends: the family of exact designs and a choice within it.
 
+This module designs a held rod (target in, natural shape out); :mod:`rodbench.model.held`
+solves one forward.
+
 The far support's reaction is unknown (docs/physics.md, section 10), so the closed form of
 section 4 leaves it free: with the reaction ``R = (R_x, R_y)`` acting at the far node like a
 point force, and for a clamped far end the moment ``M`` there, the moment at node j is
