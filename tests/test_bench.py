@@ -156,7 +156,7 @@ def test_dense_and_tridiagonal_hessians_agree(monkeypatch):
 
 
 def test_independent_check_accepts_solutions_and_refutes_non_equilibria():
-    case = stability.Case(np.linspace(-0.5, 0.5, 48), 0.08, 0.2, index=0, kind="smooth")
+    case = stability.RandomRod(np.linspace(-0.5, 0.5, 48), 0.08, 0.2, index=0, kind="smooth")
     eq = rodbench.solve_static(case.natural, case.dl_over_lgb, case.theta0)
     assert eq.ok and not stability.independent_check(case, eq.turning, eq.xy)["refuted"]
     moved = eq.turning.copy()
@@ -170,7 +170,7 @@ def test_independent_check_accepts_solutions_and_refutes_non_equilibria():
 def test_independent_check_refutes_an_unstable_equilibrium():
     # a straight rod standing up is an equilibrium; it buckles under its weight for L/L_gb > 2.5
     n = 51
-    up = stability.Case(np.zeros(n - 2), 5.0 / (n - 1), math.pi / 2, index=0, kind="straight")
+    up = stability.RandomRod(np.zeros(n - 2), 5.0 / (n - 1), math.pi / 2, index=0, kind="straight")
     check = stability.independent_check(up, np.zeros(n - 2), rodbench.turning_to_xy(
         np.zeros(n - 2), math.pi / 2))
     assert check["residual"] < 1e-12 and check["eig_min_rel"] < 0 and check["refuted"]

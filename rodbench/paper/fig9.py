@@ -133,7 +133,7 @@ def run_variant(problem: Problem, variant: Variant) -> Run:
 
 
 @dataclass(frozen=True)
-class Case:
+class SweepRod:
     """One rod of the sweep: the design panels and every variant's run."""
 
     design: Design
@@ -145,7 +145,7 @@ class Case:
 
 
 def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS,
-            der_all: bool = True) -> list[Case]:
+            der_all: bool = True) -> list[SweepRod]:
     """Design and evaluate every rod of ``cases``; the DER variants run on ``der_cases``
     only, and with ``der_all=False`` the designs of ``bottom-up`` and ``statics`` are relaxed
     in DER only on the rods with dl/L_gb <= 0.0418 (the others' DER relaxations, of soft rods
@@ -168,7 +168,7 @@ def compute(cases=CASES, der_cases=DER_CASES, variants=VARIANTS,
                                   r.wall_time_s, r.n_evals)
             else:
                 runs[v.key] = run_variant(problem, v)
-        out.append(Case(d, runs))
+        out.append(SweepRod(d, runs))
     return out
 
 
@@ -188,7 +188,7 @@ LINES = {
 }
 
 
-def plot(cases: list[Case], variants=VARIANTS) -> Figure:
+def plot(cases: list[SweepRod], variants=VARIANTS) -> Figure:
     fig = Figure(figsize=(17, 13), layout="constrained")
     grid = fig.add_gridspec(3, 4, height_ratios=(1, 1, 1.25))
     for k, c in enumerate(cases):
@@ -239,36 +239,36 @@ def plot(cases: list[Case], variants=VARIANTS) -> Figure:
     return fig
 
 
-def _floor(cases: list[Case]) -> float:
+def _floor(cases: list[SweepRod]) -> float:
     """Bottom of panel B: the decade below the one of its smallest positive error."""
     errors = [e for c in cases for r in c.runs.values() for e in (r.static_error, r.der_error)
               if math.isfinite(e) and e > 0]
     return 10.0 ** math.floor(math.log10(min(errors, default=1e-14)) - 1.0)
 
 
-def _e(c: Case, key: str, measure: str = "static_error") -> str:
+def _e(c: SweepRod, key: str, measure: str = "static_error") -> str:
     value = getattr(c.runs[key], measure) if key in c.runs else math.nan
     return f"{value:.1e}" if math.isfinite(value) else "-"
 
 
-def _der_cell(c: Case, key: str) -> str:
+def _der_cell(c: SweepRod, key: str) -> str:
     if key not in c.runs:
         return "-"
     r = c.runs[key]
     return f"{r.der_error:.1e} / {r.static_error:.1e} / {r.wall_time_s:.0f} s"
 
 
-def _range(cases: list[Case], key: str, measure: str) -> str:
+def _range(cases: list[SweepRod], key: str, measure: str) -> str:
     values = [getattr(c.runs[key], measure) for c in cases if key in c.runs]
     return f"{min(values):.0e} to {max(values):.0e}" if values else "-"
 
 
-def _ratio(cases: list[Case], key: str) -> str:
+def _ratio(cases: list[SweepRod], key: str) -> str:
     values = [c.runs[key].der_error for c in cases if key in c.runs]
     return f"{PAPER_ERROR / max(values):.0f}" if values else "-"
 
 
-def summary(cases: list[Case]) -> str:
+def summary(cases: list[SweepRod]) -> str:
     exact_cols = ("i", "E (Pa)", "dl/L_gb", "certificate", "bottom-up e", "time (s)",
                   "statics e", "time (s)", "statics solves", "bottom-up in DER",
                   "statics in DER")

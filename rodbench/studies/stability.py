@@ -63,14 +63,14 @@ EXTREME_TURN = 3.0
 
 
 @dataclass(frozen=True)
-class Case(SampledRod):
-    """One random test case: a sampled rod with its index and kind."""
+class RandomRod(SampledRod):
+    """One random rod of the study: a sampled rod with its index and kind."""
 
     index: int
     kind: str
 
 
-def draw_case(rng: np.random.Generator, index: int, max_nodes: int = MAX_NODES) -> Case:
+def draw_case(rng: np.random.Generator, index: int, max_nodes: int = MAX_NODES) -> RandomRod:
     """One random case (see the module docstring for the distribution)."""
     n = int(np.clip(round(math.exp(rng.uniform(math.log(3), math.log(max_nodes)))), 3,
                     max_nodes))
@@ -90,7 +90,7 @@ def draw_case(rng: np.random.Generator, index: int, max_nodes: int = MAX_NODES) 
         turning = rng.uniform(-amplitude, amplitude, n - 2)
     else:
         turning = rng.uniform(-EXTREME_TURN, EXTREME_TURN, n - 2)
-    return Case(turning, ratio, theta0, index=index, kind=kind)
+    return RandomRod(turning, ratio, theta0, index=index, kind=kind)
 
 
 def weights_beyond(n_nodes: int) -> np.ndarray:
@@ -157,12 +157,12 @@ def _smallest_eigenvalue(theta: np.ndarray, kappabar: np.ndarray, gamma: float) 
     return {"eig_min_rel": lo / max(hi, 1e-300), "asymmetry": asym, "hessian": method}
 
 
-def independent_check(case: Case, turning: np.ndarray, xy: np.ndarray) -> dict:
+def independent_check(case: RandomRod, turning: np.ndarray, xy: np.ndarray) -> dict:
     """Check a reported equilibrium without the solver's kernels.
 
     Parameters
     ----------
-    case : Case
+    case : RandomRod
         The natural shape, ``dl / L_gb`` and clamp angle that were solved.
     turning, xy : ndarray
         The reported deformed turning angles (N-2,) and node positions (N, 2), units of dl.
@@ -207,7 +207,7 @@ def independent_check(case: Case, turning: np.ndarray, xy: np.ndarray) -> dict:
             "reasons": reasons}
 
 
-def _case_record(case: Case, eq, check: dict | None) -> dict:
+def _case_record(case: RandomRod, eq, check: dict | None) -> dict:
     record = {
         "index": case.index, "kind": case.kind, "n_nodes": case.n_nodes,
         "dl_over_lgb": case.dl_over_lgb, "length_over_lgb": case.dl_over_lgb * (case.n_nodes - 1),
@@ -254,7 +254,7 @@ def run_stability(
     samples = min(samples, 200) if quick else samples
     rng = np.random.default_rng(seed)
     cases = [draw_case(rng, i) for i in range(samples)]
-    by_n: dict[int, list[Case]] = {}
+    by_n: dict[int, list[RandomRod]] = {}
     for case in cases:
         by_n.setdefault(case.n_nodes, []).append(case)
     solve_static_batch(np.zeros((2, 1)), 0.1)  # compile before timing
