@@ -26,7 +26,7 @@ from rodbench.inverse.levenberg_marquardt import (
     LevenbergMarquardt,
     clip_natural,
 )
-from rodbench.inverse.margin import check_margin
+from rodbench.inverse.margin import assess_margin
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7
@@ -123,7 +123,7 @@ class DesignCheck:
 
     def if_holds(self, natural: np.ndarray) -> Design | None:
         """``natural`` as a design if it holds with the margin (three solves)."""
-        check = check_margin(natural, self.problem.dl_over_lgb, self.margin, self._solve)
+        check = assess_margin(natural, self.problem.dl_over_lgb, self.margin, self._solve)
         if not check.holds:
             return None
         target = self.problem.target

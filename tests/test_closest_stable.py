@@ -9,7 +9,7 @@ from rodbench.benchmark.family import get_family
 from rodbench.benchmark.solver import run_solver
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.inverse.closest import closest_held_shape
-from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
+from rodbench.inverse.margin import assess_margin, perturbed_dl_over_lgb
 from rodbench.inverse.stable_set import smallest_eigenvalue, stability_margin
 from rodbench.model.inextensible import solve_static
 
@@ -54,8 +54,8 @@ def test_closest_stable_beats_ga_at_equal_budget(instance):
                          seed=0)
     assert closest.n_evals <= budget
     assert closest.score.error < ga.score.error
-    check = check_margin(closest.natural, problem.dl_over_lgb, 0.01,
-                         lambda x, d: solve_static(x, d, problem.theta0))
+    check = assess_margin(closest.natural, problem.dl_over_lgb, 0.01,
+                          lambda x, d: solve_static(x, d, problem.theta0))
     assert check.holds
 
 
@@ -106,8 +106,8 @@ def test_closest_stable_searches_globally_where_the_local_search_stalls():
                         budget_evals=3000, seed=0)  # no clock: reproducible
     assert result.n_evals <= 3000
     assert result.score.error < 0.2
-    check = check_margin(result.natural, problem.dl_over_lgb, 0.01,
-                         lambda x, d: solve_static(x, d, problem.theta0))
+    check = assess_margin(result.natural, problem.dl_over_lgb, 0.01,
+                          lambda x, d: solve_static(x, d, problem.theta0))
     assert check.holds
 
 

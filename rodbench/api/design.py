@@ -36,7 +36,7 @@ from rodbench.inverse.held import (
     design_held,
     far_end_miss,
 )
-from rodbench.inverse.margin import check_margin, perturbed_dl_over_lgb
+from rodbench.inverse.margin import assess_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit, fit_measured
 from rodbench.inverse.regularisation import estimate_noise
 from rodbench.model.geometry import turning_to_xy
@@ -437,13 +437,13 @@ def _solver_params(options: DesignOptions, shape: Shape, measured: bool) -> dict
 
 def _margin(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool, float]:
     """Whether the design holds with the stiffness margin
-    (:func:`rodbench.inverse.margin.check_margin`), and its largest eq. (7) error against the
+    (:func:`rodbench.inverse.margin.assess_margin`), and its largest eq. (7) error against the
     target at ``E`` and ``E (1 -+ margin)``."""
 
     def solve(natural: np.ndarray, dl_over_lgb: float):
         return solve_scene(natural, dl_over_lgb, problem.theta0, problem.scene)
 
-    check = check_margin(natural, problem.dl_over_lgb, margin, solve)
+    check = assess_margin(natural, problem.dl_over_lgb, margin, solve)
     perturbed = check.perturbed
     if not perturbed and margin > 0.0:  # the nominal solve failed: the check stopped there
         perturbed = tuple(solve(natural, r)

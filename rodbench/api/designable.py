@@ -37,7 +37,7 @@ from rodbench.defaults import (
 )
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
-from rodbench.inverse.margin import check_margin
+from rodbench.inverse.margin import assess_margin
 from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
@@ -95,7 +95,7 @@ def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
 
     if not inverse.stable:
         return Point(dl_over_lgb, False, False, False, False, math.inf)
-    check = check_margin(inverse.natural, dl_over_lgb, margin, solve)
+    check = assess_margin(inverse.natural, dl_over_lgb, margin, solve)
     eq = check.nominal
     error = float(error_eq7(eq.xy, target)) if eq.ok else math.inf
     clear = not (self_contact(turning_to_xy(inverse.natural, theta0), radius_over_dl).found

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.defaults import CONTACT_FREE_BISECTIONS, CONTACT_FREE_STEPS
-from rodbench.inverse.margin import check_margin
+from rodbench.inverse.margin import assess_margin
 from rodbench.model import _contact_kernels as contact_kernels
 from rodbench.model.contact import self_contact
 from rodbench.model.equilibrium import Equilibrium
@@ -74,7 +74,7 @@ class Rod:
 
     def judge(self, natural: np.ndarray, t: float = 1.0) -> Candidate:
         """Clear: holds with the margin and neither shape touches itself."""
-        check = check_margin(natural, self.dl_over_lgb, self.margin, self.solve)
+        check = assess_margin(natural, self.dl_over_lgb, self.margin, self.solve)
         eq = check.nominal
         clear = bool(check.holds and not self.touches(natural, eq.xy))
         error = float(error_eq7(eq.xy, self.target)) if eq.ok else np.inf

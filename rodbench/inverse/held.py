@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rodbench.inverse.margin import check_margin
+from rodbench.inverse.margin import assess_margin
 from rodbench.model.held import held_stability
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene import Scene
@@ -227,11 +227,11 @@ def _examine(family: HeldFamily, name: str, p: np.ndarray, value: float, target:
         def solve(nat: np.ndarray, ratio: float):
             return solve_scene(nat, ratio, family.theta[0], scene)
 
-        check = check_margin(natural, dl_over_lgb, 0.0, solve)
+        check = assess_margin(natural, dl_over_lgb, 0.0, solve)
         error = error_eq7(check.nominal.xy, target) if check.nominal.ok else np.inf
         reached = bool(error <= tolerance)
         held = reached and (margin == 0.0
-                            or check_margin(natural, dl_over_lgb, margin, solve).holds)
+                            or assess_margin(natural, dl_over_lgb, margin, solve).holds)
     return HeldMember(name, p, value, natural, stable, reached, held, float(error))
 
 

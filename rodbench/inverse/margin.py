@@ -63,10 +63,10 @@ class MarginCheck:
     perturbed: tuple[Equilibrium, ...] = ()
 
 
-def check_margin(
+def assess_margin(
     natural: np.ndarray, dl_over_lgb: float, margin: float, solve: Forward
 ) -> MarginCheck:
-    """Test whether the design ``natural`` holds with stiffness margin ``margin``.
+    """Assess whether the design ``natural`` holds with stiffness margin ``margin``.
 
     Parameters
     ----------
@@ -79,6 +79,12 @@ def check_margin(
     solve : callable
         Forward solve ``(natural, dl_over_lgb) -> Equilibrium`` at the design's clamp (three
         calls, or one when the nominal solve fails).
+
+    Returns
+    -------
+    MarginCheck
+        The verdict and the equilibria behind it; a design that does not hold is reported
+        there, not raised.
     """
     natural = np.asarray(natural, dtype=float)
     nominal = solve(natural, dl_over_lgb)

@@ -174,11 +174,11 @@ REPORT_MARGIN = 0.01
 
 def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.DataFrame:
     """``frame`` with ``holds_margin``: 1.0 where the row's design holds when E is
-    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.inverse.margin.check_margin`),
+    :data:`REPORT_MARGIN` lower and higher (:func:`rodbench.inverse.margin.assess_margin`),
     solved in its own scene (:func:`design_forward`), 0.0 where it does not or the row has no
     solved design, NaN where the design cannot be solved again (its problem or its
     parameters are not recorded)."""
-    from rodbench.inverse.margin import check_margin
+    from rodbench.inverse.margin import assess_margin
 
     holds = np.zeros(len(frame))
     clamps = frame["clamp"] if "clamp" in frame else [None] * len(frame)
@@ -194,7 +194,7 @@ def with_margin(frame: pd.DataFrame, problems: Mapping[str, Problem]) -> pd.Data
             holds[i] = np.nan
             continue
         theta0 = design_clamp(problem, clamp)[1]
-        check = check_margin(np.asarray(json.loads(text), dtype=float), problem.dl_over_lgb,
-                             REPORT_MARGIN, lambda x, r, t=theta0, f=forward: f(x, r, t))
+        check = assess_margin(np.asarray(json.loads(text), dtype=float), problem.dl_over_lgb,
+                              REPORT_MARGIN, lambda x, r, t=theta0, f=forward: f(x, r, t))
         holds[i] = float(check.holds)
     return frame.assign(holds_margin=holds)
