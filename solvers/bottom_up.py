@@ -25,11 +25,11 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.solvers._box import BOX, box_bounds
 
 
-@register
+@register_solver
 class BottomUp(Solver):
     """Bottom-up design, one natural turning angle per step, free end first.
 

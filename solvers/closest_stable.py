@@ -43,7 +43,7 @@ import numpy as np
 
 from rodbench.benchmark.objective import BudgetExhausted, Objective
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.defaults import MARGIN
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.solvers._closest_stages import (
@@ -61,7 +61,7 @@ target that is a stable equilibrium but not the one the loaded rod reaches (anot
 is searched like one no rod holds, with the closed form as a candidate."""
 
 
-@register
+@register_solver
 class ClosestStable(Solver):
     """Closest stable design with a stiffness margin: a global search over the natural shape,
     a local one in deformed coordinates.

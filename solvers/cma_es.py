@@ -18,12 +18,12 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.inverse.ipop_cmaes import ipop_cmaes
 from rodbench.solvers._box import BOX, box_bounds
 
 
-@register
+@register_solver
 class CMAES(Solver):
     """IPOP-CMA-ES over ``[dth_min, dth_max]^(N-2)``, one batch per generation.
 

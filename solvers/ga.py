@@ -22,7 +22,7 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.solvers._box import BOX, box_bounds
 
 FITNESS = "RodbenchFitnessMin"
@@ -51,7 +51,7 @@ def _individual_class() -> type:
     return getattr(creator, INDIVIDUAL)
 
 
-@register
+@register_solver
 class GeneticAlgorithm(Solver):
     """Generational GA with elitism over ``[dth_min, dth_max]^(N-2)``.
 

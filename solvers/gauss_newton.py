@@ -19,13 +19,13 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.inverse.levenberg_marquardt import LM_ITERATIONS, LevenbergMarquardt
 from rodbench.inverse.refinement import RESTART_SPREAD, fit_from_closed_form, restart
 from rodbench.inverse.regularisation import estimate_noise
 
 
-@register
+@register_solver
 class GaussNewton(Solver):
     """Levenberg-Marquardt with the implicit-function-theorem Jacobian.
 

@@ -19,14 +19,14 @@ from scipy.optimize import least_squares
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.inverse.levenberg_marquardt import MAX_NATURAL_TURNING
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
 from rodbench.model.sensitivity import residual_jacobian
 
 
-@register
+@register_solver
 class LeastSquares(Solver):
     """Trust-region reflective least squares on ``(X_i - Xhat_i) / L``.
 

@@ -23,13 +23,13 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import ClampedDesign, Problem
 from rodbench.benchmark.search_space import Choice
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.inverse.closed_form import InverseResult, natural_from_turning
 from rodbench.inverse.measured import fit_measured
 from rodbench.inverse.refinement import closed_form, refine
 
 
-@register
+@register_solver
 class Measured(Solver):
     """Fit of the measured points, then the closed form of the fitted shape.
 

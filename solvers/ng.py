@@ -28,7 +28,7 @@ import numpy as np
 from rodbench.benchmark.objective import BudgetExhausted, Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, registry
+from rodbench.benchmark.solver import Solver, solver_registry
 from rodbench.errors import InputError
 from rodbench.solvers._box import BOX, box_bounds
 
@@ -149,4 +149,4 @@ def nevergrad_solver(name: str) -> type[Nevergrad]:
                  "__doc__": doc})
 
 
-registry.register_namespace(Nevergrad, nevergrad_solver)
+solver_registry.register_namespace(Nevergrad, nevergrad_solver)

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from rodbench.benchmark.solver import register
+from rodbench.benchmark.solver import register_solver
 from rodbench.solvers._optuna import OptunaSampler
 
 
-@register
+@register_solver
 class OptunaCMAES(OptunaSampler):
     """Optuna's CMA-ES sampler (the ``cmaes`` package)."""
 

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from rodbench.benchmark.solver import register
+from rodbench.benchmark.solver import register_solver
 from rodbench.solvers._optuna import OptunaSampler
 
 
-@register
+@register_solver
 class OptunaTPE(OptunaSampler):
     """Optuna's tree-structured Parzen estimator (multivariate)."""
 

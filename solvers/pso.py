@@ -25,7 +25,7 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.solvers._box import BOX, box_bounds
 
 LOGGING_CONFIG = Path(__file__).with_name("pyswarms_logging.yaml")
@@ -50,7 +50,7 @@ def isolated_pyswarms(seed: int) -> Iterator[None]:
             os.environ["LOG_CFG"] = previous
 
 
-@register
+@register_solver
 class ParticleSwarm(Solver):
     """``GlobalBestPSO`` over ``[dth_min, dth_max]^(N-2)``.
 

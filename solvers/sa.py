@@ -17,14 +17,14 @@ from scipy.optimize import dual_annealing
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Choice, Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.solvers._box import BOX, box_bounds
 
 UNBOUNDED = 10**9
 """Iteration and evaluation limits handed to scipy: the objective's budget ends the run."""
 
 
-@register
+@register_solver
 class SimulatedAnnealing(Solver):
     """Dual annealing over ``[dth_min, dth_max]^(N-2)``, restarted until the budget is spent.
 

@@ -17,13 +17,13 @@ import numpy as np
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Range
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.benchmark.space import SolverBox, SpaceObjective, SpaceProblem, TurningSpace
 from rodbench.inverse.levenberg_marquardt import LM_ITERATIONS
 from rodbench.inverse.space_fit import SpaceLeastSquares, default_starts, fit_in_space
 
 
-@register
+@register_solver
 class SpaceLM(Solver):
     """Levenberg-Marquardt on the node residuals over a design space's parameters.
 

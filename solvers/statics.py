@@ -13,7 +13,7 @@ import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.benchmark.space import SpaceProblem
 from rodbench.defaults import MARGIN
 from rodbench.inverse.held import design_held
@@ -22,7 +22,7 @@ from rodbench.inverse.refinement import closed_form, refine, unheld_message
 from rodbench.inverse.space_fit import moment_balance
 
 
-@register
+@register_solver
 class Statics(Solver):
     """Closed-form inverse with certificate; infeasible targets go to a refinement.
 

@@ -15,7 +15,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import register, registry
+from rodbench.benchmark.solver import register_solver, solver_registry
 from rodbench.model.inextensible import solve_static
 from rodbench.runner import make_tasks, run_tasks
 
@@ -25,12 +25,12 @@ def plugin_solvers() -> Iterator[None]:
     """Register the test solvers of :mod:`runner_plugins` inside the block, remove them after."""
     plugins = importlib.import_module("runner_plugins")
     for cls in plugins.SOLVERS:
-        register(cls)
+        register_solver(cls)
     try:
         yield
     finally:
         for cls in plugins.SOLVERS:
-            registry.unregister(cls.name)
+            solver_registry.unregister(cls.name)
 
 
 def make_problems(count: int, seed: int = 0) -> list[Problem]:

@@ -15,11 +15,11 @@ import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.inverse.closed_form import natural_from_target
 
 
-@register
+@register_solver
 class ExactSolver(Solver):
     """The closed-form natural shape, checked with one evaluation."""
 
@@ -32,7 +32,7 @@ class ExactSolver(Solver):
         return natural
 
 
-@register
+@register_solver
 class SearchSolver(Solver):
     """Random search with a shrinking step from a perturbed closed-form start."""
 
@@ -53,7 +53,7 @@ class SearchSolver(Solver):
         return best
 
 
-@register
+@register_solver
 class RaisingSolver(Solver):
     """Fails on every problem."""
 
@@ -64,7 +64,7 @@ class RaisingSolver(Solver):
         raise RuntimeError("deliberate failure in test-raise")
 
 
-@register
+@register_solver
 class HangingSolver(Solver):
     """Never returns and never calls the objective."""
 
@@ -76,7 +76,7 @@ class HangingSolver(Solver):
             time.sleep(0.05)
 
 
-@register
+@register_solver
 class CrashingSolver(Solver):
     """Takes its worker process down with it."""
 

@@ -21,7 +21,7 @@ from plugin_install import installed_example
 import rodbench
 from rodbench.benchmark.objective import SOLVED
 from rodbench.benchmark.registry import Registry
-from rodbench.benchmark.solver import ENTRY_POINT_GROUP, Solver, registry, run_solver
+from rodbench.benchmark.solver import ENTRY_POINT_GROUP, Solver, run_solver, solver_registry
 from rodbench.errors import InputError
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
@@ -38,7 +38,7 @@ FAST = {
 """Smaller settings where the defaults would make the tiny check slow (the budget binds)."""
 NEVERGRAD = ("ng:NGOpt", "ng:TwoPointsDE")
 """Nevergrad optimisers checked beside the registered solvers (``ng:NAME`` names are built on
-use, so ``sorted(registry)`` does not list them); skipped without the extra."""
+use, so ``sorted(solver_registry)`` does not list them); skipped without the extra."""
 NODES = {"ng:NGOpt": (33, 33)}
 """Rod nodes of the two check problems where a solver needs more than (6, 8): Nevergrad
 1.0.12's NGOpt picks its metamodel at these budgets, which fails inside the library on NumPy
@@ -113,7 +113,7 @@ def check_spends_budget(name: str) -> None:
 
 def check_conformance(name: str) -> None:
     """Shape of the answer, budget respected, trace monotone, same seed same answer."""
-    cls = registry[name]
+    cls = solver_registry[name]
     assert issubclass(cls, Solver) and cls.name == name and cls.family
     assert isinstance(cls.parameters, dict)
     if not cls.available():
@@ -140,15 +140,15 @@ def check_conformance(name: str) -> None:
     check_spends_budget(name)
 
 
-@pytest.mark.parametrize("name", sorted(registry))
+@pytest.mark.parametrize("name", sorted(solver_registry))
 def test_solver_conforms(name):
     check_conformance(name)
 
 
 @pytest.mark.parametrize("kind", SCENE_KINDS)
-@pytest.mark.parametrize("name", sorted(registry))
+@pytest.mark.parametrize("name", sorted(solver_registry))
 def test_solver_runs_on_each_scene_it_claims_and_refuses_the_others(name, kind):
-    cls = registry[name]
+    cls = solver_registry[name]
     if not cls.available():
         pytest.skip(f"{name} needs {', '.join(cls.requires)}")
     check_scene_claim(name, kind)
@@ -165,7 +165,7 @@ def check_scene_claim(name: str, kind: str) -> None:
     """A solver claiming the ``kind`` of scene designs for it as in its default scene
     (answer's shape, budget, score, determinism; an exact one reaches the target), and one
     not claiming it is refused in one sentence."""
-    cls = registry[name]
+    cls = solver_registry[name]
     assert "default" in cls.scenes and set(cls.scenes) <= {"default", *SCENE_KINDS}
     problem = scene_problem(NODES.get(name, (6, 8))[0], kind)
     if kind not in cls.scenes:
@@ -191,8 +191,15 @@ def test_nevergrad_solver_conforms(name):
 def test_builtin_solvers_are_registered_and_available():
     builtin = {"bottom-up", "sa", "ga", "pso", "least-squares", "optuna-tpe", "optuna-cmaes",
                "cma-es", "statics", "gauss-newton"}
-    assert builtin <= set(registry)
-    assert all(registry[name].available() for name in builtin)
+    assert builtin <= set(solver_registry)
+    assert all(solver_registry[name].available() for name in builtin)
+
+
+def test_the_old_names_of_the_solver_registry_still_work():
+    from rodbench.benchmark import solver
+
+    assert solver.registry is solver_registry
+    assert solver.register is solver.register_solver
 
 
 def test_registry_rejects_duplicates_and_flags_missing_dependencies():
@@ -222,7 +229,7 @@ def test_design_and_the_runner_refuse_an_unknown_or_unavailable_solver_alike():
 
     target = turning_to_xy(np.full(8, 0.1))
     messages = {}
-    registry.register(Needy)
+    solver_registry.register(Needy)
     try:
         for name in (Needy.name, "no-such-solver"):
             with pytest.raises(InputError) as from_design:
@@ -232,7 +239,7 @@ def test_design_and_the_runner_refuse_an_unknown_or_unavailable_solver_alike():
             assert str(from_design.value) == str(from_runner.value), name
             messages[name] = str(from_runner.value)
     finally:
-        registry.unregister(Needy.name)
+        solver_registry.unregister(Needy.name)
     assert messages[Needy.name] == (
         "solver 'needy-conformance' needs rodbench_no_such_module, not all of which are installed"
     )
@@ -250,7 +257,7 @@ def test_budget_exhaustion_is_not_caught_by_solvers():
 @pytest.fixture
 def installed_plugin(tmp_path, monkeypatch):
     """The example solver plug-in installed, with its entry point."""
-    with installed_example("plugin", registry, tmp_path, monkeypatch) as entry_points:
+    with installed_example("plugin", solver_registry, tmp_path, monkeypatch) as entry_points:
         yield entry_points
 
 
@@ -260,7 +267,7 @@ def test_example_plugin_is_found_through_its_entry_point(installed_plugin):
     found = {ep.name for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
     assert set(installed_plugin) <= found
     for name, target in installed_plugin.items():
-        cls = registry[name]
+        cls = solver_registry[name]
         assert f"{cls.__module__}:{cls.__qualname__}" == target
         assert Path(sys.modules[cls.__module__].__file__).parent == PLUGIN
         check_conformance(name)

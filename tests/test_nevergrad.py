@@ -17,7 +17,7 @@ from rodbench import cli
 from rodbench.benchmark.objective import PENALTY, Objective
 from rodbench.benchmark.presets import split_label
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import registry, run_solver
+from rodbench.benchmark.solver import run_solver, solver_registry
 from rodbench.errors import InputError
 from rodbench.runner import make_tasks, run_tasks
 from rodbench.runner.tasks import resolve_params
@@ -55,7 +55,7 @@ def test_without_nevergrad_ng_says_what_to_install(monkeypatch):
     find_spec = importlib.util.find_spec
     monkeypatch.setattr(importlib.util, "find_spec",
                         lambda name, *a: None if name == "nevergrad" else find_spec(name, *a))
-    registry.reload()
+    solver_registry.reload()
     try:
         with pytest.raises(InputError) as from_runner:
             resolve_params("ng:NGOpt")
@@ -65,7 +65,7 @@ def test_without_nevergrad_ng_says_what_to_install(monkeypatch):
         assert 'pip install -e ".[nevergrad]"' in INSTALL and INSTALL.count(". ") == 0
     finally:
         monkeypatch.undo()
-        registry.reload()
+        solver_registry.reload()
 
 
 def test_an_unknown_optimiser_is_refused_by_name():

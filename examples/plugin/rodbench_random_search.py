@@ -8,10 +8,10 @@ import numpy as np
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import Solver, register
+from rodbench.benchmark.solver import Solver, register_solver
 
 
-@register
+@register_solver
 class RandomSearch(Solver):
     """Best of natural shapes drawn uniformly from ``[-bound, bound]^(N-2)``, ``batch`` at a
     time, until the budget is spent (or ``n_samples`` are drawn, when it is set)."""

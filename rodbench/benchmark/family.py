@@ -68,6 +68,7 @@ family_registry: Registry[type[ProblemFamily]] = Registry(
 )
 """The families: the public modules of :mod:`rodbench.problems` and the entry-point group."""
 register_family = family_registry.register
+"""Class decorator that registers a problem family under its ``name``."""
 
 
 def get_family(name: str) -> ProblemFamily:

@@ -5,8 +5,9 @@ A solver is a small class with a ``name``, a ``family`` of method, the optional 
 a tuner may change (:mod:`rodbench.benchmark.search_space`). Its :meth:`Solver.solve`
 receives the problem, the counted :class:`~rodbench.benchmark.objective.Objective` and a seeded
 ``numpy.random.Generator``, and returns natural turning angles. Solvers register with the
-:func:`register` decorator (a duplicate name is an error) or, from other installed packages,
-through the entry-point group ``rodbench.solvers`` (see :mod:`rodbench.benchmark.registry`).
+:data:`register_solver` decorator (a duplicate name is an error) or, from other installed
+packages, through the entry-point group ``rodbench.solvers`` (see
+:mod:`rodbench.benchmark.registry`).
 """
 
 from __future__ import annotations
@@ -130,9 +131,16 @@ def supports(cls: type[Solver], problem: Problem) -> bool:
     return scene_kind(problem) in cls.scenes
 
 
-registry: Registry[type[Solver]] = Registry("solver", "rodbench.solvers", ENTRY_POINT_GROUP)
-"""The solvers: the public modules of :mod:`rodbench.solvers` and the entry-point group."""
-register = registry.register
+solver_registry: Registry[type[Solver]] = Registry("solver", "rodbench.solvers",
+                                                   ENTRY_POINT_GROUP)
+"""The solvers: the public modules of :mod:`rodbench.solvers` and the entry-point group (the
+problem families' is :data:`rodbench.benchmark.family.family_registry`)."""
+register_solver = solver_registry.register
+"""Class decorator that registers a solver under its ``name``."""
+registry = solver_registry
+"""Deprecated alias of :data:`solver_registry`, kept for plug-ins written before it."""
+register = register_solver
+"""Deprecated alias of :data:`register_solver`, kept for plug-ins written before it."""
 
 
 def available_solver(name: str) -> type[Solver]:
@@ -147,7 +155,7 @@ def available_solver(name: str) -> type[Solver]:
         whose ``requires`` are not all importable.
     """
     try:
-        cls = registry[name]
+        cls = solver_registry[name]
     except KeyError as exc:
         raise InputError(exc.args[0]) from None
     if not cls.available():
@@ -213,7 +221,7 @@ def run_solver(
     Exceptions other than :class:`~rodbench.benchmark.objective.BudgetExhausted` propagate
     to the caller.
     """
-    cls = registry[name]
+    cls = solver_registry[name]
     if not supports(cls, problem):
         raise InputError(f"solver {name!r} designs for the {', '.join(cls.scenes)} scenes, not "
                          f"for a {scene_kind(problem)} scene ({problem.scene.describe()})")

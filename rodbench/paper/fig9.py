@@ -27,7 +27,7 @@ from matplotlib.figure import Figure
 
 from rodbench.benchmark.objective import Objective
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import registry, run_solver
+from rodbench.benchmark.solver import run_solver, solver_registry
 from rodbench.model.der import simulate_der
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7
@@ -124,7 +124,7 @@ def run_variant(problem: Problem, variant: Variant) -> Run:
         result = run_solver(variant.solver, problem, params=variant.params, seed=SEED)
         return Run(result.natural, problem.score(result.natural).error, math.nan,
                    result.wall_time_s, result.n_evals)
-    solver = registry[variant.solver](**variant.params)
+    solver = solver_registry[variant.solver](**variant.params)
     objective = Objective(problem, model=variant.model, der_options=der_options(problem))
     start = time.perf_counter()
     natural = np.asarray(solver.solve(problem, objective, np.random.default_rng(SEED)))
