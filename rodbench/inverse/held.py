@@ -1,5 +1,8 @@
 """Designs for a rod held at both ends: the family of exact designs and a choice within it.
 
+This module designs a held rod (target in, natural shape out); :mod:`rodbench.model.held`
+solves one forward.
+
 The far support's reaction is unknown (docs/physics.md, section 10), so the closed form of
 section 4 leaves it free: with the reaction ``R = (R_x, R_y)`` acting at the far node like a
 point force, and for a clamped far end the moment ``M`` there, the moment at node j is
@@ -21,7 +24,7 @@ M])``. A criterion picks one member:
 
 Both are linear least-squares problems in ``p``, solved exactly. A member is kept when it is
 stable (the inertia of the bordered Hessian at the target), reached (the forward solve of
-:func:`rodbench.model.supported.solve_supported` lands on the target within the tolerance of
+:func:`rodbench.model.held.solve_held` lands on the target within the tolerance of
 eq. 7) and holds the stiffness margin (docs/physics.md, section 9); otherwise the members on
 growing shells of the criterion around its optimum are tried, best first.
 """
@@ -33,11 +36,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rodbench.inverse.margin import check_margin
+from rodbench.inverse.margin import assess_margin
+from rodbench.model.held import held_stability
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
-from rodbench.model.supported import held_stability
 
 CRITERIA = ("least-stress", "straightest")
 """The criteria that choose a member of the family."""
@@ -224,11 +227,11 @@ def _examine(family: ReactionFamily, name: str, p: np.ndarray, value: float, tar
         def solve(nat: np.ndarray, ratio: float):
             return solve_scene(nat, ratio, family.theta[0], scene)
 
-        check = check_margin(natural, dl_over_lgb, 0.0, solve)
+        check = assess_margin(natural, dl_over_lgb, 0.0, solve)
         error = error_eq7(check.nominal.xy, target) if check.nominal.ok else np.inf
         reached = bool(error <= tolerance)
         held = reached and (margin == 0.0
-                            or check_margin(natural, dl_over_lgb, margin, solve).holds)
+                            or assess_margin(natural, dl_over_lgb, margin, solve).holds)
     return HeldMember(name, p, value, natural, stable, reached, held, float(error))
 
 

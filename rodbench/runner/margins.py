@@ -1,7 +1,7 @@
 """The stiffness margin of a task's design, as a results row records it.
 
 The worker tests every design it returns for the margin (:data:`rodbench.defaults.MARGIN`,
-:func:`rodbench.inverse.margin.check_margin`) in the scene the design is scored in, and writes
+:func:`rodbench.inverse.margin.assess_margin`) in the scene the design is scored in, and writes
 the outcome into the row's :data:`MARGIN_COLUMNS`; the report reads them, and checks again with
 :func:`design_margin` only rows written before those columns existed.
 """
@@ -15,7 +15,7 @@ import numpy as np
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult
 from rodbench.defaults import MARGIN
-from rodbench.inverse.margin import MarginCheck, check_margin
+from rodbench.inverse.margin import MarginCheck, assess_margin
 from rodbench.model.scene_static import solve_scene
 
 MARGIN_COLUMNS = ("margin", "margin_holds", "margin_deviation")
@@ -44,7 +44,7 @@ def design_margin(problem: Problem, natural: np.ndarray, theta0: float,
         Three forward solves in ``problem``'s scene (one where the nominal solve fails).
     """
     scene = problem.scene
-    return check_margin(np.asarray(natural, dtype=float), problem.dl_over_lgb, margin,
+    return assess_margin(np.asarray(natural, dtype=float), problem.dl_over_lgb, margin,
                         lambda x, r: solve_scene(x, r, theta0, scene))
 
 
