@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from rodbench.benchmark.family import get_family
-from rodbench.benchmark.solver import registry
+from rodbench.benchmark.solver import solver_registry
 from rodbench.benchmark.suites import SUITES, Suite, family_names
 
 
@@ -106,9 +106,9 @@ def list_solvers() -> list[SolverEntry]:
         Name, family, availability here (and what it needs), default parameters; a
         namespace's entry is named ``PREFIX:NAME`` and says in ``names`` which names it takes.
     """
-    entries = [_entry(name, registry[name]) for name in registry]
+    entries = [_entry(name, solver_registry[name]) for name in solver_registry]
     entries.extend(_entry(f"{prefix}:NAME", base, base.names)
-                   for prefix, base in registry.namespaces.items())
+                   for prefix, base in solver_registry.namespaces.items())
     return entries
 
 

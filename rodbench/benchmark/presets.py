@@ -36,10 +36,10 @@ def split_label(label: str) -> tuple[str, str | None]:
     namespace's colon: ``"ng:NGOpt"`` -> ``("ng:NGOpt", None)``, ``"ng:NGOpt:tuned"`` ->
     ``("ng:NGOpt", "tuned")``.
     """
-    from rodbench.benchmark.solver import registry
+    from rodbench.benchmark.solver import solver_registry
 
     solver, colon, preset = label.partition(":")
-    if colon and solver in registry.namespaces:
+    if colon and solver in solver_registry.namespaces:
         name, colon, preset = preset.partition(":")
         solver = f"{solver}:{name}" if name else label
     if colon and not (solver and preset):

@@ -26,7 +26,7 @@ from rodbench.benchmark.objective import PENALTY
 from rodbench.benchmark.presets import save_preset
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.search_space import Range
-from rodbench.benchmark.solver import available_solver, registry, run_solver
+from rodbench.benchmark.solver import available_solver, run_solver, solver_registry
 from rodbench.benchmark.suites import TEST_SUITES, load_suite
 from rodbench.defaults import (
     TUNE_BUDGET_WORK,
@@ -109,7 +109,7 @@ def tune(
     InputError
         When the solver declares no search space or ``trials`` is below 1.
     """
-    cls = registry[solver]
+    cls = solver_registry[solver]
     if not cls.search_space:
         raise InputError(f"solver {solver!r} declares no search space to tune")
     if trials < 1:

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from rodbench.benchmark.presets import split_label
-from rodbench.benchmark.solver import registry
+from rodbench.benchmark.solver import solver_registry
 from rodbench.commands._common import add_output_argument
 from rodbench.defaults import (
     BUDGET_WORK,
@@ -114,7 +114,7 @@ def parse_settings(items: Sequence[str], solvers: Sequence[str]) -> dict[str, di
             raise InputError(f"--set {item!r} is not of the form SOLVER.PARAM=VALUE")
         if solver not in solvers:
             raise InputError(f"--set {item}: solver {solver!r} is not among the solvers run")
-        parameters = registry[split_label(solver)[0]].parameters
+        parameters = solver_registry[split_label(solver)[0]].parameters
         if param not in parameters:
             known = ", ".join(sorted(parameters)) or "none"
             raise InputError(f"--set {item}: {solver} has no parameter {param!r} (it has {known})")

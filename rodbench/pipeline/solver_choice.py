@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any
 
-from rodbench.benchmark.solver import available_solver, registry
+from rodbench.benchmark.solver import available_solver, solver_registry
 from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.pipeline.options import DesignOptions
 
@@ -56,7 +56,7 @@ def solver_params(options: DesignOptions, resampled: bool, length: float,
     where the solver takes one, and for a resampled polyline the noise level over the rod
     ``length`` (``"auto"``: the solver estimates it). A fitted target is already smooth: its
     noise went into the fit."""
-    parameters = registry[options.solver].parameters
+    parameters = solver_registry[options.solver].parameters
     params = dict(options.preset)
     if "margin" in parameters:
         params["margin"] = options.margin

@@ -15,7 +15,7 @@ import pandas as pd
 
 from rodbench.benchmark.objective import Forward
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import registry
+from rodbench.benchmark.solver import solver_registry
 from rodbench.benchmark.space import space_of
 from rodbench.defaults import MARGIN
 from rodbench.model.inextensible import solve_static
@@ -42,9 +42,9 @@ def _with_defaults(solver: str, params: dict) -> dict:
     """``params`` with the solver's declared defaults for those a row does not record: a
     parameter added after the run (as ``statics``' ``criterion`` for rods held at both ends)
     does not make the same run look like another variant."""
-    if solver not in registry:
+    if solver not in solver_registry:
         return params
-    return {**registry[solver].parameters, **params}
+    return {**solver_registry[solver].parameters, **params}
 
 
 def solver_labels(frame: pd.DataFrame) -> pd.Series:

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from rodbench.benchmark.presets import split_label
-from rodbench.benchmark.solver import registry
+from rodbench.benchmark.solver import solver_registry
 from rodbench.benchmark.suites import load_suite, suite_label
 from rodbench.defaults import (
     BUDGET_WORK,
@@ -42,10 +42,10 @@ def check_solver_labels(labels: Sequence[str]) -> list[str]:
     labels = list(labels)
     if not labels:
         raise InputError("no solver to run")
-    unknown = [label for label in labels if split_label(label)[0] not in registry]
+    unknown = [label for label in labels if split_label(label)[0] not in solver_registry]
     if unknown:
         raise InputError(
-            f"no solver named {', '.join(unknown)}; known solvers: {', '.join(registry)}"
+            f"no solver named {', '.join(unknown)}; known solvers: {', '.join(solver_registry)}"
         )
     return labels
 

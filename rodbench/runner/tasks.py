@@ -15,7 +15,7 @@ from typing import Any
 
 from rodbench.benchmark.presets import resolve_preset, split_label
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import available_solver, registry, supports
+from rodbench.benchmark.solver import available_solver, solver_registry, supports
 from rodbench.defaults import TASK_TIME_LIMIT_S
 from rodbench.errors import InputError
 from rodbench.runner.store import dumps, problem_id
@@ -113,7 +113,7 @@ class Task:
         return {
             "problem": self.problem,
             "solver": split_label(self.solver)[0],
-            "solver_module": registry[split_label(self.solver)[0]].__module__,
+            "solver_module": solver_registry[split_label(self.solver)[0]].__module__,
             "params": dict(self.params),
             "seed": self.seed,
             "budget_evals": self.budget_evals,
@@ -201,6 +201,6 @@ def make_tasks(
         for name in dict.fromkeys(solvers)
         if supports(classes[name], problem)
         and ("space" not in problem.tags
-             or registry[resolve_preset(name)[0]].in_spaces(problem.tags["space"]))
+             or solver_registry[resolve_preset(name)[0]].in_spaces(problem.tags["space"]))
         for repeat in range(seeds)
     ]

@@ -38,7 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from rodbench.benchmark.objective import PENALTY
-from rodbench.benchmark.solver import registry, run_solver
+from rodbench.benchmark.solver import run_solver, solver_registry
 from rodbench.errors import WorkerError
 from rodbench.machine import machine_line, package_versions
 from rodbench.runner.margins import margin_columns
@@ -93,8 +93,8 @@ def _versions() -> dict[str, str]:
     """Python, :data:`BASE_PACKAGES` and every registered solver's (and namespace's)
     requirements."""
     return package_versions(
-        [*BASE_PACKAGES, *(m for name in registry for m in registry[name].requires),
-         *(m for base in registry.namespaces.values() for m in base.requires)]
+        [*BASE_PACKAGES, *(m for name in solver_registry for m in solver_registry[name].requires),
+         *(m for base in solver_registry.namespaces.values() for m in base.requires)]
     )
 
 

@@ -5,7 +5,8 @@
 per target the CPU and wall time of the sweep, the time at which the best whole-rod eq. (7)
 error first reached ``ACCURACY`` (from the objective's anytime trace), the final error and the
 forward solves. It uses only what every rodbench version since the plug-in layout has
-(``import_plugins``, ``get_problem``, ``run_solver``), so it times whichever rodbench the
+(``import_plugins``, ``get_problem``, ``run_solver`` and the solver ``registry``, whose old
+name it keeps for that reason), so it times whichever rodbench the
 interpreter imports: today's code or another checkout's.
 """
 

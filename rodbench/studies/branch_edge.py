@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import registry, run_solver
+from rodbench.benchmark.solver import run_solver, solver_registry
 from rodbench.benchmark.suites import get_family
 from rodbench.model.geometry import turning_to_xy
 from rodbench.runner.store import load_problems, load_rows, problem_id
@@ -136,7 +136,7 @@ def reference_rods(reports: str | Path = "reports") -> list[EdgeRod]:
 
 def available_solvers() -> list[str]:
     """Registered solvers whose packages are installed, by name."""
-    return sorted(name for name in registry if registry[name].available())
+    return sorted(name for name in solver_registry if solver_registry[name].available())
 
 
 def _answer(source: str, problem: Problem, solver: str, seed: int, origin: str,
