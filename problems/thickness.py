@@ -34,7 +34,7 @@ from rodbench.benchmark.family import ProblemFamily, register_family
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.space import parse_space
 from rodbench.defaults import THICKNESS_RADIUS_RANGE
-from rodbench.inverse.thickness import scene_of_sections, sections_of_ratios
+from rodbench.model.profile import scene_of_sections, sections_of_ratios
 from rodbench.problems._common import certified_problem, forward_target, rng_for
 
 FAMILY = "thickness"

@@ -23,7 +23,7 @@ positive root. Edge 0 lies in the clamp and moves nothing; it takes edge 1's rad
 
 The sweep (:func:`~rodbench.model.profile.edge_sections`), the scene of a profile and its
 exact sensitivity (:func:`~rodbench.model.profile.section_jacobian`) are the model layer's,
-:mod:`rodbench.model.profile`; their names here stay for the code that imports them from here.
+:mod:`rodbench.model.profile`.
 """
 
 from __future__ import annotations
@@ -38,11 +38,7 @@ from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.geometry import check_shape, edge_angles, turning_to_xy, xy_to_turning
 from rodbench.model.metrics import error_eq7, rod_length
 from rodbench.model.parameters import Rod, gravity_weight
-from rodbench.model.profile import edge_sections as edge_sections
-from rodbench.model.profile import positive_roots as positive_roots
-from rodbench.model.profile import scene_of_sections as scene_of_sections
-from rodbench.model.profile import section_jacobian as section_jacobian
-from rodbench.model.profile import sections_of_ratios as sections_of_ratios
+from rodbench.model.profile import edge_sections, scene_of_sections
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.validation import check_real
@@ -95,8 +91,8 @@ class ThicknessResult:
 def thickness_from_turning(turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.0,
                            natural: np.ndarray | None = None) -> ThicknessResult:
     """The radius per edge that makes the target an equilibrium of a given natural shape
-    (docs/physics.md, section 12): the sweep of :func:`edge_sections`, then the certificate
-    of the target in that scene and a forward solve of it.
+    (docs/physics.md, section 12): the sweep of :func:`~rodbench.model.profile.edge_sections`,
+    then the certificate of the target in that scene and a forward solve of it.
 
     Parameters
     ----------

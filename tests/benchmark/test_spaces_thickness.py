@@ -15,8 +15,8 @@ from rodbench.benchmark.space import SolverBox, SpaceObjective, ThicknessSpace, 
 from rodbench.benchmark.suites import make_problem, suite_members
 from rodbench.errors import InputError
 from rodbench.inverse.space_fit import SpaceLeastSquares, fit_in_space
-from rodbench.inverse.thickness import scene_of_sections, sections_of_ratios
 from rodbench.model.metrics import error_eq7, node_residuals
+from rodbench.model.profile import scene_of_sections, sections_of_ratios
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.runner.tasks import make_tasks

@@ -4,13 +4,9 @@ import numpy as np
 import pytest
 
 from rodbench.errors import InputError
-from rodbench.inverse.thickness import (
-    design_thickness,
-    positive_roots,
-    scene_of_sections,
-    thickness_from_turning,
-)
+from rodbench.inverse.thickness import design_thickness, thickness_from_turning
 from rodbench.model.geometry import turning_to_xy
+from rodbench.model.profile import positive_roots, scene_of_sections
 from rodbench.model.scene_static import solve_scene
 
 
