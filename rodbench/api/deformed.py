@@ -4,23 +4,31 @@ The function behind ``rodbench forward``: it reads the natural shape (a CSV path
 solves the static equilibrium (:func:`~rodbench.model.inextensible.solve_static`, the default)
 or relaxes the paper's dynamic DER model (:func:`~rodbench.model.der.simulate_der`), and
 returns the deformed shape in the input's units and frame with the equilibrium's flags.
+
+With the rod's material (``rod=``) the shape is the rod a person makes: its points are samples
+of a smooth curve leaving the clamp at the first point, and the static answer is the continuous
+rod's, solved at second order and extrapolated (:func:`rodbench.model.physical.solve_physical`),
+with its estimated ``discretisation_error``. With ``dl_over_lgb`` it is the paper's discrete
+rod, node 0 and the first edge clamped, as the benchmark defines it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
 from rodbench.api.scenes import SceneLike, resolve_scene
-from rodbench.api.shapes import ShapeSource, load_shape
+from rodbench.api.shapes import ShapeSource, load_shape, physical_shape
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.errors import InputError, SolveError
 from rodbench.model.der import simulate_der
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import Rod
+from rodbench.model.physical import PhysicalRod, PhysicalSolve, solve_physical
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.frame import Shape
@@ -47,6 +55,10 @@ class ForwardResult:
         Edge length over the gravito-bending length used.
     model : str
         ``"static"`` or ``"der"``.
+    physical : PhysicalSolve or None
+        With a material and the static model: the continuous rod's solve (three discrete
+        rods and their extrapolation); ``equilibrium`` is then the finest rod's. None for the
+        paper's discrete rod.
     """
 
     xy: np.ndarray
@@ -54,6 +66,7 @@ class ForwardResult:
     equilibrium: Equilibrium
     dl_over_lgb: float
     model: str
+    physical: PhysicalSolve | None = None
 
     def __repr__(self) -> str:
         eq = self.equilibrium
@@ -74,8 +87,38 @@ class ForwardResult:
 
     @property
     def ok(self) -> bool:
-        """A converged, stable equilibrium."""
-        return self.equilibrium.ok
+        """A converged, stable equilibrium (of every discrete rod, for a physical rod)."""
+        return self.equilibrium.ok if self.physical is None else self.physical.ok
+
+    @property
+    def discretisation_error(self) -> float | None:
+        """Estimated largest distance of ``xy`` from the continuous rod, over ``L``; None
+        for the paper's discrete rod, which is exact for itself."""
+        return None if self.physical is None else self.physical.discretisation_error
+
+    @property
+    def discretisation_error_units(self) -> float | None:
+        """:attr:`discretisation_error` in the shape's units."""
+        error = self.discretisation_error
+        return None if error is None else error * self.natural_shape.length
+
+    def to_dict(self) -> dict[str, Any]:
+        """The summary ``rodbench forward --json`` prints, as plain values (None for NaN)."""
+        return {
+            "n_nodes": self.natural_shape.n_nodes,
+            "dl_over_lgb": self.dl_over_lgb,
+            "model": self.model,
+            "ok": self.ok,
+            "converged": self.converged,
+            "stable": self.stable,
+            "tip_displacement": self.tip_displacement,
+            "length": self.natural_shape.length,
+            "physical": self.physical is not None,
+            "rod_nodes": None if self.physical is None else list(self.physical.n_nodes),
+            "discretisation_error": self.discretisation_error,
+            "discretisation_error_units": self.discretisation_error_units,
+            "message": self.message,
+        }
 
     @property
     def tip_displacement(self) -> float:
@@ -85,6 +128,8 @@ class ForwardResult:
     @property
     def message(self) -> str:
         """What went wrong, in one sentence; empty for a converged, stable equilibrium."""
+        if self.physical is not None:
+            return self.physical.message
         eq = self.equilibrium
         if eq.ok:
             return ""
@@ -134,8 +179,10 @@ def forward(
     Parameters
     ----------
     natural : path or array_like, shape (N, 2)
-        Natural (undeformed) shape: a CSV file with header ``x,y`` or node coordinates, node 0
-        clamped and the first edge clamped, equally spaced unless ``resample`` is given.
+        Natural (undeformed) shape: a CSV file with header ``x,y`` or node coordinates. With
+        ``dl_over_lgb``: node 0 and the first edge clamped, equally spaced unless ``resample``
+        is given. With ``rod`` (static model): samples of the smooth curve to make, from where
+        it leaves the clamp (the first point, in the curve's direction there), any spacing.
     dl_over_lgb : float, optional
         Edge length over the gravito-bending length (paper eq. 5).
     rod : Rod or mapping, optional
@@ -162,7 +209,9 @@ def forward(
     Returns
     -------
     ForwardResult
-        The deformed shape in the input's units and frame, with the equilibrium's flags.
+        The deformed shape in the input's units and frame, with the equilibrium's flags; with
+        ``rod`` and the static model the continuous rod's, with its estimated
+        ``discretisation_error``.
 
     Raises
     ------
@@ -184,6 +233,19 @@ def forward(
     """
     if model not in MODELS:
         raise InputError(f"model must be 'static' or 'der', got {model!r}")
+    if rod is not None and dl_over_lgb is None and model == "static":
+        result = _physical(natural, as_rod(rod), resample, scene, radius_over_dl)
+    else:
+        result = _discrete(natural, dl_over_lgb, rod, model, radius_over_dl, resample, scene)
+    if check and not result.ok:
+        raise SolveError(result.message)
+    return result
+
+
+def _discrete(natural: ShapeSource, dl_over_lgb: float | None, rod: RodLike | None, model: str,
+              radius_over_dl: float | None, resample: int | None,
+              scene: SceneLike | None) -> ForwardResult:
+    """The paper's discrete rod (and the DER model): node 0 and the first edge clamped."""
     shape = load_shape(natural, resample)
     ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
     if model == "static" and radius_over_dl is not None:
@@ -192,7 +254,17 @@ def forward(
               if model == "der" else 0.0)
     eq = _solve(shape, ratio, model, radius,
                 resolve_scene(scene, None if rod is None else as_rod(rod), shape))
-    result = ForwardResult(shape.to_frame(eq.xy), shape, eq, ratio, model)
-    if check and not result.ok:
-        raise SolveError(result.message)
-    return result
+    return ForwardResult(shape.to_frame(eq.xy), shape, eq, ratio, model)
+
+
+def _physical(natural: ShapeSource, rod: Rod, resample: int | None, scene: SceneLike | None,
+              radius_over_dl: float | None) -> ForwardResult:
+    """The continuous rod through the shape's points (:mod:`rodbench.model.physical`)."""
+    if radius_over_dl is not None:
+        raise InputError("radius_over_dl applies to the DER model only (model='der')")
+    shape, curve = physical_shape(natural, resample)
+    ratio = rod.dl_over_lgb(shape.dl)
+    made = PhysicalRod(curve, shape.origin, rod.gravito_bending_length,
+                       resolve_scene(scene, rod, shape), shape.dl, curve.s)
+    solved = solve_physical(made)
+    return ForwardResult(solved.xy, shape, solved.equilibria[-1], ratio, "static", solved)

@@ -13,15 +13,26 @@ from collections.abc import Mapping
 
 from rodbench.api.material import RodLike, as_rod, contact_radius, resolve_dl_over_lgb
 from rodbench.api.scenes import SceneLike, resolve_scene, scene_nodes
-from rodbench.api.shapes import ShapeSource, load_points, load_shape, shape_from_fit
+from rodbench.api.shapes import (
+    SAMPLE_SPREAD,
+    ShapeSource,
+    chord_spread,
+    load_points,
+    load_shape,
+    physical_shape,
+    shape_from_fit,
+)
 from rodbench.defaults import MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
 from rodbench.inverse.measured import fit_measured
+from rodbench.model.continuum import smooth_curve
 from rodbench.pipeline.options import design_options
+from rodbench.pipeline.physical import FABRICATION_TOLERANCE, PhysicalTarget, run_physical_design
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.thickness import THICKNESS_SPACE, ThicknessDesign, thickness_design
+from rodbench.validation import check_real
 
 
 def design(
@@ -47,6 +58,7 @@ def design(
     space: str | None = None,
     natural: ShapeSource | None = None,
     radius_range: tuple[float, float] | None = None,
+    fabrication_tolerance: float = FABRICATION_TOLERANCE,
 ) -> DesignResult | ThicknessDesign:
     """The natural shape whose static equilibrium under gravity is the target shape.
 
@@ -141,6 +153,13 @@ def design(
         straight when not given.
     radius_range : (r_min, r_max), optional
         With ``space="thickness"``: bounds on every edge's radius, m.
+    fabrication_tolerance : float, default 1e-3
+        With ``rod``: the largest distance, over ``L``, of the made rod from the target within
+        which the design reaches it. A design with the rod's material is for the rod a person
+        makes (:mod:`rodbench.pipeline.physical`): the target's points are samples of a smooth
+        curve from the clamp, the natural points are that of the curve to make, and
+        ``reached``, ``error`` and the verdict are the continuous rod's, solved to second order
+        and extrapolated (its ``discretisation_error`` in the result).
 
     Returns
     -------
@@ -186,8 +205,13 @@ def design(
     fit = None
     if n_nodes is None and resample is None:
         n_nodes = scene_nodes(scene)
-    if resample is None:
-        fit = fit_measured(load_points(target), n_nodes=n_nodes, length=length,
+    points = load_points(target)
+    samples = (rod is not None and resample is None and noise is None and length is None
+               and clamp_point is None and n_nodes in (None, len(points)))
+    if samples and chord_spread(points) <= SAMPLE_SPREAD:
+        shape = physical_shape(target)[0]
+    elif resample is None:
+        fit = fit_measured(points, n_nodes=n_nodes, length=length,
                            clamp_point=clamp_point, clamp_angle=clamp_angle,
                            noise=None if options.noise == "auto" else options.noise)
         shape = shape_from_fit(fit, target)
@@ -201,8 +225,15 @@ def design(
         fit=fit,
         criterion=criterion,
         space=space,
+        resampled=resample is not None,
     )
-    return run_design(request, options)
+    if rod is None:
+        return run_design(request, options)
+    tolerance = check_real("fabrication_tolerance", fabrication_tolerance, "positive")
+    curve = smooth_curve(shape.xy, clamp_angle)
+    made = PhysicalTarget(curve, as_rod(rod).gravito_bending_length,
+                          request.scene, tolerance)
+    return run_physical_design(request, options, made)
 
 
 def _thickness(target: ShapeSource, rod: RodLike | None, resample: int | None,

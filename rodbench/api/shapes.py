@@ -17,8 +17,14 @@ from numpy.typing import ArrayLike
 
 from rodbench.errors import InputError
 from rodbench.inverse.measured import MeasuredFit
+from rodbench.model.continuum import SmoothCurve, smooth_curve
 from rodbench.model.geometry import check_shape, read_shape_csv, resample_polyline, xy_to_turning
 from rodbench.pipeline.frame import Shape
+
+SAMPLE_SPREAD = 1e-2
+"""Largest relative spread of a target's chords for which, with a material, its points are
+taken as exact samples of the smooth curve through them (a measured shape, noisier, is fitted
+first)."""
 
 ShapeSource = Union[str, os.PathLike, ArrayLike]  # noqa: UP007 (ArrayLike is not a class)
 """A shape: a CSV path (header ``x,y``, node 0 first) or an (N, 2) array of node coordinates."""
@@ -105,3 +111,35 @@ def shape_from_fit(fit: MeasuredFit, source: ShapeSource) -> Shape:
     return Shape(xy=fit.xy, origin=np.asarray(fit.clamp_point, dtype=float),
                  theta0=float(fit.clamp_angle), turning=fit.turning, dl=float(fit.dl),
                  name=_name(source))
+
+
+def physical_shape(source: ShapeSource, resample: int | None = None) -> tuple[Shape, SmoothCurve]:
+    """A shape as the rod a person makes: its points (any spacing, or resampled) as samples of
+    the smooth curve through them (:func:`rodbench.model.continuum.smooth_curve`), the first
+    where the rod leaves the clamp. The :class:`Shape` keeps the points and the frame, with the
+    curve's tangent at the first point as the clamp angle and ``dl = L / (N - 1)``, ``L`` the
+    curve's length.
+
+    Raises
+    ------
+    InputError
+        As :func:`load_points`, and for a rod that folds back on itself.
+    """
+    xy = load_points(source)
+    if resample is not None:
+        xy = resample_polyline(xy, resample)
+    turning = np.diff(np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1])))
+    if np.any(np.abs(turning) >= math.pi - 1e-9):
+        i = int(np.argmax(np.abs(turning))) + 1
+        raise InputError(f"{_where(source)}the rod folds back on itself at node {i} "
+                         "(turning angle pi)")
+    curve = smooth_curve(xy)
+    shape = Shape(xy=xy, origin=xy[0].copy(), theta0=curve.theta0, turning=turning,
+                  dl=curve.length / (xy.shape[0] - 1), name=_name(source))
+    return shape, curve
+
+
+def chord_spread(xy: np.ndarray) -> float:
+    """The relative spread ``(max - min) / mean`` of a polyline's chord lengths."""
+    chords = np.hypot(*np.diff(xy, axis=0).T)
+    return float((chords.max() - chords.min()) / chords.mean())

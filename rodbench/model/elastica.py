@@ -1,17 +1,23 @@
-"""The continuum elastica of a straight clamped-free rod under its own weight.
+"""The continuum elastica of a clamped-free rod under its own weight and a dead tip force.
 
-The reference the discrete models converge to (docs/physics.md, section 5). With lengths in
-units of the rod length ``L`` and ``q = rho A g L^3 / EI = (L / L_gb)^3 / 2``:
+The reference the discrete models converge to (docs/physics.md, sections 5 and 13). With
+lengths in units of the rod length ``L``, ``q = rho A g L^3 / EI = (L / L_gb)^3 / 2``, the
+natural curvature ``kappabar(s)`` and a tip force ``P`` in units of ``EI / L^2``, the bending
+moment ``m = theta' - kappabar`` (units of ``EI / L``) and the force ``N(s) = P - q (1 - s) e_y``
+carried across the section at ``s``:
 
-    theta'' = q (1 - s) cos(theta),  theta(0) = theta0,  theta'(1) = 0,
-    x' = cos(theta),  y' = sin(theta),  x(0) = y(0) = 0.
+    theta' = kappabar(s) + m,   m' = N_x sin(theta) - N_y cos(theta),
+    x' = cos(theta),  y' = sin(theta),
+    theta(0) = theta0,  m(1) = 0,  x(0) = y(0) = 0.
 
-Solved with :func:`scipy.integrate.solve_bvp` and continuation in ``q``.
+For a straight rod without a tip force this is ``theta'' = q (1 - s) cos(theta)``. Solved with
+:func:`scipy.integrate.solve_bvp` and continuation in the load.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_bvp
@@ -28,6 +34,8 @@ class Elastica:
     theta: np.ndarray
     x: np.ndarray
     y: np.ndarray
+    dense: Callable[[np.ndarray], np.ndarray] | None = field(default=None, repr=False)
+    """The solver's cubic interpolant of ``(theta, m, x, y)``, where there is one."""
 
     @property
     def tip(self) -> np.ndarray:
@@ -35,7 +43,10 @@ class Elastica:
         return np.array([self.x[-1], self.y[-1]])
 
     def at(self, s: np.ndarray) -> np.ndarray:
-        """Positions at arc lengths ``s`` (units of ``L``), shape (len(s), 2)."""
+        """Positions at arc lengths ``s`` (units of ``L``), shape (len(s), 2): the solver's
+        cubic interpolant, or linear between its mesh nodes where there is none."""
+        if self.dense is not None:
+            return self.dense(np.asarray(s, dtype=float))[2:4].T
         return np.column_stack([np.interp(s, self.s, self.x), np.interp(s, self.s, self.y)])
 
 
@@ -67,22 +78,56 @@ def cantilever_elastica(q: float, theta0: float = 0.0, tol: float = 1e-10) -> El
     >>> [round(float(v), 4) for v in tip]
     [0.2871, -0.8934]
     """
+    return loaded_elastica(q, theta0=theta0, tol=tol)
+
+
+def loaded_elastica(q: float, *, kappabar: Callable[[np.ndarray], np.ndarray] | None = None,
+                    tip_force: tuple[float, float] = (0.0, 0.0), theta0: float = 0.0,
+                    tol: float = 1e-10) -> Elastica:
+    """The elastica of the module docstring: weight ``q``, natural curvature ``kappabar(s)``
+    (units of ``1 / L``, straight when None) and dead tip force ``tip_force`` (units of
+    ``EI / L^2``), clamped at ``theta0``.
+
+    The load (weight and tip force together) is raised in steps of at most 2 in ``q`` and in
+    ``|P|``, each solve starting from the last.
+
+    Raises
+    ------
+    RuntimeError
+        If ``solve_bvp`` fails at some load step.
+
+    Examples
+    --------
+    Mattiasson's weightless cantilever under a tip load ``P L^2 / EI = 1`` drops 0.30172 L:
+
+    >>> tip = loaded_elastica(0.0, tip_force=(0.0, -1.0)).tip
+    >>> round(float(-tip[1]), 5)
+    0.30172
+    """
     q = check_real("q", q, "nonnegative")
+    force = np.array([check_real("tip force", v, "finite") for v in tip_force])
+    curvature = (lambda t: np.zeros_like(t)) if kappabar is None else kappabar
     s = np.linspace(0.0, 1.0, 201)
-    state = np.vstack([np.full_like(s, theta0), np.zeros_like(s), s * np.cos(theta0),
-                       s * np.sin(theta0)])
+    state = np.vstack([theta0 + np.cumsum(np.r_[0.0, curvature(s[1:]) * np.diff(s)]),
+                       np.zeros_like(s), s * np.cos(theta0), s * np.sin(theta0)])
+    state[2:] = np.vstack([np.cumsum(np.r_[0.0, np.cos(state[0, 1:]) * np.diff(s)]),
+                           np.cumsum(np.r_[0.0, np.sin(state[0, 1:]) * np.diff(s)])])
 
     def bc(a: np.ndarray, b: np.ndarray) -> np.ndarray:
         return np.array([a[0] - theta0, b[1], a[2], a[3]])
 
-    steps = max(1, int(np.ceil(q / 2.0)))
-    for load in np.linspace(q / steps, q, steps):
+    steps = max(1, int(np.ceil(max(q, float(np.hypot(*force))) / 2.0)))
+    sol = None
+    for fraction in np.linspace(1.0 / steps, 1.0, steps):
 
-        def rhs(t: np.ndarray, y: np.ndarray, load: float = load) -> np.ndarray:
-            return np.vstack([y[1], load * (1.0 - t) * np.cos(y[0]), np.cos(y[0]), np.sin(y[0])])
+        def rhs(t: np.ndarray, y: np.ndarray, fraction: float = fraction) -> np.ndarray:
+            nx = fraction * force[0]
+            ny = fraction * (force[1] - q * (1.0 - t))
+            return np.vstack([curvature(t) + y[1], nx * np.sin(y[0]) - ny * np.cos(y[0]),
+                              np.cos(y[0]), np.sin(y[0])])
 
         sol = solve_bvp(rhs, bc, s, state, tol=tol, max_nodes=100000)
         if not sol.success:
-            raise RuntimeError(f"solve_bvp failed at q = {load:g}: {sol.message}")
+            raise RuntimeError(f"solve_bvp failed at {fraction:.3g} of the load: {sol.message}")
         s, state = sol.x, sol.y
-    return Elastica(q=float(q), s=s, theta=state[0], x=state[2], y=state[3])
+    return Elastica(q=float(q), s=s, theta=state[0], x=state[2], y=state[3], dense=sol.sol)

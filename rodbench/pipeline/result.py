@@ -105,6 +105,12 @@ class DesignResult:
     contact : DesignContact
         Where the natural, the deformed and the target shape pass through themselves at the
         rod's radius (:mod:`rodbench.pipeline.contact`, docs/physics.md, section 11).
+    physical : dict
+        With a material, the made rod's numbers: ``discretisation_error`` (over ``L``) and
+        ``discretisation_error_units`` of the continuous rod's sag, the
+        ``fabrication_tolerance``, the discrete rods solved (``rod_nodes``), whether the
+        natural curve was ``extrapolated`` and the ``natural_points`` written
+        (:mod:`rodbench.pipeline.physical`); empty for the paper's discrete rod.
     space : dict
         For a design in a design space (``space=``): ``space``, its ``parameters`` by name
         and, for ``arcs:K``, ``arcs`` (each arc's start, length, curvature and radius in the
@@ -149,6 +155,7 @@ class DesignResult:
     contact: DesignContact | None = None
     held: dict[str, Any] = field(default_factory=dict)
     space: dict[str, Any] = field(default_factory=dict)
+    physical: dict[str, Any] = field(default_factory=dict)
 
     @property
     def n_nodes(self) -> int:
@@ -200,6 +207,7 @@ class DesignResult:
             **({"held": self.held} if self.held else {}),
             **({} if self.contact is None else self.contact.to_dict()),
             **self.space,
+            **self.physical,
         }
 
     def __repr__(self) -> str:

@@ -60,6 +60,9 @@ class DesignRequest:
         How a rod held at both ends picks its design in the family of exact ones.
     space : str or None
         A design space the natural shape must lie in (``"arcs:K"``, ``"spline:K"``).
+    resampled : bool
+        The shape is a polyline resampled to equally spaced nodes (its noise, where not
+        stated, is estimated); else its points were fitted (``fit``) or taken as exact.
     """
 
     shape: Shape
@@ -69,6 +72,7 @@ class DesignRequest:
     fit: MeasuredFit | None
     criterion: str
     space: str | None
+    resampled: bool = False
 
     @property
     def held(self) -> bool:
@@ -102,7 +106,7 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
         raise InputError(f"{request.space} sets a radius per edge, not a natural shape: "
                          "design it with space='thickness' (design --space thickness)")
     limit = tolerance(options, problem.target, shape.length,
-                      None if fit is None else fit.noise)
+                      fit.noise if fit is not None else None if request.resampled else 0.0)
     family = None
     if request.held:
         form, family = held_closed_form(shape, problem, limit, request.criterion,
@@ -110,7 +114,7 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     else:
         form = closed_form(shape, problem, limit)
     options = choose_solver(options, form, request.scene is not None, design_space is not None)
-    params = solver_params(options, resampled=fit is None, length=shape.length,
+    params = solver_params(options, resampled=request.resampled, length=shape.length,
                            criterion=request.criterion if request.held else None)
     solved = run_solver(options.solver, problem, params=params, seed=options.seed,
                         budget_evals=options.budget_evals, budget_work=options.budget_work,

@@ -1,0 +1,199 @@
+"""A design for the rod a person makes: the target read as a smooth curve, designed on discrete
+rods clamped at the middle of their first edge, and judged by the continuous rod made from it.
+
+With a material the target's points are samples of a smooth curve that leaves the clamp at the
+first point (docs/physics.md, section 13). :func:`run_physical_design`
+
+1. samples that curve on the coarsest of three discrete rods standing for the continuous one
+   (:class:`~rodbench.model.continuum.Grid`) and runs the design pipeline on it
+   (:func:`rodbench.pipeline.steps.run_design`);
+2. where that design is exact for its discrete rod and the closed form made it, designs the
+   two finer rods by the closed form as well and extrapolates the natural curve (Richardson,
+   second order); else keeps the coarsest rod's design;
+3. reads the natural curve at the target's arc lengths (more points where the target's are
+   too few for the curve through them to be made as designed), and solves the continuous rod
+   made from those points (:func:`rodbench.model.physical.solve_physical`): the design reaches
+   its target when that rod lies within the fabrication tolerance of the target's points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curve
+from rodbench.model.geometry import turning_to_xy
+from rodbench.model.metrics import error_eq7, max_deviation
+from rodbench.model.physical import PhysicalRod, PhysicalSolve, levels, solve_physical
+from rodbench.model.scene import Scene
+from rodbench.pipeline.frame import Shape
+from rodbench.pipeline.options import EXACT_TOLERANCE, DesignOptions
+from rodbench.pipeline.result import DesignResult
+from rodbench.pipeline.steps import DesignRequest, run_design
+from rodbench.pipeline.verdict import joined
+
+FABRICATION_TOLERANCE = 1e-3
+"""Largest distance, over ``L``, between the made rod and its target within which a design with
+a material reaches the target."""
+MORE_POINTS = (2, 4)
+"""The factors by which the natural shape's points are multiplied where the target's are too
+few for the curve through them to sag onto the target."""
+
+
+@dataclass(frozen=True)
+class PhysicalTarget:
+    """The target as the rod a person makes.
+
+    Attributes
+    ----------
+    curve : SmoothCurve
+        The smooth curve through the target's points, from the clamp.
+    lgb : float
+        The rod's gravito-bending length ``L_gb`` (paper eq. 5), the target's units.
+    scene : Scene or None
+        The scene for the target's nodes (as :class:`~rodbench.model.physical.PhysicalRod`
+        takes it).
+    fabrication_tolerance : float
+        Largest distance over ``L`` of the made rod from the target that reaches it.
+    """
+
+    curve: SmoothCurve
+    lgb: float
+    scene: Scene | None
+    fabrication_tolerance: float = FABRICATION_TOLERANCE
+
+    def rod(self, natural: SmoothCurve, shape: Shape, every: int = 1) -> PhysicalRod:
+        """The continuous rod made with the natural curve ``natural``, read (as
+        :func:`rodbench.forward` reads a natural shape) at its own arc lengths of every
+        ``every``-th point: those the target's points stand for."""
+        return PhysicalRod(natural, shape.origin, self.lgb, self.scene, shape.dl,
+                           natural.s[::every])
+
+
+def grid_shape(curve: SmoothCurve, grid: Grid, clamp_point: np.ndarray, name: str) -> Shape:
+    """The discrete rod ``grid`` sampling ``curve``, as a :class:`Shape` in the curve's units:
+    its node 0 half an edge inside the clamp, its edges at the curve's tangent angles at their
+    midpoints."""
+    theta0, turning = grid.turning(curve)
+    origin = grid.node_zero(clamp_point, theta0)
+    return Shape(xy=turning_to_xy(turning, theta0, grid.dl, (float(origin[0]), float(origin[1]))),
+                 origin=origin, theta0=theta0, turning=turning, dl=grid.dl, name=name)
+
+
+def _natural_at(natural_turning: np.ndarray, frame: Shape, grid: Grid, clamp_point: np.ndarray,
+                s: np.ndarray) -> np.ndarray:
+    """The natural curve of a grid's design at arc lengths ``s``."""
+    nodes = turning_to_xy(natural_turning, frame.theta0, grid.dl,
+                          (float(frame.origin[0]), float(frame.origin[1])))
+    return grid.read(nodes, clamp_point, frame.theta0, s)
+
+
+def _grid_request(request: DesignRequest, target: PhysicalTarget, grid: Grid) -> DesignRequest:
+    shape = request.shape
+    frame = grid_shape(target.curve, grid, shape.origin, shape.name)
+    made = target.rod(target.curve, shape)
+    return replace(request, shape=frame,
+                   dl_over_lgb=made.dl_over_lgb(grid),
+                   scene=made.scene_on(grid, frame.theta0))
+
+
+def _extrapolated_natural(request: DesignRequest, target: PhysicalTarget, grids: list[Grid],
+                          coarse: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """The natural curve at ``s`` extrapolated from the closed-form designs of the two finer
+    grids (the coarsest's design ``coarse`` already at ``s``)."""
+    read = [coarse]
+    for grid in grids[1:]:
+        posed = _grid_request(request, target, grid)
+        inverse = natural_from_turning(posed.shape.turning, posed.dl_over_lgb,
+                                       posed.shape.theta0, scene=posed.scene)
+        read.append(_natural_at(inverse.natural, posed.shape, grid, request.shape.origin, s))
+    return extrapolate(read[1], read[2], grids[1].dl / grids[2].dl)
+
+
+def _samples(curve: SmoothCurve, factor: int) -> np.ndarray:
+    """Arc lengths of the target's points, each interval cut into ``factor``."""
+    steps = np.arange((curve.s.size - 1) * factor + 1) / factor
+    return np.interp(steps, np.arange(curve.s.size), curve.s)
+
+
+def run_physical_design(request: DesignRequest, options: DesignOptions,
+                        target: PhysicalTarget) -> DesignResult:
+    """The design of ``request`` for the rod a person makes (this module's docstring)."""
+    shape = request.shape
+    grids = [Grid(n, target.curve.length, target.scene is not None
+                  and target.scene.support == "clamped-clamped")
+             for n in levels(shape.n_nodes)]
+    posed = _grid_request(request, target, grids[0])
+    discrete = run_design(posed, options)
+    exact = (discrete.reached and discrete.error <= EXACT_TOLERANCE and not request.held
+             and request.space is None and discrete.solver in ("gauss-newton", "statics"))
+    made = None
+    for factor in (1, *MORE_POINTS):
+        s = _samples(target.curve, factor)
+        natural = _natural_at(discrete.natural_turning, posed.shape, grids[0], shape.origin, s)
+        if exact:
+            natural = _extrapolated_natural(request, target, grids, natural, s)
+        solved = solve_physical(target.rod(smooth_curve(natural), shape, factor))
+        made = (natural, solved, factor)
+        if not exact or max_deviation(solved.xy, shape.xy) <= target.fabrication_tolerance:
+            break
+    natural, solved, factor = made
+    return _as_made(discrete, shape, target, natural, solved, factor, exact)
+
+
+def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natural: np.ndarray,
+             solved: PhysicalSolve, factor: int, extrapolated: bool) -> DesignResult:
+    """The grid's design turned into the made rod's: the natural points, the continuous rod's
+    sag at the target's points, and the verdict by the fabrication tolerance."""
+    deformed = solved.xy
+    deviation = max_deviation(deformed, shape.xy)
+    reached = bool(solved.ok and deviation <= target.fabrication_tolerance)
+    verdict = discrete.verdict
+    if not reached:
+        if not solved.ok:
+            why = solved.message
+        elif discrete.verdict:
+            why = discrete.verdict
+        elif extrapolated:
+            why = (f"its discrete rods are exact; the made rod's estimated discretisation "
+                   f"error is {solved.discretisation_error:.2g} L")
+        else:
+            why = "the search's design on the coarsest rod, not refined"
+        verdict = (f"the made rod misses the target by {deviation * shape.length:.3g} in its "
+                   f"units ({deviation:.3g} L; fabrication tolerance "
+                   f"{target.fabrication_tolerance:.3g} L): {why}")
+    if factor > 1:
+        verdict = joined(verdict, f"the natural shape is written at {natural.shape[0]} points, "
+                         f"{factor} to each of the target's edges, for the curve through them "
+                         "to sag onto the target")
+    return replace(
+        discrete,
+        natural_xy=natural,
+        deformed=deformed,
+        target=shape.xy,
+        natural_turning=_turning(natural),
+        target_turning=shape.turning,
+        deformed_turning=_turning(deformed),
+        dl_over_lgb=shape.dl / target.lgb,
+        error=error_eq7(deformed, shape.xy),
+        max_deviation=deviation,
+        length=shape.length,
+        reached=reached,
+        tolerance=target.fabrication_tolerance,
+        verdict=verdict,
+        physical={
+            "discretisation_error": solved.discretisation_error,
+            "discretisation_error_units": solved.discretisation_error * shape.length,
+            "fabrication_tolerance": target.fabrication_tolerance,
+            "rod_nodes": list(solved.n_nodes),
+            "extrapolated": extrapolated,
+            "natural_points": int(natural.shape[0]),
+        },
+    )
+
+
+def _turning(xy: np.ndarray) -> np.ndarray:
+    """Turning angles of a polyline's chords."""
+    return np.diff(np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1])))
