@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from rodbench.api.material import RodLike, as_rod, contact_radius, resolve_dl_over_lgb
-from rodbench.api.scenes import SceneLike, resolve_scene, scene_nodes
+from rodbench.api.scenes import SceneLike, holds_far_end, resolve_scene, scene_nodes
 from rodbench.api.shapes import (
     SAMPLE_SPREAD,
     ShapeSource,
@@ -27,8 +27,14 @@ from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
 from rodbench.inverse.measured import fit_measured
 from rodbench.model.continuum import smooth_curve
+from rodbench.model.geometry import SPACING_RTOL
 from rodbench.pipeline.options import design_options
-from rodbench.pipeline.physical import FABRICATION_TOLERANCE, PhysicalTarget, run_physical_design
+from rodbench.pipeline.physical import (
+    FABRICATION_TOLERANCE,
+    PhysicalTarget,
+    as_discrete,
+    run_physical_design,
+)
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.thickness import THICKNESS_SPACE, ThicknessDesign, thickness_design
@@ -207,8 +213,9 @@ def design(
         n_nodes = scene_nodes(scene)
     points = load_points(target)
     samples = (rod is not None and resample is None and noise is None and length is None
-               and clamp_point is None and n_nodes in (None, len(points)))
-    if samples and chord_spread(points) <= SAMPLE_SPREAD:
+               and clamp_point is None and n_nodes in (None, len(points))
+               and not holds_far_end(scene) and chord_spread(points) <= SAMPLE_SPREAD)
+    if samples:
         shape = physical_shape(target)[0]
     elif resample is None:
         fit = fit_measured(points, n_nodes=n_nodes, length=length,
@@ -229,6 +236,8 @@ def design(
     )
     if rod is None:
         return run_design(request, options)
+    if request.held or not samples:
+        return as_discrete(run_design(request, options), request.held)
     tolerance = check_real("fabrication_tolerance", fabrication_tolerance, "positive")
     curve = smooth_curve(shape.xy, clamp_angle)
     made = PhysicalTarget(curve, as_rod(rod).gravito_bending_length,
@@ -254,6 +263,9 @@ def _thickness(target: ShapeSource, rod: RodLike | None, resample: int | None,
     if material.get("youngs_modulus") is None or material.get("density") is None:
         raise InputError("space='thickness' needs the material: youngs_modulus and density "
                          "(--youngs-modulus and --density)")
+    points = load_points(target)
+    if resample is None and SPACING_RTOL < chord_spread(points) <= SAMPLE_SPREAD:
+        resample = len(points)  # samples of a smooth curve: equally spaced for the discrete rod
     shape = load_shape(target, resample)
     turning = None
     if natural is not None:

@@ -25,6 +25,7 @@ from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
 from rodbench.model.geometry import write_shape_csv
 from rodbench.pipeline.export import check_export, export_shape
+from rodbench.pipeline.physical import FABRICATION_TOLERANCE
 from rodbench.pipeline.solver_choice import AUTO_SOLVER, INFEASIBLE_SOLVER, SPACE_SOLVER
 from rodbench.pipeline.space import arc_lines, write_arcs_csv
 from rodbench.pipeline.thickness import THICKNESS_SOLVER, THICKNESS_SPACE
@@ -78,6 +79,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "(the far support's reaction is free): least-stress, the least sum of "
                    "squared bending moments once assembled (default), or straightest, the "
                    "natural shape closest to straight")
+    p.add_argument("--fabrication-tolerance", type=float, default=FABRICATION_TOLERANCE,
+                   metavar="TOL",
+                   help="with a material: the largest distance of the made rod from the target, "
+                   f"over L, that reaches it (default {FABRICATION_TOLERANCE:g})")
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help="relative error of Young's modulus the design must tolerate "
                    f"(default {MARGIN:g})")
@@ -189,6 +194,7 @@ def run(args: argparse.Namespace) -> int:
         **scene_keyword(args),
         criterion=args.criterion,
         space=args.space,
+        fabrication_tolerance=args.fabrication_tolerance,
     )
     write_shape_csv(args.output, result.natural_xy)
     for path in args.export:

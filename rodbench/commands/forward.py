@@ -7,6 +7,7 @@ A thin wrapper of :func:`rodbench.forward`: the command reads its options, calls
 from __future__ import annotations
 
 import argparse
+import json
 
 from rodbench.api import forward
 from rodbench.api.deformed import MODELS
@@ -17,6 +18,7 @@ from rodbench.commands._common import (
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DER_RADIUS_OVER_DL
+from rodbench.jsonable import jsonable
 from rodbench.model.geometry import write_shape_csv
 
 
@@ -38,6 +40,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--radius-over-dl", type=float, metavar="R",
                    help="DER only, nondimensional inputs: rod radius over edge length "
                    f"(default {DER_RADIUS_OVER_DL}); with physical inputs it is r / dl")
+    p.add_argument("--json", action="store_true",
+                   help="write the summary to stdout as one JSON object (with a material: the "
+                   "continuous rod's discretisation_error, over L and in the CSV's units)")
     p.set_defaults(func=run)
 
 
@@ -46,6 +51,9 @@ def run(args: argparse.Namespace) -> int:
                      radius_over_dl=args.radius_over_dl, resample=args.resample,
                      **scene_keyword(args))
     write_shape_csv(args.output, result.xy)
+    if args.json:
+        print(json.dumps(jsonable(result.to_dict())))
+        return 0
     print(
         f"wrote {args.output}: {result.natural_shape.n_nodes} nodes, dl/L_gb = "
         f"{result.dl_over_lgb:.4g}, model {args.model}, {result.equilibrium.iterations} "

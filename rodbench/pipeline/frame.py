@@ -31,6 +31,10 @@ class Shape:
         Edge length, in the user's units.
     name : str
         The file's stem, or ``"shape"`` for an array.
+    rod_length : float, optional
+        The length of the rod the nodes stand for, where it is not ``(N - 1) dl``: a discrete
+        rod clamped at the middle of its first edge stands for a continuous rod half an edge
+        shorter (:mod:`rodbench.model.continuum`).
     """
 
     xy: np.ndarray
@@ -39,6 +43,7 @@ class Shape:
     turning: np.ndarray
     dl: float
     name: str = "shape"
+    rod_length: float | None = None
 
     @property
     def n_nodes(self) -> int:
@@ -46,8 +51,9 @@ class Shape:
 
     @property
     def length(self) -> float:
-        """Rod length ``(N - 1) dl``, in the user's units."""
-        return (self.n_nodes - 1) * self.dl
+        """Rod length, in the user's units: ``(N - 1) dl`` unless ``rod_length`` says
+        otherwise."""
+        return (self.n_nodes - 1) * self.dl if self.rod_length is None else self.rod_length
 
     @property
     def in_dl(self) -> np.ndarray:

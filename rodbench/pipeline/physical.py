@@ -25,7 +25,6 @@ import numpy as np
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curve
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.physical import PhysicalRod, PhysicalSolve, levels, solve_physical
 from rodbench.model.scene import Scene
 from rodbench.pipeline.frame import Shape
@@ -72,6 +71,23 @@ class PhysicalTarget:
                            natural.s[::every])
 
 
+HELD_NOTE = ("a rod held at both ends is designed as the paper's discrete rod (node 0 and the "
+             "first edge clamped), which is first order in the edge length for the rod a person "
+             "makes")
+"""What a held design with a material says: the mid-clamp reading does not cover it yet."""
+FITTED_NOTE = ("the points were fitted (or resampled) as the paper's discrete rod (node 0 and "
+               "the first edge clamped), which is first order in the edge length for the rod a "
+               "person makes")
+"""What a design of fitted or resampled points with a material says: the fit's model is the
+discrete rod's."""
+
+
+def as_discrete(result: DesignResult, held: bool) -> DesignResult:
+    """A design with a material made as the paper's discrete rod (held far ends, fitted or
+    resampled points): it says so in its message."""
+    return replace(result, message=joined(result.message, HELD_NOTE if held else FITTED_NOTE))
+
+
 def grid_shape(curve: SmoothCurve, grid: Grid, clamp_point: np.ndarray, name: str) -> Shape:
     """The discrete rod ``grid`` sampling ``curve``, as a :class:`Shape` in the curve's units:
     its node 0 half an edge inside the clamp, its edges at the curve's tangent angles at their
@@ -79,7 +95,8 @@ def grid_shape(curve: SmoothCurve, grid: Grid, clamp_point: np.ndarray, name: st
     theta0, turning = grid.turning(curve)
     origin = grid.node_zero(clamp_point, theta0)
     return Shape(xy=turning_to_xy(turning, theta0, grid.dl, (float(origin[0]), float(origin[1]))),
-                 origin=origin, theta0=theta0, turning=turning, dl=grid.dl, name=name)
+                 origin=origin, theta0=theta0, turning=turning, dl=grid.dl, name=name,
+                 rod_length=grid.length)
 
 
 def _natural_at(natural_turning: np.ndarray, frame: Shape, grid: Grid, clamp_point: np.ndarray,
@@ -137,10 +154,14 @@ def run_physical_design(request: DesignRequest, options: DesignOptions,
             natural = _extrapolated_natural(request, target, grids, natural, s)
         solved = solve_physical(target.rod(smooth_curve(natural), shape, factor))
         made = (natural, solved, factor)
-        if not exact or max_deviation(solved.xy, shape.xy) <= target.fabrication_tolerance:
+        if not exact or _distances(solved.xy, shape).max() <= target.fabrication_tolerance:
             break
     natural, solved, factor = made
-    return _as_made(discrete, shape, target, natural, solved, factor, exact)
+    closed = discrete.closed_form
+    closed = replace(closed, natural_xy=grids[0].read(
+        closed.natural_xy, shape.origin, posed.shape.theta0, target.curve.s))
+    return _as_made(replace(discrete, closed_form=closed), shape, target, natural, solved,
+                    factor, exact)
 
 
 def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natural: np.ndarray,
@@ -148,7 +169,8 @@ def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natur
     """The grid's design turned into the made rod's: the natural points, the continuous rod's
     sag at the target's points, and the verdict by the fabrication tolerance."""
     deformed = solved.xy
-    deviation = max_deviation(deformed, shape.xy)
+    distances = _distances(deformed, shape)
+    deviation = float(distances.max())
     reached = bool(solved.ok and deviation <= target.fabrication_tolerance)
     verdict = discrete.verdict
     if not reached:
@@ -177,7 +199,7 @@ def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natur
         target_turning=shape.turning,
         deformed_turning=_turning(deformed),
         dl_over_lgb=shape.dl / target.lgb,
-        error=error_eq7(deformed, shape.xy),
+        error=float(distances.mean()),
         max_deviation=deviation,
         length=shape.length,
         reached=reached,
@@ -192,6 +214,12 @@ def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natur
             "natural_points": int(natural.shape[0]),
         },
     )
+
+
+def _distances(xy: np.ndarray, shape: Shape) -> np.ndarray:
+    """Each point's distance from the target's, over the rod's length ``L`` (the mean is
+    paper eq. 7, the largest the deviation)."""
+    return np.hypot(*(xy - shape.xy).T) / shape.length
 
 
 def _turning(xy: np.ndarray) -> np.ndarray:

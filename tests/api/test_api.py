@@ -111,9 +111,12 @@ def test_design_gives_what_the_command_writes(target, tmp_path, capsys):
     from_array = rodbench.design(rodbench.read_shape_csv(target), rod=Rod(1e9, 1e-3, 1000.0))
     np.testing.assert_array_equal(from_array.natural_xy, result.natural_xy)
     truth = rodbench.turning_to_xy(NATURAL, THETA0, 0.01, ORIGIN)
+    # with a material the points are samples of the smooth curve through them, a little longer
+    # than the polyline: dl is that curve's length over N - 1
     ratio = dl_over_lgb_from_physical(1e9, 1e-3, 1000.0, 0.01)
-    assert result.dl_over_lgb == pytest.approx(ratio, rel=1e-9)
-    assert np.abs(result.deformed - result.target).max() < 1e-12
+    assert 1.0 < result.dl_over_lgb / ratio < 1.01
+    assert result.reached and result.max_deviation < 1e-4 <= result.tolerance
+    assert 0.0 < summary["discretisation_error"] < 1e-4
     assert result.stable_target and result.holds_margin
     exact = rodbench.design(target, dl_over_lgb=RATIO)
     assert np.abs(exact.natural_xy - truth).max() < 1e-12
@@ -204,7 +207,7 @@ def test_design_plot_draws_both_panels(target):
 
 
 def test_an_unconverged_solve_is_the_same_error_and_never_ok(tmp_path, capsys, monkeypatch):
-    module = importlib.import_module("rodbench.api.deformed")
+    module = importlib.import_module("rodbench.pipeline.deformed")
 
     def no_convergence(turning, ratio, theta0):
         return rodbench.solve_static(turning, ratio, theta0, max_iter=0)

@@ -29,8 +29,10 @@ def test_design_reproduces_the_forward_shape_of_a_physical_scene(scene):
     assert deformed.tip_displacement != pytest.approx(forward(NATURAL, rod=ROD).tip_displacement)
     result = design(deformed.xy, rod=ROD, scene=scene)
     assert result.solver == "statics" and result.reached and result.verdict == ""
-    assert result.error < 1e-9
-    assert np.abs(result.natural_xy - NATURAL).max() < 1e-9
+    assert result.physical["extrapolated"]
+    # the made rod: the continuous rod's sag, exact to its discretisation (well under 1e-4 L)
+    assert result.max_deviation < 1e-4
+    assert np.abs(result.natural_xy - NATURAL).max() < 1e-4 * result.length
 
 
 def test_physical_and_nondimensional_scenes_agree():
@@ -40,13 +42,17 @@ def test_physical_and_nondimensional_scenes_agree():
     ratio = ROD.dl_over_lgb(0.01)
     fractions = {"tip_mass": 2e-3 / rod_mass, "buoyancy": 0.25,
                  "radius_profile": list(np.asarray(TAPER) / ROD.radius)}
-    a = forward(NATURAL, rod=ROD, scene=physical).xy
-    b = forward(NATURAL, dl_over_lgb=ratio, scene=fractions).xy
+    a = forward(NATURAL, dl_over_lgb=ratio, scene=fractions).xy
+    b = forward(NATURAL, dl_over_lgb=ratio, scene=Scene.physical(
+        ROD, length, radius_profile=TAPER, tip_mass=2e-3, fluid_density=250.0)).xy
     scene = Scene(point_masses=[(-1, 2e-3 / rod_mass)], gravity_scale=0.75,
                   stiffness=(np.asarray(TAPER[1:-1]) / 1e-3) ** 4,
                   weight=(np.asarray(TAPER) / 1e-3) ** 2)
     c = forward(NATURAL, dl_over_lgb=ratio, scene=scene).xy
     assert np.abs(a - b).max() < 1e-12 and np.abs(a - c).max() < 1e-12
+    made = forward(NATURAL, rod=ROD, scene=physical)  # the continuous rod, the same loads
+    assert made.ok and made.discretisation_error < 1e-4
+    assert 0.0 < np.abs(made.xy - a).max() < 0.05 * length  # the discrete rod, first order
 
 
 def test_the_command_line_scene_flags_and_file(tmp_path, capsys):
@@ -62,7 +68,7 @@ def test_the_command_line_scene_flags_and_file(tmp_path, capsys):
     assert main(["design", str(tmp_path / "d.csv"), "-o", str(tmp_path / "back.csv"), *material,
                  "--tip-mass", "0.002", "--radius-profile", str(tmp_path / "taper.csv"),
                  "--buoyancy", "300"]) == 0
-    assert np.abs(rodbench.read_shape_csv(tmp_path / "back.csv") - NATURAL).max() < 1e-9
+    assert np.abs(rodbench.read_shape_csv(tmp_path / "back.csv") - NATURAL).max() < 1e-4 * 0.39
     assert main(["forward", str(tmp_path / "n.csv"), "-o", str(tmp_path / "d2.csv"),
                  "--dl-over-lgb", "0.1", "--tip-mass", "0.5"]) == 0
 

@@ -57,7 +57,10 @@ def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reac
     closed = summary["closed_form"]
     assert closed["stable"] is True and closed["reached"] is False
     assert closed["distance"] > 0.7
-    assert closed["distance_units"] == pytest.approx(closed["distance"] * 0.195, rel=1e-12)
+    # the rod's length is that of the smooth curve through the points (a little over 0.195 m)
+    assert summary["length"] == pytest.approx(0.195, rel=2e-3)
+    assert closed["distance_units"] == pytest.approx(closed["distance"] * summary["length"],
+                                                     rel=1e-12)
     assert closed["note"] == (
         "the closed-form design holds the target if placed in it by hand; left to sag from its "
         f"natural shape it settles {closed['distance_units']:.3g} away in the target's units "
@@ -66,7 +69,7 @@ def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reac
     assert summary["reached"] is False and summary["holds_margin"] is True
     assert summary["reach_distance"] == summary["max_deviation"] < 0.5 * closed["distance"]
     assert summary["reach_distance_units"] == pytest.approx(
-        summary["max_deviation"] * 0.195, rel=1e-12)
+        summary["max_deviation"] * summary["length"], rel=1e-12)
     assert err.count("\n") == 1 and "not reached: " + closed["note"] in err
     assert f"misses the target by {summary['reach_distance_units']:.3g} in its units" in err
     assert err.startswith(f"rodbench design: {path}: ") and summary["verdict"] in err
@@ -77,9 +80,11 @@ def test_the_closed_form_design_is_reported_as_placed_by_hand(hook):
     closed = result.closed_form
     assert result.solver == "statics" and not result.reached and not closed.reached
     assert closed.natural_xy == pytest.approx(result.natural_xy, abs=1e-12)
-    eq = solve_static(result.natural_turning, result.dl_over_lgb, 0.0)
-    distance = np.hypot(*(eq.xy * DL - hook).T).max() / result.length
-    assert closed.distance == pytest.approx(distance, rel=1e-9) and distance > 0.7
+    assert closed.distance > 0.7
+    # the made rod, solved on its own from the natural points written, misses by as much
+    made = rodbench.forward(result.natural_xy, rod=SILICONE, check=False)
+    distance = np.hypot(*(made.xy - hook).T).max() / result.length
+    assert result.max_deviation == pytest.approx(distance, rel=1e-9) and distance > 0.7
     assert result.verdict.endswith("not reached: " + closed.note)
 
 

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from shared_inputs import DL, NATURAL, ORIGIN, RATIO, THETA0
 
+import rodbench
 from rodbench import cli
 from rodbench.model.geometry import read_shape_csv, turning_to_xy, write_shape_csv
 from rodbench.model.parameters import dl_over_lgb_from_physical
@@ -41,11 +42,14 @@ def test_design_recovers_the_natural_shape(tmp_path, target, run_cli):
 
 def test_physical_inputs_and_other_solvers(tmp_path, target, run_cli):
     youngs = 1e9
-    ratio = dl_over_lgb_from_physical(youngs, 1e-3, 1000.0, DL)
     status, out, _ = run_cli("design", target, "-o", tmp_path / "n.csv", "--youngs-modulus", youngs,
                              "--radius", 1e-3, "--density", 1000, "--solver", "statics")
     assert status == 0
-    assert f"dl/L_gb = {ratio:.4g}" in out and "solver statics" in out
+    # the rod a person makes: dl is the smooth curve's length over N - 1, a little over DL
+    made = rodbench.design(target, rod=rodbench.Rod(youngs, 1e-3, 1000.0), solver="statics")
+    ratio = dl_over_lgb_from_physical(youngs, 1e-3, 1000.0, DL)
+    assert 1.0 < made.dl_over_lgb / ratio < 1.01 and made.reached
+    assert f"dl/L_gb = {made.dl_over_lgb:.4g}" in out and "solver statics" in out
     status, out, _ = run_cli("design", target, "-o", tmp_path / "b.csv", "--dl-over-lgb", RATIO,
                              "--solver", "bottom-up", "--budget-evals", 50, "--json")
     assert status == 0 and json.loads(out)["n_evals"] <= 50

@@ -33,15 +33,21 @@ def test_forward_writes_the_static_shape_in_the_input_frame(natural_csv, tmp_pat
     np.testing.assert_allclose(deformed[:2], xy[:2], atol=1e-12)  # same node 0 and first edge
 
 
-def test_physical_inputs_give_the_same_shape_as_their_ratio(natural_csv, tmp_path):
+def test_physical_inputs_give_the_continuous_rod_and_a_ratio_the_discrete_one(natural_csv,
+                                                                           tmp_path):
     path, _ = natural_csv
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
     ratio = rodbench.dl_over_lgb_from_physical(1e8, 1e-3, 1000, 0.01)
     main(["forward", str(path), "-o", str(a), "--dl-over-lgb", repr(ratio)])
     main(["forward", str(path), "-o", str(b), "--youngs-modulus", "1e8", "--radius", "1e-3",
           "--density", "1000"])
-    np.testing.assert_allclose(rodbench.read_shape_csv(a), rodbench.read_shape_csv(b),
-                               atol=1e-9)
+    discrete = rodbench.forward(path, dl_over_lgb=ratio)
+    made = rodbench.forward(path, rod=rodbench.Rod(1e8, 1e-3, 1000.0))
+    np.testing.assert_allclose(rodbench.read_shape_csv(a), discrete.xy, atol=1e-12)
+    np.testing.assert_allclose(rodbench.read_shape_csv(b), made.xy, atol=1e-12)
+    assert discrete.discretisation_error is None and made.discretisation_error < 1e-4
+    length = made.natural_shape.length
+    assert 0.0 < np.abs(made.xy - discrete.xy).max() < 0.1 * length  # first order apart
 
 
 def test_forward_round_trips_through_the_closed_form_inverse(tmp_path):
@@ -79,7 +85,7 @@ def test_bad_input_gives_one_sentence_and_nonzero_exit(case, tmp_path, capsys):
 
 
 def test_unconverged_solve_says_what_was_tried(tmp_path, capsys, monkeypatch):
-    forward = importlib.import_module("rodbench.api.deformed")
+    forward = importlib.import_module("rodbench.pipeline.deformed")
 
     def no_convergence(turning, ratio, theta0):
         return rodbench.solve_static(turning, ratio, theta0, max_iter=0)

@@ -27,8 +27,10 @@ ROD = Rod(youngs_modulus=2e8, radius=1e-3, density=1000.0)
 
 @pytest.fixture(scope="module")
 def hook():
-    """The shipped hook's sagged shape (51 nodes, 0.5 m), the clean curve of the traces."""
-    return forward(files("rodbench") / "data" / "hook_natural.csv", rod=ROD).xy
+    """The shipped hook's sagged shape as the paper's discrete rod of this material (51 nodes
+    0.01 m apart, 0.5 m), the clean curve of the traces."""
+    return forward(files("rodbench") / "data" / "hook_natural.csv",
+                   dl_over_lgb=ROD.dl_over_lgb(0.01)).xy
 
 
 def _trace(clean: np.ndarray, m: int, sigma: float, seed: int = 0) -> np.ndarray:
