@@ -122,6 +122,22 @@ target in :func:`rodbench.designable`: the forward solve's own tolerance leaves 
 2e-9 (above the 1e-9 of an exact design polished by Gauss-Newton), while a rod that settles
 on another branch misses by 1e-2 and more."""
 
+UNITS_LENGTH_OVER_LGB = 100.0
+"""Rod length over the gravito-bending length above which :func:`rodbench.design`,
+:func:`rodbench.forward` and :func:`rodbench.designable` ask whether the shape's units are
+metres instead of solving: five times the floppiest rods of the benchmark (random-smooth, up to
+99 edges at dl/L_gb 0.2, L/L_gb about 20); such a rod hangs like a chain but for a
+gravito-bending length at the clamp, and a shape in millimetres makes a rod 1000 times too
+long (docs/physics.md, section 2)."""
+SLENDER_RADIUS_OVER_LENGTH = 1.0 / 20.0
+"""Largest radius over the rod's length that the functions take: a rod shorter than ten of its
+diameters is a stubby beam, not the slender rod of the model (no shear, no cross-section
+beyond its bending stiffness)."""
+TIP_MASS_OVER_ROD = 100.0
+"""Largest tip (or point) mass over the rod's own mass that the functions take without asking
+whether its units are right: beyond it the rod is a string holding a weight, and a mass in
+grams given as kg is 1000 times too large."""
+
 SPACE_CURVATURE_MAX = 32 * math.pi
 """Bound of every curvature parameter of the ``arcs:K`` and ``spline:K`` design spaces, over
 the rod length (``k L``): sixteen full turns of a rod of constant curvature, past the curliest

@@ -185,7 +185,7 @@ def forward(
     if model not in MODELS:
         raise InputError(f"model must be 'static' or 'der', got {model!r}")
     shape = load_shape(natural, resample)
-    ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
+    ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl, shape.length)
     if model == "static" and radius_over_dl is not None:
         raise InputError("radius_over_dl applies to the DER model only (model='der')")
     radius = (_radius_over_dl(None if rod is None else as_rod(rod), radius_over_dl, shape.dl)

@@ -1,53 +1,32 @@
 """``rodbench.designable``: the materials that can make a target (docs/physics.md, section 11).
 
 The API's part: the target read, the bounds, the radius and the material questions checked in
-the user's units, then one call into :func:`rodbench.pipeline.designability.designability`,
-which scans and bisects ``dl/L_gb`` (each value three forward solves of the closed-form design)
-and turns the range into each material's smallest radius or Young's modulus.
+the user's units (:mod:`rodbench.api.units`), then one call into
+:func:`rodbench.pipeline.designability.designability`, which scans and bisects ``dl/L_gb``
+(each value three forward solves of the closed-form design) and turns the range into each
+material's smallest radius or Young's modulus. Asked about no material, it answers for the
+packaged table of typical ones (:func:`rodbench.api.materials.typical_materials`).
 """
 
 from __future__ import annotations
 
-import csv
 import os
 from collections.abc import Sequence
-from pathlib import Path
 
+from rodbench.api.materials import Material, read_materials, typical_materials
 from rodbench.api.shapes import ShapeSource, load_shape
+from rodbench.api.units import check_slender, check_units
 from rodbench.defaults import DESIGNABLE_BOUNDS, DESIGNABLE_TOLERANCE, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.model.parameters import STANDARD_GRAVITY
 from rodbench.pipeline.designability import Designability, MaterialQuestion, designability
 from rodbench.validation import check_real
 
-MATERIAL_COLUMNS = {"youngs_modulus": ("youngs_modulus", "E"), "density": ("density", "rho")}
-"""The columns of a materials CSV beside ``name``, each by its name or its symbol."""
-
-
-def read_materials(path: str | os.PathLike[str]) -> list[tuple[str, float, float]]:
-    """A CSV of materials with header ``name,youngs_modulus,density`` (or ``name,E,rho``; SI
-    units), one material a row."""
-    try:
-        with Path(path).open(newline="") as handle:
-            rows = list(csv.DictReader(handle))
-    except OSError as exc:
-        raise InputError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
-    header = set(rows[0]) if rows else set()
-    columns = {key: next((c for c in names if c in header), None)
-               for key, names in MATERIAL_COLUMNS.items()}
-    if "name" not in header or None in columns.values():
-        raise InputError(f"{path}: the header must be 'name,youngs_modulus,density' "
-                         "(or 'name,E,rho')")
-    materials = []
-    for line, row in enumerate(rows, start=2):
-        try:
-            materials.append((row["name"],
-                              check_real("youngs_modulus", row[columns["youngs_modulus"]],
-                                         "positive"),
-                              check_real("density", row[columns["density"]], "positive")))
-        except InputError as exc:
-            raise InputError(f"{path}, line {line}: {exc}") from None
-    return materials
+MaterialRows = (str | os.PathLike[str]
+                | Sequence[Material | tuple[str, float, float]
+                           | tuple[str, float, float, float | None]])
+"""Materials as a CSV path, or as :class:`~rodbench.api.materials.Material` rows or tuples
+``(name, E, density[, yield_strain])``."""
 
 
 def designable(
@@ -58,7 +37,8 @@ def designable(
     youngs_modulus: float | None = None,
     density: float | None = None,
     gravity: float = STANDARD_GRAVITY,
-    materials: str | os.PathLike[str] | Sequence[tuple[str, float, float]] | None = None,
+    materials: MaterialRows | None = None,
+    yield_strain: float | None = None,
     margin: float = MARGIN,
     bounds: tuple[float, float] = DESIGNABLE_BOUNDS,
     tolerance: float = DESIGNABLE_TOLERANCE,
@@ -67,8 +47,10 @@ def designable(
     """The range of dl/L_gb in which the target is designable, and what materials make it.
 
     Designable means: the closed-form design is certified stable, the slowly loaded rod
-    reaches the target, the design holds with the stiffness ``margin`` and neither it nor the
-    target passes through itself (docs/physics.md, section 11).
+    reaches the target, the design holds with the stiffness ``margin``, neither it nor the
+    target passes through itself (docs/physics.md, section 11) and, where the elastic-limit
+    strain is known, the loaded rod's largest bending strain ``r |kappa - kappabar|`` is
+    within it.
 
     Parameters
     ----------
@@ -85,8 +67,16 @@ def designable(
     density : float, optional
         kg/m^3, for the material answers.
     gravity : float, default 9.8
-    materials : path or sequence of (name, E, density), optional
-        Materials (a CSV ``name,youngs_modulus,density``): each one's smallest radius.
+    materials : path or sequence of Material or (name, E, density[, yield_strain]), optional
+        Materials (a CSV ``name,youngs_modulus,density``, optionally ``yield_strain`` and
+        ``source``): each one's smallest radius within its yield strain (``yield_strain``
+        where a row has none). Not given, and no ``youngs_modulus`` or ``density`` either:
+        the packaged table of typical materials (:func:`rodbench.api.materials.
+        typical_materials`); an empty sequence asks about none.
+    yield_strain : float, optional
+        The elastic-limit strain of the given material, and of the scan at the radius: a
+        ``dl/L_gb`` whose closed-form design's loaded rod strains further is not
+        designable.
     margin : float, default 0.01
         The stiffness margin (docs/physics.md, section 9).
     bounds : (float, float)
@@ -119,24 +109,58 @@ def designable(
     if bounds[0] >= bounds[1]:
         raise InputError(f"bounds must rise, got {bounds}")
     tolerance = check_real("tolerance", tolerance, "positive")
+    if yield_strain is not None:
+        yield_strain = _limit(yield_strain)
     if radius is not None:
         radius = check_real("radius", radius, "positive")
+        check_slender(radius, shape.length)
+        if youngs_modulus is not None and density is not None:
+            check_units(shape.length, check_real("youngs_modulus", youngs_modulus, "positive"),
+                        radius, check_real("density", density, "positive"),
+                        check_real("gravity", gravity, "positive"))
     if radius_over_dl is not None:
         rod_radius_dl = check_real("radius_over_dl", radius_over_dl, "positive")
+        check_slender(rod_radius_dl * shape.dl, shape.length, "the radius radius_over_dl * dl")
         source = "radius_over_dl"
     elif radius is not None:
         rod_radius_dl, source = radius / shape.dl, "radius"
     else:
         rod_radius_dl, source = RADIUS_OVER_DL, "assumed"
-    asked = _asked(youngs_modulus, density, radius, materials)
+    asked = _asked(youngs_modulus, density, radius, materials, yield_strain)
     return designability(shape, rod_radius_dl, source, asked, gravity, margin, bounds,
-                         tolerance)
+                         tolerance, yield_strain)
+
+
+def _limit(strain: object) -> float:
+    """A yield strain: positive and below 1."""
+    value = check_real("yield_strain", strain, "positive")
+    if value >= 1.0:
+        raise InputError(f"yield_strain is a strain, below 1 (0.02 is 2%), got {strain!r}")
+    return value
+
+
+def _rows(materials: MaterialRows) -> list[Material]:
+    """The materials of a CSV path or of a sequence of rows, checked."""
+    if isinstance(materials, str | os.PathLike):
+        return read_materials(materials)
+    rows = []
+    for row in materials:
+        if not isinstance(row, Material):
+            name, e, rho, *rest = row
+            row = Material(str(name), e, rho, rest[0] if rest else None)
+        rows.append(Material(row.name, check_real("youngs_modulus", row.youngs_modulus,
+                                                  "positive"),
+                             check_real("density", row.density, "positive"),
+                             None if row.yield_strain is None else _limit(row.yield_strain),
+                             row.source))
+    return rows
 
 
 def _asked(youngs_modulus: float | None, density: float | None, radius: float | None,
-           materials: str | os.PathLike[str] | Sequence[tuple[str, float, float]] | None,
+           materials: MaterialRows | None, yield_strain: float | None,
            ) -> list[MaterialQuestion]:
-    """The material questions: the one given by its numbers, then the list's."""
+    """The material questions: the one given by its numbers, then the list's, or the
+    packaged table's where neither is given."""
     asked: list[MaterialQuestion] = []
     if youngs_modulus is not None or density is not None:
         if density is None:
@@ -147,11 +171,14 @@ def _asked(youngs_modulus: float | None, density: float | None, radius: float | 
         numbers.append(f"{density:g} kg/m^3")
         if radius is not None:
             numbers.append(f"r = {radius:g} m")
-        asked.append(("the given material (" + ", ".join(numbers) + ")",
-                      youngs_modulus, density, radius))
+        if yield_strain is not None:
+            numbers.append(f"yield strain {yield_strain:g}")
+        asked.append(MaterialQuestion("the given material (" + ", ".join(numbers) + ")",
+                                      youngs_modulus, density, radius, yield_strain))
+    if materials is None and not asked:
+        materials = typical_materials()
     if materials is not None:
-        rows = read_materials(materials) if isinstance(materials, str | os.PathLike) \
-            else materials
-        asked.extend((str(n), check_real("youngs_modulus", e, "positive"),
-                      check_real("density", rho, "positive"), None) for n, e, rho in rows)
+        asked.extend(MaterialQuestion(m.name, m.youngs_modulus, m.density, None,
+                                      yield_strain if m.yield_strain is None else m.yield_strain,
+                                      m.source) for m in _rows(materials))
     return asked

@@ -195,12 +195,13 @@ def design(
         shape = load_shape(target, resample)
     request = DesignRequest(
         shape=shape,
-        dl_over_lgb=resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl),
+        dl_over_lgb=resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl, shape.length),
         scene=resolve_scene(scene, None if rod is None else as_rod(rod), shape),
         radius=contact_radius(rod, radius_over_dl, shape.dl),
         fit=fit,
         criterion=criterion,
         space=space,
+        yield_strain=None if rod is None else as_rod(rod).yield_strain,
     )
     return run_design(request, options)
 

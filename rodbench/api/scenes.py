@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from rodbench.api.units import check_mass
 from rodbench.errors import InputError
 from rodbench.model.parameters import Rod
 from rodbench.model.scene import Scene
@@ -121,7 +122,9 @@ def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape) -> Sce
     ------
     InputError
         An unknown key, a value of the wrong kind, a profile that does not fit the shape, a
-        fluid at least as dense as the rod, or a negative mass.
+        fluid at least as dense as the rod, a negative mass, or a tip or point mass over
+        :data:`~rodbench.defaults.TIP_MASS_OVER_ROD` times the rod's own (are its units
+        right?).
     """
     if scene is None:
         return None
@@ -152,11 +155,15 @@ def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, shape: Shape) -
     if unknown:
         raise InputError(f"a scene has no {', '.join(unknown)}; its keys are {', '.join(KEYS)}")
     mass_units = _mass_units(rod, shape.length)
-    masses = [(node, _number("point mass", m) / mass_units)
-              for node, m in _pairs(scene.get("point_masses", ()), 2, "point_masses")]
+    masses = []
+    for node, given in _pairs(scene.get("point_masses", ()), 2, "point_masses"):
+        mass = _number("point mass", given)
+        check_mass("a point mass", mass, mass / mass_units, rod is not None)
+        masses.append((node, mass / mass_units))
     tip = _number("tip_mass", scene.get("tip_mass", 0.0))
     if tip < 0.0:
         raise InputError(f"the tip mass cannot be negative, got {tip!r}")
+    check_mass("the tip mass", tip, tip / mass_units, rod is not None)
     if tip > 0.0:
         masses.append((-1, tip / mass_units))
     forces = [(node, _number("F_x", fx) / _weight_units(rod, mass_units),

@@ -19,7 +19,8 @@ if TYPE_CHECKING:
 
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--dl-over-lgb X`` or ``--youngs-modulus E --radius r --density rho [--gravity g]``."""
+    """``--dl-over-lgb X`` or ``--youngs-modulus E --radius r --density rho [--gravity g]
+    [--yield-strain EPS]``."""
     group = parser.add_argument_group(
         "material", "either --dl-over-lgb, or the physical inputs (SI units; dl from the CSV)"
     )
@@ -30,8 +31,18 @@ def add_material_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--density", type=float, metavar="RHO", help="density, kg/m^3")
     group.add_argument("--gravity", type=float, metavar="G", default=None,
                        help=f"gravitational acceleration, m/s^2 (default {STANDARD_GRAVITY})")
+    add_yield_strain_argument(group)
     parser.add_argument("--resample", type=int, metavar="N",
                         help="first resample the polyline to N equally spaced nodes")
+
+
+def add_yield_strain_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """``--yield-strain EPS``: the material's elastic-limit strain (``args.yield_strain``)."""
+    parser.add_argument("--yield-strain", type=float, metavar="EPS",
+                        help="the material's elastic-limit strain (e.g. 0.02 for 2%%): a "
+                        "design whose loaded rod bends further, r |kappa - kappabar|, is a "
+                        "miss (default: not checked; rodbench/data/materials.csv has "
+                        "typical values)")
 
 
 def material_keywords(args: argparse.Namespace) -> dict[str, Any]:
@@ -41,7 +52,8 @@ def material_keywords(args: argparse.Namespace) -> dict[str, Any]:
     :class:`~rodbench.Rod` of.
     """
     physical = {"youngs_modulus": args.youngs_modulus, "radius": args.radius,
-                "density": args.density, "gravity": args.gravity}
+                "density": args.density, "gravity": args.gravity,
+                "yield_strain": args.yield_strain}
     given = {name: value for name, value in physical.items() if value is not None}
     return {"dl_over_lgb": args.dl_over_lgb, "rod": given or None}
 

@@ -11,7 +11,7 @@ import argparse
 import json
 
 from rodbench.api import designable
-from rodbench.commands._common import check_output_folder, save_plot
+from rodbench.commands._common import add_yield_strain_argument, check_output_folder, save_plot
 from rodbench.defaults import DESIGNABLE_RADIUS_BOUNDS, MARGIN, RADIUS_OVER_DL
 from rodbench.model.parameters import STANDARD_GRAVITY
 
@@ -26,7 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "holds the stiffness margin and that is free of self-contact: a scan of dl/L_gb, each "
         "change bisected on the closed form. With --youngs-modulus and --density, the smallest "
         "radius; with --radius and --density, the smallest Young's modulus; with --materials, "
-        "each material's smallest radius.",
+        "each material's smallest radius; with none of these, each smallest radius of the "
+        "typical materials shipped with rodbench (rodbench/data/materials.csv), within its "
+        "elastic-limit strain.",
     )
     p.add_argument("target", metavar="TARGET.csv", help="target shape")
     p.add_argument("--radius-over-dl", type=float, metavar="R",
@@ -37,9 +39,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--density", type=float, metavar="RHO", help="density, kg/m^3")
     p.add_argument("--gravity", type=float, metavar="G", default=STANDARD_GRAVITY,
                    help=f"gravitational acceleration, m/s^2 (default {STANDARD_GRAVITY})")
+    add_yield_strain_argument(p)
     p.add_argument("--materials", metavar="MATERIALS.csv",
-                   help="materials, header name,youngs_modulus,density or name,E,rho (SI): "
-                   "each one's smallest radius")
+                   help="materials, header name,youngs_modulus,density or name,E,rho (SI), "
+                   "optionally yield_strain and source: each one's smallest radius (default, "
+                   "when no material is given: rodbench/data/materials.csv)")
     p.add_argument("--margin", type=float, default=MARGIN, metavar="M",
                    help=f"relative error of Young's modulus to hold (default {MARGIN:g})")
     p.add_argument("--resample", type=int, metavar="N",
@@ -52,14 +56,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _material_line(answer) -> str:
+    within = ("" if answer.yield_strain is None
+              else f" within its yield strain {answer.yield_strain:g}")
     if not answer.designable and answer.smallest == "radius":
         low, high = DESIGNABLE_RADIUS_BOUNDS
-        return f"{answer.name}: not designable at any radius from {low:g} to {high:g} dl"
+        return (f"{answer.name}: not designable at any radius from {low:g} to {high:g} dl"
+                f"{within}")
     if not answer.designable:
-        return f"{answer.name}: not designable"
+        return f"{answer.name}: not designable{within}"
     if answer.smallest == "radius":
         return (f"{answer.name}: designable from radius {answer.radius:.4g} m "
-                f"(dl/L_gb = {answer.dl_over_lgb:.4g})")
+                f"(dl/L_gb = {answer.dl_over_lgb:.4g}){within}")
     if answer.smallest == "youngs_modulus":
         return (f"{answer.name}: designable from Young's modulus {answer.youngs_modulus:.4g} Pa "
                 f"at radius {answer.radius:.4g} m (dl/L_gb = {answer.dl_over_lgb:.4g})")
@@ -70,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     check_output_folder("--plot", args.plot)
     result = designable(args.target, radius_over_dl=args.radius_over_dl, radius=args.radius,
                         youngs_modulus=args.youngs_modulus, density=args.density,
-                        gravity=args.gravity, materials=args.materials, margin=args.margin,
+                        gravity=args.gravity, materials=args.materials,
+                        yield_strain=args.yield_strain, margin=args.margin,
                         resample=args.resample)
     if args.plot is not None:
         save_plot(args.plot, result.plot())

@@ -7,6 +7,9 @@ A thin wrapper of :func:`rodbench.forward`: the command reads its options, calls
 from __future__ import annotations
 
 import argparse
+import sys
+
+import numpy as np
 
 from rodbench.api import forward
 from rodbench.api.deformed import MODELS
@@ -18,6 +21,7 @@ from rodbench.commands._common import (
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.model.geometry import write_shape_csv
+from rodbench.pipeline.strain import strain_sentence, worst_strain
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -41,15 +45,33 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float, int] | None:
+    """The loaded rod's largest bending strain and its node where the rod's radius is given
+    (a radius profile's at each node), else None."""
+    if args.radius is None:
+        return None
+    shape = result.natural_shape
+    profile = None if scene is None else scene.get("radius_profile")
+    radius = (np.full(shape.n_nodes - 2, args.radius) if profile is None
+              else np.asarray(profile, dtype=float)[1:-1])
+    return worst_strain(shape.turning, result.equilibrium.turning, radius / shape.dl)
+
+
 def run(args: argparse.Namespace) -> int:
+    scene = scene_keyword(args)
     result = forward(args.natural, **material_keywords(args), model=args.model,
-                     radius_over_dl=args.radius_over_dl, resample=args.resample,
-                     **scene_keyword(args))
+                     radius_over_dl=args.radius_over_dl, resample=args.resample, **scene)
     write_shape_csv(args.output, result.xy)
+    strain = _strain(args, scene["scene"], result)
     print(
         f"wrote {args.output}: {result.natural_shape.n_nodes} nodes, dl/L_gb = "
         f"{result.dl_over_lgb:.4g}, model {args.model}, {result.equilibrium.iterations} "
         f"iterations, tip moved {result.tip_displacement:.4g} (the CSV's units; "
         f"{result.tip_displacement / result.natural_shape.length:.3g} of the rod length)"
+        + ("" if strain is None else f", max strain {strain[0]:.3g}")
     )
+    if strain is not None and args.yield_strain is not None and strain[0] > args.yield_strain:
+        place = strain[1] * result.natural_shape.dl
+        print(f"rodbench forward: {args.natural}: the loaded rod "
+              f"{strain_sentence(strain[0], args.yield_strain, place)}.", file=sys.stderr)
     return 0

@@ -58,3 +58,49 @@ def turning_rms_error(turning: np.ndarray, true_turning: np.ndarray) -> float:
     if turning.shape != true_turning.shape:
         raise ValueError(f"turning angles differ in shape: {turning.shape}, {true_turning.shape}")
     return float(np.sqrt(np.mean((turning - true_turning) ** 2)))
+
+
+def bending_strain(natural_turning: np.ndarray, turning: np.ndarray,
+                   radius_over_dl: float | np.ndarray) -> np.ndarray:
+    """The bending strain at each interior node: the largest axial strain of the rod's
+    cross-section there, at its surface.
+
+    ``eps_i = r_i |kappa_i - kappabar_i|``, with the discrete curvatures per unit length
+    ``kappa_i = 2 tan(phi_i / 2) / dl`` and ``kappabar_i = 2 tan(phibar_i / 2) / dl`` of the
+    turning angles ``phi_i`` (loaded) and ``phibar_i`` (natural) of paper eqs. (2) and (12);
+    so ``eps_i = (r_i / dl) |2 tan(phi_i / 2) - 2 tan(phibar_i / 2)|`` (Euler-Bernoulli: the
+    fibre at distance ``r`` from the centreline stretches by ``r`` times the change of
+    curvature).
+
+    Parameters
+    ----------
+    natural_turning, turning : array_like, shape (N-2,)
+        Natural and loaded turning angles, radians.
+    radius_over_dl : float or array_like, shape (N-2,)
+        The radius ``r`` (at each interior node, for a profile) over the edge length.
+
+    Returns
+    -------
+    ndarray, shape (N-2,)
+        The strain at each interior node (dimensionless).
+
+    Examples
+    --------
+    A node that turns by 0.1 rad more than its natural 0.2, on a rod of radius 0.1 dl:
+
+    >>> eps = bending_strain([0.2], [0.3], 0.1)
+    >>> bool(abs(eps[0] - 0.1 * 2 * (np.tan(0.15) - np.tan(0.1))) < 1e-15)
+    True
+    """
+    natural = np.asarray(natural_turning, dtype=float)
+    loaded = np.asarray(turning, dtype=float)
+    if natural.shape != loaded.shape:
+        raise ValueError(f"turning angles differ in shape: {natural.shape}, {loaded.shape}")
+    return np.asarray(radius_over_dl, dtype=float) * np.abs(
+        2.0 * np.tan(0.5 * loaded) - 2.0 * np.tan(0.5 * natural))
+
+
+def max_bending_strain(natural_turning: np.ndarray, turning: np.ndarray,
+                       radius_over_dl: float | np.ndarray) -> float:
+    """The largest :func:`bending_strain` along the rod (0 for a rod of two nodes)."""
+    return float(np.max(bending_strain(natural_turning, turning, radius_over_dl), initial=0.0))

@@ -106,11 +106,16 @@ class Rod:
         Mass density ``rho`` in kg/m^3.
     gravity : float, default 9.8
         Gravitational acceleration ``g`` in m/s^2.
+    yield_strain : float, optional
+        The material's elastic-limit strain: the largest bending strain ``r |kappa -
+        kappabar|`` it takes and springs back (:func:`rodbench.model.metrics.bending_strain`);
+        None (the default) checks none.
 
     Raises
     ------
     InputError
-        When a value is missing (``None``), not positive or not finite.
+        When a value is missing (``None``), not positive or not finite, or the yield strain is
+        not below 1.
 
     Examples
     --------
@@ -122,12 +127,15 @@ class Rod:
     0.1639
     >>> round(Rod(1e9, 1e-3, 1000.0).gravito_bending_length, 4)
     0.2336
+    >>> Rod(1e6, 2e-3, 1100.0, yield_strain=0.5).yield_strain
+    0.5
     """
 
     youngs_modulus: float
     radius: float
     density: float
     gravity: float = STANDARD_GRAVITY
+    yield_strain: float | None = None
 
     def __post_init__(self) -> None:
         values = {"youngs_modulus": self.youngs_modulus, "radius": self.radius,
@@ -138,6 +146,12 @@ class Rod:
             raise InputError(f"the rod's material needs {names} as well")
         for name, value in values.items():
             object.__setattr__(self, name, check_real(name, value, "positive"))
+        if self.yield_strain is not None:
+            strain = check_real("yield_strain", self.yield_strain, "positive")
+            if strain >= 1.0:
+                raise InputError(f"yield_strain is a strain, below 1 (0.02 is 2%), got "
+                                 f"{self.yield_strain!r}")
+            object.__setattr__(self, "yield_strain", strain)
 
     @property
     def gravito_bending_length(self) -> float:

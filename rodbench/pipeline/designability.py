@@ -4,13 +4,16 @@ section 11), the search behind :func:`rodbench.designable`.
 A target is *designable* at ``dl/L_gb = x`` when its closed-form design (docs/physics.md,
 section 4) is a certified stable equilibrium, the rod loaded slowly from that natural shape
 reaches the target (eq. 7 error within :data:`~rodbench.defaults.DESIGNABLE_REACH`), the
-design holds with the stiffness margin (section 9) and neither the natural shape nor the
-target passes through itself at the rod's radius (section 11). The closed form is exact and
-``O(N)``, so each ``x`` costs three forward solves; :func:`designable` scans ``x`` on a log grid
-over :data:`~rodbench.defaults.DESIGNABLE_BOUNDS` and bisects each change between designable
-and not to the relative tolerance :data:`~rodbench.defaults.DESIGNABLE_TOLERANCE`. With the
-material's numbers, ``x = dl (8 rho g / (r^2 E))^(1/3)`` (paper eq. 5) turns the range into
-the smallest radius of a material or the smallest Young's modulus at a radius.
+design holds with the stiffness margin (section 9), neither the natural shape nor the
+target passes through itself at the rod's radius (section 11) and, where the material's
+elastic-limit strain is given, the loaded rod's largest bending strain ``r |kappa -
+kappabar|`` (:func:`rodbench.model.metrics.bending_strain`) is within it. The closed form
+is exact and ``O(N)``, so each ``x`` costs three forward solves; :func:`designable` scans
+``x`` on a log grid over :data:`~rodbench.defaults.DESIGNABLE_BOUNDS` and bisects each change
+between designable and not to the relative tolerance
+:data:`~rodbench.defaults.DESIGNABLE_TOLERANCE`. With the material's numbers,
+``x = dl (8 rho g / (r^2 E))^(1/3)`` (paper eq. 5) turns the range into the smallest radius of
+a material or the smallest Young's modulus at a radius.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cache
 from typing import TYPE_CHECKING, Any
 
@@ -38,7 +41,7 @@ from rodbench.inverse.margin import assess_margin
 from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
-from rodbench.model.metrics import error_eq7
+from rodbench.model.metrics import error_eq7, max_bending_strain
 from rodbench.model.parameters import dl_over_lgb_from_physical
 from rodbench.pipeline.frame import Shape
 
@@ -65,6 +68,11 @@ class Point:
     error : float
         Eq. (7) error of the loaded rod against the target (inf where the certificate fails
         or the forward solve does not converge to a stable shape).
+    max_strain : float
+        The loaded rod's largest bending strain at the rod's radius (inf where there is no
+        converged, stable loaded rod).
+    strain_ok : bool
+        No yield strain was given, or ``max_strain`` is within it.
     """
 
     dl_over_lgb: float
@@ -73,6 +81,8 @@ class Point:
     holds_margin: bool
     clear: bool
     error: float
+    max_strain: float = math.inf
+    strain_ok: bool = True
 
     @property
     def margin_held(self) -> bool:
@@ -83,14 +93,15 @@ class Point:
 
     @property
     def designable(self) -> bool:
-        return self.stable and self.reached and self.holds_margin and self.clear
+        return (self.stable and self.reached and self.holds_margin and self.clear
+                and self.strain_ok)
 
 
 def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
-             margin: float = MARGIN) -> Point:
+             margin: float = MARGIN, yield_strain: float | None = None) -> Point:
     """The target (units of ``dl``, node 0 at the origin) at ``dl_over_lgb`` with a rod of
-    radius ``radius_over_dl`` dl: the closed form, its loaded rod, the margin and
-    self-contact."""
+    radius ``radius_over_dl`` dl: the closed form, its loaded rod, the margin, self-contact
+    and, with ``yield_strain``, the elastic limit."""
     inverse = natural_from_target(target, dl_over_lgb)
     theta0 = math.atan2(target[1, 1] - target[0, 1], target[1, 0] - target[0, 0])
 
@@ -98,14 +109,17 @@ def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
         return solve_static(natural, ratio, theta0)
 
     if not inverse.stable:
-        return Point(dl_over_lgb, False, False, False, False, math.inf)
+        return Point(dl_over_lgb, False, False, False, False, math.inf,
+                     strain_ok=yield_strain is None)
     check = assess_margin(inverse.natural, dl_over_lgb, margin, solve)
     eq = check.nominal
     error = float(error_eq7(eq.xy, target)) if eq.ok else math.inf
+    strain = (max_bending_strain(inverse.natural, eq.turning, radius_over_dl) if eq.ok
+              else math.inf)
     clear = not (self_contact(turning_to_xy(inverse.natural, theta0), radius_over_dl).found
                  or self_contact(target, radius_over_dl).found)
     return Point(dl_over_lgb, True, bool(error <= DESIGNABLE_REACH), bool(check.holds), clear,
-                 error)
+                 error, strain, yield_strain is None or strain <= yield_strain)
 
 
 def intervals(predicate: Callable[[float], bool], bounds: tuple[float, float],
@@ -162,6 +176,10 @@ class MaterialAnswer:
         What was searched for: ``"radius"``, ``"youngs_modulus"`` or ``""`` (all given).
     dl_over_lgb : float or None
         dl/L_gb at the answer.
+    yield_strain : float or None
+        The elastic-limit strain the answer honours (None: not checked).
+    source : str
+        Where the material's values come from (the packaged table's ``source``), or empty.
     """
 
     name: str
@@ -171,6 +189,8 @@ class MaterialAnswer:
     designable: bool
     smallest: str
     dl_over_lgb: float | None
+    yield_strain: float | None = None
+    source: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         return dict(self.__dict__)
@@ -204,6 +224,8 @@ class Designability:
         The scan, for the figure.
     materials : list of MaterialAnswer
         The material answers asked for.
+    yield_strain : float or None
+        The elastic-limit strain of the scan at ``radius_over_dl`` (None: not checked).
     """
 
     dl_over_lgb_range: tuple[float, float] | None
@@ -216,6 +238,7 @@ class Designability:
     dl: float
     points: list[Point] = field(repr=False)
     materials: list[MaterialAnswer] = field(default_factory=list)
+    yield_strain: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """What ``rodbench designable --json`` prints."""
@@ -229,6 +252,7 @@ class Designability:
             "bounds": list(self.bounds),
             "tolerance": self.tolerance,
             "dl": self.dl,
+            "yield_strain": self.yield_strain,
             "materials": [m.to_dict() for m in self.materials],
         }
 
@@ -247,44 +271,72 @@ class Designability:
         return designable_figure(self)
 
 
+@dataclass(frozen=True)
+class MaterialQuestion:
+    """One material asked about: ``None`` where the answer is to find it (the smallest
+    radius, or the smallest Young's modulus).
+
+    Attributes
+    ----------
+    name : str
+    youngs_modulus, density, radius : float or None
+        Pa, kg/m^3 and m.
+    yield_strain : float or None
+        Its elastic-limit strain, a bound on every design (None: not checked).
+    source : str
+        Where its values come from, or empty.
+    """
+
+    name: str
+    youngs_modulus: float | None
+    density: float | None
+    radius: float | None
+    yield_strain: float | None = None
+    source: str = ""
+
+
 def _material_answers(shape: Shape, radius_over_dl: Callable[[float | None], float],
-                      range_at: Callable[[float], tuple[float, float] | None],
+                      range_at: Callable[[float, float | None], tuple[float, float] | None],
                       materials: Sequence[MaterialQuestion],
                       gravity: float, margin: float, tolerance: float) -> list[MaterialAnswer]:
-    """Each ``(name, E, density, radius)``: designable at the radius, or the smallest radius
-    (E given), or the smallest E (radius given)."""
+    """Each question: designable at the radius, or the smallest radius (E given), or the
+    smallest E (radius given), within its yield strain where it has one."""
     answers = []
     target = shape.in_dl
-    for name, e, rho, r in materials:
+    for asked in materials:
+        name, e, rho, r, limit = (asked.name, asked.youngs_modulus, asked.density,
+                                  asked.radius, asked.yield_strain)
         if rho is None:
             raise InputError(f"material {name!r}: give its density")
         if e is not None and r is not None:
             x = dl_over_lgb_from_physical(e, r, rho, shape.dl, gravity)
-            ok = evaluate(target, x, radius_over_dl(r), margin).designable
-            answers.append(MaterialAnswer(name, e, rho, r, ok, "", x))
+            ok = evaluate(target, x, radius_over_dl(r), margin, limit).designable
+            answer = MaterialAnswer(name, e, rho, r, ok, "", x)
         elif e is not None:
-            answers.append(_smallest_radius(name, e, rho, shape, target, gravity, margin,
-                                            tolerance))
+            answer = _smallest_radius(name, e, rho, limit, shape, target, gravity, margin,
+                                      tolerance)
         elif r is not None:
-            found = range_at(r)
+            found = range_at(r, limit)
             high = None if found is None else found[1]
             smallest = None if high is None else 8.0 * rho * gravity * (shape.dl / high) ** 3 / r**2
-            answers.append(MaterialAnswer(name, smallest, rho, r, found is not None,
-                                          "youngs_modulus", high))
+            answer = MaterialAnswer(name, smallest, rho, r, found is not None,
+                                    "youngs_modulus", high)
         else:
             raise InputError(f"material {name!r}: give its Young's modulus or its radius")
+        answers.append(replace(answer, yield_strain=limit, source=asked.source))
     return answers
 
 
-def _smallest_radius(name: str, e: float, rho: float, shape: Shape, target: np.ndarray,
-                     gravity: float, margin: float, tolerance: float) -> MaterialAnswer:
+def _smallest_radius(name: str, e: float, rho: float, yield_strain: float | None, shape: Shape,
+                     target: np.ndarray, gravity: float, margin: float,
+                     tolerance: float) -> MaterialAnswer:
     """The smallest radius (over :data:`~rodbench.defaults.DESIGNABLE_RADIUS_BOUNDS` dl) at
-    which the material is designable: thicker is stiffer (smaller dl/L_gb) but touches itself
-    sooner."""
+    which the material is designable: thicker is stiffer (smaller dl/L_gb, and under its own
+    weight a strain that falls as ``1 / r``) but touches itself sooner."""
 
     def ok(r_over_dl: float) -> bool:
         x = dl_over_lgb_from_physical(e, r_over_dl * shape.dl, rho, shape.dl, gravity)
-        return evaluate(target, x, r_over_dl, margin).designable
+        return evaluate(target, x, r_over_dl, margin, yield_strain).designable
 
     found = intervals(cache(ok), DESIGNABLE_RADIUS_BOUNDS, tolerance=tolerance)
     if not found:
@@ -294,36 +346,35 @@ def _smallest_radius(name: str, e: float, rho: float, shape: Shape, target: np.n
                           dl_over_lgb_from_physical(e, radius, rho, shape.dl, gravity))
 
 
-MaterialQuestion = tuple[str, float | None, float | None, float | None]
-"""``(name, youngs_modulus, density, radius)``: one material asked about, ``None`` where the
-answer is to find it (the smallest radius, or the smallest Young's modulus)."""
-
-
 def designability(shape: Shape, rod_radius_dl: float, radius_source: str,
                   asked: Sequence[MaterialQuestion], gravity: float, margin: float,
-                  bounds: tuple[float, float], tolerance: float) -> Designability:
+                  bounds: tuple[float, float], tolerance: float,
+                  yield_strain: float | None = None) -> Designability:
     """Where the target ``shape`` is designable: the scan and bisection of :func:`intervals`
     over ``bounds`` at the radius ``rod_radius_dl`` (units of ``dl``; ``radius_source`` says
-    where it comes from), and the answer to each material question of ``asked``. Each
-    ``(dl/L_gb, radius)`` is evaluated once."""
+    where it comes from) within ``yield_strain`` where given, and the answer to each material
+    question of ``asked``. Each ``(dl/L_gb, radius, yield strain)`` is evaluated once."""
     target_dl = shape.in_dl
-    points: dict[tuple[float, float], Point] = {}
+    points: dict[tuple[float, float, float | None], Point] = {}
 
-    def at(x: float, r_dl: float) -> Point:
-        if (x, r_dl) not in points:
-            points[(x, r_dl)] = evaluate(target_dl, x, r_dl, margin)
-        return points[(x, r_dl)]
+    def at(x: float, r_dl: float, limit: float | None) -> Point:
+        if (x, r_dl, limit) not in points:
+            points[(x, r_dl, limit)] = evaluate(target_dl, x, r_dl, margin, limit)
+        return points[(x, r_dl, limit)]
 
     def radius_dl(r: float | None) -> float:
         return RADIUS_OVER_DL if r is None else r / shape.dl
 
-    def range_at(r: float) -> tuple[float, float] | None:
-        found = intervals(lambda x: at(x, radius_dl(r)).designable, bounds, tolerance=tolerance)
+    def range_at(r: float, limit: float | None) -> tuple[float, float] | None:
+        found = intervals(lambda x: at(x, radius_dl(r), limit).designable, bounds,
+                          tolerance=tolerance)
         return found[0] if found else None
 
-    found = intervals(lambda x: at(x, rod_radius_dl).designable, bounds, tolerance=tolerance)
+    found = intervals(lambda x: at(x, rod_radius_dl, yield_strain).designable, bounds,
+                      tolerance=tolerance)
     answers = _material_answers(shape, radius_dl, range_at, asked, gravity, margin, tolerance)
-    scan = sorted((p for (x, r), p in points.items() if r == rod_radius_dl),
+    scan = sorted((p for (x, r, limit), p in points.items()
+                   if r == rod_radius_dl and limit == yield_strain),
                   key=lambda p: p.dl_over_lgb)
     return Designability(
         dl_over_lgb_range=found[0] if found else None,
@@ -336,6 +387,7 @@ def designability(shape: Shape, rod_radius_dl: float, radius_source: str,
         dl=shape.dl,
         points=scan,
         materials=answers,
+        yield_strain=yield_strain,
     )
 
 

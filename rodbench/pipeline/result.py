@@ -109,6 +109,11 @@ class DesignResult:
         For a design in a design space (``space=``): ``space``, its ``parameters`` by name
         and, for ``arcs:K``, ``arcs`` (each arc's start, length, curvature and radius in the
         target's units; :mod:`rodbench.pipeline.space`); empty otherwise.
+    max_strain : float or None
+        The loaded rod's largest bending strain ``r |kappa - kappabar|``
+        (:func:`rodbench.model.metrics.bending_strain`) where the radius is known (a rod, or
+        ``radius_over_dl``); None otherwise. Above the rod's ``yield_strain`` the design is
+        not ``reached`` (:mod:`rodbench.pipeline.strain`).
     n_evals : int
         Forward solves the solver used.
     wall_time_s : float
@@ -149,6 +154,7 @@ class DesignResult:
     contact: DesignContact | None = None
     held: dict[str, Any] = field(default_factory=dict)
     space: dict[str, Any] = field(default_factory=dict)
+    max_strain: float | None = None
 
     @property
     def n_nodes(self) -> int:
@@ -193,6 +199,7 @@ class DesignResult:
             "holds_margin": self.holds_margin,
             "margin_held": self.holds_margin,
             "margin_error": self.margin_error,
+            "max_strain": self.max_strain,
             "n_evals": self.n_evals,
             "wall_time_s": self.wall_time_s,
             "message": self.message,

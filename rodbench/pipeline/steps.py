@@ -12,7 +12,9 @@ package with a typed result:
 5. the measurement: the loaded rod, the stiffness margin and the verdict
    (:func:`rodbench.pipeline.result.measure`, :mod:`rodbench.pipeline.verdict`);
 6. self-contact, and where the radius is known the closest design clear of itself
-   (:func:`settle_contact`).
+   (:func:`settle_contact`);
+7. where the radius is known, the loaded rod's largest bending strain against the elastic
+   limit (:func:`rodbench.pipeline.strain.limit_strain`).
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from rodbench.pipeline.options import DesignOptions, tolerance
 from rodbench.pipeline.result import DesignResult, measure
 from rodbench.pipeline.solver_choice import choose_solver, solver_params
 from rodbench.pipeline.space import space_summary
+from rodbench.pipeline.strain import limit_strain
 from rodbench.pipeline.verdict import joined
 
 
@@ -60,6 +63,8 @@ class DesignRequest:
         How a rod held at both ends picks its design in the family of exact ones.
     space : str or None
         A design space the natural shape must lie in (``"arcs:K"``, ``"spline:K"``).
+    yield_strain : float or None
+        The material's elastic-limit strain; None checks none.
     """
 
     shape: Shape
@@ -69,6 +74,7 @@ class DesignRequest:
     fit: MeasuredFit | None
     criterion: str
     space: str | None
+    yield_strain: float | None = None
 
     @property
     def held(self) -> bool:
@@ -83,7 +89,7 @@ class DesignRequest:
 
 
 def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
-    """The design of ``request`` under ``options``: the six steps of this module's docstring.
+    """The design of ``request`` under ``options``: the steps of this module's docstring.
 
     Raises
     ------
@@ -127,8 +133,9 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                                                score=problem.score(natural)),
                        options, form, limit, fit)
 
-    return settle_contact(result, problem, request.radius, options.margin, remeasure,
-                          avoid=design_space is None)
+    settled = settle_contact(result, problem, request.radius, options.margin, remeasure,
+                             avoid=design_space is None)
+    return limit_strain(settled, request.radius, request.yield_strain, request.scene)
 
 
 def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:
