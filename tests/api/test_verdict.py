@@ -135,6 +135,16 @@ def test_a_shape_in_millimetres_with_an_si_material_asks_about_units(run_cli, tm
     status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--youngs-modulus", 1e9,
                                "--radius", 1e-3, "--density", 1000, "--budget-evals", 200,
                                "--time-limit", 2, "--json")
+    assert status == 2 and out == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert "the shape is 190 long: are its units metres?" in err and "millimetres" in err
+
+
+def test_a_rod_beyond_a_gravito_bending_length_an_edge_asks_about_units(run_cli, tmp_path):
+    path = tmp_path / "coarse.csv"
+    write_shape_csv(path, 0.5 * solve_static(NATURAL, 0.15, 0.4).xy)  # 0.5 m edges
+    status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--youngs-modulus", 1e9,
+                               "--radius", 1e-3, "--density", 1000, "--budget-evals", 200,
+                               "--time-limit", 2, "--json")
     summary = json.loads(out)
     assert status == 0 and summary["dl_over_lgb"] > 1.0
     assert err.count("\n") == 1

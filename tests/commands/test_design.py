@@ -22,14 +22,14 @@ def test_design_recovers_the_natural_shape(tmp_path, target, run_cli):
                             "max_deviation", "length", "stable_target", "reached",
                             "reach_distance", "reach_distance_units", "tolerance",
                             "closed_form", "verdict", "margin", "holds_margin", "margin_held",
-                            "margin_error", "n_evals", "wall_time_s", "message", "noise",
+                            "margin_error", "max_strain", "n_evals", "wall_time_s", "message", "noise",
                             "noise_estimated", "clamp_point", "clamp_angle", "clamp_fitted",
                             "node_to_node", "alpha", "natural_self_contact",
                             "deformed_self_contact", "self_contact"}
     assert summary["holds_margin"] is True and summary["n_nodes"] == NATURAL.size + 2
     assert summary["solver"] == "gauss-newton"
     assert summary["stable_target"] is True and summary["reached"] is True
-    assert summary["verdict"] == ""
+    assert summary["verdict"] == "" and summary["max_strain"] is None  # no radius known
     assert summary["length"] == pytest.approx((NATURAL.size + 1) * DL, rel=1e-12)
     assert summary["noise"] == 0.0 and summary["node_to_node"] is True
     assert np.allclose(summary["clamp_point"], ORIGIN, rtol=0, atol=1e-13)
