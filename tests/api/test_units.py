@@ -84,8 +84,8 @@ def test_a_tip_mass_far_above_the_rods_own_asks_about_its_units(hook_m, tmp_path
                            "--tip-mass", 0.2)
     assert status == 0
     hook = HOOK_MM / 1000.0
-    with pytest.raises(InputError, match="500 times the rod's own mass.*units right"):
+    with pytest.raises(InputError, match=r"500 times the rod's own mass.*units right"):
         rodbench.forward(hook, dl_over_lgb=0.05, scene={"tip_mass": 500.0})
-    with pytest.raises(InputError, match="a point mass 0.5 kg"):
+    with pytest.raises(InputError, match=r"a point mass 0\.5 kg"):
         rodbench.forward(hook, rod=rodbench.Rod(1e6, 0.002, 1100.0),
                          scene={"point_masses": [[20, 0.5]]})

@@ -22,9 +22,9 @@ def test_design_recovers_the_natural_shape(tmp_path, target, run_cli):
                             "max_deviation", "length", "stable_target", "reached",
                             "reach_distance", "reach_distance_units", "tolerance",
                             "closed_form", "verdict", "margin", "holds_margin", "margin_held",
-                            "margin_error", "max_strain", "n_evals", "wall_time_s", "message", "noise",
-                            "noise_estimated", "clamp_point", "clamp_angle", "clamp_fitted",
-                            "node_to_node", "alpha", "natural_self_contact",
+                            "margin_error", "max_strain", "n_evals", "wall_time_s", "message",
+                            "noise", "noise_estimated", "clamp_point", "clamp_angle",
+                            "clamp_fitted", "node_to_node", "alpha", "natural_self_contact",
                             "deformed_self_contact", "self_contact"}
     assert summary["holds_margin"] is True and summary["n_nodes"] == NATURAL.size + 2
     assert summary["solver"] == "gauss-newton"
