@@ -70,9 +70,10 @@ def designable(
     materials : path or sequence of Material or (name, E, density[, yield_strain]), optional
         Materials (a CSV ``name,youngs_modulus,density``, optionally ``yield_strain`` and
         ``source``): each one's smallest radius within its yield strain (``yield_strain``
-        where a row has none). Not given, and no ``youngs_modulus`` or ``density`` either:
-        the packaged table of typical materials (:func:`rodbench.api.materials.
-        typical_materials`); an empty sequence asks about none.
+        where a row has none). Not given, and no ``youngs_modulus``, ``density`` or
+        ``radius`` either: the packaged table of typical materials
+        (:func:`rodbench.api.materials.typical_materials`); an empty sequence asks about
+        none.
     yield_strain : float, optional
         The elastic-limit strain of the given material, and of the scan at the radius: a
         ``dl/L_gb`` whose closed-form design's loaded rod strains further is not
@@ -160,7 +161,7 @@ def _asked(youngs_modulus: float | None, density: float | None, radius: float | 
            materials: MaterialRows | None, yield_strain: float | None,
            ) -> list[MaterialQuestion]:
     """The material questions: the one given by its numbers, then the list's, or the
-    packaged table's where neither is given."""
+    packaged table's where no material number (nor a radius) is given."""
     asked: list[MaterialQuestion] = []
     if youngs_modulus is not None or density is not None:
         if density is None:
@@ -175,7 +176,7 @@ def _asked(youngs_modulus: float | None, density: float | None, radius: float | 
             numbers.append(f"yield strain {yield_strain:g}")
         asked.append(MaterialQuestion("the given material (" + ", ".join(numbers) + ")",
                                       youngs_modulus, density, radius, yield_strain))
-    if materials is None and not asked:
+    if materials is None and not asked and radius is None:
         materials = typical_materials()
     if materials is not None:
         asked.extend(MaterialQuestion(m.name, m.youngs_modulus, m.density, None,

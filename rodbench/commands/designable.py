@@ -26,8 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "holds the stiffness margin and that is free of self-contact: a scan of dl/L_gb, each "
         "change bisected on the closed form. With --youngs-modulus and --density, the smallest "
         "radius; with --radius and --density, the smallest Young's modulus; with --materials, "
-        "each material's smallest radius; with none of these, each smallest radius of the "
-        "typical materials shipped with rodbench (rodbench/data/materials.csv), within its "
+        "each material's smallest radius; with none of these nor --radius, each smallest radius of "
+        "the typical materials shipped with rodbench (rodbench/data/materials.csv), within its "
         "elastic-limit strain.",
     )
     p.add_argument("target", metavar="TARGET.csv", help="target shape")

@@ -127,6 +127,9 @@ def test_designable_asks_about_the_table_when_no_material_is_given():
     for got, row in zip(answer.materials, table, strict=True):
         assert got.yield_strain == row.yield_strain and got.source == row.source
     assert designable(TARGET, materials=[]).materials == []
+    assert designable(TARGET, radius=1e-3).materials == []  # the user's own numbers, as before
+    (own,) = designable(TARGET, materials=[("rubber", 1e6, 1100.0)]).materials
+    assert own.name == "rubber" and own.yield_strain is None and own.source == ""
     (given,) = designable(TARGET, youngs_modulus=1e7, density=1000.0).materials
     assert given.name.startswith("the given material") and given.yield_strain is None
 
