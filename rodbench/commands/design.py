@@ -131,7 +131,8 @@ def run_thickness(args: argparse.Namespace) -> int:
         ("--dl-over-lgb", args.dl_over_lgb), ("--radius", args.radius), ("--plot", args.plot),
         ("--export", args.export or None), ("--n-nodes", args.n_nodes),
         ("--length", args.length), ("--clamp-point", args.clamp_point),
-        ("--clamp-angle", args.clamp_angle), ("--noise", args.noise)) if value is not None]
+        ("--clamp-angle", args.clamp_angle), ("--noise", args.noise),
+        ("--yield-strain", args.yield_strain)) if value is not None]
     if scene_keyword(args)["scene"] is not None:
         given.append("a scene")
     if args.solver != "auto":

@@ -24,8 +24,8 @@ from rodbench.pipeline.verdict import joined
 
 def radius_at_nodes(radius_over_dl: float, scene: Scene | None, n_nodes: int) -> np.ndarray:
     """The radius over ``dl`` at each interior node: the reference radius times
-    ``b_i^(1/4)`` where a scene has a stiffness profile (``b_i = (r_i / r)^4``,
-    docs/physics.md, section 10)."""
+    ``b_i^(1/4)`` where a scene has a stiffness profile, read as one of radius (``b_i =
+    (r_i / r)^4`` of a radius profile, docs/physics.md, section 10)."""
     if scene is None or scene.stiffness is None:
         return np.full(n_nodes - 2, radius_over_dl)
     return radius_over_dl * np.asarray(scene.stiffness, dtype=float) ** 0.25

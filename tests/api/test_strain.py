@@ -142,3 +142,23 @@ def test_a_materials_csv_may_give_the_yield_strain(tmp_path):
     path.write_text("name,E,rho,yield_strain\nrubber,1e6,1100,3\n")
     with pytest.raises(InputError, match="line 2: yield_strain is a strain, below 1"):
         read_materials(path)
+
+
+def test_a_radius_profile_strains_each_node_at_its_own_radius():
+    radii = list(np.linspace(1.2e-3, 0.6e-3, len(NATURAL)))
+    scene = {"radius_profile": radii}
+    target = rodbench.forward(NATURAL, rod=ROD, scene=scene).xy
+    result = rodbench.design(target, rod=ROD, scene=scene)
+    assert result.reached
+    natural, loaded = result.natural_turning, result.deformed_turning
+    by_hand = np.asarray(radii[1:-1]) * np.abs(2 * np.tan(loaded / 2) - 2 * np.tan(natural / 2))
+    assert result.max_strain == pytest.approx(by_hand.max() / DL, rel=1e-9)
+
+
+def test_the_thickness_design_takes_no_yield_strain(run_cli, tmp_path):
+    path = tmp_path / "target.csv"
+    write_shape_csv(path, TARGET)
+    status, _, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--space", "thickness",
+                             "--youngs-modulus", 1e7, "--density", 1000, "--yield-strain",
+                             0.01)
+    assert status == 2 and "drop --yield-strain" in err
