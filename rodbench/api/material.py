@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import fields
 
-from rodbench.api.units import check_slender, check_units
+from rodbench.api.units import check_dl_over_lgb, check_slender, check_units
 from rodbench.defaults import RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.model.parameters import STANDARD_GRAVITY, Rod
@@ -61,8 +61,10 @@ def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: RodLike | None, dl: floa
     ------
     InputError
         When neither or both are given, a rod's field is missing, or a value is not positive
-        and finite; when the shape is too long for a shape in metres of this rod, or the
-        radius is not small beside it.
+        and finite; when the rod is more than
+        :data:`~rodbench.defaults.UNITS_LENGTH_OVER_LGB` gravito-bending lengths long (a
+        shape in millimetres with an SI rod, or a ``dl_over_lgb`` too large), or the radius
+        is not small beside it.
 
     Examples
     --------
@@ -85,7 +87,9 @@ def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: RodLike | None, dl: floa
         return made.dl_over_lgb(dl)
     if dl_over_lgb is None:
         raise InputError(NO_MATERIAL)
-    return check_real("dl_over_lgb", dl_over_lgb, "positive")
+    ratio = check_real("dl_over_lgb", dl_over_lgb, "positive")
+    check_dl_over_lgb(ratio, length / dl)
+    return ratio
 
 
 def contact_radius(rod: RodLike | None, radius_over_dl: float | None, dl: float) -> ContactRadius:

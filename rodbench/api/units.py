@@ -2,8 +2,9 @@
 
 Where :func:`rodbench.design`, :func:`rodbench.forward` and :func:`rodbench.designable` read
 the material and the shape, these checks turn a unit slip into one sentence before anything
-is solved: a shape in millimetres with an SI material (the rod is
-:data:`~rodbench.defaults.UNITS_LENGTH_OVER_LGB` gravito-bending lengths long or more), a
+is solved: a shape in millimetres with an SI material (the rod is more than
+:data:`~rodbench.defaults.UNITS_LENGTH_OVER_LGB` gravito-bending lengths long; so too a
+``dl_over_lgb`` given that makes it so), a
 radius not small beside the rod (above
 :data:`~rodbench.defaults.SLENDER_RADIUS_OVER_LENGTH` of its length), and a tip mass over
 :data:`~rodbench.defaults.TIP_MASS_OVER_ROD` times the rod's own.
@@ -38,6 +39,27 @@ def check_units(length: float, youngs_modulus: float, radius: float, density: fl
             f"{length:.4g} m long is {length / lgb:.3g} gravito-bending lengths (L_gb = "
             f"{lgb:.3g} m; more than {UNITS_LENGTH_OVER_LGB:g}) and hangs like a chain; a "
             "shape drawn in millimetres needs its coordinates divided by 1000")
+
+
+def check_dl_over_lgb(dl_over_lgb: float, n_edges: float) -> None:
+    """Refuse a ``dl_over_lgb`` that makes a rod of ``n_edges`` edges (its length over
+    ``dl``) more than
+    :data:`~rodbench.defaults.UNITS_LENGTH_OVER_LGB` gravito-bending lengths long.
+
+    Examples
+    --------
+    >>> check_dl_over_lgb(0.15, 40)
+    >>> check_dl_over_lgb(139.0, 40)
+    Traceback (most recent call last):
+    ...
+    rodbench.errors.InputError: dl_over_lgb = 139 makes the rod 5.56e+03 gravito-bending ...
+    """
+    if dl_over_lgb * n_edges > UNITS_LENGTH_OVER_LGB:
+        raise InputError(
+            f"dl_over_lgb = {dl_over_lgb:.4g} makes the rod {dl_over_lgb * n_edges:.3g} "
+            f"gravito-bending lengths long (more than {UNITS_LENGTH_OVER_LGB:g}), which hangs "
+            "like a chain: is it the edge length over L_gb (paper eq. 5), and not its "
+            "inverse?")
 
 
 def check_slender(radius: float, length: float, what: str = "the rod's radius") -> None:

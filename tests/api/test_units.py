@@ -89,3 +89,12 @@ def test_a_tip_mass_far_above_the_rods_own_asks_about_its_units(hook_m, tmp_path
     with pytest.raises(InputError, match=r"a point mass 0\.5 kg"):
         rodbench.forward(hook, rod=rodbench.Rod(1e6, 0.002, 1100.0),
                          scene={"point_masses": [[20, 0.5]]})
+
+
+def test_a_dl_over_lgb_that_makes_the_rod_a_chain_is_refused(hook_mm, tmp_path, run_cli):
+    # 139 is the millimetre hook's dl/L_gb with the silicone rod: its solve divided by zero
+    status, out, err = run_cli("design", hook_mm, "-o", tmp_path / "n.csv", "--dl-over-lgb",
+                               139)
+    assert status == 2 and out == "" and "Traceback" not in err
+    assert "dl_over_lgb = 139 makes the rod 5.56e+03 gravito-bending lengths long" in err
+    assert rodbench.forward(HOOK_MM, dl_over_lgb=2.5).ok  # 100 gravito-bending lengths
