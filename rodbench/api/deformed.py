@@ -123,7 +123,7 @@ def _discrete(natural: ShapeSource, dl_over_lgb: float | None, rod: RodLike | No
               scene: SceneLike | None) -> ForwardResult:
     """The paper's discrete rod (and the DER model): node 0 and the first edge clamped."""
     shape = load_shape(natural, resample)
-    ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl)
+    ratio = resolve_dl_over_lgb(dl_over_lgb, rod, shape.dl, shape.length)
     if model == "static" and radius_over_dl is not None:
         raise InputError("radius_over_dl applies to the DER model only (model='der')")
     radius = (_radius_over_dl(None if rod is None else as_rod(rod), radius_over_dl, shape.dl)

@@ -31,6 +31,7 @@ from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import EXACT_TOLERANCE, DesignOptions
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
+from rodbench.pipeline.strain import limit_strain
 from rodbench.pipeline.verdict import joined
 
 FABRICATION_TOLERANCE = 1e-3
@@ -113,7 +114,7 @@ def _grid_request(request: DesignRequest, target: PhysicalTarget, grid: Grid) ->
     made = target.rod(target.curve, shape)
     return replace(request, shape=frame,
                    dl_over_lgb=made.dl_over_lgb(grid),
-                   scene=made.scene_on(grid, frame.theta0))
+                   scene=made.scene_on(grid, frame.theta0), yield_strain=None)
 
 
 def _extrapolated_natural(request: DesignRequest, target: PhysicalTarget, grids: list[Grid],
@@ -160,8 +161,9 @@ def run_physical_design(request: DesignRequest, options: DesignOptions,
     closed = discrete.closed_form
     closed = replace(closed, natural_xy=grids[0].read(
         closed.natural_xy, shape.origin, posed.shape.theta0, target.curve.s))
-    return _as_made(replace(discrete, closed_form=closed), shape, target, natural, solved,
-                    factor, exact)
+    made_rod = _as_made(replace(discrete, closed_form=closed), shape, target, natural, solved,
+                        factor, exact)
+    return limit_strain(made_rod, request.radius, request.yield_strain, request.scene)
 
 
 def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natural: np.ndarray,
