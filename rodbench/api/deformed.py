@@ -139,7 +139,7 @@ def _physical(natural: ShapeSource, rod: Rod, resample: int | None, scene: Scene
     if radius_over_dl is not None:
         raise InputError("radius_over_dl applies to the DER model only (model='der')")
     shape, curve = physical_shape(natural, resample)
-    ratio = rod.dl_over_lgb(shape.dl)
+    ratio = resolve_dl_over_lgb(None, rod, shape.dl, shape.length)
     made = PhysicalRod(curve, shape.origin, rod.gravito_bending_length,
                        resolve_scene(scene, rod, shape), shape.dl, curve.s)
     solved = solve_physical(made)

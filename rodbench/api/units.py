@@ -34,7 +34,7 @@ def check_units(length: float, youngs_modulus: float, radius: float, density: fl
     lgb = gravito_bending_length(youngs_modulus, radius, density, gravity)
     if length / lgb > UNITS_LENGTH_OVER_LGB:
         raise InputError(
-            f"the shape is {length:.4g} long: are its units metres? A rod of this material "
+            f"the shape is {length:.3g} long: are its units metres? A rod of this material "
             f"(E = {youngs_modulus:.3g} Pa, r = {radius:.3g} m, rho = {density:.4g} kg/m^3) "
             f"{length:.4g} m long is {length / lgb:.3g} gravito-bending lengths (L_gb = "
             f"{lgb:.3g} m; more than {UNITS_LENGTH_OVER_LGB:g}) and hangs like a chain; a "
@@ -76,7 +76,7 @@ def check_slender(radius: float, length: float, what: str = "the rod's radius") 
     """
     if radius > SLENDER_RADIUS_OVER_LENGTH * length:
         raise InputError(
-            f"{what} {radius:.3g} is not small beside the rod's length {length:.4g} (at most "
+            f"{what} {radius:.3g} is not small beside the rod's length {length:.3g} (at most "
             f"L/{1.0 / SLENDER_RADIUS_OVER_LENGTH:g} = {SLENDER_RADIUS_OVER_LENGTH * length:.3g}"
             " for the slender rod of the model): is it in metres, and a radius, not a length?")
 

@@ -21,16 +21,19 @@ DL = 0.01
 ROD = Rod(1e7, 1e-3, 1000.0)
 """A rod of dl/L_gb = 0.199 on 1 cm edges."""
 NATURAL = turning_to_xy(0.3 * np.sin(np.linspace(0.0, 3.0, 18)), theta0=0.4, dl=DL)
-TARGET = rodbench.forward(NATURAL, rod=ROD).xy
+TARGET = rodbench.forward(NATURAL, dl_over_lgb=ROD.dl_over_lgb(DL)).xy
+"""Equally spaced points: with the material, samples of the smooth curve to design for."""
 
 
 def _hand_strain(result, radius: float) -> float:
     """``r |kappa - kappabar|`` from the nodes of the deformed and natural shapes, with
     ``kappa = 2 tan(phi / 2) / dl`` of each turning angle ``phi`` read off the edges."""
 
+    dl = result.length / (result.n_nodes - 1)  # the smooth curve's length over N - 1
+
     def kappa(xy):
         angles = np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1]))
-        return 2.0 * np.tan(np.diff(angles) / 2.0) / DL
+        return 2.0 * np.tan(np.diff(angles) / 2.0) / dl
 
     return float(np.max(radius * np.abs(kappa(result.deformed) - kappa(result.natural_xy))))
 
@@ -41,7 +44,8 @@ def test_max_strain_is_the_largest_bending_strain_of_the_loaded_rod():
     assert result.max_strain == pytest.approx(_hand_strain(result, ROD.radius), rel=1e-9)
     assert 1e-3 < result.max_strain < 0.1
     given = rodbench.design(TARGET, dl_over_lgb=result.dl_over_lgb, radius_over_dl=0.1)
-    assert given.max_strain == pytest.approx(result.max_strain, rel=1e-9)  # r = 0.1 dl = 1 mm
+    # r = 0.1 dl = 1 mm on the paper's discrete rod, whose design is first order off the made one
+    assert given.max_strain == pytest.approx(result.max_strain, rel=0.1)
     assert rodbench.design(TARGET, dl_over_lgb=result.dl_over_lgb).max_strain is None
     assert result.to_dict()["max_strain"] == result.max_strain
 
@@ -51,7 +55,7 @@ def test_a_yield_strain_below_it_turns_a_reached_design_into_a_miss_with_its_rea
     above = rodbench.design(TARGET, rod=Rod(1e7, 1e-3, 1000.0, yield_strain=1.01 * strain))
     assert above.reached and above.verdict == ""
     below = rodbench.design(TARGET, rod=Rod(1e7, 1e-3, 1000.0, yield_strain=0.5 * strain))
-    assert not below.reached and below.error < 1e-9  # the shape is reached, the rod yields
+    assert not below.reached and below.max_deviation < 1e-4  # the shape is reached, the rod yields
     assert below.verdict.startswith(
         f"exceeds the elastic limit: strain {strain:.3g} > {0.5 * strain:.3g}")
     assert "only beyond the elastic limit" in below.verdict
@@ -152,7 +156,8 @@ def test_a_radius_profile_strains_each_node_at_its_own_radius():
     assert result.reached
     natural, loaded = result.natural_turning, result.deformed_turning
     by_hand = np.asarray(radii[1:-1]) * np.abs(2 * np.tan(loaded / 2) - 2 * np.tan(natural / 2))
-    assert result.max_strain == pytest.approx(by_hand.max() / DL, rel=1e-9)
+    dl = result.length / (result.n_nodes - 1)  # the smooth curve's length over N - 1
+    assert result.max_strain == pytest.approx(by_hand.max() / dl, rel=1e-9)
 
 
 def test_the_thickness_design_takes_no_yield_strain(run_cli, tmp_path):
