@@ -178,19 +178,24 @@ class PhysicalSolve:
         return ""
 
 
+def solve_on_grid(rod: PhysicalRod, n_nodes: int,
+                  s: np.ndarray) -> tuple[np.ndarray, Equilibrium, Grid]:
+    """``rod`` solved on one discrete rod of ``n_nodes`` nodes clamped at the middle of its
+    first edge, read back at arc lengths ``s``: second order in its ``dl``, not extrapolated."""
+    grid = rod.grid(n_nodes)
+    theta0, turning = grid.turning(rod.natural)
+    eq = solve_scene(turning, rod.dl_over_lgb(grid), theta0, rod.scene_on(grid, theta0))
+    nodes = grid.node_zero(rod.clamp_point, theta0) + grid.dl * eq.xy
+    return grid.read(nodes, rod.clamp_point, theta0, s), eq, grid
+
+
 def solve_physical(rod: PhysicalRod) -> PhysicalSolve:
     """The continuous rod ``rod`` under its loads at the arc lengths of its shape's points
     (``rod.node_s``), solved on three discrete rods and extrapolated (module docstring)."""
-    s = rod.node_s
-    read: list[np.ndarray] = []
-    equilibria: list[Equilibrium] = []
-    grids = [rod.grid(n) for n in levels(rod.n_points)]
-    for grid in grids:
-        theta0, turning = grid.turning(rod.natural)
-        eq = solve_scene(turning, rod.dl_over_lgb(grid), theta0, rod.scene_on(grid, theta0))
-        nodes = grid.node_zero(rod.clamp_point, theta0) + grid.dl * eq.xy
-        read.append(grid.read(nodes, rod.clamp_point, theta0, s))
-        equilibria.append(eq)
+    solved = [solve_on_grid(rod, n, rod.node_s) for n in levels(rod.n_points)]
+    read = [xy for xy, _, _ in solved]
+    equilibria = [eq for _, eq, _ in solved]
+    grids = [grid for _, _, grid in solved]
     ratio_low = grids[0].dl / grids[1].dl
     ratio_high = grids[1].dl / grids[2].dl
     low = extrapolate(read[0], read[1], ratio_low)

@@ -9,6 +9,7 @@ from __future__ import annotations
 from rodbench.studies import (
     bottom_up,
     branch,
+    convergence,
     forward,
     measured,
     objective,
@@ -27,5 +28,6 @@ STUDIES: tuple[Study, ...] = (
     measured.STUDY,
     spaces.STUDY,
     bottom_up.STUDY,
+    convergence.STUDY,
 )
 """Every study of ``rodbench bench``; each row's ``name`` is its sub-command."""

@@ -227,3 +227,15 @@ def test_bench_spaces_quick_writes_one_run_per_curve_space_and_solver(tmp_path, 
     assert len(runs) == len(data["results"]) == 4 * 2 * 2  # curves x (arcs:2, spline:2) x solvers
     assert all(r["n_evals"] <= data["budget_evals"] and r["error"] >= 0 for r in data["results"])
     assert (tmp_path / "spaces.md").read_text().startswith("# rodbench design-space benchmark")
+
+
+def test_bench_convergence_shows_second_order_in_every_scene(tmp_path):
+    from rodbench.studies.convergence import run_convergence, scenes
+
+    data = run_convergence(quick=True, out=str(tmp_path))
+    rows = data["results"]
+    assert [row["scene"] for row in rows] == list(scenes())
+    for row in rows:
+        assert row["ok"] and min(row["orders"]) > 1.8, row
+        assert row["errors"][1] < 1e-3  # 41 nodes: within 1e-3 L even unextrapolated
+    assert (tmp_path / "convergence.md").is_file() and (tmp_path / "convergence.json").is_file()
