@@ -4,13 +4,18 @@ Each stage is a function of the problem, an objective (the share of the budget i
 a random generator, the closest design so far and the solver's settings; it yields designs
 that hold with the margin, each closer than the one before and than the design it was given.
 It stops when its objective raises :class:`~rodbench.benchmark.objective.BudgetExhausted`.
+
+With the settings' smoothness rule (:mod:`rodbench.inverse.smoothness`), a design is kept only
+where it keeps to the rule, "closer" compares the cost ``e + miss_weight d + smooth_weight rho``
+(eq. 7 error, largest node distance over ``L`` and roughness), the global search draws its
+natural shapes from a B-spline basis and the CMA-ES runs minimise the cost.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from dataclasses import dataclass, replace
 from operator import attrgetter
 from typing import Any
 
@@ -27,9 +32,10 @@ from rodbench.inverse.levenberg_marquardt import (
     clip_natural,
 )
 from rodbench.inverse.margin import assess_margin
+from rodbench.inverse.smoothness import SmoothRule, spline_basis
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.metrics import error_eq7
+from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.solvers._box import BOX, box_bounds
 
 REACH_TOL = 1e-6
@@ -45,12 +51,15 @@ under an evaluation or work budget the stage ends in proportion to it, as the ot
 
 @dataclass(frozen=True)
 class MarginDesign:
-    """A natural shape that holds with the margin, its deformed turning angles and its eq. (7)
-    error."""
+    """A natural shape that holds with the margin, its deformed turning angles, its eq. (7)
+    error, its largest node distance over ``L`` and its cost (:meth:`Settings.cost_of`; the
+    error where the search is not kept smooth)."""
 
     natural: np.ndarray
     turning: np.ndarray
     error: float
+    miss: float
+    cost: float
 
 
 @dataclass(frozen=True)
@@ -65,10 +74,16 @@ class Settings:
     refine_iter: int
     cma_evals: int
     cma_sigma: float
+    smooth: SmoothRule | None
+    smooth_weight: float
+    smooth_modes: int
+    miss_weight: float
 
     @classmethod
-    def of(cls, params: Mapping[str, Any]) -> Settings:
-        """The settings of a solver's parameters; ``floors`` sorted, lowest first."""
+    def of(cls, params: Mapping[str, Any], target_turning: np.ndarray) -> Settings:
+        """The settings of a solver's parameters; ``floors`` sorted, lowest first; the
+        smoothness rule of ``target_turning`` where ``params["smooth"]`` is true."""
+        smooth = SmoothRule.of(target_turning) if params["smooth"] else None
         return cls(
             margin=float(params["margin"]),
             floors=tuple(sorted(float(f) for f in params["floors"])),
@@ -78,7 +93,51 @@ class Settings:
             refine_iter=int(params["refine_iter"]),
             cma_evals=int(params["cma_evals"]),
             cma_sigma=float(params["cma_sigma"]),
+            smooth=smooth,
+            smooth_weight=float(params["smooth_weight"]),
+            smooth_modes=int(params["smooth_modes"]),
+            miss_weight=float(params["miss_weight"]),
         )
+
+    def penalty(self, naturals: np.ndarray) -> np.ndarray:
+        """``weight rho`` of each row of ``naturals``, shape (P, m) -> (P,); 0 unless kept
+        smooth."""
+        naturals = np.atleast_2d(naturals)
+        if self.smooth is None:
+            return np.zeros(naturals.shape[0])
+        return self.smooth_weight * self.smooth.roughness(naturals)
+
+    def cost_of(self, error: float, miss: float, natural: np.ndarray) -> float:
+        """The cost of a design: its eq. (7) ``error``, and kept smooth ``miss_weight`` times
+        its largest node distance ``miss`` over ``L`` plus :meth:`penalty`."""
+        if self.smooth is None:
+            return error
+        return error + self.miss_weight * miss + float(self.penalty(natural)[0])
+
+    def kept(self, design: MarginDesign | None) -> MarginDesign | None:
+        """``design`` with its cost, if it keeps to the rule (itself unless kept smooth)."""
+        if design is None or self.smooth is None:
+            return design
+        if not self.smooth.allows(design.natural):
+            return None
+        return replace(design, cost=self.cost_of(design.error, design.miss, design.natural))
+
+    def cost(self, objective: Objective) -> Callable[[np.ndarray], np.ndarray]:
+        """Costs of a batch of natural shapes, shape (P, m) -> (P,): ``objective.batch``
+        (eq. 7, one parallel batch) unless kept smooth, else :meth:`cost_of` from one counted
+        solve of each (the miss needs the shape)."""
+        if self.smooth is None:
+            return objective.batch
+        target = objective.problem.target
+
+        def evaluate(naturals: np.ndarray) -> np.ndarray:
+            costs = []
+            for natural in naturals:
+                eq, value = objective.evaluate(natural)
+                miss = max_deviation(eq.xy + target[0], target)
+                costs.append(self.cost_of(value, miss, natural))
+            return np.array(costs)
+        return evaluate
 
 
 @dataclass
@@ -104,17 +163,24 @@ class Allowance:
 
 
 def closer(design: MarginDesign | None, best: MarginDesign | None) -> bool:
-    """``design`` exists and is closer to the target than ``best`` (or there is no best)."""
-    return design is not None and (best is None or design.error < best.error)
+    """``design`` exists and costs less than ``best`` (or there is no best)."""
+    return design is not None and (best is None or design.cost < best.cost)
 
 
 @dataclass(frozen=True)
 class DesignCheck:
-    """Turns candidates into designs that hold with the margin, through one objective."""
+    """Turns candidates into designs that hold with the margin, through one objective; with
+    ``settings`` whose rule is set, only candidates that keep to it (tested before any
+    solve)."""
 
     problem: Problem
     objective: Objective
     margin: float
+    settings: Settings | None = None
+
+    def _smooth(self, natural: np.ndarray) -> bool:
+        rule = None if self.settings is None else self.settings.smooth
+        return rule is None or rule.allows(natural)
 
     def _solve(self, natural: np.ndarray, dl_over_lgb: float) -> Equilibrium:
         if dl_over_lgb == self.problem.dl_over_lgb:
@@ -123,18 +189,25 @@ class DesignCheck:
 
     def if_holds(self, natural: np.ndarray) -> MarginDesign | None:
         """``natural`` as a design if it holds with the margin (three solves)."""
+        if not self._smooth(natural):
+            return None
         check = assess_margin(natural, self.problem.dl_over_lgb, self.margin, self._solve)
         if not check.holds:
             return None
         target = self.problem.target
-        return MarginDesign(np.asarray(natural, dtype=float), check.nominal.turning,
-                      error_eq7(check.nominal.xy + target[0], target))
+        natural = np.asarray(natural, dtype=float)
+        xy = check.nominal.xy + target[0]
+        error, miss = error_eq7(xy, target), max_deviation(xy, target)
+        cost = error if self.settings is None else self.settings.cost_of(error, miss, natural)
+        return MarginDesign(natural, check.nominal.turning, error, miss, cost)
 
     def if_reached(self, turning: np.ndarray) -> MarginDesign | None:
         """The closed-form design of the deformed ``turning`` if the forward model reaches it
         (within :data:`REACH_TOL`) and it holds with the margin."""
         problem = self.problem
         natural = natural_from_turning(turning, problem.dl_over_lgb, problem.theta0).natural
+        if not self._smooth(natural):
+            return None
         eq = self.objective.equilibrium(natural)
         shape = turning_to_xy(turning, eq.theta0)
         if not (eq.ok and np.max(np.abs(eq.xy - shape)) <= REACH_TOL):
@@ -162,7 +235,7 @@ def _closer_generations(generations: Iterable[Generation], check: DesignCheck,
     far and holds with the margin (only then is the margin tested)."""
     for generation in generations:
         i = int(np.argmin(generation.values))
-        if best is None or generation.values[i] < best.error:
+        if best is None or generation.values[i] < best.cost:
             design = check.if_holds(generation.candidates[i])
             if closer(design, best):
                 best = design
@@ -175,16 +248,22 @@ def global_search(problem: Problem, objective: Objective, rng: np.random.Generat
 
     The first run starts at the straight rod with ``global_population``, each restart at a
     random point of the box with twice the population; candidates are clipped to the box and
-    told clipped. A 3-node rod is left to the polish's scan.
+    told clipped. Kept smooth, the search runs over the ``smooth_modes`` coefficients of
+    :func:`~rodbench.inverse.smoothness.spline_basis` in the same box (a spline of them lies
+    in it) and minimises the cost. A 3-node rod is left to the polish's scan.
     """
     m = objective.dimension
     if m < 2:
         return
-    generations = ipop_cmaes(objective.batch, np.zeros(m), settings.global_sigma, rng,
+    basis = np.eye(m) if settings.smooth is None else spline_basis(m, settings.smooth_modes)
+    cost = settings.cost(objective)
+    generations = ipop_cmaes(lambda coefficients: cost(coefficients @ basis.T),
+                             np.zeros(basis.shape[1]), settings.global_sigma, rng,
                              box_bounds(BOX), sample_in_box=False,
                              population=settings.global_population)
-    yield from _closer_generations(generations, DesignCheck(problem, objective, settings.margin),
-                                   best)
+    naturals = (Generation(g.candidates @ basis.T, g.values) for g in generations)
+    yield from _closer_generations(naturals, DesignCheck(problem, objective, settings.margin,
+                                                         settings), best)
 
 
 def local_search(problem: Problem, objective: Objective, rng: np.random.Generator,
@@ -197,7 +276,7 @@ def local_search(problem: Problem, objective: Objective, rng: np.random.Generato
     The random starts are drawn first, so the generator's later draws do not depend on where
     the stage ends.
     """
-    check = DesignCheck(problem, objective, settings.margin)
+    check = DesignCheck(problem, objective, settings.margin, settings)
     allowance = Allowance.of(objective)
     naturals = _start_naturals(problem, objective.dimension, closed_form, settings.n_random,
                                rng)
@@ -281,11 +360,14 @@ def polish(problem: Problem, objective: Objective, rng: np.random.Generator,
     """Stage 3: Levenberg-Marquardt on the node residuals from ``best``, then CMA-ES with the
     step ``cma_sigma`` around the closest design, ``cma_evals`` solves a run, restarted from
     the closest design with the same population until the budget is spent (on a 3-node rod
-    one scan of its natural angle instead)."""
-    check = DesignCheck(problem, objective, settings.margin)
+    one scan of its natural angle instead). Kept smooth, Levenberg-Marquardt penalises the
+    second differences with ``alpha = weight^2 N / (N - 4)`` (:func:`lm_alpha`) and the CMA-ES
+    minimises the cost."""
+    check = DesignCheck(problem, objective, settings.margin, settings)
     lm = LevenbergMarquardt(objective, problem.target, problem.dl_over_lgb,
                             settings.refine_iter)
-    fit = lm.run(lm.evaluate(best.natural, 0.0), 0.0)
+    alpha = lm_alpha(settings, problem.n_nodes)
+    fit = lm.run(lm.evaluate(best.natural, alpha), alpha)
     if math.isfinite(fit.cost):
         design = check.if_holds(fit.natural)
         if closer(design, best):
@@ -298,13 +380,22 @@ def polish(problem: Problem, objective: Objective, rng: np.random.Generator,
         if closer(design, best):
             yield design
         return
-    generations = ipop_cmaes(objective.batch, best.natural.copy(), settings.cma_sigma, rng,
-                             (-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING), inc_popsize=1.0,
+    generations = ipop_cmaes(settings.cost(objective), best.natural.copy(), settings.cma_sigma,
+                             rng, (-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING), inc_popsize=1.0,
                              restart_mean=lambda: best.natural.copy(),
                              run_evals=settings.cma_evals)
     for design in _closer_generations(generations, check, best):
         best = design  # the next restart starts here
         yield design
+
+
+def lm_alpha(settings: Settings, n_nodes: int) -> float:
+    """Weight of ``||D2 x||^2`` in the polish's Levenberg-Marquardt: 0 unless kept smooth, else
+    ``weight^2 N / (N - 4)``, at which ``||r||^2 + alpha ||D2 x||^2`` is ``N (e^2 +
+    (weight rho)^2)`` for node distances all alike (``||r||^2 = N e^2``; ``rho`` unweighted)."""
+    if settings.smooth is None or n_nodes < 5:
+        return 0.0
+    return settings.smooth_weight**2 * n_nodes / (n_nodes - 4)
 
 
 def _scan(check: DesignCheck, evals: int, best: MarginDesign) -> MarginDesign | None:
@@ -314,7 +405,7 @@ def _scan(check: DesignCheck, evals: int, best: MarginDesign) -> MarginDesign | 
     grid = np.linspace(-MAX_NATURAL_TURNING, MAX_NATURAL_TURNING, evals)[:, None]
     values = check.objective.batch(grid)
     for i in np.argsort(values):
-        if values[i] >= best.error:
+        if values[i] >= best.cost:
             return None
         design = check.if_holds(grid[i])
         if design is not None:

@@ -29,6 +29,14 @@ solves than of the time, so that the later ones keep enough:
    natural turning angles around the best design, restarted from the best design with the same
    population until the budget is spent.
 
+With ``smooth`` (the default of ``rodbench design``, whose answers are made), every stage keeps
+to smooth natural shapes (:mod:`rodbench.inverse.smoothness`): a design is kept only where its
+natural turning angles change sign no more often than the target's allow and it has no kink, the
+global stage searches a cubic B-spline basis of ``smooth_modes`` coefficients, and the searches
+minimise the eq. (7) error plus ``smooth_weight`` times the roughness; the message states the
+rule. Off (the benchmark's default), the closest design of the discrete model can be a zigzag
+that crumples the loaded rod.
+
 Every design kept holds with the stiffness margin (:mod:`rodbench.inverse.margin`): converged,
 stable and close to the same shape with Young's modulus 1% lower and 1% higher (``dl/L_gb``
 0.34% higher and 0.33% lower); a candidate of a CMA-ES generation is tested when it is the
@@ -46,6 +54,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.defaults import MARGIN
 from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.smoothness import SmoothRule
 from rodbench.solvers._closest_stages import (
     DesignCheck,
     MarginDesign,
@@ -98,6 +107,16 @@ class ClosestStable(Solver):
         budget is spent; on a 3-node rod, of one scan of its one natural angle instead.
     cma_sigma : float
         Initial step of the CMA-ES polish, radians.
+    smooth : bool
+        Keep to smooth natural shapes (module docstring); off by default, on in
+        ``rodbench design``.
+    smooth_weight : float
+        Weight of the roughness ``rho`` (radians) added to the eq. (7) error when ``smooth``.
+    smooth_modes : int
+        B-spline coefficients of the global stage's natural shapes when ``smooth``.
+    miss_weight : float
+        Weight of the largest node distance over ``L`` (the miss a design's verdict states)
+        added to the eq. (7) error when ``smooth``.
 
     Notes
     -----
@@ -125,12 +144,16 @@ class ClosestStable(Solver):
         "refine_iter": 20,
         "cma_evals": 10000,
         "cma_sigma": 0.05,
+        "smooth": False,
+        "smooth_weight": 0.03,
+        "smooth_modes": 8,
+        "miss_weight": 1.0,
     }
 
     def solve(
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
-        settings = Settings.of(self.params)
+        settings = Settings.of(self.params, problem.target_turning)
         inverse = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
         best: MarginDesign | None = None
         try:
@@ -138,6 +161,7 @@ class ClosestStable(Solver):
                 best = DesignCheck(problem, objective, settings.margin).if_holds(inverse.natural)
                 if best is not None and best.error <= EXACT_ERROR:
                     return best.natural
+                best = settings.kept(best)
             time_share, evals_share = (float(x) for x in self.params["global_share"])
             global_rng = rng.spawn(1)[0]
             with objective.share(evals_share, time_share) as part:
@@ -155,4 +179,13 @@ class ClosestStable(Solver):
         if best is None:
             self.message = "no start reached a design that holds with the margin"
             return np.zeros(objective.dimension)
+        if settings.smooth is not None:
+            self.message = smooth_message(settings.smooth, best.natural)
         return best.natural
+
+
+def smooth_message(rule: SmoothRule, natural: np.ndarray) -> str:
+    """What a smooth answer says: the rule it kept to and its own sign changes and kink."""
+    return (f"design kept smooth: {rule.describe()}; this one changes sign "
+            f"{rule.sign_changes(natural)} times, largest second difference "
+            f"{rule.largest_kink(natural):.2g} of its largest angle beyond the target's")

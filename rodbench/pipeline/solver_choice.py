@@ -28,6 +28,11 @@ closest design whose loaded path reaches a stable shape with the stiffness margi
 SCENE_SOLVER = "statics"
 """What ``solver="auto"`` runs in a scene: the closed form of docs/physics.md, section 10,
 with its stability certificate."""
+DESIGN_SMOOTH = True
+"""The ``smooth`` hyperparameter a design passes to a solver that takes it (``closest-stable``):
+a design is made, so its closest answer keeps to smooth natural shapes
+(:mod:`rodbench.inverse.smoothness`); the benchmark's runs keep the solver's default (off),
+which scores the discrete model's closest answer."""
 SPACE_SOLVER = "space-lm"
 """What ``solver="auto"`` runs in a design space: Levenberg-Marquardt over the space's
 parameters with exact sensitivities, from the space's fit of the closed-form design."""
@@ -53,7 +58,8 @@ def choose_solver(options: DesignOptions, closed_form: ClosedForm, in_scene: boo
 def solver_params(options: DesignOptions, resampled: bool, length: float,
                   criterion: str | None) -> dict[str, Any]:
     """Hyperparameters for the solver: a preset's, the margin, a held rod's ``criterion``
-    where the solver takes one, and for a resampled polyline the noise level over the rod
+    where the solver takes one, :data:`DESIGN_SMOOTH` where it takes ``smooth`` and the preset
+    does not set it, and for a resampled polyline the noise level over the rod
     ``length`` (``"auto"``: the solver estimates it). A fitted target is already smooth: its
     noise went into the fit."""
     parameters = solver_registry[options.solver].parameters
@@ -62,6 +68,8 @@ def solver_params(options: DesignOptions, resampled: bool, length: float,
         params["margin"] = options.margin
     if criterion is not None and "criterion" in parameters:
         params["criterion"] = criterion
+    if "smooth" in parameters:
+        params.setdefault("smooth", DESIGN_SMOOTH)
     if "noise" not in parameters or not resampled:
         return params
     if options.noise is None or options.noise == "auto":
