@@ -12,7 +12,10 @@ the target (the closed form is unique). Two steps find a close one:
    clear at the diameter ``2 r`` and its forward solve is a stable equilibrium.
 
 A design is *clear* when neither its natural nor its deformed shape touches itself and it holds
-with the stiffness margin (docs/physics.md, section 9). Lengths are in units of ``dl``.
+with the stiffness margin (docs/physics.md, section 9). Where the design the search starts from
+keeps to the smoothness rule of the target (:mod:`rodbench.inverse.smoothness`, docs/physics.md,
+section 4.3), a clear design keeps to it too and a polish step that breaks it is refused, so a
+smooth closest design stays smooth. Lengths are in units of ``dl``.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ import numpy as np
 
 from rodbench.defaults import CONTACT_FREE_BISECTIONS, CONTACT_FREE_STEPS
 from rodbench.inverse.margin import assess_margin
+from rodbench.inverse.smoothness import SmoothRule
 from rodbench.model import _contact_kernels as contact_kernels
 from rodbench.model.contact import self_contact
 from rodbench.model.equilibrium import Equilibrium
@@ -57,13 +61,18 @@ class Candidate:
 
 @dataclass(frozen=True)
 class ContactFreeRod:
-    """The problem in units of ``dl``: target, ``dl/L_gb``, clamp angle, radius, margin."""
+    """The problem in units of ``dl``: target, ``dl/L_gb``, clamp angle, radius, margin, and
+    the smoothness rule a design keeps to (None: none)."""
 
     target: np.ndarray
     dl_over_lgb: float
     theta0: float
     radius: float
     margin: float
+    rule: SmoothRule | None = None
+
+    def smooth(self, natural: np.ndarray) -> bool:
+        return self.rule is None or self.rule.allows(natural)
 
     def solve(self, natural: np.ndarray, ratio: float | None = None) -> Equilibrium:
         return solve_static(natural, self.dl_over_lgb if ratio is None else ratio, self.theta0)
@@ -73,10 +82,11 @@ class ContactFreeRod:
                 or self_contact(deformed, self.radius).found)
 
     def judge(self, natural: np.ndarray, t: float = 1.0) -> Candidate:
-        """Clear: holds with the margin and neither shape touches itself."""
+        """Clear: holds with the margin, neither shape touches itself and it keeps to the
+        rule."""
         check = assess_margin(natural, self.dl_over_lgb, self.margin, self.solve)
         eq = check.nominal
-        clear = bool(check.holds and not self.touches(natural, eq.xy))
+        clear = bool(check.holds and not self.touches(natural, eq.xy) and self.smooth(natural))
         error = float(error_eq7(eq.xy, self.target)) if eq.ok else np.inf
         return Candidate(natural, clear, error, t)
 
@@ -151,7 +161,8 @@ def polish(rod: ContactFreeRod, start: Candidate) -> Candidate:
         normal = jacobian.T @ jacobian
         step = np.linalg.solve(normal + damping * np.diag(np.diag(normal) + 1e-12), -gradient)
         trial = natural + step
-        trial_eq = rod.solve(trial) if np.abs(trial).max() < MAX_TURNING else None
+        keeps = np.abs(trial).max() < MAX_TURNING and rod.smooth(trial)
+        trial_eq = rod.solve(trial) if keeps else None
         if trial_eq is not None and trial_eq.ok and not rod.touches(trial, trial_eq.xy):
             trial_residual, trial_jacobian = _system(rod, trial, trial_eq)
             if trial_residual @ trial_residual < residual @ residual:
@@ -169,7 +180,10 @@ def contact_free_design(target: np.ndarray, dl_over_lgb: float, theta0: float, r
                         margin: float, natural: np.ndarray,
                         target_turning: np.ndarray) -> Candidate | None:
     """The closest clear design found: :func:`line_search` from ``natural`` to
-    ``target_turning``, then :func:`polish`; None when the line search finds none."""
-    rod = ContactFreeRod(target, dl_over_lgb, theta0, radius, margin)
+    ``target_turning``, then :func:`polish`; None when the line search finds none. Where
+    ``natural`` keeps to the smoothness rule of ``target_turning``, so does the answer."""
+    rule = SmoothRule.of(target_turning)
+    rod = ContactFreeRod(target, dl_over_lgb, theta0, radius, margin,
+                         rule if rule.allows(natural) else None)
     found = line_search(rod, np.asarray(natural, float), np.asarray(target_turning, float))
     return None if found is None else polish(rod, found)
