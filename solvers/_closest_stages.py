@@ -33,6 +33,7 @@ from rodbench.inverse.levenberg_marquardt import (
 )
 from rodbench.inverse.margin import assess_margin
 from rodbench.inverse.smoothness import SmoothRule, spline_basis
+from rodbench.model.contact import self_contact
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7, max_deviation
@@ -78,6 +79,7 @@ class Settings:
     smooth_weight: float
     smooth_modes: int
     miss_weight: float
+    contact_radius: float | None
 
     @classmethod
     def of(cls, params: Mapping[str, Any], target_turning: np.ndarray) -> Settings:
@@ -97,6 +99,8 @@ class Settings:
             smooth_weight=float(params["smooth_weight"]),
             smooth_modes=int(params["smooth_modes"]),
             miss_weight=float(params["miss_weight"]),
+            contact_radius=(None if params["contact_radius"] is None
+                            else float(params["contact_radius"])),
         )
 
     def penalty(self, naturals: np.ndarray) -> np.ndarray:
@@ -182,17 +186,27 @@ class DesignCheck:
         rule = None if self.settings is None else self.settings.smooth
         return rule is None or rule.allows(natural)
 
+    def _touches(self, natural: np.ndarray, deformed: np.ndarray) -> bool:
+        """The natural or the deformed shape passes through itself at the settings'
+        ``contact_radius`` (never where there is none)."""
+        radius = None if self.settings is None else self.settings.contact_radius
+        if radius is None:
+            return False
+        shape = turning_to_xy(natural, self.problem.theta0)
+        return self_contact(shape, radius).found or self_contact(deformed, radius).found
+
     def _solve(self, natural: np.ndarray, dl_over_lgb: float) -> Equilibrium:
         if dl_over_lgb == self.problem.dl_over_lgb:
             return self.objective.equilibrium(natural)
         return self.objective.equilibrium_at(natural, dl_over_lgb)
 
     def if_holds(self, natural: np.ndarray) -> MarginDesign | None:
-        """``natural`` as a design if it holds with the margin (three solves)."""
+        """``natural`` as a design if it holds with the margin (three solves) and, with the
+        settings' ``contact_radius``, neither shape passes through itself."""
         if not self._smooth(natural):
             return None
         check = assess_margin(natural, self.problem.dl_over_lgb, self.margin, self._solve)
-        if not check.holds:
+        if not check.holds or self._touches(natural, check.nominal.xy):
             return None
         target = self.problem.target
         natural = np.asarray(natural, dtype=float)

@@ -117,6 +117,10 @@ class ClosestStable(Solver):
     miss_weight : float
         Weight of the largest node distance over ``L`` (the miss a design's verdict states)
         added to the eq. (7) error when ``smooth``.
+    contact_radius : float or None
+        Rod radius, units of ``dl``: a design whose natural or deformed shape passes through
+        itself at it (:func:`rodbench.model.contact.self_contact`) is not kept. None (the
+        default): no check; ``rodbench design`` sets it where the rod's radius is known.
 
     Notes
     -----
@@ -148,6 +152,7 @@ class ClosestStable(Solver):
         "smooth_weight": 0.03,
         "smooth_modes": 8,
         "miss_weight": 1.0,
+        "contact_radius": None,
     }
 
     def solve(

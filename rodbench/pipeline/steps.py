@@ -111,7 +111,9 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
         form = closed_form(shape, problem, limit)
     options = choose_solver(options, form, request.scene is not None, design_space is not None)
     params = solver_params(options, resampled=fit is None, length=shape.length,
-                           criterion=request.criterion if request.held else None)
+                           criterion=request.criterion if request.held else None,
+                           contact_radius=(request.radius.radius * (problem.n_nodes - 1)
+                                           / shape.length if request.radius.known else None))
     solved = run_solver(options.solver, problem, params=params, seed=options.seed,
                         budget_evals=options.budget_evals, budget_work=options.budget_work,
                         time_limit=options.time_limit, space=design_space)

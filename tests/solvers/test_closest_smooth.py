@@ -18,6 +18,7 @@ from rodbench.inverse.smoothness import (
     sign_changes,
     spline_basis,
 )
+from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.model.parameters import dl_over_lgb_from_physical
@@ -146,3 +147,21 @@ def test_design_passes_smooth_to_closest_stable_and_the_benchmark_keeps_it_off()
     assert "smooth" not in solver_params(replace(options, solver="gauss-newton"), False, 1.0,
                                          None)
     assert solver_registry["closest-stable"].parameters["smooth"] is False
+
+
+def test_with_the_rods_radius_the_smooth_design_is_clear_of_self_contact():
+    """The smooth hooks that come closest coil through themselves at the rod's radius (0.4 dl);
+    given ``contact_radius`` the solver keeps only designs clear of self-contact."""
+    problem = hook_problem()
+    radius = 2e-3 / (HOOK_LENGTH / (HOOK_NODES - 1))
+    result = run_solver("closest-stable", problem,
+                        params={"smooth": True, "contact_radius": radius}, budget_evals=3000)
+    deformed = solve_static(result.natural, problem.dl_over_lgb, problem.theta0).xy
+    assert not self_contact(turning_to_xy(result.natural, problem.theta0), radius).found
+    assert not self_contact(deformed, radius).found
+    assert SmoothRule.of(problem.target_turning).allows(result.natural)
+    options = DesignOptions("closest-stable", "closest-stable", {}, None, 0.01, 100, None, None,
+                            0)
+    assert solver_params(options, False, 1.0, None, contact_radius=radius)["contact_radius"] \
+        == radius
+    assert "contact_radius" not in solver_params(options, False, 1.0, None)
