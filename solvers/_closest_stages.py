@@ -49,6 +49,11 @@ with gradients) that the local stage may spend per forward solve of its share: o
 about as much as a solve (1.5 ms against 0.7 ms and 2.6 ms on rods of 40 and 101 nodes), so
 under an evaluation or work budget the stage ends in proportion to it, as the others do."""
 
+CONTACT_COST = 1.0
+"""Cost added, in a search kept smooth with a ``contact_radius``, to a candidate whose natural
+or deformed shape passes through itself: a miss of ``L``, so that the search turns away from
+coils before the check refuses them."""
+
 
 @dataclass(frozen=True)
 class MarginDesign:
@@ -132,14 +137,18 @@ class Settings:
         solve of each (the miss needs the shape)."""
         if self.smooth is None:
             return objective.batch
-        target = objective.problem.target
+        target, theta0 = objective.problem.target, objective.problem.theta0
 
         def evaluate(naturals: np.ndarray) -> np.ndarray:
             costs = []
             for natural in naturals:
                 eq, value = objective.evaluate(natural)
                 miss = max_deviation(eq.xy + target[0], target)
-                costs.append(self.cost_of(value, miss, natural))
+                cost = self.cost_of(value, miss, natural)
+                if self.contact_radius is not None and touches(natural, eq.xy, theta0,
+                                                               self.contact_radius):
+                    cost += CONTACT_COST
+                costs.append(cost)
             return np.array(costs)
         return evaluate
 
@@ -166,6 +175,13 @@ class Allowance:
             self.left -= evaluations
 
 
+def touches(natural: np.ndarray, deformed: np.ndarray, theta0: float, radius: float) -> bool:
+    """The natural shape (turning angles ``natural`` from the clamp at ``theta0``) or the
+    ``deformed`` nodes pass through themselves at ``radius`` (units of ``dl``)."""
+    shape = turning_to_xy(natural, theta0)
+    return self_contact(shape, radius).found or self_contact(deformed, radius).found
+
+
 def closer(design: MarginDesign | None, best: MarginDesign | None) -> bool:
     """``design`` exists and costs less than ``best`` (or there is no best)."""
     return design is not None and (best is None or design.cost < best.cost)
@@ -190,10 +206,7 @@ class DesignCheck:
         """The natural or the deformed shape passes through itself at the settings'
         ``contact_radius`` (never where there is none)."""
         radius = None if self.settings is None else self.settings.contact_radius
-        if radius is None:
-            return False
-        shape = turning_to_xy(natural, self.problem.theta0)
-        return self_contact(shape, radius).found or self_contact(deformed, radius).found
+        return radius is not None and touches(natural, deformed, self.problem.theta0, radius)
 
     def _solve(self, natural: np.ndarray, dl_over_lgb: float) -> Equilibrium:
         if dl_over_lgb == self.problem.dl_over_lgb:
