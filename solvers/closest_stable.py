@@ -191,6 +191,7 @@ class ClosestStable(Solver):
 
 def smooth_message(rule: SmoothRule, natural: np.ndarray) -> str:
     """What a smooth answer says: the rule it kept to and its own sign changes and kink."""
+    changes = rule.sign_changes(natural)
     return (f"design kept smooth: {rule.describe()}; this one changes sign "
-            f"{rule.sign_changes(natural)} times, largest second difference "
+            f"{changes} time{'' if changes == 1 else 's'}, largest second difference "
             f"{rule.largest_kink(natural):.2g} of its largest angle beyond the target's")
