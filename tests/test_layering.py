@@ -335,3 +335,13 @@ def test_no_file_cites_an_issue_number():
     cited = sorted(str(path.relative_to(ROOT)) for path in files
                    if ISSUE_NUMBER.search(path.read_text(errors="replace")))
     assert not cited, f"files citing an issue number: {cited}"
+
+
+API_LINES = 1200
+"""The most lines ``rodbench/api/`` may have: a user-facing layer over the pipeline, not one."""
+
+
+def test_the_api_layer_stays_thin():
+    lines = sum(len(path.read_text().splitlines())
+                for path in (ROOT / "rodbench" / "api").glob("*.py"))
+    assert lines <= API_LINES, f"rodbench/api/ has {lines} lines; move the logic below it"

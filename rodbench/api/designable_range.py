@@ -1,11 +1,11 @@
 """``rodbench.designable``: the materials that can make a target (docs/physics.md, section 11).
 
 The API's part: the target read, the bounds, the radius and the material questions checked in
-the user's units (:mod:`rodbench.api.units`), then one call into
+the user's units (:mod:`rodbench.model.units`), then one call into
 :func:`rodbench.pipeline.designability.designability`, which scans and bisects ``dl/L_gb``
 (each value three forward solves of the closed-form design) and turns the range into each
 material's smallest radius or Young's modulus. Asked about no material, it answers for the
-packaged table of typical ones (:func:`rodbench.api.materials.typical_materials`).
+packaged table of typical ones (:func:`rodbench.model.materials.typical_materials`).
 """
 
 from __future__ import annotations
@@ -13,19 +13,19 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
-from rodbench.api.materials import Material, read_materials, typical_materials
 from rodbench.api.shapes import ShapeSource, load_shape
-from rodbench.api.units import check_slender, check_units
 from rodbench.defaults import DESIGNABLE_BOUNDS, DESIGNABLE_TOLERANCE, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
+from rodbench.model.materials import Material, read_materials, typical_materials
 from rodbench.model.parameters import STANDARD_GRAVITY
+from rodbench.model.units import check_slender, check_units
 from rodbench.pipeline.designability import Designability, MaterialQuestion, designability
 from rodbench.validation import check_real
 
 MaterialRows = (str | os.PathLike[str]
                 | Sequence[Material | tuple[str, float, float]
                            | tuple[str, float, float, float | None]])
-"""Materials as a CSV path, or as :class:`~rodbench.api.materials.Material` rows or tuples
+"""Materials as a CSV path, or as :class:`~rodbench.model.materials.Material` rows or tuples
 ``(name, E, density[, yield_strain])``."""
 
 
@@ -72,7 +72,7 @@ def designable(
         ``source``): each one's smallest radius within its yield strain (``yield_strain``
         where a row has none). Not given, and no ``youngs_modulus``, ``density`` or
         ``radius`` either: the packaged table of typical materials
-        (:func:`rodbench.api.materials.typical_materials`); an empty sequence asks about
+        (:func:`rodbench.model.materials.typical_materials`); an empty sequence asks about
         none.
     yield_strain : float, optional
         The elastic-limit strain of the given material, and of the scan at the radius: a

@@ -3,7 +3,7 @@ and the rod's radius for the self-contact check.
 
 Every user-facing function takes either ``dl_over_lgb`` or ``rod=Rod(...)``; with a rod, the
 edge length ``dl`` is read from the shape, in metres (paper eq. 5, docs/physics.md, section 2),
-after the checks of :mod:`rodbench.api.units` (a shape in millimetres, a radius not small
+after the checks of :mod:`rodbench.model.units` (a shape in millimetres, a radius not small
 beside the rod).
 """
 
@@ -12,10 +12,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import fields
 
-from rodbench.api.units import check_dl_over_lgb, check_slender, check_units
 from rodbench.defaults import RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.model.parameters import STANDARD_GRAVITY, Rod
+from rodbench.model.units import check_dl_over_lgb, check_slender, check_units
 from rodbench.pipeline.contact import ContactRadius
 from rodbench.validation import check_real
 
@@ -54,8 +54,8 @@ def resolve_dl_over_lgb(dl_over_lgb: float | None, rod: RodLike | None, dl: floa
                         length: float) -> float:
     """``dl / L_gb`` from exactly one of ``dl_over_lgb`` and ``rod`` (edge length ``dl`` and
     rod length ``length`` in m); a rod's are checked first for their units
-    (:func:`~rodbench.api.units.check_units`) and its radius for slenderness
-    (:func:`~rodbench.api.units.check_slender`).
+    (:func:`~rodbench.model.units.check_units`) and its radius for slenderness
+    (:func:`~rodbench.model.units.check_slender`).
 
     Raises
     ------

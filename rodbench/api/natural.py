@@ -1,15 +1,12 @@
 """``rodbench.design``: the natural shape that sags under gravity into a target shape.
 
-The API's part of a design: it reads the target (a CSV path or an array) and fits it as
-measurements or resamples it, reads the material and the scene in the user's units, and makes
-one call into the design pipeline (:func:`rodbench.pipeline.steps.run_design`), which works in
-units of ``dl`` and answers in the target's units and frame as a
-:class:`~rodbench.pipeline.result.DesignResult`.
+The API's part of a design: it reads the target (a CSV path or an array), fits or resamples
+it, reads the material and the scene in the user's units and makes one call into the design
+pipeline (:func:`~rodbench.pipeline.steps.run_design`, or with a material
+:func:`~rodbench.pipeline.physical.design_made_rod`), which answers in the target's units.
 """
 
 from __future__ import annotations
-
-from collections.abc import Mapping
 
 from rodbench.api.material import RodLike, as_rod, contact_radius, resolve_dl_over_lgb
 from rodbench.api.scenes import SceneLike, holds_far_end, resolve_scene, scene_nodes
@@ -26,18 +23,17 @@ from rodbench.defaults import MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
 from rodbench.inverse.measured import fit_measured
-from rodbench.model.continuum import smooth_curve
 from rodbench.model.geometry import SPACING_RTOL
 from rodbench.pipeline.options import design_options
-from rodbench.pipeline.physical import (
-    FABRICATION_TOLERANCE,
-    PhysicalTarget,
-    as_discrete,
-    run_physical_design,
-)
+from rodbench.pipeline.physical import FABRICATION_TOLERANCE, design_made_rod
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
-from rodbench.pipeline.thickness import THICKNESS_SPACE, ThicknessDesign, thickness_design
+from rodbench.pipeline.thickness import (
+    THICKNESS_SPACE,
+    ThicknessDesign,
+    thickness_design,
+    thickness_material,
+)
 from rodbench.validation import check_real
 
 
@@ -237,13 +233,9 @@ def design(
     )
     if rod is None:
         return run_design(request, options)
-    if request.held or not samples:
-        return as_discrete(run_design(request, options), request.held)
     tolerance = check_real("fabrication_tolerance", fabrication_tolerance, "positive")
-    curve = smooth_curve(shape.xy, clamp_angle)
-    made = PhysicalTarget(curve, as_rod(rod).gravito_bending_length,
-                          request.scene, tolerance)
-    return run_physical_design(request, options, made)
+    return design_made_rod(request, options, as_rod(rod).gravito_bending_length, tolerance,
+                           samples, clamp_angle)
 
 
 def _thickness(target: ShapeSource, rod: RodLike | None, resample: int | None,
@@ -252,18 +244,7 @@ def _thickness(target: ShapeSource, rod: RodLike | None, resample: int | None,
     """``space="thickness"``: the material read from ``rod`` (no radius: the radius is the
     answer), the shapes loaded, and the one call into the pipeline. Options that do not apply
     (``given``, where not None) are refused."""
-    extra = next((name for name, value in given.items() if value is not None), None)
-    if extra is not None:
-        raise InputError(f"space='thickness' designs a radius per edge of an equally spaced "
-                         f"target for the rod's youngs_modulus and density alone; drop {extra}")
-    material = dict(rod) if isinstance(rod, Mapping) else None
-    if material is None or material.get("radius") is not None:
-        raise InputError("space='thickness' needs the material without a radius: "
-                         "rod={'youngs_modulus': E, 'density': rho} (--youngs-modulus and "
-                         "--density)")
-    if material.get("youngs_modulus") is None or material.get("density") is None:
-        raise InputError("space='thickness' needs the material: youngs_modulus and density "
-                         "(--youngs-modulus and --density)")
+    youngs_modulus, density, gravity = thickness_material(rod, given)
     points = load_points(target)
     if resample is None and SPACING_RTOL < chord_spread(points) <= SAMPLE_SPREAD:
         resample = len(points)  # samples of a smooth curve: equally spaced for the discrete rod
@@ -274,5 +255,4 @@ def _thickness(target: ShapeSource, rod: RodLike | None, resample: int | None,
         if turning.size != shape.turning.size:
             raise InputError(f"the natural shape has {turning.size + 2} nodes and the target "
                              f"{shape.n_nodes}; give both with one number of nodes")
-    return thickness_design(shape, turning, material["youngs_modulus"], material["density"],
-                            material.get("gravity"), radius_range)
+    return thickness_design(shape, turning, youngs_modulus, density, gravity, radius_range)

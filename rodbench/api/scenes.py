@@ -30,10 +30,10 @@ from typing import Any
 
 import numpy as np
 
-from rodbench.api.units import check_mass
 from rodbench.errors import InputError
 from rodbench.model.parameters import Rod
 from rodbench.model.scene import Scene
+from rodbench.model.units import check_mass
 from rodbench.pipeline.frame import Shape
 
 SceneLike = Scene | Mapping[str, Any]

@@ -227,3 +227,17 @@ def _distances(xy: np.ndarray, shape: Shape) -> np.ndarray:
 def _turning(xy: np.ndarray) -> np.ndarray:
     """Turning angles of a polyline's chords."""
     return np.diff(np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1])))
+
+
+def design_made_rod(request: DesignRequest, options: DesignOptions, lgb: float,
+                    tolerance: float, samples: bool, clamp_angle: float | None) -> DesignResult:
+    """A design with a material: for the rod a person makes (:func:`run_physical_design`)
+    where the target's points are ``samples`` of its smooth curve (leaving the clamp at
+    ``clamp_angle`` where given), as the paper's discrete rod, saying so, for a held far end
+    or fitted or resampled points (:func:`as_discrete`). ``lgb`` is the rod's
+    gravito-bending length and ``tolerance`` the fabrication tolerance over ``L``."""
+    if request.held or not samples:
+        return as_discrete(run_design(request, options), request.held)
+    made = PhysicalTarget(smooth_curve(request.shape.xy, clamp_angle), lgb, request.scene,
+                          tolerance)
+    return run_physical_design(request, options, made)

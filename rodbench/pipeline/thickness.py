@@ -4,11 +4,13 @@ the bottom-up moment balance (docs/physics.md, section 12; docs/guide/making.md)
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from rodbench.errors import InputError
 from rodbench.inverse.thickness import ThicknessResult, radius_profile
 from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
@@ -77,3 +79,29 @@ def thickness_design(shape: Shape, natural_turning: np.ndarray | None, youngs_mo
     return ThicknessDesign(radius, natural_xy, result,
                            self_contact(natural_xy, widest).found,
                            self_contact(shape.xy, widest).found)
+
+
+def thickness_material(rod: object, given: Mapping[str, object]) -> tuple[float, float,
+                                                                          float | None]:
+    """The ``(youngs_modulus, density, gravity)`` of a thickness design's ``rod``, a mapping
+    without a radius (the radius is the answer), checked with the options ``given`` that do
+    not apply to it (each must be None).
+
+    Raises
+    ------
+    InputError
+        An option that does not apply, a rod with a radius or without its modulus or density.
+    """
+    extra = next((name for name, value in given.items() if value is not None), None)
+    if extra is not None:
+        raise InputError(f"space='thickness' designs a radius per edge of an equally spaced "
+                         f"target for the rod's youngs_modulus and density alone; drop {extra}")
+    material = dict(rod) if isinstance(rod, Mapping) else None
+    if material is None or material.get("radius") is not None:
+        raise InputError("space='thickness' needs the material without a radius: "
+                         "rod={'youngs_modulus': E, 'density': rho} (--youngs-modulus and "
+                         "--density)")
+    if material.get("youngs_modulus") is None or material.get("density") is None:
+        raise InputError("space='thickness' needs the material: youngs_modulus and density "
+                         "(--youngs-modulus and --density)")
+    return material["youngs_modulus"], material["density"], material.get("gravity")

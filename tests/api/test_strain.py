@@ -1,6 +1,6 @@
 """The elastic limit: ``max_strain`` of a design, a yield strain that makes a design a miss,
 ``designable`` bounded by it, and the packaged table of typical materials
-(rodbench/pipeline/strain.py, rodbench/api/materials.py)."""
+(rodbench/pipeline/strain.py, rodbench/model/materials.py)."""
 
 from __future__ import annotations
 
@@ -12,9 +12,9 @@ import pytest
 
 import rodbench
 from rodbench import Rod, designable
-from rodbench.api.materials import read_materials, typical_materials
 from rodbench.errors import InputError
 from rodbench.model.geometry import turning_to_xy, write_shape_csv
+from rodbench.model.materials import read_materials, typical_materials
 from rodbench.pipeline.designability import evaluate
 
 DL = 0.01

@@ -1,4 +1,4 @@
-"""Units and slenderness (rodbench/api/units.py): a shape in millimetres with an SI rod, a
+"""Units and slenderness (rodbench/model/units.py): a shape in millimetres with an SI rod, a
 radius not small beside the rod and a tip mass far heavier than the rod are one sentence and
 exit 2 from ``design``, ``forward`` and ``designable``, before anything is solved."""
 
