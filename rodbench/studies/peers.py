@@ -1,20 +1,26 @@
-"""Peer solvers for ``bench forward --peers``: PyElastica (Cosserat rods, explicit dynamics).
+"""Peer solvers for ``bench forward --peers`` and ``bench peers``: PyElastica (Cosserat rods).
 
-PyElastica has no static solver: the cantilever is relaxed by damped dynamics (position Verlet,
-:class:`elastica.AnalyticalLinearDamper`) until the tip is at rest. All PyElastica code of
-rodbench lives in this module; PyElastica is optional (``pip install -e ".[peers]"``).
+PyElastica has no static solver: a rod is relaxed by damped dynamics (position Verlet,
+:class:`elastica.AnalyticalLinearDamper`) until it is at rest. ``bench forward --peers`` drops a
+straight cantilever (:func:`relax_cantilever`); ``bench peers`` builds a designed natural shape
+and raises gravity slowly (:func:`relax_natural`). All PyElastica code of rodbench lives in this
+module; PyElastica is optional (``pip install -e ".[peers]"``).
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
+import logging
 import math
 import time
 from types import ModuleType
+from typing import Any
 
 import numpy as np
 
 from rodbench.studies import Cantilever
+from rodbench.studies.smooth_curve import smooth_curve
 
 INSTALL_HINT = 'PyElastica is not installed; for the peer comparison: pip install -e ".[peers]"'
 
@@ -34,6 +40,11 @@ def load_pyelastica() -> ModuleType | None:
     except ImportError:
         return None
     return module if hasattr(module, "CosseratRod") else None
+
+
+def pyelastica_version() -> str:
+    """The installed PyElastica's version (its distribution's metadata)."""
+    return importlib.metadata.version("pyelastica")
 
 
 def time_step(rod: Cantilever, n_elements: int) -> float:
@@ -170,3 +181,211 @@ def warm_up(rod: Cantilever, n_elements: int = 60, steps: int = 10) -> float:
     start = time.perf_counter()
     relax_cantilever(rod, n_elements, max_steps=steps, check_every=steps)
     return time.perf_counter() - start
+
+
+RAMP_PERIODS = 1.0
+"""Gravity (and a tip load) rise over this many periods ``2 pi / omega_1`` of the first bending
+mode, as ``(1 - cos(pi t / T)) / 2``: slowly beside the critically damped first mode, so that
+the rod follows its loading branch from the natural shape."""
+DIVERGED = 100.0
+"""A node faster than this many rod lengths per ``1 / omega_1`` means the time step diverged."""
+REST_TOL = 1e-6
+"""At rest when the largest node speed over ``omega_1`` (the distance still to go of a mode
+decaying at the rate ``omega_1``) is below this fraction of the rod's length."""
+
+
+def rotary_inertia_factor(rod: Cantilever, dl: float) -> float:
+    """Factor on each element's rotational inertia that keeps its rotation modes well below
+    the axial wave, ``omega = 2 c_E / dl`` (the time step's limit).
+
+    With the inertia ``rho I dl`` of a solid element the shear-rotation mode is
+    ``omega = 2 c_G / r`` (:func:`time_step`), above the axial wave once ``dl > r c_E / c_G``,
+    and the bending-rotation mode of neighbouring elements turning in turn is about
+    ``2 sqrt(2) c_E / dl``. Both scale as ``1 / sqrt(factor)``; the statics do not depend on the
+    inertia, so a larger one changes how the rod settles, not where. Returns
+    ``max(8, 2 (dl / r)^2)``: the two modes at most 0.41 and 0.5 times the axial wave. At the
+    axial wave, a straight 20-element rod of ``dl = 2.5 r`` diverged; at 0.58 and 0.71 times
+    it, the curled tendril of ``bench peers`` at 100 elements of ``dl = 2 r`` did.
+    """
+    return max(8.0, 2.0 * (dl / rod.radius) ** 2)
+
+
+def natural_time_step(rod: Cantilever, dl: float, factor: float) -> float:
+    """:data:`DT_SAFETY` times the explicit limit ``2 / omega`` of the stiffest mode, the
+    shear-rotation mode with the inertia raised by ``factor`` or the axial wave, in s."""
+    c_shear = math.sqrt(SHEAR_OVER_YOUNG * rod.youngs_modulus / rod.density)
+    c_axial = math.sqrt(rod.youngs_modulus / rod.density)
+    return DT_SAFETY * min(rod.radius * math.sqrt(factor) / c_shear, dl / c_axial)
+
+
+def clamped_nodes(points: np.ndarray, n_elements: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """PyElastica's nodes on the smooth curve through ``points``, clamped at its first point.
+
+    PyElastica's ``OneEndFixedBC`` holds node 0 and the director of element 0; the first bending
+    strain is at node 1, so the rod it models is clamped at the middle of element 0, in that
+    element's direction (the same reading as the paper's discrete rod, docs/physics.md). The
+    nodes are therefore at arc lengths ``sigma_j = (j - 1/2) h``, ``h = L / (n - 1/2)``, along the
+    smooth curve (:func:`rodbench.studies.smooth_curve.smooth_curve`) of length ``L``: element 0
+    straddles the first point, node 0 on the curve's extension before it, and the chord of
+    element 0 is the curve's tangent there to ``O(h^2)``.
+
+    Returns
+    -------
+    nodes : ndarray, shape (n + 1, 2)
+    sigma : ndarray, shape (n + 1,)
+        The nodes' arc lengths (the material coordinate, 0 at the clamp).
+    length : float
+        ``L``, the arc length of the curve from its first point to its last.
+    """
+    curve = smooth_curve(points)
+    h = curve.length / (n_elements - 0.5)
+    sigma = (np.arange(n_elements + 1) - 0.5) * h
+    return curve.at_arc(sigma), sigma, curve.length
+
+
+def _planar_rod(ea: ModuleType, nodes: np.ndarray, rod: Cantilever, factor: float):
+    """A Cosserat rod through ``nodes`` in the x-y plane, stress-free there, its rotational
+    inertia raised by ``factor``."""
+    n = nodes.shape[0] - 1
+    position = np.zeros((3, n + 1))
+    position[:2] = nodes.T
+    tangent = np.diff(position, axis=1)
+    tangent /= np.linalg.norm(tangent, axis=0)
+    normal = np.array([0.0, 0.0, 1.0])
+    directors = np.zeros((3, 3, n))
+    directors[0] = normal[:, None]
+    directors[1] = np.cross(tangent.T, normal).T
+    directors[2] = tangent
+    logging.disable(logging.WARNING)  # its inertia of a thin rod is "smaller than tolerance"
+    try:
+        cosserat = ea.CosseratRod.straight_rod(
+            n, position[:, 0], tangent[:, 0], normal, float(np.linalg.norm(
+                np.diff(position, axis=1), axis=0).sum()), rod.radius, rod.density,
+            youngs_modulus=rod.youngs_modulus,
+            shear_modulus=SHEAR_OVER_YOUNG * rod.youngs_modulus,
+            position=position, directors=directors,
+        )
+    finally:
+        logging.disable(logging.NOTSET)
+    cosserat.compute_internal_forces_and_torques(np.float64(0.0))
+    cosserat.rest_kappa[:] = cosserat.kappa
+    cosserat.mass_second_moment_of_inertia[:] *= factor
+    cosserat.inv_mass_second_moment_of_inertia[:] /= factor
+    return cosserat
+
+
+def _ramped_loads(ea: ModuleType) -> type:
+    """The forcing that raises gravity on every node and a force on the last node together,
+    by the factor ``(1 - cos(pi t / ramp)) / 2`` up to ``t = ramp``, then 1."""
+
+    class RampedLoads(ea.NoForces):
+        def __init__(self, gravity: float, tip_force: float, ramp: float) -> None:
+            super().__init__()
+            self.gravity, self.tip_force, self.ramp = gravity, tip_force, ramp
+
+        def apply_forces(self, system: Any, time: float = 0.0) -> None:
+            factor = 0.5 - 0.5 * math.cos(math.pi * min(1.0, float(time) / self.ramp))
+            system.external_forces[1] -= factor * self.gravity * system.mass
+            system.external_forces[1, -1] -= factor * self.tip_force
+
+    return RampedLoads
+
+
+def relax_natural(
+    points: np.ndarray,
+    rod: Cantilever,
+    n_elements: int,
+    *,
+    tip_force: float = 0.0,
+    ramp_periods: float = RAMP_PERIODS,
+    rest_tol: float = REST_TOL,
+    max_steps: int = 20_000_000,
+) -> dict:
+    """Build the smooth curve through ``points`` as a stress-free Cosserat rod, clamp it at its
+    first point and raise gravity slowly until it is at rest.
+
+    The rod (:func:`clamped_nodes`, ``n_elements`` elements) is stress-free in the natural
+    shape (rest curvatures from its directors, rest lengths from its nodes); gravity along
+    ``-y`` on every node and ``tip_force`` (N, along ``-y``) on the last node rise together over
+    ``ramp_periods`` periods of the first bending mode ``omega_1`` of the straight rod
+    (:func:`critical_damping`), a uniform damper critically damps that mode, and the run stops
+    when the largest node speed over ``omega_1`` is below ``rest_tol`` L after the ramp. Element
+    rotational inertias are raised by :func:`rotary_inertia_factor`, the time step is
+    :func:`natural_time_step`.
+
+    Parameters
+    ----------
+    points : array_like, shape (M, 2)
+        The natural shape in m, the clamp's point first.
+    rod : Cantilever
+        The material and radius; its ``length`` is not used (the curve's is).
+    n_elements : int
+        Number of elements.
+
+    Returns
+    -------
+    dict
+        ``nodes`` (n + 1, 2) at rest and ``sigma`` (their arc lengths from the clamp along the
+        natural curve), ``length`` (m), ``steps``, ``simulated_s``, ``dt_s``, ``wall_s``,
+        ``inertia_factor``, ``at_rest``, ``max_axial_strain`` and ``max_shear_strain`` (of the
+        rod at rest: how far it is from inextensible and unshearable).
+
+    Raises
+    ------
+    ImportError
+        If PyElastica is not installed.
+    """
+    ea = load_pyelastica()
+    if ea is None:
+        raise ImportError(INSTALL_HINT)
+    start = time.perf_counter()
+    nodes, sigma, length = clamped_nodes(points, n_elements)
+    material = Cantilever(rod.youngs_modulus, length, rod.radius, rod.density, rod.gravity)
+    dl = float(sigma[1] - sigma[0])
+    factor = rotary_inertia_factor(material, dl)
+    dt = natural_time_step(material, dl, factor)
+    omega_1 = critical_damping(material) / 2.0
+    ramp = ramp_periods * 2.0 * math.pi / omega_1
+
+    class Simulator(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Damping):
+        pass
+
+    sim = Simulator()
+    cosserat = _planar_rod(ea, nodes, material, factor)
+    sim.append(cosserat)
+    sim.constrain(cosserat).using(
+        ea.OneEndFixedBC, constrained_position_idx=(0,), constrained_director_idx=(0,)
+    )
+    sim.add_forcing_to(cosserat).using(_ramped_loads(ea), gravity=rod.gravity,
+                                       tip_force=tip_force, ramp=ramp)
+    sim.dampen(cosserat).using(ea.AnalyticalLinearDamper,
+                               uniform_damping_constant=2.0 * omega_1, time_step=dt)
+    sim.finalize()
+    stepper = ea.PositionVerlet()
+    check_every = max(1, int(0.05 * ramp / ramp_periods / dt))
+    t = np.float64(0.0)
+    steps = 0
+    at_rest = False
+    while steps < max_steps:
+        for _ in range(check_every):
+            t = stepper.step(sim, t, dt)
+        steps += check_every
+        speed = float(np.abs(cosserat.velocity_collection).max())
+        if not math.isfinite(speed) or speed > DIVERGED * omega_1 * length:
+            break
+        if t > ramp and speed / omega_1 < rest_tol * length:
+            at_rest = True
+            break
+    return {
+        "nodes": cosserat.position_collection[:2].T.copy(),
+        "sigma": sigma,
+        "length": length,
+        "steps": steps,
+        "simulated_s": float(t),
+        "dt_s": dt,
+        "wall_s": time.perf_counter() - start,
+        "inertia_factor": factor,
+        "at_rest": at_rest,
+        "max_axial_strain": float(np.abs(cosserat.dilatation - 1.0).max()),
+        "max_shear_strain": float(np.abs(cosserat.sigma[:2]).max()),
+    }

@@ -12,6 +12,7 @@ from rodbench.studies import (
     forward,
     measured,
     objective,
+    peer_designs,
     solvers,
     spaces,
     stability,
@@ -27,5 +28,6 @@ STUDIES: tuple[Study, ...] = (
     measured.STUDY,
     spaces.STUDY,
     bottom_up.STUDY,
+    peer_designs.STUDY,
 )
 """Every study of ``rodbench bench``; each row's ``name`` is its sub-command."""
