@@ -60,9 +60,9 @@ HOOK_ROD = Rod(youngs_modulus=2e8, radius=1e-3, density=1000.0)
 ELEMENTS_PER_EDGE = 2
 """PyElastica's elements ``n`` per edge of the natural points, up to ``--elements``: the
 smooth curve's curvature changes from one interval to the next, and PyElastica converges at
-second order (the ``n`` to ``2n`` difference falls 3.9 to 4.1 times when ``n`` doubles from
-``N - 1``, in ``random-smooth/05`` and ``paper-special/semicircles``) once its elements are no
-longer than the points' spacing."""
+second order once its elements are about as long as the points' spacing (the ``n`` to ``2n``
+difference falls 4.1 times from 36 to 144 elements on ``random-smooth/05``, N = 37, and 3.9
+times from 32 to 126 on ``paper-special/semicircles``, N = 64)."""
 MAX_ELEMENTS = 100
 """Most elements ``n`` (each design is also relaxed at ``2n``): a PyElastica run's steps grow
 as ``n L / r``, and the tendril at 400 elements alone takes 70 s."""

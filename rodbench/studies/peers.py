@@ -70,11 +70,17 @@ def critical_damping(rod: Cantilever) -> float:
     return 2.0 * omega_1
 
 
-def _build(ea: ModuleType, rod: Cantilever, n_elements: int, dt: float, damping: float):
+def _simulator(ea: ModuleType):
+    """A PyElastica simulator with constraints, forcing and damping."""
+
     class Simulator(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Damping):
         pass
 
-    sim = Simulator()
+    return Simulator()
+
+
+def _build(ea: ModuleType, rod: Cantilever, n_elements: int, dt: float, damping: float):
+    sim = _simulator(ea)
     cosserat = ea.CosseratRod.straight_rod(
         n_elements,
         np.zeros(3),
@@ -346,11 +352,7 @@ def relax_natural(
     dt = natural_time_step(material, dl, factor)
     omega_1 = critical_damping(material) / 2.0
     ramp = ramp_periods * 2.0 * math.pi / omega_1
-
-    class Simulator(ea.BaseSystemCollection, ea.Constraints, ea.Forcing, ea.Damping):
-        pass
-
-    sim = Simulator()
+    sim = _simulator(ea)
     cosserat = _planar_rod(ea, nodes, material, factor)
     sim.append(cosserat)
     sim.constrain(cosserat).using(
