@@ -262,12 +262,12 @@ def run_peers(elements: int = MAX_ELEMENTS, *, quick: bool = False,
 STUDY = Study(
     name="peers",
     help="PyElastica (a continuous Cosserat rod) makes designs: how far each lands from its "
-    "target (about 2 min)",
+    "target (2 to 2.5 min)",
     description="Design one instance each of random-smooth, tendril-sweep, paper-special and "
     "tip-loaded, read as physical rods, and the tutorial's hook; build each natural shape in "
     "PyElastica as the smooth curve through its points, relax it as gravity rises slowly at n "
     "and 2n elements, and report the largest distance from the target (over L and in mm). "
-    "Needs PyElastica (pip install -e \".[peers]\"); about 2 minutes on a 2-core machine.",
+    "Needs PyElastica (pip install -e \".[peers]\"); 2 to 2.5 minutes on a 2-core machine.",
     run=run_peers,
     options=(Option("--elements", "most elements n of PyElastica's rods (each also at 2n)",
                     argument_type(4), MAX_ELEMENTS, "N"),),
