@@ -10,7 +10,8 @@ Where it lands is compared with the target's points at their arc lengths: the sm
 through the target's points gives each point's arc length ``s_i``, the cubic spline through
 PyElastica's nodes in their arc length along the natural curve gives the rod's point at
 ``s_i``, and the table shows the largest distance over L and in mm. The difference between the
-``n`` and ``2n`` rods is PyElastica's own discretisation error.
+``n`` and ``2n`` rods is PyElastica's own discretisation error; rodbench's forward model of the
+same made rod, refined (:func:`refined_rodbench`), is the other model's answer beside it.
 
 A family instance is read as a rod of length :data:`LENGTH`, radius ``LENGTH /``
 :data:`SLENDERNESS` and density :data:`DENSITY`, its Young's modulus the one that gives the
@@ -117,10 +118,11 @@ def refined_rodbench(natural: np.ndarray, case: PeerCase,
 
     The smooth curve through ``natural`` is cut into ``n_elements`` equal edges placed as
     PyElastica's elements (:func:`rodbench.studies.peers.clamped_nodes`: the first edge
-    straddles the clamp, whose middle the discrete rod's clamp is, docs/physics.md); each
-    edge keeps its direction and the length ``h`` (``rodbench.forward`` takes equal edges),
-    and the deformed nodes are interpolated at the target's arc lengths. At 200, 400 and 800
-    edges the tutorial hook's shape changes by 5.8e-5 and 1.5e-5 L (second order).
+    straddles the clamp, and the discrete rod, whose first edge is held, is clamped at that
+    edge's middle); each edge keeps its direction and the length ``h`` (``rodbench.forward``
+    takes equal edges), and the deformed nodes are interpolated at the target's arc lengths.
+    From 200 to 400 and 400 to 800 edges the tutorial hook's shape changes by 5.8e-5 and
+    1.5e-5 L (second order).
     """
     nodes, sigma, _ = peers.clamped_nodes(natural, n_elements)
     edges = np.diff(nodes, axis=0)

@@ -229,7 +229,8 @@ def clamped_nodes(points: np.ndarray, n_elements: int) -> tuple[np.ndarray, np.n
 
     PyElastica's ``OneEndFixedBC`` holds node 0 and the director of element 0; the first bending
     strain is at node 1, so the rod it models is clamped at the middle of element 0, in that
-    element's direction (the same reading as the paper's discrete rod, docs/physics.md). The
+    element's direction (clamped at node 0, a straight cantilever of 20 elements sags 9.6% short
+    of ``w L^4 / 8 EI``; at the middle, 0.02% short). The
     nodes are therefore at arc lengths ``sigma_j = (j - 1/2) h``, ``h = L / (n - 1/2)``, along the
     smooth curve (:func:`rodbench.studies.smooth_curve.smooth_curve`) of length ``L``: element 0
     straddles the first point, node 0 on the curve's extension before it, and the chord of
