@@ -35,6 +35,7 @@ from rodbench.benchmark.suites import make_problem
 from rodbench.errors import InputError
 from rodbench.machine import describe_machine, machine_markdown
 from rodbench.model.parameters import STANDARD_GRAVITY, Rod
+from rodbench.model.scene import Scene
 from rodbench.studies import Cantilever, markdown_table, peers, write_study
 from rodbench.studies.smooth_curve import smooth_curve
 from rodbench.studies.study import Option, Study
@@ -120,7 +121,9 @@ def refined_rodbench(natural: np.ndarray, case: PeerCase,
     PyElastica's elements (:func:`rodbench.studies.peers.clamped_nodes`: the first edge
     straddles the clamp, and the discrete rod, whose first edge is held, is clamped at that
     edge's middle); each edge keeps its direction and the length ``h`` (``rodbench.forward``
-    takes equal edges), and the deformed nodes are interpolated at the target's arc lengths.
+    takes equal edges), the rod is the paper's discrete one (``dl_over_lgb`` and a
+    nondimensional scene, read node for node), and the deformed nodes are interpolated at the
+    target's arc lengths.
     From 200 to 400 and 400 to 800 edges the tutorial hook's shape changes by 5.8e-5 and
     1.5e-5 L (second order).
     """
@@ -129,8 +132,9 @@ def refined_rodbench(natural: np.ndarray, case: PeerCase,
     angles = np.unwrap(np.arctan2(edges[:, 1], edges[:, 0]))
     h = float(sigma[1] - sigma[0])
     points = rodbench.turning_to_xy(np.diff(angles), theta0=float(angles[0]), dl=h) + nodes[0]
-    scene = {"tip_mass": case.tip_mass} if case.tip_mass else None
-    deformed = rodbench.forward(points, rod=case.rod, scene=scene).xy
+    rod_mass = case.rod.density * math.pi * case.rod.radius**2 * n_elements * h
+    scene = Scene(point_masses=[(-1, case.tip_mass / rod_mass)]) if case.tip_mass else None
+    deformed = rodbench.forward(points, dl_over_lgb=case.rod.dl_over_lgb(h), scene=scene).xy
     return CubicSpline(sigma, deformed, axis=0)(smooth_curve(case.target).arc)
 
 
