@@ -13,6 +13,7 @@ from rodbench.studies import (
     forward,
     measured,
     objective,
+    peer_designs,
     solvers,
     spaces,
     stability,
@@ -29,5 +30,6 @@ STUDIES: tuple[Study, ...] = (
     spaces.STUDY,
     bottom_up.STUDY,
     convergence.STUDY,
+    peer_designs.STUDY,
 )
 """Every study of ``rodbench bench``; each row's ``name`` is its sub-command."""
