@@ -233,7 +233,7 @@ def run_peers(elements: int = MAX_ELEMENTS, *, quick: bool = False,
     start = time.perf_counter()
     records = [make_design(case, n) for case in cases]
     wall = time.perf_counter() - start
-    headers = ["design", "N", "L/L_gb", "rod", "rodbench (discrete)", "n",
+    headers = ["design", "N", "L/L_gb", "rod", "rodbench (made rod)", "n",
                "PyElastica, n", "2n", "2n, mm", "n vs 2n", "2n vs rodbench refined",
                "strain"]
     version = peers.pyelastica_version()
@@ -245,7 +245,7 @@ def run_peers(elements: int = MAX_ELEMENTS, *, quick: bool = False,
         f"(clamped at the first point, in the curve's direction) and relaxes it as gravity "
         f"(and a tip load) rises over {peers.RAMP_PERIODS:g} period of the first mode. "
         f"Largest distance from the target's points at their arc lengths, over L: rodbench's "
-        f"own (its discrete rod), PyElastica's rod at n and 2n elements (n = "
+        f"own (the made rod's, as `design` reports it), PyElastica's rod at n and 2n elements (n = "
         f"{ELEMENTS_PER_EDGE} per edge of the natural points, at most {n}), and in mm; "
         f"`n vs 2n` is the largest distance between PyElastica's two rods over L "
         f"(its discretisation), `2n vs rodbench refined` that between the 2n rod and "
