@@ -1,8 +1,7 @@
 """Make ``traced.csv``: a dense, irregular, slightly noisy polyline along a sagging rod, in mm.
 
 It stands in for a rod traced from a photo: a rod 0.4 m long (r = 1 mm, rho = 1000 kg/m^3,
-E = 2e8 Pa) whose natural shape curls upward sags under gravity, as the paper's discrete rod of
-81 nodes (a traced shape is fitted as that rod); 400 points are picked at
+E = 2e8 Pa) whose natural shape curls upward sags under gravity; 400 points are picked at
 random arc positions along its deformed shape and each is off by 0.1 mm of tracing error
 (Gaussian, each coordinate), except the first, the clamp, traced at the fixture.
 ``python make_trace.py`` rewrites the file exactly.
@@ -33,7 +32,7 @@ def natural_turning(n_nodes: int = N_NODES) -> np.ndarray:
 def traced_points(seed: int = 0) -> np.ndarray:
     """Points along the deformed rod at random arc positions, with tracing error, in m."""
     natural = rodbench.turning_to_xy(natural_turning(), dl=LENGTH / (N_NODES - 1))
-    deformed = rodbench.forward(natural, dl_over_lgb=ROD.dl_over_lgb(LENGTH / (N_NODES - 1))).xy
+    deformed = rodbench.forward(natural, rod=ROD).xy
     arc = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(deformed, axis=0).T))))
     rng = np.random.default_rng(seed)
     s = np.concatenate(([0.0], np.sort(rng.uniform(0.0, arc[-1], N_POINTS - 2)), [arc[-1]]))

@@ -235,7 +235,7 @@ def design(
         return run_design(request, options)
     tolerance = check_real("fabrication_tolerance", fabrication_tolerance, "positive")
     return design_made_rod(request, options, as_rod(rod).gravito_bending_length, tolerance,
-                           samples, clamp_angle)
+                           clamp_angle)
 
 
 def _thickness(target: ShapeSource, rod: RodLike | None, resample: int | None,

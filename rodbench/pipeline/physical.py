@@ -76,17 +76,10 @@ HELD_NOTE = ("a rod held at both ends is designed as the paper's discrete rod (n
              "first edge clamped), which is first order in the edge length for the rod a person "
              "makes")
 """What a held design with a material says: the mid-clamp reading does not cover it yet."""
-FITTED_NOTE = ("the points were fitted (or resampled) as the paper's discrete rod (node 0 and "
-               "the first edge clamped), which is first order in the edge length for the rod a "
-               "person makes")
-"""What a design of fitted or resampled points with a material says: the fit's model is the
-discrete rod's."""
-
-
-def as_discrete(result: DesignResult, held: bool) -> DesignResult:
-    """A design with a material made as the paper's discrete rod (held far ends, fitted or
-    resampled points): it says so in its message."""
-    return replace(result, message=joined(result.message, HELD_NOTE if held else FITTED_NOTE))
+def as_discrete(result: DesignResult) -> DesignResult:
+    """A held rod's design with a material, made as the paper's discrete rod: it says so in
+    its message."""
+    return replace(result, message=joined(result.message, HELD_NOTE))
 
 
 def grid_shape(curve: SmoothCurve, grid: Grid, clamp_point: np.ndarray, name: str) -> Shape:
@@ -230,14 +223,14 @@ def _turning(xy: np.ndarray) -> np.ndarray:
 
 
 def design_made_rod(request: DesignRequest, options: DesignOptions, lgb: float,
-                    tolerance: float, samples: bool, clamp_angle: float | None) -> DesignResult:
-    """A design with a material: for the rod a person makes (:func:`run_physical_design`)
-    where the target's points are ``samples`` of its smooth curve (leaving the clamp at
-    ``clamp_angle`` where given), as the paper's discrete rod, saying so, for a held far end
-    or fitted or resampled points (:func:`as_discrete`). ``lgb`` is the rod's
-    gravito-bending length and ``tolerance`` the fabrication tolerance over ``L``."""
-    if request.held or not samples:
-        return as_discrete(run_design(request, options), request.held)
+                    tolerance: float, clamp_angle: float | None) -> DesignResult:
+    """A design with a material: for the rod a person makes (:func:`run_physical_design`),
+    the target's points (as given, fitted or resampled) read as samples of its smooth curve,
+    leaving the clamp at ``clamp_angle`` where given; a rod held at both ends as the paper's
+    discrete rod, saying so (:func:`as_discrete`). ``lgb`` is the rod's gravito-bending length
+    and ``tolerance`` the fabrication tolerance over ``L``."""
+    if request.held:
+        return as_discrete(run_design(request, options))
     made = PhysicalTarget(smooth_curve(request.shape.xy, clamp_angle), lgb, request.scene,
                           tolerance)
     return run_physical_design(request, options, made)
