@@ -15,7 +15,7 @@ rod, node 0 and the first edge clamped, as the benchmark defines it.
 from __future__ import annotations
 
 from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
-from rodbench.api.scenes import SceneLike, holds_far_end, resolve_scene
+from rodbench.api.scenes import SceneLike, resolve_scene
 from rodbench.api.shapes import ShapeSource, load_shape, physical_shape
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.errors import InputError, SolveError
@@ -109,7 +109,7 @@ def forward(
     """
     if model not in MODELS:
         raise InputError(f"model must be 'static' or 'der', got {model!r}")
-    if rod is not None and dl_over_lgb is None and model == "static" and not holds_far_end(scene):
+    if rod is not None and dl_over_lgb is None and model == "static":
         result = _physical(natural, as_rod(rod), resample, scene, radius_over_dl)
     else:
         result = _discrete(natural, dl_over_lgb, rod, model, radius_over_dl, resample, scene)

@@ -9,7 +9,7 @@ pipeline (:func:`~rodbench.pipeline.steps.run_design`, or with a material
 from __future__ import annotations
 
 from rodbench.api.material import RodLike, as_rod, contact_radius, resolve_dl_over_lgb
-from rodbench.api.scenes import SceneLike, holds_far_end, resolve_scene, scene_nodes
+from rodbench.api.scenes import SceneLike, resolve_scene, scene_nodes
 from rodbench.api.shapes import (
     SAMPLE_SPREAD,
     ShapeSource,
@@ -210,7 +210,7 @@ def design(
     points = load_points(target)
     samples = (rod is not None and resample is None and noise is None and length is None
                and clamp_point is None and n_nodes in (None, len(points))
-               and not holds_far_end(scene) and chord_spread(points) <= SAMPLE_SPREAD)
+               and chord_spread(points) <= SAMPLE_SPREAD)
     if samples:
         shape = physical_shape(target)[0]
     elif resample is None:

@@ -97,15 +97,6 @@ def scene_arguments(toml: str | None, tip_mass: float | None, buoyancy: float | 
     return scene or None
 
 
-def holds_far_end(scene: SceneLike | None) -> bool:
-    """The scene holds the far end (pinned or clamped). With a material such a rod is still
-    solved and designed as the paper's discrete rod
-    (:data:`rodbench.pipeline.physical.HELD_NOTE`)."""
-    if isinstance(scene, Scene):
-        return scene.support != "clamped-free"
-    return isinstance(scene, Mapping) and scene.get("far_end") is not None
-
-
 def scene_nodes(scene: SceneLike | None) -> int | None:
     """The number of nodes a scene's profile fixes, or None."""
     if scene is None:

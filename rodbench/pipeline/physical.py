@@ -9,7 +9,9 @@ first point (docs/physics.md, section 13). :func:`run_physical_design`
    (:func:`rodbench.pipeline.steps.run_design`);
 2. where that design is exact for its discrete rod and the closed form made it, designs the
    two finer rods by the closed form as well and extrapolates the natural curve (Richardson,
-   second order); else keeps the coarsest rod's design;
+   second order); else (a search's answer, a rod held at both ends, whose family's member may
+   differ from rod to rod) keeps the coarsest rod's design, second order. A held rod's target
+   on that rod ends at its own far end, within ``O(dl^2)`` of the support;
 3. reads the natural curve at the target's arc lengths (more points where the target's are
    too few for the curve through them to be made as designed), and solves the continuous rod
    made from those points (:func:`rodbench.model.physical.solve_physical`): the design reaches
@@ -72,16 +74,6 @@ class PhysicalTarget:
                            natural.s[::every])
 
 
-HELD_NOTE = ("a rod held at both ends is designed as the paper's discrete rod (node 0 and the "
-             "first edge clamped), which is first order in the edge length for the rod a person "
-             "makes")
-"""What a held design with a material says: the mid-clamp reading does not cover it yet."""
-def as_discrete(result: DesignResult) -> DesignResult:
-    """A held rod's design with a material, made as the paper's discrete rod: it says so in
-    its message."""
-    return replace(result, message=joined(result.message, HELD_NOTE))
-
-
 def grid_shape(curve: SmoothCurve, grid: Grid, clamp_point: np.ndarray, name: str) -> Shape:
     """The discrete rod ``grid`` sampling ``curve``, as a :class:`Shape` in the curve's units:
     its node 0 half an edge inside the clamp, its edges at the curve's tangent angles at their
@@ -105,9 +97,14 @@ def _grid_request(request: DesignRequest, target: PhysicalTarget, grid: Grid) ->
     shape = request.shape
     frame = grid_shape(target.curve, grid, shape.origin, shape.name)
     made = target.rod(target.curve, shape)
-    return replace(request, shape=frame,
-                   dl_over_lgb=made.dl_over_lgb(grid),
-                   scene=made.scene_on(grid, frame.theta0), yield_strain=None)
+    scene = made.scene_on(grid, frame.theta0)
+    if request.held:  # the grid's target ends where its support is: the true one to O(dl^2)
+        end = (frame.xy[-1] - frame.origin) / ((grid.n_nodes - 1) * grid.dl)
+        angle = frame.theta0 + float(np.sum(frame.turning))
+        scene = replace(scene, far_end=(float(end[0]), float(end[1]), *(
+            (angle,) if scene.support == "clamped-clamped" else ())))
+    return replace(request, shape=frame, dl_over_lgb=made.dl_over_lgb(grid), scene=scene,
+                   yield_strain=None)
 
 
 def _extrapolated_natural(request: DesignRequest, target: PhysicalTarget, grids: list[Grid],
@@ -224,13 +221,10 @@ def _turning(xy: np.ndarray) -> np.ndarray:
 
 def design_made_rod(request: DesignRequest, options: DesignOptions, lgb: float,
                     tolerance: float, clamp_angle: float | None) -> DesignResult:
-    """A design with a material: for the rod a person makes (:func:`run_physical_design`),
-    the target's points (as given, fitted or resampled) read as samples of its smooth curve,
-    leaving the clamp at ``clamp_angle`` where given; a rod held at both ends as the paper's
-    discrete rod, saying so (:func:`as_discrete`). ``lgb`` is the rod's gravito-bending length
-    and ``tolerance`` the fabrication tolerance over ``L``."""
-    if request.held:
-        return as_discrete(run_design(request, options))
+    """A design with a material, for the rod a person makes (:func:`run_physical_design`): the
+    target's points (as given, fitted or resampled) read as samples of its smooth curve,
+    leaving the clamp at ``clamp_angle`` where given. ``lgb`` is the rod's gravito-bending
+    length and ``tolerance`` the fabrication tolerance over ``L``."""
     made = PhysicalTarget(smooth_curve(request.shape.xy, clamp_angle), lgb, request.scene,
                           tolerance)
     return run_physical_design(request, options, made)

@@ -43,3 +43,24 @@ def test_noisy_measurements_make_a_rod_closer_to_the_clean_shape_than_the_noise(
         made = rodbench.forward(result.natural_xy, rod=ROD, check=False).xy
         ratios.append(np.hypot(*(made - clean).T).mean() / noise)
     assert statistics.median(ratios) < 0.5
+
+
+@pytest.mark.parametrize("far_end", [[0.48, 0.0], [0.48, 0.0, -0.2]], ids=["pinned", "clamped"])
+def test_a_rod_held_at_both_ends_is_designed_for_the_made_rod(far_end):
+    """The arch of a bowed rod held at its far end, solved as the continuous rod, is designed
+    back on the coarsest mid-clamp rod; the rod made from the natural points, solved on its
+    own with the true support, lands where the design says, within the fabrication
+    tolerance."""
+    rod = rodbench.Rod(1e9, 1e-3, 1000.0)
+    bowed = rodbench.turning_to_xy(np.full(59, -0.01), dl=0.01)
+    scene = {"far_end": far_end}
+    arch = rodbench.forward(bowed, rod=rod, scene=scene)
+    assert arch.ok and arch.discretisation_error < 1e-4
+    np.testing.assert_allclose(arch.xy[-1], far_end[:2], atol=1e-7)
+    for criterion in ("straightest", "least-stress"):
+        result = rodbench.design(arch.xy, rod=rod, scene=scene, criterion=criterion)
+        assert result.reached and result.holds_margin and result.physical
+        assert not result.physical["extrapolated"] and result.max_deviation < 1e-3
+        made = rodbench.forward(result.natural_xy, rod=rod, scene=scene, check=False)
+        landed = np.hypot(*(made.xy - arch.xy).T).max() / result.length
+        assert landed == pytest.approx(result.max_deviation, rel=1e-9)
