@@ -94,3 +94,17 @@ def unreachable_problem(n_nodes: int = 8) -> Problem:
     """A soft rod asked to curl upwards: no natural shape holds it (paper Fig. 6)."""
     return Problem("conformance", "unreachable", 0, turning_to_xy(np.full(n_nodes - 2, 0.25)),
                    0.6, feasible=False)
+
+
+def bench_main(argv: list[str]) -> int:
+    """``rodbench bench ...`` through a parser that holds only the ``bench`` command: its
+    exit status, with the exceptions a study raises left to the test."""
+    from rodbench.cli import _Parser
+    from rodbench.commands import bench
+
+    parser = _Parser(prog="rodbench")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
+    sub.required = True
+    bench.register(sub)
+    args = parser.parse_args(argv)
+    return args.func(args)

@@ -12,23 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from shared_inputs import bench_main
 
 import rodbench
-from rodbench.cli import _Parser
-from rodbench.commands import bench
 from rodbench.machine import describe_machine
 from rodbench.studies import CANTILEVER, markdown_table, spline_turning, stability
 from rodbench.studies import peers as bench_peers
-
-
-def _main(argv: list[str]) -> int:
-    parser = _Parser(prog="rodbench")
-    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
-    sub.required = True
-    bench.register(sub)
-    args = parser.parse_args(argv)
-    return args.func(args)
-
 
 MACHINE_KEYS = {"cpu_model", "logical_cores", "usable_cores", "memory_gib", "os", "python",
                 "numpy", "scipy", "numba", "numba_threads"}
@@ -61,7 +50,7 @@ def test_markdown_table_aligns_columns():
 
 def test_bench_forward_quick_writes_the_report(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(bench_peers, "load_pyelastica", lambda: None)
-    assert _main(["bench", "forward", "--quick", "--repeats", "2", "--peers",
+    assert bench_main(["bench", "forward", "--quick", "--repeats", "2", "--peers",
                   "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out
     assert 'pip install -e ".[peers]"' in printed
@@ -108,7 +97,7 @@ def test_pyelastica_peer_runs_a_few_steps():
 
 
 def test_bench_stability_quick_writes_the_report(tmp_path, capsys):
-    assert _main(["bench", "stability", "--quick", "--samples", "60", "--seed", "1",
+    assert bench_main(["bench", "stability", "--quick", "--samples", "60", "--seed", "1",
                   "--out", str(tmp_path)]) == 0
     assert "SILENT FAILURES" in capsys.readouterr().out
     assert (tmp_path / "stability.md").exists()
@@ -180,7 +169,7 @@ def test_independent_check_refutes_an_unstable_equilibrium():
 def test_bench_branch_quick_writes_the_report(tmp_path, capsys, monkeypatch):
     checkout = Path(rodbench.__file__).resolve().parents[1]
     monkeypatch.chdir(checkout)  # the edge sample's reference answers are under ./reports
-    assert _main(["bench", "branch", "--quick", "--samples", "4", "--baseline", str(checkout),
+    assert bench_main(["bench", "branch", "--quick", "--samples", "4", "--baseline", str(checkout),
                   "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "loading-branch benchmark" in out and "## Edge sample" in out
@@ -203,7 +192,7 @@ def test_bench_branch_quick_writes_the_report(tmp_path, capsys, monkeypatch):
 
 def test_bench_branch_rejects_a_baseline_that_is_no_checkout(tmp_path):
     with pytest.raises(rodbench.InputError, match="not a rodbench checkout"):
-        _main(["bench", "branch", "--quick", "--samples", "1", "--baseline", str(tmp_path),
+        bench_main(["bench", "branch", "--quick", "--samples", "1", "--baseline", str(tmp_path),
                "--out", str(tmp_path)])
 
 def test_objective_bench_reports_its_ratios(tmp_path):
@@ -220,7 +209,7 @@ def test_objective_bench_reports_its_ratios(tmp_path):
 
 
 def test_bench_spaces_quick_writes_one_run_per_curve_space_and_solver(tmp_path, capsys):
-    assert _main(["bench", "spaces", "--quick", "--out", str(tmp_path)]) == 0
+    assert bench_main(["bench", "spaces", "--quick", "--out", str(tmp_path)]) == 0
     assert "arcs" in capsys.readouterr().out
     data = json.loads((tmp_path / "spaces.json").read_text())
     runs = {(r["curve"], r["space"], r["solver"]) for r in data["results"]}

@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
+from shared_inputs import bench_main
 
-from rodbench.cli import _Parser, main
-from rodbench.commands import bench
+from rodbench.cli import main
 from rodbench.model.continuum import smooth_curve
 from rodbench.studies import Cantilever, peer_designs, peers
 
@@ -22,13 +22,6 @@ needs_pyelastica = pytest.mark.skipif(peers.load_pyelastica() is None,
                                       reason="PyElastica not installed")
 
 
-def _main(argv: list[str]) -> int:
-    parser = _Parser(prog="rodbench")
-    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
-    sub.required = True
-    bench.register(sub)
-    args = parser.parse_args(argv)
-    return args.func(args)
 
 
 def _arc(radius: float, turn: float, points: int) -> np.ndarray:
@@ -118,7 +111,7 @@ def test_a_tip_force_bends_a_weightless_rod_by_p_l3_over_3ei():
 
 @needs_pyelastica
 def test_bench_peers_quick_agrees_with_rodbench_refined(tmp_path, capsys):
-    assert _main(["bench", "peers", "--quick", "-o", str(tmp_path)]) == 0
+    assert bench_main(["bench", "peers", "--quick", "-o", str(tmp_path)]) == 0
     assert "wrote" in capsys.readouterr().out
     data = json.loads((tmp_path / "peers.json").read_text())
     assert (tmp_path / "peers.md").read_text().startswith("# rodbench peers")
