@@ -13,7 +13,6 @@ from rodbench.api.scenes import SceneLike, resolve_scene, scene_nodes
 from rodbench.api.shapes import (
     SAMPLE_SPREAD,
     ShapeSource,
-    chord_spread,
     load_points,
     load_shape,
     physical_shape,
@@ -23,7 +22,7 @@ from rodbench.defaults import MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
 from rodbench.inverse.measured import fit_measured
-from rodbench.model.geometry import SPACING_RTOL
+from rodbench.model.geometry import SPACING_RTOL, edge_lengths, spacing_spread
 from rodbench.pipeline.options import design_options
 from rodbench.pipeline.physical import FABRICATION_TOLERANCE, design_made_rod
 from rodbench.pipeline.result import DesignResult
@@ -210,7 +209,7 @@ def design(
     points = load_points(target)
     samples = (rod is not None and resample is None and noise is None and length is None
                and clamp_point is None and n_nodes in (None, len(points))
-               and chord_spread(points) <= SAMPLE_SPREAD)
+               and spacing_spread(edge_lengths(points)) <= SAMPLE_SPREAD)
     if samples:
         shape = physical_shape(target)[0]
     elif resample is None:
@@ -246,7 +245,7 @@ def _thickness(target: ShapeSource, rod: RodLike | None, resample: int | None,
     (``given``, where not None) are refused."""
     youngs_modulus, density, gravity = thickness_material(rod, given)
     points = load_points(target)
-    if resample is None and SPACING_RTOL < chord_spread(points) <= SAMPLE_SPREAD:
+    if resample is None and SPACING_RTOL < spacing_spread(edge_lengths(points)) <= SAMPLE_SPREAD:
         resample = len(points)  # samples of a smooth curve: equally spaced for the discrete rod
     shape = load_shape(target, resample)
     turning = None

@@ -65,11 +65,17 @@ def load_shape(source: ShapeSource, resample: int | None = None) -> Shape:
     except InputError as exc:
         raise InputError(f"{where}{exc}") from None
     theta0, turning, dl = xy_to_turning(xy)
-    if np.any(np.abs(turning) >= math.pi - 1e-9):
-        i = int(np.argmax(np.abs(turning))) + 1
-        raise InputError(f"{where}the rod folds back on itself at node {i} (turning angle pi)")
+    _check_unfolded(turning, source)
     return Shape(xy=xy, origin=xy[0].copy(), theta0=theta0, turning=turning, dl=dl,
                  name=_name(source))
+
+
+def _check_unfolded(turning: np.ndarray, source: ShapeSource) -> None:
+    """Refuse a polyline that folds back on itself (a turning angle of pi), in one sentence."""
+    if np.any(np.abs(turning) >= math.pi - 1e-9):
+        i = int(np.argmax(np.abs(turning))) + 1
+        raise InputError(f"{_where(source)}the rod folds back on itself at node {i} "
+                         "(turning angle pi)")
 
 
 def _where(source: ShapeSource) -> str:
@@ -128,18 +134,9 @@ def physical_shape(source: ShapeSource, resample: int | None = None) -> tuple[Sh
     xy = load_points(source)
     if resample is not None:
         xy = resample_polyline(xy, resample)
-    turning = np.diff(np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1])))
-    if np.any(np.abs(turning) >= math.pi - 1e-9):
-        i = int(np.argmax(np.abs(turning))) + 1
-        raise InputError(f"{_where(source)}the rod folds back on itself at node {i} "
-                         "(turning angle pi)")
+    turning = xy_to_turning(xy)[1]
+    _check_unfolded(turning, source)
     curve = smooth_curve(xy)
     shape = Shape(xy=xy, origin=xy[0].copy(), theta0=curve.theta0, turning=turning,
                   dl=curve.length / (xy.shape[0] - 1), name=_name(source))
     return shape, curve
-
-
-def chord_spread(xy: np.ndarray) -> float:
-    """The relative spread ``(max - min) / mean`` of a polyline's chord lengths."""
-    chords = np.hypot(*np.diff(xy, axis=0).T)
-    return float((chords.max() - chords.min()) / chords.mean())

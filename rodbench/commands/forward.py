@@ -22,7 +22,7 @@ from rodbench.commands._common import (
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DER_RADIUS_OVER_DL
 from rodbench.jsonable import jsonable
-from rodbench.model.geometry import write_shape_csv
+from rodbench.model.geometry import write_shape_csv, xy_to_turning
 from rodbench.pipeline.strain import strain_sentence, worst_strain
 
 
@@ -59,9 +59,7 @@ def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float
     profile = None if scene is None else scene.get("radius_profile")
     radius = (np.full(shape.n_nodes - 2, args.radius) if profile is None
               else np.asarray(profile, dtype=float)[1:-1])
-    chords = np.diff(result.xy, axis=0)
-    deformed = np.diff(np.unwrap(np.arctan2(chords[:, 1], chords[:, 0])))
-    return worst_strain(shape.turning, deformed, radius / shape.dl)
+    return worst_strain(shape.turning, xy_to_turning(result.xy)[1], radius / shape.dl)
 
 
 def run(args: argparse.Namespace) -> int:

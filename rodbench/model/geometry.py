@@ -119,6 +119,11 @@ def xy_to_turning(xy: np.ndarray) -> tuple[float, np.ndarray, float]:
     return float(theta[0]), turning, float(edge_lengths(xy).mean())
 
 
+def spacing_spread(lengths: np.ndarray) -> float:
+    """The relative spread ``(max - min) / mean`` of a polyline's edge ``lengths``."""
+    return float((lengths.max() - lengths.min()) / lengths.mean())
+
+
 def check_shape(xy: np.ndarray, *, require_equal_spacing: bool = True) -> np.ndarray:
     """Validate a rod shape and return it as a float array of shape (N, 2).
 
@@ -143,7 +148,7 @@ def check_shape(xy: np.ndarray, *, require_equal_spacing: bool = True) -> np.nda
         i = int(repeated[0])
         raise InputError(f"nodes {i} and {i + 1} are repeated (zero-length edge)")
     if require_equal_spacing:
-        spread = (lengths.max() - lengths.min()) / lengths.mean()
+        spread = spacing_spread(lengths)
         if spread > SPACING_RTOL:
             raise InputError(
                 f"edge lengths differ by {spread:.2g} relative (more than {SPACING_RTOL:g}); "

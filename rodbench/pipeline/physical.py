@@ -26,7 +26,7 @@ import numpy as np
 
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curve
-from rodbench.model.geometry import turning_to_xy
+from rodbench.model.geometry import turning_to_xy, xy_to_turning
 from rodbench.model.physical import PhysicalRod, PhysicalSolve, levels, solve_physical
 from rodbench.model.scene import Scene
 from rodbench.pipeline.frame import Shape
@@ -187,9 +187,9 @@ def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natur
         natural_xy=natural,
         deformed=deformed,
         target=shape.xy,
-        natural_turning=_turning(natural),
+        natural_turning=xy_to_turning(natural)[1],
         target_turning=shape.turning,
-        deformed_turning=_turning(deformed),
+        deformed_turning=xy_to_turning(deformed)[1],
         dl_over_lgb=shape.dl / target.lgb,
         error=float(distances.mean()),
         max_deviation=deviation,
@@ -212,11 +212,6 @@ def _distances(xy: np.ndarray, shape: Shape) -> np.ndarray:
     """Each point's distance from the target's, over the rod's length ``L`` (the mean is
     paper eq. 7, the largest the deviation)."""
     return np.hypot(*(xy - shape.xy).T) / shape.length
-
-
-def _turning(xy: np.ndarray) -> np.ndarray:
-    """Turning angles of a polyline's chords."""
-    return np.diff(np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1])))
 
 
 def design_made_rod(request: DesignRequest, options: DesignOptions, lgb: float,
