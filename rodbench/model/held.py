@@ -139,7 +139,9 @@ def solve_held(
     Equilibrium
         The stable equilibrium the path of the module docstring reaches; ``fold`` where it
         ends before (``info["fold_stage"]`` says whether the far end was still being brought
-        to its support or the loads rising, ``fold_load`` the load fraction). ``info`` holds
+        to its support or the loads rising, ``fold_load`` the load fraction,
+        ``info["support_fraction"]`` how much of the far end's way to its support was
+        followed). ``info`` holds
         the far end's ``reaction`` (units ``EI / dl^2``), ``continuation_steps`` and
         ``smallest_pivot``. ``converged`` and ``stable`` only where the full path was
         followed to a stable equilibrium.
@@ -170,7 +172,8 @@ def solve_held(
     xy = np.vstack([[0.0, 0.0], np.cumsum(np.column_stack([np.cos(theta), np.sin(theta)]), 0)])
     info = {"reaction": reaction.tolist(), "continuation_steps": int(stats[kernels.STEPS]),
             "smallest_pivot": float(stats[kernels.SMALLEST_PIVOT]),
-            "fold_stage": None if reached else ("support" if fold < 1.0 else "loads")}
+            "fold_stage": None if reached else ("support" if fold < 1.0 else "loads"),
+            "support_fraction": 1.0 if reached else min(fold, 1.0)}
     iterations = int(stats[kernels.ITERATIONS])
     return Equilibrium(turning, xy, reached, reached and stable, iterations, math.nan, theta0,
                        not reached, None if reached else max(fold - 1.0, 0.0), info)

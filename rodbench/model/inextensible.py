@@ -30,6 +30,7 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.model import _inextensible_kernels as kernels
+from rodbench.model.bifurcation import Loads, resolve_fold
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.parameters import gravity_weight
 from rodbench.validation import check_scalar, check_turning
@@ -132,7 +133,12 @@ def solve_static(
     xy = np.empty((natural.size + 2, 2))
     stats = np.empty(kernels.N_STATS)
     kernels.solve_one(natural, theta0, gamma, tol, max_iter, STABLE_TOL, turning, xy, stats)
-    return _equilibrium(turning, xy, theta0, stats)
+    eq = _equilibrium(turning, xy, theta0, stats)
+    if not eq.fold:
+        return eq
+    rod = Loads(2.0 * np.tan(0.5 * natural), np.ones(natural.size),
+                gamma * kernels.weights_beyond(natural.size + 1), np.zeros(natural.size + 1))
+    return resolve_fold(eq, natural, rod, tol, max_iter, STABLE_TOL)
 
 
 def solve_static_batch(

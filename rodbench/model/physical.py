@@ -19,6 +19,7 @@ does).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -173,8 +174,9 @@ class PhysicalSolve:
         for n, eq in zip(self.n_nodes, self.equilibria, strict=True):
             if not eq.ok:
                 what = "did not converge" if not eq.converged else "is unstable"
-                return (f"the static solve of the rod at {n} nodes {what} (relative residual "
-                        f"{eq.residual:.2g})")
+                residual = ("" if math.isnan(eq.residual)
+                            else f" (relative residual {eq.residual:.2g})")
+                return f"the static solve of the rod at {n} nodes {what}{residual}"
         return ""
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.model import _scene_kernels as kernels
+from rodbench.model.bifurcation import Loads, resolve_fold
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.held import solve_held
 from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
@@ -71,9 +72,13 @@ def solve_scene_loads(
     info = {"continuation_steps": int(values[kernels.CONTINUATION_STEPS]),
             "smallest_pivot": values[kernels.SMALLEST_PIVOT],
             "branch_certificate": values[kernels.CERTIFICATE]}
-    return Equilibrium(turning, xy, converged, converged and values[kernels.STABLE] != 0.0,
-                       int(values[kernels.ITERATIONS]), values[kernels.RESIDUAL], theta0, fold,
-                       fold_load if fold else None, info)
+    eq = Equilibrium(turning, xy, converged, converged and values[kernels.STABLE] != 0.0,
+                     int(values[kernels.ITERATIONS]), values[kernels.RESIDUAL], theta0, fold,
+                     fold_load if fold else None, info)
+    if not fold:
+        return eq
+    rod = Loads(2.0 * np.tan(0.5 * natural), loads.stiffness, loads.vertical, loads.horizontal)
+    return resolve_fold(eq, natural, rod, tol, max_iter, STABLE_TOL)
 
 
 def solve_scene(

@@ -100,6 +100,9 @@ class ForwardResult:
             "rod_nodes": None if self.physical is None else list(self.physical.n_nodes),
             "discretisation_error": self.discretisation_error,
             "discretisation_error_units": self.discretisation_error_units,
+            "fold": bool(self.equilibrium.fold),
+            "fold_load": self.equilibrium.fold_load,
+            "buckling_load": self.equilibrium.info.get("buckling_load"),
             "message": self.message,
         }
 
@@ -110,20 +113,63 @@ class ForwardResult:
 
     @property
     def message(self) -> str:
-        """What went wrong, in one sentence; empty for a converged, stable equilibrium."""
+        """What went wrong and how the loading went, in one sentence: where the stable branch
+        folded or buckled (:func:`loading_sentence`); empty for a converged, stable
+        equilibrium that the loads reached on one stable branch."""
         if self.physical is not None:
-            return self.physical.message
+            solves = zip(self.physical.n_nodes, self.physical.equilibria, strict=True)
+            loading = next((f"the rod at {n} nodes: {loading_sentence(eq)}" for n, eq in solves
+                            if loading_sentence(eq)), "")
+            return "; ".join(part for part in (self.physical.message, loading) if part)
         eq = self.equilibrium
+        loading = loading_sentence(eq)
         if eq.ok:
-            return ""
+            return loading
+        if self.model == "static" and "fold_stage" in eq.info:
+            what = ("stopped short of its support and full load" if not eq.converged
+                    else "ended at an unstable equilibrium")
+            path = loading or ("the far end brought to its support, then the loads raised "
+                               "from zero")
+            return f"the static solve of the held rod {what}: {path}"
         if self.model == "static":
             what = "did not converge" if not eq.converged else "ended at an unstable equilibrium"
-            return (f"the static solve {what} (full-load Newton, then load continuation from "
-                    f"zero gravity; relative residual {eq.residual:.2g})")
+            failed = (f"the static solve {what} (full-load Newton, then load continuation from "
+                      f"zero gravity; relative residual {eq.residual:.2g})")
+            return "; ".join(part for part in (failed, loading) if part)
         what = "did not come to rest" if not eq.converged else "came to rest at an unstable state"
         return (f"the DER relaxation {what} after {eq.iterations} time steps (relative "
                 f"residual {eq.residual:.2g})")
 
+
+def loading_sentence(eq: Equilibrium) -> str:
+    """How the slowly raised loads went, where not simply up one stable branch to full load
+    (docs/physics.md, sections 7 and 10): where a symmetric bifurcation buckled the rod onto a
+    stable branch, or where the stable branch folded and what the shape is then; empty
+    otherwise."""
+    parts = []
+    buckling = eq.info.get("buckling_load")
+    if buckling is not None:
+        said = (f"buckled at lam = {buckling:.4g} of the load onto a stable branch (a symmetric "
+                "bifurcation, not a fold: nothing snaps, and the mirror shape is as good)")
+        continuum = eq.info.get("continuum_buckling_load")
+        if continuum is not None:
+            said += (f"; the continuum predicts lam = {continuum:.4g} (pi^2/4 EI/L^2 for a "
+                     "compressive tip load)")
+        parts.append(said)
+    if eq.fold and eq.info.get("fold_stage") == "support":
+        parts.append(f"the stable path folds {eq.info['support_fraction']:.3g} of the way as "
+                     "the far end is brought to its support, before any load: the shape is the "
+                     "last stable one on that way")
+    elif eq.fold and "fold_stage" in eq.info:
+        parts.append(f"the loading folds at lam = {eq.fold_load:.4g} of the load, the far end "
+                     "at its support: the shape is the last stable one, at that part of the "
+                     "load")
+    elif eq.fold:
+        parts.append(f"the loading folds at lam = {eq.fold_load:.4g} of the load: the stable "
+                     "branch from the natural shape ends there and the rod snaps through; the "
+                     "shape is one it may land on (a descent just past the fold, then the "
+                     "loads raised on), not the statics' answer")
+    return "; ".join(parts)
 
 
 def solve_discrete(shape: Shape, dl_over_lgb: float, model: str, radius_over_dl: float,

@@ -101,14 +101,17 @@ def test_stiff_random_shapes_are_certified():
 
 
 @pytest.mark.parametrize(("n_nodes", "error"), [(41, 0.03), (101, 0.012)])
-def test_upright_column_flags_the_fold_at_its_buckling_load(n_nodes, error):
+def test_upright_column_buckles_at_its_buckling_load(n_nodes, error):
     # A straight upright rod at L/L_gb = 3 buckles at q = (L/L_gb)^3 / 2 = 7.837 (Greenhill's
     # heavy column, L/L_gb = 2.503): its stable straight branch ends at load fraction
-    # 7.837 / 13.5 = 0.5805, up to the first-order discretisation error.
+    # 7.837 / 13.5 = 0.5805, up to the first-order discretisation error. That is a symmetric
+    # bifurcation, not a fold: the rod buckles onto a stable bent branch and reaches full load.
     eq = rodbench.solve_static(np.zeros(n_nodes - 2), 3.0 / (n_nodes - 1), math.pi / 2)
-    assert eq.fold and 0.0 < eq.fold_load - 7.837 / 13.5 < error
+    buckling = eq.info["buckling_load"]
+    assert eq.ok and not eq.fold and 0.0 < buckling - 7.837 / 13.5 < error
+    assert abs(eq.xy[-1, 0]) > 0.5 * (n_nodes - 1)
     ref = follow_load(np.zeros(n_nodes - 2), 3.0 / (n_nodes - 1), math.pi / 2, steps=400)
-    assert ref.fold and ref.fold_load == pytest.approx(eq.fold_load, abs=1e-5)
+    assert ref.fold and ref.fold_load == pytest.approx(buckling, abs=1e-5)
     below = rodbench.solve_static(np.zeros(n_nodes - 2), 2.4 / (n_nodes - 1), math.pi / 2)
     assert not below.fold and below.info["branch_certificate"] > 0.0
 

@@ -151,15 +151,18 @@ def test_a_tapered_cantilever_sags_as_small_deflection_beam_theory_says():
     assert errors[0] > errors[1] > errors[2]
 
 
-def test_an_upright_column_under_a_tip_load_folds_at_eulers_load():
+def test_an_upright_column_under_a_tip_load_buckles_at_eulers_load():
     # weightless (gravity scale 0), upright, pushed down at the tip by P: Euler's column
-    # buckles at P L^2 / EI = pi^2 / 4, so at load fraction pi^2 / (4 P L^2 / EI)
+    # buckles at P L^2 / EI = pi^2 / 4, so at load fraction pi^2 / (4 P L^2 / EI); a
+    # symmetric bifurcation, so the rod reaches full load on a stable bent branch
     n, q, force = 101, 2.0, 2.0 * np.pi**2 / 4.0 / 2.0
     ratio = (2.0 * q / (n - 1) ** 3) ** (1.0 / 3.0)
     scene = Scene(point_forces=[(-1, 0.0, -force)], gravity_scale=0.0)
     eq = solve_scene(np.zeros(n - 2), ratio, np.pi / 2, scene)
-    assert eq.fold
-    assert eq.fold_load == pytest.approx(0.5, rel=0.03)
+    assert eq.ok and not eq.fold
+    assert eq.info["buckling_load"] == pytest.approx(0.5, rel=0.03)
+    assert eq.info["continuum_buckling_load"] == pytest.approx(0.5, rel=1e-12)
+    assert abs(eq.xy[-1, 0]) > 0.3 * (n - 1)
 
 
 def test_the_branch_ends_on_a_stable_shape_where_the_loads_allow_one():
@@ -293,8 +296,9 @@ def test_the_certified_full_load_newton_lands_where_the_continuation_does():
         else:
             assert np.array_equal(certified.xy, followed.xy)
     assert 10 < held < 60  # it holds for stiff rods, not for the softest
-    # past Euler's load the branch folds: the certificate cannot hold
+    # past Euler's load the straight branch ends (the column buckles): the certificate
+    # cannot hold
     n, q = 101, 2.0
     column = Scene(point_forces=[(-1, 0.0, -np.pi**2 / 4.0)], gravity_scale=0.0)
     eq = solve_scene(np.zeros(n - 2), (2.0 * q / (n - 1) ** 3) ** (1.0 / 3.0), np.pi / 2, column)
-    assert eq.fold and eq.info["branch_certificate"] <= 0.0
+    assert eq.info["buckling_load"] is not None and eq.info["branch_certificate"] <= 0.0
