@@ -79,6 +79,8 @@ def run(args: argparse.Namespace) -> int:
         f"{result.tip_displacement / result.natural_shape.length:.3g} of the rod length)"
         + ("" if strain is None else f", max strain {strain[0]:.3g}")
     )
+    if result.message:
+        print(f"the loading: {result.message}")
     if strain is not None and args.yield_strain is not None and strain[0] > args.yield_strain:
         place = strain[1] * result.natural_shape.dl
         print(f"rodbench forward: {args.natural}: the loaded rod "

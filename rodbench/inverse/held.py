@@ -180,6 +180,8 @@ class HeldDesign:
         target).
     tried : int
         Members examined for the chosen criterion.
+    stable_tried, reached_tried : int
+        How many of them were stable at the target, and stable and reached.
     """
 
     dimension: int
@@ -187,10 +189,24 @@ class HeldDesign:
     chosen: HeldMember
     members: tuple[HeldMember, ...] = field(default_factory=tuple)
     tried: int = 0
+    stable_tried: int = 0
+    reached_tried: int = 0
+
+    @property
+    def note(self) -> str:
+        """What was tried, where no member was kept (empty otherwise): the family's members
+        are tried one by one, so failing them shows no more than that."""
+        if self.chosen.kept:
+            return ""
+        return (f"no member tried of the family of exact designs was stable, reached and "
+                f"holding the margin: tried {self.tried} members ({self.stable_tried} stable at "
+                f"the target, {self.reached_tried} of them reached); this is the "
+                f"{self.criterion} optimum")
 
     def to_dict(self) -> dict:
         return {"family_dimension": self.dimension, "criterion": self.criterion,
                 "reaction": self.chosen.to_dict(), "members_tried": self.tried,
+                "members_stable": self.stable_tried, "members_reached": self.reached_tried,
                 "members": [m.to_dict() for m in self.members]}
 
 
@@ -237,21 +253,20 @@ def _examine(family: ReactionFamily, name: str, p: np.ndarray, value: float, tar
 
 def choose(family: ReactionFamily, name: str, target: np.ndarray, dl_over_lgb: float,
            scene: Scene, margin: float, tolerance: float,
-           keep: Callable[[HeldMember], bool] = lambda m: m.kept) -> tuple[HeldMember, int]:
+           keep: Callable[[HeldMember], bool] = lambda m: m.kept,
+           ) -> tuple[HeldMember, tuple[HeldMember, ...]]:
     """The best member by criterion ``name`` that ``keep`` accepts, trying the shells of
-    :func:`_candidates` in order; the optimum itself where none is kept. Also the number of
-    members examined."""
+    :func:`_candidates` in order; the optimum itself where none is kept. Also the members
+    examined, in order."""
     c, d = family.criterion(name)
-    first = None
-    tried = 0
+    examined: list[HeldMember] = []
     for p in _candidates(c, d):
-        tried += 1
         member = _examine(family, name, p, float(np.sum((c @ p - d) ** 2)), target,
                           dl_over_lgb, scene, margin, tolerance)
-        first = first or member
+        examined.append(member)
         if keep(member):
-            return member, tried
-    return first, tried
+            return member, tuple(examined)
+    return examined[0], tuple(examined)
 
 
 def design_held(
@@ -288,13 +303,14 @@ def design_held(
     if criterion not in CRITERIA:
         raise ValueError(f"criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
     family = held_family(turning, theta0, dl_over_lgb, scene)
-    chosen, tried = choose(family, criterion, target, dl_over_lgb, scene, margin, tolerance)
+    chosen, examined = choose(family, criterion, target, dl_over_lgb, scene, margin, tolerance)
     members = [chosen] if chosen.kept else []
     for other in CRITERIA:
         if other != criterion and chosen.kept:
             member, _ = choose(family, other, target, dl_over_lgb, scene, margin, tolerance)
             members += [member] if member.kept else []
-    return HeldDesign(family.dimension, criterion, chosen, tuple(members), tried)
+    return HeldDesign(family.dimension, criterion, chosen, tuple(members), len(examined),
+                      sum(m.stable for m in examined), sum(m.reached for m in examined))
 
 
 def far_end_miss(theta: np.ndarray, scene: Scene) -> float:

@@ -46,6 +46,9 @@ class ClosedForm:
         Largest node distance between that forward solve and the target, over ``L``.
     length : float
         Rod length ``L``, the target's units.
+    held_note : str
+        For a rod held at both ends whose family gave no kept member: what was tried
+        (:attr:`rodbench.inverse.held.HeldDesign.note`); empty otherwise.
     """
 
     natural_xy: np.ndarray
@@ -54,6 +57,7 @@ class ClosedForm:
     reached: bool
     distance: float
     length: float
+    held_note: str = ""
 
     @property
     def note(self) -> str:
@@ -72,6 +76,7 @@ class ClosedForm:
             "distance": self.distance,
             "distance_units": self.distance * self.length,
             "note": self.note,
+            "held_note": self.held_note,
         }
 
 
@@ -113,5 +118,6 @@ def held_closed_form(shape: Shape, problem: Problem, tolerance: float, criterion
     form = ClosedForm(
         natural_xy=shape.to_frame(turning_to_xy(held.chosen.natural, shape.theta0)),
         stable=held.chosen.stable, smallest_pivot=None, reached=held.chosen.reached,
-        distance=max_deviation(eq.xy, problem.target), length=shape.length)
+        distance=max_deviation(eq.xy, problem.target), length=shape.length,
+        held_note=held.note)
     return form, held

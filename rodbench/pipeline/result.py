@@ -19,14 +19,16 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult
 from rodbench.inverse.margin import assess_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit
+from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.pipeline.contact import DesignContact
+from rodbench.pipeline.deformed import loading_sentence
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import DesignOptions
-from rodbench.pipeline.verdict import verdict_of
+from rodbench.pipeline.verdict import joined, verdict_of
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -288,7 +290,8 @@ def measure(
         reached=bool(deformed.ok and error <= tolerance),
         tolerance=tolerance,
         closed_form=closed_form,
-        verdict=verdict_of(error, deviation, tolerance, closed_form, solved, problem.dl_over_lgb),
+        verdict=joined(verdict_of(error, deviation, tolerance, closed_form, solved,
+                                  problem.dl_over_lgb), fold_note(deformed)),
         margin=options.margin,
         holds_margin=holds_margin,
         margin_error=margin_error,
@@ -299,6 +302,16 @@ def measure(
         message=solved.message,
         measurement={} if fit is None else measurement_summary(fit),
     )
+
+
+def fold_note(deformed: Equilibrium) -> str:
+    """Where the design's loaded rod folds: at what part of the load, and that its deformed
+    shape and score are those the fold leaves (:func:`~rodbench.pipeline.deformed.
+    loading_sentence`); empty where it does not fold."""
+    if not deformed.fold:
+        return ""
+    return (f"the design under load: {loading_sentence(deformed)} (the deformed shape and the "
+            "score are that shape's)")
 
 
 def measurement_summary(fit: MeasuredFit) -> dict[str, Any]:

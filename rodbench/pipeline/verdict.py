@@ -27,7 +27,9 @@ def verdict_of(error: float, deviation: float, tolerance: float, closed_form: Cl
     if error <= tolerance:
         return ""
     notes = f" ({solved.message})" if solved.message else ""
-    if not closed_form.stable:
+    if closed_form.held_note:  # a held family is tried member by member: it shows no more
+        why = closed_form.held_note
+    elif not closed_form.stable:
         why = f"no rod can hold it as a stable equilibrium at dl/L_gb = {dl_over_lgb:.4g}"
     elif not closed_form.reached:
         why = f"not reached: {closed_form.note}"
