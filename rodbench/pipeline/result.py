@@ -290,8 +290,8 @@ def measure(
         reached=bool(deformed.ok and error <= tolerance),
         tolerance=tolerance,
         closed_form=closed_form,
-        verdict=joined(verdict_of(error, deviation, tolerance, closed_form, solved,
-                                  problem.dl_over_lgb), fold_note(deformed)),
+        verdict=with_fold(verdict_of(error, deviation, tolerance, closed_form, solved,
+                                     problem.dl_over_lgb), deformed),
         margin=options.margin,
         holds_margin=holds_margin,
         margin_error=margin_error,
@@ -304,14 +304,14 @@ def measure(
     )
 
 
-def fold_note(deformed: Equilibrium) -> str:
-    """Where the design's loaded rod folds: at what part of the load, and that its deformed
-    shape and score are those the fold leaves (:func:`~rodbench.pipeline.deformed.
-    loading_sentence`); empty where it does not fold."""
+def with_fold(verdict: str, deformed: Equilibrium) -> str:
+    """``verdict`` and, where the design's loaded rod folds, at what part of the load and that
+    its deformed shape and score are those the fold leaves (:func:`~rodbench.pipeline.
+    deformed.loading_sentence`)."""
     if not deformed.fold:
-        return ""
-    return (f"the design under load: {loading_sentence(deformed)} (the deformed shape and the "
-            "score are that shape's)")
+        return verdict
+    return joined(verdict, f"the design under load: {loading_sentence(deformed)} (the deformed "
+                           "shape and the score are that shape's)")
 
 
 def measurement_summary(fit: MeasuredFit) -> dict[str, Any]:
