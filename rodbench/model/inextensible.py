@@ -14,7 +14,9 @@ and length are checked against a branch jump; docs/physics.md, section 7), from 
 the largest load fraction at which the certificate holds; where it stops short of full load,
 the earlier careful continuation in short steps decides whether the branch folds.
 Where the stable branch ends in a fold before full load, the result says so (``fold``,
-``fold_load``): the rod snaps there, and where it lands is a question of dynamics.
+``fold_load``): the rod snaps there, and where it lands is a question of dynamics. Where it
+ends in a symmetric bifurcation instead, the rod buckles onto a stable branch
+(:mod:`rodbench.model.bifurcation`). :func:`solve_static_batch` flags both as folds.
 """
 
 from __future__ import annotations
@@ -107,7 +109,10 @@ def solve_static(
         ``continuation_steps`` (0 when the certified full-load Newton sufficed, else the load
         steps tried, accepted or not), ``smallest_pivot`` and ``branch_certificate``
         (positive when the certificate holds). ``iterations`` counts every Newton iteration
-        and continuation corrector evaluation.
+        and continuation corrector evaluation. Where the branch's end is a symmetric
+        bifurcation (a straight upright column), not a fold, the rod buckles onto the stable
+        branch and ``info["buckling_load"]`` says where
+        (:func:`rodbench.model.bifurcation.resolve_fold`, docs/physics.md, section 7.1).
 
     Notes
     -----

@@ -120,7 +120,9 @@ def solve_scene(
         ``fold``/``fold_load`` where that branch ends first; ``converged`` and ``stable``
         only when the gradient test and every LDL^T pivot pass. ``info`` holds
         ``continuation_steps`` (0 where the certified full-load Newton sufficed),
-        ``smallest_pivot`` and ``branch_certificate`` (positive where it holds).
+        ``smallest_pivot`` and ``branch_certificate`` (positive where it holds); where
+        the branch's end is a symmetric bifurcation, not a fold, the rod buckles onto the
+        stable branch and ``buckling_load`` says where (docs/physics.md, section 7.1).
 
     Examples
     --------
