@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         + ("" if strain is None else f", max strain {strain[0]:.3g}")
     )
     if result.message:
-        print(f"the loading: {result.message}")
+        print(f"note: {result.message}")
     if strain is not None and args.yield_strain is not None and strain[0] > args.yield_strain:
         place = strain[1] * result.natural_shape.dl
         print(f"rodbench forward: {args.natural}: the loaded rod "

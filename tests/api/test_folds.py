@@ -73,7 +73,7 @@ def test_forward_cli_prints_the_buckling_and_its_json_carries_it(tmp_path, capsy
     args = ["forward", str(natural), "-o", str(out), "--dl-over-lgb", "0.01", "--scene",
             str(scene)]
     assert main(args) == 0
-    assert "the loading: buckled at lam = 0.8307" in capsys.readouterr().out
+    assert "note: buckled at lam = 0.8307" in capsys.readouterr().out
     assert main([*args, "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["fold"] is False and summary["buckling_load"] == pytest.approx(0.8307,
