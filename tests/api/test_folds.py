@@ -14,6 +14,8 @@ from scipy.optimize import brentq
 import rodbench
 from rodbench import Scene
 from rodbench.cli import main
+from rodbench.inverse.held import held_family
+from rodbench.model.held import held_stability
 from rodbench.model.parameters import gravity_weight
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "model"))
@@ -109,6 +111,12 @@ def test_a_held_design_says_what_was_tried_and_where_its_loading_folds(far_end, 
     assert (f"tried {result.held['members_tried']} members ({stable} stable at the target, "
             "0 of them reached)") in result.verdict
     assert result.held["members_stable"] == stable
+    if stable == 0:  # the family has stable members all the same, beyond the shells tried
+        theta = np.arctan2(*np.diff(target, axis=0).T[::-1])
+        scene = Scene(support="clamped-pinned", far_end=tuple(far_end))
+        family = held_family(np.diff(theta), theta[0], ratio, scene)
+        member = np.array([0.1845087, -0.05663528])
+        assert held_stability(family.theta, family.natural(member), member, ratio, scene)[0]
     loaded = rodbench.forward(result.natural_xy, dl_over_lgb=ratio, scene={"far_end": far_end},
                               check=False).equilibrium
     assert loaded.fold and loaded.fold_load == pytest.approx(fold, abs=2e-3)
