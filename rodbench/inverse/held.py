@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rodbench.inverse.held_stability import stable_candidates
 from rodbench.inverse.margin import assess_margin
 from rodbench.model.held import held_stability
 from rodbench.model.metrics import error_eq7
@@ -182,6 +183,10 @@ class HeldDesign:
         Members examined for the chosen criterion.
     stable_tried, reached_tried : int
         How many of them were stable at the target, and stable and reached.
+    stable_members : bool or None
+        The family's stability test (:mod:`rodbench.inverse.held_stability`), run where no
+        member of the shells was kept: whether any member holds the target stably; None where
+        it was not run.
     """
 
     dimension: int
@@ -191,22 +196,29 @@ class HeldDesign:
     tried: int = 0
     stable_tried: int = 0
     reached_tried: int = 0
+    stable_members: bool | None = None
 
     @property
     def note(self) -> str:
-        """What was tried, where no member was kept (empty otherwise): the family's members
-        are tried one by one, so failing them shows no more than that."""
+        """Where no member was kept (empty otherwise): that no rod holds the target stably
+        where the family's stability test shows it, else what was tried."""
         if self.chosen.kept:
             return ""
+        if self.stable_members is False:
+            return ("no rod can hold it as a stable equilibrium: the family's stability test "
+                    "finds no member of the family of exact designs stable at the target")
+        has = ("; the family has stable members (its stability test), none of those tried "
+               "reached" if self.stable_members else "")
         return (f"no member tried of the family of exact designs was stable, reached and "
                 f"holding the margin: tried {self.tried} members ({self.stable_tried} stable at "
-                f"the target, {self.reached_tried} of them reached); this is the "
+                f"the target, {self.reached_tried} of them reached){has}; this is the "
                 f"{self.criterion} optimum")
 
     def to_dict(self) -> dict:
         return {"family_dimension": self.dimension, "criterion": self.criterion,
                 "reaction": self.chosen.to_dict(), "members_tried": self.tried,
                 "members_stable": self.stable_tried, "members_reached": self.reached_tried,
+                "stable_members": self.stable_members,
                 "members": [m.to_dict() for m in self.members]}
 
 
@@ -304,13 +316,24 @@ def design_held(
         raise ValueError(f"criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
     family = held_family(turning, theta0, dl_over_lgb, scene)
     chosen, examined = choose(family, criterion, target, dl_over_lgb, scene, margin, tolerance)
+    exists = None
+    if not chosen.kept:
+        c, d = family.criterion(criterion)
+        exists, towards = stable_candidates(family, chosen.parameters, dl_over_lgb, scene)
+        for p in towards:
+            member = _examine(family, criterion, p, float(np.sum((c @ p - d) ** 2)), target,
+                              dl_over_lgb, scene, margin, tolerance)
+            examined += (member,)
+            if member.kept:
+                chosen = member
+                break
     members = [chosen] if chosen.kept else []
     for other in CRITERIA:
         if other != criterion and chosen.kept:
             member, _ = choose(family, other, target, dl_over_lgb, scene, margin, tolerance)
             members += [member] if member.kept else []
     return HeldDesign(family.dimension, criterion, chosen, tuple(members), len(examined),
-                      sum(m.stable for m in examined), sum(m.reached for m in examined))
+                      sum(m.stable for m in examined), sum(m.reached for m in examined), exists)
 
 
 def far_end_miss(theta: np.ndarray, scene: Scene) -> float:

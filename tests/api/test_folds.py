@@ -94,24 +94,22 @@ def test_a_held_rod_says_the_path_it_took_not_a_residual():
         rodbench.forward(bowed, dl_over_lgb=0.05, scene={"far_end": [0.3, -0.3, 1.0]})
 
 
-@pytest.mark.parametrize(("far_end", "ratio", "stable", "fold"), [
-    ([0.5, 0.0], 0.2, 0, 0.495),
-    ("clamped", 0.4, 10, 0.1147),
-])
-def test_a_held_design_says_what_was_tried_and_where_its_loading_folds(far_end, ratio, stable,
-                                                                      fold):
+@pytest.mark.parametrize(("far_end", "ratio", "fold"), [([0.5, 0.0], 0.2, 0.495),
+                                                       ("clamped", 0.4, 0.1147)])
+def test_a_held_design_says_what_was_tried_and_where_its_loading_folds(far_end, ratio, fold):
     chord = 0.5 if far_end != "clamped" else 0.8
     target = arch(chord)
     if far_end == "clamped":
         last = target[-1] - target[-2]
         far_end = [chord, 0.0, math.atan2(last[1], last[0])]
     result = rodbench.design(target, dl_over_lgb=ratio, scene={"far_end": far_end})
-    assert not result.reached
+    held = result.held
+    assert not result.reached and held["stable_members"] is True
     assert "no rod can hold" not in result.verdict
-    assert (f"tried {result.held['members_tried']} members ({stable} stable at the target, "
-            "0 of them reached)") in result.verdict
-    assert result.held["members_stable"] == stable
-    if stable == 0:  # the family has stable members all the same, beyond the shells tried
+    assert (f"tried {held['members_tried']} members ({held['members_stable']} stable at the "
+            "target, 0 of them reached); the family has stable members") in result.verdict
+    assert held["members_stable"] > 0
+    if far_end == [0.5, 0.0]:  # a stable member, checked on its own
         theta = np.arctan2(*np.diff(target, axis=0).T[::-1])
         scene = Scene(support="clamped-pinned", far_end=tuple(far_end))
         family = held_family(np.diff(theta), theta[0], ratio, scene)
@@ -122,3 +120,20 @@ def test_a_held_design_says_what_was_tried_and_where_its_loading_folds(far_end, 
     assert loaded.fold and loaded.fold_load == pytest.approx(fold, abs=2e-3)
     assert (f"the loading folds at lam = {loaded.fold_load:.4g} of the load, the far end at "
             "its support") in result.verdict
+
+
+def test_a_held_target_no_member_holds_is_said_so():
+    target = arch(0.5)
+    result = rodbench.design(target, dl_over_lgb=0.4, scene={"far_end": [0.5, 0.0]})
+    assert result.held["stable_members"] is False
+    assert ("no rod can hold it as a stable equilibrium: the family's stability test finds no "
+            "member") in result.verdict
+    theta = np.arctan2(*np.diff(target, axis=0).T[::-1])
+    scene = Scene(support="clamped-pinned", far_end=(0.5, 0.0))
+    family = held_family(np.diff(theta), theta[0], 0.4, scene)
+    for scale in (0.1, 1.0, 10.0, 100.0):  # no member on a wide grid is stable
+        for rx in np.linspace(-scale, scale, 9):
+            for ry in np.linspace(-scale, scale, 9):
+                member = np.array([rx, ry])
+                assert not held_stability(family.theta, family.natural(member), member, 0.4,
+                                          scene)[0]
