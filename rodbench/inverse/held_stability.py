@@ -19,15 +19,27 @@ holds the target stably; elsewhere the member found is stable.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 from scipy.optimize import minimize
 
 from rodbench.model.scene import Scene
 
-if TYPE_CHECKING:
-    from rodbench.inverse.held import ReactionFamily
+
+class FamilyMoments(Protocol):
+    """What the test reads of :class:`rodbench.inverse.held.ReactionFamily` (``tau = base +
+    gain p``), named here so that the two modules do not import each other."""
+
+    theta: np.ndarray
+    kappa: np.ndarray
+    s: np.ndarray
+    b: np.ndarray
+    base: np.ndarray
+    gain: np.ndarray
+
+    @property
+    def dimension(self) -> int: ...
 
 STARTS = (0.0, 1.0, 10.0)
 """Starts of the search: the zero reaction and the criterion's optimum scaled by these."""
@@ -42,7 +54,7 @@ stable member found enters the stable set, these fractions of the rest of the wa
 further along, more tension)."""
 
 
-def reduced_hessian_parts(family: ReactionFamily, dl_over_lgb: float,
+def reduced_hessian_parts(family: FamilyMoments, dl_over_lgb: float,
                           scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """``(K_0, K)``: ``Z^T H_L(p) Z = K_0 + sum_k p_k K[k]`` at the target (module docstring),
     over the free edge angles (``theta_1 .. theta_{N-2}``, less the held last edge where the far
@@ -74,7 +86,7 @@ def least_eigenvalue(p: np.ndarray, parts: tuple[np.ndarray, np.ndarray]) -> flo
     return float(np.linalg.eigvalsh(constant + np.tensordot(p, gains, 1))[0])
 
 
-def most_stable_member(family: ReactionFamily, optimum: np.ndarray, dl_over_lgb: float,
+def most_stable_member(family: FamilyMoments, optimum: np.ndarray, dl_over_lgb: float,
                        scene: Scene) -> tuple[np.ndarray, float]:
     """A member of largest ``mu`` found, and ``mu`` over the largest diagonal entry of ``K_0``
     (positive: a stable member; not positive: none is, ``mu`` being concave).
@@ -109,7 +121,7 @@ def most_stable_member(family: ReactionFamily, optimum: np.ndarray, dl_over_lgb:
     return best, value / scale
 
 
-def stable_candidates(family: ReactionFamily, optimum: np.ndarray, dl_over_lgb: float,
+def stable_candidates(family: FamilyMoments, optimum: np.ndarray, dl_over_lgb: float,
                       scene: Scene) -> tuple[bool, list[np.ndarray]]:
     """Whether the family has a stable member (:func:`most_stable_member`), and members to try
     towards it: on the segment from ``optimum`` to that member, from where the segment enters
