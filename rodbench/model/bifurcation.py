@@ -155,8 +155,8 @@ def follow_branch(theta: np.ndarray, lam: float, rod: Loads, tol: float, max_ite
     corrector within :data:`MAX_CORRECTION` of the prediction, the step halved on failure).
 
     Returns ``(load reached, fold load or None, iterations, steps)``: where the step falls
-    below :data:`FOLD_STEP` the branch ends in a fold there and ``theta`` is its last stable
-    equilibrium.
+    below :data:`FOLD_STEP` (or 10000 steps do not reach full load) the branch ends in a fold
+    there and ``theta`` is its last stable equilibrium.
     """
     m = theta.size - 1
     work = work_for(theta)
@@ -187,7 +187,7 @@ def follow_branch(theta: np.ndarray, lam: float, rod: Loads, tol: float, max_ite
         dlam = 0.5 * step
         if dlam < FOLD_STEP:
             return lam, lam, iterations, steps
-    return lam, None, iterations, steps
+    return lam, None if lam >= 1.0 else lam, iterations, steps
 
 
 @dataclass(frozen=True)
