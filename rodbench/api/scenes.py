@@ -115,8 +115,8 @@ def _mass_units(rod: Rod | None, length: float) -> float:
 
 
 def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape) -> Scene | None:
-    """The :class:`Scene` for ``shape`` (its nodes; with a rod its length, in m; a mapping's
-    ``far_end`` in its units and frame), or None for the default scene.
+    """The :class:`Scene` for ``shape`` (its nodes; with a rod its length, in m; ``far_end``
+    in its units and frame, an angle mod 2 pi near its last edge's), or None for the default.
 
     Raises
     ------
@@ -141,7 +141,7 @@ def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape) -> Sce
         raise InputError(f"scene must be a rodbench.Scene or a mapping, got "
                          f"{type(scene).__name__}")
     resolved.check_nodes(n_nodes)
-    return None if resolved.is_default else resolved
+    return None if resolved.is_default else resolved.far_angle_near(shape.last_angle)
 
 
 def _number(key: str, value: Any) -> float:

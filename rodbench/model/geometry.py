@@ -21,6 +21,12 @@ SPACING_RTOL = 1e-6
 """Largest relative spread of edge lengths accepted as equal spacing."""
 
 
+def wrap_angle(angle: float) -> float:
+    """An angle taken modulo ``2 pi`` into ``[-pi, pi]`` (the IEEE remainder: exact, and an
+    angle already there is returned as it is)."""
+    return math.remainder(float(angle), 2.0 * math.pi)
+
+
 def edge_angles(turning: np.ndarray, theta0: float = 0.0) -> np.ndarray:
     """Edge orientations ``theta_j = theta0 + sum_{i<=j} dth_i`` (paper eq. 13), shape (N-1,)."""
     turning = np.asarray(turning, dtype=float)

@@ -23,11 +23,12 @@ node and fix it. :meth:`Scene.physical` makes a scene of SI values as :class:`Ro
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from rodbench.errors import InputError
+from rodbench.model.geometry import wrap_angle
 from rodbench.model.parameters import Rod, gravity_weight
 from rodbench.validation import check_real
 
@@ -178,7 +179,9 @@ class Scene:
         Node 0 is clamped; the far end is free (default), clamped or pinned.
     far_end : (x, y) or (x, y, angle), optional
         The far support in units of the rod length, relative to the clamp: its point, and its
-        angle where it is clamped.
+        angle where it is clamped, as it is (the static solve turns the last edge from the
+        natural shape's angle to it); :func:`rodbench.forward` and :func:`rodbench.design`
+        take it modulo ``2 pi`` (:meth:`far_angle_near` their shape's last edge).
 
     Raises
     ------
@@ -307,6 +310,15 @@ class Scene:
         if self.support != "clamped-free":
             parts.append(f"{self.support} at {', '.join(f'{v:g}' for v in self.far_end)}")
         return ", ".join(parts)
+
+    def far_angle_near(self, angle: float) -> Scene:
+        """This scene with its far clamp's angle taken modulo ``2 pi`` within ``pi`` of
+        ``angle`` (a shape's last edge): the same clamp, its last edge turned to it the short
+        way round from the shape's; the scene itself for any other support."""
+        if self.support != "clamped-clamped":
+            return self
+        x, y, alpha = self.far_end
+        return replace(self, far_end=(x, y, angle + wrap_angle(alpha - angle)))
 
     def check_nodes(self, n_nodes: int) -> None:
         """Raise :class:`InputError` unless the scene fits a rod of ``n_nodes`` nodes."""

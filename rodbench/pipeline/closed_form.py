@@ -18,8 +18,9 @@ from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.inverse.held import FAR_END_TOL, HeldDesign, design_held, far_end_miss
-from rodbench.model.geometry import turning_to_xy
+from rodbench.model.geometry import turning_to_xy, wrap_angle
 from rodbench.model.metrics import error_eq7, max_deviation
+from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.frame import Shape
 
@@ -104,8 +105,7 @@ def held_closed_form(shape: Shape, problem: Problem, tolerance: float, criterion
     """
     theta = problem.theta0 + np.concatenate(([0.0], np.cumsum(problem.target_turning)))
     if far_end_miss(theta, problem.scene) > FAR_END_TOL:
-        raise InputError("the target's far end is not at the far support (--far-end): no rod "
-                         "held there takes that shape")
+        raise InputError(_far_end_refusal(shape, problem.scene, float(theta[-1])))
     held = design_held(problem.target_turning, problem.theta0,
                        problem.target - problem.target[0], problem.dl_over_lgb,
                        problem.scene, criterion, margin, tolerance)
@@ -115,3 +115,32 @@ def held_closed_form(shape: Shape, problem: Problem, tolerance: float, criterion
         stable=held.chosen.stable, smallest_pivot=None, reached=held.chosen.reached,
         distance=max_deviation(eq.xy, problem.target), length=shape.length)
     return form, held
+
+
+def check_far_end(shape: Shape, scene: Scene, tolerance: float) -> None:
+    """Raise :class:`InputError` where the target's last point lies further than ``tolerance``
+    (over ``L``) from the far support's point: the made rod, which ends there, cannot reach
+    it."""
+    support = shape.origin + shape.length * np.asarray(scene.far_end[:2])
+    if np.hypot(*(shape.xy[-1] - support)) > tolerance * shape.length:
+        raise InputError(_far_end_refusal(shape, scene, None))
+
+
+def _far_end_refusal(shape: Shape, scene: Scene, last_angle: float | None) -> str:
+    """The sentence on a target whose far end is not at the far support: where the target
+    ends, how far that is from the support (in the target's units and over ``L``), and for a
+    clamped support (given the target's ``last_angle``) the angle between the target's last
+    edge and the support's where they differ."""
+    end = shape.xy[-1]
+    support = shape.origin + shape.length * np.asarray(scene.far_end[:2])
+    end, support = (shape.length * (np.round(p / shape.length, 9) + 0.0) for p in (end, support))
+    gap = float(np.hypot(*(end - support)))
+    angle, clamped = "", scene.support == "clamped-clamped" and last_angle is not None
+    turn = wrap_angle(scene.far_end[2] - last_angle) if clamped else 0.0
+    if abs(turn) > FAR_END_TOL:
+        angle = (f", its last edge at {last_angle:.4g} rad, {abs(turn):.3g} rad (mod 2 pi) "
+                 "from the support's")
+    return (f"the target's far end is not at the far support (--far-end): the target ends at "
+            f"({end[0]:.6g}, {end[1]:.6g}), {gap:.3g} (its units, {gap / shape.length:.3g} L) "
+            f"from the support at ({support[0]:.6g}, {support[1]:.6g}){angle}; no rod held "
+            "there takes that shape")

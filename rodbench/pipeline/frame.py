@@ -56,6 +56,11 @@ class Shape:
         return (self.n_nodes - 1) * self.dl if self.rod_length is None else self.rod_length
 
     @property
+    def last_angle(self) -> float:
+        """Orientation of the last edge, radians from the x axis (paper eq. 13)."""
+        return self.theta0 + float(np.sum(self.turning))
+
+    @property
     def in_dl(self) -> np.ndarray:
         """Node coordinates in units of ``dl`` with node 0 at the origin (the models' frame)."""
         return (self.xy - self.origin) / self.dl

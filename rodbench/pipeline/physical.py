@@ -29,6 +29,7 @@ from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curv
 from rodbench.model.geometry import turning_to_xy, xy_to_turning
 from rodbench.model.physical import PhysicalRod, PhysicalSolve, levels, solve_physical
 from rodbench.model.scene import Scene
+from rodbench.pipeline.closed_form import check_far_end
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import EXACT_TOLERANCE, DesignOptions
 from rodbench.pipeline.result import DesignResult
@@ -128,8 +129,17 @@ def _samples(curve: SmoothCurve, factor: int) -> np.ndarray:
 
 def run_physical_design(request: DesignRequest, options: DesignOptions,
                         target: PhysicalTarget) -> DesignResult:
-    """The design of ``request`` for the rod a person makes (this module's docstring)."""
+    """The design of ``request`` for the rod a person makes (this module's docstring).
+
+    Raises
+    ------
+    InputError
+        A rod held at both ends whose target ends further than the fabrication tolerance
+        from the far support.
+    """
     shape = request.shape
+    if request.held:
+        check_far_end(shape, request.scene, target.fabrication_tolerance)
     grids = [Grid(n, target.curve.length, target.scene is not None
                   and target.scene.support == "clamped-clamped")
              for n in levels(shape.n_nodes)]

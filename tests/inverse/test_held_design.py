@@ -154,3 +154,32 @@ def test_bad_held_input_to_design_is_one_sentence_and_exit_2(tmp_path, capsys):
 
     with pytest.raises(InputError, match="a pinned far end turns freely"):
         Scene(support="clamped-pinned", far_end=(0.5, 0.0, 0.1))
+
+
+def test_a_far_clamp_angle_is_an_angle_modulo_two_pi():
+    eq = _target(SCENES[2])
+    target = eq.xy * 0.01
+    angle = SCENES[2].far_end[2]
+    results = [design(target, dl_over_lgb=0.1, scene={"far_end": [0.32, 0.0, angle + turn]})
+               for turn in (0.0, 2.0 * np.pi, -4.0 * np.pi)]
+    assert all(r.reached and r.error < 1e-9 for r in results)
+    for other in results[1:]:
+        assert np.abs(other.natural_turning - results[0].natural_turning).max() < 1e-9
+
+
+def test_a_refused_far_end_says_where_the_target_ends_and_how_far_from_the_support(tmp_path,
+                                                                                   capsys):
+    from rodbench import write_shape_csv
+    from rodbench.cli import main
+
+    eq = _target(SCENES[2])
+    write_shape_csv(tmp_path / "t.csv", eq.xy * 0.01)  # ends at (0.32, 0) with its edge at 0.3
+    args = ["design", str(tmp_path / "t.csv"), "-o", str(tmp_path / "x.csv"), "--far-end"]
+    assert main([*args, "0.32,0.03,0.5", "--dl-over-lgb", "0.1"]) == 2
+    err = capsys.readouterr().err
+    assert "the target ends at (0.32, 0), 0.03 (its units, 0.075 L) from the support at " \
+           "(0.32, 0.03)" in err
+    assert "its last edge at 0.3 rad, 0.2 rad (mod 2 pi) from the support's" in err
+    assert main([*args, "0.32,0.03", "--youngs-modulus", "1e6", "--radius", "0.001",
+                 "--density", "1000"]) == 2  # the made rod ends at the support: a sure miss
+    assert "0.03 (its units, 0.075 L) from the support" in capsys.readouterr().err

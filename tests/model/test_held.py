@@ -123,3 +123,24 @@ def test_a_far_end_out_of_reach_of_a_clamped_last_edge_is_an_input_error():
     scene = Scene(support="clamped-clamped", far_end=(1.0, 0.0, np.pi))
     with pytest.raises(InputError, match="further from the clamp"):
         solve_held(natural(21), 0.05, 0.0, scene)
+
+
+
+@pytest.mark.parametrize("turns", [-2, 1])
+def test_a_far_clamp_angle_is_taken_modulo_two_pi(turns):
+    from rodbench import forward, turning_to_xy
+
+    n, angle = 41, -0.4
+    bowed = turning_to_xy(natural(n), dl=1.0 / (n - 1))
+    first = forward(bowed, dl_over_lgb=0.05, scene={"far_end": [0.8, -0.1, angle]})
+    for scene in ({"far_end": [0.8, -0.1, angle + 2.0 * np.pi * turns]},
+                  Scene(support="clamped-clamped", far_end=(0.8, -0.1, angle - 2.0 * np.pi))):
+        again = forward(bowed, dl_over_lgb=0.05, scene=scene)
+        assert first.ok and again.ok
+        assert np.abs(again.xy - first.xy).max() < 1e-9
+    last = np.arctan2(*(first.xy[-1] - first.xy[-2])[::-1])
+    assert last == pytest.approx(angle, abs=1e-9)
+    # as it is, the angle a turn on winds the rod's last edge a turn further
+    wound = solve_scene(natural(n), 0.05, 0.0, Scene(support="clamped-clamped",
+                                                      far_end=(0.8, -0.1, angle + 2.0 * np.pi)))
+    assert np.abs(wound.xy / (n - 1) - first.xy).max() > 0.1
