@@ -9,7 +9,7 @@ pipeline (:func:`~rodbench.pipeline.steps.run_design`, or with a material
 from __future__ import annotations
 
 from rodbench.api.material import RodLike, as_rod, contact_radius, resolve_dl_over_lgb
-from rodbench.api.scenes import SceneLike, resolve_scene, scene_nodes
+from rodbench.api.scenes import SceneLike, resolve_scene
 from rodbench.api.shapes import (
     SAMPLE_SPREAD,
     ShapeSource,
@@ -130,7 +130,8 @@ def design(
         :data:`~rodbench.defaults.RADIUS_OVER_DL` and only reports. A ``rod`` has its radius.
     scene : Scene or mapping, optional
         Loads and a profile beyond the rod's own weight (docs/physics.md, section 10), as for
-        :func:`rodbench.forward`; a profile fixes ``n_nodes``. ``"auto"`` runs
+        :func:`rodbench.forward`; a profile has one value per node of the rod (``n_nodes``'s,
+        else the target's: another number is refused). ``"auto"`` runs
         :data:`~rodbench.pipeline.solver_choice.SCENE_SOLVER` in a scene. With ``far_end``
         the rod is held at both ends and its exact designs form a family (docs/physics.md,
         section 10).
@@ -204,8 +205,6 @@ def design(
     if criterion not in CRITERIA:
         raise InputError(f"criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
     fit = None
-    if n_nodes is None and resample is None:
-        n_nodes = scene_nodes(scene)
     points = load_points(target)
     samples = (rod is not None and resample is None and noise is None and length is None
                and clamp_point is None and n_nodes in (None, len(points))

@@ -97,18 +97,6 @@ def scene_arguments(toml: str | None, tip_mass: float | None, buoyancy: float | 
     return scene or None
 
 
-def scene_nodes(scene: SceneLike | None) -> int | None:
-    """The number of nodes a scene's profile fixes, or None."""
-    if scene is None:
-        return None
-    if isinstance(scene, Scene):
-        return scene.n_nodes
-    for key, extra in (("radius_profile", 0), ("weight", 0), ("stiffness", 2)):
-        if scene.get(key) is not None:
-            return len(scene[key]) + extra
-    return None
-
-
 def _mass_units(rod: Rod | None, length: float) -> float:
     """The uniform reference rod's own mass, kg with a rod, else 1 (masses are fractions)."""
     return 1.0 if rod is None else rod.density * math.pi * rod.radius**2 * length
@@ -135,7 +123,8 @@ def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape) -> Sce
         profile = scene.get("radius_profile")
         if profile is not None and len(profile) != n_nodes:
             raise InputError(f"the radius profile has {len(profile)} radii; the rod has "
-                             f"{n_nodes} nodes and needs one per node")
+                             f"{n_nodes} nodes and needs one per node: give {n_nodes} radii, "
+                             f"or the rod {len(profile)} nodes (--n-nodes or --resample)")
         resolved = _scene_of_mapping(scene, rod, shape)
     else:
         raise InputError(f"scene must be a rodbench.Scene or a mapping, got "

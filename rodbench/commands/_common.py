@@ -83,6 +83,29 @@ def check_output_folder(option: str, path: str | None) -> None:
         raise InputError(f"{option} {path}: its folder does not exist")
 
 
+INPUTS = {"target": "target", "natural": "natural shape", "scene": "scene file",
+          "radius_profile": "radius profile"}
+"""The files ``design`` and ``forward`` read: their argument names and how the user gave them."""
+OUTPUTS = {"output": "-o", "plot": "--plot", "export": "--export"}
+"""The files ``design`` and ``forward`` write, likewise."""
+
+
+def check_inputs_kept(args: argparse.Namespace) -> None:
+    """Raise :class:`InputError` where a file the command would write is one it reads (the
+    same path once resolved, or the same file): writing it would lose the input."""
+    read = [(name, Path(path).resolve()) for key, name in INPUTS.items()
+            for path in [getattr(args, key, None)] if isinstance(path, str)]
+    for key, option in OUTPUTS.items():
+        given = getattr(args, key, None)
+        for path in [given] if isinstance(given, str) else given or []:
+            written = Path(path).resolve()
+            for name, source in read:
+                if written == source or (written.exists() and source.exists()
+                                         and written.samefile(source)):
+                    raise InputError(f"{option} {path} is the {name} the command reads: writing "
+                                     "it would overwrite that file; give another path")
+
+
 def save_plot(path: str | Path, figure: Figure, option: str = "--plot") -> None:
     """Write the figure that ``option PATH`` asks for; a file that cannot be written is one
     sentence."""

@@ -26,11 +26,11 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                        "of the rod's density")
     group.add_argument("--far-end", metavar="X,Y[,ANGLE]",
                        help="hold the far end too, at X,Y in the shape's units: pinned, or "
-                       "clamped with its last edge at ANGLE radians, modulo 2 pi (the static model; "
-                       "design picks by --criterion)")
+                       "clamped with its last edge at ANGLE radians, modulo 2 pi (the static "
+                       "model; design picks by --criterion)")
     group.add_argument("--radius-profile", metavar="FILE.csv",
                        help="the radius at each node (header 'radius', one row per node): m, "
-                       "or relative to the reference rod's; fixes the number of nodes")
+                       "or relative to the reference rod's; as many rows as the rod has nodes")
 
 
 def scene_keyword(args: argparse.Namespace) -> dict[str, Any]:

@@ -15,6 +15,7 @@ from rodbench.api import design
 from rodbench.commands._common import (
     add_material_arguments,
     add_output_argument,
+    check_inputs_kept,
     check_output_folder,
     material_keywords,
     save_plot,
@@ -164,6 +165,7 @@ def run_thickness(args: argparse.Namespace) -> int:
 
 def run(args: argparse.Namespace) -> int:
     check_output_folder("-o", args.output)
+    check_inputs_kept(args)
     if args.space == THICKNESS_SPACE:
         return run_thickness(args)
     for option in ("radius_range", "natural"):

@@ -17,6 +17,7 @@ from rodbench.api.deformed import MODELS
 from rodbench.commands._common import (
     add_material_arguments,
     add_output_argument,
+    check_inputs_kept,
     material_keywords,
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
@@ -63,6 +64,7 @@ def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float
 
 
 def run(args: argparse.Namespace) -> int:
+    check_inputs_kept(args)
     scene = scene_keyword(args)
     result = forward(args.natural, **material_keywords(args), model=args.model,
                      radius_over_dl=args.radius_over_dl, resample=args.resample, **scene)

@@ -134,3 +134,38 @@ def test_missing_output_option_is_a_usage_error(target, capsys):
     with pytest.raises(SystemExit) as exc:
         cli.main(["design", str(target), "--dl-over-lgb", "0.1"])
     assert exc.value.code == 2
+
+
+@pytest.mark.parametrize("command", ["design", "forward"])
+@pytest.mark.parametrize("output", [["-o", "same.csv"], ["-o", "n.csv", "--plot", "./same.csv"],
+                                    ["-o", "n.csv", "--export", "../w/same.csv"],
+                                    ["-o", "link.csv"]])
+def test_an_output_that_is_an_input_is_refused_and_the_input_kept(command, output, tmp_path,
+                                                                   run_cli, monkeypatch):
+    work = tmp_path / "w"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    write_shape_csv("same.csv", turning_to_xy(NATURAL, THETA0, DL, ORIGIN))
+    (work / "link.csv").symlink_to("same.csv")
+    kept = (work / "same.csv").read_bytes()
+    if command == "forward" and output[2:3] != []:
+        output = ["-o", output[3]]  # forward writes one file
+    status, out, err = run_cli(command, "same.csv", *output, "--dl-over-lgb", RATIO)
+    assert status == 2 and out == "" and err.count("\n") == 1
+    assert "the command reads: writing it would overwrite that file" in err
+    assert (work / "same.csv").read_bytes() == kept and not (work / "n.csv").exists()
+
+
+def test_a_radius_profile_of_another_length_is_refused_saying_how_to_fit_it(tmp_path, run_cli):
+    target = tmp_path / "t.csv"
+    write_shape_csv(target, turning_to_xy(NATURAL, THETA0, DL, ORIGIN))  # 41 nodes
+    profile = tmp_path / "p.csv"
+    profile.write_text("radius\n" + "\n".join(["1.0"] * 30) + "\n")
+    args = ["design", target, "-o", tmp_path / "n.csv", "--dl-over-lgb", RATIO,
+            "--radius-profile", profile]
+    status, _, err = run_cli(*args)
+    assert status == 2 and not (tmp_path / "n.csv").exists()
+    assert f"the radius profile has 30 radii; the rod has {NATURAL.size + 2} nodes" in err
+    assert "or the rod 30 nodes (--n-nodes or --resample)" in err
+    status, out, _ = run_cli(*args, "--n-nodes", 30, "--json")
+    assert status in (0, 5) and json.loads(out)["n_nodes"] == 30  # asked for: the profile's
