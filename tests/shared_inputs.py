@@ -46,8 +46,8 @@ def write_text(tmp_path: Path, text: str, name: str = "bad.csv") -> str:
 FORWARD_BAD = {
     "missing file": (lambda p: str(p / "nope.csv"), ["--dl-over-lgb", "0.1"], "no such file"),
     "directory": (lambda p: str(p), ["--dl-over-lgb", "0.1"], "is a directory"),
-    "no header": (lambda p: write_text(p, "0,0\n1,0\n2,0\n"), ["--dl-over-lgb", "0.1"],
-                  "header 'x,y'"),
+    "other header": (lambda p: write_text(p, "u,v\n0,0\n1,0\n2,0\n"), ["--dl-over-lgb", "0.1"],
+                     "header 'x,y' or a first point"),
     "not numeric": (lambda p: write_text(p, "x,y\n0,0\n1,a\n2,0\n"), ["--dl-over-lgb", "0.1"],
                     "not two numbers"),
     "nan": (lambda p: write_text(p, "x,y\n0,0\n1,nan\n2,0\n"), ["--dl-over-lgb", "0.1"],

@@ -36,8 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "design",
         help="find the natural shape that deforms into a target under gravity",
-        description="Read a target deformed shape as CSV (header x,y, from the clamped end to "
-        "the free end) and write the natural (undeformed) "
+        description="Read a target deformed shape as CSV (x,y a line, header optional; "
+        "from the clamp to the free end) and write the natural (undeformed) "
         "shape whose static equilibrium under gravity matches it, in the same units and "
         "frame. The points are fitted as measurements (clamp, length and noise fitted unless "
         "given). When the design misses the target (no rod holds it, the rod loaded from "

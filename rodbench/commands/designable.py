@@ -20,8 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "designable",
         help="the dl/L_gb and materials with which a target can be made",
-        description="Read a target shape as CSV (header x,y, equally spaced nodes from the "
-        "clamp; metres for the material answers) and find the range of dl/L_gb in which a "
+        description="Read a target shape as CSV (x,y a line, header optional; equally "
+        "spaced nodes from the clamp; metres for the material answers) and find the range "
+        "of dl/L_gb in which a "
         "design exists that is certified stable, that the slowly loaded rod reaches, that "
         "holds the stiffness margin and that is free of self-contact: a scan of dl/L_gb, each "
         "change bisected on the closed form. With --youngs-modulus and --density, the smallest "

@@ -31,9 +31,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "forward",
         help="deform a natural shape under gravity",
-        description="Read a natural (undeformed) shape as CSV (header x,y, node 0 clamped, "
-        "first edge clamped) and write the deformed shape under gravity, in the same units "
-        "and frame.",
+        description="Read a natural (undeformed) shape as CSV (x,y a line, header optional; "
+        "node 0 clamped, first edge clamped) and write the deformed shape under gravity, in "
+        "the same units and frame.",
     )
     p.add_argument("natural", metavar="NATURAL.csv", help="natural shape")
     add_output_argument(p, metavar="DEFORMED.csv", required=True,

@@ -227,13 +227,17 @@ def resample_polyline(xy: np.ndarray, n_nodes: int) -> np.ndarray:
 
 
 def read_shape_csv(path: str | os.PathLike[str]) -> np.ndarray:
-    """Read a shape written as CSV with header ``x,y``, one row per node, node 0 first.
+    """Read a shape written as CSV, one row per node, node 0 first: with the header ``x,y`` or
+    without one, comma- or whitespace-separated (what ``numpy.savetxt(path, xy,
+    delimiter=",")`` and ``numpy.savetxt(path, xy)`` write); lines starting with ``#`` are
+    comments.
 
     Raises
     ------
     InputError
-        If the file is missing or unreadable, has no ``x,y`` header, or holds values that are
-        not finite numbers. The shape itself is not checked here (see :func:`check_shape`).
+        If the file is missing or unreadable, its first line is neither the header ``x,y`` nor
+        a point, or it holds values that are not finite numbers. The shape itself is not
+        checked here (see :func:`check_shape`).
     """
     path = Path(path)
     try:
@@ -244,12 +248,16 @@ def read_shape_csv(path: str | os.PathLike[str]) -> np.ndarray:
         raise InputError(f"{path}: is a directory, not a CSV file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: cannot be read ({exc.__class__.__name__})") from None
-    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
-    if not lines or [c.strip().lower() for c in lines[0].split(",")] != ["x", "y"]:
-        raise InputError(f"{path}: the first line must be the header 'x,y'")
+    lines = [(lineno, ln.strip()) for lineno, ln in enumerate(text.splitlines(), start=1)
+             if ln.strip() and not ln.lstrip().startswith("#")]
+    if lines and [c.strip().lower() for c in _cells(lines[0][1])] == ["x", "y"]:
+        lines = lines[1:]
+    elif not lines or len(_cells(lines[0][1])) != 2 or not _is_number(_cells(lines[0][1])[0]):
+        raise InputError(f"{path}: the first line must be the header 'x,y' or a first point "
+                         "'x,y' (two numbers)")
     rows = []
-    for lineno, line in enumerate(lines[1:], start=2):
-        cells = line.split(",")
+    for lineno, line in lines:
+        cells = _cells(line)
         if len(cells) != 2:
             raise InputError(f"{path}, line {lineno}: expected 2 values 'x,y', got {len(cells)}")
         try:
@@ -260,6 +268,19 @@ def read_shape_csv(path: str | os.PathLike[str]) -> np.ndarray:
             raise InputError(f"{path}, line {lineno}: NaN or infinite value")
         rows.append((x, y))
     return np.array(rows, dtype=float).reshape(-1, 2)
+
+
+def _cells(line: str) -> list[str]:
+    """A CSV line's values: comma-separated where it has a comma, else whitespace-separated."""
+    return [c.strip() for c in line.split(",")] if "," in line else line.split()
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _created_mode() -> int:

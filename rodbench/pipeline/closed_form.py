@@ -18,7 +18,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.inverse.held import FAR_END_TOL, HeldDesign, design_held, far_end_miss
-from rodbench.model.geometry import turning_to_xy, wrap_angle
+from rodbench.model.geometry import clamp_angle, turning_to_xy, wrap_angle
 from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
@@ -90,6 +90,22 @@ def closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
         distance=max_deviation(eq.xy, problem.target),
         length=shape.length,
     )
+
+
+REVERSED_HINT = "the points may be in reverse order: the first point is the clamp"
+"""The verdict's words on a target that the rod holds and reaches read from its last point."""
+
+
+def reaches_reversed(problem: Problem, tolerance: float) -> bool:
+    """Whether the target read from its last point to its first (clamped at its last point)
+    has a stable closed-form design that the loaded rod reaches, eq. (7) error within
+    ``tolerance``: a hint that the points were given from the free end to the clamp."""
+    target = problem.target[::-1] - problem.target[-1]
+    inverse = natural_from_target(target, problem.dl_over_lgb)
+    if not inverse.stable:
+        return False
+    eq = solve_scene(inverse.natural, problem.dl_over_lgb, clamp_angle(target), None)
+    return bool(eq.ok and error_eq7(eq.xy, target) <= tolerance)
 
 
 def held_closed_form(shape: Shape, problem: Problem, tolerance: float, criterion: str,

@@ -31,7 +31,12 @@ from rodbench.inverse.contact_free import contact_free_design
 from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.design_space import parse_space
 from rodbench.model.scene import Scene
-from rodbench.pipeline.closed_form import closed_form, held_closed_form
+from rodbench.pipeline.closed_form import (
+    REVERSED_HINT,
+    closed_form,
+    held_closed_form,
+    reaches_reversed,
+)
 from rodbench.pipeline.contact import ContactRadius, DesignContact, find_contact
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import DesignOptions, tolerance
@@ -141,6 +146,9 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
 
     settled = settle_contact(result, problem, request.radius, options.margin, remeasure,
                              avoid=design_space is None)
+    if settled.verdict and request.scene is None and not form.reached and reaches_reversed(
+            problem, limit):
+        settled = replace(settled, verdict=joined(settled.verdict, REVERSED_HINT))
     return limit_strain(settled, request.radius, request.yield_strain, request.scene)
 
 

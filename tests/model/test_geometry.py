@@ -36,6 +36,26 @@ def test_csv_round_trip_is_exact(tmp_path):
     np.testing.assert_array_equal(rodbench.read_shape_csv(path), xy)
 
 
+@pytest.mark.parametrize("delimiter", [",", " ", "\t"])
+@pytest.mark.parametrize("header", ["", "x,y", "# x,y"])
+def test_csv_as_numpy_savetxt_writes_it_is_read(tmp_path, delimiter, header):
+    xy = rodbench.turning_to_xy(np.random.default_rng(2).uniform(-1, 1, 10), 0.3, 0.02)
+    path = tmp_path / "shape.csv"
+    np.savetxt(path, xy, delimiter=delimiter, header=header, comments="")
+    np.testing.assert_array_equal(rodbench.read_shape_csv(path), xy)
+
+
+@pytest.mark.parametrize(("text", "words"), [("u,v\n0,0\n1,0\n", "header 'x,y' or a first"),
+                                             ("0 0 0\n1 0 0\n", "header 'x,y' or a first"),
+                                             ("0,0\n1 0 0\n", "line 2: expected 2 values")])
+def test_a_csv_whose_first_line_is_neither_header_nor_point_is_one_sentence(tmp_path, text,
+                                                                            words):
+    path = tmp_path / "shape.csv"
+    path.write_text(text)
+    with pytest.raises(rodbench.InputError, match=words):
+        rodbench.read_shape_csv(path)
+
+
 def test_resample_gives_equal_edges_on_the_polyline():
     s = np.linspace(0, 1, 23) ** 1.7
     polyline = np.column_stack([np.cos(3 * s), np.sin(3 * s)])
