@@ -3,8 +3,10 @@
 A rod in water (docs/physics.md, section 10): gravity scaled by ``1 - rho_fluid / rho``. The
 natural shape is drawn as in ``tip-loaded``. Instances ``water-00``..``water-03`` put rods of
 density 1050 to 2500 kg/m^3 in water (1000 kg/m^3): gravity scales from 0.05 to 0.6;
-``water-mass-00`` and ``-01`` also carry a tip mass of 0.2 to 1 times the rod's own (scaled
-alike: its weight in water is given).
+``water-mass-00`` and ``-01`` also carry a tip mass of 0.2 to 1 times the rod's own, its weight
+scaled alike by the scene's gravity scale (a tip of the rod's density: the physical inputs,
+which let the water lift the rod alone, would add back a point force; docs/physics.md,
+section 10).
 """
 
 from __future__ import annotations

@@ -5,10 +5,11 @@ or as a mapping, the form a ``--scene FILE.toml`` file and the flags ``--tip-mas
 ``--buoyancy`` and ``--radius-profile`` give. A mapping's values are physical where the rod's
 material is (``rod=``) and nondimensional where ``dl_over_lgb`` is:
 
-- ``tip_mass``: kg; a fraction of the rod's own mass;
-- ``buoyancy``: the fluid's density in kg/m^3; the fluid's density over the rod's;
+- ``tip_mass``: kg; a fraction of the uniform reference rod's mass (its radius ``r``, the
+  shape's length): the mass's weight in the fluid over g, where there is one;
+- ``buoyancy``: the fluid's density in kg/m^3; over the rod's: it lifts the rod, not its masses;
 - ``radius_profile``: the radius at each node in m; over the reference radius;
-- ``point_masses``: ``[[node, kg], ...]``; ``[[node, fraction of the rod's mass], ...]``;
+- ``point_masses``: ``[[node, kg], ...]``; ``[[node, fraction], ...]``, as ``tip_mass``;
 - ``point_forces``: ``[[node, F_x, F_y], ...]`` in N; in fractions of the rod's own weight;
 - ``stiffness``, ``weight`` (relative profiles, as :class:`~rodbench.Scene` has them) and
   ``gravity_scale`` (a factor on every weight): the same either way;
@@ -32,7 +33,7 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.model.parameters import Rod
-from rodbench.model.scene import Scene
+from rodbench.model.scene import Scene, buoyancy_on_the_rod
 from rodbench.model.units import check_mass
 from rodbench.pipeline.frame import Shape
 
@@ -166,15 +167,15 @@ def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, shape: Shape) -
         ratio = np.asarray(_radii(profile)) / (1.0 if rod is None else rod.radius)
         stiffness, weight = ratio[1:-1] ** 4, ratio**2
     scale = _number("gravity_scale", scene.get("gravity_scale", 1.0))
-    if "buoyancy" in scene:
-        fluid = _number("buoyancy", scene["buoyancy"]) / (1.0 if rod is None else rod.density)
-        if not 0.0 <= fluid < 1.0:
-            raise InputError("the fluid's density must be zero or more and less than the "
-                             "rod's (a denser fluid floats the rod)")
-        scale *= 1.0 - fluid
+    fluid = _number("buoyancy", scene.get("buoyancy", 0.0)) / (1.0 if rod is None
+                                                                 else rod.density)
+    if not 0.0 <= fluid < 1.0:
+        raise InputError("the fluid's density must be zero or more and less than the "
+                         "rod's (a denser fluid floats the rod)")
+    forces += buoyancy_on_the_rod(masses, fluid, scale)  # the fluid lifts the rod alone
     support, far_end = _support(scene.get("far_end"), shape)
     return Scene(stiffness=stiffness, weight=weight, point_masses=masses, point_forces=forces,
-                 gravity_scale=scale, support=support, far_end=far_end)
+                 gravity_scale=scale * (1.0 - fluid), support=support, far_end=far_end)
 
 
 def _support(far_end: Any, shape: Shape) -> tuple[str, tuple[float, ...] | None]:

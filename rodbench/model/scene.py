@@ -108,6 +108,17 @@ def _far_end(support: str, far_end: object) -> tuple[float, ...] | None:
     return values
 
 
+def buoyancy_on_the_rod(point_masses: object, fluid: float,
+                        gravity_scale: float = 1.0) -> tuple[tuple[int, float, float], ...]:
+    """The point forces that keep point masses at their whole weight in a fluid of density
+    ``fluid`` times the rod's: the scene's gravity scale ``s (1 - fluid)`` lifts every weight
+    and point mass, and these forces, ``-s fluid M`` at each mass ``M``, give the masses back
+    what it lifted from them, so that the fluid's buoyancy acts on the rod alone and a mass
+    weighs ``s M`` (units of the uniform rod's own weight; docs/physics.md, section 10)."""
+    return tuple((k, 0.0, -gravity_scale * fluid * m) for k, m in _point_masses(point_masses)
+                 if fluid > 0.0)
+
+
 @dataclass(frozen=True)
 class SceneLoads:
     """A scene resolved for a rod of N nodes, in units of ``EI / dl`` (docs/physics.md, 10).
@@ -174,7 +185,9 @@ class Scene:
         along +x at the tip: ``(-1, f, 0)``); they do not turn with the rod.
     gravity_scale : float, default 1
         Factor on every weight and point mass: ``1 - rho_fluid / rho`` for a rod in a fluid
-        (buoyancy); 0 leaves only the point forces.
+        (buoyancy; the physical inputs add :func:`buoyancy_on_the_rod`'s forces, so that
+        the fluid lifts the rod and not the masses it carries); 0 leaves only the point
+        forces.
     support : {"clamped-free", "clamped-clamped", "clamped-pinned"}
         Node 0 is clamped; the far end is free (default), clamped or pinned.
     far_end : (x, y) or (x, y, angle), optional
@@ -248,12 +261,14 @@ class Scene:
             The radius ``r_k`` at each node in m: stiffness ``(r_k / r)^4`` at the interior
             nodes and weight ``(r_k / r)^2`` at every node.
         tip_mass : float, default 0
-            A mass at the free end in kg, as a fraction ``M / (rho pi r^2 L)`` of the uniform
-            rod's own mass.
+            A mass at the free end in kg, weighing ``M g`` in the fluid too: its apparent mass
+            there (its mass in air less the fluid's it displaces; for a small weight much
+            denser than the fluid, its mass in air). The scene holds it as a fraction
+            ``M / (rho pi r^2 L)`` of the uniform reference rod's own mass.
         fluid_density : float, default 0
-            The density of the fluid around the rod in kg/m^3: gravity scale
-            ``1 - rho_fluid / rho`` (the tip mass is taken as apparent mass in the fluid, so
-            give its weight in the fluid over g).
+            The density of the fluid around the rod in kg/m^3: its buoyancy scales the rod's
+            weight by ``1 - rho_fluid / rho`` (the gravity scale) and leaves the tip mass's
+            (:func:`buoyancy_on_the_rod`).
 
         Examples
         --------
@@ -261,6 +276,8 @@ class Scene:
         >>> scene = Scene.physical(rod, 0.5, tip_mass=1e-3, fluid_density=500.0)
         >>> round(scene.point_masses[0][1], 4), scene.gravity_scale
         (0.6366, 0.5)
+        >>> round(scene.point_forces[0][2], 4)  # what the fluid lifted from the tip mass
+        -0.3183
         """
         length = check_real("the rod's length", length, "positive")
         mass = check_real("tip_mass", tip_mass, "finite")
@@ -278,8 +295,9 @@ class Scene:
             if len(radius) < 3:
                 raise InputError("a radius profile needs one radius per node, at least 3")
         rod_mass = rod.density * math.pi * rod.radius**2 * length
-        return cls(stiffness=stiffness, weight=weight,
-                   point_masses=((-1, mass / rod_mass),) if mass > 0.0 else (),
+        masses = ((-1, mass / rod_mass),) if mass > 0.0 else ()
+        return cls(stiffness=stiffness, weight=weight, point_masses=masses,
+                   point_forces=buoyancy_on_the_rod(masses, fluid / rod.density),
                    gravity_scale=1.0 - fluid / rod.density)
 
     @property

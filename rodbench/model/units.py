@@ -84,7 +84,8 @@ def check_slender(radius: float, length: float, what: str = "the rod's radius") 
 def check_mass(what: str, mass: float, ratio: float, physical: bool) -> None:
     """Refuse a ``mass`` that is ``ratio`` times the rod's own, above
     :data:`~rodbench.defaults.TIP_MASS_OVER_ROD`, asking whether its units are right:
-    kg where the material is ``physical``, else a fraction of the rod's own mass.
+    kg where the material is ``physical``, else a fraction of the uniform reference rod's own
+    mass.
 
     Examples
     --------
@@ -96,7 +97,8 @@ def check_mass(what: str, mass: float, ratio: float, physical: bool) -> None:
     if ratio <= TIP_MASS_OVER_ROD:
         return
     units = ("kg; a mass in grams is 1000 times too large" if physical else
-             "with dl_over_lgb a mass is a fraction of the rod's own, kg go with its material")
+             "with dl_over_lgb a mass is a fraction of the uniform reference rod's own, kg go "
+             "with its material")
     raise InputError(
         f"{what} {mass:.3g}{' kg' if physical else ''} is {ratio:.3g} times the rod's own "
         f"mass, more than the {TIP_MASS_OVER_ROD:g} beyond which the rod is a string holding "

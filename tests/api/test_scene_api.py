@@ -45,7 +45,9 @@ def test_physical_and_nondimensional_scenes_agree():
     a = forward(NATURAL, dl_over_lgb=ratio, scene=fractions).xy
     b = forward(NATURAL, dl_over_lgb=ratio, scene=Scene.physical(
         ROD, length, radius_profile=TAPER, tip_mass=2e-3, fluid_density=250.0)).xy
+    # the water lifts the rod alone: the tip mass weighs its whole 2 g in it
     scene = Scene(point_masses=[(-1, 2e-3 / rod_mass)], gravity_scale=0.75,
+                  point_forces=[(-1, 0.0, -0.25 * 2e-3 / rod_mass)],
                   stiffness=(np.asarray(TAPER[1:-1]) / 1e-3) ** 4,
                   weight=(np.asarray(TAPER) / 1e-3) ** 2)
     c = forward(NATURAL, dl_over_lgb=ratio, scene=scene).xy
@@ -161,3 +163,46 @@ def test_design_says_an_unreached_scene_design_was_not_searched(tmp_path, capsys
     err = capsys.readouterr().err
     assert status == 0 and "misses the target" in err and "not reached" in err
     assert err.rstrip().endswith("wrote the statics design, which no search refined.")
+
+
+def _sagged_elastica(rod: Rod, length: float, fluid: float, tip_mass: float) -> np.ndarray:
+    """The tip of a straight continuous cantilever, clamped level, in a fluid of density
+    ``fluid`` carrying ``tip_mass`` kg at its tip, by collocation in ``t = s / L``:
+    ``theta'' = (w (1 - t) + p) cos(theta)``, ``w = q L^3 / EI``, ``q = (rho - rho_fluid) pi r^2
+    g``, ``p = M g L^2 / EI``, ``theta(0) = theta'(1) = 0``, the loads raised in steps."""
+    from scipy.integrate import solve_bvp
+
+    area = math.pi * rod.radius**2
+    ei = rod.youngs_modulus * area * rod.radius**2 / 4.0
+    w = (rod.density - fluid) * area * rod.gravity * length**3 / ei
+    p = tip_mass * rod.gravity * length**2 / ei
+    t = np.linspace(0.0, 1.0, 101)
+    y = np.vstack([np.zeros_like(t), np.zeros_like(t), t, np.zeros_like(t)])
+    for load in np.linspace(0.1, 1.0, 10):
+        sol = solve_bvp(lambda u, v, f=load: np.vstack([
+            v[1], f * (w * (1.0 - u) + p) * np.cos(v[0]), np.cos(v[0]), np.sin(v[0])]),
+            lambda a, b: np.array([a[0], b[1], a[2], a[3]]), t, y, tol=1e-10,
+            max_nodes=100000)
+        assert sol.success
+        t, y = sol.x, sol.y
+    return length * sol.sol(1.0)[2:]
+
+
+@pytest.mark.parametrize("fluid", [0.0, 500.0])
+def test_a_tip_mass_in_a_fluid_weighs_its_whole_mass_the_fluid_lifting_the_rod(fluid):
+    rod, length, mass = Rod(2e7, 1e-3, 1000.0), 0.3, 1e-3  # L = 2.9 L_gb; M = a third of the rod
+    straight = rodbench.turning_to_xy(np.zeros(59), dl=length / 60)
+    made = forward(straight, rod=rod, scene={"tip_mass": mass, "buoyancy": fluid})
+    tip = _sagged_elastica(rod, length, fluid, mass)
+    assert made.ok and np.abs(made.xy[-1] - tip).max() < 1e-4 * length
+    # the fluid lifting the tip mass as well (as if of the rod's density) is far off
+    lifted = _sagged_elastica(rod, length, fluid, mass * (1.0 - fluid / rod.density))
+    assert fluid == 0.0 or np.abs(made.xy[-1] - lifted).max() > 0.01 * length
+    # Scene.physical, the nondimensional scene, says the same
+    ratio = rod.dl_over_lgb(length / 59)
+    a = forward(straight, dl_over_lgb=ratio, scene=Scene.physical(
+        rod, length, tip_mass=mass, fluid_density=fluid)).xy
+    b = forward(straight, dl_over_lgb=ratio, scene={"tip_mass": mass / (rod.density * math.pi
+                                                                          * 1e-6 * length),
+                                                      "buoyancy": fluid / rod.density}).xy
+    assert np.abs(a - b).max() < 1e-12
