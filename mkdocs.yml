@@ -45,6 +45,9 @@ nav:
 extra_css:
   - stylesheets/extra.css
 
+extra_javascript:
+  - javascripts/copy-code.js
+
 hooks:
   - docs/hooks.py
 

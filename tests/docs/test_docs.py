@@ -229,6 +229,36 @@ def test_every_page_is_in_the_nav():
     assert {_name(p) for p in PAGES} <= set(re.findall(r"([\w/-]+\.md)$", nav, flags=re.M))
 
 
+def test_the_home_page_links_every_guide_page():
+    linked = set(re.findall(r"\]\((guide/[\w-]+\.md)", (DOCS / "index.md").read_text()))
+    assert {_name(p) for p in sorted((DOCS / "guide").glob("*.md"))} <= linked
+
+
+def test_the_copy_button_copies_code_that_runs_when_pasted(tmp_path, monkeypatch):
+    """The page's copy script (docs/javascripts/copy-code.js, run by Node) turns the scenes
+    page's first session into its code alone, which runs as a script."""
+    import shutil
+    import subprocess
+
+    script = DOCS / "javascripts" / "copy-code.js"
+    config = (ROOT / "mkdocs.yml").read_text()
+    assert "content.code.copy" in config and "javascripts/copy-code.js" in config
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("needs Node.js to run the page's script")
+    session = re.search(r"```python\n(>>> .*?)```", (DOCS / "guide" / "scenes.md").read_text(),
+                        flags=re.S).group(1)
+    copied = subprocess.run(
+        [node, "-e", "process.stdout.write(require(process.argv[1]).codeOfSession("
+         "require('fs').readFileSync(0, 'utf8')))", str(script)],
+        input=session, capture_output=True, text=True, check=True).stdout
+    assert ">>>" not in copied and "[0.424, -0.394]" not in copied
+    assert copied.splitlines() == [line[4:] for line in session.splitlines()
+                                   if line.startswith((">>> ", "... "))]
+    monkeypatch.chdir(tmp_path)
+    exec(compile(copied, "copied", "exec"), {})
+
+
 def test_every_reference_to_the_physics_names_a_section_of_it():
     """Each "docs/physics.md, section N" (or "sections N-M") of the code and docs exists."""
     headings = set(re.findall(r"^##+ (\d+(?:\.\d+)?) ", (DOCS / "physics.md").read_text(),
