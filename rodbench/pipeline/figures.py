@@ -7,7 +7,7 @@ In the manner of paper Figs. 7 and 8, for one design (``rodbench design --plot``
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -15,11 +15,15 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+TICKS = 6
+"""Most ticks on an axis of the figure."""
+
 
 class DrawnDesign(Protocol):
     """What the figure draws of a design (a :class:`rodbench.DesignResult` has it all): the
     node count, the three shapes (N, 2) and their turning angles (N-2,), whether the design
-    reaches the target and its largest node distance over ``L``, read-only."""
+    reaches the target and its largest node distance over ``L``, and with a material the made
+    rod's numbers (``physical``: the shapes are then in metres), read-only."""
 
     @property
     def n_nodes(self) -> int: ...
@@ -48,6 +52,9 @@ class DrawnDesign(Protocol):
     @property
     def max_deviation(self) -> float: ...
 
+    @property
+    def physical(self) -> dict[str, Any]: ...
+
 
 def _shapes_title(result: DrawnDesign) -> str:
     """The shapes panel's title: it says when the design misses the target, and by how much."""
@@ -56,12 +63,28 @@ def _shapes_title(result: DrawnDesign) -> str:
     return f"shapes: the design misses the target by {result.max_deviation:.3g} L"
 
 
+def _few_short_ticks(ax: Axes, integer: bool = False) -> None:
+    """At most :data:`TICKS` ticks an axis (whole numbers along ``x`` where ``integer``),
+    their labels short (a power of ten shared on the axis beyond 1e-3 to 1e4, rather than
+    written on every label), so that no two overlap."""
+    from matplotlib.ticker import MaxNLocator, ScalarFormatter
+
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(MaxNLocator(nbins=TICKS, steps=[1, 2, 2.5, 5, 10],
+                                           integer=integer and axis is ax.xaxis))
+        formatter = ScalarFormatter(useOffset=True)
+        formatter.set_powerlimits((-3, 4))
+        axis.set_major_formatter(formatter)
+
+
 def _draw_shapes(ax: Axes, result: DrawnDesign) -> None:
     ax.plot(*result.target.T, "o", ms=3, color="black", label="target")
     ax.plot(*result.deformed.T, "-", color="tab:red", label="design, deformed")
     ax.plot(*result.natural_xy.T, "--", color="tab:blue", label="design, natural")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set(xlabel="x", ylabel="y", title=_shapes_title(result))
+    units = "m" if result.physical else "the target's units"
+    ax.set(xlabel=f"x, {units}", ylabel=f"y, {units}", title=_shapes_title(result))
+    _few_short_ticks(ax)
     ax.legend()
 
 
@@ -70,7 +93,8 @@ def _draw_angles(ax: Axes, result: DrawnDesign) -> None:
     ax.plot(nodes, result.target_turning, "o", ms=3, color="black", label="target")
     ax.plot(nodes, result.deformed_turning, "-", color="tab:red", label="design, deformed")
     ax.plot(nodes, result.natural_turning, "--", color="tab:blue", label="design, natural")
-    ax.set(xlabel="node", ylabel="turning angle, rad", title="turning angles")
+    ax.set(xlabel="node (0 at the clamp)", ylabel="turning angle, rad", title="turning angles")
+    _few_short_ticks(ax, integer=True)
     ax.legend()
 
 

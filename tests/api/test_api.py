@@ -206,6 +206,38 @@ def test_design_plot_draws_both_panels(target):
     assert result.plot(ax) is ax.figure and len(ax.get_lines()) == 3
 
 
+def _overlapping_tick_labels(fig) -> list[tuple[str, str]]:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer, pairs = canvas.get_renderer(), []
+    for axis in [a for ax in fig.axes for a in (ax.xaxis, ax.yaxis)]:
+        labels = [t for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+        boxes = [t.get_window_extent(renderer) for t in labels]
+        pairs += [(labels[i].get_text(), labels[j].get_text()) for i in range(len(boxes))
+                  for j in range(i + 1, len(boxes)) if boxes[i].overlaps(boxes[j])]
+    return pairs
+
+
+@pytest.mark.parametrize(("scale", "shift", "turn"), [(1.0, 0.0, 0.0), (1e-3, 0.0, 0.0),
+                                                      (1e3, 123456.0, 0.0), (1.0, 0.0, -1.5)])
+def test_the_design_plot_has_no_overlapping_tick_labels_and_says_its_units(scale, shift, turn):
+    sagged = rodbench.forward(rodbench.turning_to_xy(np.full(39, 0.03), dl=0.025),
+                              dl_over_lgb=0.02).xy
+    c, s = np.cos(turn), np.sin(turn)
+    result = rodbench.design(sagged @ np.array([[c, s], [-s, c]]) * scale + shift,
+                             dl_over_lgb=0.02)
+    fig = result.plot()
+    assert _overlapping_tick_labels(fig) == []
+    shapes, angles = fig.axes
+    assert (shapes.get_xlabel(), shapes.get_ylabel()) == ("x, the target's units",
+                                                          "y, the target's units")
+    assert angles.get_ylabel() == "turning angle, rad"
+    made = rodbench.design(sagged * 0.2, rod=rodbench.Rod(1e8, 1e-3, 1000.0))
+    assert made.plot().axes[0].get_xlabel() == "x, m"  # a material: SI units
+
+
 def test_an_unconverged_solve_is_the_same_error_and_never_ok(tmp_path, capsys, monkeypatch):
     module = importlib.import_module("rodbench.pipeline.deformed")
 
