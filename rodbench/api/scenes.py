@@ -125,7 +125,7 @@ def resolve_scene(scene: SceneLike | None, rod: Rod | None, shape: Shape) -> Sce
         if profile is not None and len(profile) != n_nodes:
             raise InputError(f"the radius profile has {len(profile)} radii; the rod has "
                              f"{n_nodes} nodes and needs one per node: give {n_nodes} radii, "
-                             f"or the rod {len(profile)} nodes (--n-nodes or --resample)")
+                             f"or the rod {len(profile)} nodes (--resample; design: --n-nodes)")
         resolved = _scene_of_mapping(scene, rod, shape)
     else:
         raise InputError(f"scene must be a rodbench.Scene or a mapping, got "

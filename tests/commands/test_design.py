@@ -166,6 +166,6 @@ def test_a_radius_profile_of_another_length_is_refused_saying_how_to_fit_it(tmp_
     status, _, err = run_cli(*args)
     assert status == 2 and not (tmp_path / "n.csv").exists()
     assert f"the radius profile has 30 radii; the rod has {NATURAL.size + 2} nodes" in err
-    assert "or the rod 30 nodes (--n-nodes or --resample)" in err
+    assert "or the rod 30 nodes (--resample; design: --n-nodes)" in err
     status, out, _ = run_cli(*args, "--n-nodes", 30, "--json")
     assert status in (0, 5) and json.loads(out)["n_nodes"] == 30  # asked for: the profile's
