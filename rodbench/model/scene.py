@@ -9,7 +9,8 @@ loaded by its own weight. A :class:`Scene` generalises it (docs/physics.md, sect
   ``b_k = (r_k / r)^4`` and ``m_k = (r_k / r)^2``;
 - the loads: point masses at nodes, as fractions of the uniform rod's own mass (a tip mass),
   and point forces ``(F_x, F_y)`` at nodes, as fractions of its own weight (a pull), with a
-  gravity scale on every weight (buoyancy: ``1 - rho_fluid / rho``);
+  gravity scale on every weight (buoyancy: ``1 - rho_fluid / rho``; the physical inputs let
+  the fluid lift the rod alone, :func:`buoyancy_on_the_rod`);
 - the supports: clamped at node 0 and free (the default), clamped at both ends (the far end's
   point and angle) or clamped and pinned (the far end's point). Every support has a static
   solver (:mod:`rodbench.model.scene_static` for the clamped-free scenes,
