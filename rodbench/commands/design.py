@@ -15,6 +15,7 @@ from rodbench.api import design
 from rodbench.commands._common import (
     add_material_arguments,
     add_output_argument,
+    check_inputs_kept,
     check_output_folder,
     material_keywords,
     save_plot,
@@ -35,8 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "design",
         help="find the natural shape that deforms into a target under gravity",
-        description="Read a target deformed shape as CSV (header x,y, from the clamped end to "
-        "the free end) and write the natural (undeformed) "
+        description="Read a target deformed shape as CSV (x,y a line, header optional; "
+        "from the clamp to the free end) and write the natural (undeformed) "
         "shape whose static equilibrium under gravity matches it, in the same units and "
         "frame. The points are fitted as measurements (clamp, length and noise fitted unless "
         "given). When the design misses the target (no rod holds it, the rod loaded from "
@@ -164,6 +165,7 @@ def run_thickness(args: argparse.Namespace) -> int:
 
 def run(args: argparse.Namespace) -> int:
     check_output_folder("-o", args.output)
+    check_inputs_kept(args)
     if args.space == THICKNESS_SPACE:
         return run_thickness(args)
     for option in ("radius_range", "natural"):

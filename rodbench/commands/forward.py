@@ -17,6 +17,7 @@ from rodbench.api.deformed import MODELS
 from rodbench.commands._common import (
     add_material_arguments,
     add_output_argument,
+    check_inputs_kept,
     material_keywords,
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
@@ -30,9 +31,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "forward",
         help="deform a natural shape under gravity",
-        description="Read a natural (undeformed) shape as CSV (header x,y, node 0 clamped, "
-        "first edge clamped) and write the deformed shape under gravity, in the same units "
-        "and frame.",
+        description="Read a natural (undeformed) shape as CSV (x,y a line, header optional; "
+        "node 0 clamped, first edge clamped) and write the deformed shape under gravity, in "
+        "the same units and frame.",
     )
     p.add_argument("natural", metavar="NATURAL.csv", help="natural shape")
     add_output_argument(p, metavar="DEFORMED.csv", required=True,
@@ -63,6 +64,7 @@ def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float
 
 
 def run(args: argparse.Namespace) -> int:
+    check_inputs_kept(args)
     scene = scene_keyword(args)
     result = forward(args.natural, **material_keywords(args), model=args.model,
                      radius_over_dl=args.radius_over_dl, resample=args.resample, **scene)
