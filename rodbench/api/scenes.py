@@ -13,7 +13,9 @@ material is (``rod=``) and nondimensional where ``dl_over_lgb`` is:
 - ``stiffness``, ``weight`` (relative profiles, as :class:`~rodbench.Scene` has them) and
   ``gravity_scale`` (a factor on every weight): the same either way;
 - ``far_end``: ``[X, Y]`` (pinned there) or ``[X, Y, ANGLE]`` (clamped there, its last edge at
-  the angle), in the shape's units and frame, either way.
+  the angle), in the shape's units and frame, either way;
+- ``magnetic_field``, ``magnetisation`` (A/m) or ``magnetoelastic_number``,
+  ``magnetisation_angle``: :func:`rodbench.model.magnetic.magnetic_keywords`.
 
 The shape fixes what the units need: its number of nodes and, with a rod, its length in m
 (the weight of the uniform reference rod is ``rho pi r^2 L g``).
@@ -31,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from rodbench.errors import InputError
+from rodbench.model.magnetic import MAGNETIC_KEYS, magnetic_keywords
 from rodbench.model.parameters import Rod
 from rodbench.model.scene import Scene
 from rodbench.model.units import check_mass
@@ -40,7 +43,7 @@ SceneLike = Scene | Mapping[str, Any]
 """A :class:`~rodbench.Scene`, or a mapping of the keys of this module's table."""
 
 KEYS = ("tip_mass", "buoyancy", "radius_profile", "point_masses", "point_forces", "stiffness",
-        "weight", "gravity_scale", "far_end")
+        "weight", "gravity_scale", "far_end", *MAGNETIC_KEYS)
 """The keys a scene mapping may have."""
 
 
@@ -88,10 +91,9 @@ def scene_arguments(toml: str | None, tip_mass: float | None, buoyancy: float | 
     scene = {} if toml is None else read_scene_toml(toml)
     if far_end is not None:
         scene["far_end"] = far_end.split(",")
-    if tip_mass is not None:
-        scene["tip_mass"] = tip_mass
-    if buoyancy is not None:
-        scene["buoyancy"] = buoyancy
+    for key, value in (("tip_mass", tip_mass), ("buoyancy", buoyancy)):
+        if value is not None:
+            scene[key] = value
     if radius_profile is not None:
         scene["radius_profile"] = read_radius_profile(radius_profile)
     return scene or None
@@ -103,14 +105,14 @@ def scene_nodes(scene: SceneLike | None) -> int | None:
         return None
     if isinstance(scene, Scene):
         return scene.n_nodes
-    for key, extra in (("radius_profile", 0), ("weight", 0), ("stiffness", 2)):
-        if scene.get(key) is not None:
+    for key, extra in (("radius_profile", 0), ("weight", 0), ("stiffness", 2),
+                       ("magnetisation", 1), ("magnetoelastic_number", 1)):
+        if isinstance(scene.get(key), list | tuple | np.ndarray):
             return len(scene[key]) + extra
     return None
 
 
-def _mass_units(rod: Rod | None, length: float) -> float:
-    """The uniform reference rod's own mass, kg with a rod, else 1 (masses are fractions)."""
+def _mass_units(rod: Rod | None, length: float) -> float:  # kg with a rod, else 1 (fractions)
     return 1.0 if rod is None else rod.density * math.pi * rod.radius**2 * length
 
 
@@ -166,8 +168,8 @@ def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, shape: Shape) -
     check_mass("the tip mass", tip, tip / mass_units, rod is not None)
     if tip > 0.0:
         masses.append((-1, tip / mass_units))
-    forces = [(node, _number("F_x", fx) / _weight_units(rod, mass_units),
-               _number("F_y", fy) / _weight_units(rod, mass_units))
+    weight_units = mass_units * (1.0 if rod is None else rod.gravity)
+    forces = [(node, _number("F_x", fx) / weight_units, _number("F_y", fy) / weight_units)
               for node, fx, fy in _pairs(scene.get("point_forces", ()), 3, "point_forces")]
     stiffness, weight = scene.get("stiffness"), scene.get("weight")
     profile = scene.get("radius_profile")
@@ -185,7 +187,8 @@ def _scene_of_mapping(scene: Mapping[str, Any], rod: Rod | None, shape: Shape) -
         scale *= 1.0 - fluid
     support, far_end = _support(scene.get("far_end"), shape)
     return Scene(stiffness=stiffness, weight=weight, point_masses=masses, point_forces=forces,
-                 gravity_scale=scale, support=support, far_end=far_end)
+                 gravity_scale=scale, support=support, far_end=far_end,
+                 **magnetic_keywords(scene, rod, shape.length, profile))
 
 
 def _support(far_end: Any, shape: Shape) -> tuple[str, tuple[float, ...] | None]:
@@ -202,10 +205,6 @@ def _support(far_end: Any, shape: Shape) -> tuple[str, tuple[float, ...] | None]
     point = (np.array(values[:2]) - shape.origin) / shape.length
     return (("clamped-pinned", tuple(point)) if len(values) == 2
             else ("clamped-clamped", (*point, values[2])))
-
-
-def _weight_units(rod: Rod | None, mass_units: float) -> float:
-    return 1.0 if rod is None else mass_units * rod.gravity
 
 
 def _radii(profile: Any) -> list[float]:

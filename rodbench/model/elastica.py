@@ -10,13 +10,16 @@ carried across the section at ``s``:
     x' = cos(theta),  y' = sin(theta),
     theta(0) = theta0,  m(1) = 0,  x(0) = y(0) = 0.
 
-For a straight rod without a tip force this is ``theta'' = q (1 - s) cos(theta)``. Solved with
-:func:`scipy.integrate.solve_bvp` and continuation in the load.
+For a straight rod without a tip force this is ``theta'' = q (1 - s) cos(theta)``. A
+hard-magnetic rod (docs/physics.md, section 14) adds the body torque of its magnetisation,
+``m' = ... + lam(s) sin(theta + alpha(s) - phi_B)`` with ``lam = A M |B| L^2 / EI``
+(:func:`magnetic_elastica`). Solved with :func:`scipy.integrate.solve_bvp` and continuation in
+the load.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -131,3 +134,69 @@ def loaded_elastica(q: float, *, kappabar: Callable[[np.ndarray], np.ndarray] | 
             raise RuntimeError(f"solve_bvp failed at {fraction:.3g} of the load: {sol.message}")
         s, state = sol.x, sol.y
     return Elastica(q=float(q), s=s, theta=state[0], x=state[2], y=state[3], dense=sol.sol)
+
+
+def magnetic_elastica(lam: Sequence[float], field_angle: float, *,
+                      alpha: Sequence[float] | None = None, q: float = 0.0,
+                      kappabar: Callable[[np.ndarray], np.ndarray] | None = None,
+                      theta0: float = 0.0, tol: float = 1e-10) -> Elastica:
+    """The hard-magnetic elastica of a rod in K equal segments, each magnetised uniformly:
+    ``(theta' - kappabar)' = q (1 - s) cos(theta) + lam_i sin(theta + alpha_i - phi_B)`` on
+    segment i (docs/physics.md, section 14), ``lam_i = A M_i |B| L^2 / EI`` the magneto-elastic
+    number, ``alpha_i`` the magnetisation's angle to the tangent (0 when None), ``phi_B`` the
+    field's angle.
+
+    Each segment is its own unknown on ``[0, 1]``, joined to the next by continuity of
+    ``theta``, the moment and the position, so that the torque's jumps fall on mesh nodes;
+    :func:`scipy.integrate.solve_bvp` with continuation in the loads (steps of at most 2).
+
+    Examples
+    --------
+    A uniform magnetisation along the rod is a dead tip force ``lam`` along the field:
+    across a straight rod, Mattiasson's ``P L^2 / EI = 1`` rises by 0.30172 L:
+
+    >>> tip = magnetic_elastica([1.0], np.pi / 2).tip
+    >>> round(float(tip[1]), 5)
+    0.30172
+    """
+    lam_i = np.asarray(lam, dtype=float)
+    k = lam_i.size
+    alpha_i = np.zeros(k) if alpha is None else np.asarray(alpha, dtype=float)
+    curvature = (lambda t: np.zeros_like(t)) if kappabar is None else kappabar
+    h = 1.0 / k
+    t = np.linspace(0.0, 1.0, 101)
+    arc = (np.arange(k)[:, None] + t[None, :]) * h                      # (k, nodes)
+    state = np.zeros((4 * k, t.size))
+    state[0::4] = theta0 + arc * 0.0
+    state[2::4] = arc * np.cos(theta0)
+    state[3::4] = arc * np.sin(theta0)
+
+    def bc(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        joins = [a[4 * i:4 * i + 4] - b[4 * i - 4:4 * i] for i in range(1, k)]
+        return np.concatenate([[a[0] - theta0, a[2], a[3], b[4 * k - 3]], *joins])
+
+    steps = max(1, int(np.ceil(max(q, float(np.max(np.abs(lam_i)))) / 2.0)))
+    sol = None
+    for fraction in np.linspace(1.0 / steps, 1.0, steps):
+
+        def rhs(x: np.ndarray, y: np.ndarray, fraction: float = fraction) -> np.ndarray:
+            out = np.empty_like(y)
+            for i in range(k):
+                s = (i + x) * h
+                theta = y[4 * i]
+                out[4 * i] = h * (curvature(s) + y[4 * i + 1])
+                out[4 * i + 1] = h * fraction * (
+                    q * (1.0 - s) * np.cos(theta)
+                    + lam_i[i] * np.sin(theta + alpha_i[i] - field_angle))
+                out[4 * i + 2] = h * np.cos(theta)
+                out[4 * i + 3] = h * np.sin(theta)
+            return out
+
+        sol = solve_bvp(rhs, bc, t, state, tol=tol, max_nodes=100000)
+        if not sol.success:
+            raise RuntimeError(f"solve_bvp failed at {fraction:.3g} of the load: {sol.message}")
+        t, state = sol.x, sol.y
+    s_all = np.concatenate([(i + t[:-1] if i < k - 1 else i + t) * h for i in range(k)])
+    pick = [np.concatenate([state[4 * i + j, :-1] if i < k - 1 else state[4 * i + j]
+                            for i in range(k)]) for j in (0, 2, 3)]
+    return Elastica(q=float(q), s=s_all, theta=pick[0], x=pick[1], y=pick[2])

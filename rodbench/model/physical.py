@@ -14,7 +14,8 @@ A scene given for the shape's nodes (:class:`~rodbench.model.scene.Scene`) is ca
 arc length: profiles are interpolated, a point load at a node is shared between the two grid
 nodes around its arc length, masses and forces keep their values in kg and N, and a far end
 held at a point stays at that point (a clamped far end straddles its clamp as the first edge
-does).
+does). A magnetisation, constant on each of the shape's edges, is exactly the dead forces at the
+shape's points where it changes (:mod:`rodbench.model.magnetic`), carried over as point forces.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import numpy as np
 
 from rodbench.model.continuum import Grid, SmoothCurve, extrapolate
 from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.magnetic import weight_fraction_forces
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 
@@ -101,7 +103,12 @@ class PhysicalRod:
         for node, mass in scene.point_masses:
             for k, share in self._shares(grid, s_points[node]):
                 masses[k] = masses.get(k, 0.0) + share * mass * units
-        for node, fx, fy in scene.point_forces:
+        point_forces = list(scene.point_forces)
+        if scene.is_magnetic:
+            point_forces += weight_fraction_forces(
+                self.n_points, self.spacing / self.lgb, scene.magnetoelastic_number,
+                scene.magnetisation_angle, scene.magnetic_field)
+        for node, fx, fy in point_forces:
             for k, share in self._shares(grid, s_points[node]):
                 forces[k] = forces.get(k, np.zeros(2)) + share * units * np.array([fx, fy])
         node_s = grid.node_s

@@ -10,6 +10,9 @@ loaded by its own weight. A :class:`Scene` generalises it (docs/physics.md, sect
 - the loads: point masses at nodes, as fractions of the uniform rod's own mass (a tip mass),
   and point forces ``(F_x, F_y)`` at nodes, as fractions of its own weight (a pull), with a
   gravity scale on every weight (buoyancy: ``1 - rho_fluid / rho``);
+- a magnetisation in a uniform field (a hard-magnetic rod): the magneto-elastic number
+  ``lam_e = A M_e |B| L^2 / EI`` of each edge, its angle to the tangent and the field's
+  direction, which act as dead forces at the nodes (:mod:`rodbench.model.magnetic`);
 - the supports: clamped at node 0 and free (the default), clamped at both ends (the far end's
   point and angle) or clamped and pinned (the far end's point). Every support has a static
   solver (:mod:`rodbench.model.scene_static` for the clamped-free scenes,
@@ -28,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rodbench.errors import InputError
+from rodbench.model import magnetic
 from rodbench.model.parameters import Rod, gravity_weight
 from rodbench.validation import check_real
 
@@ -179,6 +183,15 @@ class Scene:
     far_end : (x, y) or (x, y, angle), optional
         The far support in units of the rod length, relative to the clamp: its point, and its
         angle where it is clamped.
+    magnetic_field : (B_x, B_y), optional
+        The uniform field's direction (normalised; its strength is in the magneto-elastic
+        number); without it the rod is not magnetic.
+    magnetoelastic_number : float or sequence of float, default 0
+        ``lam_e = A M_e |B| L^2 / EI`` of each of the N-1 edges (one number: every edge),
+        signed (negative: magnetised the other way), ``L = (N - 1) dl``
+        (docs/physics.md, section 14).
+    magnetisation_angle : float or sequence of float, default 0
+        The magnetisation's angle to each edge's tangent, radians (0: along the rod).
 
     Raises
     ------
@@ -192,6 +205,8 @@ class Scene:
     True
     >>> Scene(point_masses=[(-1, 0.5)]).describe()
     'point mass 0.5 at node -1'
+    >>> Scene(magnetic_field=(0, 2), magnetoelastic_number=3).describe()
+    'magnetoelastic number 3 in a field at 1.5708 rad'
     >>> Scene(point_masses=[(-1, -0.1)])
     Traceback (most recent call last):
     ...
@@ -205,6 +220,9 @@ class Scene:
     gravity_scale: float = 1.0
     support: str = "clamped-free"
     far_end: tuple[float, ...] | None = None
+    magnetic_field: tuple[float, float] | None = None
+    magnetoelastic_number: magnetic.EdgeValues = 0.0
+    magnetisation_angle: magnetic.EdgeValues = 0.0
 
     def __post_init__(self) -> None:
         if self.support not in SUPPORTS:
@@ -218,6 +236,12 @@ class Scene:
             "point_forces": _point_forces(self.point_forces),
             "gravity_scale": scale,
             "far_end": _far_end(self.support, self.far_end),
+            "magnetic_field": (None if self.magnetic_field is None
+                               else magnetic.field_direction(self.magnetic_field)),
+            "magnetoelastic_number": magnetic.edge_values("magnetoelastic_number",
+                                                          self.magnetoelastic_number),
+            "magnetisation_angle": magnetic.edge_values("magnetisation_angle",
+                                                        self.magnetisation_angle),
         }
         for name, value in values.items():
             object.__setattr__(self, name, value)
@@ -284,7 +308,12 @@ class Scene:
         """Today's scene: a uniform clamped-free rod under its own weight, nothing else."""
         return (self.stiffness is None and self.weight is None and not self.point_masses
                 and not self.point_forces and self.gravity_scale == 1.0
-                and self.support == "clamped-free")
+                and self.support == "clamped-free" and not self.is_magnetic)
+
+    @property
+    def is_magnetic(self) -> bool:
+        """A magnetised rod in a field (docs/physics.md, section 14)."""
+        return self.magnetic_field is not None
 
     @property
     def n_nodes(self) -> int | None:
@@ -293,6 +322,9 @@ class Scene:
             return len(self.weight)
         if self.stiffness is not None:
             return len(self.stiffness) + 2
+        for values in (self.magnetoelastic_number, self.magnetisation_angle):
+            if self.is_magnetic and isinstance(values, tuple):
+                return len(values) + 1
         return None
 
     def describe(self) -> str:
@@ -306,6 +338,12 @@ class Scene:
             parts.append(f"gravity scale {self.gravity_scale:g}")
         if self.support != "clamped-free":
             parts.append(f"{self.support} at {', '.join(f'{v:g}' for v in self.far_end)}")
+        if self.is_magnetic:
+            lam = self.magnetoelastic_number
+            number = (f"{lam:g}" if isinstance(lam, float)
+                      else f"profile over {len(lam)} edges")
+            angle = math.atan2(self.magnetic_field[1], self.magnetic_field[0])
+            parts.append(f"magnetoelastic number {number} in a field at {angle:.5g} rad")
         return ", ".join(parts)
 
     def check_nodes(self, n_nodes: int) -> None:
@@ -323,6 +361,9 @@ class Scene:
             if node % n_nodes == 0:
                 raise InputError(f"a {what} at node 0 is carried by the clamp; put it on "
                                  "nodes 1 to N-1")
+        if self.is_magnetic:
+            magnetic.per_edge(self.magnetoelastic_number, n_nodes - 1)
+            magnetic.per_edge(self.magnetisation_angle, n_nodes - 1)
 
     def tail(self, first_edge: int, n_nodes: int) -> Scene:
         """The scene of the sub-rod from node ``first_edge`` of a rod of ``n_nodes`` nodes to
@@ -340,11 +381,17 @@ class Scene:
                        if k % n_nodes > first_edge)
         forces = tuple((k % n_nodes - first_edge, fx * units, fy * units)
                        for k, fx, fy in self.point_forces if k % n_nodes > first_edge)
+        # lam is in units of the rod's length squared: the sub-rod's is 1 / units of it
+        lam, angle = self.magnetoelastic_number, self.magnetisation_angle
+        lam = (lam / units**2 if isinstance(lam, float)
+               else tuple(v / units**2 for v in lam[first_edge:]))
         return Scene(
             stiffness=None if self.stiffness is None else self.stiffness[first_edge:],
             weight=None if self.weight is None else self.weight[first_edge:],
             point_masses=masses, point_forces=forces, gravity_scale=self.gravity_scale,
-            support=self.support, far_end=self.far_end,
+            support=self.support, far_end=self.far_end, magnetic_field=self.magnetic_field,
+            magnetoelastic_number=lam,
+            magnetisation_angle=(angle if isinstance(angle, float) else angle[first_edge:]),
         )
 
     def node_loads(self, n_nodes: int, dl_over_lgb: float) -> NodeLoads:
@@ -369,6 +416,9 @@ class Scene:
         force = np.zeros((n_nodes, 2))
         for k, fx, fy in self.point_forces:
             force[k] += (gamma * units * fx, gamma * units * fy)
+        if self.is_magnetic:
+            force += magnetic.node_forces(n_nodes, self.magnetoelastic_number,
+                                          self.magnetisation_angle, self.magnetic_field)
         mass[0] = 0.0
         force[0] = 0.0
         bend = (np.ones(n_nodes - 2) if self.stiffness is None
