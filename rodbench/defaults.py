@@ -146,3 +146,7 @@ THICKNESS_RADIUS_RANGE = (0.5, 2.0)
 """Bounds ``[r_min, r_max]`` of every edge's radius over the reference radius in the
 ``thickness`` design space: stiffness from 1/16 to 16 times the reference rod's, weight from
 1/4 to 4 times (docs/physics.md, section 12)."""
+MAGNETISATION_MAX = 30.0
+"""Bound of every magneto-elastic number ``|lam| = A |M| B L^2 / EI`` of the ``magnetisation``
+design space: a 20 mm silicone rod (E = 1 MPa, r = 0.5 mm) magnetised to 100 kA/m reaches 30
+at 47 mT, the field strength of magnetic soft robots' coils (docs/physics.md, section 14)."""

@@ -127,8 +127,13 @@ def scene_kind(problem: Problem) -> str:
 
 
 def supports(cls: type[Solver], problem: Problem) -> bool:
-    """Whether solver ``cls`` claims the scene of ``problem``."""
-    return scene_kind(problem) in cls.scenes
+    """Whether solver ``cls`` claims the scene of ``problem``: a scene it lists, or a problem
+    posed in a space that sets its scene's magnetisation (the space carries that scene's exact
+    sensitivities, docs/physics.md, section 14) for a solver that searches the space."""
+    if scene_kind(problem) in cls.scenes:
+        return True
+    spec = str(problem.tags.get("space", ""))
+    return spec.split(":")[0] == "magnetisation" and cls.in_spaces(spec)
 
 
 solver_registry: Registry[type[Solver]] = Registry("solver", "rodbench.solvers",

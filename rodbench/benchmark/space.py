@@ -52,7 +52,7 @@ def space_of(problem: Problem) -> DesignSpace | None:
     space's given natural shape is ``tags["natural"]`` (straight where it has none)."""
     spec = problem.tags.get("space")
     return None if spec is None else parse_space(spec, problem.n_nodes,
-                                                 problem.tags.get("natural"))
+                                                 problem.tags.get("natural"), problem.scene)
 
 
 # -- the views a solver searches a space through -------------------------------------------
@@ -113,7 +113,8 @@ class SpaceObjective(CountedObjective):
     _renamed: ClassVar[Mapping[str, str]] = {"best_natural": "best"}
 
     def __init__(self, base: Objective, box: SolverBox) -> None:
-        if box.space.designs_scene and base.problem.scene is not None:
+        if (box.space.designs_scene and not box.space.keeps_scene
+                and base.problem.scene is not None):
             raise InputError(f"the {box.space.name} space sets the rod's scene; a problem in a "
                              f"scene of its own ({base.problem.scene.describe()}) cannot be "
                              "posed in it")

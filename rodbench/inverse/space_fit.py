@@ -111,11 +111,10 @@ def default_starts(space: DesignSpace, turning: np.ndarray, theta0: float,
     (docs/physics.md, section 4) of the target's turning angles ``turning`` and of those
     angles themselves: where a design of the space holds the target exactly, the first is it.
     In a space that sets the scene (the thickness space) its projection of the target
-    (:meth:`DesignSpace.fit_target`: the moment balance, clipped into the bounds) and the
-    reference rod."""
+    (:meth:`DesignSpace.fit_target`: the moment balance, clipped into the bounds) and its
+    :meth:`DesignSpace.fit` (the reference rod; no magnetisation)."""
     if space.designs_scene:
-        return [space.fit_target(turning, theta0, dl_over_lgb),
-                space.clip(np.ones(space.dimension))]
+        return [space.fit_target(turning, theta0, dl_over_lgb), space.fit(turning)]
     closed = natural_from_turning(turning, dl_over_lgb, theta0)
     natural = np.clip(closed.natural, -math.pi + 1e-3, math.pi - 1e-3)
     return [space.fit(natural), space.fit(turning)]

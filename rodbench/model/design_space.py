@@ -9,7 +9,11 @@ of an N-node rod, with its exact Jacobian ``d dthbar / dp`` (docs/physics.md, se
   along the rod;
 - ``thickness``: a given natural shape (straight by default) and the radius of each edge free
   within ``[r_min, r_max]``: the parameters set the rod's scene (its stiffness and weight
-  profiles), not its natural shape (:attr:`DesignSpace.designs_scene`).
+  profiles), not its natural shape (:attr:`DesignSpace.designs_scene`);
+- ``magnetisation`` (per edge) or ``magnetisation:K`` (K equal segments): a given natural
+  shape in a magnetic scene and the magneto-elastic number of each edge or segment free
+  within ``[-lam_max, lam_max]`` (docs/physics.md, section 14); it keeps the problem's scene
+  (field, weight, profiles) and sets its magnetisation.
 
 The spaces are the model's: a space reads of a problem only the target's turning angles, its
 clamp angle, ``dl_over_lgb`` and its scene (:class:`PosedTarget`). The views a solver searches
@@ -29,9 +33,11 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.optimize import least_squares
 
-from rodbench.defaults import SPACE_CURVATURE_MAX, THICKNESS_RADIUS_RANGE
+from rodbench.defaults import MAGNETISATION_MAX, SPACE_CURVATURE_MAX, THICKNESS_RADIUS_RANGE
 from rodbench.errors import InputError
+from rodbench.model import _scene_kernels, magnetic
 from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.geometry import edge_angles
 from rodbench.model.parameters import gravity_weight
 from rodbench.model.profile import (
     edge_sections,
@@ -66,9 +72,9 @@ Posed = TypeVar("Posed", bound=PosedTarget)
 
 MAX_TURNING = math.pi - 1e-3
 """Largest natural turning angle of the ``turning`` space (the forward model needs ``< pi``)."""
-SPACE_KINDS = ("arcs", "spline", "turning", "thickness")
+SPACE_KINDS = ("arcs", "spline", "turning", "thickness", "magnetisation")
 """Names of the design spaces, as ``--space`` spells them (``arcs:K``, ``spline:K``,
-``thickness`` or ``thickness:R_MIN:R_MAX``)."""
+``thickness`` or ``thickness:R_MIN:R_MAX``, ``magnetisation`` or ``magnetisation:K``)."""
 FIT_TOL = 1e-14
 """``ftol``, ``xtol`` and ``gtol`` of the least-squares fit of a space to turning angles."""
 FIT_EVALS = 100
@@ -110,6 +116,8 @@ class DesignSpace:
     labels: tuple[str, ...]
     designs_scene: bool = False
     """The parameters set the rod's scene (:meth:`scene`), not its natural shape."""
+    keeps_scene: bool = False
+    """The space sets part of the problem's own scene (the magnetisation of its field)."""
 
     @property
     def dimension(self) -> int:
@@ -457,14 +465,134 @@ class ThicknessSpace(DesignSpace):
         return {**super().describe(p, length), "radius_ratio": [float(v) for v in ratio]}
 
 
+def _hessian(scene: Scene, theta: np.ndarray, natural: np.ndarray,
+             dl_over_lgb: float) -> tuple[np.ndarray, np.ndarray]:
+    """The scene's gradient and (dense) Hessian over the free edges at edge angles ``theta``
+    (docs/physics.md, section 10)."""
+    n = theta.size + 1
+    loads = scene.loads(n, dl_over_lgb)
+    grad, diag, off = np.empty(n - 2), np.empty(n - 2), np.empty(n - 3)
+    _scene_kernels.gradient_hessian(
+        np.sin(theta), np.cos(theta), np.ascontiguousarray(2.0 * np.tan(0.5 * natural)),
+        loads.stiffness, loads.vertical, loads.horizontal, 1.0, grad, diag, off)
+    return grad, np.diag(diag) + np.diag(off, 1) + np.diag(off, -1)
+
+
+class MagnetisationSpace(DesignSpace):
+    """``magnetisation`` or ``magnetisation:K``: a given natural shape (straight by default)
+    in a magnetic scene, and the magneto-elastic number ``lam = A M B L^2 / EI`` of each edge
+    (edges 1 to N-2; edge 0, in the clamp, takes edge 1's) or of K equal segments free in
+    ``[-lam_max, lam_max]`` (:data:`~rodbench.defaults.MAGNETISATION_MAX`; docs/physics.md,
+    section 14).
+
+    The parameters set the scene's ``magnetoelastic_number`` and keep the rest of it (the
+    field, the magnetisation's angle, the weight, the profiles). The equilibrium is affine in
+    ``lam``: edge j's gradient holds ``a_j lam_j``
+    (:func:`~rodbench.model.magnetic.torque_coefficients`), so ``dg / dp = diag(a) S`` with
+    ``S`` the segments' map (:func:`~rodbench.model.magnetic.segment_matrix`),
+    ``dtheta / dp = -H^{-1} dg / dp``, and the
+    target's own balance ``g(target; lam) = 0`` is a linear least-squares problem in ``p``
+    (:meth:`fit_target`), exact where the target is an equilibrium of the space. What a
+    magnetisation cannot do: its forces sum to zero, so it turns edges but carries no net
+    load, and an edge along its own moment's direction (``sin(theta + alpha - phi_B) = 0``)
+    feels no torque however strong.
+    """
+
+    designs_scene = True
+    keeps_scene = True
+
+    def __init__(self, n_nodes: int, scene: Scene | None, segments: int | None = None,
+                 natural: np.ndarray | None = None,
+                 bound: float = MAGNETISATION_MAX) -> None:
+        if scene is None or not scene.is_magnetic:
+            raise InputError("the magnetisation space needs a magnetic field: give the scene's "
+                             "magnetic_field (--magnetic-field BX,BY)")
+        self.base, self.segments = scene, segments
+        self.name = "magnetisation" if segments is None else f"magnetisation:{segments}"
+        self.n_nodes = n_nodes
+        self.natural = (np.zeros(n_nodes - 2) if natural is None
+                        else np.array(natural, dtype=float))
+        if self.natural.shape != (n_nodes - 2,):
+            raise InputError(f"the natural shape has {self.natural.size} turning angles; a "
+                             f"rod of {n_nodes} nodes needs {n_nodes - 2}")
+        self.matrix = magnetic.segment_matrix(n_nodes, segments)
+        d = self.matrix.shape[1]
+        self.lower, self.upper = np.full(d, -float(bound)), np.full(d, float(bound))
+        self.labels = (tuple(f"lam_{e}" for e in range(1, n_nodes - 1)) if segments is None
+                       else tuple(f"lam_segment_{i}" for i in range(d)))
+
+    def edge_numbers(self, p: np.ndarray) -> np.ndarray:
+        """The magneto-elastic number of every edge, shape (N-1,)."""
+        return self.matrix @ self.clip(p)
+
+    def turning(self, p: np.ndarray) -> np.ndarray:
+        return self.natural.copy()
+
+    def jacobian(self, p: np.ndarray) -> np.ndarray:
+        return np.zeros((self.n_nodes - 2, self.dimension))
+
+    def scene(self, p: np.ndarray) -> Scene:
+        return replace(self.base, magnetoelastic_number=tuple(self.edge_numbers(p)))
+
+    def posed(self, problem: Posed, p: np.ndarray | None) -> Posed:
+        return problem if p is None else replace(problem, scene=self.scene(p))
+
+    def fit(self, turning: np.ndarray) -> np.ndarray:
+        """No magnetisation: turning angles alone fix none (:meth:`fit_target` balances the
+        target)."""
+        return self.clip(np.zeros(self.dimension))
+
+    def _torque_matrix(self, theta: np.ndarray) -> np.ndarray:
+        coefficient = magnetic.torque_coefficients(theta, self.base.magnetisation_angle,
+                                                   self.base.magnetic_field)
+        return coefficient[:, None] * self.matrix[1:]
+
+    def fit_target(self, turning: np.ndarray, theta0: float, dl_over_lgb: float) -> np.ndarray:
+        """The magnetisation that balances the target best: the least-squares solution, in
+        the bounds, of ``g(target; 0) + diag(a) S p = 0`` (no forward solve)."""
+        from scipy.optimize import lsq_linear
+
+        theta = edge_angles(turning, theta0)
+        unmagnetised = replace(self.base, magnetoelastic_number=0.0)
+        g0, _ = _hessian(unmagnetised, theta, self.natural, dl_over_lgb)
+        torque = self._torque_matrix(theta)
+        scale = max(float(np.abs(torque).max()), 1e-300)
+        fitted = lsq_linear(torque / scale, -g0 / scale, bounds=(self.lower, self.upper),
+                            tol=1e-14, lsmr_tol="auto")
+        return self.clip(fitted.x)
+
+    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray,
+                          dl_over_lgb: float) -> np.ndarray:
+        """Exact Jacobian of the node residuals over ``p`` (the class docstring), (2N, d)."""
+        theta = edge_angles(eq.turning, eq.theta0)
+        _, hessian = _hessian(self.scene(p), theta, self.natural, dl_over_lgb)
+        dtheta = -np.linalg.solve(hessian, self._torque_matrix(theta))
+        free = theta[1:]
+        step = np.stack((-np.sin(free)[:, None] * dtheta, np.cos(free)[:, None] * dtheta),
+                        axis=1)
+        n = self.n_nodes
+        nodes = np.zeros((n, 2, self.dimension))
+        nodes[2:] = np.cumsum(step, axis=0)
+        return nodes.reshape(2 * n, self.dimension) / (n - 1)
+
+    def describe(self, p: np.ndarray, length: float) -> dict[str, object]:
+        """Also ``magnetoelastic_number``: ``lam_e`` of every edge, edge 0 (in the clamp)
+        first."""
+        return {**super().describe(p, length),
+                "magnetoelastic_number": [float(v) for v in self.edge_numbers(p)]}
+
+
 _SPEC = re.compile(r"^(?P<kind>[a-z]+)(:(?P<count>\d+))?$")
 _THICKNESS_SPEC = re.compile(r"^thickness(:(?P<low>[0-9.eE+-]+):(?P<high>[0-9.eE+-]+))?$")
 
 
-def parse_space(spec: str, n_nodes: int, natural: np.ndarray | None = None) -> DesignSpace:
+def parse_space(spec: str, n_nodes: int, natural: np.ndarray | None = None,
+                scene: Scene | None = None) -> DesignSpace:
     """The design space ``spec`` (``arcs:K``, ``spline:K``, ``turning``, ``thickness`` or
-    ``thickness:R_MIN:R_MAX``) of an N-node rod; ``natural`` is the given natural shape of
-    the thickness space (straight when not given; the other spaces ignore it).
+    ``thickness:R_MIN:R_MAX``, ``magnetisation`` or ``magnetisation:K``) of an N-node rod;
+    ``natural`` is the given natural shape of the thickness and magnetisation spaces (straight
+    when not given; the other spaces ignore it), ``scene`` the magnetic scene the
+    magnetisation space sets the magnetisation of.
 
     Raises
     ------
@@ -486,6 +614,11 @@ def parse_space(spec: str, n_nodes: int, natural: np.ndarray | None = None) -> D
     if kind == "thickness":
         raise InputError(f"the thickness space is thickness or thickness:R_MIN:R_MAX, got "
                          f"{spec!r}")
+    if kind == "magnetisation":
+        count = None if match["count"] is None else int(match["count"])
+        if count is not None and not 1 <= count <= n_nodes - 2:
+            raise InputError(f"magnetisation:K needs 1 <= K <= {n_nodes - 2}, got {spec!r}")
+        return MagnetisationSpace(n_nodes, scene, count, natural)
     if kind == "turning":
         if match["count"] is not None:
             raise InputError(f"the turning space takes no count, got {spec!r}")

@@ -211,3 +211,33 @@ def critical_magnetoelastic_number(n_nodes: int,
     smallest = eigh_tridiagonal(diag, off, eigvals_only=True, select="i",
                                 select_range=(0, 0))[0]
     return float((n_nodes - 1) ** 2 * smallest)
+
+
+def segment_matrix(n_nodes: int, segments: int | None) -> np.ndarray:
+    """The map from a magnetisation's parameters to its N-1 edges, shape (N-1, d).
+
+    ``segments`` K: the rod in K equal lengths, edge e in segment ``floor(K (e + 1/2) /
+    (N - 1))`` (by its midpoint); None: one parameter per edge 1 to N-2, edge 0 (in the clamp,
+    it turns nothing) taking edge 1's.
+    """
+    n_edges = n_nodes - 1
+    if segments is None:
+        matrix = np.eye(n_edges, n_edges - 1, k=-1)
+        matrix[0, 0] = 1.0
+        return matrix
+    member = np.minimum((segments * (np.arange(n_edges) + 0.5) / n_edges).astype(int),
+                        segments - 1)
+    return (member[:, None] == np.arange(segments)[None, :]).astype(float)
+
+
+def torque_coefficients(theta: np.ndarray, angle: EdgeValues,
+                        direction: tuple[float, float]) -> np.ndarray:
+    """``a_j = dg_j / dlam_j`` of the free edges 1 to N-2 (``theta`` every edge's angle, N-1
+    of them): the equilibrium's ``g_j`` holds ``lam_j (c_x sin(theta_j) - c_y cos(theta_j)) /
+    (N - 1)^2 = -lam_j sin(theta_j + alpha_j - phi_B) / (N - 1)^2``, ``c = R(-alpha_j) b``
+    (module docstring: the load beyond edge j is its own moment)."""
+    theta = np.asarray(theta, dtype=float)
+    n_edges = theta.size
+    unit = edge_moments(n_edges + 1, 1.0, angle, direction) * n_edges**2
+    coefficient = (unit[:, 0] * np.sin(theta) - unit[:, 1] * np.cos(theta)) / n_edges**2
+    return coefficient[1:]
