@@ -29,13 +29,14 @@ exact sensitivity (:func:`~rodbench.model.profile.section_jacobian`) are the mod
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.geometry import check_shape, edge_angles, turning_to_xy, xy_to_turning
+from rodbench.model.magnetic import torque_coefficients
 from rodbench.model.metrics import error_eq7, rod_length
 from rodbench.model.parameters import Rod, gravity_weight
 from rodbench.model.profile import edge_sections, scene_of_sections
@@ -89,7 +90,8 @@ class ThicknessResult:
 
 
 def thickness_from_turning(turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.0,
-                           natural: np.ndarray | None = None) -> ThicknessResult:
+                           natural: np.ndarray | None = None,
+                           field: Scene | None = None) -> ThicknessResult:
     """The radius per edge that makes the target an equilibrium of a given natural shape
     (docs/physics.md, section 12): the sweep of :func:`~rodbench.model.profile.edge_sections`,
     then the certificate of the target in that scene and a forward solve of it.
@@ -104,13 +106,32 @@ def thickness_from_turning(turning: np.ndarray, dl_over_lgb: float, theta0: floa
         Clamp angle.
     natural : ndarray, shape (N-2,), optional
         Natural turning angles; straight (zeros) when not given.
+    field : Scene, optional
+        A magnetic scene (docs/physics.md, section 14): its field and magnetisation angle, its
+        gravity scale and its one ``magnetoelastic_number`` ``lam``, that of the reference
+        section; the rod is magnetised uniformly through its cross-section, so edge e's is
+        ``lam x_e``.
     """
     turning = np.ascontiguousarray(turning, dtype=float)
     natural = np.zeros_like(turning) if natural is None else np.asarray(natural, dtype=float)
-    x, stopped, ambiguous = edge_sections(turning, natural, theta0, gravity_weight(dl_over_lgb))
+    gamma, torque = gravity_weight(dl_over_lgb), None
+    if field is not None:
+        if not field.is_magnetic or not isinstance(field.magnetoelastic_number, float):
+            raise InputError("a taper at uniform magnetisation needs a magnetic field and one "
+                             "magnetoelastic_number")
+        theta = edge_angles(turning, theta0)
+        torque = float(field.magnetoelastic_number) * np.concatenate(([0.0], torque_coefficients(
+            theta, field.magnetisation_angle, field.magnetic_field)))
+        gamma *= field.gravity_scale
+    x, stopped, ambiguous = edge_sections(turning, natural, theta0, gamma, torque)
     if stopped is not None:
         return ThicknessResult(np.sqrt(x), None, stopped, ambiguous, False, math.nan)
     scene = scene_of_sections(x)
+    if field is not None:
+        scene = replace(scene, magnetic_field=field.magnetic_field,
+                        magnetoelastic_number=tuple(float(field.magnetoelastic_number) * x),
+                        magnetisation_angle=field.magnetisation_angle,
+                        gravity_scale=field.gravity_scale)
     certificate = natural_from_turning(turning, dl_over_lgb, theta0, scene=scene)
     solved = solve_scene(natural, dl_over_lgb, theta0, scene)
     target = turning_to_xy(turning, theta0)

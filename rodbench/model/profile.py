@@ -39,9 +39,16 @@ def positive_roots(a: float, b: float, c: float) -> list[float]:
 
 
 def edge_sections(turning: np.ndarray, natural: np.ndarray, theta0: float,
-                  gamma: float) -> tuple[np.ndarray, int | None, tuple[int, ...]]:
+                  gamma: float, torque: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, int | None, tuple[int, ...]]:
     """The sweep from the free end: ``x_e = (r_e / r)^2`` per edge (the balance of
     :mod:`rodbench.inverse.thickness`).
+
+    ``torque`` (per edge, N-1 values) is a magnetisation's torque on edge l per unit section,
+    ``a_l lam`` (:func:`~rodbench.model.magnetic.torque_coefficients`) for a rod magnetised
+    uniformly through its cross-section (``lam_e = lam x_e``; docs/physics.md, section 14):
+    it adds ``a_i lam x_i`` to node i's quadratic and the torques beyond edge i to its
+    constant.
 
     Returns the sections (NaN from a node without a root to the clamp), that node, and the
     nodes with two positive roots.
@@ -54,18 +61,21 @@ def edge_sections(turning: np.ndarray, natural: np.ndarray, theta0: float,
     x[n_edges] = 0.0            # no edge beyond the free end
     beyond = 0.0                # weight of the nodes beyond node i+1
     moment = 0.0                # S_{i+1}: moment of the weight beyond edge i
+    magnetic = 0.0              # the magnetic torques beyond edge i
     ambiguous = []
     for i in range(n_edges - 1, 0, -1):
         cos_i = math.cos(theta[i])
         rest = beyond + 0.5 * x[i + 1]
-        roots = positive_roots(change[i - 1], 0.5 * gamma * cos_i,
-                               gamma * (cos_i * rest + moment))
+        own = 0.0 if torque is None else torque[i]
+        roots = positive_roots(change[i - 1], 0.5 * gamma * cos_i + own,
+                               gamma * (cos_i * rest + moment) + magnetic)
         if not roots:
             x[:i + 1] = np.nan
             return x[:n_edges], i, tuple(ambiguous)
         if len(roots) == 2:
             ambiguous.append(i)
         x[i] = roots[-1]
+        magnetic += own * x[i]
         beyond = rest + 0.5 * x[i]      # now the weight beyond node i
         moment += cos_i * beyond
     x[0] = x[1]
