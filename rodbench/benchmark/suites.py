@@ -14,9 +14,10 @@ from rodbench.benchmark.family import family_registry, get_family
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
 
-SCENE_FAMILIES = ("tip-loaded", "tapered", "buoyant", "clamped-clamped", "clamped-pinned")
+SCENE_FAMILIES = ("tip-loaded", "tapered", "buoyant", "clamped-clamped", "clamped-pinned",
+                  "magnetic")
 """The built-in families of scenes beyond a uniform rod under its own weight (docs/physics.md,
-section 10); only solvers that claim their scenes (:attr:`rodbench.benchmark.solver.Solver.
+sections 10 and 14); only solvers that claim their scenes (:attr:`rodbench.benchmark.solver.Solver.
 scenes`) run on them."""
 BUILTIN_FAMILIES = (
     "random-smooth", "paper-special", "tendril-sweep", "hard", "noisy", "infeasible", "mismatch",
@@ -104,7 +105,8 @@ SUITES: dict[str, Suite] = {
     for suite in (
         Suite("smoke", 1, "small instances of seven families, seconds in all (tests, CI); it "
               "leaves out unreached, tip-loaded, tapered, buoyant, clamped-clamped, "
-              "clamped-pinned, arcs, spline, paper-spaces, thickness and self-contact", _SMOKE),
+              "clamped-pinned, magnetic, arcs, spline, paper-spaces, thickness and "
+              "self-contact", _SMOKE),
         Suite("paper", 1, "the paper's cases: random smooth rods (Fig. 3, 7), the four special "
               "curves (Fig. 8) and the tendril sweep (Fig. 9)", _PAPER),
         Suite("hard", 1, "soft, long, looped, hanging, stiff and multi-equilibrium rods",
@@ -118,11 +120,12 @@ SUITES: dict[str, Suite] = {
               "and the paper's curves, designed in arcs:K and spline:K, and targets held by "
               "a radius per edge, designed in thickness (heuristic and model-based solvers "
               "and space-lm search the spaces, statics the thickness space)", _MAKE),
-        Suite("full", 7, "every instance of every family but one, seed 0; it leaves out "
+        Suite("full", 8, "every instance of every family but one, seed 0; it leaves out "
               "self-contact",
               tuple(m for family in BUILTIN_FAMILIES for m in _all(family))),
-        Suite("scenes", 2, "tip-loaded, tapered and buoyant rods and rods held at both ends "
-              "(clamped-clamped, clamped-pinned), for the solvers that claim their scenes",
+        Suite("scenes", 3, "tip-loaded, tapered and buoyant rods, rods held at both ends "
+              "(clamped-clamped, clamped-pinned) and magnetic rods, for the solvers that claim "
+              "their scenes",
               tuple(m for family in SCENE_FAMILIES for m in _all(family))),
         Suite("train", 1, "training instances for rodbench tune: random smooth, noisy and "
               "soft rods drawn with seed 1, disjoint from the test suites", _TRAIN),

@@ -200,3 +200,18 @@ def test_bad_magnetic_scenes_say_what_is_wrong_in_one_sentence():
         forward(straight(), rod=ROD, scene=magnetic_scene([1e4] * 7))
     with pytest.raises(InputError, match="magnetoelastic_number"):
         forward(straight(), dl_over_lgb=0.01, scene=magnetic_scene(1e4))
+
+
+def test_a_sub_rod_carries_the_magnetisation_beyond_its_clamp():
+    rng = np.random.default_rng(0)
+    n = 30
+    natural = rng.uniform(-0.2, 0.2, n - 2)
+    scene = Scene(magnetic_field=(0.3, 1.0),
+                  magnetoelastic_number=tuple(rng.uniform(-5.0, 5.0, n - 1)),
+                  magnetisation_angle=tuple(rng.uniform(-1.0, 1.0, n - 1)),
+                  point_masses=[(-1, 0.3)], gravity_scale=0.7)
+    eq = solve_scene(natural, 0.05, 0.2, scene)
+    theta = 0.2 + np.concatenate(([0.0], np.cumsum(eq.turning)))
+    for first in (1, 5, 12):
+        sub = solve_scene(natural[first:], 0.05, theta[first], scene.tail(first, n))
+        assert np.abs(sub.xy - (eq.xy[first:] - eq.xy[first])).max() < 1e-8
