@@ -1,0 +1,54 @@
+"""The magnetisation that holds a target in a field (docs/physics.md, section 14): the target's
+balance is linear in the magnetisation, so a made profile comes back exactly, and a shape a
+magnetisation cannot make (one that needs a net force) is refused by its checks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rodbench.errors import InputError
+from rodbench.inverse.magnetisation import design_magnetisation
+from rodbench.model.scene import Scene
+from rodbench.model.scene_static import solve_scene
+
+FIELD = Scene(magnetic_field=(0.5, 1.0), magnetisation_angle=0.3, gravity_scale=1.0)
+
+
+def test_a_graded_magnetisation_under_its_weight_comes_back_per_edge():
+    n = 51
+    natural = 0.03 * np.sin(np.linspace(0.0, 3.0, n - 2))
+    truth = 6.0 * np.cos(np.linspace(0.0, 2.0, n - 1))
+    truth[0] = truth[1]                           # edge 0 is in the clamp
+    made = Scene(magnetic_field=FIELD.magnetic_field, magnetisation_angle=0.3,
+                 magnetoelastic_number=tuple(truth))
+    target = solve_scene(natural, 0.05, 0.2, made).xy + np.array([3.0, -1.0])
+    result = design_magnetisation(target, 0.05, FIELD, natural=natural)
+    assert result.ok and not result.at_bound
+    assert np.abs(result.magnetoelastic_number - truth).max() < 1e-6
+
+
+def test_segments_come_back_and_a_net_force_cannot_be_made():
+    n = 41
+    made = Scene(magnetic_field=(0.0, 1.0), gravity_scale=0.0,
+                 magnetoelastic_number=(5.0,) * 20 + (-5.0,) * 20)
+    target = solve_scene(np.zeros(n - 2), 0.05, 0.0, made).xy
+    result = design_magnetisation(target, 0.05, Scene(magnetic_field=(0.0, 1.0),
+                                                      gravity_scale=0.0), segments=2)
+    assert result.ok
+    assert np.allclose(result.parameters, [5.0, -5.0], atol=1e-6)
+    # a dead tip force down, across a field along +x: the forces of a magnetisation along the
+    # rod lie along the field and sum to zero, and three segments do not make the shape
+    pulled = solve_scene(np.zeros(n - 2), 0.05, 0.0,
+                         Scene(point_forces=[(-1, 0.0, -40.0)], gravity_scale=0.0)).xy
+    best = design_magnetisation(pulled, 0.05, Scene(magnetic_field=(1.0, 0.0),
+                                                    gravity_scale=0.0), segments=3)
+    assert not best.ok and best.error > 1e-3
+
+
+def test_the_segment_count_must_fit_the_rod():
+    target = solve_scene(np.zeros(9), 0.05).xy
+    with pytest.raises(InputError, match="1 to 9 segments"):
+        design_magnetisation(target, 0.05, FIELD, segments=12)
+    with pytest.raises(InputError, match="magnetic field"):
+        design_magnetisation(target, 0.05, Scene(gravity_scale=0.5))
