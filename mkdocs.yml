@@ -32,6 +32,7 @@ nav:
       - Hard targets: guide/hard-targets.md
       - Making a design: guide/making.md
       - Scenes: guide/scenes.md
+      - Magnetic rods: guide/magnetic.md
       - Performance: guide/performance.md
       - Reference report: guide/reference-report.md
       - Other frameworks: guide/interop.md
