@@ -215,3 +215,18 @@ def test_a_sub_rod_carries_the_magnetisation_beyond_its_clamp():
     for first in (1, 5, 12):
         sub = solve_scene(natural[first:], 0.05, theta[first], scene.tail(first, n))
         assert np.abs(sub.xy - (eq.xy[first:] - eq.xy[first])).max() < 1e-8
+
+
+def test_the_der_model_agrees_with_the_statics_on_the_magnetic_family():
+    # the independent check at r / dl = 0.01, as for the other scene families (measured 3.4e-6
+    # to 2.9e-5 dl on the eight instances with a natural shape)
+    from rodbench.benchmark.family import get_family
+    from rodbench.model.der import simulate_der
+
+    family = get_family("magnetic")
+    problems = [family.make(instance) for instance in family.instances()]
+    for problem in (p for p in problems if p.natural is not None):
+        der = simulate_der(problem.natural, problem.dl_over_lgb, problem.theta0,
+                           radius_over_dl=0.01, scene=problem.scene)
+        assert der.converged and der.stable, problem.name
+        assert np.hypot(*(der.xy - problem.target).T).max() < 2e-4, problem.name
