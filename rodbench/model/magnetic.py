@@ -139,20 +139,21 @@ def magnetic_keywords(scene: Mapping[str, Any], rod: Rod | None, length: float,
     With a rod: ``magnetic_field`` in T, ``magnetisation`` in A/m on the rod's cross-section
     (the mean of its two nodes' areas ``pi r^2`` where a radius profile is given, in m),
     ``length`` in m. With ``dl_over_lgb``: ``magnetic_field`` gives the direction. Either way
-    ``magnetoelastic_number`` gives ``lam`` directly and ``magnetisation_angle`` is in radians
-    to the tangent (a number or one per edge).
+    ``magnetoelastic_number`` gives ``lam`` directly (0 with the field alone: an unmagnetised
+    rod, whose magnetisation the ``magnetisation`` design space sets) and
+    ``magnetisation_angle`` is in radians to the tangent (a number or one per edge).
     """
     given = [key for key in MAGNETIC_KEYS if key in scene]
     if not given:
         return {}
     if "magnetic_field" not in scene:
         raise InputError("a magnetisation needs the magnetic_field it lies in, [B_x, B_y]")
-    if ("magnetisation" in scene) == ("magnetoelastic_number" in scene):
+    if "magnetisation" in scene and "magnetoelastic_number" in scene:
         raise InputError("give the magnetisation (A/m, with the rod's material) or the "
-                         "magnetoelastic_number A M B L^2 / EI, one of them")
+                         "magnetoelastic_number A M B L^2 / EI, not both")
     direction = field_direction(scene["magnetic_field"])
-    if "magnetoelastic_number" in scene:
-        lam = edge_values("magnetoelastic_number", scene["magnetoelastic_number"])
+    if "magnetisation" not in scene:   # a field alone: the magnetisation space sets it
+        lam = edge_values("magnetoelastic_number", scene.get("magnetoelastic_number", 0.0))
     else:
         if rod is None:
             raise InputError("a magnetisation in A/m needs the rod's material; with "

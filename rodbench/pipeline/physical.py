@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curve
 from rodbench.model.geometry import turning_to_xy, xy_to_turning
@@ -220,6 +221,10 @@ def design_made_rod(request: DesignRequest, options: DesignOptions, lgb: float,
     target's points (as given, fitted or resampled) read as samples of its smooth curve,
     leaving the clamp at ``clamp_angle`` where given. ``lgb`` is the rod's gravito-bending
     length and ``tolerance`` the fabrication tolerance over ``L``."""
+    if request.space is not None and request.space.startswith("magnetisation"):
+        raise InputError("the magnetisation space designs the discrete rod: give dl_over_lgb "
+                         "and the magnetoelastic_number's field (the made rod's reading of a "
+                         "designed magnetisation is not there yet)")
     made = PhysicalTarget(smooth_curve(request.shape.xy, clamp_angle), lgb, request.scene,
                           tolerance)
     return run_physical_design(request, options, made)

@@ -103,12 +103,16 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     """
     shape, fit = request.shape, request.fit
     problem = request.problem(options.seed)
-    if request.space is not None and request.scene is not None:
+    design_space = None if request.space is None else parse_space(
+        request.space, problem.n_nodes, None, request.scene)
+    # the magnetisation space sets the magnetic scene's magnetisation (docs/physics.md, 14)
+    in_field = design_space is not None and design_space.keeps_scene
+    if request.space is not None and request.scene is not None and not in_field:
         raise InputError("a design space is for a uniform rod under its own weight only: "
                          "give a space or a scene, not both")
-    design_space = None if request.space is None else parse_space(request.space,
-                                                                  problem.n_nodes)
-    if design_space is not None and design_space.designs_scene:
+    if in_field:
+        problem = replace(problem, tags={**problem.tags, "space": design_space.name})
+    if design_space is not None and design_space.designs_scene and not in_field:
         raise InputError(f"{request.space} sets a radius per edge, not a natural shape: "
                          "design it with space='thickness' (design --space thickness)")
     limit = tolerance(options, problem.target, shape.length,
@@ -119,7 +123,8 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                                         options.margin)
     else:
         form = closed_form(shape, problem, limit)
-    options = choose_solver(options, form, request.scene is not None, design_space is not None)
+    options = choose_solver(options, form, request.scene is not None and not in_field,
+                            design_space is not None)
     params = solver_params(options, resampled=request.resampled, length=shape.length,
                            criterion=request.criterion if request.held else None,
                            contact_radius=(request.radius.radius / shape.dl
@@ -127,6 +132,8 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     solved = run_solver(options.solver, problem, params=params, seed=options.seed,
                         budget_evals=options.budget_evals, budget_work=options.budget_work,
                         time_limit=options.time_limit, space=design_space)
+    if in_field:
+        problem = design_space.posed(problem, solved.parameters)
     result = measure(shape, problem, solved, options, form, limit, fit)
     if family is not None:
         result = replace(result, held=family.to_dict())

@@ -52,3 +52,28 @@ def test_the_segment_count_must_fit_the_rod():
         design_magnetisation(target, 0.05, FIELD, segments=12)
     with pytest.raises(InputError, match="magnetic field"):
         design_magnetisation(target, 0.05, Scene(gravity_scale=0.5))
+
+
+def test_design_answers_the_magnetisation_space_in_a_field(tmp_path, capsys):
+    import json
+
+    from rodbench import design, write_shape_csv
+    from rodbench.cli import main
+
+    made = Scene(magnetic_field=(0.0, 1.0), magnetoelastic_number=(8.0,) * 20 + (-3.0,) * 20)
+    target = solve_scene(np.zeros(39), 0.05, 0.0, made).xy * 0.01
+    result = design(target, dl_over_lgb=0.05, scene={"magnetic_field": [0.0, 1.0]},
+                    space="magnetisation:2")
+    assert result.solver == "space-lm" and result.reached and result.error < 1e-12
+    assert np.allclose(list(result.space["parameters"].values()), [8.0, -3.0], atol=1e-8)
+    path = tmp_path / "target.csv"
+    write_shape_csv(path, target)
+    capsys.readouterr()
+    assert main(["design", str(path), "-o", str(tmp_path / "natural.csv"), "--dl-over-lgb",
+                 "0.05", "--magnetic-field", "0,1", "--space", "magnetisation:2",
+                 "--json"]) == 0
+    answer = json.loads(capsys.readouterr().out)
+    assert answer["space"] == "magnetisation:2"
+    assert np.allclose(list(answer["parameters"].values()), [8.0, -3.0], atol=1e-8)
+    with pytest.raises(InputError, match="needs a magnetic field"):
+        design(target, dl_over_lgb=0.05, space="magnetisation:2")
