@@ -21,8 +21,9 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
         "with the physical inputs, fractions of the rod's own with --dl-over-lgb")
     group.add_argument("--scene", metavar="FILE.toml",
                        help="a scene file (keys tip_mass, buoyancy, radius_profile, "
-                       "point_masses, point_forces, stiffness, weight, gravity_scale); the "
-                       "flags below override its keys")
+                       "point_masses, point_forces, stiffness, weight, gravity_scale, "
+                       "magnetic_field, magnetisation, magnetoelastic_number, "
+                       "magnetisation_angle); the flags below override its keys")
     group.add_argument("--tip-mass", type=float, metavar="M",
                        help="a mass at the free end: kg, or a fraction of the rod's own mass")
     group.add_argument("--buoyancy", type=float, metavar="RHO_FLUID",

@@ -8,19 +8,26 @@ segments (:meth:`~rodbench.model.design_space.MagnetisationSpace.fit_target`). S
 the bounds, it is the exact design wherever the target is an equilibrium of some
 magnetisation of the space; the certificate of the target in that scene and a forward solve
 then say whether the rod holds it and reaches it, as for every closed form.
+
+The field is found the same way (:func:`field_for_target`): for a rod of given natural shape
+and magnetisation profile ``m_e`` (its shape along the rod; the strength is the field's), edge
+j's torque is ``m_j (sin(theta_j), -cos(theta_j)) R(-alpha_j) beta / (N - 1)^2``, linear in
+the field vector ``beta = s b`` (direction ``b``, strength ``s`` multiplying ``m``): two
+unknowns, one linear least-squares problem.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
-from rodbench.model.design_space import MagnetisationSpace
-from rodbench.model.geometry import check_shape, xy_to_turning
+from rodbench.model.design_space import MagnetisationSpace, scene_gradient_hessian
+from rodbench.model.geometry import check_shape, edge_angles, xy_to_turning
+from rodbench.model.magnetic import per_edge
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
@@ -104,3 +111,90 @@ def design_magnetisation(target: np.ndarray, dl_over_lgb: float, field: Scene, *
     error = error_eq7(solved.xy, target - target[0]) if solved.ok else math.inf
     at_bound = bool(np.any(np.isclose(np.abs(p), space.upper[0], rtol=0.0, atol=1e-12)))
     return MagnetisationResult(p, space.edge_numbers(p), scene, stable, error, at_bound)
+
+
+@dataclass(frozen=True)
+class FieldResult:
+    """The field that makes a magnetised rod take a target, and its checks.
+
+    Attributes
+    ----------
+    strength : float
+        The factor ``s`` on the scene's magnetisation profile (``lam_e = s m_e``).
+    angle : float
+        The field's angle ``phi_B``, radians.
+    scene : Scene
+        The scene in that field.
+    stable, error
+        As in :class:`MagnetisationResult`.
+    residual : float
+        Largest equilibrium residual of the target in that field (0 where a field makes it).
+    """
+
+    strength: float
+    angle: float
+    scene: Scene
+    stable: bool
+    error: float
+    residual: float
+
+    @property
+    def ok(self) -> bool:
+        """The target is held stably and the forward solve reaches it."""
+        return self.stable and bool(self.error <= REACH_TOL)
+
+
+def field_for_target(target: np.ndarray, dl_over_lgb: float, rod: Scene, *,
+                     natural: np.ndarray | None = None) -> FieldResult:
+    """The uniform field (direction and strength) in which a rod of natural shape ``natural``
+    (straight by default) and magnetisation profile ``rod.magnetoelastic_number`` (its shape;
+    the field's strength multiplies it) takes ``target`` (module docstring).
+
+    Examples
+    --------
+    >>> made = Scene(magnetic_field=(1.0, 2.0), magnetoelastic_number=6.0, gravity_scale=0.5)
+    >>> target = solve_scene(np.zeros(29), 0.05, 0.0, made).xy
+    >>> rod = Scene(magnetic_field=(1.0, 0.0), magnetoelastic_number=1.0, gravity_scale=0.5)
+    >>> found = field_for_target(target, 0.05, rod)
+    >>> found.ok, round(found.strength, 6), round(found.angle, 6), round(math.atan2(2, 1), 6)
+    (True, 6.0, 1.107149, 1.107149)
+
+    Raises
+    ------
+    InputError
+        A rod without a magnetisation, or a natural shape that does not fit the target.
+    """
+    theta0, turning, _ = xy_to_turning(check_shape(target))
+    check_real("dl_over_lgb", dl_over_lgb, "positive")
+    n_nodes = turning.size + 2
+    if not rod.is_magnetic:
+        raise InputError("the rod needs its magnetisation (magnetoelastic_number) in a field")
+    natural = np.zeros(n_nodes - 2) if natural is None else np.asarray(natural, dtype=float)
+    if natural.shape != turning.shape:
+        raise InputError(f"the natural shape has {natural.size} turning angles; the target "
+                         f"needs {turning.size}")
+    theta = edge_angles(turning, theta0)
+    g0, _ = scene_gradient_hessian(replace(rod, magnetoelastic_number=0.0), theta, natural,
+                                   dl_over_lgb)
+    m = per_edge(rod.magnetoelastic_number, n_nodes - 1)[1:]
+    alpha = per_edge(rod.magnetisation_angle, n_nodes - 1)[1:]
+    sin_t, cos_t = np.sin(theta[1:]), np.cos(theta[1:])
+    # (sin, -cos) R(-alpha) beta: R(-alpha) = [[cos a, sin a], [-sin a, cos a]]
+    rows = np.column_stack((sin_t * np.cos(alpha) + cos_t * np.sin(alpha),
+                            sin_t * np.sin(alpha) - cos_t * np.cos(alpha)))
+    rows *= (m / (n_nodes - 1) ** 2)[:, None]
+    beta = np.linalg.lstsq(rows, -g0, rcond=None)[0]
+    strength = float(np.hypot(*beta))
+    if strength == 0.0:
+        raise InputError("no field holds the target: its balance asks for none")
+    lam = rod.magnetoelastic_number
+    scene = replace(rod, magnetic_field=(float(beta[0]), float(beta[1])),
+                    magnetoelastic_number=(lam * strength if isinstance(lam, float)
+                                           else tuple(v * strength for v in lam)))
+    stable = natural_from_turning(turning, dl_over_lgb, theta0, scene=scene).stable
+    solved = solve_scene(natural, dl_over_lgb, theta0, scene)
+    target = np.asarray(target, dtype=float)
+    error = error_eq7(solved.xy, target - target[0]) if solved.ok else math.inf
+    residual = float(np.abs(rows @ beta + g0).max())
+    return FieldResult(strength, float(np.arctan2(beta[1], beta[0])), scene, stable, error,
+                       residual)

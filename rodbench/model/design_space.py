@@ -465,7 +465,7 @@ class ThicknessSpace(DesignSpace):
         return {**super().describe(p, length), "radius_ratio": [float(v) for v in ratio]}
 
 
-def _hessian(scene: Scene, theta: np.ndarray, natural: np.ndarray,
+def scene_gradient_hessian(scene: Scene, theta: np.ndarray, natural: np.ndarray,
              dl_over_lgb: float) -> tuple[np.ndarray, np.ndarray]:
     """The scene's gradient and (dense) Hessian over the free edges at edge angles ``theta``
     (docs/physics.md, section 10)."""
@@ -554,7 +554,7 @@ class MagnetisationSpace(DesignSpace):
 
         theta = edge_angles(turning, theta0)
         unmagnetised = replace(self.base, magnetoelastic_number=0.0)
-        g0, _ = _hessian(unmagnetised, theta, self.natural, dl_over_lgb)
+        g0, _ = scene_gradient_hessian(unmagnetised, theta, self.natural, dl_over_lgb)
         torque = self._torque_matrix(theta)
         scale = max(float(np.abs(torque).max()), 1e-300)
         fitted = lsq_linear(torque / scale, -g0 / scale, bounds=(self.lower, self.upper),
@@ -565,7 +565,7 @@ class MagnetisationSpace(DesignSpace):
                           dl_over_lgb: float) -> np.ndarray:
         """Exact Jacobian of the node residuals over ``p`` (the class docstring), (2N, d)."""
         theta = edge_angles(eq.turning, eq.theta0)
-        _, hessian = _hessian(self.scene(p), theta, self.natural, dl_over_lgb)
+        _, hessian = scene_gradient_hessian(self.scene(p), theta, self.natural, dl_over_lgb)
         dtheta = -np.linalg.solve(hessian, self._torque_matrix(theta))
         free = theta[1:]
         step = np.stack((-np.sin(free)[:, None] * dtheta, np.cos(free)[:, None] * dtheta),

@@ -77,3 +77,24 @@ def test_design_answers_the_magnetisation_space_in_a_field(tmp_path, capsys):
     assert np.allclose(list(answer["parameters"].values()), [8.0, -3.0], atol=1e-8)
     with pytest.raises(InputError, match="needs a magnetic field"):
         design(target, dl_over_lgb=0.05, space="magnetisation:2")
+
+
+def test_the_field_of_each_shape_of_a_sequence_comes_back():
+    from rodbench.inverse.magnetisation import field_for_target
+
+    n = 41
+    natural = 0.02 * np.cos(np.linspace(0.0, 2.0, n - 2))
+    profile = tuple(np.linspace(1.0, 0.3, n - 1))
+    rod = Scene(magnetic_field=(1.0, 0.0), magnetoelastic_number=profile,
+                magnetisation_angle=0.4, gravity_scale=1.0)
+    for strength, angle in ((2.0, 0.5), (6.0, 1.2), (9.0, 2.0)):
+        field = Scene(magnetic_field=(np.cos(angle), np.sin(angle)),
+                      magnetoelastic_number=tuple(strength * np.array(profile)),
+                      magnetisation_angle=0.4)
+        target = solve_scene(natural, 0.04, 0.1, field).xy
+        found = field_for_target(target, 0.04, rod, natural=natural)
+        assert found.ok and found.residual < 1e-9
+        assert found.strength == pytest.approx(strength, rel=1e-7)
+        assert found.angle == pytest.approx(angle, abs=1e-7)
+    with pytest.raises(InputError, match="magnetisation"):
+        field_for_target(target, 0.04, Scene(gravity_scale=0.5))
