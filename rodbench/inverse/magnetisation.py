@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from rodbench.defaults import DESIGNABLE_REACH
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.design_space import MagnetisationSpace, scene_gradient_hessian
@@ -198,3 +199,64 @@ def field_for_target(target: np.ndarray, dl_over_lgb: float, rod: Scene, *,
     residual = float(np.abs(rows @ beta + g0).max())
     return FieldResult(strength, float(np.arctan2(beta[1], beta[0])), scene, stable, error,
                        residual)
+
+
+def designable_at(target: np.ndarray, dl_over_lgb: float, field: Scene,
+                  strength: float) -> bool:
+    """Whether ``target`` is designable in ``field`` at ``strength`` times its magnetisation:
+    its closed-form natural shape (docs/physics.md, section 10, the magnetic forces among the
+    loads) holds it stably and the loaded rod reaches it (eq. 7 error within
+    :data:`~rodbench.defaults.DESIGNABLE_REACH`)."""
+    theta0, turning, _ = xy_to_turning(check_shape(target))
+    lam = field.magnetoelastic_number
+    scene = replace(field, magnetoelastic_number=(
+        lam * strength if isinstance(lam, float) else tuple(v * strength for v in lam)))
+    form = natural_from_turning(turning, dl_over_lgb, theta0, scene=scene)
+    if not form.stable:
+        return False
+    solved = solve_scene(form.natural, dl_over_lgb, theta0, scene)
+    target = np.asarray(target, dtype=float)
+    return solved.ok and bool(error_eq7(solved.xy, target - target[0]) <= DESIGNABLE_REACH)
+
+
+def designable_strengths(target: np.ndarray, dl_over_lgb: float, field: Scene, *,
+                         low: float = 1e-2, high: float = 1e2, samples: int = 41,
+                         rtol: float = 1e-3) -> list[tuple[float, float]]:
+    """The field strengths (factors on ``field``'s magnetisation, in ``[low, high]``) at which
+    ``target`` is designable (:func:`designable_at`): ``samples`` log-spaced strengths, each
+    change between designable and not bisected in log space to a relative ``rtol``.
+
+    Examples
+    --------
+    A straight weightless rod magnetised against the field is designable (straight, held
+    straight) up to its buckling load
+    (:func:`~rodbench.model.magnetic.critical_magnetoelastic_number`):
+
+    >>> from rodbench.model.magnetic import critical_magnetoelastic_number
+    >>> target = np.column_stack((np.arange(41.0), np.zeros(41)))
+    >>> against = Scene(magnetic_field=(-1.0, 0.0), magnetoelastic_number=1.0, gravity_scale=0.0)
+    >>> [(round(a, 2), round(b, 2)) for a, b in designable_strengths(target, 0.1, against)]
+    [(0.01, 2.53)]
+    >>> round(critical_magnetoelastic_number(41), 2)
+    2.53
+    """
+    if not field.is_magnetic:
+        raise InputError("designable field strengths need a magnetisation in a field")
+    grid = np.geomspace(check_real("low", low, "positive"), check_real("high", high,
+                                                                     "positive"), samples)
+    flags = [designable_at(target, dl_over_lgb, field, float(s)) for s in grid]
+    edges = []
+    for i in range(samples - 1):
+        if flags[i] != flags[i + 1]:
+            a, b = math.log(grid[i]), math.log(grid[i + 1])
+            while b - a > rtol:
+                mid = 0.5 * (a + b)
+                if designable_at(target, dl_over_lgb, field, math.exp(mid)) == flags[i]:
+                    a = mid
+                else:
+                    b = mid
+            edges.append(math.exp(0.5 * (a + b)))
+    bounds = [float(grid[0]) if flags[0] else None, *edges,
+              float(grid[-1]) if flags[-1] else None]
+    points = [v for v in bounds if v is not None]
+    return [(points[i], points[i + 1]) for i in range(0, len(points) - 1, 2)]

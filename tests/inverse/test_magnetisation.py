@@ -98,3 +98,25 @@ def test_the_field_of_each_shape_of_a_sequence_comes_back():
         assert found.angle == pytest.approx(angle, abs=1e-7)
     with pytest.raises(InputError, match="magnetisation"):
         field_for_target(target, 0.04, Scene(gravity_scale=0.5))
+
+
+def test_the_designable_field_strengths_end_where_a_dense_scan_says():
+    from rodbench.benchmark.family import get_family
+    from rodbench.inverse.magnetisation import designable_at, designable_strengths
+    from rodbench.model.magnetic import critical_magnetoelastic_number
+
+    straight = np.column_stack((np.arange(41.0), np.zeros(41)))
+    against = Scene(magnetic_field=(-1.0, 0.0), magnetoelastic_number=1.0, gravity_scale=0.0)
+    ((low, high),) = designable_strengths(straight, 0.1, against)
+    assert low == pytest.approx(0.01) and high == pytest.approx(
+        critical_magnetoelastic_number(41), rel=2e-3)
+    problem = get_family("magnetic").make("curled-00")
+    ranges = designable_strengths(problem.target, problem.dl_over_lgb, problem.scene,
+                                  low=0.1, high=30.0, samples=13)
+    scan = np.geomspace(0.1, 30.0, 61)
+    inside = [any(a * 1.003 <= s <= b / 1.003 for a, b in ranges) for s in scan]
+    outside = [all(not a / 1.003 <= s <= b * 1.003 for a, b in ranges) for s in scan]
+    flags = [designable_at(problem.target, problem.dl_over_lgb, problem.scene, s) for s in scan]
+    assert any(flags)                                  # at its own strength (1) at least
+    for s, flag, i, o in zip(scan, flags, inside, outside, strict=True):
+        assert (flag or not i) and (not flag or not o), s
