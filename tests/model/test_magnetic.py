@@ -230,3 +230,16 @@ def test_the_der_model_agrees_with_the_statics_on_the_magnetic_family():
                            radius_over_dl=0.01, scene=problem.scene)
         assert der.converged and der.stable, problem.name
         assert np.hypot(*(der.xy - problem.target).T).max() < 2e-4, problem.name
+
+
+def test_the_made_rod_magnetised_against_the_field_buckles_at_the_continuums_load():
+    # forward with a material: each of the three mid-clamp rods meets the bifurcation at
+    # (pi^2 / 4) / lam of the load, the continuum's, within their second-order error
+    lam = 1.2 * np.pi**2 / 4
+    scene = {"magnetic_field": [-FIELD, 0.0], "magnetisation": magnetisation_of(lam),
+             "gravity_scale": 0}
+    made = forward(straight(), rod=ROD, scene=scene)
+    loads = [eq.fold_load for eq in made.physical.equilibria]
+    assert all(eq.fold for eq in made.physical.equilibria)
+    assert loads == pytest.approx([1.0 / 1.2] * 3, abs=2e-5)
+    assert abs(loads[2] - 1.0 / 1.2) < abs(loads[0] - 1.0 / 1.2)
