@@ -105,7 +105,7 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     problem = request.problem(options.seed)
     design_space = None if request.space is None else parse_space(
         request.space, problem.n_nodes, None, request.scene)
-    # the magnetisation space sets the magnetic scene's magnetisation (docs/physics.md, 14)
+    # the magnetisation space sets the magnetic scene's magnetisation (docs/physics.md, section 14)
     in_field = design_space is not None and design_space.keeps_scene
     if request.space is not None and request.scene is not None and not in_field:
         raise InputError("a design space is for a uniform rod under its own weight only: "
