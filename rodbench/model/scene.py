@@ -381,7 +381,7 @@ class Scene:
                        if k % n_nodes > first_edge)
         forces = tuple((k % n_nodes - first_edge, fx * units, fy * units)
                        for k, fx, fy in self.point_forces if k % n_nodes > first_edge)
-        # lam is in units of the rod's length squared: the sub-rod's is 1 / units of it
+        # lam goes as the rod's length squared, and the sub-rod is 1 / units of the rod
         lam, angle = self.magnetoelastic_number, self.magnetisation_angle
         lam = (lam / units**2 if isinstance(lam, float)
                else tuple(v / units**2 for v in lam[first_edge:]))
