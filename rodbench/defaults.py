@@ -116,11 +116,6 @@ change of dl/L_gb (docs/physics.md, section 9)."""
 DESIGNABLE_RADIUS_BOUNDS = (1e-3, 1.0)
 """Radii over the edge length searched for a material's smallest radius: a rod thinner than a
 thousandth of an edge, or thicker than an edge, is no rod the discrete model describes."""
-DESIGNABLE_REACH = 1e-6
-"""Eq. (7) error within which the loaded rod of a closed-form design counts as reaching the
-target in :func:`rodbench.designable`: the forward solve's own tolerance leaves 1e-17 to
-2e-9 (above the 1e-9 of an exact design polished by Gauss-Newton), while a rod that settles
-on another branch misses by 1e-2 and more."""
 
 UNITS_LENGTH_OVER_LGB = 100.0
 """Rod length over the gravito-bending length above which :func:`rodbench.design`,

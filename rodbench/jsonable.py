@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -24,3 +25,12 @@ def jsonable(value: Any) -> Any:
     if isinstance(value, list | tuple | np.ndarray):
         return [jsonable(v) for v in value]
     return value
+
+
+def strict_json(value: Any, **dumps: Any) -> str:
+    """``value`` as strict JSON text (RFC 8259: ``null`` for NaN and infinity, which
+    :func:`json.dumps` would otherwise write as the non-standard ``NaN`` and ``Infinity``).
+
+    The one writer of every ``--json`` summary; ``dumps`` goes on to :func:`json.dumps`.
+    """
+    return json.dumps(jsonable(value), allow_nan=False, **dumps)

@@ -25,6 +25,7 @@ from rodbench.inverse.measured import fit_measured
 from rodbench.model.geometry import SPACING_RTOL, edge_lengths, spacing_spread
 from rodbench.pipeline.options import design_options
 from rodbench.pipeline.physical import FABRICATION_TOLERANCE, design_made_rod
+from rodbench.pipeline.reach import given_precision
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.thickness import (
@@ -203,10 +204,9 @@ def design(
     options = design_options(solver, noise, margin, budget_evals, budget_work, time_limit, seed)
     if criterion not in CRITERIA:
         raise InputError(f"criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
-    fit = None
     if n_nodes is None and resample is None:
         n_nodes = scene_nodes(scene)
-    points = load_points(target)
+    points, fit = load_points(target), None
     samples = (rod is not None and resample is None and noise is None and length is None
                and clamp_point is None and n_nodes in (None, len(points))
                and spacing_spread(edge_lengths(points)) <= SAMPLE_SPREAD)
@@ -227,7 +227,7 @@ def design(
         fit=fit,
         criterion=criterion,
         space=space,
-        resampled=resample is not None,
+        resampled=resample is not None, precision=given_precision(points),
         yield_strain=None if rod is None else as_rod(rod).yield_strain,
     )
     if rod is None:

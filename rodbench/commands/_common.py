@@ -17,6 +17,11 @@ from rodbench.model.parameters import STANDARD_GRAVITY
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+MISSED_STATUS = 5
+"""Exit status of a command whose answer misses its target (a design that does not reach its
+target shape): the answer is still written and its JSON printed, so a script tells a miss from
+a hit by the status alone (docs/guide/command-line.md, "Exit status")."""
+
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:
     """``--dl-over-lgb X`` or ``--youngs-modulus E --radius r --density rho [--gravity g]

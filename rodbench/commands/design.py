@@ -8,11 +8,11 @@ the figure.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 from rodbench.api import design
 from rodbench.commands._common import (
+    MISSED_STATUS,
     add_material_arguments,
     add_output_argument,
     check_output_folder,
@@ -23,6 +23,7 @@ from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
 from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
+from rodbench.jsonable import strict_json
 from rodbench.model.geometry import write_shape_csv
 from rodbench.pipeline.export import check_export, export_shape
 from rodbench.pipeline.physical import FABRICATION_TOLERANCE
@@ -153,13 +154,13 @@ def run_thickness(args: argparse.Namespace) -> int:
                   natural=args.natural, resample=args.resample,
                   radius_range=_radius_range(args.radius_range))
     write_shape_csv(args.output, made.natural_xy)
-    print(json.dumps(made.to_dict()) if args.json else f"wrote {args.output}: {made}")
+    print(strict_json(made.to_dict()) if args.json else f"wrote {args.output}: {made}")
     for what, found in (("natural", made.natural_self_contact),
                         ("deformed", made.deformed_self_contact)):
         if found:
             print(f"rodbench design: {args.target}: the {what} shape passes through itself at "
                   "the largest radius.", file=sys.stderr)
-    return 0
+    return 0 if made.result.ok else MISSED_STATUS
 
 
 def run(args: argparse.Namespace) -> int:
@@ -206,7 +207,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         save_plot(args.plot, result.plot())
     if args.json:
-        print(json.dumps(result.to_dict()))
+        print(strict_json(result.to_dict()))
     else:
         print(f"wrote {args.output}: {result}")
         if result.held:
@@ -220,5 +221,8 @@ def run(args: argparse.Namespace) -> int:
             wrote = "wrote the closest design found"
         else:  # no search ran (statics in a scene): the closed form, as it is
             wrote = f"wrote the {result.solver} design, which no search refined"
-        print(f"rodbench design: {args.target}: {result.verdict}; {wrote}.", file=sys.stderr)
-    return 0
+        headline, _, details = result.verdict.partition("\n")
+        print(f"rodbench design: {args.target}: {headline}; {wrote}.", file=sys.stderr)
+        for line in details.splitlines():
+            print(f"  {line}", file=sys.stderr)
+    return 0 if result.reached else MISSED_STATUS

@@ -8,11 +8,11 @@ the JSON summary and the figure.
 from __future__ import annotations
 
 import argparse
-import json
 
 from rodbench.api import designable
 from rodbench.commands._common import add_yield_strain_argument, check_output_folder, save_plot
 from rodbench.defaults import DESIGNABLE_RADIUS_BOUNDS, MARGIN, RADIUS_OVER_DL
+from rodbench.jsonable import strict_json
 from rodbench.model.parameters import STANDARD_GRAVITY
 
 
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         save_plot(args.plot, result.plot())
     if args.json:
-        print(json.dumps(result.to_dict()))
+        print(strict_json(result.to_dict()))
         return 0
     print(f"{args.target}: {result}")
     for answer in result.materials:

@@ -7,7 +7,6 @@ A thin wrapper of :func:`rodbench.forward`: the command reads its options, calls
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 import numpy as np
@@ -21,7 +20,7 @@ from rodbench.commands._common import (
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
 from rodbench.defaults import DER_RADIUS_OVER_DL
-from rodbench.jsonable import jsonable
+from rodbench.jsonable import strict_json
 from rodbench.model.geometry import write_shape_csv, xy_to_turning
 from rodbench.pipeline.strain import strain_sentence, worst_strain
 
@@ -70,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     strain = _strain(args, scene["scene"], result)
     if args.json:
         summary = {**result.to_dict(), "max_strain": None if strain is None else strain[0]}
-        print(json.dumps(jsonable(summary)))
+        print(strict_json(summary))
         return 0
     print(
         f"wrote {args.output}: {result.natural_shape.n_nodes} nodes, dl/L_gb = "

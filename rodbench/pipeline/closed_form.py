@@ -22,6 +22,7 @@ from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.frame import Shape
+from rodbench.pipeline.reach import reaches
 
 
 @dataclass(frozen=True)
@@ -80,7 +81,7 @@ def closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
     loaded slowly from the natural state, which reaches the target or settles elsewhere."""
     inverse = natural_from_target(problem.target, problem.dl_over_lgb, scene=problem.scene)
     eq = solve_scene(inverse.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
-    reached = bool(inverse.stable and eq.ok and error_eq7(eq.xy, problem.target) <= tolerance)
+    reached = reaches(error_eq7(eq.xy, problem.target), tolerance, inverse.stable and eq.ok)
     return ClosedForm(
         natural_xy=shape.to_frame(turning_to_xy(inverse.natural, shape.theta0)),
         stable=bool(inverse.stable),

@@ -3,7 +3,7 @@ section 11), the search behind :func:`rodbench.designable`.
 
 A target is *designable* at ``dl/L_gb = x`` when its closed-form design (docs/physics.md,
 section 4) is a certified stable equilibrium, the rod loaded slowly from that natural shape
-reaches the target (eq. 7 error within :data:`~rodbench.defaults.DESIGNABLE_REACH`), the
+reaches the target (:mod:`rodbench.pipeline.reach`, the rule of ``design``), the
 design holds with the stiffness margin (section 9), neither the natural shape nor the
 target passes through itself at the rod's radius (section 11) and, where the material's
 elastic-limit strain is given, the loaded rod's largest bending strain ``r |kappa -
@@ -29,7 +29,6 @@ import numpy as np
 
 from rodbench.defaults import (
     DESIGNABLE_RADIUS_BOUNDS,
-    DESIGNABLE_REACH,
     DESIGNABLE_SCAN,
     DESIGNABLE_TOLERANCE,
     MARGIN,
@@ -44,6 +43,7 @@ from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7, max_bending_strain
 from rodbench.model.parameters import dl_over_lgb_from_physical
 from rodbench.pipeline.frame import Shape
+from rodbench.pipeline.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -59,8 +59,7 @@ class Point:
     stable : bool
         The closed-form design's certificate holds (some rod holds the target).
     reached : bool
-        Its slowly loaded rod reaches the target (eq. 7 within
-        :data:`~rodbench.defaults.DESIGNABLE_REACH`).
+        Its slowly loaded rod reaches the target (:func:`rodbench.pipeline.reach.reaches`).
     holds_margin : bool
         It holds with the stiffness margin.
     clear : bool
@@ -98,10 +97,12 @@ class Point:
 
 
 def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
-             margin: float = MARGIN, yield_strain: float | None = None) -> Point:
+             margin: float = MARGIN, yield_strain: float | None = None,
+             reach: float = EXACT_TOLERANCE) -> Point:
     """The target (units of ``dl``, node 0 at the origin) at ``dl_over_lgb`` with a rod of
-    radius ``radius_over_dl`` dl: the closed form, its loaded rod, the margin, self-contact
-    and, with ``yield_strain``, the elastic limit."""
+    radius ``radius_over_dl`` dl: the closed form, its loaded rod (reached within the eq. 7
+    tolerance ``reach``, :func:`target_reach`), the margin, self-contact and, with
+    ``yield_strain``, the elastic limit."""
     inverse = natural_from_target(target, dl_over_lgb)
     theta0 = math.atan2(target[1, 1] - target[0, 1], target[1, 0] - target[0, 0])
 
@@ -118,8 +119,15 @@ def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
               else math.inf)
     clear = not (self_contact(turning_to_xy(inverse.natural, theta0), radius_over_dl).found
                  or self_contact(target, radius_over_dl).found)
-    return Point(dl_over_lgb, True, bool(error <= DESIGNABLE_REACH), bool(check.holds), clear,
+    return Point(dl_over_lgb, True, reaches(error, reach, eq.ok), bool(check.holds), clear,
                  error, strain, yield_strain is None or strain <= yield_strain)
+
+
+def target_reach(shape: Shape) -> float:
+    """The eq. (7) tolerance within which the loaded rod reaches ``shape``: the rule of
+    :mod:`rodbench.pipeline.reach`, exact target, the precision of its numbers."""
+    return reach_tolerance(EXACT_TOLERANCE, given_precision(shape.xy), shape.n_nodes,
+                           shape.length)
 
 
 def intervals(predicate: Callable[[float], bool], bounds: tuple[float, float],
@@ -226,6 +234,8 @@ class Designability:
         The material answers asked for.
     yield_strain : float or None
         The elastic-limit strain of the scan at ``radius_over_dl`` (None: not checked).
+    reach_tolerance : float
+        Eq. (7) error within which a loaded rod reaches the target (:func:`target_reach`).
     """
 
     dl_over_lgb_range: tuple[float, float] | None
@@ -239,6 +249,7 @@ class Designability:
     points: list[Point] = field(repr=False)
     materials: list[MaterialAnswer] = field(default_factory=list)
     yield_strain: float | None = None
+    reach_tolerance: float = EXACT_TOLERANCE
 
     def to_dict(self) -> dict[str, Any]:
         """What ``rodbench designable --json`` prints."""
@@ -253,6 +264,7 @@ class Designability:
             "tolerance": self.tolerance,
             "dl": self.dl,
             "yield_strain": self.yield_strain,
+            "reach_tolerance": self.reach_tolerance,
             "materials": [m.to_dict() for m in self.materials],
         }
 
@@ -310,7 +322,8 @@ def _material_answers(shape: Shape, radius_over_dl: Callable[[float | None], flo
             raise InputError(f"material {name!r}: give its density")
         if e is not None and r is not None:
             x = dl_over_lgb_from_physical(e, r, rho, shape.dl, gravity)
-            ok = evaluate(target, x, radius_over_dl(r), margin, limit).designable
+            ok = evaluate(target, x, radius_over_dl(r), margin, limit,
+                          target_reach(shape)).designable
             answer = MaterialAnswer(name, e, rho, r, ok, "", x)
         elif e is not None:
             answer = _smallest_radius(name, e, rho, limit, shape, target, gravity, margin,
@@ -333,10 +346,11 @@ def _smallest_radius(name: str, e: float, rho: float, yield_strain: float | None
     """The smallest radius (over :data:`~rodbench.defaults.DESIGNABLE_RADIUS_BOUNDS` dl) at
     which the material is designable: thicker is stiffer (smaller dl/L_gb, and under its own
     weight a strain that falls as ``1 / r``) but touches itself sooner."""
+    reach = target_reach(shape)
 
     def ok(r_over_dl: float) -> bool:
         x = dl_over_lgb_from_physical(e, r_over_dl * shape.dl, rho, shape.dl, gravity)
-        return evaluate(target, x, r_over_dl, margin, yield_strain).designable
+        return evaluate(target, x, r_over_dl, margin, yield_strain, reach).designable
 
     found = intervals(cache(ok), DESIGNABLE_RADIUS_BOUNDS, tolerance=tolerance)
     if not found:
@@ -355,11 +369,12 @@ def designability(shape: Shape, rod_radius_dl: float, radius_source: str,
     where it comes from) within ``yield_strain`` where given, and the answer to each material
     question of ``asked``. Each ``(dl/L_gb, radius, yield strain)`` is evaluated once."""
     target_dl = shape.in_dl
+    reach = target_reach(shape)
     points: dict[tuple[float, float, float | None], Point] = {}
 
     def at(x: float, r_dl: float, limit: float | None) -> Point:
         if (x, r_dl, limit) not in points:
-            points[(x, r_dl, limit)] = evaluate(target_dl, x, r_dl, margin, limit)
+            points[(x, r_dl, limit)] = evaluate(target_dl, x, r_dl, margin, limit, reach)
         return points[(x, r_dl, limit)]
 
     def radius_dl(r: float | None) -> float:
@@ -388,6 +403,7 @@ def designability(shape: Shape, rod_radius_dl: float, radius_source: str,
         points=scan,
         materials=answers,
         yield_strain=yield_strain,
+        reach_tolerance=reach,
     )
 
 
@@ -410,7 +426,8 @@ def designable_figure(answer: Designability) -> Figure:
     for k, (low, high) in enumerate(answer.intervals):
         ax.axvspan(low, high, color="tab:green", alpha=0.2,
                    label="designable" if k == 0 else None)
-    ax.axhline(DESIGNABLE_REACH, color="0.5", ls=":", lw=1, label="reached (eq. 7 tolerance)")
+    ax.axhline(answer.reach_tolerance, color="0.5", ls=":", lw=1,
+               label="reached (eq. 7 tolerance)")
     ax.set_xlabel("dl / L_gb")
     ax.set_ylabel("eq. 7 error")
     ax.set_title(f"{answer}", fontsize=9)

@@ -1,9 +1,8 @@
 """The checked options of one design, and the tolerance rule a design is judged by.
 
 :func:`design_options` checks what a user asked for (solver or ``SOLVER:PRESET``, noise,
-stiffness margin, budgets, seed) once, before any solve; :func:`tolerance` states when a
-design reaches its target: the eq. (7) error within :data:`EXACT_TOLERANCE` for an exact
-target, within :data:`NOISE_TOLERANCE` times the noise for a measured one.
+stiffness margin, budgets, seed) once, before any solve; :func:`tolerance` is the eq. (7)
+tolerance of the rule by which a design reaches its target (:mod:`rodbench.pipeline.reach`).
 """
 
 from __future__ import annotations
@@ -18,14 +17,8 @@ from rodbench.benchmark.solver import available_solver
 from rodbench.defaults import DESIGN_TIME_LIMIT_S
 from rodbench.errors import InputError
 from rodbench.inverse.regularisation import estimate_noise
+from rodbench.pipeline.reach import EXACT_TOLERANCE, NOISE_TOLERANCE, reach_tolerance
 from rodbench.validation import check_budgets, check_count, check_real
-
-EXACT_TOLERANCE = 1e-9
-"""Eq. (7) error within which a design reaches an exact (noise-free) target."""
-NOISE_TOLERANCE = 2.0
-"""A measured target's tolerance in units of its noise ``sigma`` (per coordinate, over ``L``):
-points off the rod by ``sigma`` per coordinate lie ``sqrt(pi / 2) sigma = 1.25 sigma`` from it on
-average (eq. 7), so a design within twice the noise is one the points cannot tell from exact."""
 
 
 @dataclass(frozen=True)
@@ -79,12 +72,15 @@ def design_options(
 
 
 def tolerance(options: DesignOptions, target: np.ndarray, length: float,
-              fitted_noise: float | None) -> float:
-    """Eq. (7) error within which a design reaches the target: :data:`NOISE_TOLERANCE` times
-    the noise ``sigma / L`` of a measured target (``fitted_noise``, the target's units, where
-    the points were fitted; else the noise stated, else for a resampled polyline the noise
+              fitted_noise: float | None, precision: float = 0.0) -> float:
+    """Eq. (7) error within which a design reaches the target
+    (:func:`rodbench.pipeline.reach.reach_tolerance`): the stated tolerance,
+    :data:`NOISE_TOLERANCE` times the noise ``sigma / L`` of a measured target
+    (``fitted_noise``, the target's units, where the points were fitted; else the noise
+    stated, else for a resampled polyline the noise
     :func:`rodbench.inverse.regularisation.estimate_noise` finds in ``target``, units of
-    ``dl``), at least :data:`EXACT_TOLERANCE`.
+    ``dl``), at least :data:`EXACT_TOLERANCE`; or the ``precision`` of the numbers given (the
+    target's units) added up along the rod, whichever is larger.
 
     ``length`` is the rod length in the target's units.
     """
@@ -94,4 +90,5 @@ def tolerance(options: DesignOptions, target: np.ndarray, length: float,
         noise = float(options.noise) / length
     else:
         noise = estimate_noise(target)
-    return max(EXACT_TOLERANCE, NOISE_TOLERANCE * noise)
+    return reach_tolerance(max(EXACT_TOLERANCE, NOISE_TOLERANCE * noise), precision,
+                           target.shape[0], length)

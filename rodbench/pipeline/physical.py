@@ -34,7 +34,7 @@ from rodbench.pipeline.options import EXACT_TOLERANCE, DesignOptions
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.strain import limit_strain
-from rodbench.pipeline.verdict import joined
+from rodbench.pipeline.verdict import details_of, joined, miss_words, reason_of, worded
 
 FABRICATION_TOLERANCE = 1e-3
 """Largest distance, over ``L``, between the made rod and its target within which a design with
@@ -167,21 +167,23 @@ def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natur
     verdict = discrete.verdict
     if not reached:
         if not solved.ok:
-            why = solved.message
+            reason, why = "its forward solve failed", solved.message
         elif discrete.verdict:
-            why = discrete.verdict
+            reason = reason_of(discrete.verdict)
+            why = f"on the discrete rod, {details_of(discrete.verdict)}"
         elif extrapolated:
+            reason = "the discretisation error"
             why = (f"its discrete rods are exact; the made rod's estimated discretisation "
                    f"error is {solved.discretisation_error:.2g} L")
         else:
-            why = "the search's design on the coarsest rod, not refined"
-        verdict = (f"the made rod misses the target by {deviation * shape.length:.3g} in its "
-                   f"units ({deviation:.3g} L; fabrication tolerance "
-                   f"{target.fabrication_tolerance:.3g} L): {why}")
+            reason = why = "the search's design on the coarsest rod, not refined"
+        verdict = worded(f"the made rod {miss_words(deviation, shape.length)}: {reason}",
+                         f"fabrication tolerance {target.fabrication_tolerance:.3g} L: {why}")
     if factor > 1:
         verdict = joined(verdict, f"the natural shape is written at {natural.shape[0]} points, "
                          f"{factor} to each of the target's edges, for the curve through them "
-                         "to sag onto the target")
+                         "to sag onto the target",
+                         f"the natural shape is written at {natural.shape[0]} points")
     return replace(
         discrete,
         natural_xy=natural,

@@ -26,6 +26,7 @@ from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.pipeline.contact import DesignContact
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import DesignOptions
+from rodbench.pipeline.reach import reaches
 from rodbench.pipeline.verdict import verdict_of
 
 if TYPE_CHECKING:
@@ -285,10 +286,11 @@ def measure(
         max_deviation=deviation,
         length=shape.length,
         stable_target=closed_form.stable,
-        reached=bool(deformed.ok and error <= tolerance),
+        reached=reaches(error, tolerance, deformed.ok),
         tolerance=tolerance,
         closed_form=closed_form,
-        verdict=verdict_of(error, deviation, tolerance, closed_form, solved, problem.dl_over_lgb),
+        verdict=verdict_of(error, deviation, tolerance, closed_form, solved, problem.dl_over_lgb,
+                           deformed.ok),
         margin=options.margin,
         holds_margin=holds_margin,
         margin_error=margin_error,

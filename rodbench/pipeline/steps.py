@@ -39,7 +39,7 @@ from rodbench.pipeline.result import DesignResult, measure
 from rodbench.pipeline.solver_choice import choose_solver, solver_params
 from rodbench.pipeline.space import space_summary
 from rodbench.pipeline.strain import limit_strain
-from rodbench.pipeline.verdict import joined
+from rodbench.pipeline.verdict import joined, miss_words, worded
 
 
 @dataclass(frozen=True)
@@ -68,6 +68,9 @@ class DesignRequest:
         stated, is estimated); else its points were fitted (``fit``) or taken as exact.
     yield_strain : float or None
         The material's elastic-limit strain; None checks none.
+    precision : float
+        The precision of the numbers the target was given in, its units
+        (:func:`rodbench.pipeline.reach.given_precision`; 0 for none).
     """
 
     shape: Shape
@@ -79,6 +82,7 @@ class DesignRequest:
     space: str | None
     resampled: bool = False
     yield_strain: float | None = None
+    precision: float = 0.0
 
     @property
     def held(self) -> bool:
@@ -112,7 +116,8 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
         raise InputError(f"{request.space} sets a radius per edge, not a natural shape: "
                          "design it with space='thickness' (design --space thickness)")
     limit = tolerance(options, problem.target, shape.length,
-                      fit.noise if fit is not None else None if request.resampled else 0.0)
+                      fit.noise if fit is not None else None if request.resampled else 0.0,
+                      request.precision)
     family = None
     if request.held:
         form, family = held_closed_form(shape, problem, limit, request.criterion,
@@ -144,6 +149,10 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     return limit_strain(settled, request.radius, request.yield_strain, request.scene)
 
 
+CONTACT_HEADLINE = "the design passes through itself at the rod's radius"
+"""The first line of a verdict that only reports self-contact."""
+
+
 def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:
     return replace(result, contact=contact, verdict=verdict)
 
@@ -164,21 +173,24 @@ def settle_contact(result: DesignResult, problem: Problem, radius: ContactRadius
     if not contact.found:
         return _with(result, contact, result.verdict)
     if not radius.known or not avoid:
-        return _with(result, contact, joined(result.verdict, sentence))
+        return _with(result, contact, joined(result.verdict, sentence, CONTACT_HEADLINE))
     if contact.target.found:
         note = f"{sentence}; the target itself passes through itself: no rod reaches it"
-        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+        return _with(result, replace(contact, note=note),
+                     joined(result.verdict, note, "the target passes through itself"))
     if problem.scene is not None:
         note = (f"{sentence}; the search for a design free of self-contact models the rod's "
                 "own weight only, not this scene, so this is the plain design")
-        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+        return _with(result, replace(contact, note=note),
+                     joined(result.verdict, note, CONTACT_HEADLINE))
     found = contact_free_design(problem.target, problem.dl_over_lgb, problem.theta0,
                                 radius.radius / dl, margin, result.natural_turning,
                                 result.target_turning)
     if found is None:
         note = (f"{sentence}; no design free of self-contact was found between it and the "
                 "target's own shape, so this is the closest design")
-        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+        return _with(result, replace(contact, note=note),
+                     joined(result.verdict, note, CONTACT_HEADLINE))
     clear = remeasure(found.natural)
     note = (f"in the plain design {sentence}; answered instead the closest "
             "design found free of self-contact (a line search from that design towards the "
@@ -187,9 +199,11 @@ def settle_contact(result: DesignResult, problem: Problem, radius: ContactRadius
     if result.verdict:  # the plain design missed too: the clear one's miss and why come first
         verdict = joined(clear.verdict, note)
     else:
-        verdict = (f"{note}, which misses the target by "
-                   f"{clear.max_deviation * clear.length:.3g} in its units "
-                   f"({clear.max_deviation:.3g} L; eq. 7 error {clear.error:.3g})")
+        verdict = worded(f"the closest design clear of itself "
+                         f"{miss_words(clear.max_deviation, clear.length)}",
+                         f"{note}, which misses the target by "
+                         f"{clear.max_deviation * clear.length:.3g} in its units "
+                         f"({clear.max_deviation:.3g} L; eq. 7 error {clear.error:.3g})")
     clear_contact = replace(find_contact(clear.natural_xy, clear.deformed, clear.target,
                                          radius), note=note)
     return _with(clear, clear_contact, verdict)

@@ -65,4 +65,6 @@ def limit_strain(result: DesignResult, radius: ContactRadius, yield_strain: floa
     if result.reached:
         reason += "; the design reaches the target's shape only beyond the elastic limit"
     return replace(result, max_strain=strain, reached=False,
-                   verdict=joined(result.verdict, reason))
+                   verdict=joined(result.verdict, reason,
+                                  f"bends beyond the elastic limit (strain {strain:.3g}, yield "
+                                  f"{yield_strain:.3g})"))

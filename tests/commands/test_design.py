@@ -52,7 +52,8 @@ def test_physical_inputs_and_other_solvers(tmp_path, target, run_cli):
     assert f"dl/L_gb = {made.dl_over_lgb:.4g}" in out and "solver statics" in out
     status, out, _ = run_cli("design", target, "-o", tmp_path / "b.csv", "--dl-over-lgb", RATIO,
                              "--solver", "bottom-up", "--budget-evals", 50, "--json")
-    assert status == 0 and json.loads(out)["n_evals"] <= 50
+    summary = json.loads(out)
+    assert summary["n_evals"] <= 50 and status == (0 if summary["reached"] else 5)
 
 
 def test_infeasible_target_says_so_and_still_writes(tmp_path, run_cli):
