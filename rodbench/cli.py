@@ -3,8 +3,12 @@
 Each command lives in its own module under :mod:`rodbench.commands` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func(args) -> int``. Bad input is
 reported as one sentence on stderr with exit status 2; a failed solve with exit status 3; a run
-whose worker processes cannot start with exit status 4. Every command runs with
-:data:`rodbench.defaults.BLAS_THREADS` BLAS threads.
+whose worker processes cannot start with exit status 4; an answer that misses its target with
+exit status 5 (:data:`rodbench.commands._common.MISSED_STATUS`); an interrupt with 130. Every
+command runs with :data:`rodbench.defaults.BLAS_THREADS` BLAS threads.
+
+:func:`main` imports the module of the command it runs only, and that module imports the model
+when its command runs, so that ``rodbench --help`` and a refusal of bad input answer at once.
 """
 
 from __future__ import annotations
@@ -15,13 +19,11 @@ import re
 import sys
 from collections.abc import Sequence
 
-from threadpoolctl import threadpool_limits
-
+from rodbench.commands import SUMMARIES
 from rodbench.defaults import BLAS_THREADS
 from rodbench.errors import InputError, SolveError, WorkerError
 
-COMMANDS = ("run", "report", "design", "designable", "forward", "list", "show", "paper", "bench",
-            "tune")
+COMMANDS = tuple(SUMMARIES)
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
 
 
@@ -49,7 +51,16 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def named_command(argv: Sequence[str]) -> str:
+    """The command ``argv`` names: its first token that is not an option (the top-level options
+    take no value), or ``""``."""
+    return next((token for token in argv if not token.startswith("-")), "")
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command; with ``command``, that command's in full (its module
+    imported) and the others by their one-line help only (:data:`rodbench.commands.SUMMARIES`),
+    as :func:`main` asks for it."""
     parser = _Parser(
         prog="rodbench",
         description="Inverse design of planar clamped-free elastic rods under gravity.",
@@ -60,14 +71,19 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in COMMANDS:
-        importlib.import_module(f"rodbench.commands.{name}").register(sub)
+        if command is None or name == command:
+            importlib.import_module(f"rodbench.commands.{name}").register(sub)
+        else:
+            sub.add_parser(name, help=SUMMARIES[name], add_help=False)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    argv = sys.argv[1:] if argv is None else argv
-    args = build_parser().parse_args(attach_negative_numbers(argv))
+    argv = attach_negative_numbers(sys.argv[1:] if argv is None else argv)
+    args = build_parser(named_command(argv)).parse_args(argv)
+    from threadpoolctl import threadpool_limits
+
     try:
         with threadpool_limits(BLAS_THREADS, user_api="blas"):
             return int(args.func(args) or 0)

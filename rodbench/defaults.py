@@ -141,3 +141,31 @@ THICKNESS_RADIUS_RANGE = (0.5, 2.0)
 """Bounds ``[r_min, r_max]`` of every edge's radius over the reference radius in the
 ``thickness`` design space: stiffness from 1/16 to 16 times the reference rod's, weight from
 1/4 to 4 times (docs/physics.md, section 12)."""
+
+# The names and tolerances the command line's help states: here, so that ``rodbench --help``
+# and a refusal of bad input answer without importing the model.
+AUTO_SOLVER = "gauss-newton"
+"""What ``solver="auto"`` runs where the closed-form design holds the (fitted) target and the
+rod loaded slowly from it reaches the target: Levenberg-Marquardt with the exact Jacobian from
+the closed-form start, round-off accuracy in a few forward solves (on a resampled polyline it
+also smooths to the noise level it estimates). Elsewhere ``auto`` runs
+:data:`INFEASIBLE_SOLVER`."""
+INFEASIBLE_SOLVER = "closest-stable"
+"""What ``solver="auto"`` runs where no rod holds the target, or where the closed-form design
+holds it but the loaded rod settles on another branch (docs/physics.md, section 7): the
+closest design whose loaded path reaches a stable shape with the stiffness margin."""
+SPACE_SOLVER = "space-lm"
+"""What ``solver="auto"`` runs in a design space: Levenberg-Marquardt over the space's
+parameters with exact sensitivities, from the space's fit of the closed-form design."""
+FABRICATION_TOLERANCE = 1e-3
+"""Largest distance, over ``L``, between the made rod and its target within which a design with
+a material reaches the target."""
+CRITERIA = ("least-stress", "straightest")
+"""The criteria that choose a member of the family of exact designs of a rod held at both ends
+(:mod:`rodbench.inverse.held`)."""
+THICKNESS_SPACE = "thickness"
+"""The name ``--space`` gives the space of a radius per edge."""
+THICKNESS_SOLVER = "moment-balance"
+"""What answers in the thickness space: the bottom-up moment balance, a closed form."""
+MODELS = ("static", "der")
+"""The forward models: inextensible statics (exact, the default) and the paper's DER model."""

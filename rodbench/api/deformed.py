@@ -17,15 +17,12 @@ from __future__ import annotations
 from rodbench.api.material import RodLike, as_rod, resolve_dl_over_lgb
 from rodbench.api.scenes import SceneLike, resolve_scene
 from rodbench.api.shapes import ShapeSource, load_shape, physical_shape
-from rodbench.defaults import DER_RADIUS_OVER_DL
+from rodbench.defaults import DER_RADIUS_OVER_DL, MODELS
 from rodbench.errors import InputError, SolveError
 from rodbench.model.parameters import Rod
 from rodbench.model.physical import PhysicalRod, solve_physical
 from rodbench.pipeline.deformed import ForwardResult, solve_discrete
 from rodbench.validation import check_real
-
-MODELS = ("static", "der")
-"""The forward models: inextensible statics (exact, the default) and the paper's DER model."""
 
 
 def _radius_over_dl(rod: Rod | None, radius_over_dl: float | None, dl: float) -> float:

@@ -82,6 +82,15 @@ def add_output_argument(parser: argparse.ArgumentParser, *, metavar: str, help: 
                             default=argparse.SUPPRESS, help=argparse.SUPPRESS)
 
 
+def check_input_file(path: str) -> None:
+    """A shape file the command reads must exist: refused before the model is imported, in
+    the words of :func:`rodbench.model.geometry.read_shape_csv`."""
+    if not Path(path).exists():
+        raise InputError(f"{path}: no such file")
+    if Path(path).is_dir():
+        raise InputError(f"{path}: is a directory, not a CSV file")
+
+
 def check_output_folder(option: str, path: str | None) -> None:
     """A file the command will write must go to a folder that exists."""
     if path is not None and not Path(path).resolve().parent.is_dir():

@@ -6,8 +6,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from rodbench.api.scenes import scene_arguments
-
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     """The scene's flags, in SI units with the physical inputs and as fractions of the
@@ -35,6 +33,8 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
 
 def scene_keyword(args: argparse.Namespace) -> dict[str, Any]:
     """``{"scene": mapping or None}`` for :func:`rodbench.design` and :func:`rodbench.forward`."""
+    from rodbench.api.scenes import scene_arguments
+
     return {"scene": scene_arguments(args.scene, args.tip_mass, args.buoyancy,
                                      args.radius_profile, args.far_end)}
 

@@ -12,6 +12,7 @@ import argparse
 import functools
 from pathlib import Path
 
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import add_output_argument
 from rodbench.defaults import BENCH_OUT
 from rodbench.errors import InputError
@@ -22,7 +23,7 @@ from rodbench.studies.table import STUDIES
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "bench",
-        help="benchmark the forward models, solvers, objective and loading branch",
+        help=SUMMARIES["bench"],
         description="Benchmarks of the forward models. Each writes NAME.md and NAME.json "
         "under -o/--output and prints the tables.",
     )

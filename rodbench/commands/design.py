@@ -10,32 +10,37 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rodbench.api import design
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import (
     MISSED_STATUS,
     add_material_arguments,
     add_output_argument,
+    check_input_file,
     check_output_folder,
     material_keywords,
     save_plot,
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
-from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
+from rodbench.defaults import (
+    AUTO_SOLVER,
+    CRITERIA,
+    DESIGN_TIME_LIMIT_S,
+    FABRICATION_TOLERANCE,
+    INFEASIBLE_SOLVER,
+    MARGIN,
+    RADIUS_OVER_DL,
+    SPACE_SOLVER,
+    THICKNESS_SOLVER,
+    THICKNESS_SPACE,
+)
 from rodbench.errors import InputError
-from rodbench.inverse.held import CRITERIA
 from rodbench.jsonable import strict_json
-from rodbench.model.geometry import write_shape_csv
-from rodbench.pipeline.export import check_export, export_shape
-from rodbench.pipeline.physical import FABRICATION_TOLERANCE
-from rodbench.pipeline.solver_choice import AUTO_SOLVER, INFEASIBLE_SOLVER, SPACE_SOLVER
-from rodbench.pipeline.space import arc_lines, write_arcs_csv
-from rodbench.pipeline.thickness import THICKNESS_SOLVER, THICKNESS_SPACE
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "design",
-        help="find the natural shape that deforms into a target under gravity",
+        help=SUMMARIES["design"],
         description="Read a target deformed shape as CSV (header x,y, from the clamped end to "
         "the free end) and write the natural (undeformed) "
         "shape whose static equilibrium under gravity matches it, in the same units and "
@@ -148,6 +153,9 @@ def run_thickness(args: argparse.Namespace) -> int:
                          f"target for --youngs-modulus and --density alone; drop {given[0]}")
     if args.youngs_modulus is None or args.density is None:
         raise InputError("--space thickness needs the material: --youngs-modulus and --density")
+    from rodbench.api import design
+    from rodbench.model.geometry import write_shape_csv
+
     made = design(args.target, space=THICKNESS_SPACE,
                   rod={"youngs_modulus": args.youngs_modulus, "density": args.density,
                        "gravity": args.gravity},
@@ -164,6 +172,7 @@ def run_thickness(args: argparse.Namespace) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_input_file(args.target)
     check_output_folder("-o", args.output)
     if args.space == THICKNESS_SPACE:
         return run_thickness(args)
@@ -171,6 +180,11 @@ def run(args: argparse.Namespace) -> int:
         if getattr(args, option) is not None:
             raise InputError(f"--{option.replace('_', '-')} goes with --space thickness")
     check_output_folder("--plot", args.plot)
+    from rodbench.api import design
+    from rodbench.model.geometry import write_shape_csv
+    from rodbench.pipeline.export import check_export, export_shape
+    from rodbench.pipeline.space import arc_lines, write_arcs_csv
+
     tables = [path for path in args.export if path.lower().endswith(".csv")]
     for path in args.export:
         if path not in tables:
@@ -215,12 +229,10 @@ def run(args: argparse.Namespace) -> int:
         for line in arc_lines(result.space):
             print(line)
     if result.verdict:
-        if result.reached:
-            wrote = "wrote the design"
-        elif result.n_evals:
-            wrote = "wrote the closest design found"
-        else:  # no search ran (statics in a scene): the closed form, as it is
-            wrote = f"wrote the {result.solver} design, which no search refined"
+        from rodbench.pipeline.verdict import written_words
+
+        wrote = written_words(result.reached, result.natural_turning, result.n_evals,
+                              result.solver, result.message)
         headline, _, details = result.verdict.partition("\n")
         print(f"rodbench design: {args.target}: {headline}; {wrote}.", file=sys.stderr)
         for line in details.splitlines():

@@ -9,8 +9,13 @@ from __future__ import annotations
 
 import argparse
 
-from rodbench.api import designable
-from rodbench.commands._common import add_yield_strain_argument, check_output_folder, save_plot
+from rodbench.commands import SUMMARIES
+from rodbench.commands._common import (
+    add_yield_strain_argument,
+    check_input_file,
+    check_output_folder,
+    save_plot,
+)
 from rodbench.defaults import DESIGNABLE_RADIUS_BOUNDS, MARGIN, RADIUS_OVER_DL
 from rodbench.jsonable import strict_json
 from rodbench.model.parameters import STANDARD_GRAVITY
@@ -19,7 +24,7 @@ from rodbench.model.parameters import STANDARD_GRAVITY
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "designable",
-        help="the dl/L_gb and materials with which a target can be made",
+        help=SUMMARIES["designable"],
         description="Read a target shape as CSV (header x,y, equally spaced nodes from the "
         "clamp; metres for the material answers) and find the range of dl/L_gb in which a "
         "design exists that is certified stable, that the slowly loaded rod reaches, that "
@@ -74,7 +79,10 @@ def _material_line(answer) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_input_file(args.target)
     check_output_folder("--plot", args.plot)
+    from rodbench.api import designable
+
     result = designable(args.target, radius_over_dl=args.radius_over_dl, radius=args.radius,
                         youngs_modulus=args.youngs_modulus, density=args.density,
                         gravity=args.gravity, materials=args.materials,

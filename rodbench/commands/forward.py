@@ -11,24 +11,22 @@ import sys
 
 import numpy as np
 
-from rodbench.api import forward
-from rodbench.api.deformed import MODELS
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import (
     add_material_arguments,
     add_output_argument,
+    check_input_file,
     material_keywords,
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
-from rodbench.defaults import DER_RADIUS_OVER_DL
+from rodbench.defaults import DER_RADIUS_OVER_DL, MODELS
 from rodbench.jsonable import strict_json
-from rodbench.model.geometry import write_shape_csv, xy_to_turning
-from rodbench.pipeline.strain import strain_sentence, worst_strain
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "forward",
-        help="deform a natural shape under gravity",
+        help=SUMMARIES["forward"],
         description="Read a natural (undeformed) shape as CSV (header x,y, node 0 clamped, "
         "first edge clamped) and write the deformed shape under gravity, in the same units "
         "and frame.",
@@ -54,6 +52,9 @@ def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float
     (a radius profile's at each node), else None."""
     if args.radius is None:
         return None
+    from rodbench.model.geometry import xy_to_turning
+    from rodbench.pipeline.strain import worst_strain
+
     shape = result.natural_shape
     profile = None if scene is None else scene.get("radius_profile")
     radius = (np.full(shape.n_nodes - 2, args.radius) if profile is None
@@ -62,6 +63,10 @@ def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float
 
 
 def run(args: argparse.Namespace) -> int:
+    check_input_file(args.natural)
+    from rodbench.api import forward
+    from rodbench.model.geometry import write_shape_csv
+
     scene = scene_keyword(args)
     result = forward(args.natural, **material_keywords(args), model=args.model,
                      radius_over_dl=args.radius_over_dl, resample=args.resample, **scene)
@@ -79,6 +84,8 @@ def run(args: argparse.Namespace) -> int:
         + ("" if strain is None else f", max strain {strain[0]:.3g}")
     )
     if strain is not None and args.yield_strain is not None and strain[0] > args.yield_strain:
+        from rodbench.pipeline.strain import strain_sentence
+
         place = strain[1] * result.natural_shape.dl
         print(f"rodbench forward: {args.natural}: the loaded rod "
               f"{strain_sentence(strain[0], args.yield_strain, place)}.", file=sys.stderr)

@@ -18,13 +18,14 @@ from rodbench.benchmark.catalogue import (
     list_suites,
 )
 from rodbench.benchmark.suites import family_names
+from rodbench.commands import SUMMARIES
 from rodbench.errors import InputError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "list",
-        help="list problem families and suites, a family's instances, or solvers",
+        help=SUMMARIES["list"],
         description="List the problem families and suites with their sizes, the instance ids "
         "of one family (with their description), or the registered solvers with their family, "
         "availability and default parameters.",

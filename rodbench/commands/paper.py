@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import add_output_argument
 from rodbench.defaults import PAPER_OUT
 from rodbench.errors import InputError
@@ -19,8 +20,7 @@ from rodbench.paper._plot import FigureResult
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "paper",
-        help=f"regenerate the paper's figures (into {PAPER_OUT}; -o reports/paper --full "
-        "refreshes the committed ones)",
+        help=SUMMARIES["paper"],
         description="Write the paper's figures (PNG and SVG) and a README.md comparing each "
         "with the paper's figure into the output folder, with a line on stderr per figure as "
         "it is done.",

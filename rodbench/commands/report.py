@@ -8,13 +8,14 @@ from __future__ import annotations
 import argparse
 
 from rodbench.api.results import write_report
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import add_output_argument
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "report",
-        help="write the report of a run folder (or of several, merged)",
+        help=SUMMARIES["report"],
         description="Read DIR/results.jsonl and write OUT/index.html (opens from disk) and "
         "OUT/report.md, with figures as PNG and SVG and tables as CSV beside them: error and "
         "time tables per suite and family, speed against error, ECDFs, anytime traces, "

@@ -16,6 +16,7 @@ from typing import Any
 
 from rodbench.benchmark.presets import split_label
 from rodbench.benchmark.solver import solver_registry
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import add_output_argument
 from rodbench.defaults import (
     BUDGET_WORK,
@@ -44,7 +45,7 @@ _FALSE = {"false", "0", "no", "off"}
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "run",
-        help="run solvers on a problem suite",
+        help=SUMMARIES["run"],
         description="Run every (problem, solver, seed) task of a suite, each in a worker process "
         "with its own time limit, and append one row per finished task to DIR/results.jsonl "
         "(also written as results.parquet and results.csv). Rerunning skips the tasks already "

@@ -12,13 +12,14 @@ import numpy as np
 
 from rodbench.benchmark.drawing import problem_figure
 from rodbench.benchmark.suites import get_problem
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import add_output_argument, save_plot
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "show",
-        help="plot a problem's target shape to a PNG",
+        help=SUMMARIES["show"],
         description="Plot the target deformed shape of a problem, with its true natural shape "
         "where known and the clean target of noisy instances. PROBLEM is family/instance or "
         "family/instance@seed (see 'rodbench list instances FAMILY' for the ids).",

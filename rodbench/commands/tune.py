@@ -9,6 +9,7 @@ import argparse
 import sys
 
 from rodbench.benchmark.tuning import tune_preset
+from rodbench.commands import SUMMARIES
 from rodbench.defaults import (
     TUNE_BUDGET_WORK,
     TUNE_PRESET_NAME,
@@ -21,7 +22,7 @@ from rodbench.defaults import (
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "tune",
-        help="tune a solver's hyperparameters into a named preset",
+        help=SUMMARIES["tune"],
         description="Tune the hyperparameters a solver declares in its search space with "
         "Optuna (TPE; the first trial is the defaults) on a training suite, scoring each "
         "parameter set by the mean log10 eq. (7) error over its problems under the given "

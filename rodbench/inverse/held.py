@@ -36,14 +36,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rodbench.defaults import CRITERIA
 from rodbench.inverse.margin import assess_margin
 from rodbench.model.held import held_stability
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 
-CRITERIA = ("least-stress", "straightest")
-"""The criteria that choose a member of the family."""
 SHELLS = (0.02, 0.05, 0.1, 0.2, 0.4, 0.8)
 """Radii of the shells searched around the optimum, in units of the criterion's root value at
 zero reaction (``sqrt(Q(0))``): a member at radius ``r`` has ``Q = Q* + r^2 Q(0)``."""

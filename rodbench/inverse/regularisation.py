@@ -42,10 +42,16 @@ def second_differences(m: int) -> np.ndarray:
 def differences(m: int, order: int) -> np.ndarray:
     """``Dk``, shape (m-k, m), ``k = order``: ``(Dk x)_i = sum_j (-1)^(k-j) C(k, j) x_{i+j}``,
     the ``k``-th forward difference (no rows where ``m <= k``); it annihilates polynomials of
-    degree below ``k`` in ``i``."""
+    degree below ``k`` in ``i``. Built by its ``k + 1`` diagonals, ``O(m k)`` work past the
+    zeros (not the differences of an ``m x m`` identity)."""
     if m <= order:
         return np.zeros((0, m))
-    return np.diff(np.eye(m), order, axis=0)
+    stencil = np.diff(np.eye(order + 1), order, axis=0)[0]  # (-1)^(k-j) C(k, j)
+    rows = np.arange(m - order)
+    matrix = np.zeros((m - order, m))
+    for j, weight in enumerate(stencil):
+        matrix[rows, rows + j] = weight
+    return matrix
 
 
 def estimate_noise(target: np.ndarray) -> float:

@@ -27,8 +27,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import BSpline
 
-from rodbench.inverse.regularisation import second_differences
-
 SIGN_FRACTION = 0.05
 """Turning angles below this fraction of the target's largest one carry no sign."""
 SIGN_SLACK = 2
@@ -92,22 +90,20 @@ class SmoothRule:
         """The rule of a target's turning angles ``phihat``, shape (m,)."""
         phihat = np.asarray(target_turning, dtype=float)
         threshold = SIGN_FRACTION * float(np.max(np.abs(phihat), initial=0.0))
-        kinks = np.abs(second_differences(phihat.size) @ phihat)
+        kinks = np.abs(np.diff(phihat, 2))
         weights = 1.0 / (1.0 + kinks / threshold) if threshold > 0 else np.ones_like(kinks)
         return cls(threshold, sign_changes(phihat, threshold) + SIGN_SLACK, kinks, weights,
                    phihat.size)
 
-    @property
-    def matrix(self) -> np.ndarray:
-        """``R = diag(w) D2``, shape (m-2, m): ``rho(x) = ||R x|| / sqrt(m-2)``."""
-        return self.weights[:, None] * second_differences(self.n_angles)
-
     def roughness(self, naturals: np.ndarray) -> np.ndarray:
-        """``rho`` of each row of ``naturals``, shape (P, m) -> (P,); 0 where ``m < 3``."""
+        """``rho`` of each row of ``naturals``, shape (P, m) -> (P,), ``rho(x) = ||R x|| /
+        sqrt(m-2)`` with ``R = diag(w) D2`` (:func:`~rodbench.inverse.regularisation.
+        second_differences`, taken as differences: O(m), not the (m-2, m) matrix); 0 where
+        ``m < 3``."""
         naturals = np.atleast_2d(np.asarray(naturals, dtype=float))
         if self.weights.size == 0:
             return np.zeros(naturals.shape[0])
-        return np.sqrt(np.mean((naturals @ self.matrix.T) ** 2, axis=1))
+        return np.sqrt(np.mean((self.weights * np.diff(naturals, 2, axis=1)) ** 2, axis=1))
 
     def sign_changes(self, natural: np.ndarray) -> int:
         """Sign changes of ``natural`` at the rule's threshold."""
@@ -120,7 +116,7 @@ class SmoothRule:
         scale = float(np.max(np.abs(natural), initial=0.0))
         if self.weights.size == 0 or scale == 0.0:
             return 0.0
-        excess = np.abs(second_differences(natural.size) @ natural) - self.target_kinks
+        excess = np.abs(np.diff(natural, 2)) - self.target_kinks
         return max(float(np.max(excess)) / scale, 0.0)
 
     def allows(self, natural: np.ndarray) -> bool:

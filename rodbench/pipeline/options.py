@@ -7,7 +7,8 @@ tolerance of the rule by which a design reaches its target (:mod:`rodbench.pipel
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -27,6 +28,8 @@ class DesignOptions:
 
     ``solver`` is None for ``"auto"`` until :func:`rodbench.pipeline.solver_choice.choose_solver`
     makes it concrete; ``label`` is the name the answer reports (``SOLVER:PRESET`` as given).
+    ``started`` is when the options were checked (``time.perf_counter``): the time limit is the
+    whole design's, its loading, fit and resampling included (:func:`remaining_time`).
     """
 
     solver: str | None
@@ -38,6 +41,7 @@ class DesignOptions:
     budget_work: float | None
     time_limit: float | None
     seed: int
+    started: float = field(default_factory=time.perf_counter)
 
 
 def _is_number(value: Any) -> bool:
@@ -92,3 +96,17 @@ def tolerance(options: DesignOptions, target: np.ndarray, length: float,
         noise = estimate_noise(target)
     return reach_tolerance(max(EXACT_TOLERANCE, NOISE_TOLERANCE * noise), precision,
                            target.shape[0], length)
+
+
+SOLVER_TIME_FLOOR_S = 0.05
+"""The least time a solver is given, where loading, fitting and the closed form spent the time
+limit: time for the solver to answer its start, not to search."""
+
+
+def remaining_time(options: DesignOptions) -> DesignOptions:
+    """``options`` with the time limit the solver has left: the design's limit less the time
+    since the options were checked, at least :data:`SOLVER_TIME_FLOOR_S` (no limit: as is)."""
+    if options.time_limit is None:
+        return options
+    spent = time.perf_counter() - options.started
+    return replace(options, time_limit=max(options.time_limit - spent, SOLVER_TIME_FLOOR_S))

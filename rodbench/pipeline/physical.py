@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from rodbench.defaults import FABRICATION_TOLERANCE
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curve
 from rodbench.model.geometry import turning_to_xy, xy_to_turning
@@ -36,9 +37,6 @@ from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.strain import limit_strain
 from rodbench.pipeline.verdict import details_of, joined, miss_words, reason_of, worded
 
-FABRICATION_TOLERANCE = 1e-3
-"""Largest distance, over ``L``, between the made rod and its target within which a design with
-a material reaches the target."""
 MORE_POINTS = (2, 4)
 """The factors by which the natural shape's points are multiplied where the target's are too
 few for the curve through them to sag onto the target."""

@@ -12,19 +12,10 @@ from dataclasses import replace
 from typing import Any
 
 from rodbench.benchmark.solver import available_solver, solver_registry
+from rodbench.defaults import AUTO_SOLVER, INFEASIBLE_SOLVER, SPACE_SOLVER
 from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.pipeline.options import DesignOptions
 
-AUTO_SOLVER = "gauss-newton"
-"""What ``solver="auto"`` runs where the closed-form design holds the (fitted) target and the
-rod loaded slowly from it reaches the target: Levenberg-Marquardt with the exact Jacobian from
-the closed-form start, round-off accuracy in a few forward solves (on a resampled polyline it
-also smooths to the noise level it estimates). Elsewhere ``auto`` runs
-:data:`INFEASIBLE_SOLVER`."""
-INFEASIBLE_SOLVER = "closest-stable"
-"""What ``solver="auto"`` runs where no rod holds the target, or where the closed-form design
-holds it but the loaded rod settles on another branch (docs/physics.md, section 7): the
-closest design whose loaded path reaches a stable shape with the stiffness margin."""
 SCENE_SOLVER = "statics"
 """What ``solver="auto"`` runs in a scene: the closed form of docs/physics.md, section 10,
 with its stability certificate."""
@@ -33,9 +24,6 @@ DESIGN_SMOOTH = True
 a design is made, so its closest answer keeps to smooth natural shapes
 (:mod:`rodbench.inverse.smoothness`); the benchmark's runs keep the solver's default (off),
 which scores the discrete model's closest answer."""
-SPACE_SOLVER = "space-lm"
-"""What ``solver="auto"`` runs in a design space: Levenberg-Marquardt over the space's
-parameters with exact sensitivities, from the space's fit of the closed-form design."""
 
 
 def choose_solver(options: DesignOptions, closed_form: ClosedForm, in_scene: bool,

@@ -25,16 +25,17 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import run_solver
+from rodbench.benchmark.solver import SolveResult, run_solver
 from rodbench.errors import InputError
 from rodbench.inverse.contact_free import contact_free_design
-from rodbench.inverse.measured import MeasuredFit
+from rodbench.inverse.measured import MAX_NODES, MeasuredFit
 from rodbench.model.design_space import parse_space
+from rodbench.model.geometry import xy_to_turning
 from rodbench.model.scene import Scene
-from rodbench.pipeline.closed_form import closed_form, held_closed_form
+from rodbench.pipeline.closed_form import ClosedForm, closed_form, held_closed_form
 from rodbench.pipeline.contact import ContactRadius, DesignContact, find_contact
 from rodbench.pipeline.frame import Shape
-from rodbench.pipeline.options import DesignOptions, tolerance
+from rodbench.pipeline.options import DesignOptions, remaining_time, tolerance
 from rodbench.pipeline.result import DesignResult, measure
 from rodbench.pipeline.solver_choice import choose_solver, solver_params
 from rodbench.pipeline.space import space_summary
@@ -103,9 +104,14 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     ------
     InputError
         A design space with a scene, or a space that is not one of natural shapes; a held
-        target whose far end is not at the far support.
+        target whose far end is not at the far support; more than
+        :data:`~rodbench.inverse.measured.MAX_NODES` nodes.
     """
     shape, fit = request.shape, request.fit
+    if shape.n_nodes > MAX_NODES:
+        raise InputError(f"a design of {shape.n_nodes} nodes is more than a design takes within "
+                         f"its time (at most {MAX_NODES}: its dense steps grow as N^2 in memory "
+                         f"and N^3 in time); resample to {MAX_NODES} nodes or fewer")
     problem = request.problem(options.seed)
     if request.space is not None and request.scene is not None:
         raise InputError("a design space is for a uniform rod under its own weight only: "
@@ -131,7 +137,9 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                                            if request.radius.known else None))
     solved = run_solver(options.solver, problem, params=params, seed=options.seed,
                         budget_evals=options.budget_evals, budget_work=options.budget_work,
-                        time_limit=options.time_limit, space=design_space)
+                        time_limit=remaining_time(options).time_limit, space=design_space)
+    if solved.n_evals == 0 and solved.status == "budget" and form.stable and design_space is None:
+        solved = closed_form_answer(solved, problem, form)
     result = measure(shape, problem, solved, options, form, limit, fit)
     if family is not None:
         result = replace(result, held=family.to_dict())
@@ -151,6 +159,15 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
 
 CONTACT_HEADLINE = "the design passes through itself at the rod's radius"
 """The first line of a verdict that only reports self-contact."""
+
+
+def closed_form_answer(solved: SolveResult, problem: Problem, form: ClosedForm) -> SolveResult:
+    """Where the budget ended before the solver evaluated a design (its answer is then its
+    start, the straight rod for some), the closed-form design instead: it holds the target."""
+    natural = xy_to_turning(form.natural_xy)[1]
+    said = "the closed-form design answered instead"
+    return replace(solved, natural=natural, score=problem.score(natural),
+                   message=f"{solved.message}; {said}" if solved.message else said)
 
 
 def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:

@@ -10,16 +10,12 @@ from typing import Any
 
 import numpy as np
 
+from rodbench.defaults import THICKNESS_SOLVER, THICKNESS_SPACE
 from rodbench.errors import InputError
 from rodbench.inverse.thickness import ThicknessResult, radius_profile
 from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
 from rodbench.pipeline.frame import Shape
-
-THICKNESS_SPACE = "thickness"
-"""The name ``--space`` gives the space of a radius per edge."""
-THICKNESS_SOLVER = "moment-balance"
-"""What answers in the thickness space: the bottom-up moment balance, a closed form."""
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,8 @@ its tolerance, the reason in full, what else was found).
 
 from __future__ import annotations
 
+import numpy as np
+
 from rodbench.benchmark.solver import SolveResult
 from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.pipeline.reach import reaches
@@ -91,3 +93,19 @@ def joined(verdict: str, said: str, headline: str = "") -> str:
     if verdict:
         return f"{verdict}; {said}" if "\n" in verdict else worded(verdict, said)
     return worded(headline, said) if headline else said
+
+
+def written_words(reached: bool, natural_turning: np.ndarray, n_evals: int, solver: str,
+                  message: str) -> str:
+    """What ``design`` wrote, named as it is: the design; the straight rod (a budget spent
+    before the solver evaluated one, where no rod holds the target); the closed-form design
+    answered instead; a design no search refined; or the closest design found."""
+    if reached:
+        return "wrote the design"
+    if not np.any(natural_turning):
+        return "wrote the straight rod: the budget ended before a design was evaluated"
+    if message.endswith("the closed-form design answered instead"):
+        return "wrote the closed-form design: the budget ended before the search evaluated one"
+    if n_evals == 0:  # no search ran (statics in a scene): the closed form, as it is
+        return f"wrote the {solver} design, which no search refined"
+    return "wrote the closest design found"

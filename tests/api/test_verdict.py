@@ -1,4 +1,5 @@
-"""``design``'s verdict: reached or only stable, and one line on every answer that misses.
+"""``design``'s verdict: reached or only stable, and on every answer that misses a first line
+of at most 200 characters with the miss and its reason, the details after it; exit status 5.
 
 The hook of ``unreached/hook``, a new user's drawing, is a stable equilibrium of its
 closed-form design that the rod loaded from its natural shape does not reach; the other lines
@@ -26,6 +27,16 @@ SILICONE = rodbench.Rod(2e6, 2e-3, 1100.0)
 NATURAL = 0.3 * np.sin(np.linspace(0.0, 3.0, 18))
 
 
+def _lines(err: str, summary: dict) -> tuple[str, str]:
+    """``design``'s stderr as its first line and the details after it; the verdict's first
+    line, at most 200 characters, is the stderr's (past the command's prefix)."""
+    first, _, details = err.partition("\n")
+    headline = summary["verdict"].split("\n")[0]
+    assert details and "Traceback" not in err and 0 < len(headline) <= 200
+    assert f": {headline}; wrote " in first
+    return first, details
+
+
 @pytest.fixture(scope="module")
 def hook() -> np.ndarray:
     """The hook in metres: 40 points 5 mm apart, 195 mm long."""
@@ -49,7 +60,7 @@ def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reac
     status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--youngs-modulus", 2e6,
                                "--radius", 2e-3, "--density", 1100, "--budget-evals", 3000,
                                "--time-limit", 120, "--json")
-    assert status == 0
+    assert status == 5
     summary = json.loads(out)
     # a budget of forward solves, not of seconds: the same design on a fast or a slow machine
     assert summary["n_evals"] == 3000
@@ -70,9 +81,12 @@ def test_auto_searches_for_a_reached_design_and_says_the_closed_form_is_not_reac
     assert summary["reach_distance"] == summary["max_deviation"] < 0.5 * closed["distance"]
     assert summary["reach_distance_units"] == pytest.approx(
         summary["max_deviation"] * summary["length"], rel=1e-12)
-    assert err.count("\n") == 1 and "not reached: " + closed["note"] in err
-    assert f"misses the target by {summary['reach_distance_units']:.3g} in its units" in err
-    assert err.startswith(f"rodbench design: {path}: ") and summary["verdict"] in err
+    first, details = _lines(err, summary)
+    assert "not reached, the loaded rod settles elsewhere" in first
+    assert "not reached: " + closed["note"] in details
+    assert f"misses the target by {summary['reach_distance_units']:.3g} in its units" in first
+    assert first.startswith(f"rodbench design: {path}: ")
+    assert summary["verdict"].split("\n")[0] in first
 
 
 def test_the_closed_form_design_is_reported_as_placed_by_hand(hook):
@@ -115,11 +129,13 @@ def test_the_budget_spent_line(run_cli, tmp_path):
     status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.15,
                                "--solver", "sa", "--budget-evals", 50, "--json")
     summary = json.loads(out)
-    assert status == 0 and summary["status"] == "budget" and summary["error"] > 1e-3
-    assert err.count("\n") == 1
-    assert "the budget was spent (evaluation budget of 50 spent)" in err
+    assert status == 5 and summary["status"] == "budget" and summary["error"] > 1e-3
+    first, details = _lines(err, summary)
+    assert first.endswith(": the budget was spent; wrote the closest design found.")
+    assert "the budget was spent (evaluation budget of 50 spent)" in details
     miss = summary["max_deviation"]
-    assert f"({miss:.3g} L; eq. 7 error {summary['error']:.3g}, tolerance 1e-09)" in err
+    assert f"({miss:.3g} L): " in first
+    assert f"eq. 7 error {summary['error']:.3g}, tolerance 1e-09: " in details
 
 
 def test_the_no_rod_holds_it_line(run_cli, tmp_path):
@@ -128,9 +144,10 @@ def test_the_no_rod_holds_it_line(run_cli, tmp_path):
     status, out, err = run_cli("design", path, "-o", tmp_path / "n.csv", "--dl-over-lgb", 0.6,
                                "--budget-evals", 300, "--time-limit", 2, "--json")
     summary = json.loads(out)
-    assert status == 0 and summary["stable_target"] is False and not summary["reached"]
-    assert err.count("\n") == 1
-    assert "no rod can hold it as a stable equilibrium at dl/L_gb = 0.6" in err
+    assert status == 5 and summary["stable_target"] is False and not summary["reached"]
+    first, details = _lines(err, summary)
+    assert ": no rod can hold it; wrote the closest design found." in first
+    assert "no rod can hold it as a stable equilibrium at dl/L_gb = 0.6" in details
     assert "material" not in err
 
 
@@ -151,9 +168,10 @@ def test_a_rod_beyond_a_gravito_bending_length_an_edge_asks_about_units(run_cli,
                                "--radius", 1e-3, "--density", 1000, "--budget-evals", 200,
                                "--time-limit", 2, "--json")
     summary = json.loads(out)
-    assert status == 0 and summary["dl_over_lgb"] > 1.0
-    assert err.count("\n") == 1
-    assert "are the shape's units those of the material" in err and "millimetres" in err
+    assert status == 5 and summary["dl_over_lgb"] > 1.0
+    first, details = _lines(err, summary)
+    assert "are the units the material's?" in first
+    assert "are the shape's units those of the material" in details and "millimetres" in details
 
 
 def test_a_solver_that_stops_short_of_a_reached_target_says_so():
@@ -162,8 +180,9 @@ def test_a_solver_that_stops_short_of_a_reached_target_says_so():
     stopped = SimpleNamespace(status="done", message="stopped at a stationary point")
     assert verdict_of(1e-10, 1e-9, EXACT_TOLERANCE, closed, stopped, 0.1) == ""
     assert verdict_of(0.01, 0.02, EXACT_TOLERANCE, closed, stopped, 0.1) == (
-        "misses the target by 0.04 in its units (0.02 L; eq. 7 error 0.01, tolerance 1e-09): "
-        "the solver stopped short (stopped at a stationary point)")
+        "misses the target by 0.04 in its units (0.02 L): the solver stopped short\n"
+        "eq. 7 error 0.01, tolerance 1e-09: the solver stopped short (stopped at a stationary "
+        "point)")
 
 
 def test_the_plot_says_when_the_design_misses(hook):
