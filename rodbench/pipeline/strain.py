@@ -66,5 +66,5 @@ def limit_strain(result: DesignResult, radius: ContactRadius, yield_strain: floa
         reason += "; the design reaches the target's shape only beyond the elastic limit"
     return replace(result, max_strain=strain, reached=False,
                    verdict=joined(result.verdict, reason,
-                                  f"bends beyond the elastic limit (strain {strain:.3g}, yield "
-                                  f"{yield_strain:.3g})"))
+                                  f"exceeds the elastic limit: strain {strain:.3g} > "
+                                  f"{yield_strain:.3g}"))

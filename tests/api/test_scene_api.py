@@ -159,5 +159,6 @@ def test_design_says_an_unreached_scene_design_was_not_searched(tmp_path, capsys
                    "--youngs-modulus", "2e6", "--radius", "2e-3", "--density", "1100",
                    "--tip-mass", "0.002"])
     err = capsys.readouterr().err
-    assert status == 0 and "misses the target" in err and "not reached" in err
-    assert err.rstrip().endswith("wrote the statics design, which no search refined.")
+    first = err.split("\n")[0]
+    assert status == 5 and "misses the target" in first and "not reached" in first
+    assert first.endswith("wrote the statics design, which no search refined.")

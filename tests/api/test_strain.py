@@ -68,9 +68,10 @@ def test_the_command_reports_max_strain_and_the_miss(run_cli, tmp_path):
                                1e7, "--radius", 1e-3, "--density", 1000, "--yield-strain",
                                1e-3, "--json")
     summary = json.loads(out)
-    assert status == 0 and summary["reached"] is False and summary["max_strain"] > 1e-3
+    assert status == 5 and summary["reached"] is False and summary["max_strain"] > 1e-3
     assert "exceeds the elastic limit: strain" in summary["verdict"]
-    assert err.count("\n") == 1 and "exceeds the elastic limit" in err
+    first = err.split("\n")[0]
+    assert "exceeds the elastic limit" in first and len(summary["verdict"].split("\n")[0]) <= 200
     status, out, err = run_cli("forward", tmp_path / "n.csv", "-o", tmp_path / "d.csv",
                                "--youngs-modulus", 1e7, "--radius", 1e-3, "--density", 1000,
                                "--yield-strain", 1e-3)

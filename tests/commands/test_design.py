@@ -62,11 +62,12 @@ def test_infeasible_target_says_so_and_still_writes(tmp_path, run_cli):
     out_csv = tmp_path / "natural.csv"
     status, out, err = run_cli("design", path, "-o", out_csv, "--dl-over-lgb", 0.6, "--json",
                                "--budget-evals", 1000)
-    assert status == 0
+    assert status == 5  # a miss: the design is still written and its summary printed
     summary = json.loads(out)
     assert summary["stable_target"] is False and 0 < summary["error"] < 0.3
     assert summary["n_evals"] == 1000  # further starts spend the budget
-    assert err.count("\n") == 1 and err.strip().endswith(".") and "no rod can hold" in err
+    first = err.split("\n")[0]
+    assert first.endswith(".") and "no rod can hold" in first
     assert read_shape_csv(out_csv).shape == (8, 2)
 
 
