@@ -17,6 +17,7 @@ from typing import Any
 
 from rodbench.defaults import PRESETS_DIR
 from rodbench.errors import InputError
+from rodbench.jsonable import strict_json
 
 PRESETS_ENV = "RODBENCH_PRESETS"
 
@@ -64,7 +65,7 @@ def save_preset(
     record = {"solver": solver, "name": name, "params": dict(params), "tuning": dict(tuning)}
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(record, indent=2, sort_keys=True) + "\n")
+        path.write_text(strict_json(record, indent=2, sort_keys=True) + "\n")
     except OSError as exc:
         raise InputError(f"cannot write the preset {path}: {exc.strerror}") from None
     return path

@@ -47,8 +47,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "frame. The points are fitted as measurements (clamp, length and noise fitted unless "
         "given). When the design misses the target (no rod holds it, the rod loaded from "
         "its natural shape settles elsewhere, or the budget runs out), says by how much and "
-        "why in one line on stderr and writes the closest design that holds with the "
-        "stiffness margin; so too where the natural or deformed shape passes through itself "
+        "why on stderr (the first line says it, the lines after give the details), writes "
+        "the closest design that holds with the stiffness margin and exits with status 5; "
+        "says so too where the natural or deformed shape passes through itself "
         "at the rod's radius. With --resample the polyline is "
         "resampled instead, and the default solver smooths to the noise it estimates.",
     )

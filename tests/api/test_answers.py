@@ -25,7 +25,7 @@ from rodbench.pipeline.steps import CONTACT_HEADLINE
 from rodbench.pipeline.verdict import HEADLINE_CHARS, written_words
 
 HOOK = solve_static(0.3 * np.sin(np.linspace(0.0, 3.0, 40)), 0.15, 0.4).xy * 0.005
-"""A hook in metres: 41 nodes 5 mm apart, 0.2 m long."""
+"""A hook in metres: 42 nodes 5 mm apart, 0.205 m long."""
 
 
 def _written(path, xy: np.ndarray, decimals: int) -> None:

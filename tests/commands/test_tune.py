@@ -54,10 +54,11 @@ def test_tune_writes_a_preset_that_run_and_design_load_and_use(tmp_path, monkeyp
 
     target = tmp_path / "target.csv"
     write_shape_csv(target, solve_static(0.2 * np.sin(np.linspace(0, 3, 8)), 0.2).xy)
-    assert cli.main(["design", str(target), "-o", str(tmp_path / "natural.csv"),
-                     "--dl-over-lgb", "0.2", "--solver", "ga:tuned", "--budget-evals", "100",
-                     "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["solver"] == "ga:tuned"
+    status = cli.main(["design", str(target), "-o", str(tmp_path / "natural.csv"),
+                       "--dl-over-lgb", "0.2", "--solver", "ga:tuned", "--budget-evals", "100",
+                       "--json"])
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["solver"] == "ga:tuned" and status == (0 if summary["reached"] else 5)
 
 
 def test_a_missing_preset_is_one_sentence(tmp_path, monkeypatch, capsys):
