@@ -25,6 +25,7 @@ from shared_inputs import ROOT
 
 import rodbench
 from rodbench import cli
+from rodbench.commands._common import MISSED_STATUS
 from rodbench.runner.store import schema_markdown
 
 DOCS = ROOT / "docs"
@@ -144,7 +145,9 @@ def test_shell_blocks_parse_and_the_cheap_ones_run(page, tmp_path, monkeypatch, 
         for argv in (_local(a, tmp_path) for a in _commands(block)):
             parser.parse_args(argv)  # exits (fails the test) on an option that does not exist
             if argv[0] in CHEAP_COMMANDS:
-                assert cli.main(argv) == 0, " ".join(argv)
+                status = cli.main(argv)  # a page's example of a design that misses exits 5
+                assert status == 0 or (argv[0] == "design" and status == MISSED_STATUS), (
+                    " ".join(argv))
     capsys.readouterr()
 
 
