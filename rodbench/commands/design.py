@@ -154,6 +154,7 @@ def run_thickness(args: argparse.Namespace) -> int:
                          f"target for --youngs-modulus and --density alone; drop {given[0]}")
     if args.youngs_modulus is None or args.density is None:
         raise InputError("--space thickness needs the material: --youngs-modulus and --density")
+    check_input_file(args.target)
     from rodbench.api import design
     from rodbench.model.geometry import write_shape_csv
 
@@ -173,7 +174,6 @@ def run_thickness(args: argparse.Namespace) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    check_input_file(args.target)
     check_output_folder("-o", args.output)
     if args.space == THICKNESS_SPACE:
         return run_thickness(args)
@@ -181,17 +181,18 @@ def run(args: argparse.Namespace) -> int:
         if getattr(args, option) is not None:
             raise InputError(f"--{option.replace('_', '-')} goes with --space thickness")
     check_output_folder("--plot", args.plot)
+    tables = [path for path in args.export if path.lower().endswith(".csv")]
+    if tables and not (args.space or "").startswith("arcs"):
+        raise InputError(f"--export {tables[0]}: an arc table needs --space arcs:K")
+    check_input_file(args.target)
     from rodbench.api import design
     from rodbench.model.geometry import write_shape_csv
     from rodbench.pipeline.export import check_export, export_shape
     from rodbench.pipeline.space import arc_lines, write_arcs_csv
 
-    tables = [path for path in args.export if path.lower().endswith(".csv")]
     for path in args.export:
         if path not in tables:
             check_export(path)
-    if tables and not (args.space or "").startswith("arcs"):
-        raise InputError(f"--export {tables[0]}: an arc table needs --space arcs:K")
     result = design(
         args.target,
         **material_keywords(args),
