@@ -32,6 +32,7 @@ from rodbench.model.physical import PhysicalRod, PhysicalSolve, levels, solve_ph
 from rodbench.model.scene import Scene
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import EXACT_TOLERANCE, DesignOptions
+from rodbench.pipeline.reach import reaches
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.strain import limit_strain
@@ -161,7 +162,7 @@ def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natur
     deformed = solved.xy
     distances = _distances(deformed, shape)
     deviation = float(distances.max())
-    reached = bool(solved.ok and deviation <= target.fabrication_tolerance)
+    reached = reaches(deviation, target.fabrication_tolerance, solved.ok)
     verdict = discrete.verdict
     if not reached:
         if not solved.ok:

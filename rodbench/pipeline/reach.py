@@ -57,6 +57,7 @@ def reach_tolerance(stated: float, precision: float, n_nodes: int, length: float
 
 
 def reaches(error: float, tolerance: float, converged: bool = True) -> bool:
-    """The rule itself: a converged loaded rod whose eq. (7) ``error`` is within
-    ``tolerance`` (:func:`reach_tolerance`)."""
+    """The rule itself: a converged loaded rod whose miss is within ``tolerance``: the eq. (7)
+    ``error`` within :func:`reach_tolerance`, or for the made rod its largest distance from
+    the target's points, over ``L``, within the fabrication tolerance."""
     return bool(converged and error <= tolerance)

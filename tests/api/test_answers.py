@@ -9,6 +9,7 @@ import math
 import subprocess
 import sys
 import time
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -110,7 +111,7 @@ def test_a_miss_exits_5_and_still_writes_and_prints(tmp_path, run_cli):
 def test_the_time_limit_is_the_whole_designs():
     options = design_options("auto", None, 0.01, None, None, 10.0, 0)
     assert remaining_time(options).time_limit <= 10.0
-    late = options.__class__(**{**options.__dict__, "started": time.perf_counter() - 60.0})
+    late = replace(options, started=time.perf_counter() - 60.0)
     assert remaining_time(late).time_limit == SOLVER_TIME_FLOOR_S
     unlimited = design_options("auto", None, 0.01, 100, None, None, 0)
     assert remaining_time(unlimited).time_limit is None
