@@ -142,6 +142,13 @@ THICKNESS_RADIUS_RANGE = (0.5, 2.0)
 ``thickness`` design space: stiffness from 1/16 to 16 times the reference rod's, weight from
 1/4 to 4 times (docs/physics.md, section 12)."""
 
+DESIGN_MAX_NODES = 1001
+"""Most nodes a design takes: the search's dense steps (SLSQP's and Levenberg-Marquardt's) cost
+``O(N^3)`` between two checks of the deadline, so past it a design overruns its time limit.
+Measured on the AMD EPYC 2-core VM under load 8, ``closest-stable`` with ``--time-limit 5``:
+the solver ran 4.4 s at 1001 nodes, 4.9 s at 1501, 7.1 s at 2001; 16 s at 3001 with a 10 s
+limit (``rodbench design ... --resample N --time-limit S --json``, its ``wall_time_s``)."""
+
 # The names and tolerances the command line's help states: here, so that ``rodbench --help``
 # and a refusal of bad input answer without importing the model.
 AUTO_SOLVER = "gauss-newton"

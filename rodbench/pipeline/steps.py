@@ -26,9 +26,10 @@ import numpy as np
 
 from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult, run_solver
+from rodbench.defaults import DESIGN_MAX_NODES
 from rodbench.errors import InputError
 from rodbench.inverse.contact_free import contact_free_design
-from rodbench.inverse.measured import MAX_NODES, MeasuredFit
+from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.design_space import parse_space
 from rodbench.model.geometry import xy_to_turning
 from rodbench.model.scene import Scene
@@ -105,13 +106,14 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     InputError
         A design space with a scene, or a space that is not one of natural shapes; a held
         target whose far end is not at the far support; more than
-        :data:`~rodbench.inverse.measured.MAX_NODES` nodes.
+        :data:`~rodbench.defaults.DESIGN_MAX_NODES` nodes.
     """
     shape, fit = request.shape, request.fit
-    if shape.n_nodes > MAX_NODES:
+    if shape.n_nodes > DESIGN_MAX_NODES:
         raise InputError(f"a design of {shape.n_nodes} nodes is more than a design takes within "
-                         f"its time (at most {MAX_NODES}: its dense steps grow as N^2 in memory "
-                         f"and N^3 in time); resample to {MAX_NODES} nodes or fewer")
+                         f"its time limit (at most {DESIGN_MAX_NODES}: its dense steps grow as "
+                         f"N^3); ask for {DESIGN_MAX_NODES} nodes or fewer (--resample N, "
+                         "--n-nodes N)")
     problem = request.problem(options.seed)
     if request.space is not None and request.scene is not None:
         raise InputError("a design space is for a uniform rod under its own weight only: "

@@ -16,6 +16,7 @@ import pytest
 
 import rodbench
 from rodbench.api.shapes import load_shape
+from rodbench.defaults import DESIGN_MAX_NODES
 from rodbench.model.geometry import read_shape_csv, turning_to_xy, write_shape_csv
 from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7
@@ -132,8 +133,9 @@ def test_the_message_names_the_answer_written():
 def test_a_design_of_more_nodes_than_a_design_takes_is_refused(tmp_path, run_cli):
     write_shape_csv(tmp_path / "hook.csv", HOOK)
     status, out, err = run_cli("design", tmp_path / "hook.csv", "-o", tmp_path / "n.csv",
-                               "--dl-over-lgb", 0.001, "--resample", 3002)
-    assert status == 2 and out == "" and err.count("\n") == 1 and "at most 3001" in err
+                               "--dl-over-lgb", 0.001, "--resample", DESIGN_MAX_NODES + 1)
+    assert status == 2 and out == "" and err.count("\n") == 1
+    assert f"at most {DESIGN_MAX_NODES}" in err
 
 
 # -- a quick command line ----------------------------------------------------------------------
