@@ -96,10 +96,9 @@ class SmoothRule:
                    phihat.size)
 
     def roughness(self, naturals: np.ndarray) -> np.ndarray:
-        """``rho`` of each row of ``naturals``, shape (P, m) -> (P,), ``rho(x) = ||R x|| /
-        sqrt(m-2)`` with ``R = diag(w) D2`` (:func:`~rodbench.inverse.regularisation.
-        second_differences`, taken as differences: O(m), not the (m-2, m) matrix); 0 where
-        ``m < 3``."""
+        """``rho`` of each row of ``naturals``, shape (P, m) -> (P,): ``rho(x) = ||R x|| /
+        sqrt(m-2)``, ``R = diag(w) D2`` applied as second differences (``O(m)``, no
+        ``(m-2, m)`` matrix); 0 where ``m < 3``."""
         naturals = np.atleast_2d(np.asarray(naturals, dtype=float))
         if self.weights.size == 0:
             return np.zeros(naturals.shape[0])
