@@ -116,11 +116,6 @@ change of dl/L_gb (docs/physics.md, section 9)."""
 DESIGNABLE_RADIUS_BOUNDS = (1e-3, 1.0)
 """Radii over the edge length searched for a material's smallest radius: a rod thinner than a
 thousandth of an edge, or thicker than an edge, is no rod the discrete model describes."""
-DESIGNABLE_REACH = 1e-6
-"""Eq. (7) error within which the loaded rod of a closed-form design counts as reaching the
-target in :func:`rodbench.designable`: the forward solve's own tolerance leaves 1e-17 to
-2e-9 (above the 1e-9 of an exact design polished by Gauss-Newton), while a rod that settles
-on another branch misses by 1e-2 and more."""
 
 UNITS_LENGTH_OVER_LGB = 100.0
 """Rod length over the gravito-bending length above which :func:`rodbench.design`,
@@ -150,3 +145,38 @@ MAGNETISATION_MAX = 30.0
 """Bound of every magneto-elastic number ``|lam| = A |M| B L^2 / EI`` of the ``magnetisation``
 design space: a 20 mm silicone rod (E = 1 MPa, r = 0.5 mm) magnetised to 100 kA/m reaches 30
 at 47 mT, the field strength of magnetic soft robots' coils (docs/physics.md, section 14)."""
+
+DESIGN_MAX_NODES = 1001
+"""Most nodes a design takes: the search's dense steps (SLSQP's and Levenberg-Marquardt's) cost
+``O(N^3)`` between two checks of the deadline, so past it a design overruns its time limit.
+Measured on the AMD EPYC 2-core VM under load 8, ``closest-stable`` with ``--time-limit 5``:
+the solver ran 4.4 s at 1001 nodes, 4.9 s at 1501, 7.1 s at 2001; 16 s at 3001 with a 10 s
+limit (``rodbench design ... --resample N --time-limit S --json``, its ``wall_time_s``)."""
+
+# The names and tolerances the command line's help states: here, so that ``rodbench --help``
+# and a refusal of bad input answer without importing the model.
+AUTO_SOLVER = "gauss-newton"
+"""What ``solver="auto"`` runs where the closed-form design holds the (fitted) target and the
+rod loaded slowly from it reaches the target: Levenberg-Marquardt with the exact Jacobian from
+the closed-form start, round-off accuracy in a few forward solves (on a resampled polyline it
+also smooths to the noise level it estimates). Elsewhere ``auto`` runs
+:data:`INFEASIBLE_SOLVER`."""
+INFEASIBLE_SOLVER = "closest-stable"
+"""What ``solver="auto"`` runs where no rod holds the target, or where the closed-form design
+holds it but the loaded rod settles on another branch (docs/physics.md, section 7): the
+closest design whose loaded path reaches a stable shape with the stiffness margin."""
+SPACE_SOLVER = "space-lm"
+"""What ``solver="auto"`` runs in a design space: Levenberg-Marquardt over the space's
+parameters with exact sensitivities, from the space's fit of the closed-form design."""
+FABRICATION_TOLERANCE = 1e-3
+"""Largest distance, over ``L``, between the made rod and its target within which a design with
+a material reaches the target."""
+CRITERIA = ("least-stress", "straightest")
+"""The criteria that choose a member of the family of exact designs of a rod held at both ends
+(:mod:`rodbench.inverse.held`)."""
+THICKNESS_SPACE = "thickness"
+"""The name ``--space`` gives the space of a radius per edge."""
+THICKNESS_SOLVER = "moment-balance"
+"""What answers in the thickness space: the bottom-up moment balance, a closed form."""
+MODELS = ("static", "der")
+"""The forward models: inextensible statics (exact, the default) and the paper's DER model."""

@@ -17,6 +17,11 @@ from rodbench.model.parameters import STANDARD_GRAVITY
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+MISSED_STATUS = 5
+"""Exit status of a command whose answer misses its target (a design that does not reach its
+target shape): the answer is still written and its JSON printed, so a script tells a miss from
+a hit by the status alone (docs/guide/command-line.md, "Exit status")."""
+
 
 def add_material_arguments(parser: argparse.ArgumentParser) -> None:
     """``--dl-over-lgb X`` or ``--youngs-modulus E --radius r --density rho [--gravity g]
@@ -75,6 +80,15 @@ def add_output_argument(parser: argparse.ArgumentParser, *, metavar: str, help: 
     if old_spelling:
         parser.add_argument(OLD_OUTPUT_SPELLING, dest="output", metavar=metavar,
                             default=argparse.SUPPRESS, help=argparse.SUPPRESS)
+
+
+def check_input_file(path: str) -> None:
+    """A shape file the command reads must exist: refused before the model is imported, in
+    the words of :func:`rodbench.model.geometry.read_shape_csv`."""
+    if not Path(path).exists():
+        raise InputError(f"{path}: no such file")
+    if Path(path).is_dir():
+        raise InputError(f"{path}: is a directory, not a CSV file")
 
 
 def check_output_folder(option: str, path: str | None) -> None:

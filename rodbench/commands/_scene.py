@@ -9,7 +9,6 @@ import argparse
 import csv
 from typing import Any
 
-from rodbench.api.scenes import scene_arguments
 from rodbench.errors import InputError
 
 
@@ -54,6 +53,8 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
 
 def scene_keyword(args: argparse.Namespace) -> dict[str, Any]:
     """``{"scene": mapping or None}`` for :func:`rodbench.design` and :func:`rodbench.forward`."""
+    from rodbench.api.scenes import scene_arguments
+
     scene = scene_arguments(args.scene, args.tip_mass, args.buoyancy, args.radius_profile,
                             args.far_end) or {}
     if args.magnetic_field is not None:

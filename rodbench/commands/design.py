@@ -8,42 +8,49 @@ the figure.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
-from rodbench.api import design
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import (
+    MISSED_STATUS,
     add_material_arguments,
     add_output_argument,
+    check_input_file,
     check_inputs_kept,
     check_output_folder,
     material_keywords,
     save_plot,
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
-from rodbench.defaults import DESIGN_TIME_LIMIT_S, MARGIN, RADIUS_OVER_DL
+from rodbench.defaults import (
+    AUTO_SOLVER,
+    CRITERIA,
+    DESIGN_TIME_LIMIT_S,
+    FABRICATION_TOLERANCE,
+    INFEASIBLE_SOLVER,
+    MARGIN,
+    RADIUS_OVER_DL,
+    SPACE_SOLVER,
+    THICKNESS_SOLVER,
+    THICKNESS_SPACE,
+)
 from rodbench.errors import InputError
-from rodbench.inverse.held import CRITERIA
-from rodbench.model.geometry import write_shape_csv
-from rodbench.pipeline.export import check_export, export_shape
-from rodbench.pipeline.physical import FABRICATION_TOLERANCE
-from rodbench.pipeline.solver_choice import AUTO_SOLVER, INFEASIBLE_SOLVER, SPACE_SOLVER
-from rodbench.pipeline.space import arc_lines, write_arcs_csv
-from rodbench.pipeline.thickness import THICKNESS_SOLVER, THICKNESS_SPACE
+from rodbench.jsonable import strict_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "design",
-        help="find the natural shape that deforms into a target under gravity",
+        help=SUMMARIES["design"],
         description="Read a target deformed shape as CSV (x,y a line, header optional; "
         "from the clamp to the free end) and write the natural (undeformed) "
         "shape whose static equilibrium under gravity matches it, in the same units and "
         "frame. The points are fitted as measurements (clamp, length and noise fitted unless "
         "given). When the design misses the target (no rod holds it, the rod loaded from "
         "its natural shape settles elsewhere, or the budget runs out), says by how much and "
-        "why in one line on stderr and writes the closest design that holds with the "
-        "stiffness margin; so too where the natural or deformed shape passes through itself "
+        "why on stderr (the first line says it, the lines after give the details), writes "
+        "the closest design that holds with the stiffness margin and exits with status 5; "
+        "says so too where the natural or deformed shape passes through itself "
         "at the rod's radius. With --resample the polyline is "
         "resampled instead, and the default solver smooths to the noise it estimates.",
     )
@@ -148,19 +155,23 @@ def run_thickness(args: argparse.Namespace) -> int:
                          f"target for --youngs-modulus and --density alone; drop {given[0]}")
     if args.youngs_modulus is None or args.density is None:
         raise InputError("--space thickness needs the material: --youngs-modulus and --density")
+    check_input_file(args.target)
+    from rodbench.api import design
+    from rodbench.model.geometry import write_shape_csv
+
     made = design(args.target, space=THICKNESS_SPACE,
                   rod={"youngs_modulus": args.youngs_modulus, "density": args.density,
                        "gravity": args.gravity},
                   natural=args.natural, resample=args.resample,
                   radius_range=_radius_range(args.radius_range))
     write_shape_csv(args.output, made.natural_xy)
-    print(json.dumps(made.to_dict()) if args.json else f"wrote {args.output}: {made}")
+    print(strict_json(made.to_dict()) if args.json else f"wrote {args.output}: {made}")
     for what, found in (("natural", made.natural_self_contact),
                         ("deformed", made.deformed_self_contact)):
         if found:
             print(f"rodbench design: {args.target}: the {what} shape passes through itself at "
                   "the largest radius.", file=sys.stderr)
-    return 0
+    return 0 if made.result.ok else MISSED_STATUS
 
 
 def run(args: argparse.Namespace) -> int:
@@ -173,11 +184,17 @@ def run(args: argparse.Namespace) -> int:
             raise InputError(f"--{option.replace('_', '-')} goes with --space thickness")
     check_output_folder("--plot", args.plot)
     tables = [path for path in args.export if path.lower().endswith(".csv")]
+    if tables and not (args.space or "").startswith("arcs"):
+        raise InputError(f"--export {tables[0]}: an arc table needs --space arcs:K")
+    check_input_file(args.target)
+    from rodbench.api import design
+    from rodbench.model.geometry import write_shape_csv
+    from rodbench.pipeline.export import check_export, export_shape
+    from rodbench.pipeline.space import arc_lines, write_arcs_csv
+
     for path in args.export:
         if path not in tables:
             check_export(path)
-    if tables and not (args.space or "").startswith("arcs"):
-        raise InputError(f"--export {tables[0]}: an arc table needs --space arcs:K")
     result = design(
         args.target,
         **material_keywords(args),
@@ -208,7 +225,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         save_plot(args.plot, result.plot())
     if args.json:
-        print(json.dumps(result.to_dict()))
+        print(strict_json(result.to_dict()))
     else:
         print(f"wrote {args.output}: {result}")
         if result.held:
@@ -216,11 +233,12 @@ def run(args: argparse.Namespace) -> int:
         for line in arc_lines(result.space):
             print(line)
     if result.verdict:
-        if result.reached:
-            wrote = "wrote the design"
-        elif result.n_evals:
-            wrote = "wrote the closest design found"
-        else:  # no search ran (statics in a scene): the closed form, as it is
-            wrote = f"wrote the {result.solver} design, which no search refined"
-        print(f"rodbench design: {args.target}: {result.verdict}; {wrote}.", file=sys.stderr)
-    return 0
+        from rodbench.pipeline.verdict import written_words
+
+        wrote = written_words(result.reached, result.natural_turning, result.n_evals,
+                              result.solver, result.message)
+        headline, _, details = result.verdict.partition("\n")
+        print(f"rodbench design: {args.target}: {headline}; {wrote}.", file=sys.stderr)
+        for line in details.splitlines():
+            print(f"  {line}", file=sys.stderr)
+    return 0 if result.reached else MISSED_STATUS

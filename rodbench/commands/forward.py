@@ -7,30 +7,27 @@ A thin wrapper of :func:`rodbench.forward`: the command reads its options, calls
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 
 import numpy as np
 
-from rodbench.api import forward
-from rodbench.api.deformed import MODELS
+from rodbench.commands import SUMMARIES
 from rodbench.commands._common import (
     add_material_arguments,
     add_output_argument,
+    check_input_file,
     check_inputs_kept,
     material_keywords,
 )
 from rodbench.commands._scene import add_scene_arguments, scene_keyword
-from rodbench.defaults import DER_RADIUS_OVER_DL
-from rodbench.jsonable import jsonable
-from rodbench.model.geometry import write_shape_csv, xy_to_turning
-from rodbench.pipeline.strain import strain_sentence, worst_strain
+from rodbench.defaults import DER_RADIUS_OVER_DL, MODELS
+from rodbench.jsonable import strict_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "forward",
-        help="deform a natural shape under gravity",
+        help=SUMMARIES["forward"],
         description="Read a natural (undeformed) shape as CSV (x,y a line, header optional; "
         "node 0 clamped, first edge clamped) and write the deformed shape under gravity, in "
         "the same units and frame.",
@@ -56,6 +53,9 @@ def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float
     (a radius profile's at each node), else None."""
     if args.radius is None:
         return None
+    from rodbench.model.geometry import xy_to_turning
+    from rodbench.pipeline.strain import worst_strain
+
     shape = result.natural_shape
     profile = None if scene is None else scene.get("radius_profile")
     radius = (np.full(shape.n_nodes - 2, args.radius) if profile is None
@@ -64,7 +64,11 @@ def _strain(args: argparse.Namespace, scene: dict | None, result) -> tuple[float
 
 
 def run(args: argparse.Namespace) -> int:
+    check_input_file(args.natural)
     check_inputs_kept(args)
+    from rodbench.api import forward
+    from rodbench.model.geometry import write_shape_csv
+
     scene = scene_keyword(args)
     result = forward(args.natural, **material_keywords(args), model=args.model,
                      radius_over_dl=args.radius_over_dl, resample=args.resample, **scene)
@@ -72,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     strain = _strain(args, scene["scene"], result)
     if args.json:
         summary = {**result.to_dict(), "max_strain": None if strain is None else strain[0]}
-        print(json.dumps(jsonable(summary)))
+        print(strict_json(summary))
         return 0
     print(
         f"wrote {args.output}: {result.natural_shape.n_nodes} nodes, dl/L_gb = "
@@ -84,6 +88,8 @@ def run(args: argparse.Namespace) -> int:
     if result.message:
         print(f"note: {result.message}")
     if strain is not None and args.yield_strain is not None and strain[0] > args.yield_strain:
+        from rodbench.pipeline.strain import strain_sentence
+
         place = strain[1] * result.natural_shape.dl
         print(f"rodbench forward: {args.natural}: the loaded rod "
               f"{strain_sentence(strain[0], args.yield_strain, place)}.", file=sys.stderr)

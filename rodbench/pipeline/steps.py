@@ -25,26 +25,29 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rodbench.benchmark.problem import Problem
-from rodbench.benchmark.solver import run_solver
+from rodbench.benchmark.solver import SolveResult, run_solver
+from rodbench.defaults import DESIGN_MAX_NODES
 from rodbench.errors import InputError
 from rodbench.inverse.contact_free import contact_free_design
 from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.design_space import parse_space
+from rodbench.model.geometry import xy_to_turning
 from rodbench.model.scene import Scene
 from rodbench.pipeline.closed_form import (
     REVERSED_HINT,
+    ClosedForm,
     closed_form,
     held_closed_form,
     reaches_reversed,
 )
 from rodbench.pipeline.contact import ContactRadius, DesignContact, find_contact
 from rodbench.pipeline.frame import Shape
-from rodbench.pipeline.options import DesignOptions, tolerance
+from rodbench.pipeline.options import DesignOptions, remaining_time, tolerance
 from rodbench.pipeline.result import DesignResult, measure
 from rodbench.pipeline.solver_choice import choose_solver, solver_params
 from rodbench.pipeline.space import space_summary
 from rodbench.pipeline.strain import limit_strain
-from rodbench.pipeline.verdict import joined
+from rodbench.pipeline.verdict import joined, miss_words, worded
 
 
 @dataclass(frozen=True)
@@ -73,6 +76,9 @@ class DesignRequest:
         stated, is estimated); else its points were fitted (``fit``) or taken as exact.
     yield_strain : float or None
         The material's elastic-limit strain; None checks none.
+    precision : float
+        The precision of the numbers the target was given in, its units
+        (:func:`rodbench.pipeline.reach.given_precision`; 0 for none).
     """
 
     shape: Shape
@@ -84,6 +90,7 @@ class DesignRequest:
     space: str | None
     resampled: bool = False
     yield_strain: float | None = None
+    precision: float = 0.0
 
     @property
     def held(self) -> bool:
@@ -104,9 +111,15 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     ------
     InputError
         A design space with a scene, or a space that is not one of natural shapes; a held
-        target whose far end is not at the far support.
+        target whose far end is not at the far support; more than
+        :data:`~rodbench.defaults.DESIGN_MAX_NODES` nodes.
     """
     shape, fit = request.shape, request.fit
+    if shape.n_nodes > DESIGN_MAX_NODES:
+        raise InputError(f"a design of {shape.n_nodes} nodes is more than a design takes within "
+                         f"its time limit (at most {DESIGN_MAX_NODES}: its dense steps grow as "
+                         f"N^3); ask for {DESIGN_MAX_NODES} nodes or fewer (--resample N, "
+                         "--n-nodes N)")
     problem = request.problem(options.seed)
     design_space = None if request.space is None else parse_space(
         request.space, problem.n_nodes, None, request.scene)
@@ -121,7 +134,8 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
         raise InputError(f"{request.space} sets a radius per edge, not a natural shape: "
                          "design it with space='thickness' (design --space thickness)")
     limit = tolerance(options, problem.target, shape.length,
-                      fit.noise if fit is not None else None if request.resampled else 0.0)
+                      fit.noise if fit is not None else None if request.resampled else 0.0,
+                      request.precision)
     family = None
     if request.held:
         form, family = held_closed_form(shape, problem, limit, request.criterion,
@@ -136,9 +150,11 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                                            if request.radius.known else None))
     solved = run_solver(options.solver, problem, params=params, seed=options.seed,
                         budget_evals=options.budget_evals, budget_work=options.budget_work,
-                        time_limit=options.time_limit, space=design_space)
+                        time_limit=remaining_time(options).time_limit, space=design_space)
     if in_field:
         problem = design_space.posed(problem, solved.parameters)
+    if solved.n_evals == 0 and solved.status == "budget" and form.stable and design_space is None:
+        solved = closed_form_answer(solved, problem, form)
     result = measure(shape, problem, solved, options, form, limit, fit)
     if family is not None:
         result = replace(result, held=family.to_dict())
@@ -157,6 +173,19 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
             problem, limit):
         settled = replace(settled, verdict=joined(settled.verdict, REVERSED_HINT))
     return limit_strain(settled, request.radius, request.yield_strain, request.scene)
+
+
+CONTACT_HEADLINE = "the design passes through itself at the rod's radius"
+"""The first line of a verdict that only reports self-contact."""
+
+
+def closed_form_answer(solved: SolveResult, problem: Problem, form: ClosedForm) -> SolveResult:
+    """Where the budget ended before the solver evaluated a design (its answer is then its
+    start, the straight rod for some), the closed-form design instead: it holds the target."""
+    natural = xy_to_turning(form.natural_xy)[1]
+    said = "the closed-form design answered instead"
+    return replace(solved, natural=natural, score=problem.score(natural),
+                   message=f"{solved.message}; {said}" if solved.message else said)
 
 
 def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:
@@ -179,21 +208,24 @@ def settle_contact(result: DesignResult, problem: Problem, radius: ContactRadius
     if not contact.found:
         return _with(result, contact, result.verdict)
     if not radius.known or not avoid:
-        return _with(result, contact, joined(result.verdict, sentence))
+        return _with(result, contact, joined(result.verdict, sentence, CONTACT_HEADLINE))
     if contact.target.found:
         note = f"{sentence}; the target itself passes through itself: no rod reaches it"
-        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+        return _with(result, replace(contact, note=note),
+                     joined(result.verdict, note, "the target passes through itself"))
     if problem.scene is not None:
         note = (f"{sentence}; the search for a design free of self-contact models the rod's "
                 "own weight only, not this scene, so this is the plain design")
-        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+        return _with(result, replace(contact, note=note),
+                     joined(result.verdict, note, CONTACT_HEADLINE))
     found = contact_free_design(problem.target, problem.dl_over_lgb, problem.theta0,
                                 radius.radius / dl, margin, result.natural_turning,
                                 result.target_turning)
     if found is None:
         note = (f"{sentence}; no design free of self-contact was found between it and the "
                 "target's own shape, so this is the closest design")
-        return _with(result, replace(contact, note=note), joined(result.verdict, note))
+        return _with(result, replace(contact, note=note),
+                     joined(result.verdict, note, CONTACT_HEADLINE))
     clear = remeasure(found.natural)
     note = (f"in the plain design {sentence}; answered instead the closest "
             "design found free of self-contact (a line search from that design towards the "
@@ -202,9 +234,11 @@ def settle_contact(result: DesignResult, problem: Problem, radius: ContactRadius
     if result.verdict:  # the plain design missed too: the clear one's miss and why come first
         verdict = joined(clear.verdict, note)
     else:
-        verdict = (f"{note}, which misses the target by "
-                   f"{clear.max_deviation * clear.length:.3g} in its units "
-                   f"({clear.max_deviation:.3g} L; eq. 7 error {clear.error:.3g})")
+        verdict = worded(f"the closest design clear of itself "
+                         f"{miss_words(clear.max_deviation, clear.length)}",
+                         f"{note}, which misses the target by "
+                         f"{clear.max_deviation * clear.length:.3g} in its units "
+                         f"({clear.max_deviation:.3g} L; eq. 7 error {clear.error:.3g})")
     clear_contact = replace(find_contact(clear.natural_xy, clear.deformed, clear.target,
                                          radius), note=note)
     return _with(clear, clear_contact, verdict)

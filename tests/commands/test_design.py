@@ -52,7 +52,8 @@ def test_physical_inputs_and_other_solvers(tmp_path, target, run_cli):
     assert f"dl/L_gb = {made.dl_over_lgb:.4g}" in out and "solver statics" in out
     status, out, _ = run_cli("design", target, "-o", tmp_path / "b.csv", "--dl-over-lgb", RATIO,
                              "--solver", "bottom-up", "--budget-evals", 50, "--json")
-    assert status == 0 and json.loads(out)["n_evals"] <= 50
+    summary = json.loads(out)
+    assert summary["n_evals"] <= 50 and status == (0 if summary["reached"] else 5)
 
 
 def test_infeasible_target_says_so_and_still_writes(tmp_path, run_cli):
@@ -61,11 +62,12 @@ def test_infeasible_target_says_so_and_still_writes(tmp_path, run_cli):
     out_csv = tmp_path / "natural.csv"
     status, out, err = run_cli("design", path, "-o", out_csv, "--dl-over-lgb", 0.6, "--json",
                                "--budget-evals", 1000)
-    assert status == 0
+    assert status == 5  # a miss: the design is still written and its summary printed
     summary = json.loads(out)
     assert summary["stable_target"] is False and 0 < summary["error"] < 0.3
     assert summary["n_evals"] == 1000  # further starts spend the budget
-    assert err.count("\n") == 1 and err.strip().endswith(".") and "no rod can hold" in err
+    first = err.split("\n")[0]
+    assert first.endswith(".") and "no rod can hold" in first
     assert read_shape_csv(out_csv).shape == (8, 2)
 
 
