@@ -23,9 +23,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from rodbench.defaults import DESIGNABLE_REACH
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance
 from rodbench.model.design_space import MagnetisationSpace, scene_gradient_hessian
 from rodbench.model.geometry import check_shape, edge_angles, xy_to_turning
 from rodbench.model.magnetic import per_edge
@@ -205,8 +205,8 @@ def designable_at(target: np.ndarray, dl_over_lgb: float, field: Scene,
                   strength: float) -> bool:
     """Whether ``target`` is designable in ``field`` at ``strength`` times its magnetisation:
     its closed-form natural shape (docs/physics.md, section 10, the magnetic forces among the
-    loads) holds it stably and the loaded rod reaches it (eq. 7 error within
-    :data:`~rodbench.defaults.DESIGNABLE_REACH`)."""
+    loads) holds it stably and the loaded rod reaches it (the reach rule,
+    :func:`~rodbench.inverse.reach.reach_tolerance`, with the target's own precision)."""
     theta0, turning, _ = xy_to_turning(check_shape(target))
     lam = field.magnetoelastic_number
     scene = replace(field, magnetoelastic_number=(
@@ -216,7 +216,9 @@ def designable_at(target: np.ndarray, dl_over_lgb: float, field: Scene,
         return False
     solved = solve_scene(form.natural, dl_over_lgb, theta0, scene)
     target = np.asarray(target, dtype=float)
-    return solved.ok and bool(error_eq7(solved.xy, target - target[0]) <= DESIGNABLE_REACH)
+    tolerance = reach_tolerance(EXACT_TOLERANCE, given_precision(target), len(target),
+                                float(np.linalg.norm(np.diff(target, axis=0), axis=1).sum()))
+    return solved.ok and bool(error_eq7(solved.xy, target - target[0]) <= tolerance)
 
 
 def designable_strengths(target: np.ndarray, dl_over_lgb: float, field: Scene, *,

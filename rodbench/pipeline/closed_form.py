@@ -23,7 +23,7 @@ from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.frame import Shape
-from rodbench.pipeline.reach import reaches
+from rodbench.inverse.reach import reaches
 
 
 @dataclass(frozen=True)

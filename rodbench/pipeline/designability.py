@@ -3,7 +3,7 @@ section 11), the search behind :func:`rodbench.designable`.
 
 A target is *designable* at ``dl/L_gb = x`` when its closed-form design (docs/physics.md,
 section 4) is a certified stable equilibrium, the rod loaded slowly from that natural shape
-reaches the target (:mod:`rodbench.pipeline.reach`, the rule of ``design``), the
+reaches the target (:mod:`rodbench.inverse.reach`, the rule of ``design``), the
 design holds with the stiffness margin (section 9), neither the natural shape nor the
 target passes through itself at the rod's radius (section 11) and, where the material's
 elastic-limit strain is given, the loaded rod's largest bending strain ``r |kappa -
@@ -43,7 +43,7 @@ from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7, max_bending_strain
 from rodbench.model.parameters import dl_over_lgb_from_physical
 from rodbench.pipeline.frame import Shape
-from rodbench.pipeline.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
+from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -59,7 +59,7 @@ class Point:
     stable : bool
         The closed-form design's certificate holds (some rod holds the target).
     reached : bool
-        Its slowly loaded rod reaches the target (:func:`rodbench.pipeline.reach.reaches`).
+        Its slowly loaded rod reaches the target (:func:`rodbench.inverse.reach.reaches`).
     holds_margin : bool
         It holds with the stiffness margin.
     clear : bool
@@ -125,7 +125,7 @@ def evaluate(target: np.ndarray, dl_over_lgb: float, radius_over_dl: float,
 
 def target_reach(shape: Shape) -> float:
     """The eq. (7) tolerance within which the loaded rod reaches ``shape``: the rule of
-    :mod:`rodbench.pipeline.reach`, exact target, the precision of its numbers."""
+    :mod:`rodbench.inverse.reach`, exact target, the precision of its numbers."""
     return reach_tolerance(EXACT_TOLERANCE, given_precision(shape.xy), shape.n_nodes,
                            shape.length)
 

@@ -2,7 +2,7 @@
 
 :func:`design_options` checks what a user asked for (solver or ``SOLVER:PRESET``, noise,
 stiffness margin, budgets, seed) once, before any solve; :func:`tolerance` is the eq. (7)
-tolerance of the rule by which a design reaches its target (:mod:`rodbench.pipeline.reach`).
+tolerance of the rule by which a design reaches its target (:mod:`rodbench.inverse.reach`).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from rodbench.benchmark.solver import available_solver
 from rodbench.defaults import DESIGN_TIME_LIMIT_S
 from rodbench.errors import InputError
 from rodbench.inverse.regularisation import estimate_noise
-from rodbench.pipeline.reach import EXACT_TOLERANCE, NOISE_TOLERANCE, reach_tolerance
+from rodbench.inverse.reach import EXACT_TOLERANCE, NOISE_TOLERANCE, reach_tolerance
 from rodbench.validation import check_budgets, check_count, check_real
 
 
@@ -78,7 +78,7 @@ def design_options(
 def tolerance(options: DesignOptions, target: np.ndarray, length: float,
               fitted_noise: float | None, precision: float = 0.0) -> float:
     """Eq. (7) error within which a design reaches the target
-    (:func:`rodbench.pipeline.reach.reach_tolerance`): the stated tolerance,
+    (:func:`rodbench.inverse.reach.reach_tolerance`): the stated tolerance,
     :data:`NOISE_TOLERANCE` times the noise ``sigma / L`` of a measured target
     (``fitted_noise``, the target's units, where the points were fitted; else the noise
     stated, else for a resampled polyline the noise

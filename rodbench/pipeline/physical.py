@@ -34,7 +34,7 @@ from rodbench.model.scene import Scene
 from rodbench.pipeline.closed_form import check_far_end
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import EXACT_TOLERANCE, DesignOptions
-from rodbench.pipeline.reach import reaches
+from rodbench.inverse.reach import reaches
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.strain import limit_strain

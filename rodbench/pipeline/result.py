@@ -28,7 +28,7 @@ from rodbench.pipeline.contact import DesignContact
 from rodbench.pipeline.deformed import loading_sentence
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import DesignOptions
-from rodbench.pipeline.reach import reaches
+from rodbench.inverse.reach import reaches
 from rodbench.pipeline.verdict import joined, verdict_of
 
 if TYPE_CHECKING:

@@ -78,7 +78,7 @@ class DesignRequest:
         The material's elastic-limit strain; None checks none.
     precision : float
         The precision of the numbers the target was given in, its units
-        (:func:`rodbench.pipeline.reach.given_precision`; 0 for none).
+        (:func:`rodbench.inverse.reach.given_precision`; 0 for none).
     """
 
     shape: Shape

@@ -14,7 +14,7 @@ import numpy as np
 
 from rodbench.benchmark.solver import SolveResult
 from rodbench.pipeline.closed_form import ClosedForm
-from rodbench.pipeline.reach import reaches
+from rodbench.inverse.reach import reaches
 
 UNITS_HINT_DL_OVER_LGB = 1.0
 """``dl / L_gb`` above which the verdict asks whether the shape's units are the material's: a
@@ -55,7 +55,7 @@ def reason_of(verdict: str) -> str:
 
 def verdict_of(error: float, deviation: float, tolerance: float, closed_form: ClosedForm,
                solved: SolveResult, dl_over_lgb: float, converged: bool = True) -> str:
-    """Empty when the design reaches the target (:func:`rodbench.pipeline.reach.reaches`:
+    """Empty when the design reaches the target (:func:`rodbench.inverse.reach.reaches`:
     eq. 7 error within ``tolerance``, the loaded rod ``converged``); else the miss (largest node
     distance ``deviation`` over ``L``, and in the target's units) and why: no rod holds the
     target, the loaded rod settles elsewhere (``closed_form.note``), the budget was spent, or

@@ -22,7 +22,7 @@ from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7
 from rodbench.pipeline.designability import target_reach
 from rodbench.pipeline.options import SOLVER_TIME_FLOOR_S, design_options, remaining_time
-from rodbench.pipeline.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
+from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 from rodbench.pipeline.steps import CONTACT_HEADLINE
 from rodbench.pipeline.verdict import HEADLINE_CHARS, written_words
 
