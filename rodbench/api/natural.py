@@ -22,10 +22,10 @@ from rodbench.defaults import MARGIN
 from rodbench.errors import InputError
 from rodbench.inverse.held import CRITERIA
 from rodbench.inverse.measured import fit_measured
+from rodbench.inverse.reach import given_precision
 from rodbench.model.geometry import SPACING_RTOL, edge_lengths, spacing_spread
 from rodbench.pipeline.options import design_options
 from rodbench.pipeline.physical import FABRICATION_TOLERANCE, design_made_rod
-from rodbench.inverse.reach import given_precision
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.thickness import (

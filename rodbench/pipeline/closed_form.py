@@ -18,12 +18,12 @@ from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.inverse.held import FAR_END_TOL, HeldDesign, design_held, far_end_miss
+from rodbench.inverse.reach import reaches
 from rodbench.model.geometry import clamp_angle, turning_to_xy, wrap_angle
 from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.frame import Shape
-from rodbench.inverse.reach import reaches
 
 
 @dataclass(frozen=True)

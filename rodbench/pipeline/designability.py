@@ -37,13 +37,13 @@ from rodbench.defaults import (
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.inverse.margin import assess_margin
+from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 from rodbench.model.contact import self_contact
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7, max_bending_strain
 from rodbench.model.parameters import dl_over_lgb_from_physical
 from rodbench.pipeline.frame import Shape
-from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

@@ -17,8 +17,8 @@ from rodbench.benchmark.presets import resolve_preset
 from rodbench.benchmark.solver import available_solver
 from rodbench.defaults import DESIGN_TIME_LIMIT_S
 from rodbench.errors import InputError
-from rodbench.inverse.regularisation import estimate_noise
 from rodbench.inverse.reach import EXACT_TOLERANCE, NOISE_TOLERANCE, reach_tolerance
+from rodbench.inverse.regularisation import estimate_noise
 from rodbench.validation import check_budgets, check_count, check_real
 
 

@@ -27,6 +27,7 @@ import numpy as np
 from rodbench.defaults import FABRICATION_TOLERANCE
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.reach import reaches
 from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curve
 from rodbench.model.geometry import turning_to_xy, xy_to_turning
 from rodbench.model.physical import PhysicalRod, PhysicalSolve, levels, solve_physical
@@ -34,7 +35,6 @@ from rodbench.model.scene import Scene
 from rodbench.pipeline.closed_form import check_far_end
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import EXACT_TOLERANCE, DesignOptions
-from rodbench.inverse.reach import reaches
 from rodbench.pipeline.result import DesignResult
 from rodbench.pipeline.steps import DesignRequest, run_design
 from rodbench.pipeline.strain import limit_strain

@@ -19,6 +19,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult
 from rodbench.inverse.margin import assess_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit
+from rodbench.inverse.reach import reaches
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7
@@ -28,7 +29,6 @@ from rodbench.pipeline.contact import DesignContact
 from rodbench.pipeline.deformed import loading_sentence
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import DesignOptions
-from rodbench.inverse.reach import reaches
 from rodbench.pipeline.verdict import joined, verdict_of
 
 if TYPE_CHECKING:

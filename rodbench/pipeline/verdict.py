@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from rodbench.benchmark.solver import SolveResult
-from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.inverse.reach import reaches
+from rodbench.pipeline.closed_form import ClosedForm
 
 UNITS_HINT_DL_OVER_LGB = 1.0
 """``dl / L_gb`` above which the verdict asks whether the shape's units are the material's: a

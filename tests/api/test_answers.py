@@ -17,12 +17,12 @@ import pytest
 import rodbench
 from rodbench.api.shapes import load_shape
 from rodbench.defaults import DESIGN_MAX_NODES
+from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 from rodbench.model.geometry import read_shape_csv, turning_to_xy, write_shape_csv
 from rodbench.model.inextensible import solve_static
 from rodbench.model.metrics import error_eq7
 from rodbench.pipeline.designability import target_reach
 from rodbench.pipeline.options import SOLVER_TIME_FLOOR_S, design_options, remaining_time
-from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 from rodbench.pipeline.steps import CONTACT_HEADLINE
 from rodbench.pipeline.verdict import HEADLINE_CHARS, written_words
 

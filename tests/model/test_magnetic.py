@@ -181,14 +181,15 @@ def test_a_rod_magnetised_against_the_field_loses_stability_at_pi_squared_over_f
     assert all(eq.ok and not eq.fold for eq in imperfect)
     rises = [eq.xy[-1][1] / (n - 1) for eq in imperfect]
     assert rises[0] < 0.01 < 0.2 < rises[1] < rises[2]
-    # the perfectly straight rod: the smallest pivot reaches zero at lam_c on the load path,
-    # which the branch following flags at the load fraction lam_c / lam (the hook for telling
-    # a symmetric bifurcation from a fold)
+    # the perfectly straight rod: the smallest pivot reaches zero at lam_c on the load path, a
+    # symmetric bifurcation, not a fold: the rod buckles there onto the stable branch
     for factor in (1.2, 2.0):
         eq = solve_scene(np.zeros(n - 2), 0.1, 0.0,
                          Scene(magnetic_field=(-1.0, 0.0), magnetoelastic_number=factor * critical,
                                gravity_scale=0.0))
-        assert eq.fold and eq.fold_load == pytest.approx(1.0 / factor, abs=1e-5)
+        assert eq.ok and not eq.fold
+        assert eq.info["buckling_load"] == pytest.approx(1.0 / factor, abs=1e-5)
+        assert abs(eq.xy[-1][1]) / (n - 1) > 0.2
 
 
 def test_bad_magnetic_scenes_say_what_is_wrong_in_one_sentence():
@@ -239,7 +240,9 @@ def test_the_made_rod_magnetised_against_the_field_buckles_at_the_continuums_loa
     scene = {"magnetic_field": [-FIELD, 0.0], "magnetisation": magnetisation_of(lam),
              "gravity_scale": 0}
     made = forward(straight(), rod=ROD, scene=scene)
-    loads = [eq.fold_load for eq in made.physical.equilibria]
-    assert all(eq.fold for eq in made.physical.equilibria)
+    loads = [eq.info["buckling_load"] for eq in made.physical.equilibria]
+    assert made.ok and not any(eq.fold for eq in made.physical.equilibria)
     assert loads == pytest.approx([1.0 / 1.2] * 3, abs=2e-5)
+    # the three rods buckle to the same side, so their extrapolation is one shape's
+    assert len({np.sign(eq.xy[-1][1]) for eq in made.physical.equilibria}) == 1
     assert abs(loads[2] - 1.0 / 1.2) < abs(loads[0] - 1.0 / 1.2)
