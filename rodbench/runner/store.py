@@ -104,6 +104,13 @@ SCHEMA: tuple[Column, ...] = (
     Column("rodbench_version", "str", "rodbench version of the worker"),
     Column("versions", "json", "Python and dependency versions of the worker"),
     Column("machine", "str", "host, architecture, OS, CPU model and count of the worker"),
+    Column("commit", "str", "git commit of the worker's rodbench source tree; `vVERSION` where "
+           "the package is not a git checkout (`rodbench.provenance`)"),
+    Column("commit_dirty", "bool", "the checkout's tracked files differed from `commit` "
+           "(null: not a git checkout)"),
+    Column("yardstick_s", "float", "the worker's machine speed at its start: median seconds of "
+           "a fixed computation that never changes across releases (`rodbench.yardstick`); "
+           "times divided by it compare machines"),
 )
 """The columns of a results row, in order."""
 

@@ -8,8 +8,10 @@ that connection, all messages pickled:
 
 1. the parent sends ``{"sys_path": [...]}``; the worker takes that ``sys.path``, imports the
    modules named in ``RODBENCH_PLUGINS`` and warms up the forward model's kernels;
-2. the worker answers with its environment, the row columns ``rodbench_version``, ``versions``
-   and ``machine``;
+2. the worker answers with its environment, the row columns ``rodbench_version``, ``versions``,
+   ``machine``, ``commit`` and ``commit_dirty`` (:mod:`rodbench.provenance`) and
+   ``yardstick_s``, the machine's speed measured once at the worker's start
+   (:mod:`rodbench.yardstick`);
 3. then, one at a time, the parent sends a task payload (:meth:`rodbench.runner.tasks.Task.payload`)
    and the worker answers with the outcome, row columns from ``status`` on, until the parent
    closes the connection.
@@ -41,10 +43,12 @@ from rodbench.benchmark.objective import PENALTY
 from rodbench.benchmark.solver import run_solver, solver_registry
 from rodbench.errors import WorkerError
 from rodbench.machine import machine_line, package_versions
+from rodbench.provenance import provenance
 from rodbench.runner.margins import margin_columns
 from rodbench.runner.plugins import import_plugins
 from rodbench.runner.store import dumps
 from rodbench.version import __version__
+from rodbench.yardstick import measure
 
 THREAD_ENV = {
     name: "1"
@@ -155,10 +159,14 @@ def _serve(fd: int) -> None:
     sys.path[:] = conn.recv()["sys_path"]
     import_plugins()
     _warm_up()
+    commit = provenance()
     conn.send({
         "rodbench_version": __version__,
         "versions": dumps(_versions()),
         "machine": machine_line(),
+        "commit": commit.commit,
+        "commit_dirty": commit.dirty,
+        "yardstick_s": measure(),
     })
     while True:
         try:
@@ -249,7 +257,7 @@ class Worker:
     def run(self, payload: Mapping[str, Any], limit: float) -> dict[str, Any]:
         """Run one task, killing the subprocess after ``limit`` seconds.
 
-        Returns the outcome: row columns from ``status`` to ``machine``.
+        Returns the outcome: row columns from ``status`` to ``yardstick_s``.
         """
         if self._proc is None:
             self._start()

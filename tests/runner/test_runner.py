@@ -364,3 +364,16 @@ def test_plugins_named_in_the_environment_are_imported(monkeypatch):
     monkeypatch.setenv(PLUGINS_ENV, "no_such_plugin_module")
     with pytest.raises(InputError, match="no_such_plugin_module"):
         import_plugins()
+
+
+def test_every_row_names_its_version_commit_and_yardstick(local_run):
+    from rodbench.provenance import provenance
+    from rodbench.version import __version__
+
+    rows = load_rows(local_run)
+    commit = provenance()
+    assert {row["rodbench_version"] for row in rows} == {__version__}
+    assert {row["commit"] for row in rows} == {commit.commit}
+    assert {row["commit_dirty"] for row in rows} == {commit.dirty}
+    assert all(row["yardstick_s"] > 0 for row in rows)
+
