@@ -11,8 +11,8 @@ a cumulative sum, ``exp`` and ``sqrt``: memory and vector speed), 21 ms on the A
 2-core VM at load average 2 (0.17 s for :func:`measure`). It uses no BLAS, no random
 generator and none of rodbench's code, so neither thread settings, NumPy's generators nor
 rodbench's changes move it. :func:`measure` times it :data:`REPEATS` times after one
-untimed call and takes the median; a run divides its times by it to compare machines (``rodbench report
---time-unit yardstick``).
+untimed call and takes the median; a report divides times by it to compare machines
+(``rodbench report --time-unit yardstick``).
 """
 
 from __future__ import annotations
