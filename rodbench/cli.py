@@ -20,8 +20,8 @@ from threadpoolctl import threadpool_limits
 from rodbench.defaults import BLAS_THREADS
 from rodbench.errors import InputError, SolveError, WorkerError
 
-COMMANDS = ("run", "report", "design", "designable", "forward", "list", "show", "paper", "bench",
-            "tune")
+COMMANDS = ("run", "reference", "report", "export", "design", "designable", "forward", "list",
+            "show", "paper", "bench", "tune")
 """Modules of :mod:`rodbench.commands`, in the order ``--help`` lists them."""
 
 

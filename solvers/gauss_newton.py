@@ -75,6 +75,7 @@ class GaussNewton(Solver):
 
     name = "gauss-newton"
     family = "gradient"
+    deterministic = True
     parameters: ClassVar[dict[str, Any]] = {
         "start": "statics",
         "noise": "stated",

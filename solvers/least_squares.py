@@ -50,6 +50,7 @@ class LeastSquares(Solver):
 
     name = "least-squares"
     family = "gradient"
+    deterministic = True
     scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     parameters: ClassVar[dict[str, Any]] = {
         "jac": "2-point",

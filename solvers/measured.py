@@ -43,6 +43,7 @@ class Measured(Solver):
 
     name = "measured"
     family = "exact"
+    deterministic = True
     parameters: ClassVar[dict[str, Any]] = {"noise": "estimated"}
     search_space: ClassVar[dict[str, Any]] = {"noise": Choice(("estimated", "stated"))}
 

@@ -39,6 +39,7 @@ class SpaceLM(Solver):
 
     name = "space-lm"
     family = "gradient"
+    deterministic = True
     searches_spaces = True
     parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS, "starts": None,
                                             "spread": 0.02}

@@ -47,6 +47,7 @@ class Statics(Solver):
 
     name = "statics"
     family = "exact"
+    deterministic = True
     parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS,
                                             "criterion": "least-stress", "margin": MARGIN}
     scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")

@@ -25,6 +25,7 @@ class ExactSolver(Solver):
 
     name = "test-exact"
     family = "test"
+    deterministic = True
 
     def solve(self, problem: Problem, objective: Objective, rng: np.random.Generator):
         natural = natural_from_target(problem.target, problem.dl_over_lgb).natural

@@ -70,6 +70,13 @@ class Solver:
     spaces : tuple of str or None
         The kinds of design space it searches, where :attr:`searches_spaces` (``statics``:
         ``("thickness",)``); None: every one.
+    deterministic : bool
+        Its first start is fixed by the problem, not drawn from its seed: the seed enters only
+        through the random restarts that follow a first fit that did not reach the target
+        (the closed form and the gradient fits). Repeats of such a solver give the same
+        answer wherever its first fit reaches the target, so an experiment runs it with one
+        seed and the randomised solvers (False, the default) with several
+        (``reports/experiment.toml``).
 
     Attributes
     ----------
@@ -86,6 +93,7 @@ class Solver:
     scenes: ClassVar[tuple[str, ...]] = ("default",)
     searches_spaces: ClassVar[bool | None] = None
     spaces: ClassVar[tuple[str, ...] | None] = None
+    deterministic: ClassVar[bool] = False
 
     def __init__(self, **params: Any) -> None:
         unknown = sorted(set(params) - set(self.parameters))
