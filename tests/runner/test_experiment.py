@@ -22,10 +22,11 @@ report = "runs/report"
 
 [solvers]
 fast = ["test-exact", "test-search"]
+search = ["test-search"]
 
 [runs]
 main = { folder = "runs/main", suite = "tiny", solvers = "fast", budget_work = 50, time_limit = 5 }
-evals = { folder = "runs/main", suite = "tiny", solvers = ["test-search"], budget_evals = 40, time_limit = 5 }
+evals = { folder = "runs/main", suite = "tiny", solvers = "search", budget_evals = 40, time_limit = 5 }
 """
 
 
