@@ -18,15 +18,15 @@ TINY = """
 [experiment]
 seeds = 3
 deterministic_seeds = 1
-report = "runs/report"
+report = "report"
 
 [solvers]
 fast = ["test-exact", "test-search"]
 search = ["test-search"]
 
 [runs]
-main = { folder = "runs/main", suite = "tiny", solvers = "fast", budget_work = 50, time_limit = 5 }
-evals = { folder = "runs/main", suite = "tiny", solvers = "search", budget_evals = 40, time_limit = 5 }
+main = { folder = "main", suite = "tiny", solvers = "fast", budget_work = 50, time_limit = 5 }
+evals = { folder = "main", suite = "tiny", solvers = "search", budget_evals = 40, time_limit = 4 }
 """
 
 
@@ -47,18 +47,18 @@ def _rows(folder):
 def test_the_experiment_runs_resumes_and_rebuilds_its_report(tiny, capsys):
     assert cli.main(["reference", str(tiny), "--quiet", "--workers", "2"]) == 0
     out = capsys.readouterr().out
-    rows = _rows(tiny.parent / "runs" / "main")
+    rows = _rows(tiny.parent / "main")
     # deterministic solver: one seed; randomised: three, under each of the two budgets
     counts = Counter((r["solver"], r["budget_evals"] is None) for r in rows)
     assert counts == {("test-exact", True): 2, ("test-search", True): 6,
                       ("test-search", False): 6}
     assert {r["repeat"] for r in rows if r["solver"] == "test-exact"} == {0}
-    assert (tiny.parent / "runs" / "report" / "index.html").is_file()
+    assert (tiny.parent / "report" / "index.html").is_file()
     assert "main: ran 6 of 6 tasks" in out and "report:" in out
     assert cli.main(["reference", str(tiny), "--quiet"]) == 0
     again = capsys.readouterr().out
     assert "main: ran 0 of 6 tasks" in again and "evals: ran 0 of 6 tasks" in again
-    assert len(_rows(tiny.parent / "runs" / "main")) == len(rows)
+    assert len(_rows(tiny.parent / "main")) == len(rows)
 
 
 def test_the_committed_experiment_reads_and_names_every_reference_folder():
