@@ -1,6 +1,7 @@
 """``rodbench report``: the HTML and Markdown report of a run folder, or of several merged.
 
-A thin wrapper of :func:`rodbench.write_report`.
+A thin wrapper of :func:`rodbench.write_report`; ``--time-unit yardstick`` gives its times in
+multiples of each row's yardstick (:mod:`rodbench.report.units`).
 """
 
 from __future__ import annotations
@@ -23,12 +24,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("directories", nargs="+", metavar="DIR",
                    help="run folder written by `rodbench run`")
+    p.add_argument("--time-unit", choices=("s", "yardstick"), default="s",
+                   help="times in seconds (default) or in yardsticks: multiples of the "
+                   "machine's speed each row recorded, so that runs on two machines compare")
     add_output_argument(p, metavar="OUT",
                         help="report folder (default DIR/report; required for several folders)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    index = write_report(args.directories, args.output)
+    from rodbench.report.units import using
+
+    with using(args.time_unit):
+        index = write_report(args.directories, args.output)
     print(f"wrote {index} and {index.with_name('report.md')}")
     return 0

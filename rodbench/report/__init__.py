@@ -5,23 +5,35 @@
 SVG under ``OUT/figures/`` and every table as CSV under ``OUT/tables/``. Given several run
 folders it merges their rows into one report (:mod:`rodbench.runner.merge`):
 
-- a verdict first: per kind of target, which solver comes closest and which is fastest, at
+- leaderboards first: per kind of target (:mod:`~rodbench.report.kinds`), every solver's
+  median error and time with bootstrap 95% intervals, the closest, the fastest and the front
+  between them (:mod:`~rodbench.report.leaderboard`), a ranking across families with its
+  Friedman test and Nemenyi critical difference (:mod:`~rodbench.report.ranking`), a warning
+  where the rows come from several machines or versions (:mod:`~rodbench.report.pooling`),
+  and a link to the interactive page (:mod:`~rodbench.report.interactive`);
+- a verdict: per kind of target, which solver comes closest and which is fastest, at
   what median time (:mod:`~rodbench.report.verdict`);
 - per suite, and per family within it, the median and interquartile range of error and wall
   time per solver, success rates at the error targets, the best value in bold, and a rank-sum
   test against the best solver (:mod:`~rodbench.report.tables`);
-- speed against error, COCO-style ECDFs and anytime traces, overall and per family
-  (:mod:`~rodbench.report.figures`);
+- speed against error, COCO-style ECDFs with fixed-target (ERT) and fixed-budget tables
+  (:mod:`~rodbench.report.runtimes`) and anytime traces, overall and per family, each
+  machine's rows in figures of their own, at most 12 solvers labelled a figure
+  (:mod:`~rodbench.report.figures`, :mod:`~rodbench.report.labels`);
 - the budgets, what each solver spent of them and where its time went, with the tuning
   budget of tuned presets (:mod:`~rodbench.report.cost`);
 - per problem with a best-known error (a family's ``best_known``), each solver's gap to it
   over its designs that hold a 1% stiffness margin;
 - the stability table and galleries in the manner of paper Figs. 7 and 8
   (:mod:`~rodbench.report.gallery`).
+
+Times are in seconds, or in yardsticks inside :func:`rodbench.report.units.using`
+(``rodbench report --time-unit yardstick``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -36,6 +48,7 @@ from rodbench.report.document import (
     FIGURES_DIR,
     TABLES_DIR,
     FigureRef,
+    Link,
     Section,
     slug,
     write_html,
@@ -44,7 +57,15 @@ from rodbench.report.document import (
 )
 from rodbench.report.figures import anytime, colors, ecdf, save, speed_vs_error
 from rodbench.report.gallery import gallery, gallery_problems
-from rodbench.report.tables import best_known_table, stability_table, summary_table
+from rodbench.report.interactive import INTERACTIVE_DIR, write_interactive
+from rodbench.report.kinds import target_kinds
+from rodbench.report.labels import grey_rest
+from rodbench.report.leaderboard import leaderboard
+from rodbench.report.pooling import machine_groups, pooling_warning
+from rodbench.report.ranking import ranking_table
+from rodbench.report.runtimes import ert_table, fixed_budget_table
+from rodbench.report.tables import Table, best_known_table, stability_table, summary_table
+from rodbench.report.units import in_units, relabel, time_unit
 from rodbench.report.verdict import verdict_paragraphs
 from rodbench.runner.merge import RunFolders, folders, merge_problems
 
@@ -93,6 +114,20 @@ def _overview(frame: pd.DataFrame, directories: list[Path]) -> Section:
     return Section("Overview", blocks)
 
 
+def _leaderboards(frame: pd.DataFrame, kinds: list) -> Section:
+    warning = pooling_warning(frame)
+    blocks: list = [warning] if warning else []
+    blocks.append(Link("One table per kind of target: targets a rod holds, targets no rod "
+                       "holds, measured targets (scored against their clean shapes), and each "
+                       "family that poses a scene or a design space. Within a table the "
+                       "solvers ran on the same targets. The interactive page filters the "
+                       "tasks by family, solver and machine:",
+                       f"{INTERACTIVE_DIR}/index.html", "interactive page"))
+    blocks += [leaderboard(kind) for kind in kinds]
+    blocks += [table for kind in kinds if (table := ranking_table(kind)) is not None]
+    return Section("Leaderboards", blocks)
+
+
 def _tables(frame: pd.DataFrame) -> Section:
     section = Section("Error and time per suite and family", [_SCORING])
     for suite, rows in frame.groupby("suite", sort=True):
@@ -120,13 +155,28 @@ def _cost(frame: pd.DataFrame) -> Section:
     return section
 
 
-def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path) -> list[Section]:
-    kinds = (
+def _runtime_tables(kinds: list) -> list[Table]:
+    return [table for kind in kinds for table in (ert_table(kind), fixed_budget_table(kind))]
+
+
+def _figure_scopes(frame: pd.DataFrame) -> list[tuple[str, str, pd.DataFrame]]:
+    """:func:`_scopes`, each split by machine where several ran its rows."""
+    out = []
+    for stem, title, scope in _scopes(frame):
+        for i, (machine, rows) in enumerate(machine_groups(scope)):
+            out.append((f"{stem}-m{i + 1}" if machine else stem,
+                        f"{title}, {machine}" if machine else title, rows))
+    return out
+
+
+def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path,
+                     kinds: list) -> list[Section]:
+    figure_kinds = (
         ("speed-error", "Speed against error", speed_vs_error,
-         "Wall time against error per solved task (dots), each solver's median over all its "
-         "tasks (diamonds) and the Pareto front of the medians (dashed rings). Diamonds that "
-         "would hide one another are drawn around their place (a black dot), with a thin line "
-         "to it."),
+         f"{relabel('Wall time (s)')} against error per solved task (dots), each solver's "
+         "median over all its tasks (diamonds) and the Pareto front of the medians (dashed "
+         "rings). Diamonds that would hide one another are drawn around their place (a black "
+         "dot), with a thin line to it."),
         ("ecdf", "ECDFs of run lengths", ecdf,
          "Fraction of (task, target) pairs whose anytime trace reached the target, against "
          "evaluations, work and seconds."),
@@ -135,17 +185,21 @@ def _figure_sections(frame: pd.DataFrame, palette: dict, figures: Path) -> list[
          "interquartile range (band) over tasks."),
     )
     sections = []
-    for prefix, title, draw, caption in kinds:
+    for prefix, title, draw, caption in figure_kinds:
         section = Section(title)
-        for stem, scope_title, scope in _scopes(frame):
+        if prefix == "ecdf":
+            section.blocks += _runtime_tables(kinds)
+        for stem, scope_title, scope in _figure_scopes(frame):
             name = f"{prefix}-{stem}"
-            drawn = draw(scope, palette, f"{title}, {scope_title}")
+            shown, shown_palette, greyed = grey_rest(scope, palette)
+            drawn = draw(shown, shown_palette, f"{title}, {scope_title}")
             if drawn.figure is None:
                 section.blocks.append(f"{title}, {scope_title}: no figure. {drawn.note}")
                 continue
             save(drawn.figure, figures, name)
+            notes = " ".join(n for n in (drawn.note, greyed) if n)
             section.blocks.append(FigureRef(name, f"{caption} {scope_title.capitalize()}."
-                                            + (f" {drawn.note}" if drawn.note else "")))
+                                            + (f" {notes}" if notes else "")))
         sections.append(section)
     return sections
 
@@ -166,6 +220,13 @@ def _galleries(
     return section
 
 
+def _relabelled(section: Section) -> Section:
+    """``section`` with its tables' time columns in the unit in use."""
+    return Section(section.title, [
+        dataclasses.replace(b, header=tuple(relabel(h) for h in b.header))
+        if isinstance(b, Table) else b for b in section.blocks])
+
+
 def build_report(directories: RunFolders, out: str | os.PathLike | None = None) -> Path:
     """Write the report of a run folder, or of several merged; returns ``index.html``'s path.
 
@@ -180,7 +241,7 @@ def build_report(directories: RunFolders, out: str | os.PathLike | None = None) 
         raise InputError("the report of several run folders needs an output folder (out=OUT, "
                          "on the command line -o OUT)")
     out = paths[0] / "report" if out is None else Path(out)
-    frame = with_margin(load_results(paths), merge_problems(paths))
+    frame = in_units(with_margin(load_results(paths), merge_problems(paths)), time_unit())
     try:
         for sub in (FIGURES_DIR, TABLES_DIR):
             (out / sub).mkdir(parents=True, exist_ok=True)
@@ -188,16 +249,20 @@ def build_report(directories: RunFolders, out: str | os.PathLike | None = None) 
         raise InputError(f"cannot write the report to {out}: {exc.strerror}") from None
     palette = colors(list(frame["label"].unique()))
     figures = out / FIGURES_DIR
+    kinds = target_kinds(frame)
     sections = [
+        _leaderboards(frame, kinds),
         Section("Verdict", verdict_paragraphs(frame)),
         _overview(frame, paths),
         _tables(frame),
         _cost(frame),
-        *_figure_sections(frame, palette, figures),
+        *_figure_sections(frame, palette, figures, kinds),
         Section("Stability", [stability_table(frame)]),
         _galleries(frame, palette, paths, figures),
     ]
+    sections = [_relabelled(section) for section in sections]
     title = "rodbench report: " + ", ".join(p.name or os.fspath(p) for p in paths)
+    write_interactive(out, title, frame, palette)
     write_tables(out, sections)
     write_html(out / "index.html", title, sections)
     write_markdown(out / "report.md", title, sections)

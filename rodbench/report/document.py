@@ -48,8 +48,17 @@ class FigureRef:
         return f"{FIGURES_DIR}/{self.name}.svg"
 
 
-Block = str | Table | FigureRef
-"""A paragraph, a table or a figure."""
+@dataclass(frozen=True)
+class Link:
+    """A paragraph that ends in a link to a file of the report (``href`` relative to it)."""
+
+    text: str
+    href: str
+    label: str
+
+
+Block = str | Table | FigureRef | Link
+"""A paragraph, a table, a figure or a paragraph with a link."""
 
 
 @dataclass
@@ -78,6 +87,9 @@ def _html_block(block: Block) -> str:
                 f'alt="{plain_text(block.caption)}"></a>'
                 f'<figcaption>{inline_html(block.caption)} (<a href="{block.png}">PNG</a>, '
                 f'<a href="{block.svg}">SVG</a>)</figcaption></figure>')
+    if isinstance(block, Link):
+        return (f'<p>{inline_html(block.text)} <a href="{block.href}">'
+                f"{inline_html(block.label)}</a>.</p>")
     return f"<p>{inline_html(block)}</p>"
 
 
@@ -88,6 +100,8 @@ def _markdown_block(block: Block) -> str:
                 f"{note}[CSV]({_table_csv(block)})")
     if isinstance(block, FigureRef):
         return f"![{block.caption}]({block.png})\n\n{block.caption} ([SVG]({block.svg}))"
+    if isinstance(block, Link):
+        return f"{block.text} [{block.label}]({block.href})."
     return block
 
 

@@ -33,6 +33,7 @@ from rodbench.report.data import (
     run_lengths,
     traces,
 )
+from rodbench.report.units import relabel, time_label
 
 TIME_FLOOR = 1e-6
 """Times below this (seconds) are drawn at it on log axes."""
@@ -133,7 +134,7 @@ def speed_vs_error(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -
     times = np.concatenate((np.maximum(solved["wall_time_s"], TIME_FLOOR), medians[:, 0]))
     errors = np.concatenate((np.maximum(solved["score"], ERROR_FLOOR), medians[:, 1]))
     ax.set(xscale="log", yscale="log", xlim=log_limits(times), ylim=log_limits(errors, 0.3),
-           xlabel="wall time (s)", ylabel="error (eq. 7)", title=title)
+           xlabel=time_label(), ylabel="error (eq. 7)", title=title)
     markers = [ax.scatter(*m, s=MEDIAN_MARKER_PT**2, marker="D", color=palette[label],
                           edgecolors="black", zorder=3, label=label)
                for label, m in zip(labels, medians, strict=True)]
@@ -180,7 +181,7 @@ def _ecdf_steps(lengths: np.ndarray, total: int, x_max: float) -> tuple[np.ndarr
 
 
 PANELS = (("evaluations", 1.0, "evaluations"), ("work", WORK_FLOOR, "work (full-rod solves)"),
-          ("seconds", TIME_FLOOR, "seconds"))
+          ("seconds", TIME_FLOOR, "wall time (s)"))
 """The x axes of the ECDF and anytime figures: name, floor on a log axis, label."""
 
 
@@ -229,7 +230,7 @@ def ecdf(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Drawn:
         ax.step(*_ecdf_steps(best.ravel(), best.size, x_max), where="post", color="0.4",
                 linewidth=3, alpha=0.4, label="best of all")
         ax.set_xlim(x_min, x_max)  # before the log scale: a family with one x has no range
-        ax.set(xscale="log", xlabel=xlabel, ylim=(0, 1.02))
+        ax.set(xscale="log", xlabel=relabel(xlabel), ylim=(0, 1.02))
         readable_log_ticks(ax.xaxis)
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("fraction of (task, target) pairs")
@@ -275,7 +276,7 @@ def anytime(frame: pd.DataFrame, palette: dict[str, tuple], title: str) -> Drawn
         for label, (x, q25, q50, q75) in curves[name].items():
             ax.plot(x, q50, color=palette[label], label=label)
             ax.fill_between(x, q25, q75, color=palette[label], alpha=0.2, linewidth=0)
-        ax.set(xscale="log", yscale="log", xlabel=xlabel)
+        ax.set(xscale="log", yscale="log", xlabel=relabel(xlabel))
         ax.grid(True, which="major", alpha=0.3)
     values = np.concatenate([np.concatenate(c[1:]) for cs in curves.values()
                              for c in cs.values()])

@@ -13,9 +13,10 @@ this was checked against).
 a function is a problem (its ``ioh`` name, :func:`rodbench.interop.ioh_name`, ids numbered
 from 1 in the order of the problems' ids), the dimension is the number of natural turning
 angles (N - 2), the instance is the problem's seed, a run is a task (a repeat), and its lines
-are the points of the task's anytime trace: forward solves so far and the best eq. (7) error
-so far (plus 1 for an unstable or unconverged shape, as the objective counts it). A task
-that left no trace (killed, or failed before its first evaluation) is left out and counted.
+are the points of the task's anytime trace where its best error fell (the improvements
+``ioh`` logs): forward solves so far and the best eq. (7) error so far (plus 1 for an
+unstable or unconverged shape, as the objective counts it). A task that left no trace
+(killed, or failed before its first evaluation) is left out and counted.
 """
 
 from __future__ import annotations
@@ -55,10 +56,19 @@ def _safe(text: str) -> str:
 
 
 def _run_lines(trace) -> list[str]:
-    lines = [" ".join(ATTRIBUTES)]
+    """A run's header and its improvements: the trace's points where the best error fell, one
+    a count of evaluations (the returned design's score, the trace's last point, can better
+    its last evaluation's at the same count)."""
+    points: list[tuple[int, float]] = []
     for point in trace:
-        lines.append(f"{max(int(point[TRACE_EVALS]), 1)} {point[TRACE_ERROR]:.10e}")
-    return lines
+        evals, error = max(int(point[TRACE_EVALS]), 1), float(point[TRACE_ERROR])
+        if points and error >= points[-1][1]:
+            continue
+        if points and evals <= points[-1][0]:
+            points[-1] = (points[-1][0], error)
+        else:
+            points.append((evals, error))
+    return [" ".join(ATTRIBUTES), *(f"{e} {y:.10e}" for e, y in points)]
 
 
 def _meta(function_id: int, name: str, algorithm: str, info: str, suite: str,

@@ -21,6 +21,7 @@ import pandas as pd
 from rodbench.defaults import MARGIN
 from rodbench.report.data import order
 from rodbench.report.figures import pareto_front
+from rodbench.report.units import time_unit
 
 Kind = tuple[tuple[str, str], Callable[[pd.DataFrame], pd.Series], str]
 """What the targets are (one, several), which rows are of that kind, and the column that
@@ -50,7 +51,10 @@ NO_ROD_HOLDS = KINDS[1][0]
 
 
 def seconds_text(seconds: float) -> str:
-    """A duration for a sentence: ``0.12 ms``, ``150 ms``, ``3.2 s``."""
+    """A duration for a sentence: ``0.12 ms``, ``150 ms``, ``3.2 s``; in yardsticks where the
+    report's times are (:mod:`~rodbench.report.units`)."""
+    if time_unit() != "s":
+        return f"{seconds:.3g} yardsticks"
     if seconds < 1.0:
         return f"{seconds * 1e3:.2g} ms" if seconds < 1e-3 else f"{seconds * 1e3:.3g} ms"
     return f"{seconds:.3g} s"

@@ -76,7 +76,11 @@ def test_the_report_has_every_section(report):
                   "Speed against error", "ECDFs of run lengths", "Anytime traces", "Stability",
                   "Galleries"):
         assert f">{title}</h2>" in html
-    assert html.count("<table>") == 5
+    # 5 summary tables, and for each of the two solver sets (test-hang ran on one problem
+    # only) a leaderboard, an ERT and a fixed-budget table, and the ranking of the set of
+    # three problems
+    assert html.count("<table>") == 5 + 2 * 3 + 1
+    assert html.index(">Leaderboards</h2>") < html.index(">Verdict</h2>")
     cost = pd.read_csv(report / "tables" / "cost-all.csv")
     assert {"Median work", "Median solver time (s)", "Budget"} <= set(cost.columns)
     stability = pd.read_csv(report / "tables" / "stability.csv")
