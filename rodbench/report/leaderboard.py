@@ -85,11 +85,11 @@ def leaderboard(kind: TargetKind) -> Table:
     front = front_of(medians)
     closest, fastest = (front[-1], front[0]) if front else (None, None)
     rows = []
-    for rank, m in enumerate(medians.itertuples(), start=1):
+    for m in medians.itertuples():
         role = ", ".join(r for r, who in (("closest", closest), ("fastest", fastest))
                          if who == m.label)
         rows.append((
-            Cell(str(rank)), Cell(f"`{m.label}`", m.label in (closest, fastest)),
+            Cell(f"`{m.label}`", m.label in (closest, fastest)),
             Cell(str(m.tasks)), Cell(f"{100 * m.solved:.0f}%"),
             Cell(_sci(m.error), m.label == closest),
             Cell(_interval(m.error_low, m.error_high, _sci)),
@@ -106,11 +106,11 @@ def leaderboard(kind: TargetKind) -> Table:
     else:
         summary = "No solver has a finite median error here."
     note = (f"{n} problems of {'family' if len(families) == 1 else 'families'} "
-            f"{', '.join(families)}. {summary} Brackets: bootstrap {LEVEL:.0%} intervals of "
-            f"the medians ({BOOTSTRAP_RESAMPLES} resamples of each solver's tasks, seed "
+            f"{', '.join(families)}, solvers by median error. {summary} Brackets: "
+            f"bootstrap {LEVEL:.0%} intervals of the medians ({BOOTSTRAP_RESAMPLES} resamples of each solver's tasks, seed "
             f"{BOOTSTRAP_SEED}). Times in {unit_symbol()}.")
     return Table(f"leaderboard-{kind.stem}", f"Leaderboard: {kind.title}",
-                 ("Rank", "Solver", "Tasks", "Solved", "Median error", "Error 95% interval",
+                 ("Solver", "Tasks", "Solved", "Median error", "Error 95% interval",
                   f"Median {time_label('time')}", "Time 95% interval", "Front"),
                  tuple(rows), note)
 

@@ -73,6 +73,6 @@ def pooling_warning(frame: pd.DataFrame) -> str | None:
                  "converted." if no_yardstick else
                  " `--time-unit yardstick` gives every time in multiples of its machine's "
                  "yardstick, which compares machines.")
-    return ("**Warning: this report pools rows of " + "; ".join(parts) + ".** Errors compare "
+    return ("Warning: this report pools rows of " + "; ".join(parts) + ". Errors compare "
             "across them; times compare only between rows of one machine and one version. "
             "The figures draw each machine's rows apart." + yardstick)

@@ -94,5 +94,6 @@ def ranking_table(kind: TargetKind) -> Table | None:
             f"{ALPHA:g}. Nemenyi critical difference at {ALPHA:g}: "
             f"{ranking.critical_difference:.2f}; a solver marked no ranks significantly "
             "below the first.")
-    return Table(f"ranking-{kind.stem}", f"Ranking across families: {kind.title}",
+    across = "across families" if len(families) > 1 else "across problems"
+    return Table(f"ranking-{kind.stem}", f"Ranking {across}: {kind.title}",
                  ("Place", "Solver", "Mean rank", "Within CD of the first"), body, note)
