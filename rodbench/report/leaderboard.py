@@ -107,8 +107,9 @@ def leaderboard(kind: TargetKind) -> Table:
         summary = "No solver has a finite median error here."
     note = (f"{n} problems of {'family' if len(families) == 1 else 'families'} "
             f"{', '.join(families)}, solvers by median error. {summary} Brackets: "
-            f"bootstrap {LEVEL:.0%} intervals of the medians ({BOOTSTRAP_RESAMPLES} resamples of each solver's tasks, seed "
-            f"{BOOTSTRAP_SEED}). Times in {unit_symbol()}.")
+            f"bootstrap {LEVEL:.0%} intervals of the medians ({BOOTSTRAP_RESAMPLES} "
+            f"resamples of each solver's tasks, seed {BOOTSTRAP_SEED}). Times in "
+            f"{unit_symbol()}.")
     return Table(f"leaderboard-{kind.stem}", f"Leaderboard: {kind.title}",
                  ("Solver", "Tasks", "Solved", "Median error", "Error 95% interval",
                   f"Median {time_label('time')}", "Time 95% interval", "Front"),
