@@ -189,3 +189,31 @@ def test_the_ioh_export_reads_back_as_iohs_own_output(run_folder, tmp_path):
     assert set(table.columns) >= {"problem", "algorithm", "dimension", "run", "evaluations",
                                   "raw_y"}
     assert table["problem"].nunique() == 4 and set(table["algorithm"]) == {"test-exact"}
+
+
+def test_the_ioh_export_has_the_keys_and_layout_of_iohs_own_logger(run_folder, tmp_path):
+    ioh = pytest.importorskip("ioh")
+    from rodbench.report.ioh_export import export_ioh
+
+    problem = ioh.get_problem(1, 1, 3)
+    logger = ioh.logger.Analyzer(root=str(tmp_path), folder_name="theirs",
+                                 algorithm_name="rs")
+    problem.attach_logger(logger)
+    for x in np.linspace(-1.0, 1.0, 6):
+        problem(np.full(3, x))
+    logger.close()
+    (theirs,) = (tmp_path / "theirs").glob("IOHprofiler_*.json")
+    their_meta = json.loads(theirs.read_text())
+    export_ioh(run_folder, tmp_path / "ours")
+    ours = sorted((tmp_path / "ours" / "test-search").glob("IOHprofiler_*.json"))[0]
+    our_meta = json.loads(ours.read_text())
+    assert set(our_meta) == set(their_meta)
+    assert set(our_meta["scenarios"][0]) == set(their_meta["scenarios"][0])
+    assert set(our_meta["scenarios"][0]["runs"][0]) == set(their_meta["scenarios"][0]["runs"][0])
+    assert set(our_meta["scenarios"][0]["runs"][0]["best"]) == set(
+        their_meta["scenarios"][0]["runs"][0]["best"])
+    assert our_meta["attributes"] == their_meta["attributes"]
+    their_data = (tmp_path / "theirs" / their_meta["scenarios"][0]["path"]).read_text()
+    assert their_data.splitlines()[0] == "evaluations raw_y"
+    assert re.fullmatch(r"data_f\d+_[^/]+/IOHprofiler_f\d+_DIM\d+\.dat",
+                        their_meta["scenarios"][0]["path"])

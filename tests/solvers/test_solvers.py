@@ -226,3 +226,24 @@ def test_objective_values_are_eq7_plus_the_penalty_and_budgets_cut_batches():
         value = error_eq7(eq.xy + problem.target[0], problem.target) + (0 if eq.ok else PENALTY)
         assert Objective(problem)(x) == pytest.approx(value, rel=1e-12)
     assert objective.best_error == pytest.approx(min(Objective(problem)(x) for x in shapes[:4]))
+
+
+DETERMINISTIC = ["gauss-newton", "least-squares", "measured", "statics"]
+
+
+@pytest.mark.parametrize("name", DETERMINISTIC)
+def test_a_deterministic_solver_answers_the_same_for_every_seed(name):
+    from rodbench.benchmark.solver import solver_registry
+
+    assert solver_registry[name].deterministic
+    problem = CLEAN[1]
+    first, second = (run_solver(name, problem, seed=seed, budget_evals=2000) for seed in (1, 2))
+    np.testing.assert_array_equal(first.natural, second.natural)
+    assert first.n_evals == second.n_evals
+
+
+def test_the_searches_are_randomised():
+    from rodbench.benchmark.solver import solver_registry
+
+    assert not any(solver_registry[name].deterministic
+                   for name in ("sa", "ga", "pso", "cma-es", "bottom-up", "closest-stable"))
