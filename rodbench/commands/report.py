@@ -17,9 +17,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "report",
         help="write the report of a run folder (or of several, merged)",
         description="Read DIR/results.jsonl and write OUT/index.html (opens from disk) and "
-        "OUT/report.md, with figures as PNG and SVG and tables as CSV beside them: error and "
-        "time tables per suite and family, speed against error, ECDFs, anytime traces, "
-        "stability and galleries. Several run folders are merged into one report when every "
+        "OUT/report.md, with figures as PNG and SVG and tables as CSV beside them, and "
+        "OUT/interactive/index.html: leaderboards per kind of target with bootstrap "
+        "intervals and a ranking across families, error and time tables per suite and "
+        "family, fixed-target (ERT) and fixed-budget tables, speed against error, ECDFs, "
+        "anytime traces, stability and galleries. Several run folders are merged into one report when every "
         "suite they ran has the same version in all of them.",
     )
     p.add_argument("directories", nargs="+", metavar="DIR",
