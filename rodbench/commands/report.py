@@ -21,8 +21,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "OUT/interactive/index.html: leaderboards per kind of target with bootstrap "
         "intervals and a ranking across families, error and time tables per suite and "
         "family, fixed-target (ERT) and fixed-budget tables, speed against error, ECDFs, "
-        "anytime traces, stability and galleries. Several run folders are merged into one report when every "
-        "suite they ran has the same version in all of them.",
+        "anytime traces, stability and galleries. Several run folders are merged into one "
+        "report when every suite they ran has the same version in all of them.",
     )
     p.add_argument("directories", nargs="+", metavar="DIR",
                    help="run folder written by `rodbench run`")
