@@ -62,17 +62,19 @@ def pooling_warning(frame: pd.DataFrame) -> str | None:
     if len(commits) > 1:
         parts.append(f"{len(commits)} commits (" + ", ".join(
             f"{c[:12]}: {n} rows" for c, n in commits.items()) + ")")
-    dirty = frame["commit_dirty"].fillna(False).astype(bool) if "commit_dirty" in frame else None
-    if dirty is not None and dirty.any():
-        parts.append(f"{int(dirty.sum())} rows run from a source tree with uncommitted changes")
+    dirty = (int(frame["commit_dirty"].fillna(False).astype(bool).sum())
+             if "commit_dirty" in frame else 0)
+    dirty_text = (f"{dirty} rows were run from a source tree with uncommitted changes to "
+                  "tracked files: their commit alone does not reproduce them." if dirty else "")
     if not parts:
-        return None
+        return f"Warning: {dirty_text}" if dirty_text else None
     no_yardstick = (frame["yardstick_s"].isna().sum() if "yardstick_s" in frame
                     else len(frame))
     yardstick = (f" {no_yardstick} rows record no yardstick, so their times cannot be "
                  "converted." if no_yardstick else
                  " `--time-unit yardstick` gives every time in multiples of its machine's "
                  "yardstick, which compares machines.")
+    apart = " The figures draw each machine's rows apart." if len(names) > 1 else ""
     return ("Warning: this report pools rows of " + "; ".join(parts) + ". Errors compare "
-            "across them; times compare only between rows of one machine and one version. "
-            "The figures draw each machine's rows apart." + yardstick)
+            "across them; times compare only between rows of one machine and one version."
+            + apart + yardstick + (f" {dirty_text}" if dirty_text else ""))

@@ -106,6 +106,9 @@ def test_two_machines_are_named_apart_in_the_report(run_folder, other_machine, t
     assert "speed-error-all" not in figures
     one = pd.read_json(run_folder / "results.jsonl", lines=True)
     assert pooling_warning(one.assign(commit_dirty=False)) is None
+    dirty = pooling_warning(one.assign(commit_dirty=True))
+    assert dirty.startswith(f"Warning: {len(one)} rows were run from a source tree with "
+                            "uncommitted changes") and "machines" not in dirty
 
 
 def test_the_report_opens_with_leaderboards_with_intervals(run_folder, tmp_path):
