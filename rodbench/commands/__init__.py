@@ -8,7 +8,9 @@ from rodbench.defaults import PAPER_OUT
 
 SUMMARIES: dict[str, str] = {
     "run": "run solvers on a problem suite",
+    "reference": "run an experiment file (the reference runs) and rebuild its report",
     "report": "write the report of a run folder (or of several, merged)",
+    "export": "write run folders in IOHprofiler's format (IOHanalyzer loads it)",
     "design": "find the natural shape that deforms into a target under gravity",
     "designable": "the dl/L_gb and materials with which a target can be made",
     "forward": "deform a natural shape under gravity",
