@@ -5,8 +5,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model import _scene_kernels
-from rodbench.model._inextensible_kernels import equilibrium_check
+from rodbench.model._inextensible_kernels import equilibrium_check, weights_beyond
 
 
 @njit(cache=True)
@@ -31,7 +30,7 @@ def closed_form_inverse(turning, theta0, gamma, natural):
         kappa = 2.0 * math.tan(0.5 * turning[j - 1])
         kappabar[j - 1] = kappa - moment / (1.0 + 0.25 * kappa * kappa)
         natural[j - 1] = 2.0 * math.atan(0.5 * kappabar[j - 1])
-    return equilibrium_check(theta, kappabar, gamma)
+    return equilibrium_check(theta, kappabar, 1.0, weights_beyond(theta.size), 0.0, gamma)
 
 
 @njit(cache=True)
@@ -54,4 +53,4 @@ def scene_closed_form_inverse(turning, theta0, b, v, h, natural):
         kappa = 2.0 * math.tan(0.5 * turning[j - 1])
         kappabar[j - 1] = kappa - moment / (b[j - 1] * (1.0 + 0.25 * kappa * kappa))
         natural[j - 1] = 2.0 * math.atan(0.5 * kappabar[j - 1])
-    return _scene_kernels.equilibrium_check(theta, kappabar, b, v, h)
+    return equilibrium_check(theta, kappabar, b, v, h, 1.0)

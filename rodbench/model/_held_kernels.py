@@ -21,12 +21,11 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._inextensible_kernels import ldlt_factor, ldlt_solve
-from rodbench.model._scene_kernels import gradient_hessian
+from rodbench.model._inextensible_kernels import gradient_hessian, ldlt_factor, ldlt_solve
 
-(GRAD, DIAG, OFF, A0, A1, PIV, HG, HA0, HA1, SIN, COS, THETA) = range(12)
+(GRAD, DIAG, OFF, A0, A1, PIV, HG, HA0, HA1, SIN, COS, THETA, INV) = range(13)
 """Rows of the work array (each ``N`` long)."""
-N_WORK = 12
+N_WORK = 13
 """Rows of the work array."""
 (OK, ITERATIONS, STEPS, FOLD, SMALLEST_PIVOT, NEGATIVE) = range(6)
 """Indices of ``stats`` of :func:`follow`."""
@@ -89,8 +88,9 @@ def schur(free, work):
     smallest = ldlt_factor(diag, off, 0.0, piv)
     if smallest == 0.0 or not math.isfinite(smallest):
         return 0.0, 0.0, 0.0, 0.0
-    ldlt_solve(off, piv, work[A0, :free], work[HA0, :free])
-    ldlt_solve(off, piv, work[A1, :free], work[HA1, :free])
+    inv = work[INV, :free]
+    ldlt_solve(off, piv, inv, work[A0, :free], work[HA0, :free])
+    ldlt_solve(off, piv, inv, work[A1, :free], work[HA1, :free])
     s00 = s01 = s10 = s11 = 0.0
     for k in range(free):
         s00 += work[A0, k] * work[HA0, k]
@@ -148,8 +148,8 @@ def newton_held(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale,
         det = s00 * s11 - s01 * s01
         if det == 0.0 or not math.isfinite(det):
             return False, it
-        ldlt_solve(work[OFF, :max(free - 1, 0)], work[PIV, :free], work[GRAD, :free],
-                   work[HG, :free])
+        ldlt_solve(work[OFF, :max(free - 1, 0)], work[PIV, :free], work[INV, :free],
+                   work[GRAD, :free], work[HG, :free])
         q0 = miss[0]
         q1 = miss[1]
         for k in range(free):

@@ -1,18 +1,30 @@
-"""Numba kernels of the inextensible static solver (docs/physics.md, section 3).
+"""Numba kernels of the inextensible static solver, for every clamped-free scene
+(docs/physics.md, sections 3, 7 and 10).
 
 Unknowns are the edge orientations ``theta_1..theta_{N-2}`` (``theta_0`` is clamped). In units
-of ``dl`` and ``EI / dl`` the energy is
+of ``dl`` and ``EI / dl`` (``EI`` of the reference rod) the energy at load ``lam`` is
 
-    E = sum_{i=1}^{N-2} 1/2 (kappa_i - kappabar_i)^2 + gamma sum_{j=0}^{N-2} W_j sin(theta_j),
+    E = sum_{i=1}^{N-2} 1/2 b_i (kappa_i - kappabar_i)^2
+        + lam sum_{j=0}^{N-2} (V_j sin(theta_j) - H_j cos(theta_j)),
 
-``kappa_i = 2 tan((theta_i - theta_{i-1}) / 2)`` (paper eq. 2 and 12), ``W_j`` the weight hanging
-beyond edge ``j``. Its gradient and tridiagonal Hessian are
+``kappa_i = 2 tan((theta_i - theta_{i-1}) / 2)`` (paper eq. 2 and 12), ``b_i`` the stiffness of
+node ``i``, ``V_j`` the downward and ``H_j`` the horizontal load beyond edge ``j``
+(:meth:`rodbench.model.scene.Scene.loads`). Its gradient and tridiagonal Hessian are
 
-    dE/dtheta_j = tau_j - tau_{j+1} + gamma W_j cos(theta_j),
-    tau_i = (kappa_i - kappabar_i) (1 + kappa_i^2 / 4),  tau_{N-1} = 0.
+    dE/dtheta_j = tau_j - tau_{j+1} + lam (V_j cos(theta_j) + H_j sin(theta_j)),
+    tau_i = b_i (kappa_i - kappabar_i) s_i,  s_i = 1 + kappa_i^2 / 4,  tau_{N-1} = 0,
+    H = J^T diag(c) J + diag(lam (H_j cos(theta_j) - V_j sin(theta_j))),
+    c_i = b_i s_i (s_i + (kappa_i - kappabar_i) kappa_i / 2).
 
-The kernels are small and allocation-light; :mod:`rodbench.model.inextensible` wraps and checks
-them.
+The default scene is the special case ``b_i = 1``, ``V_j = W_j`` (the weight beyond edge
+``j``, :func:`weights_beyond`), ``H_j = 0`` and ``lam = gamma`` times the load fraction: the
+kernels take ``b`` and ``h`` as arrays or as the plain numbers 1 and 0
+(:func:`~rodbench.model._branch_kernels.at`), so Numba compiles the default scene's variant from
+the same source, and its arithmetic is that of the uniform rod (a factor 1 and a term 0 change
+no bit). ``scale`` is the factor that turns a load fraction into ``lam``: ``gamma`` in the
+default scene (``v = W``), 1 in the others (``v = V``). The kernels are small and
+allocation-light; :mod:`rodbench.model.inextensible` and :mod:`rodbench.model.scene_static`
+wrap and check them.
 """
 
 from __future__ import annotations
@@ -22,7 +34,7 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._branch_kernels import BOX_ROWS, branch_certificate
+from rodbench.model._branch_kernels import BOX_ROWS, at, branch_certificate
 
 
 @njit(cache=True)
@@ -52,7 +64,8 @@ MAX_ESCAPES = 8
 
 N_WORK = 10
 """Rows of the work array: gradient, diagonal, off-diagonal, pivots, step, trial angles,
-sin and cos of the current angles, sin and cos of the trial angles."""
+sin and cos of the current angles, sin and cos of the trial angles (row 8 is also the
+reciprocal pivots of :func:`ldlt_solve` before a line search)."""
 
 
 @njit(cache=True)
@@ -70,7 +83,17 @@ def edge_trig(theta, sin_t, cos_t):
 
 
 @njit(cache=True)
-def energy_from_trig(theta, kappabar, gamma, w, sin_t, cos_t):
+def load_scale(v, h):
+    """The largest load beyond an edge, ``max_j |V_j| + |H_j|``: the moment scale of the loads
+    (``W_0`` in the default scene)."""
+    scale = 0.0
+    for j in range(v.size):
+        scale = max(scale, abs(v[j]) + abs(at(h, j)))
+    return scale
+
+
+@njit(cache=True)
+def energy_from_trig(theta, kappabar, b, v, h, lam, sin_t, cos_t):
     """Total energy at ``theta`` from its sines and cosines ``sin_t``, ``cos_t``.
 
     ``kappa_i = 2 tan(dth_i / 2) = 2 sin(dth_i) / (1 + cos(dth_i))`` is formed from the edge
@@ -79,24 +102,24 @@ def energy_from_trig(theta, kappabar, gamma, w, sin_t, cos_t):
     """
     e = 0.0
     for j in range(theta.size):
-        e += gamma * w[j] * sin_t[j]
+        e += lam * v[j] * sin_t[j] - lam * at(h, j) * cos_t[j]
     for i in range(1, theta.size):
         if abs(theta[i] - theta[i - 1]) >= math.pi:
             return math.inf
         k = curvature(sin_t[i], cos_t[i], sin_t[i - 1], cos_t[i - 1])
         d = k - kappabar[i - 1]
-        e += 0.5 * d * d
+        e += 0.5 * at(b, i - 1) * d * d
     return e
 
 
 @njit(cache=True)
-def energy(theta, kappabar, gamma, w, sin_t, cos_t):
+def energy(theta, kappabar, b, v, h, lam, sin_t, cos_t):
     """Total energy at ``theta``; fills ``sin_t``, ``cos_t`` with its sines and cosines.
 
     One evaluation costs one sine and one cosine per edge (:func:`energy_from_trig`).
     """
     edge_trig(theta, sin_t, cos_t)
-    return energy_from_trig(theta, kappabar, gamma, w, sin_t, cos_t)
+    return energy_from_trig(theta, kappabar, b, v, h, lam, sin_t, cos_t)
 
 
 @njit(cache=True, inline="always")
@@ -106,8 +129,8 @@ def curvature(s1, c1, s0, c0):
 
 
 @njit(cache=True)
-def gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off):
-    """Gradient and tridiagonal Hessian over the unknowns ``theta[1:]``.
+def gradient_hessian(sin_t, cos_t, kappabar, b, v, h, lam, grad, diag, off):
+    """Gradient and tridiagonal Hessian over the unknowns ``theta[1:]`` (module docstring).
 
     Takes the sines and cosines of the edge angles. ``grad`` and ``diag`` have ``N - 2``
     entries, ``off`` (the super-diagonal) one fewer. Returns the largest ``|tau_i|``, the
@@ -121,10 +144,10 @@ def gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off):
         k = curvature(sin_t[j], cos_t[j], sin_t[j - 1], cos_t[j - 1])
         s = 1.0 + 0.25 * k * k
         d = k - kappabar[j - 1]
-        tau = d * s
-        c = s * (s + 0.5 * d * k)
-        grad[j - 1] = tau - tau_next + gamma * w[j] * cos_t[j]
-        diag[j - 1] = c + c_next - gamma * w[j] * sin_t[j]
+        tau = at(b, j - 1) * d * s
+        c = at(b, j - 1) * s * (s + 0.5 * d * k)
+        grad[j - 1] = tau - tau_next + lam * v[j] * cos_t[j] + lam * at(h, j) * sin_t[j]
+        diag[j - 1] = c + c_next - lam * v[j] * sin_t[j] + lam * at(h, j) * cos_t[j]
         if j < m:
             off[j - 1] = -c_next
         tau_max = max(tau_max, abs(tau))
@@ -154,25 +177,13 @@ def ldlt_factor(diag, off, shift, piv):
 
 
 @njit(cache=True)
-def ldlt_solve(off, piv, rhs, out):
-    """Solve with the factorisation of :func:`ldlt_factor`: ``out = (L D L^T)^-1 rhs``."""
-    n = piv.size
-    out[0] = rhs[0]
-    for i in range(1, n):
-        out[i] = rhs[i] - off[i - 1] / piv[i - 1] * out[i - 1]
-    out[n - 1] /= piv[n - 1]
-    for i in range(n - 2, -1, -1):
-        out[i] = out[i] / piv[i] - off[i] / piv[i] * out[i + 1]
+def ldlt_solve(off, piv, inv, rhs, out):
+    """Solve with the factorisation of :func:`ldlt_factor`: ``out = (L D L^T)^-1 rhs``.
 
-
-@njit(cache=True)
-def ldlt_solve_reciprocal(off, piv, inv, rhs, out):
-    """:func:`ldlt_solve` with one division per row: ``inv`` receives ``1 / piv`` first.
-
-    The divisions then run in one pass, independent of each other, and the two substitutions
-    are multiplications: ``out_i = rhs_i - off_{i-1} inv_{i-1} out_{i-1}`` forwards, ``out_i =
-    out_i inv_i - off_i inv_i out_{i+1}`` backwards. The same result to round-off, in about
-    half the time of :func:`ldlt_solve` at N = 1001.
+    One division per row: ``inv`` receives ``1 / piv`` first, in one pass of divisions
+    independent of each other, and the two substitutions are multiplications: ``out_i = rhs_i
+    - off_{i-1} inv_{i-1} out_{i-1}`` forwards, ``out_i = out_i inv_i - off_i inv_i out_{i+1}``
+    backwards (about half the time of three divisions a row at N = 1001).
     """
     n = piv.size
     for i in range(n):
@@ -186,7 +197,7 @@ def ldlt_solve_reciprocal(off, piv, inv, rhs, out):
 
 
 @njit(cache=True)
-def escape_saddle(theta, kappabar, gamma, w, e0, work):
+def escape_saddle(theta, kappabar, b, v, h, lam, e0, work):
     """Step from a saddle along a direction of negative curvature; True if the energy fell.
 
     With the factorisation ``H = L D L^T`` of :func:`ldlt_factor` in the work array and
@@ -217,7 +228,7 @@ def escape_saddle(theta, kappabar, gamma, w, e0, work):
     for _ in range(40):
         for i in range(m):
             trial[i + 1] = theta[i + 1] + sign * alpha * step[i]
-        if energy(trial, kappabar, gamma, w, work[8], work[9]) < e0:
+        if energy(trial, kappabar, b, v, h, lam, work[8], work[9]) < e0:
             theta[:] = trial
             return True
         alpha *= 0.5
@@ -225,17 +236,17 @@ def escape_saddle(theta, kappabar, gamma, w, e0, work):
 
 
 @njit(cache=True)
-def newton_default(theta, kappabar, gamma, w, tol, max_iter, strict, work):
-    """Minimise the default scene's energy (uniform rod, gravity ``gamma W``) from ``theta``
-    (updated in place): :func:`newton_default_from_trig` after the sines and cosines of
-    ``theta`` are put in the work array."""
+def newton(theta, kappabar, b, v, h, lam, tol, max_iter, strict, work):
+    """Minimise the energy at load ``lam`` from ``theta`` (updated in place):
+    :func:`newton_from_trig` after the sines and cosines of ``theta`` are put in the work
+    array."""
     edge_trig(theta, work[6], work[7])
-    return newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work)
+    return newton_from_trig(theta, kappabar, b, v, h, lam, tol, max_iter, strict, work)
 
 
 @njit(cache=True)
-def newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, work):
-    """Minimise the default scene's energy from ``theta`` (updated in place) by damped Newton.
+def newton_from_trig(theta, kappabar, b, v, h, lam, tol, max_iter, strict, work):
+    """Minimise the energy at load ``lam`` from ``theta`` (updated in place) by damped Newton.
 
     Rows 6 and 7 of ``work`` must hold the sines and cosines of ``theta`` on entry.
 
@@ -251,10 +262,11 @@ def newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, w
     along a direction of negative curvature (:func:`escape_saddle`) and the descent goes on,
     at most ``MAX_ESCAPES`` times.
 
-    Converged when ``max|g| <= tol * (1 + max|tau| + gamma W_0)``, a residual relative to the
-    largest moment in the rod, or, where round-off keeps the residual above ``tol`` (turning
-    angles near +-pi make the Hessian entries ~ kappa^4 large), when the pure Newton step is
-    below ``ROUNDOFF_STEP`` of the angles and the residual below ``ROUNDOFF_TOL``.
+    Converged when ``max|g| <= tol * (1 + max|tau| + lam max_j(|V_j| + |H_j|))`` (``lam W_0``
+    in the default scene), a residual relative to the largest moment in the rod, or, where
+    round-off keeps the residual above ``tol`` (turning angles near +-pi make the Hessian
+    entries ~ kappa^4 large), when the pure Newton step is below ``ROUNDOFF_STEP`` of the
+    angles and the residual below ``ROUNDOFF_TOL``.
 
     Returns ``(converged, iterations, residual, pivot)``: the relative residual and, on
     convergence, the smallest LDL^T pivot of the unshifted Hessian over its largest diagonal
@@ -263,26 +275,27 @@ def newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, w
     m = theta.size - 1
     grad, diag, off, piv, step = work_views(work, m)
     trial, sin_t, cos_t, sin_n, cos_n = work[5], work[6], work[7], work[8], work[9]
-    e0 = energy_from_trig(theta, kappabar, gamma, w, sin_t, cos_t)
-    slack = 1e-13 * (1.0 + abs(e0) + gamma * w[0] * theta.size)
+    e0 = energy_from_trig(theta, kappabar, b, v, h, lam, sin_t, cos_t)
+    loads = lam * load_scale(v, h)
+    slack = 1e-13 * (1.0 + abs(e0) + loads * theta.size)
     residual = math.inf
     escapes = 0
     for it in range(max_iter + 1):
-        tau_max = gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off)
+        tau_max = gradient_hessian(sin_t, cos_t, kappabar, b, v, h, lam, grad, diag, off)
         gmax = 0.0
         dmax = 0.0
         for i in range(m):
             gmax = max(gmax, abs(grad[i]))
             dmax = max(dmax, abs(diag[i]))
-        residual = gmax / (1.0 + tau_max + gamma * w[0])
+        residual = gmax / (1.0 + tau_max + loads)
         if residual <= tol:
             pivot = ldlt_factor(diag, off, 0.0, piv) / max(dmax, 1e-300)
             if strict or pivot > STABLE_PIVOT or escapes == MAX_ESCAPES or it == max_iter:
                 return True, it, residual, pivot
             escapes += 1
-            if not escape_saddle(theta, kappabar, gamma, w, e0, work):
+            if not escape_saddle(theta, kappabar, b, v, h, lam, e0, work):
                 return True, it, residual, pivot
-            e0 = energy(theta, kappabar, gamma, w, sin_t, cos_t)
+            e0 = energy(theta, kappabar, b, v, h, lam, sin_t, cos_t)
             continue
         if it == max_iter:
             break
@@ -293,7 +306,7 @@ def newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, w
             shift = max(2.0 * shift, 1e-6 * dmax + 1e-12)
         for i in range(m):
             trial[i] = -grad[i]
-        ldlt_solve(off, piv, trial[:m], step)
+        ldlt_solve(off, piv, sin_n[:m], trial[:m], step)
         slope = 0.0
         smax = 0.0
         tmax = 1.0
@@ -309,7 +322,7 @@ def newton_default_from_trig(theta, kappabar, gamma, w, tol, max_iter, strict, w
         for _ in range(60):
             for i in range(m):
                 trial[i + 1] = theta[i + 1] + alpha * step[i]
-            e1 = energy(trial, kappabar, gamma, w, sin_n, cos_n)
+            e1 = energy(trial, kappabar, b, v, h, lam, sin_n, cos_n)
             if e1 <= e0 + 1e-4 * alpha * slope + slack:
                 accepted = True
                 break
@@ -395,15 +408,16 @@ MAX_STEPS = 500
 
 
 @njit(cache=True)
-def tangent(theta, gamma, w, off, piv, out):
-    """``dtheta / dlam = -H^-1 gamma W cos(theta)`` with the factorisation in ``off``, ``piv``.
-
-    Returns the largest entry of ``|out|``.
-    """
-    m = theta.size - 1
+def tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, out):
+    """The branch tangent ``dtheta / dlam = -H^-1 scale (V cos(theta) + H sin(theta))`` from the
+    sines and cosines of the edge angles and the Hessian's factorisation in ``off``, ``piv``
+    (``lam`` the load fraction); ``scratch`` has two rows. Returns the largest entry of
+    ``|out|``."""
+    m = cos_t.size - 1
+    rhs, inv = scratch[0], scratch[1]
     for i in range(m):
-        out[i] = -gamma * w[i + 1] * math.cos(theta[i + 1])
-    ldlt_solve(off, piv, out.copy(), out)
+        rhs[i] = -(scale * v[i + 1] * cos_t[i + 1] + scale * at(h, i + 1) * sin_t[i + 1])
+    ldlt_solve(off, piv, inv, rhs, out)
     smax = 0.0
     for i in range(m):
         smax = max(smax, abs(out[i]))
@@ -411,17 +425,13 @@ def tangent(theta, gamma, w, off, piv, out):
 
 
 @njit(cache=True)
-def tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, out):
-    """:func:`tangent` from the cosines ``cos_t`` of the edge angles, solved by
-    :func:`ldlt_solve_reciprocal`; ``rhs`` and ``inv`` are scratch."""
-    m = cos_t.size - 1
-    for i in range(m):
-        rhs[i] = -gamma * w[i + 1] * cos_t[i + 1]
-    ldlt_solve_reciprocal(off, piv, inv, rhs, out)
-    smax = 0.0
-    for i in range(m):
-        smax = max(smax, abs(out[i]))
-    return smax
+def branch_views(theta, work):
+    """What a continuation works with: the factorisation (``off``, ``piv``) and the sines and
+    cosines (``sin_t``, ``cos_t``) in ``work``, and fresh arrays for the tangent (``slope``),
+    its scratch (two rows, for :func:`tangent`) and a saved state of the edge angles."""
+    m = theta.size - 1
+    _, _, off, piv, _ = work_views(work, m)
+    return off, piv, work[6], work[7], np.empty(m), np.empty((2, m)), np.empty(theta.size)
 
 
 @njit(cache=True)
@@ -437,7 +447,8 @@ def predict(theta, lam_step, slope, saved):
 
 
 @njit(cache=True)
-def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, stable_tol, work):
+def corrector(theta, kappabar, b, v, h, lam, predicted, tol, step_tol, max_iter, stable_tol,
+              work):
     """Pure Newton from a predicted shape ``theta`` (updated in place), watched for branch jumps.
 
     Each iteration evaluates the gradient and Hessian, and computes the Newton correction
@@ -448,8 +459,8 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
     prediction, radians) plus :data:`CORRECTOR_STEP`, the contraction ``|delta_1| / |delta_0|``
     exceeds :data:`MAX_CONTRACTION`, or :data:`CORRECTOR_ITER` corrections (at most
     ``max_iter``) do not converge. It has converged when the relative residual (as in
-    :func:`newton_default_from_trig`) is at most ``tol`` (or at the round-off level of
-    :func:`newton_default_from_trig`), or, with ``step_tol`` positive, when a correction after
+    :func:`newton_from_trig`) is at most ``tol`` (or at the round-off level of
+    :func:`newton_from_trig`), or, with ``step_tol`` positive, when a correction after
     the first (so that the contraction was checked) is at most ``step_tol`` radians: that last
     correction is then applied without a new evaluation. Converged with ``step_tol`` zero (full
     load), the correction computed at the converged iterate is applied too, so that an
@@ -458,14 +469,14 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
     the final one. On return rows 6 and 7 of ``work`` hold the sines and cosines of ``theta``
     (of the last evaluated iterate where an intermediate load's last correction was applied
     without a new evaluation), the factorisation the Hessian of that iterate; row 8 is scratch
-    (the reciprocal pivots of :func:`ldlt_solve_reciprocal`).
+    (the reciprocal pivots of :func:`ldlt_solve`).
 
     Returns ``(accepted, converged, evaluations, first, contraction, residual, pivot)``:
     ``converged`` false with ``accepted`` true means the checks passed but ``tol`` was not
     reached in the corrections allowed; ``first`` is ``|delta_0|`` and
     ``contraction`` ``|delta_1| / |delta_0|`` (0 when it converged at the prediction), both
     max-norms in radians; ``residual`` and ``pivot`` (relative, as
-    :func:`newton_default_from_trig` returns them) are those of the last evaluated iterate.
+    :func:`newton_from_trig` returns them) are those of the last evaluated iterate.
     """
     m = theta.size - 1
     grad, diag, off, piv, step = work_views(work, m)
@@ -475,12 +486,13 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
     residual = math.inf
     pivot = -math.inf
     n_iter = min(CORRECTOR_ITER, max_iter)
+    loads = lam * load_scale(v, h)
     edge_trig(theta, sin_t, cos_t)
     for it in range(n_iter + 1):
         for i in range(m):
             if abs(theta[i + 1] - theta[i]) >= math.pi:
                 return False, False, it, first, contraction, residual, pivot
-        tau_max = gradient_hessian(sin_t, cos_t, kappabar, gamma, w, grad, diag, off)
+        tau_max = gradient_hessian(sin_t, cos_t, kappabar, b, v, h, lam, grad, diag, off)
         gmax = 0.0
         dmax = 1e-300
         tmax = 1.0
@@ -488,13 +500,13 @@ def corrector(theta, kappabar, gamma, w, predicted, tol, step_tol, max_iter, sta
             gmax = max(gmax, abs(grad[i]))
             dmax = max(dmax, abs(diag[i]))
             tmax = max(tmax, abs(theta[i + 1]))
-        residual = gmax / (1.0 + tau_max + gamma * w[0])
+        residual = gmax / (1.0 + tau_max + loads)
         pivot = ldlt_factor(diag, off, 0.0, piv) / dmax
         if pivot <= stable_tol:
             return False, False, it + 1, first, contraction, residual, pivot
         for i in range(m):
             rhs[i] = -grad[i]
-        ldlt_solve_reciprocal(off, piv, inv, rhs[:m], step)
+        ldlt_solve(off, piv, inv, rhs[:m], step)
         smax = 0.0
         for i in range(m):
             smax = max(smax, abs(step[i]))
@@ -546,14 +558,14 @@ def next_load_step(lam_step, predicted, first, contraction, accepted):
 
 
 @njit(cache=True)
-def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
+def continuation(theta, kappabar, b, v, h, scale, tol, max_iter, stable_tol, work):
     """Follow the stable equilibrium from zero load to full load (``theta`` in place).
 
     ``theta`` is the natural shape, the equilibrium at zero load; rows 6 and 7 of ``work``
     hold its sines and cosines.
 
     Predictor-corrector continuation in the load fraction ``lam``: each step predicts along
-    the tangent ``dtheta/dlam = -H^-1 gamma W cos(theta)`` (:func:`tangent_from_trig`, with
+    the tangent ``dtheta/dlam = -H^-1 scale (V cos(theta) + H sin(theta))`` (:func:`tangent`, with
     the LDL^T of the last corrector iterate), at most :data:`MAX_ADAPTIVE_PREDICTOR` radians of
     edge-angle change, and corrects by pure Newton (:func:`corrector`). A step is accepted
     only when every corrector iterate is a stable state, the first correction is at most
@@ -574,22 +586,17 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
     checks follow, which :func:`careful_continuation` decides. Returns ``(reached_full_load,
     iterations, steps, stop_load, residual, pivot)``, ``stop_load`` NaN when full load was
     reached, else the load fraction of the last state (``theta``); ``residual`` and ``pivot``
-    (relative, as :func:`newton_default_from_trig`) those of the full-load equilibrium. Iterations
+    (relative, as :func:`newton_from_trig`) those of the full-load equilibrium. Iterations
     count the corrector's evaluations and the Newton iterations.
     """
     m = theta.size - 1
-    _, _, off, piv, _ = work_views(work, m)
-    cos_t = work[7]
-    slope = np.empty(m)
+    off, piv, sin_t, cos_t, slope, scratch, saved = branch_views(theta, work)
     previous = np.empty(m)
-    rhs = np.empty(m)
-    inv = np.empty(m)
-    saved = np.empty(theta.size)
     lam = 0.0
-    ok, iterations, residual, pivot = newton_default_from_trig(theta, kappabar, 0.0, w, tol,
-                                                               max_iter, True, work)
+    ok, iterations, residual, pivot = newton_from_trig(theta, kappabar, b, v, h, 0.0, tol,
+                                                       max_iter, True, work)
     ok = ok and pivot > stable_tol
-    smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, slope) if ok else 0.0
+    smax = tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, slope) if ok else 0.0
     lam_step = 1.0
     retried = False
     steps = 0
@@ -604,19 +611,19 @@ def continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
         last = lam + lam_step >= 1.0 - 1e-12
         target = 1.0 if last else lam + lam_step
         accepted, converged, its, first, contraction, residual, pivot = corrector(
-            theta, kappabar, gamma * target, w, predicted, tol,
+            theta, kappabar, b, v, h, scale * target, predicted, tol,
             0.0 if last else CORRECTOR_STEP, max_iter, stable_tol, work
         )
         iterations += its
         if accepted and last and not converged:  # round-off: polish by strict damped Newton
-            converged, its, residual, pivot = newton_default(theta, kappabar, gamma, w, tol,
-                                                             max_iter, True, work)
+            converged, its, residual, pivot = newton(theta, kappabar, b, v, h, scale, tol,
+                                                     max_iter, True, work)
             iterations += its
             converged = converged and pivot > stable_tol
         accepted = accepted and converged
         if accepted:
             previous[:] = slope
-            new_smax = tangent_from_trig(cos_t, gamma, w, off, piv, rhs, inv, slope)
+            new_smax = tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, slope)
             change = 0.0
             for i in range(m):
                 change = max(change, abs(slope[i] - previous[i]))
@@ -650,7 +657,7 @@ may make to the predicted shape; a larger one rejects the step (it may have chan
 
 
 @njit(cache=True)
-def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, work):
+def careful_continuation(theta, kappabar, b, v, h, scale, tol, max_iter, stable_tol, work):
     """:func:`continuation` in short steps, where that one ends in a fold (``theta`` in place).
 
     ``theta`` is the natural shape, the equilibrium at zero load.
@@ -661,7 +668,7 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
     Natural-parameter continuation in the load fraction ``lam``: each step
     predicts along the tangent (:func:`tangent`), at most :data:`CAREFUL_PREDICTOR` radians of
     edge-angle change and :data:`CAREFUL_LOAD_STEP` of load, and corrects by strict Newton
-    (:func:`newton_default`). A step is accepted when the corrector converges to a stable
+    (:func:`newton`). A step is accepted when the corrector converges to a stable
     equilibrium within :data:`CAREFUL_CORRECTION` radians of the prediction; the step then
     grows by 1.5, else it halves. The branch is followed as a fine continuation follows it.
 
@@ -671,15 +678,13 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
     fold is returned. Returns ``(reached_full_load, iterations, steps, fold_load)``,
     ``fold_load`` NaN when the branch has no fold.
     """
-    m = theta.size - 1
-    _, _, off, piv, _ = work_views(work, m)
-    slope = np.empty(m)
-    saved = np.empty(theta.size)
+    off, piv, sin_t, cos_t, slope, scratch, saved = branch_views(theta, work)
     predicted = np.empty(theta.size)
     fold_load = math.nan
     lam, dlam = 0.0, CAREFUL_LOAD_STEP
-    ok, iterations, _, pivot = newton_default(theta, kappabar, 0.0, w, tol, max_iter, True, work)
-    smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
+    ok, iterations, _, pivot = newton(theta, kappabar, b, v, h, 0.0, tol, max_iter, True, work)
+    stable = ok and pivot > stable_tol
+    smax = tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, slope) if stable else -1.0
     steps = 0
     while ok and lam < 1.0 and steps < 10000:
         steps += 1
@@ -690,8 +695,8 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
             predict(theta, lam_step, slope, saved)
         predicted[:] = theta
         target = 1.0 if lam + lam_step >= 1.0 - 1e-12 else lam + lam_step
-        ok, its, _, pivot = newton_default(theta, kappabar, gamma * target, w, tol, max_iter,
-                                           True, work)
+        ok, its, _, pivot = newton(theta, kappabar, b, v, h, scale * target, tol, max_iter, True,
+                                   work)
         iterations += its
         correction = 0.0
         for i in range(1, theta.size):
@@ -699,7 +704,7 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
         if ok and pivot > stable_tol and correction <= CAREFUL_CORRECTION:
             lam = target
             dlam = min(1.5 * lam_step, CAREFUL_LOAD_STEP)
-            smax = tangent(theta, gamma, w, off, piv, slope)
+            smax = tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, slope)
             continue
         theta[:] = saved
         dlam = 0.5 * lam_step
@@ -709,11 +714,12 @@ def careful_continuation(theta, kappabar, gamma, w, tol, max_iter, stable_tol, w
                 fold_load = lam
             lam = min(1.0, lam + 1e-3)
             dlam = CAREFUL_LOAD_STEP
-            ok, its, _, pivot = newton_default(
-                theta, kappabar, gamma * lam, w, tol, 20 * max_iter, False, work
+            ok, its, _, pivot = newton(
+                theta, kappabar, b, v, h, scale * lam, tol, 20 * max_iter, False, work
             )
             iterations += its
-            smax = tangent(theta, gamma, w, off, piv, slope) if ok and pivot > stable_tol else -1.0
+            stable = ok and pivot > stable_tol
+            smax = tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, slope) if stable else -1.0
     return ok and lam >= 1.0, iterations, steps, fold_load
 
 
@@ -722,7 +728,8 @@ MAX_HALVINGS = 30
 
 
 @njit(cache=True)
-def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work):
+def fixed_step_continuation(theta, kappabar, b, v, h, scale, n_steps, tol, max_iter, stable_tol,
+                            work):
     """Reference continuation in ``n_steps`` equal load steps (``theta`` in place).
 
     Each step predicts along the tangent and corrects by strict Newton at the next load. A
@@ -734,14 +741,11 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
     equilibrium at ``last_stable_load``; ``steps_tried`` counts the load steps corrected,
     halved ones and those refused included.
     """
-    m = theta.size - 1
-    _, _, off, piv, _ = work_views(work, m)
-    slope = np.empty(m)
-    saved = np.empty(theta.size)
-    ok, iterations, _, pivot = newton_default(theta, kappabar, 0.0, w, tol, max_iter, True, work)
+    off, piv, sin_t, cos_t, slope, scratch, saved = branch_views(theta, work)
+    ok, iterations, _, pivot = newton(theta, kappabar, b, v, h, 0.0, tol, max_iter, True, work)
     if not (ok and pivot > stable_tol):
         return False, iterations, 0.0, 0
-    tangent(theta, gamma, w, off, piv, slope)
+    tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, slope)
     tried = 0
     base = 1.0 / n_steps
     lam = 0.0
@@ -755,13 +759,13 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
             target = (k + (index + 1) / (1 << level)) * base
         saved[:] = theta
         predict(theta, target - lam, slope, saved)
-        ok, its, _, pivot = newton_default(theta, kappabar, gamma * target, w, tol, max_iter,
-                                           True, work)
+        ok, its, _, pivot = newton(theta, kappabar, b, v, h, scale * target, tol, max_iter, True,
+                                   work)
         iterations += its
         tried += 1
         if ok and pivot > stable_tol:
             lam = target
-            tangent(theta, gamma, w, off, piv, slope)
+            tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, slope)
             index += 1
             while level > 0 and index % 2 == 0:  # a half done whole: back to its parent
                 index //= 2
@@ -782,7 +786,7 @@ def fixed_step_continuation(theta, kappabar, gamma, w, n_steps, tol, max_iter, s
 def shape_from_trig(theta, sin_t, cos_t, turning, xy):
     """Deformed turning angles and node coordinates (units of ``dl``) from edge angles.
 
-    ``sin_t``, ``cos_t`` are the sines and cosines of ``theta`` (as :func:`newton_default` leaves
+    ``sin_t``, ``cos_t`` are the sines and cosines of ``theta`` (as :func:`newton` leaves
     them in rows 6 and 7 of its work array).
     """
     xy[0, 0] = 0.0
@@ -819,52 +823,62 @@ N_STATS = 8
 
 
 @njit(cache=True)
-def natural_state(natural, theta0):
-    """``(W, kappabar, theta)``: the weights beyond each edge, the natural curvatures
-    ``2 tan(dthbar / 2)`` (paper eq. 12) and the natural shape's edge angles, the start of
-    every solve."""
-    w = weights_beyond(natural.size + 1)
+def natural_angles(natural, theta0):
+    """``(kappabar, theta)``: the natural curvatures ``2 tan(dthbar / 2)`` (paper eq. 12) and
+    the natural shape's edge angles, the start of every solve."""
     kappabar = np.empty(natural.size)
     theta = np.empty(natural.size + 1)
     theta[0] = theta0
     for i in range(natural.size):
         kappabar[i] = 2.0 * math.tan(0.5 * natural[i])
         theta[i + 1] = theta[i] + natural[i]
-    return w, kappabar, theta
+    return kappabar, theta
+
+
+@njit(cache=True)
+def natural_state(natural, theta0):
+    """``(W, kappabar, theta)`` of the default scene: the weights beyond each edge and
+    :func:`natural_angles`."""
+    kappabar, theta = natural_angles(natural, theta0)
+    return weights_beyond(natural.size + 1), kappabar, theta
 
 
 @njit(cache=True, nogil=True)
-def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
-    """Static equilibrium of one rod, written into ``turning`` (N-2) and ``xy`` (N, 2).
+def solve_rod(natural, theta0, b, v, h, scale, tol, max_iter, stable_tol, certify, turning, xy,
+              stats):
+    """Static equilibrium of one rod in a clamped-free scene, written into ``turning`` (N-2)
+    and ``xy`` (N, 2); ``b``, ``v``, ``h``, ``scale`` as in the module docstring.
 
     The equilibrium wanted is the stable one that grows out of the natural shape as the load
-    rises from zero (slow loading). Where :func:`branch_certificate` proves the equilibrium
-    unique at every load up to the full one, a strict full-load Newton from the natural shape finds
-    it; otherwise (or if that Newton fails) :func:`continuation` follows the branch from the
-    natural shape at zero load to a converged stable equilibrium at full load (a start at a
-    smaller load fraction at which the certificate holds saves no time: the continuation takes
-    a handful of steps from zero, and the start's own Newton solve costs as much). Where it
-    ends in a fold, :func:`careful_continuation` follows the branch again from the natural
-    shape and decides; where that one reaches full load without a fold, its longer steps may
-    have jumped the fold the fast steps stopped at, and the plain continuation in
-    :data:`VERIFY_STEPS` equal steps (:func:`fixed_step_continuation`, the reference of
-    ``bench branch``) decides: its fold is flagged, or the careful answer stands. Where a fold
-    is flagged, a damped Newton at full load from where the branch ended. ``stats`` receives
-    the entries named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
+    rises from zero (slow loading). Where :func:`branch_certificate` (tried when ``certify``)
+    proves the equilibrium unique at every load up to the full one, a strict full-load Newton
+    from the natural shape finds it; otherwise (or if that Newton fails) :func:`continuation`
+    follows the branch from the natural shape at zero load to a converged stable equilibrium
+    at full load (a start at a smaller load fraction at which the certificate holds saves no
+    time: the continuation takes a handful of steps from zero, and the start's own Newton
+    solve costs as much). Where it ends in a fold, :func:`careful_continuation` follows the
+    branch again from the natural shape and decides; where that one reaches full load without
+    a fold, its longer steps may have jumped the fold the fast steps stopped at, and the plain
+    continuation in :data:`VERIFY_STEPS` equal steps (:func:`fixed_step_continuation`, the
+    reference of ``bench branch``) decides: its fold is flagged, or the careful answer stands.
+    Where a fold is flagged, a damped Newton at full load from where the branch ended.
+    ``stats`` receives the entries named by :data:`CONVERGED` ... :data:`FOLD_LOAD`.
     """
     n_edges = natural.size + 1
-    w, kappabar, theta = natural_state(natural, theta0)
+    kappabar, theta = natural_angles(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
-    scratch = np.empty((2 * BOX_ROWS, natural.size))
     # the natural shape's sines and cosines serve the certificate and the first Newton step
     sin_t, cos_t = work[6], work[7]
     edge_trig(theta, sin_t, cos_t)
-    certificate = branch_certificate(kappabar, cos_t[1:], sin_t[1:], gamma, w, scratch)
+    certificate = -math.inf
+    if certify:
+        scratch = np.empty((2 * BOX_ROWS, natural.size))
+        certificate = branch_certificate(kappabar, cos_t[1:], sin_t[1:], b, v, h, scale, scratch)
     start = theta.copy()
     ok, its, residual, pivot = False, 0, math.inf, -math.inf
     if certificate > 0.0:
-        ok, its, residual, pivot = newton_default_from_trig(
-            theta, kappabar, gamma, w, tol, max_iter, True, work
+        ok, its, residual, pivot = newton_from_trig(
+            theta, kappabar, b, v, h, scale, tol, max_iter, True, work
         )
     steps = 0
     fold_load = math.nan
@@ -873,13 +887,13 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
             theta[:] = start
             edge_trig(theta, sin_t, cos_t)
         ok, its2, steps, _, residual, pivot = continuation(
-            theta, kappabar, gamma, w, tol, max_iter, stable_tol, work
+            theta, kappabar, b, v, h, scale, tol, max_iter, stable_tol, work
         )
         its += its2
         if not ok:  # a fold, or a turn too sharp for the fast checks
             theta[:] = start
             reached, its4, steps4, fold_load = careful_continuation(
-                theta, kappabar, gamma, w, tol, max_iter, stable_tol, work
+                theta, kappabar, b, v, h, scale, tol, max_iter, stable_tol, work
             )
             its += its4
             steps += steps4
@@ -889,7 +903,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
                 careful = theta.copy()
                 theta[:] = start
                 plain, its5, last_stable, _ = fixed_step_continuation(
-                    theta, kappabar, gamma, w, VERIFY_STEPS, tol, max_iter, stable_tol, work
+                    theta, kappabar, b, v, h, scale, VERIFY_STEPS, tol, max_iter, stable_tol,
+                    work
                 )
                 its += its5
                 steps += VERIFY_STEPS
@@ -898,8 +913,8 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
                 else:
                     fold_load = last_stable
         if not ok:  # a fold: descend at full load from the last state
-            ok, its3, residual, pivot = newton_default(theta, kappabar, gamma, w, tol, max_iter,
-                                                       False, work)
+            ok, its3, residual, pivot = newton(theta, kappabar, b, v, h, scale, tol, max_iter,
+                                               False, work)
             its += its3
     # every path ends in an evaluation at the final angles, which leaves their sines and cosines
     shape_from_trig(theta, sin_t, cos_t, turning, xy)
@@ -911,6 +926,14 @@ def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, st
     stats[SMALLEST_PIVOT] = pivot
     stats[CERTIFICATE] = certificate
     stats[FOLD_LOAD] = fold_load
+
+
+@njit(cache=True, nogil=True)
+def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
+    """:func:`solve_rod` in the default scene: uniform stiffness (``b = 1``), the rod's own
+    weight (``v = W``, ``scale = gamma``), no point loads (``h = 0``), certificate tried."""
+    solve_rod(natural, theta0, 1.0, weights_beyond(natural.size + 1), 0.0, gamma, tol, max_iter,
+              stable_tol, True, turning, xy, stats)
 
 
 @njit(cache=True, nogil=True)
@@ -928,7 +951,8 @@ def solve_rows(natural, theta0, gamma, tol, max_iter, stable_tol, start, stop, t
 
 @njit(cache=True)
 def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turning, xy):
-    """:func:`fixed_step_continuation` from the natural shape; writes the shape it ends on.
+    """:func:`fixed_step_continuation` from the natural shape in the default scene; writes the
+    shape it ends on.
 
     Returns ``(reached_full_load, newton_iterations, last_stable_load, steps_tried)``.
     """
@@ -936,7 +960,7 @@ def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turn
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
     reached, iterations, load, tried = fixed_step_continuation(
-        theta, kappabar, gamma, w, n_steps, tol, max_iter, stable_tol, work
+        theta, kappabar, 1.0, w, 0.0, gamma, n_steps, tol, max_iter, stable_tol, work
     )
     edge_trig(theta, work[6], work[7])
     shape_from_trig(theta, work[6], work[7], turning, xy)
@@ -944,24 +968,25 @@ def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turn
 
 
 @njit(cache=True)
-def equilibrium_check(theta, kappabar, gamma):
-    """``(relative residual, smallest relative pivot)`` of the energy at edge angles ``theta``.
+def equilibrium_check(theta, kappabar, b, v, h, lam):
+    """``(relative residual, smallest relative pivot)`` of the energy at edge angles ``theta``
+    and load ``lam`` (``gamma`` with ``v = W`` in the default scene, 1 with the scene's loads).
 
-    The residual is as in :func:`newton_default`; the pivot is that of the unshifted Hessian over
-    its largest diagonal entry, positive exactly when ``theta`` is a strict local minimum.
+    The residual is as in :func:`newton`; the pivot is that of the unshifted Hessian over its
+    largest diagonal entry, positive exactly when ``theta`` is a strict local minimum.
     """
     m = theta.size - 1
-    w = weights_beyond(theta.size)
     work = np.zeros((N_WORK, theta.size))
     grad, diag, off, piv, _ = work_views(work, m)
-    energy(theta, kappabar, gamma, w, work[6], work[7])
-    tau_max = gradient_hessian(work[6], work[7], kappabar, gamma, w, grad, diag, off)
+    edge_trig(theta, work[6], work[7])
+    tau_max = gradient_hessian(work[6], work[7], kappabar, b, v, h, lam, grad, diag, off)
     gmax = 0.0
     dmax = 1e-300
     for i in range(m):
         gmax = max(gmax, abs(grad[i]))
         dmax = max(dmax, abs(diag[i]))
-    return gmax / (1.0 + tau_max + gamma * w[0]), ldlt_factor(diag, off, 0.0, piv) / dmax
+    residual = gmax / (1.0 + tau_max + lam * load_scale(v, h))
+    return residual, ldlt_factor(diag, off, 0.0, piv) / dmax
 
 
 @njit(cache=True, nogil=True)
@@ -971,10 +996,11 @@ def full_load_newton(natural, theta0, gamma, tol, max_iter, turning, xy):
 
     It may land on any stable equilibrium (or a saddle it could not leave): the cost of one
     solve without the loading-branch promise. Returns ``(converged, iterations, residual,
-    pivot)`` as :func:`newton_default_from_trig` does.
+    pivot)`` as :func:`newton_from_trig` does.
     """
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, natural.size + 1))
-    ok, its, residual, pivot = newton_default(theta, kappabar, gamma, w, tol, max_iter, False, work)
+    ok, its, residual, pivot = newton(theta, kappabar, 1.0, w, 0.0, gamma, tol, max_iter, False,
+                                      work)
     shape_from_trig(theta, work[6], work[7], turning, xy)
     return ok, its, residual, pivot

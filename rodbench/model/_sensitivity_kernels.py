@@ -42,7 +42,8 @@ def factor_hessian(theta, kappabar, gamma, off, piv, couple):
     cos_t = np.cos(theta)
     grad = np.empty(m)
     diag = np.empty(m)
-    gradient_hessian(sin_t, cos_t, kappabar, gamma, weights_beyond(theta.size), grad, diag, off)
+    gradient_hessian(sin_t, cos_t, kappabar, 1.0, weights_beyond(theta.size), 0.0, gamma, grad,
+                     diag, off)
     for i in range(m):
         kappa = 2.0 * math.tan(0.5 * (theta[i + 1] - theta[i]))
         couple[i] = (1.0 + 0.25 * kappa * kappa) * (1.0 + 0.25 * kappabar[i] * kappabar[i])
@@ -60,11 +61,12 @@ def node_jacobian(theta, kappabar, gamma, out):
     dtheta = np.empty((m, m))
     rhs = np.zeros(m)
     col = np.empty(m)
+    inv = np.empty(m)
     for i in range(m):
         rhs[i] = couple[i]
         if i > 0:
             rhs[i - 1] = -couple[i]
-        ldlt_solve(off, piv, rhs, col)
+        ldlt_solve(off, piv, inv, rhs, col)
         dtheta[:, i] = col
         rhs[i] = 0.0
         if i > 0:
@@ -98,6 +100,6 @@ def node_jacobian_t(theta, kappabar, gamma, weights, out):
         sy += weights[j + 1, 1]
         p[j - 1] = -math.sin(theta[j]) * sx + math.cos(theta[j]) * sy
     v = np.empty(m)
-    ldlt_solve(off, piv, p, v)
+    ldlt_solve(off, piv, np.empty(m), p, v)
     for i in range(m):
         out[i] = couple[i] * (v[i] - (v[i - 1] if i > 0 else 0.0))

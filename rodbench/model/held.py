@@ -37,7 +37,7 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.model import _held_kernels as kernels
-from rodbench.model import _scene_kernels
+from rodbench.model._inextensible_kernels import load_scale
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.scene import Scene
 from rodbench.validation import check_real, check_turning
@@ -114,7 +114,7 @@ def _system(natural: np.ndarray, theta0: float, scene: Scene, dl_over_lgb: float
                    np.ascontiguousarray(loads.vertical, float),
                    np.ascontiguousarray(loads.horizontal, float), path, clamped,
                    natural.size - (1 if clamped else 0),
-                   1.0 + _scene_kernels.load_scale(loads.vertical, loads.horizontal), start)
+                   1.0 + load_scale(loads.vertical, loads.horizontal), start)
 
 
 def solve_held(

@@ -1,12 +1,13 @@
 """Static equilibrium of a rod in a :class:`~rodbench.model.scene.Scene`.
 
 The default scene goes to :func:`rodbench.model.inextensible.solve_static` unchanged (same
-numbers, same speed). Other clamped-free scenes are solved by :mod:`rodbench.model.
-_scene_kernels`: Newton on the edge angles with the tridiagonal Hessian of docs/physics.md,
-section 10 (O(N) a step), on the branch that every load reaches when all of them are raised
-together from zero: a full-load Newton where the scene's branch certificate proves that branch
-unique, else a step-controlled continuation; folds are flagged and stability is the sign of
-every LDL^T pivot, as for the default scene (section 7). Rods held at both ends go to
+numbers, same speed). Other clamped-free scenes are solved by the same kernels
+(:func:`rodbench.model._inextensible_kernels.solve_rod`, with the scene's stiffness and loads as
+arrays): Newton on the edge angles with the tridiagonal Hessian of docs/physics.md, section 10
+(O(N) a step), on the branch that every load reaches when all of them are raised together from
+zero: a full-load Newton where the branch certificate proves that branch unique, else the
+predictor-corrector continuation; folds are flagged and stability is the sign of every LDL^T
+pivot, as for the default scene (section 7). Rods held at both ends go to
 :mod:`rodbench.model.held`.
 """
 
@@ -18,7 +19,7 @@ from functools import lru_cache
 import numpy as np
 
 from rodbench.errors import InputError
-from rodbench.model import _scene_kernels as kernels
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.held import solve_held
 from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
@@ -62,8 +63,8 @@ def solve_scene_loads(
     turning = np.empty(natural.size)
     xy = np.empty((natural.size + 2, 2))
     stats = np.empty(kernels.N_STATS)
-    kernels.solve_one_scene(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal,
-                            tol, max_iter, STABLE_TOL, certify, turning, xy, stats)
+    kernels.solve_rod(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal, 1.0,
+                      tol, max_iter, STABLE_TOL, certify, turning, xy, stats)
     values = stats.tolist()
     converged = values[kernels.CONVERGED] != 0.0
     fold_load = values[kernels.FOLD_LOAD]

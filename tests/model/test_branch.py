@@ -78,9 +78,10 @@ def test_trig_bounds_hold_on_every_interval():
         if rng.random() < 0.3:
             d_lo, d_hi = min(d_lo, 0.0), max(d_hi, 0.0)
         d = np.concatenate(([d_lo, d_hi], rng.uniform(d_lo, d_hi, 40)))
-        cos_lo, cos_hi, sin_hi = trig_bounds(math.cos(t), math.sin(t), d_lo, d_hi)
+        cos_lo, cos_hi, sin_lo, sin_hi = trig_bounds(math.cos(t), math.sin(t), d_lo, d_hi)
         assert cos_lo - 1e-12 <= np.cos(t + d).min()
         assert np.cos(t + d).max() <= cos_hi + 1e-12
+        assert sin_lo - 1e-12 <= np.sin(t + d).min()
         assert np.sin(t + d).max() <= sin_hi + 1e-12
     t = math.atan2(-0.995, -0.1)
     assert trig_bounds(math.cos(t), math.sin(t), 0.0, 4.0)[0] <= math.cos(t + 2.33)

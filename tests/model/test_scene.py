@@ -10,7 +10,7 @@ from scipy.integrate import cumulative_trapezoid, solve_bvp
 
 import rodbench
 from rodbench import InputError, Scene, solve_scene, solve_static
-from rodbench.model import _scene_kernels as kernels
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.parameters import gravity_weight
 
 
