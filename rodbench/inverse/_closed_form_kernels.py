@@ -30,7 +30,7 @@ def closed_form_inverse(turning, theta0, gamma, natural):
         kappa = 2.0 * math.tan(0.5 * turning[j - 1])
         kappabar[j - 1] = kappa - moment / (1.0 + 0.25 * kappa * kappa)
         natural[j - 1] = 2.0 * math.atan(0.5 * kappabar[j - 1])
-    return equilibrium_check(theta, kappabar, 1.0, weights_beyond(theta.size), 0.0, gamma)
+    return equilibrium_check(theta, kappabar, None, weights_beyond(theta.size), None, gamma)
 
 
 @njit(cache=True)

@@ -5,16 +5,17 @@ The certificate proves, for one natural shape and load, that the energy of
 ``b_i``, loads ``V_j`` downward and ``H_j`` horizontal beyond each edge, times ``scale``, the
 default scene's ``gamma``) has one equilibrium at every load fraction ``lam`` in ``[0, 1]``
 and that it is a strict minimum there. The full-load equilibrium is then the end of the
-slowly-loaded branch, whichever way a solver finds it, and the branch has no fold. The argument, by interval bounds,
-for the load fractions of an interval ``[a, b]``:
+slowly-loaded branch, whichever way a solver finds it, and the branch has no fold. The
+argument, by interval bounds, for the load fractions of an interval ``[a, b]``:
 
 1. Every equilibrium at load ``lam`` satisfies ``tau_i = lam M_i``, ``M_i = -scale
    sum_{l >= i} (V_l cos(theta_l) + H_l sin(theta_l))`` (docs/physics.md, sections 4 and 10),
    and ``kappa_i - kappabar_i = tau_i / (b_i s_i)`` with ``s_i = 1 + kappa_i^2 / 4 >= 1``. So
    ``kappa_i - kappabar_i`` lies between ``lam M_i / s_max`` and ``lam M_i`` (``s_max`` the
    largest ``s_i`` over the curvature interval), with ``lam`` in ``[a, b]``; the turning
-   angle ``2 atan(kappa / 2)`` moves by the curvature change times a factor in ``[1 / s_max, 1]`` (its derivative,
-   ``s_max`` here also over ``kappabar_i``). Starting from ``cos in [-1, 1]``, this bounds
+   angle ``2 atan(kappa / 2)`` moves by the curvature change times a factor in ``[1 / s_max,
+   1]`` (its derivative, ``s_max`` here also over ``kappabar_i``). Starting from ``cos in [-1,
+   1]``, this bounds
    every curvature and (summed from the clamp) every edge angle's deviation from the natural
    shape, hence every ``cos(theta_l)`` and ``sin(theta_l)`` (:func:`trig_bounds`); each pass
    (:func:`tighten_box`) intersects the bounds with the new ones. The set ``K`` of edge
@@ -53,29 +54,58 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit, types
 from numba.extending import overload
 
 
-def at(values, i):
-    """``values[i]`` of a per-node or per-edge array, or ``values`` itself where it is one
-    number: the uniform stiffness (1) and the absent horizontal loads (0) of the default scene.
-
-    The kernels of this module and of :mod:`rodbench.model._inextensible_kernels` read the
-    stiffness ``b`` and the horizontal loads ``h`` through it, so that Numba compiles each
-    kernel once for the default scene (numbers) and once for the other scenes (arrays) from
-    the same source.
-    """
-    return values[i] if isinstance(values, np.ndarray) else values
+def stiffness_times(b, i, x):
+    """``b_i x``; ``x`` where ``b`` is None (the uniform stiffness of the default scene)."""
+    return x if b is None else b[i] * x
 
 
-@overload(at)
-def _at(values, i):
-    """:func:`at` in Numba: an element of an array, else the number itself."""
-    if isinstance(values, types.Array):
-        return lambda values, i: values[i]
-    return lambda values, i: values
+def over_stiffness(b, i, x):
+    """``x / b_i``; ``x`` where ``b`` is None."""
+    return x if b is None else x / b[i]
+
+
+def pull(h, i, x):
+    """``h_i x``, a horizontal load's term; ``-0.0`` where ``h`` is None (no horizontal
+    load): a sum it is added to keeps every bit, and Numba drops the addition."""
+    return -0.0 if h is None else h[i] * x
+
+
+def pull_range(h, i, lo, hi):
+    """``(min, max)`` of ``h_i x`` for ``x`` in ``[lo, hi]``; ``(-0.0, -0.0)`` where ``h`` is
+    None."""
+    return (-0.0, -0.0) if h is None else product_range(h[i], lo, hi)
+
+
+@overload(stiffness_times)
+def _stiffness_times(b, i, x):
+    if isinstance(b, types.NoneType):
+        return lambda b, i, x: x
+    return lambda b, i, x: b[i] * x
+
+
+@overload(over_stiffness)
+def _over_stiffness(b, i, x):
+    if isinstance(b, types.NoneType):
+        return lambda b, i, x: x
+    return lambda b, i, x: x / b[i]
+
+
+@overload(pull)
+def _pull(h, i, x):
+    if isinstance(h, types.NoneType):
+        return lambda h, i, x: -0.0
+    return lambda h, i, x: h[i] * x
+
+
+@overload(pull_range)
+def _pull_range(h, i, lo, hi):
+    if isinstance(h, types.NoneType):
+        return lambda h, i, lo, hi: (-0.0, -0.0)
+    return lambda h, i, lo, hi: (min(h[i] * lo, h[i] * hi), max(h[i] * lo, h[i] * hi))
 
 
 PASSES = 2
@@ -187,7 +217,7 @@ def tighten_box(cos_n, sin_n, kappabar, b, v, h, scale, lam_lo, lam_hi, box):
 
     ``cos_n``, ``sin_n`` are the cosines and sines of the natural shape's free edge angles;
     ``b``, ``v``, ``h`` and ``scale`` the stiffness and loads of
-    :mod:`rodbench.model._inextensible_kernels` (``b`` and ``h`` arrays or plain numbers).
+    :mod:`rodbench.model._inextensible_kernels` (``b`` and ``h`` arrays, or None).
     ``box`` rows (:data:`BOX_ROWS`): bounds of the curvature change ``kappa_i - kappabar_i``
     per turning angle, of ``theta_j - thetabar_j`` per free edge, of ``cos(theta_j)`` and of
     ``sin(theta_j)``; they must hold every equilibrium at these loads
@@ -201,11 +231,11 @@ def tighten_box(cos_n, sin_n, kappabar, b, v, h, scale, lam_lo, lam_hi, box):
     sum_hi = 0.0
     for i in range(m - 1, -1, -1):
         vc_lo, vc_hi = product_range(v[i + 1], cos_lo[i], cos_hi[i])
-        hs_lo, hs_hi = product_range(at(h, i + 1), sin_lo[i], sin_hi[i])
+        hs_lo, hs_hi = pull_range(h, i + 1, sin_lo[i], sin_hi[i])
         sum_lo += vc_lo + hs_lo
         sum_hi += vc_hi + hs_hi
-        m_lo = -scale * sum_hi / at(b, i)
-        m_hi = -scale * sum_lo / at(b, i)
+        m_lo = over_stiffness(b, i, -scale * sum_hi)
+        m_hi = over_stiffness(b, i, -scale * sum_lo)
         low = 0.0
         high = 0.0
         if lam_lo > 0.0:
@@ -264,14 +294,15 @@ def box_pivot(kappabar, b, v, h, scale, lam_lo, lam_hi, box):
     dmax = 1e-300
     prev = 1.0
     kbar = kappabar[0]
-    c_next = at(b, 0) * stiffness_floor(kbar, kbar + dk_lo[0], kbar + dk_hi[0])
+    c_next = stiffness_times(b, 0, stiffness_floor(kbar, kbar + dk_lo[0], kbar + dk_hi[0]))
     for j in range(m):
         c_j = c_next
         c_next = 0.0
         if j + 1 < m:
             kbar = kappabar[j + 1]
-            c_next = at(b, j + 1) * stiffness_floor(kbar, kbar + dk_lo[j + 1], kbar + dk_hi[j + 1])
-        hc_lo, _ = product_range(at(h, j + 1), cos_lo[j], cos_hi[j])
+            c_next = stiffness_times(b, j + 1, stiffness_floor(kbar, kbar + dk_lo[j + 1],
+                                                               kbar + dk_hi[j + 1]))
+        hc_lo, _ = pull_range(h, j + 1, cos_lo[j], cos_hi[j])
         _, vs_hi = product_range(v[j + 1], sin_lo[j], sin_hi[j])
         u = hc_lo - vs_hi  # the least H_j cos - V_j sin on the box
         p = c_j + c_next + scale * min(lam_lo * u, lam_hi * u)

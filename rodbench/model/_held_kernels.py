@@ -21,7 +21,13 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._inextensible_kernels import gradient_hessian, ldlt_factor, ldlt_solve
+from rodbench.model._inextensible_kernels import (
+    ROTATION_LIMIT,
+    gradient_hessian,
+    ldlt_factor,
+    ldlt_solve,
+    rotated,
+)
 
 (GRAD, DIAG, OFF, A0, A1, PIV, HG, HA0, HA1, SIN, COS, THETA, INV) = range(13)
 """Rows of the work array (each ``N`` long)."""
@@ -44,25 +50,35 @@ def turned_back(theta, sin_t, cos_t):
 
 
 @njit(cache=True)
-def assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work, miss):
+def assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, reuse, work,
+             miss):
     """Gradient of the Lagrangian, the free block of ``H_L`` and ``A`` at ``(theta, R, t)``
     into ``work``, the far end's miss into ``miss``; returns the moment scale of the
     convergence test (module docstring of :mod:`rodbench.model.held`), or -1 where an
     edge turns back on the one before (:func:`turned_back`: the bending energy is infinite
-    there, and nothing is assembled)."""
+    there, and nothing is assembled). With ``reuse`` (``work`` holds the assembly of a nearby
+    state, as in a Newton solve after its first step), an edge angle that moved by at most
+    :data:`~rodbench.model._inextensible_kernels.ROTATION_LIMIT` has its sine and cosine
+    updated by :func:`~rodbench.model._inextensible_kernels.rotated` instead of calling sin
+    and cos."""
     move = min(t, 1.0)
     lam = max(t - 1.0, 0.0)
     th = work[THETA, :theta.size]
-    th[:] = theta
-    if clamped:
-        th[-1] = path[4] + move * (path[5] - path[4])
     m = theta.size - 1
     sin_t, cos_t = work[SIN, :m + 1], work[COS, :m + 1]
     sx = 0.0
     sy = 0.0
     for j in range(m + 1):
-        sin_t[j] = math.sin(th[j])
-        cos_t[j] = math.cos(th[j])
+        angle = theta[j]
+        if clamped and j == m:
+            angle = path[4] + move * (path[5] - path[4])
+        d = angle - th[j]
+        th[j] = angle
+        if reuse and abs(d) <= ROTATION_LIMIT:
+            sin_t[j], cos_t[j] = rotated(sin_t[j], cos_t[j], d)
+        else:
+            sin_t[j] = math.sin(angle)
+            cos_t[j] = math.cos(angle)
         sx += cos_t[j]
         sy += sin_t[j]
     if turned_back(th, sin_t, cos_t):
@@ -124,15 +140,18 @@ def inertia(free, work):
 
 @njit(cache=True)
 def newton_held(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, tol, max_iter,
-                max_step, work):
+                max_step, warm, work):
     """Equilibrium of a held rod at path parameter ``t``: the bordered Newton of the module
     docstring, in place on ``theta[1:free+1]`` and the reaction ``r``; returns ``(converged,
-    iterations)``. A step longer than ``max_step`` radians is scaled down."""
+    iterations)``. A step longer than ``max_step`` radians is scaled down. ``warm``: ``work``
+    holds an assembly already (of any state), whose sines and cosines the first one updates.
+    Converged, ``work`` holds the assembly (:func:`assemble`) at the final state, ready for
+    :func:`inertia`."""
     miss = np.empty(2)
     n_edges = theta.size
     for it in range(max_iter + 1):
         scale = assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale,
-                         work, miss)
+                         warm or it > 0, work, miss)
         if scale < 0.0:
             return False, it
         residual = max(abs(miss[0]), abs(miss[1])) / n_edges
@@ -174,7 +193,7 @@ def stable(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work
     """``(negative eigenvalues of the bordered matrix, smallest relative pivot)`` at
     ``(theta, R, t)``: stable exactly where the count is 2 (-1 where an edge turns back)."""
     miss = np.empty(2)
-    if assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, work,
+    if assemble(theta, r, t, kappabar, b, v, h, path, clamped, free, load_scale, False, work,
                 miss) < 0.0:
         return -1, 0.0
     return inertia(free, work)
@@ -196,6 +215,7 @@ def follow(theta, r, kappabar, b, v, h, path, clamped, free, load_scale, tol, ma
     prev_r = r.copy()
     trial = theta.copy()
     trial_r = r.copy()
+    predicted = theta.copy()
     have_previous = False
     t = 0.0
     t_prev = 0.0
@@ -211,13 +231,16 @@ def follow(theta, r, kappabar, b, v, h, path, clamped, free, load_scale, tol, ma
             trial[k] = theta[k] + ratio * (theta[k] - prev_theta[k])
         trial_r[0] = r[0] + ratio * (r[0] - prev_r[0])
         trial_r[1] = r[1] + ratio * (r[1] - prev_r[1])
-        predicted = trial.copy()
+        predicted[:] = trial
         ok, its = newton_held(trial, trial_r, target, kappabar, b, v, h, path, clamped, free,
-                              load_scale, tol, max_iter, max_step, work)
+                              load_scale, tol, max_iter, max_step, steps > 1, work)
         iterations += its
-        if ok and np.abs(trial - predicted).max() <= max_correction:
-            negative, _ = stable(trial, trial_r, target, kappabar, b, v, h, path, clamped,
-                                 free, load_scale, work)
+        correction = 0.0
+        for k in range(theta.size):
+            correction = max(correction, abs(trial[k] - predicted[k]))
+        if ok and correction <= max_correction:
+            # the converged Newton's last assembly is that of the trial state
+            negative, _ = inertia(free, work)
             if negative == 2:
                 prev_theta[:] = theta
                 prev_r[:] = r

@@ -18,12 +18,13 @@ node ``i``, ``V_j`` the downward and ``H_j`` the horizontal load beyond edge ``j
 
 The default scene is the special case ``b_i = 1``, ``V_j = W_j`` (the weight beyond edge
 ``j``, :func:`weights_beyond`), ``H_j = 0`` and ``lam = gamma`` times the load fraction: the
-kernels take ``b`` and ``h`` as arrays or as the plain numbers 1 and 0
-(:func:`~rodbench.model._branch_kernels.at`), so Numba compiles the default scene's variant from
-the same source, and its arithmetic is that of the uniform rod (a factor 1 and a term 0 change
-no bit). ``scale`` is the factor that turns a load fraction into ``lam``: ``gamma`` in the
-default scene (``v = W``), 1 in the others (``v = V``). The kernels are small and
-allocation-light; :mod:`rodbench.model.inextensible` and :mod:`rodbench.model.scene_static`
+kernels take ``b`` and ``h`` as arrays or as None (read through
+:func:`~rodbench.model._branch_kernels.stiffness_times` and
+:func:`~rodbench.model._branch_kernels.pull`), so Numba compiles the default scene's variant
+from the same source, without the stiffness factors and the horizontal terms: its arithmetic is
+that of the uniform rod. ``scale`` is the factor that turns a load fraction into ``lam``:
+``gamma`` in the default scene (``v = W``), 1 in the others (``v = V``). The kernels are small
+and allocation-light; :mod:`rodbench.model.inextensible` and :mod:`rodbench.model.scene_static`
 wrap and check them.
 """
 
@@ -34,7 +35,12 @@ import math
 import numpy as np
 from numba import njit
 
-from rodbench.model._branch_kernels import BOX_ROWS, at, branch_certificate
+from rodbench.model._branch_kernels import (
+    BOX_ROWS,
+    branch_certificate,
+    pull,
+    stiffness_times,
+)
 
 
 @njit(cache=True)
@@ -88,7 +94,7 @@ def load_scale(v, h):
     (``W_0`` in the default scene)."""
     scale = 0.0
     for j in range(v.size):
-        scale = max(scale, abs(v[j]) + abs(at(h, j)))
+        scale = max(scale, abs(v[j]) + abs(pull(h, j, 1.0)))
     return scale
 
 
@@ -102,13 +108,13 @@ def energy_from_trig(theta, kappabar, b, v, h, lam, sin_t, cos_t):
     """
     e = 0.0
     for j in range(theta.size):
-        e += lam * v[j] * sin_t[j] - lam * at(h, j) * cos_t[j]
+        e += lam * v[j] * sin_t[j] + pull(h, j, -lam * cos_t[j])
     for i in range(1, theta.size):
         if abs(theta[i] - theta[i - 1]) >= math.pi:
             return math.inf
         k = curvature(sin_t[i], cos_t[i], sin_t[i - 1], cos_t[i - 1])
         d = k - kappabar[i - 1]
-        e += 0.5 * at(b, i - 1) * d * d
+        e += 0.5 * stiffness_times(b, i - 1, d) * d
     return e
 
 
@@ -144,10 +150,10 @@ def gradient_hessian(sin_t, cos_t, kappabar, b, v, h, lam, grad, diag, off):
         k = curvature(sin_t[j], cos_t[j], sin_t[j - 1], cos_t[j - 1])
         s = 1.0 + 0.25 * k * k
         d = k - kappabar[j - 1]
-        tau = at(b, j - 1) * d * s
-        c = at(b, j - 1) * s * (s + 0.5 * d * k)
-        grad[j - 1] = tau - tau_next + lam * v[j] * cos_t[j] + lam * at(h, j) * sin_t[j]
-        diag[j - 1] = c + c_next - lam * v[j] * sin_t[j] + lam * at(h, j) * cos_t[j]
+        tau = stiffness_times(b, j - 1, d) * s
+        c = stiffness_times(b, j - 1, s) * (s + 0.5 * d * k)
+        grad[j - 1] = tau - tau_next + lam * v[j] * cos_t[j] + pull(h, j, lam * sin_t[j])
+        diag[j - 1] = c + c_next - lam * v[j] * sin_t[j] + pull(h, j, lam * cos_t[j])
         if j < m:
             off[j - 1] = -c_next
         tau_max = max(tau_max, abs(tau))
@@ -341,15 +347,25 @@ ROTATION_LIMIT = 0.0625
 sines and cosines by the angle-addition formulas instead of calling sin and cos."""
 
 
+@njit(cache=True, inline="always")
+def rotated(s0, c0, d):
+    """``(sin(t + d), cos(t + d))`` from ``s0, c0 = sin t, cos t`` for a small ``d`` (at most
+    :data:`ROTATION_LIMIT`): the angle-addition formulas with ``sin d`` and ``cos d`` from their
+    Taylor series to ``d^9`` and ``d^10`` (remainders below ``d^11 / 11! < 1e-21`` at the
+    limit: round-off)."""
+    d2 = d * d
+    sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
+    cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (
+        1.0 - d2 / 90.0))))
+    return s0 * cos_d + c0 * sin_d, c0 * cos_d - s0 * sin_d
+
+
 @njit(cache=True)
 def apply_correction(theta, step, smax, sin_t, cos_t):
     """``theta[1:] += step``, with ``sin_t``, ``cos_t`` kept the sines and cosines of ``theta``.
 
-    For a correction of at most :data:`ROTATION_LIMIT` (``smax = max |step|``) the angle-addition
-    formulas ``sin(t + d) = sin t cos d + cos t sin d``, ``cos(t + d) = cos t cos d - sin t sin d``
-    are used, with ``sin d`` and ``cos d`` from their Taylor series to ``d^9`` and ``d^10``
-    (remainders below ``d^11 / 11! < 1e-21`` at the limit: round-off); a larger one calls
-    :func:`edge_trig`.
+    For a correction of at most :data:`ROTATION_LIMIT` (``smax = max |step|``) by
+    :func:`rotated`; a larger one calls :func:`edge_trig`.
     """
     m = step.size
     for i in range(m):
@@ -358,15 +374,7 @@ def apply_correction(theta, step, smax, sin_t, cos_t):
         edge_trig(theta, sin_t, cos_t)
         return
     for i in range(m):
-        d = step[i]
-        d2 = d * d
-        sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))))
-        cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (
-            1.0 - d2 / 90.0))))
-        s0 = sin_t[i + 1]
-        c0 = cos_t[i + 1]
-        sin_t[i + 1] = s0 * cos_d + c0 * sin_d
-        cos_t[i + 1] = c0 * cos_d - s0 * sin_d
+        sin_t[i + 1], cos_t[i + 1] = rotated(sin_t[i + 1], cos_t[i + 1], step[i])
 
 
 MAX_ADAPTIVE_PREDICTOR = 2.0
@@ -416,7 +424,7 @@ def tangent(sin_t, cos_t, v, h, scale, off, piv, scratch, out):
     m = cos_t.size - 1
     rhs, inv = scratch[0], scratch[1]
     for i in range(m):
-        rhs[i] = -(scale * v[i + 1] * cos_t[i + 1] + scale * at(h, i + 1) * sin_t[i + 1])
+        rhs[i] = -(scale * v[i + 1] * cos_t[i + 1] + pull(h, i + 1, scale * sin_t[i + 1]))
     ldlt_solve(off, piv, inv, rhs, out)
     smax = 0.0
     for i in range(m):
@@ -931,9 +939,9 @@ def solve_rod(natural, theta0, b, v, h, scale, tol, max_iter, stable_tol, certif
 @njit(cache=True, nogil=True)
 def solve_one(natural, theta0, gamma, tol, max_iter, stable_tol, turning, xy, stats):
     """:func:`solve_rod` in the default scene: uniform stiffness (``b = 1``), the rod's own
-    weight (``v = W``, ``scale = gamma``), no point loads (``h = 0``), certificate tried."""
-    solve_rod(natural, theta0, 1.0, weights_beyond(natural.size + 1), 0.0, gamma, tol, max_iter,
-              stable_tol, True, turning, xy, stats)
+    weight (``v = W``, ``scale = gamma``), no point loads (``h`` None), certificate tried."""
+    solve_rod(natural, theta0, None, weights_beyond(natural.size + 1), None, gamma, tol,
+              max_iter, stable_tol, True, turning, xy, stats)
 
 
 @njit(cache=True, nogil=True)
@@ -960,7 +968,7 @@ def follow_load(natural, theta0, gamma, n_steps, tol, max_iter, stable_tol, turn
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, n_edges))
     reached, iterations, load, tried = fixed_step_continuation(
-        theta, kappabar, 1.0, w, 0.0, gamma, n_steps, tol, max_iter, stable_tol, work
+        theta, kappabar, None, w, None, gamma, n_steps, tol, max_iter, stable_tol, work
     )
     edge_trig(theta, work[6], work[7])
     shape_from_trig(theta, work[6], work[7], turning, xy)
@@ -1000,7 +1008,7 @@ def full_load_newton(natural, theta0, gamma, tol, max_iter, turning, xy):
     """
     w, kappabar, theta = natural_state(natural, theta0)
     work = np.zeros((N_WORK, natural.size + 1))
-    ok, its, residual, pivot = newton(theta, kappabar, 1.0, w, 0.0, gamma, tol, max_iter, False,
-                                      work)
+    ok, its, residual, pivot = newton(theta, kappabar, None, w, None, gamma, tol, max_iter,
+                                      False, work)
     shape_from_trig(theta, work[6], work[7], turning, xy)
     return ok, its, residual, pivot

@@ -42,7 +42,7 @@ def factor_hessian(theta, kappabar, gamma, off, piv, couple):
     cos_t = np.cos(theta)
     grad = np.empty(m)
     diag = np.empty(m)
-    gradient_hessian(sin_t, cos_t, kappabar, 1.0, weights_beyond(theta.size), 0.0, gamma, grad,
+    gradient_hessian(sin_t, cos_t, kappabar, None, weights_beyond(theta.size), None, gamma, grad,
                      diag, off)
     for i in range(m):
         kappa = 2.0 * math.tan(0.5 * (theta[i + 1] - theta[i]))

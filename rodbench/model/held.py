@@ -39,7 +39,7 @@ from rodbench.errors import InputError
 from rodbench.model import _held_kernels as kernels
 from rodbench.model._inextensible_kernels import load_scale
 from rodbench.model.equilibrium import Equilibrium
-from rodbench.model.scene import Scene
+from rodbench.model.scene import Scene, scene_loads
 from rodbench.validation import check_real, check_turning
 
 TOL = 1e-10
@@ -106,7 +106,7 @@ def _system(natural: np.ndarray, theta0: float, scene: Scene, dl_over_lgb: float
     """The kernels' data: the natural curvatures, the scene's stiffness and loads, and the
     path from where the natural shape puts the far end to its support."""
     n_nodes = natural.size + 2
-    loads = scene.loads(n_nodes, dl_over_lgb)
+    loads = scene_loads(scene, n_nodes, float(dl_over_lgb))
     start = theta0 + np.concatenate(([0.0], np.cumsum(natural)))
     clamped = scene.support == "clamped-clamped"
     path = far_end_path(natural, theta0, scene)

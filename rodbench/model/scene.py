@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -392,3 +393,17 @@ class Scene:
         horizontal = np.cumsum(across[::-1])[::-1][1:]
         return SceneLoads(nodes.bend, np.ascontiguousarray(vertical),
                           np.ascontiguousarray(horizontal))
+
+
+LOADS_CACHE = 64
+"""Scenes whose resolved loads :func:`scene_loads` keeps."""
+
+
+@lru_cache(maxsize=LOADS_CACHE)
+def scene_loads(scene: Scene, n_nodes: int, dl_over_lgb: float) -> SceneLoads:
+    """:meth:`Scene.loads`, kept for the last :data:`LOADS_CACHE` scenes (a design solves one
+    scene many times); the arrays are read-only."""
+    loads = scene.loads(n_nodes, dl_over_lgb)
+    for array in (loads.stiffness, loads.vertical, loads.horizontal):
+        array.flags.writeable = False
+    return loads

@@ -14,7 +14,6 @@ pivot, as for the default scene (section 7). Rods held at both ends go to
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 
@@ -23,21 +22,8 @@ from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.held import solve_held
 from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
-from rodbench.model.scene import Scene, SceneLoads
+from rodbench.model.scene import Scene, SceneLoads, scene_loads
 from rodbench.validation import check_real, check_scalar, check_turning
-
-LOADS_CACHE = 64
-"""Scenes whose resolved loads :func:`scene_loads` keeps."""
-
-
-@lru_cache(maxsize=LOADS_CACHE)
-def scene_loads(scene: Scene, n_nodes: int, dl_over_lgb: float) -> SceneLoads:
-    """:meth:`Scene.loads`, kept for the last :data:`LOADS_CACHE` scenes (a design solves one
-    scene many times); the arrays are read-only."""
-    loads = scene.loads(n_nodes, dl_over_lgb)
-    for array in (loads.stiffness, loads.vertical, loads.horizontal):
-        array.flags.writeable = False
-    return loads
 
 
 def check_scene(scene: Scene | None, held: bool = False) -> Scene:

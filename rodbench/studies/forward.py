@@ -277,7 +277,8 @@ def _peers(rod: Cantilever, repeats: int, min_time: float, tip, quick: bool) -> 
 
 
 def run_forward(
-    repeats: int = 7, *, quick: bool = False, peers: bool = False, out: str | None = None
+    repeats: int = 7, *, quick: bool = False, peers: bool = False, scenes: bool = False,
+    out: str | None = None,
 ) -> dict:
     """Run the forward benchmark; write ``forward.md`` and ``forward.json`` under ``out``.
 
@@ -290,6 +291,9 @@ def run_forward(
         DER at N = 61 only, PyElastica stopped after 2000 steps); for tests, not for numbers.
     peers : bool
         Also relax the cantilever in PyElastica, if it is installed.
+    scenes : bool
+        Instead, the scenes against the default scene
+        (:func:`rodbench.studies.forward_scenes.run_scenes`).
     out : str, optional
         Report folder; no files when None.
 
@@ -298,6 +302,10 @@ def run_forward(
     dict
         The report (as written to ``forward.json``), with ``markdown`` holding the text.
     """
+    if scenes:
+        from rodbench.studies.forward_scenes import run_scenes
+
+        return run_scenes(repeats, quick=quick, out=out)
     start = time.perf_counter()
     rod = CANTILEVER
     min_time = 0.005 if quick else 0.1
@@ -468,6 +476,8 @@ STUDY = Study(
                type=argument_type(1), default=7, metavar="R"),
         Option("--peers", "also relax the cantilever in PyElastica (pip install -e \".[peers]\")",
                switch=True),
+        Option("--scenes", "instead, time a tip mass and held far ends against the default "
+               "scene (N = 101 and 1001, L/L_gb 1 to 10)", switch=True),
     ),
 )
 """``rodbench bench forward``."""

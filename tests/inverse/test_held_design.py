@@ -35,7 +35,7 @@ def _lagrangian_residual(theta, natural, reaction, dl_over_lgb, scene):
     work, miss = np.zeros((kernels.N_WORK, theta.size + 1)), np.empty(2)
     kernels.assemble(theta, np.asarray(reaction, float), 2.0, system.kappabar, system.b,
                      system.v, system.h, system.path, system.clamped, system.free,
-                     system.scale, work, miss)
+                     system.scale, False, work, miss)
     return max(np.abs(work[kernels.GRAD, :system.free]).max(), np.abs(miss).max())
 
 

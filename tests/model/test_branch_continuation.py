@@ -130,7 +130,7 @@ def test_corrector_rejects_a_correction_much_longer_than_the_prediction():
         work = np.zeros((kernels.N_WORK, theta.size))
         trial = far.copy()
         ok, converged, _, first, contraction, _, _ = kernels.corrector(
-            trial, kappabar, 1.0, w, 0.0, gamma, predicted, 1e-11, 0.0, 100, kernels.STABLE_PIVOT,
+            trial, kappabar, None, w, None, gamma, predicted, 1e-11, 0.0, 100, kernels.STABLE_PIVOT,
             work)
         assert first > 0.1 and ok == accepted
         if accepted:

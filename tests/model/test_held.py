@@ -94,7 +94,7 @@ def test_only_the_first_buckling_mode_of_a_clamped_column_is_stable():
     converged, _ = kernels.newton_held(theta, reaction, 2.0, system.kappabar, system.b,
                                        system.v, system.h, system.path, system.clamped,
                                        system.free, system.scale, TOL, MAX_ITER,
-                                       MAX_NEWTON_STEP, np.zeros((kernels.N_WORK, n)))
+                                       MAX_NEWTON_STEP, False, np.zeros((kernels.N_WORK, n)))
     assert converged and not held_stability(theta, natural(n), reaction, 0.01, scene)[0]
     elastica = [held_elastica(d, 0.0, mode=m).p[0] for m in (1, 2)]
     assert elastica[1] / elastica[0] == pytest.approx(4.0, rel=0.1)

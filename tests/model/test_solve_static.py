@@ -25,7 +25,7 @@ def _kernel_gradient_hessian(theta, natural, dl_over_lgb):
     w = kernels.weights_beyond(theta.size)
     sin_t, cos_t = np.sin(theta), np.cos(theta)
     grad, diag, off = np.empty(m), np.empty(m), np.empty(max(m - 1, 0))
-    kernels.gradient_hessian(sin_t, cos_t, kappabar, 1.0, w, 0.0, gamma, grad, diag, off)
+    kernels.gradient_hessian(sin_t, cos_t, kappabar, None, w, None, gamma, grad, diag, off)
     return grad, np.diag(diag) + np.diag(off, 1) + np.diag(off, -1)
 
 
@@ -57,8 +57,8 @@ def test_certificate_agrees_with_dense_eigenvalues(seed):
     natural = rng.uniform(-1.5, 1.5, n - 2)
     _, hess = _kernel_gradient_hessian(theta, natural, dl_over_lgb)
     kappabar = 2.0 * np.tan(0.5 * natural)
-    _, pivot = kernels.equilibrium_check(theta, kappabar, 1.0, kernels.weights_beyond(theta.size),
-                                         0.0, gravity_weight(dl_over_lgb))
+    _, pivot = kernels.equilibrium_check(theta, kappabar, None, kernels.weights_beyond(theta.size),
+                                         None, gravity_weight(dl_over_lgb))
     smallest = np.linalg.eigvalsh(hess)[0]
     assert (pivot > 0) == (smallest > 0)
 
