@@ -41,16 +41,23 @@ def check_scene(scene: Scene | None, held: bool = False) -> Scene:
 
 def solve_scene_loads(
     natural: np.ndarray, theta0: float, loads: SceneLoads, *, tol: float = TOL,
-    max_iter: int = MAX_ITER, certify: bool = True,
+    max_iter: int = MAX_ITER, certify: bool = True, scene: Scene | None = None,
 ) -> Equilibrium:
     """:func:`solve_scene` on loads already resolved (:meth:`Scene.loads`), unchecked;
     ``certify=False`` skips the branch certificate and always follows the loads by
-    continuation (the reference the certificate is tested against)."""
+    continuation (the reference the certificate is tested against). With the ``scene`` the
+    loads come from, a scene without a stiffness profile, or without point forces, runs the
+    kernels' variant without the stiffness factors or the horizontal terms (the arrays would
+    be all ones, all zeros; the default scene's variant where both are absent)."""
     turning = np.empty(natural.size)
     xy = np.empty((natural.size + 2, 2))
     stats = np.empty(kernels.N_STATS)
-    kernels.solve_rod(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal, 1.0,
-                      tol, max_iter, STABLE_TOL, certify, turning, xy, stats)
+    b, h = loads.stiffness, loads.horizontal
+    if scene is not None:
+        b = None if scene.stiffness is None else b
+        h = h if scene.point_forces else None
+    kernels.solve_rod(natural, theta0, b, loads.vertical, h, 1.0, tol, max_iter, STABLE_TOL,
+                      certify, turning, xy, stats)
     values = stats.tolist()
     converged = values[kernels.CONVERGED] != 0.0
     fold_load = values[kernels.FOLD_LOAD]
@@ -124,4 +131,4 @@ def solve_scene(
     theta0 = check_scalar("theta0", theta0, False)
     check_real("dl_over_lgb", dl_over_lgb, "positive")
     loads = scene_loads(scene, natural.size + 2, float(dl_over_lgb))
-    return solve_scene_loads(natural, theta0, loads, tol=tol, max_iter=max_iter)
+    return solve_scene_loads(natural, theta0, loads, tol=tol, max_iter=max_iter, scene=scene)

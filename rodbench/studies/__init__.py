@@ -117,6 +117,44 @@ def random_knots(rng: np.random.Generator, n_knots: int = 6) -> np.ndarray:
     return rng.standard_normal(n_knots)
 
 
+SOFT_AMPLITUDE = 0.1
+"""Amplitude, radians, of the soft rods' natural edge angles ``0.1 sin(2 pi s / L)``."""
+
+
+def soft_natural(n_nodes: int) -> np.ndarray:
+    """Natural turning angles of the soft rows: edge angles ``0.1 sin(2 pi s / L)``."""
+    return np.diff(SOFT_AMPLITUDE * np.sin(2.0 * np.pi * np.linspace(0.0, 1.0, n_nodes - 1)))
+
+
+def alternate_times(first: Callable[[], object], second: Callable[[], object], repeats: int,
+               min_time: float) -> tuple[list[float], list[float]]:
+    """Per-call CPU times of ``first`` and ``second`` in each of ``repeats`` repeats.
+
+    The two are called in turn within each repeat, and timed by the calling thread's CPU
+    clock (:func:`time.thread_time`): on a machine shared with other jobs, the time a call
+    waits for a core does not count against it.
+    """
+    first()
+    second()
+    start = time.thread_time()
+    first()
+    second()
+    calls = max(1, int(min_time / max(time.thread_time() - start, 1e-6)))
+    times_a, times_b = [], []
+    for _ in range(repeats):
+        total_a = total_b = 0.0
+        for _ in range(calls):
+            t0 = time.thread_time()
+            first()
+            t1 = time.thread_time()
+            second()
+            total_a += t1 - t0
+            total_b += time.thread_time() - t1
+        times_a.append(total_a / calls)
+        times_b.append(total_b / calls)
+    return times_a, times_b
+
+
 def per_call_time(
     fn: Callable[[], object], repeats: int, min_repeat_time: float = 0.05
 ) -> tuple[float, list[float]]:

@@ -36,15 +36,19 @@ from rodbench.model.inextensible import (
 from rodbench.model.parameters import gravity_weight
 from rodbench.studies import (
     CANTILEVER,
+    SOFT_AMPLITUDE,
     TOTAL_TURNING,
     Cantilever,
+    alternate_times,
     fmt_time,
     markdown_table,
     per_call_time,
     random_knots,
+    soft_natural,
     spline_turning,
     write_study,
 )
+from rodbench.studies.forward_scenes import run_scenes
 from rodbench.studies.study import Option, Study
 from rodbench.validation import argument_type, check_scalar, check_turning
 
@@ -61,8 +65,6 @@ SOFT_LENGTHS = (1.0, 2.5, 5.0, 10.0, 20.0, 50.0)
 """L/L_gb of the soft-rod rows."""
 SOFT_NODES = (101, 1001)
 """N of the soft-rod rows."""
-SOFT_AMPLITUDE = 0.1
-"""Amplitude, radians, of the soft rods' natural edge angles ``0.1 sin(2 pi s / L)``."""
 YARDSTICK_MAX_ITER = 20 * MAX_ITER
 """Newton iterations allowed to :func:`full_load_newton` (very soft rods take hundreds)."""
 
@@ -87,48 +89,15 @@ def full_load_newton(natural_turning: np.ndarray, dl_over_lgb: float,
                        float(residual), theta0, False, None, {})
 
 
-def soft_natural(n_nodes: int) -> np.ndarray:
-    """Natural turning angles of the soft rows: edge angles ``0.1 sin(2 pi s / L)``."""
-    return np.diff(SOFT_AMPLITUDE * np.sin(2.0 * np.pi * np.linspace(0.0, 1.0, n_nodes - 1)))
-
-
-def _alternate(first: Callable[[], object], second: Callable[[], object], repeats: int,
-               min_time: float) -> tuple[list[float], list[float]]:
-    """Per-call CPU times of ``first`` and ``second`` in each of ``repeats`` repeats.
-
-    The two are called in turn within each repeat, and timed by the calling thread's CPU
-    clock (:func:`time.thread_time`): on a machine shared with other jobs, the time a call
-    waits for a core does not count against it.
-    """
-    first()
-    second()
-    start = time.thread_time()
-    first()
-    second()
-    calls = max(1, int(min_time / max(time.thread_time() - start, 1e-6)))
-    times_a, times_b = [], []
-    for _ in range(repeats):
-        total_a = total_b = 0.0
-        for _ in range(calls):
-            t0 = time.thread_time()
-            first()
-            t1 = time.thread_time()
-            second()
-            total_a += t1 - t0
-            total_b += time.thread_time() - t1
-        times_a.append(total_a / calls)
-        times_b.append(total_b / calls)
-    return times_a, times_b
-
-
 def _soft_rows(repeats: int, min_time: float, lengths, nodes) -> list[dict]:
-    """solve_static and the yardstick on each rod, called in turn (:func:`_alternate`)."""
+    """solve_static and the yardstick on each rod, called in turn
+    (:func:`rodbench.studies.alternate_times`)."""
     rows = []
     for n in nodes:
         natural = soft_natural(n)
         for length in lengths:
             ratio = length / (n - 1)
-            t_a, t_b = _alternate(lambda s=natural, r=ratio: solve_static(s, r),
+            t_a, t_b = alternate_times(lambda s=natural, r=ratio: solve_static(s, r),
                                   lambda s=natural, r=ratio: full_load_newton(s, r),
                                   repeats, min_time)
             eq, ref = solve_static(natural, ratio), full_load_newton(natural, ratio)
@@ -303,8 +272,6 @@ def run_forward(
         The report (as written to ``forward.json``), with ``markdown`` holding the text.
     """
     if scenes:
-        from rodbench.studies.forward_scenes import run_scenes
-
         return run_scenes(repeats, quick=quick, out=out)
     start = time.perf_counter()
     rod = CANTILEVER

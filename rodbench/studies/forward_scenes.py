@@ -1,7 +1,7 @@
 """``bench forward --scenes``: the forward solve in scenes against the default scene's.
 
 Rows at N = 101 and 1001 and L/L_gb from 1 to 10, one natural shape per N (the soft rods'
-edge angles ``0.1 sin(2 pi s / L)`` of :func:`rodbench.studies.forward.soft_natural`), each
+edge angles ``0.1 sin(2 pi s / L)`` of :func:`rodbench.studies.soft_natural`), each
 solved in the default scene and in three scenes of the same rod (docs/physics.md, section 10):
 
 - ``tip mass``: clamped-free with a mass of half the rod's own at the tip (a point load);
@@ -9,7 +9,7 @@ solved in the default scene and in three scenes of the same rod (docs/physics.md
 - ``clamped``: the far end clamped there too, at the natural shape's last edge angle.
 
 Each scene is timed against the default solve of the same shape, the two called in turn
-(:func:`rodbench.studies.forward._alternate`, the thread's CPU clock), and reported as the
+(:func:`rodbench.studies.alternate_times`, the thread's CPU clock), and reported as the
 median ratio of the repeats. The clamped-free scenes run the default scene's kernels with the
 scene's arrays; the held ones the bordered continuation of :mod:`rodbench.model.held`.
 """
@@ -24,8 +24,13 @@ from rodbench.machine import describe_machine, machine_markdown
 from rodbench.model.inextensible import solve_static
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
-from rodbench.studies import fmt_time, markdown_table, write_study
-from rodbench.studies.forward import _alternate, soft_natural
+from rodbench.studies import (
+    alternate_times,
+    fmt_time,
+    markdown_table,
+    soft_natural,
+    write_study,
+)
 
 SCENE_NODES = (101, 1001)
 """N of the rows."""
@@ -64,7 +69,7 @@ def scene_rows(repeats: int, min_time: float, nodes=SCENE_NODES,
                    "scenes": {}}
             times_default = []
             for name, scene in scenes.items():
-                t_a, t_b = _alternate(lambda s=natural, r=ratio: solve_static(s, r),
+                t_a, t_b = alternate_times(lambda s=natural, r=ratio: solve_static(s, r),
                                       lambda s=natural, r=ratio, c=scene: solve_scene(s, r, 0.0, c),
                                       repeats, min_time)
                 times_default += t_a

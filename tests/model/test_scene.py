@@ -14,17 +14,9 @@ from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.parameters import gravity_weight
 
 
-def scene_energy(theta_free, natural, dl_over_lgb, theta0, scene):
-    """The scene's energy from node positions, written independently of the kernels'
-    loads-beyond-an-edge form: bending ``1/2 b (kappa - kappabar)^2`` plus ``-F_k . x_k``
-    summed over nodes (weights, point masses and point forces)."""
-    n = natural.size + 2
-    theta = np.concatenate(([theta0], theta_free))
-    kappa = 2.0 * np.tan(0.5 * np.diff(theta))
-    kappabar = 2.0 * np.tan(0.5 * natural)
-    b = np.ones(n - 2) if scene.stiffness is None else np.array(scene.stiffness)
-    x = np.concatenate(([0.0], np.cumsum(np.cos(theta))))
-    y = np.concatenate(([0.0], np.cumsum(np.sin(theta))))
+def node_forces(n, dl_over_lgb, scene):
+    """``(F_x, F_y)`` at each of the ``n`` nodes, units ``EI / dl^2``, from the scene's fields
+    (weights, point masses and point forces), without :meth:`Scene.loads`."""
     gamma = gravity_weight(dl_over_lgb)
     mass = np.ones(n)
     mass[-1] = 0.5
@@ -36,6 +28,21 @@ def scene_energy(theta_free, natural, dl_over_lgb, theta0, scene):
     for k, px, py in scene.point_forces:
         fx[k] += gamma * px * (n - 1)
         fy[k] += gamma * py * (n - 1)
+    return fx, fy
+
+
+def scene_energy(theta_free, natural, dl_over_lgb, theta0, scene):
+    """The scene's energy from node positions, written independently of the kernels'
+    loads-beyond-an-edge form: bending ``1/2 b (kappa - kappabar)^2`` plus ``-F_k . x_k``
+    summed over nodes (weights, point masses and point forces)."""
+    n = natural.size + 2
+    theta = np.concatenate(([theta0], theta_free))
+    kappa = 2.0 * np.tan(0.5 * np.diff(theta))
+    kappabar = 2.0 * np.tan(0.5 * natural)
+    b = np.ones(n - 2) if scene.stiffness is None else np.array(scene.stiffness)
+    x = np.concatenate(([0.0], np.cumsum(np.cos(theta))))
+    y = np.concatenate(([0.0], np.cumsum(np.sin(theta))))
+    fx, fy = node_forces(n, dl_over_lgb, scene)
     return 0.5 * np.sum(b * (kappa - kappabar) ** 2) - np.sum(fx[1:] * x[1:] + fy[1:] * y[1:])
 
 

@@ -82,6 +82,22 @@ def test_bench_forward_quick_writes_the_report(tmp_path, monkeypatch, capsys):
                              "note": bench_peers.INSTALL_HINT}
 
 
+def test_bench_forward_scenes_quick_times_each_scene_against_the_default(tmp_path, capsys):
+    assert bench_main(["bench", "forward", "--scenes", "--quick", "--repeats", "2",
+                       "--out", str(tmp_path)]) == 0
+    assert "| N | L/L_gb |" in capsys.readouterr().out.replace("  ", " ").replace("  ", " ")
+    data = json.loads((tmp_path / "forward-scenes.json").read_text())
+    assert data["benchmark"] == "forward-scenes" and MACHINE_KEYS <= data["machine"].keys()
+    assert [(r["n_nodes"], r["length_over_lgb"]) for r in data["rows"]] == [(101, 1.0),
+                                                                              (101, 3.0)]
+    for row in data["rows"]:
+        assert row["default_ok"] and row["default_time_s"] > 0.0
+        assert set(row["scenes"]) == {"tip mass", "pinned", "clamped"}
+        # every scene reaches its stable shape here, and a held rod follows a whole path
+        assert all(s["ok"] and s["ratio"] > 0.0 for s in row["scenes"].values())
+        assert row["scenes"]["pinned"]["continuation_steps"] > 0
+
+
 @pytest.mark.skipif(bench_peers.load_pyelastica() is None, reason="PyElastica not installed")
 def test_pyelastica_peer_runs_a_few_steps():
     from rodbench.studies.forward import _peers
