@@ -114,9 +114,7 @@ def scenes_markdown(data: dict) -> str:
         "",
         "## Machine",
         "",
-        machine_markdown(data["machine"]),
-        "",
-        f"Benchmark wall time: {data['wall_s']:.1f} s.",
+        f"{machine_markdown(data['machine'])}\n\nBenchmark wall time: {data['wall_s']:.1f} s.",
     ])
 
 
