@@ -16,9 +16,9 @@ along the branch gives ``H dtheta/dlam = -f``, ``f = dg/dlam = V cos(theta) + H 
 :func:`classify_singular_point` tells the two apart at the last stable equilibrium before the
 singular point; :func:`buckle_through` takes the stable branch of a pitchfork, the one along
 ``+phi`` with ``phi`` signed by :func:`signed_null_vector`, and follows it to full load
-(:func:`follow_branch`). Everything runs on the scene kernels
-(:mod:`rodbench.model._scene_kernels`), whose energy with unit stiffness, no horizontal load
-and ``V_j = gamma W_j`` is the default scene's.
+(:func:`follow_branch`). Everything runs on the one kernel family
+(:mod:`rodbench.model._inextensible_kernels`), with the scene's stiffness and loads (unit
+stiffness, no horizontal load and ``V_j = gamma W_j`` in the default scene).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import eigh_tridiagonal
 
-from rodbench.model import _scene_kernels as kernels
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model._inextensible_kernels import edge_trig
 from rodbench.model.equilibrium import Equilibrium
 
@@ -44,11 +44,11 @@ KICK = 1e-2
 ``phi``."""
 PAST = 1e-3
 """Load fraction past the singular point at which the buckled branch is first solved."""
-MAX_LOAD_STEP = kernels.MAX_LOAD_STEP
+MAX_LOAD_STEP = kernels.CAREFUL_LOAD_STEP
 """Largest load step of :func:`follow_branch`, as the scene continuation's."""
-MAX_PREDICTOR = kernels.MAX_SCENE_PREDICTOR
+MAX_PREDICTOR = kernels.CAREFUL_PREDICTOR
 """Largest edge-angle change of one tangent predictor, as the scene continuation's."""
-MAX_CORRECTION = kernels.MAX_CORRECTION
+MAX_CORRECTION = kernels.CAREFUL_CORRECTION
 """Largest corrector change to the prediction, as the scene continuation's."""
 FOLD_STEP = kernels.FOLD_STEP
 """Load step below which :func:`follow_branch` calls the end of its branch a fold."""
@@ -107,10 +107,19 @@ class SingularPoint:
 
 
 def work_for(theta: np.ndarray) -> np.ndarray:
-    """The scene kernels' work array for edge angles ``theta``, their trig filled in."""
+    """The kernels' work array for edge angles ``theta``, their trig filled in."""
     work = np.zeros((kernels.N_WORK, theta.size))
     edge_trig(theta, work[6], work[7])
     return work
+
+
+def tangent(rod: Loads, work: np.ndarray, out: np.ndarray) -> float:
+    """The branch tangent ``dtheta / dlam`` into ``out`` from the factorisation a Newton solve
+    left in ``work`` (:func:`rodbench.model._inextensible_kernels.tangent`); its largest
+    entry."""
+    m = out.size
+    _, _, off, piv, _ = kernels.work_views(work, m)
+    return kernels.tangent(work[6], work[7], rod.v, rod.h, 1.0, off, piv, np.empty((2, m)), out)
 
 
 def load_derivative(theta: np.ndarray, rod: Loads) -> np.ndarray:
@@ -161,11 +170,11 @@ def follow_branch(theta: np.ndarray, lam: float, rod: Loads, tol: float, max_ite
     m = theta.size - 1
     work = work_for(theta)
     slope = np.empty(m)
-    ok, iterations, _, pivot = kernels.newton_scene(theta, rod.kappabar, rod.b, rod.v, rod.h,
-                                                    lam, tol, max_iter, True, stable_tol, work)
+    ok, iterations, _, pivot = kernels.newton(theta, rod.kappabar, rod.b, rod.v, rod.h,
+                                                    lam, tol, max_iter, True, work)
     if not (ok and pivot > stable_tol):
         return lam, lam, iterations, 0
-    smax = kernels.tangent(rod.v, rod.h, work, slope)
+    smax = tangent(rod, work, slope)
     dlam, steps = MAX_LOAD_STEP, 0
     while lam < 1.0 and steps < 10000:
         steps += 1
@@ -175,12 +184,12 @@ def follow_branch(theta: np.ndarray, lam: float, rod: Loads, tol: float, max_ite
         predicted = theta.copy()
         target = 1.0 if lam + step >= 1.0 - 1e-12 else lam + step
         edge_trig(theta, work[6], work[7])
-        ok, its, _, pivot = kernels.newton_scene(theta, rod.kappabar, rod.b, rod.v, rod.h,
-                                                 target, tol, max_iter, True, stable_tol, work)
+        ok, its, _, pivot = kernels.newton(theta, rod.kappabar, rod.b, rod.v, rod.h,
+                                                 target, tol, max_iter, True, work)
         iterations += its
         if ok and pivot > stable_tol and np.abs(theta - predicted).max() <= MAX_CORRECTION:
             lam, dlam = target, min(1.5 * step, MAX_LOAD_STEP)
-            smax = kernels.tangent(rod.v, rod.h, work, slope)
+            smax = tangent(rod, work, slope)
             continue
         theta[:] = saved
         edge_trig(theta, work[6], work[7])
@@ -229,8 +238,8 @@ def buckle_through(natural_theta: np.ndarray, rod: Loads, fold_load: float, tol:
         return None
     theta = natural_theta.copy()
     below = rod.scaled(lam_s)
-    ok = kernels.continuation(theta, below.kappabar, below.b, below.v, below.h, tol, max_iter,
-                              stable_tol, work_for(theta))[0]
+    ok = kernels.continuation(theta, below.kappabar, below.b, below.v, below.h, 1.0, tol,
+                              max_iter, stable_tol, work_for(theta))[0]
     if not ok:
         return None
     point = classify_singular_point(theta, lam_s, rod)
@@ -240,9 +249,8 @@ def buckle_through(natural_theta: np.ndarray, rod: Loads, fold_load: float, tol:
     lam = min(1.0, fold_load + PAST)
     theta[1:] += KICK * phi / np.abs(phi).max()
     work = work_for(theta)
-    ok, iterations, _, pivot = kernels.newton_scene(theta, rod.kappabar, rod.b, rod.v, rod.h,
-                                                    lam, tol, 20 * max_iter, False,
-                                                    stable_tol, work)
+    ok, iterations, _, pivot = kernels.newton(theta, rod.kappabar, rod.b, rod.v, rod.h,
+                                              lam, tol, 20 * max_iter, False, work)
     if not (ok and pivot > stable_tol and float((theta - point.theta)[1:] @ phi) > 0.0):
         return None
     _, folds, its, steps = follow_branch(theta, lam, rod, tol, max_iter, stable_tol)
@@ -283,8 +291,8 @@ def resolve_fold(eq: Equilibrium, natural_turning: np.ndarray, rod: Loads, tol: 
         return eq
     theta = buckled.theta
     work = work_for(theta)
-    converged, its, residual, pivot = kernels.newton_scene(
-        theta, rod.kappabar, rod.b, rod.v, rod.h, 1.0, tol, max_iter, False, stable_tol, work)
+    converged, its, residual, pivot = kernels.newton(
+        theta, rod.kappabar, rod.b, rod.v, rod.h, 1.0, tol, max_iter, False, work)
     xy = np.vstack([[0.0, 0.0], np.cumsum(np.column_stack([np.cos(theta), np.sin(theta)]), 0)])
     info = {**eq.info, "buckling_load": buckled.buckling_load,
             "continuum_buckling_load": euler_tip_buckling_load(rod, natural),

@@ -35,7 +35,7 @@ from scipy.optimize import least_squares
 
 from rodbench.defaults import MAGNETISATION_MAX, SPACE_CURVATURE_MAX, THICKNESS_RADIUS_RANGE
 from rodbench.errors import InputError
-from rodbench.model import _scene_kernels, magnetic
+from rodbench.model import _inextensible_kernels, magnetic
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import edge_angles
 from rodbench.model.parameters import gravity_weight
@@ -472,7 +472,7 @@ def scene_gradient_hessian(scene: Scene, theta: np.ndarray, natural: np.ndarray,
     n = theta.size + 1
     loads = scene.loads(n, dl_over_lgb)
     grad, diag, off = np.empty(n - 2), np.empty(n - 2), np.empty(n - 3)
-    _scene_kernels.gradient_hessian(
+    _inextensible_kernels.gradient_hessian(
         np.sin(theta), np.cos(theta), np.ascontiguousarray(2.0 * np.tan(0.5 * natural)),
         loads.stiffness, loads.vertical, loads.horizontal, 1.0, grad, diag, off)
     return grad, np.diag(diag) + np.diag(off, 1) + np.diag(off, -1)

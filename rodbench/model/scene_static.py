@@ -1,43 +1,30 @@
 """Static equilibrium of a rod in a :class:`~rodbench.model.scene.Scene`.
 
 The default scene goes to :func:`rodbench.model.inextensible.solve_static` unchanged (same
-numbers, same speed). Other clamped-free scenes are solved by :mod:`rodbench.model.
-_scene_kernels`: Newton on the edge angles with the tridiagonal Hessian of docs/physics.md,
-section 10 (O(N) a step), on the branch that every load reaches when all of them are raised
-together from zero: a full-load Newton where the scene's branch certificate proves that branch
-unique, else a step-controlled continuation; folds are flagged and stability is the sign of
-every LDL^T pivot, as for the default scene (section 7). Rods held at both ends go to
+numbers, same speed). Other clamped-free scenes are solved by the same kernels
+(:func:`rodbench.model._inextensible_kernels.solve_rod`, with the scene's stiffness and loads as
+arrays): Newton on the edge angles with the tridiagonal Hessian of docs/physics.md, section 10
+(O(N) a step), on the branch that every load reaches when all of them are raised together from
+zero: a full-load Newton where the branch certificate proves that branch unique, else the
+predictor-corrector continuation; folds are flagged and stability is the sign of every LDL^T
+pivot, as for the default scene (section 7). Rods held at both ends go to
 :mod:`rodbench.model.held`.
 """
 
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 
 from rodbench.errors import InputError
-from rodbench.model import _scene_kernels as kernels
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.bifurcation import Loads, resolve_fold
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.held import solve_held
 from rodbench.model.inextensible import MAX_ITER, STABLE_TOL, TOL, solve_static
-from rodbench.model.scene import Scene, SceneLoads
+from rodbench.model.scene import Scene, SceneLoads, scene_loads
 from rodbench.validation import check_real, check_scalar, check_turning
-
-LOADS_CACHE = 64
-"""Scenes whose resolved loads :func:`scene_loads` keeps."""
-
-
-@lru_cache(maxsize=LOADS_CACHE)
-def scene_loads(scene: Scene, n_nodes: int, dl_over_lgb: float) -> SceneLoads:
-    """:meth:`Scene.loads`, kept for the last :data:`LOADS_CACHE` scenes (a design solves one
-    scene many times); the arrays are read-only."""
-    loads = scene.loads(n_nodes, dl_over_lgb)
-    for array in (loads.stiffness, loads.vertical, loads.horizontal):
-        array.flags.writeable = False
-    return loads
 
 
 def check_scene(scene: Scene | None, held: bool = False) -> Scene:
@@ -55,16 +42,24 @@ def check_scene(scene: Scene | None, held: bool = False) -> Scene:
 
 def solve_scene_loads(
     natural: np.ndarray, theta0: float, loads: SceneLoads, *, tol: float = TOL,
-    max_iter: int = MAX_ITER, certify: bool = True,
+    max_iter: int = MAX_ITER, certify: bool = True, scene: Scene | None = None,
 ) -> Equilibrium:
     """:func:`solve_scene` on loads already resolved (:meth:`Scene.loads`), unchecked;
     ``certify=False`` skips the branch certificate and always follows the loads by
-    continuation (the reference the certificate is tested against)."""
+    continuation (the reference the certificate is tested against). With the ``scene`` the
+    loads come from, a scene whose stiffness is uniform, or whose loads have no horizontal part
+    (no sideways point force, no magnetic force across), runs the kernels' variant without the
+    stiffness factors or the horizontal terms (the arrays are all ones, all zeros; the default
+    scene's variant where both are absent)."""
     turning = np.empty(natural.size)
     xy = np.empty((natural.size + 2, 2))
     stats = np.empty(kernels.N_STATS)
-    kernels.solve_one_scene(natural, theta0, loads.stiffness, loads.vertical, loads.horizontal,
-                            tol, max_iter, STABLE_TOL, certify, turning, xy, stats)
+    b, h = loads.stiffness, loads.horizontal
+    if scene is not None:
+        b = b if np.any(b != 1.0) else None
+        h = h if np.any(h != 0.0) else None
+    kernels.solve_rod(natural, theta0, b, loads.vertical, h, 1.0, tol, max_iter, STABLE_TOL,
+                      certify, turning, xy, stats)
     values = stats.tolist()
     converged = values[kernels.CONVERGED] != 0.0
     fold_load = values[kernels.FOLD_LOAD]
@@ -144,4 +139,4 @@ def solve_scene(
     theta0 = check_scalar("theta0", theta0, False)
     check_real("dl_over_lgb", dl_over_lgb, "positive")
     loads = scene_loads(scene, natural.size + 2, float(dl_over_lgb))
-    return solve_scene_loads(natural, theta0, loads, tol=tol, max_iter=max_iter)
+    return solve_scene_loads(natural, theta0, loads, tol=tol, max_iter=max_iter, scene=scene)

@@ -16,13 +16,14 @@ from test_branch_continuation import FOLD_LOAD, FOLD_NATURAL, FOLD_RATIO
 
 import rodbench
 from rodbench import Scene
-from rodbench.model import _scene_kernels as kernels
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.bifurcation import (
     SYMMETRY_TOL,
     Loads,
     buckle_through,
     classify_singular_point,
     euler_tip_buckling_load,
+    work_for,
 )
 from rodbench.model.inextensible import STABLE_TOL, TOL
 from rodbench.model.parameters import gravity_weight
@@ -96,9 +97,8 @@ def test_a_fold_stays_a_fold():
     theta = natural.copy()
     lam = FOLD_LOAD * (1.0 - 1e-4)
     below = rod.scaled(lam)
-    work = np.zeros((kernels.N_WORK, theta.size))
-    assert kernels.continuation(theta, below.kappabar, below.b, below.v, below.h, TOL, 100,
-                                STABLE_TOL, work)[0]
+    assert kernels.continuation(theta, below.kappabar, below.b, below.v, below.h, 1.0, TOL, 100,
+                                STABLE_TOL, work_for(theta))[0]
     point = classify_singular_point(theta, lam, rod)
     assert not point.symmetric and point.asymmetry > 1e4 * SYMMETRY_TOL
 

@@ -11,7 +11,7 @@ import pytest
 from energy_reference import fd_gradient, fd_hessian
 
 from rodbench import InputError, Rod, Scene, design, forward, solve_scene, turning_to_xy
-from rodbench.model import _scene_kernels as kernels
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.elastica import magnetic_elastica
 from rodbench.model.magnetic import (
     critical_magnetoelastic_number,
@@ -66,7 +66,7 @@ def scene_energy(theta_free, natural, theta0, scene):
 
 
 @pytest.mark.parametrize("seed", range(3))
-def test_the_scene_kernels_gradient_and_hessian_are_those_of_the_magnetic_energy(seed):
+def test_the_kernels_gradient_and_hessian_are_those_of_the_magnetic_energy(seed):
     rng = np.random.default_rng(seed)
     n = 10
     scene = Scene(magnetic_field=tuple(rng.normal(size=2)),

@@ -10,8 +10,25 @@ from scipy.integrate import cumulative_trapezoid, solve_bvp
 
 import rodbench
 from rodbench import InputError, Scene, solve_scene, solve_static
-from rodbench.model import _scene_kernels as kernels
+from rodbench.model import _inextensible_kernels as kernels
 from rodbench.model.parameters import gravity_weight
+
+
+def node_forces(n, dl_over_lgb, scene):
+    """``(F_x, F_y)`` at each of the ``n`` nodes, units ``EI / dl^2``, from the scene's fields
+    (weights, point masses and point forces), without :meth:`Scene.loads`."""
+    gamma = gravity_weight(dl_over_lgb)
+    mass = np.ones(n)
+    mass[-1] = 0.5
+    if scene.weight is not None:
+        mass *= np.array(scene.weight)
+    fx, fy = np.zeros(n), -scene.gravity_scale * gamma * mass
+    for k, m in scene.point_masses:
+        fy[k] -= scene.gravity_scale * gamma * m * (n - 1)
+    for k, px, py in scene.point_forces:
+        fx[k] += gamma * px * (n - 1)
+        fy[k] += gamma * py * (n - 1)
+    return fx, fy
 
 
 def scene_energy(theta_free, natural, dl_over_lgb, theta0, scene):
@@ -25,17 +42,7 @@ def scene_energy(theta_free, natural, dl_over_lgb, theta0, scene):
     b = np.ones(n - 2) if scene.stiffness is None else np.array(scene.stiffness)
     x = np.concatenate(([0.0], np.cumsum(np.cos(theta))))
     y = np.concatenate(([0.0], np.cumsum(np.sin(theta))))
-    gamma = gravity_weight(dl_over_lgb)
-    mass = np.ones(n)
-    mass[-1] = 0.5
-    if scene.weight is not None:
-        mass *= np.array(scene.weight)
-    fx, fy = np.zeros(n), -scene.gravity_scale * gamma * mass
-    for k, m in scene.point_masses:
-        fy[k] -= scene.gravity_scale * gamma * m * (n - 1)
-    for k, px, py in scene.point_forces:
-        fx[k] += gamma * px * (n - 1)
-        fy[k] += gamma * py * (n - 1)
+    fx, fy = node_forces(n, dl_over_lgb, scene)
     return 0.5 * np.sum(b * (kappa - kappabar) ** 2) - np.sum(fx[1:] * x[1:] + fy[1:] * y[1:])
 
 
