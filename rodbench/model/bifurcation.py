@@ -228,8 +228,9 @@ def buckle_through(natural_theta: np.ndarray, rod: Loads, fold_load: float, tol:
     at ``fold_load``: None for a fold; for a symmetric bifurcation the buckled branch, taken
     along ``+phi`` and followed to full load.
 
-    The branch's equilibrium is read :data:`BEFORE` below ``fold_load`` (a continuation of the
-    loads scaled to that fraction), classified by :func:`classify_singular_point`, kicked by
+    The branch's equilibrium is read :data:`BEFORE` below ``fold_load`` (the careful, short-step
+    continuation of the loads scaled to that fraction: the adaptive one's contraction checks
+    find nothing to measure on a straight rod that stays straight), classified by :func:`classify_singular_point`, kicked by
     :data:`KICK` along ``phi``, settled by a descent :data:`PAST` beyond the bifurcation and
     followed from there (:func:`follow_branch`).
     """
@@ -238,8 +239,8 @@ def buckle_through(natural_theta: np.ndarray, rod: Loads, fold_load: float, tol:
         return None
     theta = natural_theta.copy()
     below = rod.scaled(lam_s)
-    ok = kernels.continuation(theta, below.kappabar, below.b, below.v, below.h, 1.0, tol,
-                              max_iter, stable_tol, work_for(theta))[0]
+    ok = kernels.careful_continuation(theta, below.kappabar, below.b, below.v, below.h, 1.0, tol,
+                                      max_iter, stable_tol, work_for(theta))[0]
     if not ok:
         return None
     point = classify_singular_point(theta, lam_s, rod)

@@ -97,8 +97,8 @@ def test_a_fold_stays_a_fold():
     theta = natural.copy()
     lam = FOLD_LOAD * (1.0 - 1e-4)
     below = rod.scaled(lam)
-    assert kernels.continuation(theta, below.kappabar, below.b, below.v, below.h, 1.0, TOL, 100,
-                                STABLE_TOL, work_for(theta))[0]
+    assert kernels.careful_continuation(theta, below.kappabar, below.b, below.v, below.h, 1.0,
+                                        TOL, 100, STABLE_TOL, work_for(theta))[0]
     point = classify_singular_point(theta, lam, rod)
     assert not point.symmetric and point.asymmetry > 1e4 * SYMMETRY_TOL
 
