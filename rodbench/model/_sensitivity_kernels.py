@@ -57,6 +57,14 @@ def node_jacobian(theta, kappabar, gamma, out):
     piv = np.empty(m)
     couple = np.empty(m)
     factor_hessian(theta, kappabar, gamma, off, piv, couple)
+    factored_node_jacobian(theta, off, piv, couple, out)
+
+
+@njit(cache=True)
+def factored_node_jacobian(theta, off, piv, couple, out):
+    """:func:`node_jacobian` from the Hessian's LDL^T factors ``off``, ``piv`` and the couple
+    sizes ``q_i``: ``dtheta / ddthbar_i = q_i H^{-1} (e_i - e_{i-1})``, then the nodes."""
+    m = theta.size - 1
     dtheta = np.empty((m, m))
     rhs = np.zeros(m)
     col = np.empty(m)
@@ -69,13 +77,72 @@ def node_jacobian(theta, kappabar, gamma, out):
         rhs[i] = 0.0
         if i > 0:
             rhs[i - 1] = 0.0
+    nodes_from_angles(theta, dtheta, m, out)
+
+
+@njit(cache=True)
+def nodes_from_angles(theta, dtheta, free, out):
+    """``out[k, :, i] = sum_{j<k} (-sin theta_j, cos theta_j) dtheta_j / ddthbar_i`` over the
+    ``free`` edge angles ``theta_1..theta_free`` whose derivatives ``dtheta`` holds (rows);
+    the edges beyond them (a held far clamp's) do not move."""
+    m = dtheta.shape[1]
     out[:2] = 0.0
     for k in range(2, theta.size + 1):
         s = math.sin(theta[k - 1])
         c = math.cos(theta[k - 1])
+        moves = k - 2 < free
         for i in range(m):
-            out[k, 0, i] = out[k - 1, 0, i] - s * dtheta[k - 2, i]
-            out[k, 1, i] = out[k - 1, 1, i] + c * dtheta[k - 2, i]
+            step = dtheta[k - 2, i] if moves else 0.0
+            out[k, 0, i] = out[k - 1, 0, i] - s * step
+            out[k, 1, i] = out[k - 1, 1, i] + c * step
+
+
+@njit(cache=True)
+def held_node_jacobian(theta, off, piv, a, couple, free, out):
+    """:func:`node_jacobian` of a rod held at both ends (docs/physics.md, section 10).
+
+    The equilibrium ``grad E - A^T R = 0``, ``X_{N-1} = P`` over the ``free`` edge angles and
+    the reaction ``R`` differentiates to the bordered system ``[[H_L, -A^T], [A, 0]]``, whose
+    solution is the unconstrained ``y = q_i H_L^{-1} (e_i - e_{i-1})`` projected on ``A d = 0``:
+    ``d = y - Z S^{-1} A y`` with ``Z = H_L^{-1} A^T`` and ``S = A Z`` (2x2). ``off``, ``piv``
+    are the LDL^T factors of ``H_L`` (the free block), ``a`` the two rows of ``A``; a natural
+    angle at a held far clamp's last node moves only the edge before it.
+    """
+    m = couple.size
+    z = np.empty((2, free))
+    ldlt_solve(off, piv, a[0], z[0])
+    ldlt_solve(off, piv, a[1], z[1])
+    s00 = s01 = s10 = s11 = 0.0
+    for k in range(free):
+        s00 += a[0, k] * z[0, k]
+        s01 += a[0, k] * z[1, k]
+        s10 += a[1, k] * z[0, k]
+        s11 += a[1, k] * z[1, k]
+    s01 = 0.5 * (s01 + s10)
+    det = s00 * s11 - s01 * s01
+    dtheta = np.zeros((m, m))
+    rhs = np.zeros(free)
+    col = np.empty(free)
+    for i in range(m):
+        if i < free:
+            rhs[i] = couple[i]
+        if 0 < i <= free:
+            rhs[i - 1] = -couple[i]
+        ldlt_solve(off, piv, rhs, col)
+        q0 = 0.0
+        q1 = 0.0
+        for k in range(free):
+            q0 += a[0, k] * col[k]
+            q1 += a[1, k] * col[k]
+        u0 = (s11 * q0 - s01 * q1) / det
+        u1 = (s00 * q1 - s01 * q0) / det
+        for k in range(free):
+            dtheta[k, i] = col[k] - z[0, k] * u0 - z[1, k] * u1
+        if i < free:
+            rhs[i] = 0.0
+        if 0 < i <= free:
+            rhs[i - 1] = 0.0
+    nodes_from_angles(theta, dtheta, free, out)
 
 
 @njit(cache=True)
