@@ -37,6 +37,15 @@ minimise the eq. (7) error plus ``smooth_weight`` times the roughness; the messa
 rule. Off (the benchmark's default), the closest design of the discrete model can be a zigzag
 that crumples the loaded rod.
 
+Every stage stops at the first design within :data:`EXACT_ERROR` of the target, and the later
+stages do not run: that design is the answer.
+
+In a scene (docs/physics.md, section 10: tip masses, point forces, profiles, buoyancy, far ends
+held pinned or clamped) the first candidate is the scene's closed form (for a held rod the
+least-stress member of its family of exact designs), the global and polish stages run on the
+scene's counted objective with its exact Jacobian, and the local stage, whose deformed
+coordinates and stability floor are the default scene's, is left out.
+
 Every design kept holds with the stiffness margin (:mod:`rodbench.inverse.margin`): converged,
 stable and close to the same shape with Young's modulus 1% lower and 1% higher (``dl/L_gb``
 0.34% higher and 0.33% lower); a candidate of a CMA-ES generation is tested when it is the
@@ -45,6 +54,7 @@ closest so far.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any, ClassVar
 
 import numpy as np
@@ -54,6 +64,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import Solver, register_solver
 from rodbench.defaults import MARGIN
 from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.refinement import scene_start
 from rodbench.inverse.smoothness import SmoothRule
 from rodbench.solvers._closest_stages import (
     DesignCheck,
@@ -136,6 +147,7 @@ class ClosestStable(Solver):
 
     name = "closest-stable"
     family = "gradient"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     requires: ClassVar[tuple[str, ...]] = ("cmaes",)
     parameters: ClassVar[dict[str, Any]] = {
         "margin": MARGIN,
@@ -159,25 +171,30 @@ class ClosestStable(Solver):
         self, problem: Problem, objective: Objective, rng: np.random.Generator
     ) -> np.ndarray:
         settings = Settings.of(self.params, problem.target_turning)
-        inverse = natural_from_turning(problem.target_turning, problem.dl_over_lgb, problem.theta0)
+        if problem.scene is None:
+            inverse = natural_from_turning(problem.target_turning, problem.dl_over_lgb,
+                                           problem.theta0)
+            holds, start = inverse.stable, inverse.natural
+        else:
+            holds, start = True, scene_start(problem.target, problem.dl_over_lgb, problem.scene)
         best: MarginDesign | None = None
         try:
-            if inverse.stable:
-                best = DesignCheck(problem, objective, settings.margin).if_holds(inverse.natural)
-                if best is not None and best.error <= EXACT_ERROR:
+            if holds:
+                best = DesignCheck(problem, objective, settings.margin).if_holds(start)
+                if _exact(best):
                     return best.natural
                 best = settings.kept(best)
             time_share, evals_share = (float(x) for x in self.params["global_share"])
             global_rng = rng.spawn(1)[0]
             with objective.share(evals_share, time_share) as part:
-                for design in global_search(problem, part, global_rng, best, settings):
-                    best = design
-            with objective.share(float(self.params["local_share"])) as part:
-                for design in local_search(problem, part, rng, best, settings, inverse.natural):
-                    best = design
-            if best is not None:
-                for design in polish(problem, objective, rng, best, settings):
-                    best = design
+                best = _until_exact(global_search(problem, part, global_rng, best, settings),
+                                    best)
+            if problem.scene is None and not _exact(best):
+                with objective.share(float(self.params["local_share"])) as part:
+                    best = _until_exact(local_search(problem, part, rng, best, settings,
+                                                     start), best)
+            if best is not None and not _exact(best):
+                best = _until_exact(polish(problem, objective, rng, best, settings), best)
         except BudgetExhausted:
             if best is None:
                 raise
@@ -187,6 +204,22 @@ class ClosestStable(Solver):
         if settings.smooth is not None:
             self.message = smooth_message(settings.smooth, best.natural)
         return best.natural
+
+
+def _exact(design: MarginDesign | None) -> bool:
+    """``design`` meets the target within :data:`EXACT_ERROR`: the search stops there."""
+    return design is not None and design.error <= EXACT_ERROR
+
+
+def _until_exact(designs: Iterator[MarginDesign], best: MarginDesign | None
+                 ) -> MarginDesign | None:
+    """The last of a stage's ``designs`` (each closer than the one before), or ``best`` where
+    it yields none; the stage stops at the first that is exact (:func:`_exact`)."""
+    for design in designs:
+        best = design
+        if _exact(best):
+            break
+    return best
 
 
 def smooth_message(rule: SmoothRule, natural: np.ndarray) -> str:

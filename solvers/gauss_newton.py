@@ -8,6 +8,8 @@ the residual is augmented by a smoothness penalty on the natural turning angles 
 follows the discrepancy principle. A fit without noise that ends at a stationary point short
 of the target (no rod holds it) is followed, while budget is left, by further runs from the best
 shape perturbed by ``spread`` radians; a regularised fit is the answer at its stationary point.
+In a scene (docs/physics.md, section 10), held far ends included, the Jacobian is the scene's
+and the start its closed form (a held rod's: the least-stress member of its family).
 """
 
 from __future__ import annotations
@@ -75,6 +77,7 @@ class GaussNewton(Solver):
 
     name = "gauss-newton"
     family = "gradient"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     parameters: ClassVar[dict[str, Any]] = {
         "start": "statics",
         "noise": "stated",

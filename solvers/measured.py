@@ -11,7 +11,9 @@ fitted too, and the answer is a :class:`~rodbench.benchmark.problem.ClampedDesig
 clamp. The fitted shape's closed-form natural shape (docs/physics.md, section 4) is the design
 when the rod holds it; a problem without measured points, or a fitted shape no rod holds, goes
 to ``statics``. The target's own closed form is evaluated first, so a fit cut short by the
-time limit still answers a design.
+time limit still answers a design. In a clamped-free scene (docs/physics.md, section 10) the
+closed form and the refinement are the scene's. A rod held at both ends is not claimed: the
+fitted shape's far end moves with the fit, off the support, where no held rod takes it.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ class Measured(Solver):
 
     name = "measured"
     family = "exact"
+    scenes = ("default", "clamped-free")
     parameters: ClassVar[dict[str, Any]] = {"noise": "estimated"}
     search_space: ClassVar[dict[str, Any]] = {"noise": Choice(("estimated", "stated"))}
 
@@ -64,7 +67,8 @@ class Measured(Solver):
             clamp_point=tuple(problem.target[0]) if known else None,
             clamp_angle=problem.theta0 if known else None,
         )
-        inverse = natural_from_turning(fit.turning, problem.dl_over_lgb, fit.clamp_angle)
+        inverse = natural_from_turning(fit.turning, problem.dl_over_lgb, fit.clamp_angle,
+                                       scene=problem.scene)
         if inverse.stable:
             if known:
                 eq = objective.equilibrium(inverse.natural)
@@ -88,4 +92,4 @@ def _statics_design(
     else its refinement (:func:`rodbench.inverse.refinement.refine`)."""
     if target.stable:
         return target.natural
-    return refine(objective, problem.target, problem.dl_over_lgb, rng, scene=problem.scene)
+    return refine(objective, problem.target, problem.dl_over_lgb, rng)

@@ -5,7 +5,9 @@ Jacobian is the implicit-function-theorem Jacobian of the forward model times th
 ``d dthbar / dp`` (:mod:`rodbench.inverse.space_fit`). It starts from the space's fit of the
 closed-form design, then of the target's turning angles, then from the best fit perturbed in
 the box while budget is left. On a problem without a space it searches every turning angle
-(the ``turning`` space): an unregularised ``gauss-newton``.
+(the ``turning`` space): an unregularised ``gauss-newton``. In a scene (docs/physics.md,
+section 10, held far ends included) the Jacobian and the closed-form start are the scene's; the
+``thickness`` space sets the scene itself and takes a problem without one.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ class SpaceLM(Solver):
 
     name = "space-lm"
     family = "gradient"
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     searches_spaces = True
     parameters: ClassVar[dict[str, Any]] = {"max_iter": LM_ITERATIONS, "starts": None,
                                             "spread": 0.02}
@@ -53,7 +56,7 @@ class SpaceLM(Solver):
         space, p = view.space, self.params
         lsq = SpaceLeastSquares(view, base.target, base.dl_over_lgb, int(p["max_iter"]))
         fit = fit_in_space(lsq, default_starts(space, base.target_turning, base.theta0,
-                                               base.dl_over_lgb))
+                                               base.dl_over_lgb, view.scene))
         runs = 0
         span = space.upper - space.lower
         while not view.solved and (p["starts"] is None or runs < p["starts"]):

@@ -37,8 +37,8 @@ class Statics(Solver):
     design they reach.
 
     In a clamped-free scene (docs/physics.md, section 10) the closed form takes the moment of
-    the scene's loads beyond each node; the refinement's exact Jacobian is the default
-    scene's, so there an unheld target's closed form is the answer, with the message.
+    the scene's loads beyond each node, and an unheld target goes to the same refinement with
+    the scene's exact Jacobian (:mod:`rodbench.model.sensitivity`).
 
     In the ``thickness`` design space (docs/physics.md, section 12) the closed form is the
     bottom-up moment balance of the radii (:func:`rodbench.inverse.space_fit.moment_balance`),
@@ -66,15 +66,9 @@ class Statics(Solver):
         inverse = closed_form(problem.target, problem.dl_over_lgb, problem.scene)
         if inverse.stable:
             return inverse.natural
-        if problem.scene is not None:
-            self.message = ("no rod holds the target: it is not a stable equilibrium of its "
-                            "closed-form natural shape (smallest pivot "
-                            f"{inverse.smallest_pivot:.3g}); answered that closed form, as a "
-                            "scene has no refinement yet")
-            return inverse.natural
         self.message = unheld_message(inverse)
         return refine(objective, problem.target, problem.dl_over_lgb, rng,
-                      int(self.params["max_iter"]), problem.scene)
+                      int(self.params["max_iter"]))
 
     def _held(self, problem: Problem) -> np.ndarray:
         """The member of a held target's family the criterion picks (class notes)."""

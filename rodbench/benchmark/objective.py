@@ -153,6 +153,11 @@ class Objective(CountedObjective):
         return self.problem.n_nodes - 2
 
     @property
+    def scene(self) -> Scene | None:
+        """The problem's scene, the one every candidate is solved in (None: the default)."""
+        return self.problem.scene
+
+    @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of the unknowns, each shape (dimension,): the turning
         angles the forward model takes, ``|dthbar| < pi``."""

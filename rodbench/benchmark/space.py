@@ -41,6 +41,7 @@ from rodbench.model.design_space import (
 )
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.metrics import node_residuals
+from rodbench.model.scene import Scene
 
 __all__ = ["FIT_EVALS", "FIT_EXACT", "FIT_TOL", "MAX_TURNING", "SPACE_KINDS", "ArcsSpace",
            "DesignSpace", "SolverBox", "SpaceObjective", "SpaceProblem", "SplineSpace",
@@ -121,6 +122,11 @@ class SpaceObjective(CountedObjective):
         self.budget = base.budget
         self.best_parameters: np.ndarray | None = None
         self._best = math.inf
+
+    @property
+    def scene(self) -> Scene | None:
+        """The problem's scene (a space that sets the scene sets it per candidate instead)."""
+        return self.base.problem.scene
 
     @property
     def dimension(self) -> int:

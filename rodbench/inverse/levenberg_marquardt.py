@@ -12,7 +12,8 @@ over unknowns ``x`` by damped Gauss-Newton steps ``(J^T J + alpha R^T R + mu D) 
 :class:`LevenbergMarquardt` is the problem of a target's nodes: ``x`` the natural turning
 angles, ``r = (X(x) - Xhat) / L`` the node residuals of the forward model and ``R = D2`` the
 second differences along the rod; the Jacobian comes from the implicit-function theorem at
-each equilibrium (:mod:`rodbench.model.sensitivity`), so an iteration costs one forward solve.
+each equilibrium in the objective's scene (:mod:`rodbench.model.sensitivity`, held far ends
+included), so an iteration costs one forward solve.
 ``alpha`` is chosen by the discrepancy principle where a noise level is known
 (:func:`~rodbench.inverse.regularisation.discrepancy_principle`, docs/physics.md, section 4.2).
 """
@@ -213,7 +214,8 @@ class LevenbergMarquardt:
     Parameters
     ----------
     objective : TurningObjective
-        The counted objective; its ``dimension`` is the number of unknowns.
+        The counted objective; its ``dimension`` is the number of unknowns, its ``scene``
+        the Jacobian's.
     target : ndarray, shape (N, 2)
         The target's nodes, units of ``dl``, node 0 at the origin.
     dl_over_lgb : float
@@ -246,7 +248,7 @@ class LevenbergMarquardt:
 
     def jacobian(self, fit: NaturalFit) -> np.ndarray:
         """``dr/dx`` from the equilibrium of ``fit``: no further forward solve."""
-        return residual_jacobian(fit.eq, fit.natural, self.dl_over_lgb)
+        return residual_jacobian(fit.eq, fit.natural, self.dl_over_lgb, self.objective.scene)
 
     def project(self, natural: np.ndarray) -> np.ndarray:
         """:func:`clip_natural`: the forward model needs turning angles below ``pi``."""

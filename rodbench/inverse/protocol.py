@@ -14,6 +14,7 @@ import numpy as np
 
 from rodbench.model.design_space import DesignSpace
 from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.scene import Scene
 
 
 class TurningObjective(Protocol):
@@ -29,6 +30,11 @@ class TurningObjective(Protocol):
         """The best candidate so far meets the target to round-off."""
         ...
 
+    @property
+    def scene(self) -> Scene | None:
+        """The scene every candidate is solved in (None: the default)."""
+        ...
+
     def equilibrium(self, natural_turning: np.ndarray) -> Equilibrium:
         """The forward solve of one candidate (counts one)."""
         ...
@@ -42,6 +48,11 @@ class ParameterObjective(Protocol):
     @property
     def solved(self) -> bool:
         """The best candidate so far meets the target to round-off."""
+        ...
+
+    @property
+    def scene(self) -> Scene | None:
+        """The problem's scene (None: the default)."""
         ...
 
     def evaluate_parameters(self, p: np.ndarray) -> tuple[Equilibrium, float]:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from rodbench.inverse.closed_form import InverseResult, natural_from_turning
+from rodbench.inverse.held import held_family
 from rodbench.inverse.levenberg_marquardt import (
     LM_ITERATIONS,
     LevenbergMarquardt,
@@ -38,6 +39,19 @@ def closed_form(target: np.ndarray, dl_over_lgb: float,
                                 scene=scene)
 
 
+def scene_start(target: np.ndarray, dl_over_lgb: float, scene: Scene | None) -> np.ndarray:
+    """The natural shape a fit of the target's nodes starts from: the closed form, and for a
+    rod held at both ends the least-stress member of its family of exact designs
+    (:func:`rodbench.inverse.held.held_family`, the least-squares optimum of its criterion,
+    no forward solve)."""
+    if scene is None or scene.support == "clamped-free":
+        return closed_form(target, dl_over_lgb, scene).natural
+    theta0, turning, _ = xy_to_turning(target)
+    family = held_family(turning, theta0, dl_over_lgb, scene)
+    matrix, rhs = family.criterion("least-stress")
+    return family.natural(np.linalg.lstsq(matrix, rhs, rcond=None)[0])
+
+
 def unheld_message(inverse: InverseResult) -> str:
     """What a solver says when the certificate of ``inverse`` fails and it refines."""
     return (
@@ -47,11 +61,12 @@ def unheld_message(inverse: InverseResult) -> str:
     )
 
 
-def fit_from_closed_form(lm: LevenbergMarquardt, scene: Scene | None = None) -> NaturalFit:
-    """Unregularised fit from the closed form (in ``scene``); where it misses the target (RMS
-    above :data:`EXACT_RMS`), also from the target's turning angles, the better of the two."""
-    inverse = closed_form(lm.target, lm.dl_over_lgb, scene)
-    fit = lm.run(lm.evaluate(clip_natural(inverse.natural), 0.0), 0.0)
+def fit_from_closed_form(lm: LevenbergMarquardt) -> NaturalFit:
+    """Unregularised fit from the closed form in the objective's scene (:func:`scene_start`);
+    where it misses the target (RMS above :data:`EXACT_RMS`), also from the target's turning
+    angles, the better of the two."""
+    start = scene_start(lm.target, lm.dl_over_lgb, lm.objective.scene)
+    fit = lm.run(lm.evaluate(clip_natural(start), 0.0), 0.0)
     if fit.rms > EXACT_RMS:
         other = lm.run(lm.evaluate(clip_natural(xy_to_turning(lm.target)[1]), 0.0), 0.0)
         fit = min(fit, other, key=_cost)
@@ -82,13 +97,12 @@ def refine(
     dl_over_lgb: float,
     rng: np.random.Generator,
     max_iter: int = LM_ITERATIONS,
-    scene: Scene | None = None,
 ) -> np.ndarray:
-    """The closest stable design the refinement of the target's nodes ``target`` reaches:
-    :func:`fit_from_closed_form`, then :func:`restart` until the target is met or the budget
-    ends it."""
+    """The closest stable design the refinement of the target's nodes ``target`` reaches, in
+    the objective's scene: :func:`fit_from_closed_form`, then :func:`restart` until the target
+    is met or the budget ends it."""
     lm = LevenbergMarquardt(objective, target, dl_over_lgb, max_iter)
-    return restart(lm, fit_from_closed_form(lm, scene), rng)[0].natural
+    return restart(lm, fit_from_closed_form(lm), rng)[0].natural
 
 
 def _cost(fit: NaturalFit) -> float:

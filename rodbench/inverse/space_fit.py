@@ -30,11 +30,14 @@ from rodbench.inverse.levenberg_marquardt import (
     levenberg_marquardt,
 )
 from rodbench.inverse.protocol import ParameterObjective
+from rodbench.inverse.refinement import scene_start
 from rodbench.model.design_space import DesignSpace, ThicknessSpace
 from rodbench.model.equilibrium import Equilibrium
+from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import node_residuals
 from rodbench.model.parameters import gravity_weight
 from rodbench.model.profile import edge_sections
+from rodbench.model.scene import Scene
 
 BOUND_RTOL = 1e-6
 """Relative distance outside the radius bounds at which the moment balance's profile counts
@@ -89,7 +92,8 @@ class SpaceLeastSquares:
         """The space's exact ``dr/dp`` (:meth:`DesignSpace.residual_jacobian`: in a space of
         the natural shape ``residual_jacobian(eq) @ space.jacobian(p)``, in the thickness
         space the sensitivity to the radii): no further forward solve."""
-        return self.space.residual_jacobian(fit.eq, fit.x, self.dl_over_lgb)
+        return self.space.residual_jacobian(fit.eq, fit.x, self.dl_over_lgb,
+                                            self.objective.scene)
 
     def project(self, p: np.ndarray) -> np.ndarray:
         """``p`` clipped into the space's bounds."""
@@ -106,18 +110,22 @@ class SpaceLeastSquares:
 
 
 def default_starts(space: DesignSpace, turning: np.ndarray, theta0: float,
-                   dl_over_lgb: float) -> list[np.ndarray]:
+                   dl_over_lgb: float, scene: Scene | None = None) -> list[np.ndarray]:
     """The space's fits (:meth:`DesignSpace.fit`) of the closed-form design
-    (docs/physics.md, section 4) of the target's turning angles ``turning`` and of those
-    angles themselves: where a design of the space holds the target exactly, the first is it.
+    (docs/physics.md, sections 4 and 10, in ``scene``: :func:`~rodbench.inverse.refinement.
+    scene_start`) of the target's turning angles ``turning`` and of those angles themselves:
+    where a design of the space holds the target exactly, the first is it.
     In a space that sets the scene (the thickness space) its projection of the target
     (:meth:`DesignSpace.fit_target`: the moment balance, clipped into the bounds) and the
     reference rod."""
     if space.designs_scene:
         return [space.fit_target(turning, theta0, dl_over_lgb),
                 space.clip(np.ones(space.dimension))]
-    closed = natural_from_turning(turning, dl_over_lgb, theta0)
-    natural = np.clip(closed.natural, -math.pi + 1e-3, math.pi - 1e-3)
+    if scene is None:
+        closed = natural_from_turning(turning, dl_over_lgb, theta0).natural
+    else:
+        closed = scene_start(turning_to_xy(turning, theta0), dl_over_lgb, scene)
+    natural = np.clip(closed, -math.pi + 1e-3, math.pi - 1e-3)
     return [space.fit(natural), space.fit(turning)]
 
 

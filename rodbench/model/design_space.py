@@ -144,11 +144,12 @@ class DesignSpace:
         own turning angles."""
         return self.fit(turning)
 
-    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray,
-                          dl_over_lgb: float) -> np.ndarray:
+    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray, dl_over_lgb: float,
+                          scene: Scene | None = None) -> np.ndarray:
         """Exact Jacobian of the node residuals with respect to ``p`` at the equilibrium
-        ``eq`` of ``p``, shape (2N, d): ``(dr / d dthbar)(d dthbar / dp)`` (section 12)."""
-        return residual_jacobian(eq, self.turning(p), dl_over_lgb) @ self.jacobian(p)
+        ``eq`` of ``p`` in ``scene`` (None: the default), shape (2N, d):
+        ``(dr / d dthbar)(d dthbar / dp)`` (section 12)."""
+        return residual_jacobian(eq, self.turning(p), dl_over_lgb, scene) @ self.jacobian(p)
 
     def clip(self, p: np.ndarray) -> np.ndarray:
         """``p`` clipped into the bounds."""
@@ -447,8 +448,9 @@ class ThicknessSpace(DesignSpace):
         ratio = np.sqrt(x[1:])
         return self.clip(np.where(np.isnan(ratio), 1.0, ratio))
 
-    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray,
-                          dl_over_lgb: float) -> np.ndarray:
+    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray, dl_over_lgb: float,
+                          scene: Scene | None = None) -> np.ndarray:
+        """The sensitivity to the radii; the space sets the scene, so ``scene`` is unused."""
         return section_jacobian(eq, self.natural, dl_over_lgb, self.clip(p))
 
     def describe(self, p: np.ndarray, length: float) -> dict[str, object]:

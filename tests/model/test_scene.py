@@ -3,6 +3,8 @@ references, the default scene's dispatch, and the checks of bad scenes."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from energy_reference import fd_gradient, fd_hessian
@@ -234,7 +236,7 @@ def scene_problem(n=12, seed=0):
                    natural=natural, feasible=True, scene=scene)
 
 
-def test_statics_and_bottom_up_design_a_scene_and_a_default_scene_solver_refuses_it():
+def test_statics_bottom_up_and_gauss_newton_design_a_scene_and_bottom_up_refuses_a_held_one():
     from rodbench.benchmark.solver import run_solver
 
     problem = scene_problem()
@@ -242,8 +244,12 @@ def test_statics_and_bottom_up_design_a_scene_and_a_default_scene_solver_refuses
     assert exact.score.error < 1e-12 and exact.score.stable
     searched = run_solver("bottom-up", problem, seed=1, budget_evals=20000)
     assert searched.score.error < 1e-6 and searched.score.stable
-    with pytest.raises(InputError, match="designs for the default scenes"):
-        run_solver("gauss-newton", problem, budget_evals=10)
+    fitted = run_solver("gauss-newton", problem, budget_evals=10)
+    assert fitted.score.error < 1e-12 and fitted.score.stable and fitted.n_evals <= 2
+    held = replace(problem, scene=Scene(support="clamped-pinned",
+                                        far_end=tuple(problem.target[-1] / (problem.n_nodes - 1))))
+    with pytest.raises(InputError, match="designs for the default, clamped-free scenes"):
+        run_solver("bottom-up", held, budget_evals=10)
 
 
 @pytest.mark.parametrize("family", ["tip-loaded", "tapered", "buoyant"])
