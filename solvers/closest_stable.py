@@ -54,7 +54,6 @@ closest so far.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from typing import Any, ClassVar
 
 import numpy as np
@@ -187,14 +186,21 @@ class ClosestStable(Solver):
             time_share, evals_share = (float(x) for x in self.params["global_share"])
             global_rng = rng.spawn(1)[0]
             with objective.share(evals_share, time_share) as part:
-                best = _until_exact(global_search(problem, part, global_rng, best, settings),
-                                    best)
+                for design in global_search(problem, part, global_rng, best, settings):
+                    best = design
+                    if _exact(best):
+                        break
             if problem.scene is None and not _exact(best):
                 with objective.share(float(self.params["local_share"])) as part:
-                    best = _until_exact(local_search(problem, part, rng, best, settings,
-                                                     start), best)
+                    for design in local_search(problem, part, rng, best, settings, start):
+                        best = design
+                        if _exact(best):
+                            break
             if best is not None and not _exact(best):
-                best = _until_exact(polish(problem, objective, rng, best, settings), best)
+                for design in polish(problem, objective, rng, best, settings):
+                    best = design
+                    if _exact(best):
+                        break
         except BudgetExhausted:
             if best is None:
                 raise
@@ -209,17 +215,6 @@ class ClosestStable(Solver):
 def _exact(design: MarginDesign | None) -> bool:
     """``design`` meets the target within :data:`EXACT_ERROR`: the search stops there."""
     return design is not None and design.error <= EXACT_ERROR
-
-
-def _until_exact(designs: Iterator[MarginDesign], best: MarginDesign | None
-                 ) -> MarginDesign | None:
-    """The last of a stage's ``designs`` (each closer than the one before), or ``best`` where
-    it yields none; the stage stops at the first that is exact (:func:`_exact`)."""
-    for design in designs:
-        best = design
-        if _exact(best):
-            break
-    return best
 
 
 def smooth_message(rule: SmoothRule, natural: np.ndarray) -> str:

@@ -22,6 +22,7 @@ from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.frame import Shape
+from rodbench.pipeline.options import MEASURE_TOL
 
 
 @dataclass(frozen=True)
@@ -46,6 +47,8 @@ class ClosedForm:
         Largest node distance between that forward solve and the target, over ``L``.
     length : float
         Rod length ``L``, the target's units.
+    natural_turning : ndarray or None
+        The closed form's natural turning angles (None for a rod held at both ends).
     """
 
     natural_xy: np.ndarray
@@ -54,6 +57,7 @@ class ClosedForm:
     reached: bool
     distance: float
     length: float
+    natural_turning: np.ndarray | None = None
 
     @property
     def note(self) -> str:
@@ -79,7 +83,8 @@ def closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
     """The closed-form design (docs/physics.md, section 4) and its forward solve: the rod
     loaded slowly from the natural state, which reaches the target or settles elsewhere."""
     inverse = natural_from_target(problem.target, problem.dl_over_lgb, scene=problem.scene)
-    eq = solve_scene(inverse.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
+    eq = solve_scene(inverse.natural, problem.dl_over_lgb, problem.theta0, problem.scene,
+                     tol=MEASURE_TOL)
     reached = bool(inverse.stable and eq.ok and error_eq7(eq.xy, problem.target) <= tolerance)
     return ClosedForm(
         natural_xy=shape.to_frame(turning_to_xy(inverse.natural, shape.theta0)),
@@ -88,6 +93,7 @@ def closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
         reached=reached,
         distance=max_deviation(eq.xy, problem.target),
         length=shape.length,
+        natural_turning=inverse.natural,
     )
 
 

@@ -22,6 +22,12 @@ from rodbench.validation import check_budgets, check_count, check_real
 
 EXACT_TOLERANCE = 1e-9
 """Eq. (7) error within which a design reaches an exact (noise-free) target."""
+MEASURE_TOL = 1e-13
+"""Convergence tolerance of the forward solves that judge a design (the closed form's loaded
+rod and the answer's): the default 1e-11 leaves a node error of about the residual over the
+smallest pivot, so near a soft mode (pivot 5e-3 on a hair-like strand) a closed form that is
+exact lands 1.8e-9 from its target, over the exact tolerance; one more Newton step takes it to
+round-off (5e-17)."""
 NOISE_TOLERANCE = 2.0
 """A measured target's tolerance in units of its noise ``sigma`` (per coordinate, over ``L``):
 points off the rod by ``sigma`` per coordinate lie ``sqrt(pi / 2) sigma = 1.25 sigma`` from it on

@@ -20,12 +20,12 @@ from rodbench.benchmark.solver import SolveResult
 from rodbench.inverse.margin import assess_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.metrics import error_eq7
+from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.pipeline.contact import DesignContact
 from rodbench.pipeline.frame import Shape
-from rodbench.pipeline.options import DesignOptions
+from rodbench.pipeline.options import MEASURE_TOL, DesignOptions
 from rodbench.pipeline.verdict import verdict_of
 
 if TYPE_CHECKING:
@@ -270,9 +270,11 @@ def measure(
 ) -> DesignResult:
     """The design in the target's frame, its deformed shape, the summary numbers and the
     verdict."""
-    deformed = solve_scene(solved.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
+    deformed = solve_scene(solved.natural, problem.dl_over_lgb, problem.theta0, problem.scene,
+                           tol=MEASURE_TOL)
     holds_margin, margin_error = margin_check(solved.natural, problem, options.margin)
-    error, deviation = solved.score.error, solved.score.max_deviation
+    xy = deformed.xy + problem.target[0]
+    error, deviation = error_eq7(xy, problem.target), max_deviation(xy, problem.target)
     return DesignResult(
         natural_xy=shape.to_frame(turning_to_xy(solved.natural, shape.theta0)),
         deformed=shape.to_frame(deformed.xy),

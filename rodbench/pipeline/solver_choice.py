@@ -2,8 +2,9 @@
 
 ``solver="auto"`` is made concrete from what the closed form found (docs/physics.md, sections
 4 and 7): Gauss-Newton where its design holds the target and the rod loaded slowly from it
-reaches it, ``closest-stable`` elsewhere, the closed form of the scene in a scene, and
-Levenberg-Marquardt over the parameters in a design space.
+reaches it, ``closest-stable`` elsewhere; in a scene the closed form of the scene where it
+holds the target and its loaded rod reaches it, ``closest-stable`` elsewhere; and
+Levenberg-Marquardt over the parameters in a design space, in a scene or not.
 """
 
 from __future__ import annotations
@@ -26,8 +27,10 @@ INFEASIBLE_SOLVER = "closest-stable"
 holds it but the loaded rod settles on another branch (docs/physics.md, section 7): the
 closest design whose loaded path reaches a stable shape with the stiffness margin."""
 SCENE_SOLVER = "statics"
-"""What ``solver="auto"`` runs in a scene: the closed form of docs/physics.md, section 10,
-with its stability certificate."""
+"""What ``solver="auto"`` runs in a scene where the scene's closed form (docs/physics.md,
+section 10; for a rod held at both ends the member of its family the criterion picks) holds
+the target and its loaded rod reaches it: no forward solve beyond that check. Elsewhere
+``auto`` runs :data:`INFEASIBLE_SOLVER` in the scene."""
 DESIGN_SMOOTH = True
 """The ``smooth`` hyperparameter a design passes to a solver that takes it (``closest-stable``):
 a design is made, so its closest answer keeps to smooth natural shapes
@@ -40,17 +43,18 @@ parameters with exact sensitivities, from the space's fit of the closed-form des
 
 def choose_solver(options: DesignOptions, closed_form: ClosedForm, in_scene: bool,
                   in_space: bool) -> DesignOptions:
-    """``auto`` made concrete: :data:`SCENE_SOLVER` in a scene, :data:`SPACE_SOLVER` in a
-    design space, else :data:`AUTO_SOLVER` where the closed-form design holds the target and
-    its loaded rod reaches it, else :data:`INFEASIBLE_SOLVER`. A named solver stays."""
+    """``auto`` made concrete: :data:`SPACE_SOLVER` in a design space; else where the
+    closed-form design holds the target and its loaded rod reaches it :data:`SCENE_SOLVER` in
+    a scene and :data:`AUTO_SOLVER` without one; else :data:`INFEASIBLE_SOLVER`. A named
+    solver stays."""
     if options.solver is not None:
         return options
-    if in_scene:
-        name = SCENE_SOLVER
-    elif in_space:
+    if in_space:
         name = SPACE_SOLVER
+    elif not (closed_form.stable and closed_form.reached):
+        name = INFEASIBLE_SOLVER
     else:
-        name = AUTO_SOLVER if closed_form.stable and closed_form.reached else INFEASIBLE_SOLVER
+        name = SCENE_SOLVER if in_scene else AUTO_SOLVER
     available_solver(name)
     return replace(options, solver=name, label=name)
 

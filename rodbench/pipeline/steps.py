@@ -31,7 +31,7 @@ from rodbench.inverse.contact_free import contact_free_design
 from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.design_space import parse_space
 from rodbench.model.scene import Scene
-from rodbench.pipeline.closed_form import closed_form, held_closed_form
+from rodbench.pipeline.closed_form import ClosedForm, closed_form, held_closed_form
 from rodbench.pipeline.contact import ContactRadius, DesignContact, find_contact
 from rodbench.pipeline.frame import Shape
 from rodbench.pipeline.options import DesignOptions, tolerance
@@ -98,14 +98,11 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     Raises
     ------
     InputError
-        A design space with a scene, or a space that is not one of natural shapes; a held
-        target whose far end is not at the far support.
+        A space that is not one of natural shapes; a held target whose far end is not at the
+        far support.
     """
     shape, fit = request.shape, request.fit
     problem = request.problem(options.seed)
-    if request.space is not None and request.scene is not None:
-        raise InputError("a design space is for a uniform rod under its own weight only: "
-                         "give a space or a scene, not both")
     design_space = None if request.space is None else parse_space(request.space,
                                                                   problem.n_nodes)
     if design_space is not None and design_space.designs_scene:
@@ -128,20 +125,38 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                         budget_evals=options.budget_evals, budget_work=options.budget_work,
                         time_limit=options.time_limit, space=design_space)
     result = measure(shape, problem, solved, options, form, limit, fit)
-    if family is not None:
-        result = replace(result, held=family.to_dict())
-    if design_space is not None:
-        result = replace(result, space=space_summary(design_space, solved.parameters,
-                                                     shape.length))
 
     def remeasure(natural: np.ndarray) -> DesignResult:
         return measure(shape, problem, replace(solved, natural=natural,
                                                score=problem.score(natural)),
                        options, form, limit, fit)
 
+    if design_space is None:
+        result = keep_closed_form(result, form, remeasure)
+    if family is not None:
+        result = replace(result, held=family.to_dict())
+    if design_space is not None:
+        result = replace(result, space=space_summary(design_space, solved.parameters,
+                                                     shape.length))
     settled = settle_contact(result, problem, request.radius, options.margin, remeasure,
                              avoid=design_space is None)
     return limit_strain(settled, request.radius, request.yield_strain, request.scene)
+
+
+def keep_closed_form(result: DesignResult, form: ClosedForm,
+                     remeasure: Callable[[np.ndarray], DesignResult]) -> DesignResult:
+    """``result``, or where it misses the target and the closed form reaches it, the closed
+    form measured (``remeasure``): a search's iterations are judged by the counted objective's
+    forward solves, whose tolerance leaves about 1e-9 near a soft mode, and can step off the
+    exact design there."""
+    if result.reached or not form.reached or form.natural_turning is None:
+        return result
+    closed = remeasure(form.natural_turning)
+    if not closed.reached:
+        return result
+    return replace(closed, message=joined(result.message, "answered the closed form, which "
+                                          "reaches the target where the search's design "
+                                          f"missed it by {result.error:.2g}"))
 
 
 def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:
