@@ -7,6 +7,9 @@ or as ``dl_over_lgb``), :func:`load_results` and :func:`write_report` for run fo
 :func:`blackbox` and :mod:`rodbench.interop` for optimisers and frameworks outside rodbench.
 """
 
+from collections.abc import Sequence
+from typing import Any
+
 from rodbench import interop
 from rodbench.api import (
     Designability,
@@ -41,12 +44,14 @@ from rodbench.model.metrics import error_eq7, max_deviation, turning_rms_error
 from rodbench.model.parameters import Rod, dl_over_lgb_from_physical, gravito_bending_length
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
+from rodbench.pipeline.many import DesignFailure, design_in_order
 from rodbench.runner.suite_run import run_suite
 from rodbench.version import __version__
 
 __all__ = [
     "BlackBox",
     "BudgetExhausted",
+    "DesignFailure",
     "DesignResult",
     "Designability",
     "Equilibrium",
@@ -60,6 +65,7 @@ __all__ = [
     "cantilever_elastica",
     "check_shape",
     "design",
+    "design_many",
     "designable",
     "dl_over_lgb_from_physical",
     "edge_angles",
@@ -88,3 +94,12 @@ __all__ = [
     "write_shape_csv",
     "xy_to_turning",
 ]
+
+
+def design_many(targets: Sequence[Any], *, workers: int | None = None,
+                **kwargs: Any) -> list[Any]:
+    """:func:`design` of every target with the same ``kwargs``, over ``workers`` processes
+    (default: every core), the answers in input order; a target whose design raises is
+    answered by a :class:`DesignFailure` and the others go on
+    (:func:`rodbench.pipeline.many.design_in_order`)."""
+    return design_in_order(design, targets, workers, **kwargs)

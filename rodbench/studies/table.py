@@ -17,6 +17,7 @@ from rodbench.studies import (
     solvers,
     spaces,
     stability,
+    strands,
 )
 from rodbench.studies.study import Study
 
@@ -31,5 +32,6 @@ STUDIES: tuple[Study, ...] = (
     bottom_up.STUDY,
     convergence.STUDY,
     peer_designs.STUDY,
+    strands.STUDY,
 )
 """Every study of ``rodbench bench``; each row's ``name`` is its sub-command."""
