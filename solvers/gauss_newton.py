@@ -60,6 +60,10 @@ class GaussNewton(Solver):
         the budget allows.
     spread : float
         Standard deviation of the perturbation of a further start, radians.
+    tolerance : float or None
+        RMS node residual over ``L`` at which an unregularised fit stops, and no further run
+        starts: a design's tolerance (``rodbench design`` passes it for a target it takes as
+        exact, whose eq. 7 error is at most the RMS). None: round-off (1e-15).
 
     Notes
     -----
@@ -85,6 +89,7 @@ class GaussNewton(Solver):
         "max_iter": LM_ITERATIONS,
         "starts": None,
         "spread": RESTART_SPREAD,
+        "tolerance": None,
     }
     search_space: ClassVar[dict[str, Range | Choice]] = {
         "discrepancy": Range(0.3, 1.5),
@@ -99,6 +104,8 @@ class GaussNewton(Solver):
             raise ValueError(f"start must be 'statics' or 'straight', got {p['start']!r}")
         lm = LevenbergMarquardt(objective, problem.target, problem.dl_over_lgb,
                                 int(p["max_iter"]))
+        if p["tolerance"] is not None:
+            lm.exact_rms = float(p["tolerance"])
         if p["start"] == "straight":
             fit = lm.run(lm.evaluate(np.zeros(objective.dimension), 0.0), 0.0)
         else:

@@ -81,10 +81,12 @@ def restart(
     starts: int | None = None,
 ) -> tuple[NaturalFit, int]:
     """Unregularised runs from ``fit`` perturbed by ``N(0, spread^2)`` radians, each from the
-    best fit so far, until the objective counts the target met or ``starts`` runs (``None``:
-    until the budget ends them). Returns the best fit and the number of runs."""
+    best fit so far, until the objective counts the target met, the best fit is exact
+    (``lm.exact_rms``) or ``starts`` runs (``None``: until the budget ends them). Returns the
+    best fit and the number of runs."""
     runs = 0
-    while not lm.objective.solved and (starts is None or runs < starts):
+    while (not lm.objective.solved and fit.rms > lm.exact_rms
+           and (starts is None or runs < starts)):
         start = clip_natural(fit.natural + rng.normal(0.0, spread, fit.natural.size))
         fit = min(fit, lm.run(lm.evaluate(start, 0.0), 0.0), key=_cost)
         runs += 1

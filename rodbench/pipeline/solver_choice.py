@@ -60,11 +60,14 @@ def choose_solver(options: DesignOptions, closed_form: ClosedForm, in_scene: boo
 
 
 def solver_params(options: DesignOptions, resampled: bool, length: float,
-                  criterion: str | None, contact_radius: float | None = None) -> dict[str, Any]:
+                  criterion: str | None, contact_radius: float | None = None,
+                  tolerance: float | None = None) -> dict[str, Any]:
     """Hyperparameters for the solver: a preset's, the margin, a held rod's ``criterion``
     where the solver takes one, :data:`DESIGN_SMOOTH` where it takes ``smooth`` and the preset
     does not set it, the rod's radius in units of ``dl`` where it is known and the solver takes
-    ``contact_radius`` (so that its answer is clear of self-contact), and for a resampled
+    ``contact_radius`` (so that its answer is clear of self-contact), the design's
+    ``tolerance`` (eq. 7 error over ``L``) where the target is not resampled and the solver
+    takes one (it stops once its fit is within it), and for a resampled
     polyline the noise level over the rod
     ``length`` (``"auto"``: the solver estimates it). A fitted target is already smooth: its
     noise went into the fit."""
@@ -78,6 +81,8 @@ def solver_params(options: DesignOptions, resampled: bool, length: float,
         params.setdefault("smooth", DESIGN_SMOOTH)
     if contact_radius is not None and "contact_radius" in parameters:
         params.setdefault("contact_radius", contact_radius)
+    if tolerance is not None and not resampled and "tolerance" in parameters:
+        params.setdefault("tolerance", tolerance)
     if "noise" not in parameters or not resampled:
         return params
     if options.noise is None or options.noise == "auto":

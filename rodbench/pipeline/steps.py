@@ -120,7 +120,8 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     params = solver_params(options, resampled=request.resampled, length=shape.length,
                            criterion=request.criterion if request.held else None,
                            contact_radius=(request.radius.radius / shape.dl
-                                           if request.radius.known else None))
+                                           if request.radius.known else None),
+                           tolerance=limit)
     solved = run_solver(options.solver, problem, params=params, seed=options.seed,
                         budget_evals=options.budget_evals, budget_work=options.budget_work,
                         time_limit=options.time_limit, space=design_space)

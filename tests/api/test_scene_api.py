@@ -142,22 +142,46 @@ def test_show_draws_a_scene_problem(tmp_path, capsys):
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_design_refuses_a_design_space_in_a_scene():
-    with pytest.raises(rodbench.InputError, match="space or a scene, not both"):
-        design(NATURAL, rod=ROD, scene={"tip_mass": 2e-3}, space="arcs:2")
+def test_design_fits_a_design_space_in_a_scene():
+    """An arcs:2 natural shape sagged under a tip mass is designed back in the arcs:2 space,
+    the scene's exact Jacobian in its Levenberg-Marquardt."""
+    from rodbench.model.design_space import parse_space
+
+    arcs = rodbench.turning_to_xy(parse_space("arcs:2", 40).turning(np.array([0.4, 2.0, -1.0])),
+                                  theta0=0.3)
+    scene = {"tip_mass": 0.4}
+    sagged = forward(arcs, dl_over_lgb=0.03, scene=scene)
+    result = design(sagged.xy, dl_over_lgb=0.03, scene=scene, space="arcs:2")
+    assert result.solver == "space-lm" and result.reached and result.error < 1e-9
+    assert np.abs(result.natural_xy - arcs).max() < 1e-6
 
 
-def test_design_says_an_unreached_scene_design_was_not_searched(tmp_path, capsys):
-    """In a scene `auto` runs `statics`, whose closed form a soft curl's loaded rod does not
-    reach: stderr says it misses, and that the design written is statics' own, not a
+CURL = rodbench.turning_to_xy(np.diff(-0.2 - 2.5 * np.linspace(0.0, 1.0, 41) ** 2),
+                              theta0=-0.2)
+"""A soft curl (41 nodes) that no rod holds under a tip mass of 1.8 times its own mass."""
+
+
+def test_auto_searches_where_a_scenes_closed_form_misses():
+    """In a scene `auto` runs the closed form where it reaches the target and `closest-stable`
+    where it does not: on the curl, whose closed form's loaded rod settles 0.61 L away, the
+    search lands at least twice as close, holding the margin."""
+    scene = {"tip_mass": 1.8}
+    closed = design(CURL, dl_over_lgb=0.139, scene=scene, solver="statics")
+    assert not closed.reached and closed.max_deviation > 0.6
+    searched = design(CURL, dl_over_lgb=0.139, scene=scene, budget_evals=4000)
+    assert searched.solver == "closest-stable" and searched.holds_margin
+    assert searched.max_deviation <= 0.5 * closed.max_deviation
+
+
+def test_design_says_an_unreached_statics_scene_design_was_not_searched(tmp_path, capsys):
+    """`--solver statics` in a scene answers the closed form, which a soft curl's loaded rod
+    does not reach: stderr says it misses, and that the design written is statics' own, not a
     searched closest one."""
-    s = np.linspace(0.0, 1.0, 41)
     target = tmp_path / "curl.csv"
-    curl = rodbench.turning_to_xy(np.diff(-0.2 - 2.5 * s**2), theta0=-0.2, dl=0.005)
-    np.savetxt(target, curl, delimiter=",", header="x,y", comments="")
+    np.savetxt(target, CURL * 0.005, delimiter=",", header="x,y", comments="")
     status = main(["design", str(target), "-o", str(tmp_path / "natural.csv"),
                    "--youngs-modulus", "2e6", "--radius", "2e-3", "--density", "1100",
-                   "--tip-mass", "0.002"])
+                   "--tip-mass", "0.002", "--solver", "statics"])
     err = capsys.readouterr().err
     assert status == 0 and "misses the target" in err and "not reached" in err
     assert err.rstrip().endswith("wrote the statics design, which no search refined.")
