@@ -3,7 +3,8 @@
 :func:`design_in_order` runs a design function (``rodbench.design``) on every target, in
 worker processes forked from this one (the Numba kernels hold the GIL, so threads would run
 one at a time; a forked worker inherits the kernels already compiled here), in chunks so that
-each worker takes many targets per round trip. Each worker keeps one BLAS thread: the small
+each worker takes many targets per round trip; the pool is kept for the next call. Each worker
+keeps one BLAS thread: the small
 dense solves of a design (Levenberg-Marquardt's normal equations) run several times slower
 when BLAS threads contend for the same cores. A target whose design raises is answered by a
 :class:`DesignFailure` in its place; the others go on.
@@ -11,11 +12,13 @@ when BLAS threads contend for the same cores. A target whose design raises is an
 
 from __future__ import annotations
 
+import atexit
 import math
 import multiprocessing
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from functools import partial
 from typing import Any
@@ -104,6 +107,30 @@ def design_in_order(design: Callable[..., Any], targets: Sequence[Any],
             return [attempt(item) for item in items]
     workers = min(workers, len(items))
     chunk = max(1, math.ceil(len(items) / (workers * CHUNKS_PER_WORKER)))
-    context = multiprocessing.get_context("fork")
-    with ProcessPoolExecutor(workers, mp_context=context, initializer=_one_blas_thread) as pool:
-        return list(pool.map(attempt, items, chunksize=chunk))
+    try:
+        return list(worker_pool(workers).map(attempt, items, chunksize=chunk))
+    except BrokenProcessPool:  # a worker died (killed, out of memory): once more, fresh
+        _POOLS.pop(workers).shutdown(cancel_futures=True)
+        return list(worker_pool(workers).map(attempt, items, chunksize=chunk))
+
+
+_POOLS: dict[int, ProcessPoolExecutor] = {}
+"""The worker pools of this process by size, kept between calls: forking a process that has
+loaded the kernels costs about 0.2 s on the 2-core machine, a tenth of 1,900 designs."""
+
+
+def worker_pool(workers: int) -> ProcessPoolExecutor:
+    """The pool of ``workers`` forked processes, started on first use and shut down at exit."""
+    if workers not in _POOLS:
+        context = multiprocessing.get_context("fork")
+        _POOLS[workers] = ProcessPoolExecutor(workers, mp_context=context,
+                                              initializer=_one_blas_thread)
+        if len(_POOLS) == 1:
+            atexit.register(_shutdown)
+    return _POOLS[workers]
+
+
+def _shutdown() -> None:
+    for pool in _POOLS.values():
+        pool.shutdown(cancel_futures=True)
+    _POOLS.clear()
