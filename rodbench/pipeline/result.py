@@ -19,6 +19,7 @@ from rodbench.benchmark.problem import Problem
 from rodbench.benchmark.solver import SolveResult
 from rodbench.inverse.margin import assess_margin, perturbed_dl_over_lgb
 from rodbench.inverse.measured import MeasuredFit
+from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy
 from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene_static import solve_scene
@@ -246,12 +247,16 @@ class DesignResult:
         return design_figure(self, ax)
 
 
-def margin_check(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool, float]:
+def margin_check(natural: np.ndarray, problem: Problem, margin: float,
+                 nominal: Equilibrium | None = None) -> tuple[bool, float]:
     """Whether the design holds with the stiffness margin
     (:func:`rodbench.inverse.margin.assess_margin`), and its largest eq. (7) error against the
-    target at ``E`` and ``E (1 -+ margin)``."""
+    target at ``E`` and ``E (1 -+ margin)``; ``nominal`` is the design's equilibrium at ``E``
+    where it is already solved."""
 
     def solve(natural: np.ndarray, dl_over_lgb: float):
+        if nominal is not None and dl_over_lgb == problem.dl_over_lgb:
+            return nominal
         return solve_scene(natural, dl_over_lgb, problem.theta0, problem.scene)
 
     check = assess_margin(natural, problem.dl_over_lgb, margin, solve)
@@ -272,7 +277,7 @@ def measure(
     verdict."""
     deformed = solve_scene(solved.natural, problem.dl_over_lgb, problem.theta0, problem.scene,
                            tol=MEASURE_TOL)
-    holds_margin, margin_error = margin_check(solved.natural, problem, options.margin)
+    holds_margin, margin_error = margin_check(solved.natural, problem, options.margin, deformed)
     xy = deformed.xy + problem.target[0]
     error, deviation = error_eq7(xy, problem.target), max_deviation(xy, problem.target)
     return DesignResult(
