@@ -116,6 +116,7 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                                         options.margin)
     else:
         form = closed_form(shape, problem, limit)
+    auto = options.solver is None
     options = choose_solver(options, form, request.scene is not None, design_space is not None)
     params = solver_params(options, resampled=request.resampled, length=shape.length,
                            criterion=request.criterion if request.held else None,
@@ -132,7 +133,7 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                                                score=problem.score(natural)),
                        options, form, limit, fit)
 
-    if design_space is None:
+    if auto and design_space is None:
         result = keep_closed_form(result, form, remeasure)
     if family is not None:
         result = replace(result, held=family.to_dict())
@@ -146,10 +147,10 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
 
 def keep_closed_form(result: DesignResult, form: ClosedForm,
                      remeasure: Callable[[np.ndarray], DesignResult]) -> DesignResult:
-    """``result``, or where it misses the target and the closed form reaches it, the closed
-    form measured (``remeasure``): a search's iterations are judged by the counted objective's
-    forward solves, whose tolerance leaves about 1e-9 near a soft mode, and can step off the
-    exact design there."""
+    """``result`` of the solver ``auto`` chose, or where it misses the target and the closed
+    form reaches it, the closed form measured (``remeasure``): a search's iterations are
+    judged by the counted objective's forward solves, whose tolerance leaves about 1e-9 near a
+    soft mode, and can step off the exact design there. (A named solver's answer stays.)"""
     if result.reached or not form.reached or form.natural_turning is None:
         return result
     closed = remeasure(form.natural_turning)
