@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.model.continuum import Grid, SmoothCurve, extrapolate, smooth_curve
 from rodbench.model.geometry import turning_to_xy, xy_to_turning
@@ -143,7 +144,15 @@ def run_physical_design(request: DesignRequest, options: DesignOptions,
         natural = _natural_at(discrete.natural_turning, posed.shape, grids[0], shape.origin, s)
         if exact:
             natural = _extrapolated_natural(request, target, grids, natural, s)
-        solved = solve_physical(target.rod(smooth_curve(natural), shape, factor))
+        try:
+            solved = solve_physical(target.rod(smooth_curve(natural), shape, factor))
+        except InputError:  # the curve turns by half a turn within an edge of a finer rod
+            if exact or discrete.closed_form.natural_turning is None:
+                raise
+            discrete = _closed_form_instead(discrete)
+            natural = _natural_at(discrete.natural_turning, posed.shape, grids[0],
+                                  shape.origin, s)
+            solved = solve_physical(target.rod(smooth_curve(natural), shape, factor))
         made = (natural, solved, factor)
         if not exact or _distances(solved.xy, shape).max() <= target.fabrication_tolerance:
             break
@@ -154,6 +163,16 @@ def run_physical_design(request: DesignRequest, options: DesignOptions,
     made_rod = _as_made(replace(discrete, closed_form=closed), shape, target, natural, solved,
                         factor, exact)
     return limit_strain(made_rod, request.radius, request.yield_strain, request.scene)
+
+
+def _closed_form_instead(discrete: DesignResult) -> DesignResult:
+    """The coarsest rod's design with the closed form's natural shape in place of a search's
+    whose curve the finer rods cannot take (it turns by half a turn within one of their
+    edges), and the sentence that says so."""
+    note = ("the search's design turns by more than half a turn within an edge of the finer "
+            "rods that stand for the made rod, so it cannot be made: answered the closed form")
+    return replace(discrete, natural_turning=discrete.closed_form.natural_turning,
+                   verdict=joined(discrete.verdict, note))
 
 
 def _as_made(discrete: DesignResult, shape: Shape, target: PhysicalTarget, natural: np.ndarray,

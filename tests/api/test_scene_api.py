@@ -185,3 +185,14 @@ def test_design_says_an_unreached_statics_scene_design_was_not_searched(tmp_path
     err = capsys.readouterr().err
     assert status == 0 and "misses the target" in err and "not reached" in err
     assert err.rstrip().endswith("wrote the statics design, which no search refined.")
+
+
+def test_a_searched_design_the_made_rod_cannot_take_answers_the_closed_form():
+    """With a material the search runs on the coarsest rod; where its design's curve turns by
+    more than half a turn within an edge of the finer rods (the statics refinement of a curl
+    no rod holds under a 5 g tip mass), the made rod is the closed form's, with the reason."""
+    s = np.linspace(0.0, 1.0, 41)
+    curl = rodbench.turning_to_xy(np.diff(0.3 + 3.0 * s**2), theta0=0.3, dl=0.005)
+    result = design(curl, rod=Rod(1e6, 2e-3, 1100.0), scene={"tip_mass": 0.005},
+                    solver="statics", budget_evals=300)
+    assert not result.reached and "so it cannot be made: answered the closed form" in result.verdict
