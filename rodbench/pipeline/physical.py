@@ -157,12 +157,40 @@ def run_physical_design(request: DesignRequest, options: DesignOptions,
         if not exact or _distances(solved.xy, shape).max() <= target.fabrication_tolerance:
             break
     natural, solved, factor = made
+    if not exact:
+        discrete, natural, solved, factor = _closer_of_closed_form(
+            discrete, (natural, solved, factor), target, posed.shape, grids[0], shape)
     closed = discrete.closed_form
     closed = replace(closed, natural_xy=grids[0].read(
         closed.natural_xy, shape.origin, posed.shape.theta0, target.curve.s))
     made_rod = _as_made(replace(discrete, closed_form=closed), shape, target, natural, solved,
                         factor, exact)
     return limit_strain(made_rod, request.radius, request.yield_strain, request.scene)
+
+
+def _closer_of_closed_form(discrete: DesignResult, made: tuple[np.ndarray, PhysicalSolve, int],
+                           target: PhysicalTarget, frame: Shape, grid: Grid, shape: Shape
+                           ) -> tuple[DesignResult, np.ndarray, PhysicalSolve, int]:
+    """A search's design and its made rod ``made`` (natural points, solve, factor), or the
+    closed form's where its made rod lands closer to the target: the coarsest rod's search
+    is not refined for the finer ones, and near a fold they can settle elsewhere."""
+    turning = discrete.closed_form.natural_turning
+    solved = made[1]
+    if turning is None or np.array_equal(turning, discrete.natural_turning):
+        return (discrete, *made)
+    s = _samples(target.curve, 1)
+    other_natural = _natural_at(turning, frame, grid, shape.origin, s)
+    try:
+        other = solve_physical(target.rod(smooth_curve(other_natural), shape))
+    except InputError:
+        return (discrete, *made)
+    miss, other_miss = (_distances(x.xy, shape).max() for x in (solved, other))
+    if not other.ok or (solved.ok and miss <= other_miss):
+        return (discrete, *made)
+    note = (f"the made rod of the search's design lands {miss:.3g} L from the target, the "
+            f"closed form's {other_miss:.3g} L: answered the closed form")
+    return (replace(discrete, natural_turning=turning, verdict=joined(discrete.verdict, note)),
+            other_natural, other, 1)
 
 
 def _closed_form_instead(discrete: DesignResult) -> DesignResult:

@@ -196,3 +196,13 @@ def test_a_searched_design_the_made_rod_cannot_take_answers_the_closed_form():
     result = design(curl, rod=Rod(1e6, 2e-3, 1100.0), scene={"tip_mass": 0.005},
                     solver="statics", budget_evals=300)
     assert not result.reached and "so it cannot be made: answered the closed form" in result.verdict
+
+
+def test_with_a_material_auto_answers_no_further_than_the_closed_form():
+    """The silicone curl (E = 1e6 Pa, r = 2 mm, 200 mm) under a 5 g tip mass with a material:
+    the search's made rod, or the closed form's where that lands closer."""
+    silicone, scene = Rod(1e6, 2e-3, 1100.0), {"tip_mass": 0.005}
+    closed = design(CURL * 0.005, rod=silicone, scene=scene, solver="statics")
+    searched = design(CURL * 0.005, rod=silicone, scene=scene, budget_evals=4000)
+    assert searched.solver == "closest-stable" and searched.holds_margin
+    assert searched.max_deviation < closed.max_deviation
