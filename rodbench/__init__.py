@@ -13,6 +13,7 @@ among them) when first used, so that ``rodbench --help`` answers without them.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from rodbench.version import __version__
@@ -57,9 +58,11 @@ if TYPE_CHECKING:
     from rodbench.model.parameters import Rod, dl_over_lgb_from_physical, gravito_bending_length
     from rodbench.model.scene import Scene
     from rodbench.model.scene_static import solve_scene
+    from rodbench.pipeline.many import DesignFailure
     from rodbench.runner.suite_run import run_suite
 
 _EXPORTS: dict[str, str] = {
+    "DesignFailure": "rodbench.pipeline.many",
     "BlackBox": "rodbench.benchmark.blackbox",
     "blackbox": "rodbench.benchmark.blackbox",
     "BudgetExhausted": "rodbench.benchmark.objective",
@@ -107,6 +110,7 @@ _EXPORTS: dict[str, str] = {
 __all__ = [
     "BlackBox",
     "BudgetExhausted",
+    "DesignFailure",
     "DesignResult",
     "Designability",
     "Equilibrium",
@@ -120,6 +124,7 @@ __all__ = [
     "cantilever_elastica",
     "check_shape",
     "design",
+    "design_many",
     "designable",
     "dl_over_lgb_from_physical",
     "edge_angles",
@@ -164,3 +169,15 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
+
+
+def design_many(targets: Sequence[Any], *, workers: int | None = None,
+                **kwargs: Any) -> list[Any]:
+    """:func:`design` of every target with the same ``kwargs``, over ``workers`` processes
+    (default: every core), the answers in input order; a target whose design raises is
+    answered by a :class:`DesignFailure` and the others go on
+    (:func:`rodbench.pipeline.many.design_in_order`)."""
+    from rodbench.api import design
+    from rodbench.pipeline.many import design_in_order
+
+    return design_in_order(design, targets, workers, **kwargs)

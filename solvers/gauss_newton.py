@@ -8,6 +8,8 @@ the residual is augmented by a smoothness penalty on the natural turning angles 
 follows the discrepancy principle. A fit without noise that ends at a stationary point short
 of the target (no rod holds it) is followed, while budget is left, by further runs from the best
 shape perturbed by ``spread`` radians; a regularised fit is the answer at its stationary point.
+In a scene (docs/physics.md, section 10), held far ends included, the Jacobian is the scene's
+and the start its closed form (a held rod's: the least-stress member of its family).
 """
 
 from __future__ import annotations
@@ -58,6 +60,10 @@ class GaussNewton(Solver):
         the budget allows.
     spread : float
         Standard deviation of the perturbation of a further start, radians.
+    tolerance : float or None
+        RMS node residual over ``L`` at which an unregularised fit stops, and no further run
+        starts: a design's tolerance (``rodbench design`` passes it for a target it takes as
+        exact, whose eq. 7 error is at most the RMS). None: round-off (1e-15).
 
     Notes
     -----
@@ -76,6 +82,7 @@ class GaussNewton(Solver):
     name = "gauss-newton"
     family = "gradient"
     deterministic = True
+    scenes = ("default", "clamped-free", "clamped-clamped", "clamped-pinned")
     parameters: ClassVar[dict[str, Any]] = {
         "start": "statics",
         "noise": "stated",
@@ -83,6 +90,7 @@ class GaussNewton(Solver):
         "max_iter": LM_ITERATIONS,
         "starts": None,
         "spread": RESTART_SPREAD,
+        "tolerance": None,
     }
     search_space: ClassVar[dict[str, Range | Choice]] = {
         "discrepancy": Range(0.3, 1.5),
@@ -97,6 +105,8 @@ class GaussNewton(Solver):
             raise ValueError(f"start must be 'statics' or 'straight', got {p['start']!r}")
         lm = LevenbergMarquardt(objective, problem.target, problem.dl_over_lgb,
                                 int(p["max_iter"]))
+        if p["tolerance"] is not None:
+            lm.exact_rms = float(p["tolerance"])
         if p["start"] == "straight":
             fit = lm.run(lm.evaluate(np.zeros(objective.dimension), 0.0), 0.0)
         else:

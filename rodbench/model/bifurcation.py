@@ -230,9 +230,9 @@ def buckle_through(natural_theta: np.ndarray, rod: Loads, fold_load: float, tol:
 
     The branch's equilibrium is read :data:`BEFORE` below ``fold_load`` (the careful, short-step
     continuation of the loads scaled to that fraction: the adaptive one's contraction checks
-    find nothing to measure on a straight rod that stays straight), classified by :func:`classify_singular_point`, kicked by
-    :data:`KICK` along ``phi``, settled by a descent :data:`PAST` beyond the bifurcation and
-    followed from there (:func:`follow_branch`).
+    find nothing to measure on a straight rod that stays straight), classified by
+    :func:`classify_singular_point`, kicked by :data:`KICK` along ``phi``, settled by a descent
+    :data:`PAST` beyond the bifurcation and followed from there (:func:`follow_branch`).
     """
     lam_s = fold_load * (1.0 - BEFORE)
     if lam_s <= 0.0:

@@ -24,6 +24,7 @@ from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.frame import Shape
+from rodbench.pipeline.options import MEASURE_TOL
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,8 @@ class ClosedForm:
     held_note : str
         For a rod held at both ends whose family gave no kept member: what was tried
         (:attr:`rodbench.inverse.held.HeldDesign.note`); empty otherwise.
+    natural_turning : ndarray or None
+        The closed form's natural turning angles (None for a rod held at both ends).
     """
 
     natural_xy: np.ndarray
@@ -60,6 +63,7 @@ class ClosedForm:
     distance: float
     length: float
     held_note: str = ""
+    natural_turning: np.ndarray | None = None
 
     @property
     def note(self) -> str:
@@ -86,7 +90,8 @@ def closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
     """The closed-form design (docs/physics.md, section 4) and its forward solve: the rod
     loaded slowly from the natural state, which reaches the target or settles elsewhere."""
     inverse = natural_from_target(problem.target, problem.dl_over_lgb, scene=problem.scene)
-    eq = solve_scene(inverse.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
+    eq = solve_scene(inverse.natural, problem.dl_over_lgb, problem.theta0, problem.scene,
+                     tol=MEASURE_TOL)
     reached = reaches(error_eq7(eq.xy, problem.target), tolerance, inverse.stable and eq.ok)
     return ClosedForm(
         natural_xy=shape.to_frame(turning_to_xy(inverse.natural, shape.theta0)),
@@ -95,6 +100,7 @@ def closed_form(shape: Shape, problem: Problem, tolerance: float) -> ClosedForm:
         reached=reached,
         distance=max_deviation(eq.xy, problem.target),
         length=shape.length,
+        natural_turning=inverse.natural,
     )
 
 

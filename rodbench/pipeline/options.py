@@ -21,6 +21,13 @@ from rodbench.inverse.reach import EXACT_TOLERANCE, NOISE_TOLERANCE, reach_toler
 from rodbench.inverse.regularisation import estimate_noise
 from rodbench.validation import check_budgets, check_count, check_real
 
+MEASURE_TOL = 1e-13
+"""Convergence tolerance of the forward solves that judge a design (the closed form's loaded
+rod and the answer's): the default 1e-11 leaves a node error of about the residual over the
+smallest pivot, so near a soft mode (pivot 5e-3 on a hair-like strand) a closed form that is
+exact lands 1.8e-9 from its target, over the exact tolerance; one more Newton step takes it to
+round-off (5e-17)."""
+
 
 @dataclass(frozen=True)
 class DesignOptions:

@@ -22,13 +22,13 @@ from rodbench.inverse.measured import MeasuredFit
 from rodbench.inverse.reach import reaches
 from rodbench.model.equilibrium import Equilibrium
 from rodbench.model.geometry import turning_to_xy
-from rodbench.model.metrics import error_eq7
+from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene_static import solve_scene
 from rodbench.pipeline.closed_form import ClosedForm
 from rodbench.pipeline.contact import DesignContact
 from rodbench.pipeline.deformed import loading_sentence
 from rodbench.pipeline.frame import Shape
-from rodbench.pipeline.options import DesignOptions
+from rodbench.pipeline.options import MEASURE_TOL, DesignOptions
 from rodbench.pipeline.verdict import joined, verdict_of
 
 if TYPE_CHECKING:
@@ -249,12 +249,16 @@ class DesignResult:
         return design_figure(self, ax)
 
 
-def margin_check(natural: np.ndarray, problem: Problem, margin: float) -> tuple[bool, float]:
+def margin_check(natural: np.ndarray, problem: Problem, margin: float,
+                 nominal: Equilibrium | None = None) -> tuple[bool, float]:
     """Whether the design holds with the stiffness margin
     (:func:`rodbench.inverse.margin.assess_margin`), and its largest eq. (7) error against the
-    target at ``E`` and ``E (1 -+ margin)``."""
+    target at ``E`` and ``E (1 -+ margin)``; ``nominal`` is the design's equilibrium at ``E``
+    where it is already solved."""
 
     def solve(natural: np.ndarray, dl_over_lgb: float):
+        if nominal is not None and dl_over_lgb == problem.dl_over_lgb:
+            return nominal
         return solve_scene(natural, dl_over_lgb, problem.theta0, problem.scene)
 
     check = assess_margin(natural, problem.dl_over_lgb, margin, solve)
@@ -273,9 +277,11 @@ def measure(
 ) -> DesignResult:
     """The design in the target's frame, its deformed shape, the summary numbers and the
     verdict."""
-    deformed = solve_scene(solved.natural, problem.dl_over_lgb, problem.theta0, problem.scene)
-    holds_margin, margin_error = margin_check(solved.natural, problem, options.margin)
-    error, deviation = solved.score.error, solved.score.max_deviation
+    deformed = solve_scene(solved.natural, problem.dl_over_lgb, problem.theta0, problem.scene,
+                           tol=MEASURE_TOL)
+    holds_margin, margin_error = margin_check(solved.natural, problem, options.margin, deformed)
+    xy = deformed.xy + problem.target[0]
+    error, deviation = error_eq7(xy, problem.target), max_deviation(xy, problem.target)
     return DesignResult(
         natural_xy=shape.to_frame(turning_to_xy(solved.natural, shape.theta0)),
         deformed=shape.to_frame(deformed.xy),

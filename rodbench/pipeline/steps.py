@@ -110,9 +110,8 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     Raises
     ------
     InputError
-        A design space with a scene, or a space that is not one of natural shapes; a held
-        target whose far end is not at the far support; more than
-        :data:`~rodbench.defaults.DESIGN_MAX_NODES` nodes.
+        A space that is not one of natural shapes; a held target whose far end is not at the
+        far support; more than :data:`~rodbench.defaults.DESIGN_MAX_NODES` nodes.
     """
     shape, fit = request.shape, request.fit
     if shape.n_nodes > DESIGN_MAX_NODES:
@@ -125,9 +124,6 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
         request.space, problem.n_nodes, None, request.scene)
     # the magnetisation space sets the magnetic scene's magnetisation (docs/physics.md, section 14)
     in_field = design_space is not None and design_space.keeps_scene
-    if request.space is not None and request.scene is not None and not in_field:
-        raise InputError("a design space is for a uniform rod under its own weight only: "
-                         "give a space or a scene, not both")
     if in_field:
         problem = replace(problem, tags={**problem.tags, "space": design_space.name})
     if design_space is not None and design_space.designs_scene and not in_field:
@@ -142,12 +138,14 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
                                         options.margin)
     else:
         form = closed_form(shape, problem, limit)
+    auto = options.solver is None
     options = choose_solver(options, form, request.scene is not None and not in_field,
                             design_space is not None)
     params = solver_params(options, resampled=request.resampled, length=shape.length,
                            criterion=request.criterion if request.held else None,
                            contact_radius=(request.radius.radius / shape.dl
-                                           if request.radius.known else None))
+                                           if request.radius.known else None),
+                           tolerance=limit)
     solved = run_solver(options.solver, problem, params=params, seed=options.seed,
                         budget_evals=options.budget_evals, budget_work=options.budget_work,
                         time_limit=remaining_time(options).time_limit, space=design_space)
@@ -156,17 +154,19 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
     if solved.n_evals == 0 and solved.status == "budget" and form.stable and design_space is None:
         solved = closed_form_answer(solved, problem, form)
     result = measure(shape, problem, solved, options, form, limit, fit)
-    if family is not None:
-        result = replace(result, held=family.to_dict())
-    if design_space is not None:
-        result = replace(result, space=space_summary(design_space, solved.parameters,
-                                                     shape.length))
 
     def remeasure(natural: np.ndarray) -> DesignResult:
         return measure(shape, problem, replace(solved, natural=natural,
                                                score=problem.score(natural)),
                        options, form, limit, fit)
 
+    if auto and design_space is None:
+        result = keep_closed_form(result, form, remeasure)
+    if family is not None:
+        result = replace(result, held=family.to_dict())
+    if design_space is not None:
+        result = replace(result, space=space_summary(design_space, solved.parameters,
+                                                     shape.length))
     settled = settle_contact(result, problem, request.radius, options.margin, remeasure,
                              avoid=design_space is None)
     if settled.verdict and request.scene is None and not form.reached and reaches_reversed(
@@ -186,6 +186,22 @@ def closed_form_answer(solved: SolveResult, problem: Problem, form: ClosedForm) 
     said = "the closed-form design answered instead"
     return replace(solved, natural=natural, score=problem.score(natural),
                    message=f"{solved.message}; {said}" if solved.message else said)
+
+
+def keep_closed_form(result: DesignResult, form: ClosedForm,
+                     remeasure: Callable[[np.ndarray], DesignResult]) -> DesignResult:
+    """``result`` of the solver ``auto`` chose, or where it misses the target and the closed
+    form reaches it, the closed form measured (``remeasure``): a search's iterations are
+    judged by the counted objective's forward solves, whose tolerance leaves about 1e-9 near a
+    soft mode, and can step off the exact design there. (A named solver's answer stays.)"""
+    if result.reached or not form.reached or form.natural_turning is None:
+        return result
+    closed = remeasure(form.natural_turning)
+    if not closed.reached:
+        return result
+    return replace(closed, message=joined(result.message, "answered the closed form, which "
+                                          "reaches the target where the search's design "
+                                          f"missed it by {result.error:.2g}"))
 
 
 def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:
