@@ -13,7 +13,6 @@ among them) when first used, so that ``rodbench --help`` answers without them.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from rodbench.version import __version__
@@ -30,6 +29,7 @@ if TYPE_CHECKING:
         load_results,
         write_report,
     )
+    from rodbench.api.many import design_many
     from rodbench.benchmark.blackbox import BlackBox, blackbox
     from rodbench.benchmark.catalogue import (
         list_families,
@@ -63,6 +63,7 @@ if TYPE_CHECKING:
 
 _EXPORTS: dict[str, str] = {
     "DesignFailure": "rodbench.pipeline.many",
+    "design_many": "rodbench.api.many",
     "BlackBox": "rodbench.benchmark.blackbox",
     "blackbox": "rodbench.benchmark.blackbox",
     "BudgetExhausted": "rodbench.benchmark.objective",
@@ -170,14 +171,3 @@ def __getattr__(name: str) -> Any:
 def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
 
-
-def design_many(targets: Sequence[Any], *, workers: int | None = None,
-                **kwargs: Any) -> list[Any]:
-    """:func:`design` of every target with the same ``kwargs``, over ``workers`` processes
-    (default: every core), the answers in input order; a target whose design raises is
-    answered by a :class:`DesignFailure` and the others go on
-    (:func:`rodbench.pipeline.many.design_in_order`)."""
-    from rodbench.api import design
-    from rodbench.pipeline.many import design_in_order
-
-    return design_in_order(design, targets, workers, **kwargs)

@@ -563,9 +563,10 @@ class MagnetisationSpace(DesignSpace):
                             tol=1e-14, lsmr_tol="auto")
         return self.clip(fitted.x)
 
-    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray,
-                          dl_over_lgb: float) -> np.ndarray:
-        """Exact Jacobian of the node residuals over ``p`` (the class docstring), (2N, d)."""
+    def residual_jacobian(self, eq: Equilibrium, p: np.ndarray, dl_over_lgb: float,
+                          scene: Scene | None = None) -> np.ndarray:
+        """Exact Jacobian of the node residuals over ``p`` (the class docstring), (2N, d); the
+        space sets the scene (its field and magnetisation), so ``scene`` is unused."""
         theta = edge_angles(eq.turning, eq.theta0)
         _, hessian = scene_gradient_hessian(self.scene(p), theta, self.natural, dl_over_lgb)
         dtheta = -np.linalg.solve(hessian, self._torque_matrix(theta))

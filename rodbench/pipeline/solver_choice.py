@@ -30,15 +30,20 @@ which scores the discrete model's closest answer."""
 
 
 def choose_solver(options: DesignOptions, closed_form: ClosedForm, in_scene: bool,
-                  in_space: bool) -> DesignOptions:
+                  in_space: bool, held: bool = False) -> DesignOptions:
     """``auto`` made concrete: :data:`SPACE_SOLVER` in a design space; else where the
     closed-form design holds the target and its loaded rod reaches it :data:`SCENE_SOLVER` in
-    a scene and :data:`AUTO_SOLVER` without one; else :data:`INFEASIBLE_SOLVER`. A named
-    solver stays."""
+    a scene and :data:`AUTO_SOLVER` without one; else :data:`INFEASIBLE_SOLVER`, but for a rod
+    ``held`` at both ends, whose family's chosen member (:data:`SCENE_SOLVER`) is the answer:
+    the closest-stable search there (its local stage is the clamped-free one's) ends on the
+    scenes page's arches further off than the member or with a natural shape that passes
+    through itself. A named solver stays."""
     if options.solver is not None:
         return options
     if in_space:
         name = SPACE_SOLVER
+    elif held:
+        name = SCENE_SOLVER
     elif not (closed_form.stable and closed_form.reached):
         name = INFEASIBLE_SOLVER
     else:

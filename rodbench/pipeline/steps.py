@@ -140,7 +140,7 @@ def run_design(request: DesignRequest, options: DesignOptions) -> DesignResult:
         form = closed_form(shape, problem, limit)
     auto = options.solver is None
     options = choose_solver(options, form, request.scene is not None and not in_field,
-                            design_space is not None)
+                            design_space is not None, request.held)
     params = solver_params(options, resampled=request.resampled, length=shape.length,
                            criterion=request.criterion if request.held else None,
                            contact_radius=(request.radius.radius / shape.dl
@@ -190,18 +190,27 @@ def closed_form_answer(solved: SolveResult, problem: Problem, form: ClosedForm) 
 
 def keep_closed_form(result: DesignResult, form: ClosedForm,
                      remeasure: Callable[[np.ndarray], DesignResult]) -> DesignResult:
-    """``result`` of the solver ``auto`` chose, or where it misses the target and the closed
-    form reaches it, the closed form measured (``remeasure``): a search's iterations are
-    judged by the counted objective's forward solves, whose tolerance leaves about 1e-9 near a
-    soft mode, and can step off the exact design there. (A named solver's answer stays.)"""
-    if result.reached or not form.reached or form.natural_turning is None:
+    """``result`` of the solver ``auto`` chose, or where it misses the target, the closed form
+    measured (``remeasure``) where that reaches the target or lands closer while holding the
+    margin as well: a search's iterations are judged by the counted objective's forward
+    solves, whose tolerance leaves about 1e-9 near a soft mode, and can step off the exact
+    design there; and a search in a scene can end further off than the closed form it started
+    from. (A named solver's answer stays.)"""
+    if result.reached or not (form.reached or form.distance < result.max_deviation):
         return result
-    closed = remeasure(form.natural_turning)
-    if not closed.reached:
-        return result
-    return replace(closed, message=joined(result.message, "answered the closed form, which "
-                                          "reaches the target where the search's design "
-                                          f"missed it by {result.error:.2g}"))
+    natural = (form.natural_turning if form.natural_turning is not None
+               else xy_to_turning(form.natural_xy)[1])
+    closed = remeasure(natural)
+    if closed.reached:
+        said = f"the search's design missed it by {result.error:.2g}"
+        return replace(closed, message=joined(result.message, "answered the closed form, which "
+                                              f"reaches the target where {said}"))
+    if closed.max_deviation < result.max_deviation and (closed.holds_margin
+                                                       or not result.holds_margin):
+        return replace(closed, message=joined(
+            result.message, f"answered the closed form, which lands {closed.max_deviation:.3g} L "
+            f"from the target where the search's design lands {result.max_deviation:.3g} L"))
+    return result
 
 
 def _with(result: DesignResult, contact: DesignContact, verdict: str) -> DesignResult:

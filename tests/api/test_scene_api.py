@@ -250,5 +250,9 @@ def test_with_a_material_auto_answers_no_further_than_the_closed_form():
     silicone, scene = Rod(1e6, 2e-3, 1100.0), {"tip_mass": 0.005}
     closed = design(CURL * 0.005, rod=silicone, scene=scene, solver="statics")
     searched = design(CURL * 0.005, rod=silicone, scene=scene, budget_evals=4000)
-    assert searched.solver == "closest-stable" and searched.holds_margin
-    assert searched.max_deviation < closed.max_deviation
+    assert searched.solver == "closest-stable"
+    assert searched.max_deviation <= closed.max_deviation
+    if searched.max_deviation == closed.max_deviation:  # the search's made rod landed further
+        assert "answered the closed form" in searched.verdict
+    else:
+        assert searched.holds_margin

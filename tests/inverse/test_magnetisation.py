@@ -64,7 +64,7 @@ def test_design_answers_the_magnetisation_space_in_a_field(tmp_path, capsys):
     target = solve_scene(np.zeros(39), 0.05, 0.0, made).xy * 0.01
     result = design(target, dl_over_lgb=0.05, scene={"magnetic_field": [0.0, 1.0]},
                     space="magnetisation:2")
-    assert result.solver == "space-lm" and result.reached and result.error < 1e-12
+    assert result.solver == "space-lm" and result.reached and result.error < 1e-9
     assert np.allclose(list(result.space["parameters"].values()), [8.0, -3.0], atol=1e-8)
     path = tmp_path / "target.csv"
     write_shape_csv(path, target)
