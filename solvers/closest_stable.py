@@ -83,9 +83,12 @@ class ClosestStable(Solver):
         ``(1 - margin) E`` and ``(1 + margin) E``. 0 asks only for a stable design.
     global_share : tuple of float
         Shares of the time and of the forward solves left that the global stage spends (less
-        of the solves: where they bind, on short rods, the local stage needs them more). It
+        of the solves: where they bind, on short rods, the later stages need them more). It
         draws from a child of the solver's generator, so the later stages draw their random
-        starts and seeds as they would without it.
+        starts and seeds as they would without it. On the ``infeasible`` suite the global
+        stage's first run finds its basin within a few thousand solves and the polish gains
+        most after it: at 40 000 solves a task (two seeds) ``(0.25, 0.2)`` with
+        ``local_share`` 0.3 was closer on 8 of 12 tasks than ``(0.8, 0.4)`` with 0.7.
     global_sigma : float
         Initial step of the global CMA-ES, radians (0.17 of the box ``[-pi/2, pi/2]``, the
         step of the ``cma-es`` preset tuned for ``reports/reference``).
@@ -140,10 +143,10 @@ class ClosestStable(Solver):
     parameters: ClassVar[dict[str, Any]] = {
         "margin": MARGIN,
         "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
-        "global_share": (0.8, 0.4),
+        "global_share": (0.25, 0.2),
         "global_sigma": 0.54,
         "global_population": 20,
-        "local_share": 0.7,
+        "local_share": 0.3,
         "n_random": 4,
         "refine_iter": 20,
         "cma_evals": 10000,
