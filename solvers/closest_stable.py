@@ -88,7 +88,7 @@ class ClosestStable(Solver):
         starts and seeds as they would without it. On the ``infeasible`` suite the global
         stage's first run finds its basin within a few thousand solves and the polish gains
         most after it: at 40 000 solves a task (two seeds) ``(0.25, 0.2)`` with
-        ``local_share`` 0.3 was closer on 8 of 12 tasks than ``(0.8, 0.4)`` with 0.7.
+        ``local_share`` 0.3 was closer on 9 of 12 tasks than ``(0.8, 0.4)`` with 0.7.
     global_sigma : float
         Initial step of the global CMA-ES, radians (0.17 of the box ``[-pi/2, pi/2]``, the
         step of the ``cma-es`` preset tuned for ``reports/reference``).
