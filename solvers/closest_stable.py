@@ -85,18 +85,19 @@ class ClosestStable(Solver):
         Shares of the time and of the forward solves left that the global stage spends (less
         of the solves: where they bind, on short rods, the later stages need them more). It
         draws from a child of the solver's generator, so the later stages draw their random
-        starts and seeds as they would without it. On the ``infeasible`` suite the global
-        stage's first run finds its basin within a few thousand solves and the polish gains
-        most after it: at 40 000 solves a task (two seeds) ``(0.25, 0.2)`` with
-        ``local_share`` 0.3 was closer on 9 of 12 tasks than ``(0.8, 0.4)`` with 0.7.
+        starts and seeds as they would without it. Under a time limit the polish has half
+        the time (the global and the deformed-coordinate stages a quarter each): on the
+        ``infeasible`` suite the global stage's first run finds its basin within a few
+        thousand solves and the polish gains most after it, while the shares of the solves
+        are those an evaluation budget was tuned with.
     global_sigma : float
         Initial step of the global CMA-ES, radians (0.17 of the box ``[-pi/2, pi/2]``, the
         step of the ``cma-es`` preset tuned for ``reports/reference``).
     global_population : int
         Population of the global CMA-ES's first run.
-    local_share : float
-        Share of the time and of the solves left after the global stage that the
-        deformed-coordinate search spends; the polish has the rest.
+    local_share : float or tuple of float
+        Shares of the time and of the solves left after the global stage that the
+        deformed-coordinate search spends (one number: both); the polish has the rest.
     floors : tuple of float
         Stability floors (smallest Hessian eigenvalue, units of EI/dl) tried in turn, lowest
         first, until a design holds with the margin.
@@ -143,10 +144,10 @@ class ClosestStable(Solver):
     parameters: ClassVar[dict[str, Any]] = {
         "margin": MARGIN,
         "floors": (1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
-        "global_share": (0.25, 0.2),
+        "global_share": (0.25, 0.4),
         "global_sigma": 0.54,
         "global_population": 20,
-        "local_share": 0.3,
+        "local_share": (0.3, 0.7),
         "n_random": 4,
         "refine_iter": 20,
         "cma_evals": 10000,
@@ -175,7 +176,8 @@ class ClosestStable(Solver):
             with objective.share(evals_share, time_share) as part:
                 for design in global_search(problem, part, global_rng, best, settings):
                     best = design
-            with objective.share(float(self.params["local_share"])) as part:
+            local_time, local_evals = _time_and_evals(self.params["local_share"])
+            with objective.share(local_evals, local_time) as part:
                 for design in local_search(problem, part, rng, best, settings, inverse.natural):
                     best = design
             if best is not None:
@@ -198,3 +200,11 @@ def smooth_message(rule: SmoothRule, natural: np.ndarray) -> str:
     return (f"design kept smooth: {rule.describe()}; this one changes sign "
             f"{changes} time{'' if changes == 1 else 's'}, largest second difference "
             f"{rule.largest_kink(natural):.2g} of its largest angle beyond the target's")
+
+
+def _time_and_evals(share: float | tuple[float, float]) -> tuple[float, float]:
+    """A stage's shares of the time and of the solves: a pair, or one number for both."""
+    if np.isscalar(share):
+        return float(share), float(share)
+    time_share, evals_share = share
+    return float(time_share), float(evals_share)
