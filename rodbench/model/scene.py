@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -138,11 +138,23 @@ class SceneLoads:
         beyond it times the gravity scale, less the point forces' y components.
     horizontal : ndarray, shape (N-1,)
         ``H_j``, the point forces' x components beyond edge j.
+    kernel_stiffness, kernel_horizontal : ndarray or None
+        What the kernels take (:func:`rodbench.model._inextensible_kernels.solve_rod`):
+        ``stiffness`` and ``horizontal``, or None where they are all ones and all zeros, for
+        the variant compiled without the stiffness factors or the horizontal terms.
     """
 
     stiffness: np.ndarray
     vertical: np.ndarray
     horizontal: np.ndarray
+
+    @cached_property
+    def kernel_stiffness(self) -> np.ndarray | None:
+        return self.stiffness if np.any(self.stiffness != 1.0) else None
+
+    @cached_property
+    def kernel_horizontal(self) -> np.ndarray | None:
+        return self.horizontal if np.any(self.horizontal != 0.0) else None
 
 
 @dataclass(frozen=True)

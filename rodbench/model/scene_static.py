@@ -56,8 +56,7 @@ def solve_scene_loads(
     stats = np.empty(kernels.N_STATS)
     b, h = loads.stiffness, loads.horizontal
     if scene is not None:
-        b = b if np.any(b != 1.0) else None
-        h = h if np.any(h != 0.0) else None
+        b, h = loads.kernel_stiffness, loads.kernel_horizontal
     kernels.solve_rod(natural, theta0, b, loads.vertical, h, 1.0, tol, max_iter, STABLE_TOL,
                       certify, turning, xy, stats)
     values = stats.tolist()
