@@ -11,6 +11,7 @@ import pytest
 from scipy.integrate import quad
 
 from rodbench.errors import InputError
+from rodbench.inverse.closed_form import natural_from_turning
 from rodbench.inverse.thickness import thickness_from_turning
 from rodbench.model.geometry import xy_to_turning
 from rodbench.model.profile import scene_of_sections
@@ -50,6 +51,32 @@ def test_the_taper_converges_to_the_continuums_closed_form():
     assert errors[1] < 0.005
     assert errors[1] / errors[0] == pytest.approx(0.5, abs=0.05)   # first order, the clamp's
     assert errors[2] / errors[1] == pytest.approx(0.5, abs=0.05)
+
+
+def closed_form_stiffness(s: float) -> float:
+    """The continuum's ``EI(s) / EI`` at a fixed magnetic moment per length (only the
+    stiffness tapered), weightless, straight natural shape:
+    ``lam int_s^1 -sin(theta - phi_B) ds' / kappa(s)``."""
+    integral = quad(lambda t: np.cos(target_angle(t)), s, 1.0, epsabs=1e-13)[0]
+    return LAM * integral / (2.0 * CURL * (1.0 - s))
+
+
+def test_the_stiffness_only_taper_is_section_10s_closed_form_read_for_the_stiffness():
+    errors = []
+    for n in (51, 101, 201):
+        dl = 1.0 / (n - 1.5)
+        s_e = np.arange(n - 1) * dl
+        turning = np.diff(target_angle(np.minimum(s_e, 1.0)))
+        field = Scene(magnetic_field=(0.0, 1.0), gravity_scale=0.0,
+                      magnetoelastic_number=LAM * ((n - 1) / (n - 1.5)) ** 2)
+        natural = natural_from_turning(turning, 0.01, 0.0, scene=field).natural
+        kappa, kappabar = 2.0 * np.tan(turning / 2.0), 2.0 * np.tan(natural / 2.0)
+        stiffness = (kappa - kappabar) / kappa    # b_j that makes the natural shape straight
+        reference = np.array([closed_form_stiffness(s) for s in s_e[1:] - dl / 2.0])
+        errors.append(np.abs(stiffness / reference - 1.0).max())
+    assert errors[2] < 1e-4                                           # node j at (j - 1/2) dl
+    assert errors[1] / errors[0] == pytest.approx(0.25, abs=0.03)      # second order
+    assert errors[2] / errors[1] == pytest.approx(0.25, abs=0.03)
 
 
 def test_the_sweep_gives_back_the_taper_that_made_a_target_under_field_and_weight():
