@@ -21,7 +21,7 @@ import numpy as np
 
 from rodbench.benchmark.problem import Problem
 from rodbench.errors import InputError
-from rodbench.jsonable import jsonable
+from rodbench.jsonable import strict_json
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -129,12 +129,12 @@ def schema_markdown() -> str:
 # -- writing ---------------------------------------------------------------------------
 def dumps(value: Any) -> str:
     """Canonical JSON: sorted keys, no spaces, non-finite floats as null."""
-    return json.dumps(jsonable(value), sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return strict_json(value, sort_keys=True, separators=(",", ":"))
 
 
 def _line(record: Mapping[str, Any]) -> str:
     """One JSON line, keys in the record's order."""
-    return json.dumps(jsonable(record), separators=(",", ":"), allow_nan=False) + "\n"
+    return strict_json(record, separators=(",", ":")) + "\n"
 
 
 def append_line(path: Path, record: Mapping[str, Any]) -> None:

@@ -7,7 +7,6 @@ Timings use :func:`time.perf_counter` and are taken after a warm-up call that co
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import statistics
@@ -19,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from rodbench.jsonable import jsonable
+from rodbench.jsonable import strict_json
 from rodbench.model.parameters import STANDARD_GRAVITY, gravito_bending_length
 
 
@@ -212,6 +211,6 @@ def write_study(out: str | os.PathLike[str], name: str, data: dict, markdown: st
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     paths = [folder / f"{name}.json", folder / f"{name}.md"]
-    paths[0].write_text(json.dumps(jsonable(data), indent=2, allow_nan=False) + "\n")
+    paths[0].write_text(strict_json(data, indent=2) + "\n")
     paths[1].write_text(markdown.rstrip() + "\n")
     return paths
