@@ -39,6 +39,7 @@ import numpy as np
 from rodbench.defaults import CRITERIA
 from rodbench.inverse.held_stability import stable_candidates
 from rodbench.inverse.margin import assess_margin
+from rodbench.inverse.reach import reaches
 from rodbench.model.held import held_stability
 from rodbench.model.metrics import error_eq7
 from rodbench.model.scene import Scene
@@ -256,7 +257,7 @@ def _examine(family: ReactionFamily, name: str, p: np.ndarray, value: float, tar
 
         check = assess_margin(natural, dl_over_lgb, 0.0, solve)
         error = error_eq7(check.nominal.xy, target) if check.nominal.ok else np.inf
-        reached = bool(error <= tolerance)
+        reached = reaches(error, tolerance)
         held = reached and (margin == 0.0
                             or assess_margin(natural, dl_over_lgb, margin, solve).holds)
     return HeldMember(name, p, value, natural, stable, reached, held, float(error))

@@ -25,17 +25,14 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
-from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance
+from rodbench.inverse.reach import EXACT_TOLERANCE, given_precision, reach_tolerance, reaches
 from rodbench.model.design_space import MagnetisationSpace, scene_gradient_hessian
 from rodbench.model.geometry import check_shape, edge_angles, xy_to_turning
 from rodbench.model.magnetic import per_edge
-from rodbench.model.metrics import error_eq7
+from rodbench.model.metrics import error_eq7, rod_length
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.validation import check_real
-
-REACH_TOL = 1e-9
-"""Largest eq. 7 error at which the forward solve of a design counts as reaching the target."""
 
 
 @dataclass(frozen=True)
@@ -69,7 +66,7 @@ class MagnetisationResult:
     @property
     def ok(self) -> bool:
         """The target is held stably and the forward solve reaches it."""
-        return self.stable and bool(self.error <= REACH_TOL)
+        return reaches(self.error, EXACT_TOLERANCE, self.stable)
 
 
 def design_magnetisation(target: np.ndarray, dl_over_lgb: float, field: Scene, *,
@@ -142,7 +139,7 @@ class FieldResult:
     @property
     def ok(self) -> bool:
         """The target is held stably and the forward solve reaches it."""
-        return self.stable and bool(self.error <= REACH_TOL)
+        return reaches(self.error, EXACT_TOLERANCE, self.stable)
 
 
 def field_for_target(target: np.ndarray, dl_over_lgb: float, rod: Scene, *,
@@ -217,8 +214,8 @@ def designable_at(target: np.ndarray, dl_over_lgb: float, field: Scene,
     solved = solve_scene(form.natural, dl_over_lgb, theta0, scene)
     target = np.asarray(target, dtype=float)
     tolerance = reach_tolerance(EXACT_TOLERANCE, given_precision(target), len(target),
-                                float(np.linalg.norm(np.diff(target, axis=0), axis=1).sum()))
-    return solved.ok and bool(error_eq7(solved.xy, target - target[0]) <= tolerance)
+                                rod_length(target))
+    return reaches(error_eq7(solved.xy, target - target[0]), tolerance, solved.ok)
 
 
 def designable_strengths(target: np.ndarray, dl_over_lgb: float, field: Scene, *,

@@ -35,6 +35,7 @@ import numpy as np
 
 from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_turning
+from rodbench.inverse.reach import EXACT_TOLERANCE, reaches
 from rodbench.model.geometry import check_shape, edge_angles, turning_to_xy, xy_to_turning
 from rodbench.model.magnetic import torque_coefficients
 from rodbench.model.metrics import error_eq7, rod_length
@@ -44,8 +45,6 @@ from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
 from rodbench.validation import check_real
 
-REACH_TOL = 1e-9
-"""Largest eq. 7 error at which the forward solve of a design counts as reaching the target."""
 PLUMB_TOL = 1e-9
 """Largest |cos(theta)| and change of turning angle (rad) at which a node hangs plumb and
 unbent, and its balance ``0 = 0`` fixes no radius."""
@@ -85,8 +84,7 @@ class ThicknessResult:
     @property
     def ok(self) -> bool:
         """Every node has a radius, the target is stable and the forward solve reaches it."""
-        return (self.no_radius_node is None and self.stable
-                and bool(self.error <= REACH_TOL))
+        return reaches(self.error, EXACT_TOLERANCE, self.no_radius_node is None and self.stable)
 
 
 def thickness_from_turning(turning: np.ndarray, dl_over_lgb: float, theta0: float = 0.0,

@@ -19,7 +19,7 @@ from rodbench.errors import InputError
 from rodbench.inverse.closed_form import natural_from_target
 from rodbench.inverse.held import FAR_END_TOL, HeldDesign, design_held, far_end_miss
 from rodbench.inverse.reach import reaches
-from rodbench.model.geometry import clamp_angle, turning_to_xy, wrap_angle
+from rodbench.model.geometry import clamp_angle, turning_to_xy, wrap_angle, xy_to_turning
 from rodbench.model.metrics import error_eq7, max_deviation
 from rodbench.model.scene import Scene
 from rodbench.model.scene_static import solve_scene
@@ -64,6 +64,14 @@ class ClosedForm:
     length: float
     held_note: str = ""
     natural_turning: np.ndarray | None = None
+
+    @property
+    def turning(self) -> np.ndarray:
+        """The design's natural turning angles: the closed form's, or for a held rod's member
+        read off its natural shape."""
+        if self.natural_turning is not None:
+            return self.natural_turning
+        return xy_to_turning(self.natural_xy)[1]
 
     @property
     def note(self) -> str:
@@ -117,7 +125,7 @@ def reaches_reversed(problem: Problem, tolerance: float) -> bool:
     if not inverse.stable:
         return False
     eq = solve_scene(inverse.natural, problem.dl_over_lgb, clamp_angle(target), None)
-    return bool(eq.ok and error_eq7(eq.xy, target) <= tolerance)
+    return reaches(error_eq7(eq.xy, target), tolerance, eq.ok)
 
 
 def held_closed_form(shape: Shape, problem: Problem, tolerance: float, criterion: str,

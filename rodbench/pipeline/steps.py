@@ -31,7 +31,6 @@ from rodbench.errors import InputError
 from rodbench.inverse.contact_free import contact_free_design
 from rodbench.inverse.measured import MeasuredFit
 from rodbench.model.design_space import parse_space
-from rodbench.model.geometry import xy_to_turning
 from rodbench.model.scene import Scene
 from rodbench.pipeline.closed_form import (
     REVERSED_HINT,
@@ -182,7 +181,7 @@ CONTACT_HEADLINE = "the design passes through itself at the rod's radius"
 def closed_form_answer(solved: SolveResult, problem: Problem, form: ClosedForm) -> SolveResult:
     """Where the budget ended before the solver evaluated a design (its answer is then its
     start, the straight rod for some), the closed-form design instead: it holds the target."""
-    natural = xy_to_turning(form.natural_xy)[1]
+    natural = form.turning
     said = "the closed-form design answered instead"
     return replace(solved, natural=natural, score=problem.score(natural),
                    message=f"{solved.message}; {said}" if solved.message else said)
@@ -198,9 +197,7 @@ def keep_closed_form(result: DesignResult, form: ClosedForm,
     from. (A named solver's answer stays.)"""
     if result.reached or not (form.reached or form.distance < result.max_deviation):
         return result
-    natural = (form.natural_turning if form.natural_turning is not None
-               else xy_to_turning(form.natural_xy)[1])
-    closed = remeasure(natural)
+    closed = remeasure(form.turning)
     if closed.reached:
         said = f"the search's design missed it by {result.error:.2g}"
         return replace(closed, message=joined(result.message, "answered the closed form, which "
