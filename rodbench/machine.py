@@ -40,11 +40,12 @@ def _memory_bytes() -> int | None:
         return None
 
 
-def _usable_cores() -> int | None:
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity; the CPU count off Linux)."""
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:
-        return os.cpu_count()
+        return os.cpu_count() or 1
 
 
 def _load_average() -> float | None:
@@ -67,7 +68,7 @@ def describe_machine() -> dict:
     return {
         "cpu_model": cpu_model(),
         "logical_cores": os.cpu_count(),
-        "usable_cores": _usable_cores(),
+        "usable_cores": usable_cores(),
         "memory_gib": None if memory is None else round(memory / 2**30, 1),
         "os": platform.platform(),
         "python": sys.version.split()[0],

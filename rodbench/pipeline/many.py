@@ -15,7 +15,6 @@ from __future__ import annotations
 import atexit
 import math
 import multiprocessing
-import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -24,6 +23,8 @@ from functools import partial
 from typing import Any
 
 from threadpoolctl import threadpool_limits
+
+from rodbench.machine import usable_cores
 
 CHUNKS_PER_WORKER = 4
 """Chunks each worker takes over a call: few enough that a round trip costs little beside the
@@ -68,14 +69,6 @@ def _one_blas_thread() -> None:
     threadpool_limits(1)
 
 
-def available_cores() -> int:
-    """The cores this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
-
-
 def design_in_order(design: Callable[..., Any], targets: Sequence[Any],
                     workers: int | None = None, **kwargs: Any) -> list[Any]:
     """``design(target, **kwargs)`` for every target, over ``workers`` processes.
@@ -98,7 +91,7 @@ def design_in_order(design: Callable[..., Any], targets: Sequence[Any],
         One answer per target, in input order: its result, or its :class:`DesignFailure`.
     """
     items = list(enumerate(targets))
-    workers = available_cores() if workers is None else int(workers)
+    workers = usable_cores() if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
     attempt = partial(_attempt, design, kwargs)

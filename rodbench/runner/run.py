@@ -41,6 +41,7 @@ from typing import Any
 from tqdm import tqdm
 
 from rodbench.errors import InputError
+from rodbench.machine import usable_cores
 from rodbench.runner.executors import dask_outcomes, local_outcomes
 from rodbench.runner.store import COLUMNS, ResultStore, problem_id
 from rodbench.runner.tasks import Task
@@ -65,12 +66,6 @@ class RunSummary:
     @property
     def n_run(self) -> int:
         return sum(self.counts.values())
-
-
-def _available_cpus() -> int:
-    if hasattr(os, "sched_getaffinity"):
-        return len(os.sched_getaffinity(0))
-    return os.cpu_count() or 1
 
 
 def new_run_id() -> str:
@@ -147,7 +142,7 @@ def run_tasks(
         done = store.keys()
         todo = [t for t in unique if t.key not in done]
         store.add_problems({problem_id(t.problem): t.problem for t in unique}.values())
-        n_workers = max(1, min(workers or _available_cpus(), len(todo)))
+        n_workers = max(1, min(workers or usable_cores(), len(todo)))
         try:
             if todo:
                 if executor == "local":

@@ -17,8 +17,7 @@ from collections import Counter
 import numpy as np
 
 import rodbench
-from rodbench.machine import describe_machine, machine_markdown
-from rodbench.pipeline.many import available_cores
+from rodbench.machine import describe_machine, machine_markdown, usable_cores
 from rodbench.studies import markdown_table, write_study
 from rodbench.studies.study import Option, Study
 from rodbench.validation import argument_type
@@ -81,7 +80,7 @@ def run_strands(strands: int = STRANDS, *, quick: bool = False,
     ratio = dl_over_lgb()
     for target in targets[:3]:  # warm-up: the kernels compiled, the caches filled
         rodbench.design(target, dl_over_lgb=ratio)
-    workers = available_cores()
+    workers = usable_cores()
     start = time.perf_counter()
     results = rodbench.design_many(targets, dl_over_lgb=ratio)
     wall = time.perf_counter() - start
